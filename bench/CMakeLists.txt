@@ -1,0 +1,11 @@
+find_package(benchmark REQUIRED)
+
+# psdr_add_bench(NAME SOURCES... LIBS libs...): a Google Benchmark binary under build/bench/.
+function(psdr_add_bench name)
+  cmake_parse_arguments(B "" "" "LIBS" ${ARGN})
+  add_executable(${name} ${B_UNPARSED_ARGUMENTS})
+  target_link_libraries(${name} PRIVATE ${B_LIBS} benchmark::benchmark)
+  target_compile_definitions(${name} PRIVATE PSDR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+endfunction()
+
+add_subdirectory(ad)

@@ -1,0 +1,28 @@
+#!/usr/bin/env bash
+# Installs the Debian packages psdr-restir needs (only those missing), then configures and builds
+# a Release tree in build/. Safe to run again: it does only what is left to do.
+#   PSDR_BUILD_DIR=dir   build directory (default: build)
+#   PSDR_NATIVE=1        compile with -march=native instead of the x86-64-v3 baseline
+set -euo pipefail
+here=$(cd "$(dirname "$0")/.." && pwd)
+build=${PSDR_BUILD_DIR:-$here/build}
+
+packages=(build-essential cmake pkg-config
+  libembree-dev libopenimageio-dev openimageio-tools libopenexr-dev libglm-dev libtinygltf-dev
+  libstb-dev libopenmesh-dev libtbb-dev libnanoflann-dev libcli11-dev nlohmann-json3-dev
+  libpugixml-dev libgtest-dev libgmock-dev libbenchmark-dev)
+
+missing=()
+for p in "${packages[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+if [ ${#missing[@]} -gt 0 ]; then
+  echo "setup: installing ${missing[*]}" >&2
+  sudo=""; [ "$(id -u)" -ne 0 ] && sudo="sudo"
+  $sudo env DEBIAN_FRONTEND=noninteractive apt-get update -qq
+  $sudo env DEBIAN_FRONTEND=noninteractive apt-get install -y -qq --no-install-recommends "${missing[@]}" >/dev/null
+fi
+
+native=OFF; [ "${PSDR_NATIVE:-0}" = "1" ] && native=ON
+cmake -S "$here" -B "$build" -DCMAKE_BUILD_TYPE=Release -DPSDR_NATIVE=$native >/dev/null
+cmake --build "$build" -j "$(nproc)"
