@@ -1,0 +1,60 @@
+// Reading parameters: param() makes an active leaf bound to a ParamIndex; gather_param() reads
+// a parameter array generically (plain value for float T, leaf for taped T, per-lane for packets).
+#pragma once
+
+#include "ad/packet.h"
+#include "ad/param.h"
+#include "ad/traits.h"
+#include "ad/var.h"
+
+namespace psdr::ad {
+
+inline Var<float> param(float value, ParamIndex i) {
+    if (i == kNoParam) return Var<float>(value);
+    return Var<float>(value, Tape<float>::local().leaf(std::int32_t(i)));
+}
+
+// Packet leaf: lane l belongs to parameter index[l] (kNoParam lanes are constants). Lanes that
+// name the same parameter all scatter into it.
+template <Pack V> inline Var<V> param(V value, index_of<V> index) {
+    if (all(index == -1)) return Var<V>(value);
+    return Var<V>(value, Tape<V>::local().leaf(index));
+}
+template <Pack V> inline Var<V> param(V value, ParamIndex i) {
+    return param(value, index_of<V>{} + std::int32_t(i));
+}
+
+// One parameter read as any scalar type T (float: the plain value; packets: every lane).
+template <class T> inline T param(float value, ParamIndex i) {
+    if constexpr (!is_taped<T>) return T(value);
+    else if constexpr (lanes_of<T> == 1) return param(value, i);
+    else return param(splat<value_t<T>>(value), i);
+}
+
+// values[offset] as T; with base != kNoParam it is the parameter base + offset. Lanes with
+// active = false read nothing and yield a constant 0.
+template <class T>
+inline T gather_param(const float* values, index_t<T> offset, ParamIndex base,
+                      mask_t<T> active = true_mask<mask_t<T>>()) {
+    using V = value_t<T>;
+    if constexpr (!Pack<V>) {
+        const float v = active ? values[offset] : 0.f;
+        if constexpr (is_taped<T>) {
+            return param(v, active && base != kNoParam ? base + ParamIndex(offset) : kNoParam);
+        } else {
+            return v;
+        }
+    } else {
+        V v;
+        for (int l = 0; l < lanes_v<V>; ++l) v[l] = active[l] ? values[offset[l]] : 0.f;
+        if constexpr (is_taped<T>) {
+            if (base == kNoParam) return T(v);
+            const index_of<V> idx = select(active, offset + std::int32_t(base), index_of<V>{} - 1);
+            return param(v, idx);
+        } else {
+            return v;
+        }
+    }
+}
+
+}  // namespace psdr::ad

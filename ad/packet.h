@@ -1,0 +1,177 @@
+// W-lane float/int packets on GCC vector extensions, plus the lane-wise math the taped types and
+// the generic estimator code need. Lane l of every operation equals the float operation on lane l.
+#pragma once
+
+#include <immintrin.h>
+
+#include <cmath>
+#include <cstdint>
+#include <type_traits>
+
+#ifndef PSDR_SIMD_WIDTH
+#define PSDR_SIMD_WIDTH 8
+#endif
+
+namespace psdr::ad {
+
+// vector_size cannot depend on a template argument through an alias, so widths are spelled out.
+template <int W> struct PackOf;
+template <> struct PackOf<4> {
+    typedef float F __attribute__((vector_size(16)));
+    typedef std::int32_t I __attribute__((vector_size(16)));
+};
+template <> struct PackOf<8> {
+    typedef float F __attribute__((vector_size(32)));
+    typedef std::int32_t I __attribute__((vector_size(32)));
+};
+template <> struct PackOf<16> {
+    typedef float F __attribute__((vector_size(64)));
+    typedef std::int32_t I __attribute__((vector_size(64)));
+};
+
+template <int W> using PackF = typename PackOf<W>::F;
+template <int W> using PackI = typename PackOf<W>::I;
+
+inline constexpr int kWidth = PSDR_SIMD_WIDTH;
+using FloatP = PackF<kWidth>;
+using IntP = PackI<kWidth>;
+using MaskP = IntP;  // lanes are all ones (true) or zero (false), as vector comparisons produce
+
+template <class V> constexpr bool detect_pack() {
+    if constexpr (sizeof(V) == 16) return std::is_same_v<V, PackF<4>>;
+    else if constexpr (sizeof(V) == 32) return std::is_same_v<V, PackF<8>>;
+    else if constexpr (sizeof(V) == 64) return std::is_same_v<V, PackF<16>>;
+    else return false;
+}
+template <class V> concept Pack = detect_pack<V>();
+
+// Number of lanes of a primal value type (1 for float).
+template <class V> inline constexpr int lanes_v = 1;
+template <Pack V> inline constexpr int lanes_v<V> = int(sizeof(V) / sizeof(float));
+
+// Matching mask / index types: bool and int32 for float, int vectors for packs.
+template <class V> struct LaneTypes { using Mask = bool; using Index = std::int32_t; };
+template <Pack V> struct LaneTypes<V> {
+    using Mask = PackI<lanes_v<V>>;
+    using Index = PackI<lanes_v<V>>;
+};
+template <class V> using mask_of = typename LaneTypes<V>::Mask;
+template <class V> using index_of = typename LaneTypes<V>::Index;
+
+// A mask with every lane on (true for bool).
+template <class M> inline M true_mask() {
+    if constexpr (std::is_same_v<M, bool>) return true;
+    else return M{} == M{};
+}
+
+template <class V> inline V splat(float x) {
+    if constexpr (Pack<V>) return V{} + x;
+    else return x;
+}
+
+template <Pack V> inline V select(mask_of<V> m, V a, V b) { return m ? a : b; }
+inline PackI<4> select(PackI<4> m, PackI<4> a, PackI<4> b) { return m ? a : b; }
+inline PackI<8> select(PackI<8> m, PackI<8> a, PackI<8> b) { return m ? a : b; }
+#if defined(__AVX512F__)
+inline PackI<16> select(PackI<16> m, PackI<16> a, PackI<16> b) { return m ? a : b; }
+#endif
+
+template <int W> inline bool any_lane(PackI<W> m) {
+    for (int l = 0; l < W; ++l)
+        if (m[l]) return true;
+    return false;
+}
+template <int W> inline bool all_lanes(PackI<W> m) {
+    for (int l = 0; l < W; ++l)
+        if (!m[l]) return false;
+    return true;
+}
+inline bool any(PackI<4> m) { return any_lane<4>(m); }
+inline bool all(PackI<4> m) { return all_lanes<4>(m); }
+inline bool any(PackI<8> m) { return any_lane<8>(m); }
+inline bool all(PackI<8> m) { return all_lanes<8>(m); }
+#if defined(__AVX512F__)
+inline bool any(PackI<16> m) { return any_lane<16>(m); }
+inline bool all(PackI<16> m) { return all_lanes<16>(m); }
+#endif
+template <class M> inline bool none(M m) { return !any(m); }
+
+// Lane-wise application of a float function. Used for transcendentals so that every lane is
+// bit-identical to the float code path (the vector loops of libm would differ by an ulp or two).
+template <Pack V, class F> inline V map(V x, F f) {
+    V r;
+    for (int l = 0; l < lanes_v<V>; ++l) r[l] = f(x[l]);
+    return r;
+}
+template <Pack V, class F> inline V map(V x, V y, F f) {
+    V r;
+    for (int l = 0; l < lanes_v<V>; ++l) r[l] = f(x[l], y[l]);
+    return r;
+}
+
+// Correctly rounded operations map to vector instructions (same result as float per lane).
+template <Pack V> inline V sqrt(V x) {
+    if constexpr (lanes_v<V> == 4) return _mm_sqrt_ps(x);
+#if defined(__AVX__)
+    else if constexpr (lanes_v<V> == 8) return _mm256_sqrt_ps(x);
+#endif
+#if defined(__AVX512F__)
+    else if constexpr (lanes_v<V> == 16) return _mm512_sqrt_ps(x);
+#endif
+    else return map(x, [](float a) { return std::sqrt(a); });
+}
+template <Pack V> inline V rsqrt(V x) { return 1.f / sqrt(x); }
+template <Pack V> inline V abs(V x) {
+    using I = PackI<lanes_v<V>>;
+    return (V)((I)x & 0x7fffffff);
+}
+template <Pack V> inline V floor(V x) {
+#if defined(__SSE4_1__)
+    if constexpr (lanes_v<V> == 4) return _mm_floor_ps(x);
+#endif
+#if defined(__AVX__)
+    if constexpr (lanes_v<V> == 8) return _mm256_floor_ps(x);
+#endif
+#if defined(__AVX512F__)
+    if constexpr (lanes_v<V> == 16) return _mm512_roundscale_ps(x, _MM_FROUND_TO_NEG_INF);
+#endif
+    return map(x, [](float a) { return std::floor(a); });
+}
+// Ties and NaNs resolve like the float versions in float_math.h (first operand wins ties).
+template <Pack V> inline V min(V a, V b) { return b < a ? b : a; }
+template <Pack V> inline V max(V a, V b) { return a < b ? b : a; }
+template <Pack V> inline V clamp(V x, V lo, V hi) { return min(max(x, lo), hi); }
+template <Pack V> inline V fma(V a, V b, V c) {
+#if defined(__FMA__)
+    if constexpr (lanes_v<V> == 4) return _mm_fmadd_ps(a, b, c);
+    if constexpr (lanes_v<V> == 8) return _mm256_fmadd_ps(a, b, c);
+#endif
+#if defined(__AVX512F__)
+    if constexpr (lanes_v<V> == 16) return _mm512_fmadd_ps(a, b, c);
+#endif
+    V r;
+    for (int l = 0; l < lanes_v<V>; ++l) r[l] = std::fma(a[l], b[l], c[l]);
+    return r;
+}
+template <Pack V> inline V exp(V x) { return map(x, [](float a) { return std::exp(a); }); }
+template <Pack V> inline V log(V x) { return map(x, [](float a) { return std::log(a); }); }
+template <Pack V> inline V sin(V x) { return map(x, [](float a) { return std::sin(a); }); }
+template <Pack V> inline V cos(V x) { return map(x, [](float a) { return std::cos(a); }); }
+template <Pack V> inline V acos(V x) {
+    return map(x, [](float a) { return std::acos(std::fmin(std::fmax(a, -1.f), 1.f)); });
+}
+template <Pack V> inline V atan2(V y, V x) {
+    return map(y, x, [](float a, float b) { return std::atan2(a, b); });
+}
+template <Pack V> inline V pow(V x, V y) {
+    return map(x, y, [](float a, float b) { return std::pow(a, b); });
+}
+
+template <Pack V> inline V value(V x) { return x; }
+template <Pack V> inline V detach(V x) { return x; }
+
+template <Pack V> inline index_of<V> to_int(V x) {
+    return __builtin_convertvector(x, PackI<lanes_v<V>>);
+}
+
+}  // namespace psdr::ad

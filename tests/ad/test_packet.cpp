@@ -1,0 +1,273 @@
+// Packets: the same generic code instantiated on Var<packet> equals Var<float> lane by lane
+// (values and gradients), masked-off lanes contribute nothing, and lanes reading the same
+// parameter sum their adjoints.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstring>
+#include <random>
+
+#include "ad/ad.h"
+
+namespace psdr::ad {
+namespace {
+
+// Distance in units in the last place between two floats (0 = bit-identical, +-0 are equal).
+std::int64_t ulp_distance(float a, float b) {
+    auto ordered = [](float f) {
+        std::int32_t i;
+        std::memcpy(&i, &f, 4);
+        return i < 0 ? std::int64_t(std::numeric_limits<std::int32_t>::min()) - i : std::int64_t(i);
+    };
+    return std::abs(ordered(a) - ordered(b));
+}
+
+template <class T> T from_lanes(const float* a) {
+    if constexpr (lanes_of<T> == 1) return T(a[0]);
+    else {
+        value_t<T> v;
+        for (int l = 0; l < lanes_of<T>; ++l) v[l] = a[l];
+        return T(v);
+    }
+}
+template <class T> index_t<T> index_from_lanes(const std::int32_t* a) {
+    if constexpr (lanes_of<T> == 1) return a[0];
+    else {
+        index_t<T> v;
+        for (int l = 0; l < lanes_of<T>; ++l) v[l] = a[l];
+        return v;
+    }
+}
+template <class T> mask_t<T> mask_from_lanes(const bool* a) {
+    if constexpr (lanes_of<T> == 1) return a[0];
+    else {
+        mask_t<T> m;
+        for (int l = 0; l < lanes_of<T>; ++l) m[l] = a[l] ? -1 : 0;
+        return m;
+    }
+}
+
+// Parameter layout: triangles (9 floats each) from 0, light radiance at 900, texture at 1000.
+constexpr ParamIndex kRadiance = 900, kTexture = 1000;
+constexpr int kTexW = 8, kTexH = 8, kTris = 100;
+constexpr std::size_t kParams = kTexture + 3 * kTexW * kTexH;
+
+struct Lanes {  // per-path inputs, one entry per lane (16 = the widest packet)
+    float b1[16], b2[16], u[16], v[16];
+    std::int32_t tri[16];
+    bool active[16];
+};
+
+// A path contribution exercising every operation, including divergent branches.
+template <class T>
+T contribution(const std::vector<float>& params, const Lanes& in, int lane0) {
+    const mask_t<T> active = mask_from_lanes<T>(in.active + lane0);
+    const index_t<T> tri = index_from_lanes<T>(in.tri + lane0) * 9;
+    auto vertex = [&](int k) {
+        return Vec3<T>(gather_param<T>(params.data(), tri + 3 * k, 0, active),
+                       gather_param<T>(params.data(), tri + 3 * k + 1, 0, active),
+                       gather_param<T>(params.data(), tri + 3 * k + 2, 0, active));
+    };
+    const Vec3<T> v0 = vertex(0), v1 = vertex(1), v2 = vertex(2);
+    const T b1 = from_lanes<T>(in.b1 + lane0), b2 = from_lanes<T>(in.b2 + lane0);
+    const Vec3<T> e1 = v1 - v0, e2 = v2 - v0;
+    const Vec3<T> x = v0 + e1 * b1 + e2 * b2;
+    const Vec3<T> n = normalize(cross(e1, e2));
+    const Vec3<T> y(0.3f, 0.2f, 2.f), ny(0.f, 0.f, -1.f);
+    const T G = geometry_term(x, n, y, ny);
+    const Vec3<T> Le(param<T>(params[kRadiance], kRadiance), param<T>(params[kRadiance + 1], kRadiance + 1),
+                     param<T>(params[kRadiance + 2], kRadiance + 2));
+    const Vec2<T> uv(from_lanes<T>(in.u + lane0), from_lanes<T>(in.v + lane0));
+    const Vec3<T> albedo = bilinear(TextureRef{params.data() + kTexture, kTexW, kTexH, kTexture}, uv, active);
+    const T c = dot(n, normalize(y - x));
+    const T branch = select(c > 0.5f, acos(c) * exp(-c), pow(abs(c), 1.5f) + safe_sqrt(c));
+    const T z = atan2(x.y, x.x) * sin(x.z) + cos(b1 * x.x) + log(1.f + dot(x, x)) + rsqrt(2.f + b2 * x.y);
+    const T m = clamp(max(x.x, x.y), T(-0.5f), T(0.6f)) + min(x.z, b2) + fma(x.x, x.y, x.z) / (3.f + x.z);
+    const Vec3<T> f = albedo * Le * (G * branch);
+    return f.x + f.y * 2.f + f.z * 0.5f + z * 0.01f + m * 0.1f;
+}
+
+// The same inputs without any select (no normalize, no branch): packets record exactly the
+// scalar tape, lane by lane.
+template <class T>
+T smooth_contribution(const std::vector<float>& params, const Lanes& in, int lane0) {
+    const index_t<T> tri = index_from_lanes<T>(in.tri + lane0) * 9;
+    auto vertex = [&](int k) {
+        return Vec3<T>(gather_param<T>(params.data(), tri + 3 * k, 0),
+                       gather_param<T>(params.data(), tri + 3 * k + 1, 0),
+                       gather_param<T>(params.data(), tri + 3 * k + 2, 0));
+    };
+    const Vec3<T> v0 = vertex(0), v1 = vertex(1), v2 = vertex(2);
+    const T b1 = from_lanes<T>(in.b1 + lane0), b2 = from_lanes<T>(in.b2 + lane0);
+    const Vec3<T> x = v0 + (v1 - v0) * b1 + (v2 - v0) * b2;
+    const Vec3<T> n = cross(v1 - v0, v2 - v0);
+    const Vec3<T> d = Vec3<T>(0.3f, 0.2f, 2.f) - x;
+    const T r2 = dot(d, d);
+    const Vec2<T> uv(from_lanes<T>(in.u + lane0), from_lanes<T>(in.v + lane0));
+    const Vec3<T> albedo = bilinear(TextureRef{params.data() + kTexture, kTexW, kTexH, kTexture}, uv);
+    const T c = dot(n, d) * rsqrt(r2) / sqrt(dot(n, n));
+    return (albedo.x + albedo.y * exp(-c) + albedo.z * acos(c * 0.5f)) * pow(r2, -1.5f) +
+           atan2(x.y, x.x) * sin(x.z) + log(r2);
+}
+
+std::vector<float> make_params() {
+    std::mt19937 rng(7);
+    std::uniform_real_distribution<float> U(-1.f, 1.f);
+    std::vector<float> p(kParams);
+    for (int t = 0; t < kTris; ++t) {
+        float* v = &p[std::size_t(9 * t)];
+        for (int k = 0; k < 9; ++k) v[k] = 0.6f * U(rng);
+        for (int k = 0; k < 3; ++k) v[3 * k + 2] = 0.2f * U(rng);
+    }
+    for (int k = 0; k < 9; ++k) p[std::size_t(9 * (kTris - 1) + k)] = 0.f;  // degenerate triangle
+    p[kRadiance] = 4.f;
+    p[kRadiance + 1] = 3.f;
+    p[kRadiance + 2] = 2.f;
+    for (std::size_t i = kTexture; i < kParams; ++i) p[i] = 0.5f + 0.4f * U(rng);
+    return p;
+}
+
+template <class V> class AdPacket : public ::testing::Test {};
+using Widths = ::testing::Types<PackF<4>, PackF<8>, FloatP>;
+TYPED_TEST_SUITE(AdPacket, Widths);
+
+// Bound: values are bit-identical (0 ulp). Gradients are bit-identical where no packet select
+// sits between a parameter and its uses (see SmoothContributionIsBitIdentical); a packet select
+// is a node (a scalar select is not), which can change the order in which the sweep sums the
+// terms of an adjoint. We therefore bound |g_packet - g_scalar| by 2 ulp of the lane's largest
+// gradient component (the scale of the summed terms); observed: 0 (bit-identical) at W = 4, 8, 16.
+template <class V>
+void compare_lanes(bool smooth, double& worst_value_ulp, double& worst_grad_ulp) {
+    constexpr int W = lanes_v<V>;
+    const std::vector<float> params = make_params();
+    std::mt19937 rng(11);
+    std::uniform_real_distribution<float> U(0.f, 1.f);
+    worst_value_ulp = worst_grad_ulp = 0;
+    for (int round = 0; round < 20; ++round) {
+        Lanes in{};
+        for (int l = 0; l < W; ++l) {
+            in.b1[l] = 0.5f * U(rng);
+            in.b2[l] = 0.5f * U(rng);
+            in.u[l] = 2.f * U(rng) - 0.5f;
+            in.v[l] = 2.f * U(rng) - 0.5f;
+            in.tri[l] = std::int32_t(U(rng) * (kTris - 1));
+            in.active[l] = smooth || (l + round) % 3 != 0;
+            if (!in.active[l]) {  // garbage in masked lanes: degenerate triangle, NaN uv
+                in.tri[l] = kTris - 1;
+                in.u[l] = std::numeric_limits<float>::quiet_NaN();
+            }
+        }
+        float seeds[16];
+        for (int l = 0; l < W; ++l) seeds[l] = 0.5f + U(rng);
+        auto eval = [&](auto tag, int lane0) {
+            using T = decltype(tag);
+            return smooth ? smooth_contribution<T>(params, in, lane0) : contribution<T>(params, in, lane0);
+        };
+
+        begin_path<Var<V>>();
+        const Var<V> out = eval(Var<V>{}, 0);
+        GradientBuffer gp(kParams);
+        backward(out, from_lanes<Var<V>>(seeds), mask_from_lanes<Var<V>>(in.active), gp);
+        std::vector<V> dp(kParams);
+        for (ParamIndex i = 0; i < kParams; ++i) dp[i] = derivative<V>(i);
+
+        GradientBuffer gs(kParams);
+        for (int l = 0; l < W; ++l) {
+            if (!in.active[l]) {
+                for (ParamIndex i = 0; i < kParams; ++i) ASSERT_EQ(dp[i][l], 0.f) << "masked lane " << l;
+                continue;
+            }
+            begin_path<Real>();
+            const Real s = eval(Real{}, l);
+            backward(s, seeds[l], gs);
+            worst_value_ulp = std::max(worst_value_ulp, double(ulp_distance(s.val, out.val[l])));
+            std::vector<float> ds(kParams);
+            float scale = 0;
+            for (ParamIndex i = 0; i < kParams; ++i) {
+                ds[i] = derivative<float>(i);
+                ASSERT_TRUE(std::isfinite(ds[i]));
+                scale = std::max(scale, std::abs(ds[i]));
+            }
+            const double ulp = std::ldexp(1.0, std::ilogb(scale) - 23);
+            for (ParamIndex i = 0; i < kParams; ++i)
+                worst_grad_ulp = std::max(worst_grad_ulp, std::abs(double(ds[i]) - dp[i][l]) / ulp);
+        }
+        // The packet's scatter equals the sum of the scalar scatters.
+        for (ParamIndex i = 0; i < kParams; ++i)
+            ASSERT_NEAR(gp[i], gs[i], 1e-6 * std::max(1.0, std::abs(gs[i]))) << i;
+        ASSERT_EQ(gp.touched().size(), gs.touched().size());
+    }
+}
+
+TYPED_TEST(AdPacket, LanesEqualScalarIncludingMaskedLanes) {
+    double value_ulp, grad_ulp;
+    compare_lanes<TypeParam>(false, value_ulp, grad_ulp);
+    EXPECT_EQ(value_ulp, 0.0);
+    EXPECT_LE(grad_ulp, 2.0);
+    ::testing::Test::RecordProperty("worst_grad_ulp_of_scale", std::to_string(grad_ulp));
+}
+
+TYPED_TEST(AdPacket, SmoothContributionIsBitIdentical) {
+    double value_ulp, grad_ulp;
+    compare_lanes<TypeParam>(true, value_ulp, grad_ulp);
+    EXPECT_EQ(value_ulp, 0.0);
+    EXPECT_EQ(grad_ulp, 0.0);
+}
+
+// Every lane reads the same texels: the gradient buffer holds the sum over lanes.
+TYPED_TEST(AdPacket, ManyLanesScatterToOneTexelSum) {
+    using V = TypeParam;
+    using T = Var<V>;
+    constexpr int W = lanes_v<V>;
+    std::vector<float> tex(3 * 4 * 4, 0.5f);
+    begin_path<T>();
+    // s = 1.25, t = 2.75 in every lane: weights 3/16, 1/16, 9/16, 3/16 (exact in binary).
+    const Vec3<T> c = bilinear(TextureRef{tex.data(), 4, 4, 0}, Vec2<T>(T(1.75f / 4), T(3.25f / 4)));
+    float seeds[16];
+    double seed_sum = 0;
+    for (int l = 0; l < W; ++l) seed_sum += seeds[l] = float(l + 1);
+    GradientBuffer g(tex.size());
+    backward(c.x, from_lanes<T>(seeds), g);
+    EXPECT_EQ(g[ParamIndex(3 * (2 * 4 + 1))], seed_sum * 0.1875);
+    EXPECT_EQ(g[ParamIndex(3 * (2 * 4 + 2))], seed_sum * 0.0625);
+    EXPECT_EQ(g[ParamIndex(3 * (3 * 4 + 1))], seed_sum * 0.5625);
+    EXPECT_EQ(g[ParamIndex(3 * (3 * 4 + 2))], seed_sum * 0.1875);
+    EXPECT_EQ(g.touched().size(), 4u);
+    // Lane-wise derivative of the shared parameter.
+    const V d = derivative<V>(ParamIndex(3 * (3 * 4 + 1)));
+    for (int l = 0; l < W; ++l) EXPECT_EQ(d[l], 0.5625f * seeds[l]);
+}
+
+// Lanes with NaN/inf values and a zero (masked) seed contribute exactly nothing.
+TYPED_TEST(AdPacket, MaskedNanLanesScatterNothing) {
+    using V = TypeParam;
+    using T = Var<V>;
+    constexpr int W = lanes_v<V>;
+    float xs[16];
+    bool on[16];
+    for (int l = 0; l < W; ++l) {
+        on[l] = l % 2 == 0;
+        xs[l] = on[l] ? float(l + 1) : 0.f;  // off lanes: 1/x = inf, sqrt'(0) guarded
+    }
+    begin_path<T>();
+    const T x = param(from_lanes<T>(xs).val, ParamIndex(0));
+    const T inv = 1.f / x;
+    const T y = select(x > 0.f, inv * inv, x) + sqrt(x) * 0.f;
+    GradientBuffer g(1);
+    backward(y, T(1.f), mask_from_lanes<T>(on), g);
+    double expect = 0;
+    for (int l = 0; l < W; ++l) {
+        if (on[l]) expect += double(-2.f / (xs[l] * xs[l] * xs[l]));
+    }
+    EXPECT_NEAR(g[0], expect, 1e-6 * std::abs(expect));
+    const V d = derivative<V>(0);
+    for (int l = 0; l < W; ++l) {
+        if (!on[l]) {
+            EXPECT_EQ(d[l], 0.f) << l;
+        }
+    }
+    EXPECT_TRUE(std::isfinite(g[0]));
+}
+
+}  // namespace
+}  // namespace psdr::ad
