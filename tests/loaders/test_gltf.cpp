@@ -1,0 +1,341 @@
+// loadGltfScene / readGltfMesh on the Khronos sample assets in ../shared/data, emissive variants of
+// them (a scene needs an emitter), and a small hand-built file for accessor corner cases.
+#include <gtest/gtest.h>
+
+#include <unistd.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "core/error.h"
+#include "core/gltf_loader.h"
+#include "core/image.h"
+#include "core/mesh_io.h"
+
+namespace fs = std::filesystem;
+using json = nlohmann::json;
+using namespace psdr;
+
+namespace {
+
+const fs::path kGltf = fs::path(PSDR_SHARED_DATA_DIR) / "gltf";
+
+class Gltf : public ::testing::Test {
+protected:
+    void SetUp() override {
+        dir_ = fs::temp_directory_path() /
+               ("psdr_gltf_" + std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()) + "_" +
+                std::to_string(getpid()));
+        fs::create_directories(dir_);
+    }
+    void TearDown() override { fs::remove_all(dir_); }
+
+    // A copy of a .gltf asset whose materials all emit (1,1,1), with the files it refers to
+    // copied alongside. An asset without materials gets one for every primitive.
+    fs::path emissiveCopy(const fs::path& source) const {
+        json gltf = json::parse(std::ifstream(source));
+        for (const char* kind : {"buffers", "images"})
+            for (const json& entry : gltf.value(kind, json::array())) {
+                const std::string uri = entry.value("uri", "");
+                if (!uri.empty() && uri.rfind("data:", 0) != 0)
+                    fs::copy_file(source.parent_path() / uri, dir_ / uri, fs::copy_options::overwrite_existing);
+            }
+        if (!gltf.contains("materials")) {
+            gltf["materials"] = json::array({json::object()});
+            for (json& mesh : gltf["meshes"])
+                for (json& primitive : mesh["primitives"]) primitive["material"] = 0;
+        }
+        for (json& material : gltf["materials"]) material["emissiveFactor"] = {1.0, 1.0, 1.0};
+        const fs::path path = dir_ / source.filename();
+        std::ofstream(path) << gltf.dump();
+        return path;
+    }
+
+    fs::path dir_;
+};
+
+void expectNear(const Vec3& a, const Vec3& b, float tolerance = 1e-5f) {
+    EXPECT_NEAR(a.x, b.x, tolerance);
+    EXPECT_NEAR(a.y, b.y, tolerance);
+    EXPECT_NEAR(a.z, b.z, tolerance);
+}
+
+void expectNear(const Vec2& a, const Vec2& b, float tolerance = 1e-5f) {
+    EXPECT_NEAR(a.x, b.x, tolerance);
+    EXPECT_NEAR(a.y, b.y, tolerance);
+}
+
+template <typename Load>
+void expectError(const fs::path& path, const std::string& problem, Load load) {
+    try {
+        load(path);
+        ADD_FAILURE() << "no error for " << path;
+    } catch (const Error& e) {
+        const std::string message = e.what();
+        EXPECT_NE(message.find(path.string()), std::string::npos) << message;
+        EXPECT_NE(message.find(problem), std::string::npos) << message;
+        EXPECT_EQ(message.find('\n'), std::string::npos) << message;
+    }
+}
+
+Scene loadScene(const fs::path& path) { return loadGltfScene(path); }
+
+bool containsPoint(const std::vector<Vec3>& points, const Vec3& p, float tolerance = 1e-4f) {
+    for (const Vec3& q : points)
+        if (glm::length(q - p) < tolerance) return true;
+    return false;
+}
+
+Color srgb8(int r, int g, int b) { return Color(srgbToLinear(r / 255.0f), srgbToLinear(g / 255.0f), srgbToLinear(b / 255.0f)); }
+
+}  // namespace
+
+TEST_F(Gltf, BoxIsTheSameFromGltfGlbAndEmbedded) {
+    const TriangleMesh box = readGltfMesh(kGltf / "Box/glTF/Box.gltf");
+    ASSERT_EQ(box.triangleCount(), 12u);
+    EXPECT_EQ(box.objectPositions.size(), 8u);  // 24 glTF vertices welded to the cube's 8 corners
+    EXPECT_EQ(box.cornerNormals.size(), 36u);
+    EXPECT_TRUE(box.cornerUVs.empty());
+    // The root node's matrix maps (x, y, z) to (x, z, -y): the first triangle, (-.5,-.5,.5),
+    // (.5,-.5,.5), (-.5,.5,.5) with normal +z in the file, lands on the top face.
+    const glm::uvec3 t = box.triangles[0];
+    expectNear(box.objectPositions[t[0]], Vec3(-0.5f, 0.5f, 0.5f));
+    expectNear(box.objectPositions[t[1]], Vec3(0.5f, 0.5f, 0.5f));
+    expectNear(box.objectPositions[t[2]], Vec3(-0.5f, 0.5f, -0.5f));
+    for (int c = 0; c < 3; ++c) expectNear(box.cornerNormals[c], Vec3(0, 1, 0));
+
+    for (const char* other : {"Box/glTF-Binary/Box.glb", "Box/glTF-Embedded/Box.gltf"}) {
+        SCOPED_TRACE(other);
+        const TriangleMesh same = readMeshFile(kGltf / other);  // through the generic entry point
+        EXPECT_EQ(same.objectPositions, box.objectPositions);
+        EXPECT_EQ(same.triangles, box.triangles);
+        EXPECT_EQ(same.cornerNormals, box.cornerNormals);
+    }
+}
+
+TEST_F(Gltf, SceneWithoutEmissionIsRejected) {
+    expectError(kGltf / "Box/glTF/Box.gltf", "no emitter", loadScene);
+}
+
+TEST_F(Gltf, BoxSceneHasFactorMaterialEmitterAndAutoFramedCamera) {
+    const Scene scene = loadGltfScene(emissiveCopy(kGltf / "Box/glTF/Box.gltf"), GltfLoadOptions{64});
+    EXPECT_NE(scene.source.find("Box.gltf"), std::string::npos);
+    ASSERT_EQ(scene.shapes.size(), 1u);
+    EXPECT_EQ(scene.shapes[0].name, "Mesh_0");
+    ASSERT_EQ(scene.materials.size(), 1u);
+    EXPECT_EQ(scene.materials[0].name, "material0");
+    ASSERT_TRUE(scene.materials[0].albedo.isConstant());
+    expectNear(scene.materials[0].albedo.constant(), Color(0.8f, 0.0f, 0.0f));
+    EXPECT_EQ(scene.shapes[0].material, 0);
+    ASSERT_EQ(scene.emitters.size(), 1u);
+    EXPECT_EQ(scene.shapes[0].emitter, 0);
+    EXPECT_EQ(scene.emitters[0].mesh, 0);
+    EXPECT_EQ(scene.emitters[0].exponent, 0.0f);
+    expectNear(scene.emitters[0].radiance, Color(1.0f));
+
+    // No camera in the file: the bounding sphere (radius √3/2) seen from +z with a 40° view.
+    ASSERT_EQ(scene.cameras.size(), 1u);
+    const Camera& camera = scene.cameras[0];
+    EXPECT_EQ(camera.width(), 64);
+    EXPECT_EQ(camera.height(), 64);
+    expectNear(camera.eye(), Vec3(0.0f, 0.0f, 0.5f * std::sqrt(3.0f) / std::sin(glm::radians(20.0f))));
+    expectNear(camera.forward(), Vec3(0, 0, -1));
+    for (const Vec3& p : scene.shapes[0].mesh.positions) {
+        const auto film = camera.project(p);
+        ASSERT_TRUE(film.has_value());
+        EXPECT_GT(film->x, 0.0f);
+        EXPECT_LT(film->x, 64.0f);
+        EXPECT_GT(film->y, 0.0f);
+        EXPECT_LT(film->y, 64.0f);
+    }
+}
+
+TEST_F(Gltf, BoxTexturedDecodesTheBaseColorTexture) {
+    const Scene scene = loadGltfScene(emissiveCopy(kGltf / "BoxTextured/glTF/BoxTextured.gltf"));
+    ASSERT_EQ(scene.materials.size(), 1u);
+    EXPECT_EQ(scene.materials[0].name, "Texture");
+    const std::shared_ptr<Image>& image = scene.materials[0].albedo.image();
+    ASSERT_TRUE(image);
+    EXPECT_EQ(image->width(), 211);
+    EXPECT_EQ(image->height(), 211);
+    // Palette PNG: texel (50, 30) is the logo's blue (108, 173, 223), (0, 0) the grey border.
+    expectNear((*image)(50, 30), srgb8(108, 173, 223));
+    expectNear((*image)(0, 0), srgb8(220, 220, 220));
+    const TriangleMesh& mesh = scene.shapes[0].mesh;
+    ASSERT_EQ(mesh.cornerUVs.size(), 36u);
+    for (const Vec2& uv : mesh.cornerUVs) {
+        EXPECT_GE(uv.x, 0.0f);
+        EXPECT_LE(uv.x, 6.0f);
+        EXPECT_GE(uv.y, 0.0f);
+        EXPECT_LE(uv.y, 1.0f);
+    }
+    for (const char* other : {"BoxTextured/glTF-Binary/BoxTextured.glb", "BoxTextured/glTF-Embedded/BoxTextured.gltf"}) {
+        SCOPED_TRACE(other);
+        const TriangleMesh same = readGltfMesh(kGltf / other);
+        EXPECT_EQ(same.triangles, mesh.triangles);
+        EXPECT_EQ(same.cornerUVs, mesh.cornerUVs);
+    }
+}
+
+TEST_F(Gltf, DuckHasItsCamera) {
+    EXPECT_EQ(readGltfMesh(kGltf / "Duck/glTF-Binary/Duck.glb").triangleCount(), 4212u);
+    const Scene scene = loadGltfScene(emissiveCopy(kGltf / "Duck/glTF/Duck.gltf"), GltfLoadOptions{256});
+    ASSERT_EQ(scene.shapes.size(), 1u);
+    EXPECT_EQ(scene.shapes[0].name, "LOD3spShape_0");
+    EXPECT_EQ(scene.shapes[0].mesh.triangleCount(), 4212u);
+    EXPECT_EQ(scene.materials[0].name, "blinn3-fx");
+    ASSERT_TRUE(scene.materials[0].albedo.image());
+    EXPECT_EQ(scene.materials[0].albedo.image()->width(), 512);
+
+    ASSERT_EQ(scene.cameras.size(), 1u);
+    const Camera& camera = scene.cameras[0];
+    EXPECT_NEAR(camera.fovYDegrees(), glm::degrees(0.6605925559997559), 1e-4);
+    EXPECT_EQ(camera.height(), 256);
+    EXPECT_EQ(camera.width(), 384);  // aspectRatio 1.5
+    // The camera node sits under the root's 0.01 scale; its third matrix column is local +Z.
+    expectNear(camera.eye(), 0.01f * Vec3(400.113f, 463.264f, -431.078f), 1e-4f);
+    expectNear(camera.forward(), -glm::normalize(Vec3(0.536475f, 0.621148f, -0.571288f)), 1e-4f);
+    const auto centre = camera.project(scene.bounds().centre());
+    ASSERT_TRUE(centre.has_value());
+    EXPECT_NEAR(centre->x, 192.0f, 60.0f);
+    EXPECT_NEAR(centre->y, 128.0f, 60.0f);
+}
+
+TEST_F(Gltf, CamerasPicksThePerspectiveCamera) {
+    // glTF/ has no "scene" property (an older export); glTF-Embedded has one.
+    for (const char* file : {"Cameras/glTF/Cameras.gltf", "Cameras/glTF-Embedded/Cameras.gltf"}) {
+        SCOPED_TRACE(file);
+        const Scene scene = loadGltfScene(emissiveCopy(kGltf / file), GltfLoadOptions{100});
+        ASSERT_EQ(scene.cameras.size(), 1u);
+        const Camera& camera = scene.cameras[0];
+        expectNear(camera.eye(), Vec3(0.5f, 0.5f, 3.0f));
+        expectNear(camera.forward(), Vec3(0, 0, -1));
+        expectNear(camera.up(), Vec3(0, 1, 0));
+        EXPECT_NEAR(camera.fovYDegrees(), glm::degrees(0.7), 1e-4);
+        EXPECT_EQ(camera.width(), 100);
+        EXPECT_EQ(camera.height(), 100);
+        // The quad's node rotates it by about -45° around x: (0, 1, 0) goes to (0, .707, -.707).
+        ASSERT_EQ(scene.shapes.size(), 1u);
+        EXPECT_EQ(scene.shapes[0].mesh.triangleCount(), 2u);
+        EXPECT_TRUE(containsPoint(scene.shapes[0].mesh.positions, Vec3(0.0f, 0.70711f, -0.70711f), 2e-3f));
+    }
+}
+
+TEST_F(Gltf, MultiUVTestEmitsTheMeanOfItsEmissiveTexture) {
+    const fs::path dir = kGltf / "MultiUVTest/glTF";
+    const Scene scene = loadGltfScene(dir / "MultiUVTest.gltf", GltfLoadOptions{256});
+    ASSERT_EQ(scene.emitters.size(), 1u);
+    ASSERT_EQ(scene.shapes.size(), 1u);
+    EXPECT_EQ(scene.shapes[0].name, "Cube_0");
+    EXPECT_EQ(scene.shapes[0].emitter, 0);
+    EXPECT_EQ(scene.emitters[0].mesh, 0);
+    // emissiveFactor (1,1,1) × mean of uv1.png (decoded independently through OpenImageIO).
+    expectNear(scene.emitters[0].radiance, readImage(dir / "uv1.png").mean(), 1e-4f);
+    EXPECT_GT(average(scene.emitters[0].radiance), 0.0f);
+    // The base colour reads TEXCOORD_0 (u up to 0.75), not the emissive texture's TEXCOORD_1 (≤ 0.25).
+    float maxU = 0.0f;
+    for (const Vec2& uv : scene.shapes[0].mesh.cornerUVs) maxU = std::max(maxU, uv.x);
+    EXPECT_NEAR(maxU, 0.74996f, 1e-4f);
+    EXPECT_EQ(scene.materials[0].albedo.image()->width(), 1024);
+    ASSERT_EQ(scene.cameras.size(), 1u);
+    EXPECT_EQ(scene.cameras[0].width(), 455);  // round(256 × 16/9)
+    EXPECT_NEAR(scene.cameras[0].fovYDegrees(), glm::degrees(0.5033799372418416), 1e-4);
+}
+
+// A quad with interleaved float positions and normalised ushort uvs (byteStride 16), u8 indices,
+// mirrored by its node; a POINTS primitive that must be skipped; an unindexed triangle without
+// material; emissive strength from KHR_materials_emissive_strength.
+TEST_F(Gltf, AccessorLayoutsModesAndMirroring) {
+    std::string bin;
+    auto append = [&bin](const void* data, size_t size) { bin.append(static_cast<const char*>(data), size); };
+    const float positions[4][3] = {{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {0, 1, 0}};
+    const uint16_t uvs[4][2] = {{0, 0}, {65535, 0}, {65535, 65535}, {0, 65535}};
+    for (int v = 0; v < 4; ++v) {
+        append(positions[v], 12);
+        append(uvs[v], 4);
+    }
+    const uint8_t indices[8] = {0, 1, 2, 0, 2, 3, 0, 0};
+    append(indices, 8);
+
+    auto write = [&](int lastIndex) {
+        json gltf = {
+            {"asset", {{"version", "2.0"}}},
+            {"extensionsUsed", {"KHR_materials_emissive_strength"}},
+            {"scene", 0},
+            {"scenes", {{{"nodes", {0}}}}},
+            {"nodes", {{{"mesh", 0}, {"scale", {-1.0, 1.0, 1.0}}, {"translation", {0.0, 0.0, -2.0}}}}},
+            {"meshes",
+             {{{"name", "quad"},
+               {"primitives",
+                {{{"attributes", {{"POSITION", 0}, {"TEXCOORD_0", 1}}}, {"indices", 2}, {"material", 0}},
+                 {{"attributes", {{"POSITION", 0}}}, {"mode", 0}},
+                 {{"attributes", {{"POSITION", 3}}}}}}}}},
+            {"materials",
+             {{{"name", "glow"},
+               {"emissiveFactor", {2.0, 1.0, 0.5}},
+               {"extensions", {{"KHR_materials_emissive_strength", {{"emissiveStrength", 3.0}}}}}}}},
+            {"buffers", {{{"uri", "quad.bin"}, {"byteLength", bin.size()}}}},
+            {"bufferViews",
+             {{{"buffer", 0}, {"byteOffset", 0}, {"byteLength", 64}, {"byteStride", 16}},
+              {{"buffer", 0}, {"byteOffset", 64}, {"byteLength", 6}}}},
+            {"accessors",
+             {{{"bufferView", 0}, {"componentType", 5126}, {"count", 4}, {"type", "VEC3"}},
+              {{"bufferView", 0}, {"byteOffset", 12}, {"componentType", 5123}, {"normalized", true}, {"count", 4}, {"type", "VEC2"}},
+              {{"bufferView", 1}, {"componentType", 5121}, {"count", 6}, {"type", "SCALAR"}},
+              {{"bufferView", 0}, {"componentType", 5126}, {"count", 3}, {"type", "VEC3"}}}}};
+        bin[64 + 5] = char(lastIndex);
+        std::ofstream(dir_ / "quad.bin", std::ios::binary) << bin;
+        const fs::path path = dir_ / "quad.gltf";
+        std::ofstream(path) << gltf.dump();
+        return path;
+    };
+
+    const Scene scene = loadGltfScene(write(3));
+    ASSERT_EQ(scene.shapes.size(), 2u);  // the POINTS primitive is skipped
+    EXPECT_EQ(scene.shapes[0].name, "quad_0");
+    EXPECT_EQ(scene.shapes[1].name, "quad_2");
+    const TriangleMesh& quad = scene.shapes[0].mesh;
+    ASSERT_EQ(quad.triangleCount(), 2u);
+    // Mirrored in x and moved to z = -2, and the winding swapped so the front still faces +z.
+    expectNear(quad.vertex(0, 0), Vec3(0, 0, -2));
+    expectNear(quad.vertex(0, 1), Vec3(-1, 1, -2));
+    expectNear(quad.vertex(0, 2), Vec3(-1, 0, -2));
+    EXPECT_GT(glm::dot(quad.areaNormal(0), Vec3(0, 0, 1)), 0.0f);
+    EXPECT_GT(glm::dot(quad.areaNormal(1), Vec3(0, 0, 1)), 0.0f);
+    // Normalised ushort uvs follow their corners through the swap.
+    expectNear(quad.cornerUVs[0], Vec2(0, 0));
+    expectNear(quad.cornerUVs[1], Vec2(1, 1));
+    expectNear(quad.cornerUVs[2], Vec2(1, 0));
+
+    ASSERT_EQ(scene.emitters.size(), 1u);
+    expectNear(scene.emitters[0].radiance, Color(6.0f, 3.0f, 1.5f));
+    EXPECT_EQ(scene.emitters[0].mesh, 0);
+    // The unindexed triangle has no material: the default grey.
+    EXPECT_EQ(scene.shapes[1].mesh.triangleCount(), 1u);
+    ASSERT_GE(scene.shapes[1].material, 0);
+    EXPECT_EQ(scene.materials[scene.shapes[1].material].name, "default");
+    expectNear(scene.materials[scene.shapes[1].material].albedo.constant(), Color(0.8f));
+    EXPECT_EQ(scene.shapes[1].emitter, -1);
+
+    expectError(write(7), "out of range", loadScene);
+    expectError(dir_ / "quad.gltf", "out of range", readGltfMesh);
+}
+
+TEST_F(Gltf, BadFilesNameTheFile) {
+    expectError(dir_ / "missing.gltf", "not found", loadScene);
+    expectError(dir_ / "missing.glb", "not found", readGltfMesh);
+
+    std::ifstream in(kGltf / "Box/glTF-Binary/Box.glb", std::ios::binary);
+    const std::string glb((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    const fs::path truncated = dir_ / "truncated.glb";
+    std::ofstream(truncated, std::ios::binary) << glb.substr(0, glb.size() / 2);
+    expectError(truncated, "not a readable glTF", readGltfMesh);
+    expectError(truncated, "not a readable glTF", loadScene);
+
+    const fs::path garbage = dir_ / "garbage.gltf";
+    std::ofstream(garbage) << "{ \"asset\": ";
+    expectError(garbage, "not a readable glTF", loadScene);
+}

@@ -1,0 +1,238 @@
+// readMeshFile on the shared OBJ/PLY assets, small OFF/STL/OBJ files written here, and bad input.
+#include <gtest/gtest.h>
+
+#include <unistd.h>
+
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <functional>
+#include <set>
+#include <string>
+
+#include "core/error.h"
+#include "core/mesh_io.h"
+
+namespace fs = std::filesystem;
+using namespace psdr;
+
+namespace {
+
+const fs::path kMeshes = fs::path(PSDR_SHARED_DATA_DIR) / "meshes";
+
+// A private directory per test (ctest runs tests as parallel processes).
+class MeshIO : public ::testing::Test {
+protected:
+    void SetUp() override {
+        dir_ = fs::temp_directory_path() /
+               ("psdr_mesh_io_" + std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()) + "_" +
+                std::to_string(getpid()));
+        fs::create_directories(dir_);
+    }
+    void TearDown() override { fs::remove_all(dir_); }
+
+    fs::path write(const std::string& name, const std::string& contents) const {
+        const fs::path path = dir_ / name;
+        std::ofstream(path, std::ios::binary) << contents;
+        return path;
+    }
+
+    fs::path dir_;
+};
+
+void expectNear(const Vec3& a, const Vec3& b, float tolerance = 1e-5f) {
+    EXPECT_NEAR(a.x, b.x, tolerance);
+    EXPECT_NEAR(a.y, b.y, tolerance);
+    EXPECT_NEAR(a.z, b.z, tolerance);
+}
+
+void expectNear(const Vec2& a, const Vec2& b, float tolerance = 1e-5f) {
+    EXPECT_NEAR(a.x, b.x, tolerance);
+    EXPECT_NEAR(a.y, b.y, tolerance);
+}
+
+// The load must throw psdr::Error whose one-line message names the file and says `problem`.
+void expectError(const fs::path& path, const std::string& problem) {
+    try {
+        readMeshFile(path);
+        ADD_FAILURE() << "no error for " << path;
+    } catch (const Error& e) {
+        const std::string message = e.what();
+        EXPECT_NE(message.find(path.string()), std::string::npos) << message;
+        EXPECT_NE(message.find(problem), std::string::npos) << message;
+        EXPECT_EQ(message.find('\n'), std::string::npos) << message;
+    }
+}
+
+void expectValid(const TriangleMesh& mesh) {
+    for (const glm::uvec3& t : mesh.triangles)
+        for (int c = 0; c < 3; ++c) ASSERT_LT(t[c], mesh.objectPositions.size());
+    EXPECT_TRUE(mesh.cornerUVs.empty() || mesh.cornerUVs.size() == 3 * mesh.triangleCount());
+    EXPECT_TRUE(mesh.cornerNormals.empty() || mesh.cornerNormals.size() == 3 * mesh.triangleCount());
+}
+
+}  // namespace
+
+TEST_F(MeshIO, ObjCountsMatchTheAssets) {
+    struct Expected {
+        const char* file;
+        size_t vertices, triangles;
+        bool uvs, normals;
+    };
+    for (const Expected& e : {Expected{"bunny/bunny.obj", 3301, 6598, false, true},
+                              Expected{"teapot/teapot.obj", 3644, 6320, false, false},
+                              Expected{"sphere/sphere.obj", 642, 1280, false, false},
+                              Expected{"torusknot/torusknot.obj", 880, 1760, false, false},
+                              Expected{"spot/spot_triangulated.obj", 2930, 5856, true, false},
+                              Expected{"cube/cube.obj", 26, 48, true, true}}) {
+        SCOPED_TRACE(e.file);
+        const TriangleMesh mesh = readMeshFile(kMeshes / e.file);
+        expectValid(mesh);
+        EXPECT_EQ(mesh.objectPositions.size(), e.vertices);
+        EXPECT_EQ(mesh.triangleCount(), e.triangles);
+        EXPECT_EQ(!mesh.cornerUVs.empty(), e.uvs);
+        EXPECT_EQ(!mesh.cornerNormals.empty(), e.normals);
+        EXPECT_FALSE(mesh.useVertexNormals);
+    }
+}
+
+TEST_F(MeshIO, ObjCornerUVsAreFlippedToTopLeftOrigin) {
+    // spot: "f 739/1 735/2 736/3" with vt 1 = (0.800375, 0.667457), vt 2 = (0.789584, 0.668215).
+    const TriangleMesh spot = readMeshFile(kMeshes / "spot/spot_triangulated.obj");
+    EXPECT_EQ(spot.triangles[0], glm::uvec3(738, 734, 735));
+    expectNear(spot.cornerUVs[0], Vec2(0.800375f, 1.0f - 0.667457f));
+    expectNear(spot.cornerUVs[1], Vec2(0.789584f, 1.0f - 0.668215f));
+    // cube: "f 18/1/1 15/2/1 26/3/1" with vt 1 = (0.875, 0.625) and vn 1 = (0, 1, 0).
+    const TriangleMesh cube = readMeshFile(kMeshes / "cube/cube.obj");
+    EXPECT_EQ(cube.triangles[0], glm::uvec3(17, 14, 25));
+    expectNear(cube.cornerUVs[0], Vec2(0.875f, 0.375f));
+    expectNear(cube.cornerNormals[0], Vec3(0, 1, 0));
+    expectNear(cube.cornerNormals[3], Vec3(0, 0, 1));  // second face: vn 2
+}
+
+TEST_F(MeshIO, ObjNormalsArePerCornerNotPerVertex) {
+    // bunny.obj has one normal per face: "f 1//1 2//1 3//1" then "f 1//2 4//2 2//2". Vertices 1 and 2
+    // are shared, so a per-vertex reading would give the two faces the same normals there.
+    const TriangleMesh bunny = readMeshFile(kMeshes / "bunny/bunny.obj");
+    EXPECT_EQ(bunny.triangles[0], glm::uvec3(0, 1, 2));
+    EXPECT_EQ(bunny.triangles[1], glm::uvec3(0, 3, 1));
+    const Vec3 n1 = glm::normalize(Vec3(0.184693f, 0.150415f, 0.971218f));
+    const Vec3 n2 = glm::normalize(Vec3(0.0139144f, 0.0660142f, 0.997722f));
+    for (int c = 0; c < 3; ++c) expectNear(bunny.cornerNormals[c], n1);
+    for (int c = 3; c < 6; ++c) expectNear(bunny.cornerNormals[c], n2);
+}
+
+TEST_F(MeshIO, PlyCountsKeepFileVertices) {
+    // bunny_lowres is non-manifold in places; OpenMesh's own importer would duplicate vertices there.
+    const TriangleMesh bunny = readMeshFile(kMeshes / "bunny/bunny_lowres.ply");
+    expectValid(bunny);
+    EXPECT_EQ(bunny.objectPositions.size(), 453u);
+    EXPECT_EQ(bunny.triangleCount(), 948u);
+    expectNear(bunny.objectPositions[0], Vec3(-0.0312216f, 0.126304f, 0.00514924f));
+    const TriangleMesh teapot = readMeshFile(kMeshes / "teapot/teapot.ply");
+    EXPECT_EQ(teapot.objectPositions.size(), 1177u);
+    EXPECT_EQ(teapot.triangleCount(), 2256u);
+    expectNear(teapot.objectPositions[1], Vec3(1.4f, 0.0f, 2.4f));
+}
+
+TEST_F(MeshIO, ObjPolygonsAreFannedAndStayWeldedAcrossUVSeams) {
+    // A quad and a pentagon sharing the edge 2-3, whose corners use different vt on each side.
+    const fs::path path = write("polygons.obj",
+                                "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nv 2 0 0\nv 2 1 0\nv 1.5 2 0\n"
+                                "vt 0 0\nvt 1 0\nvt 1 1\nvt 0 1\nvt 0.5 0.5\nvt 0.25 0.25\n"
+                                "vn 0 0 2\n"
+                                "f 1/1/1 2/2/1 3/3/1 4/4/1\n"
+                                "f 2/5 5/1 6/2 7/3 3/6\n");
+    const TriangleMesh mesh = readMeshFile(path);
+    expectValid(mesh);
+    EXPECT_EQ(mesh.objectPositions.size(), 7u);
+    ASSERT_EQ(mesh.triangleCount(), 5u);
+    EXPECT_EQ(mesh.triangles[0], glm::uvec3(0, 1, 2));
+    EXPECT_EQ(mesh.triangles[1], glm::uvec3(0, 2, 3));
+    EXPECT_EQ(mesh.triangles[2], glm::uvec3(1, 4, 5));
+    EXPECT_EQ(mesh.triangles[4], glm::uvec3(1, 6, 2));
+    // Vertex 2 (index 1) carries vt 2 in the quad and vt 5 in the pentagon.
+    expectNear(mesh.cornerUVs[1], Vec2(1, 1));        // quad, vt 2 = (1, 0)
+    expectNear(mesh.cornerUVs[6], Vec2(0.5f, 0.5f));  // pentagon, vt 5
+    expectNear(mesh.cornerUVs[14], Vec2(0.25f, 0.75f));
+    // The quad's normals are normalised; the pentagon has none and shades with its geometric normal.
+    expectNear(mesh.cornerNormals[0], Vec3(0, 0, 1));
+    expectNear(mesh.cornerNormals[8], Vec3(0, 0, 1));
+}
+
+TEST_F(MeshIO, OffQuadIsTriangulated) {
+    const fs::path path = write("quad.off", "OFF\n4 1 0\n0 0 0\n1 0 0\n1 1 0\n0 1 0\n4 0 1 2 3\n");
+    const TriangleMesh mesh = readMeshFile(path);
+    EXPECT_EQ(mesh.objectPositions.size(), 4u);
+    ASSERT_EQ(mesh.triangleCount(), 2u);
+    EXPECT_EQ(mesh.triangles[1], glm::uvec3(0, 2, 3));
+    expectNear(mesh.objectPositions[2], Vec3(1, 1, 0));
+    EXPECT_TRUE(mesh.cornerUVs.empty());
+    EXPECT_TRUE(mesh.cornerNormals.empty());
+}
+
+TEST_F(MeshIO, StlTriangleSoupIsWelded) {
+    const char* ascii =
+        "solid quad\n"
+        "facet normal 0 0 1\n outer loop\n  vertex 0 0 0\n  vertex 1 0 0\n  vertex 0 1 0\n endloop\nendfacet\n"
+        "facet normal 0 0 1\n outer loop\n  vertex 1 0 0\n  vertex 1 1 0\n  vertex 0 1 0\n endloop\nendfacet\n"
+        "endsolid quad\n";
+    // The same two triangles as binary STL: 80-byte header, count, then normal, 3 vertices, attribute.
+    std::string binary(80, ' ');
+    auto append = [&binary](const void* data, size_t size) { binary.append(static_cast<const char*>(data), size); };
+    const uint32_t count = 2;
+    append(&count, 4);
+    const float facets[2][12] = {{0, 0, 1, 0, 0, 0, 1, 0, 0, 0, 1, 0}, {0, 0, 1, 1, 0, 0, 1, 1, 0, 0, 1, 0}};
+    const uint16_t attribute = 0;
+    for (const auto& facet : facets) {
+        append(facet, sizeof(facet));
+        append(&attribute, 2);
+    }
+    for (const fs::path& path : {write("ascii.stl", ascii), write("binary.stl", binary)}) {
+        SCOPED_TRACE(path.string());
+        const TriangleMesh mesh = readMeshFile(path);
+        EXPECT_EQ(mesh.objectPositions.size(), 4u);
+        ASSERT_EQ(mesh.triangleCount(), 2u);
+        // The shared edge uses the same two vertex indices in both triangles.
+        const glm::uvec3 a = mesh.triangles[0], b = mesh.triangles[1];
+        EXPECT_EQ(a[1], b[0]);
+        EXPECT_EQ(a[2], b[2]);
+        expectNear(mesh.objectPositions[b[1]], Vec3(1, 1, 0));
+        EXPECT_TRUE(mesh.cornerNormals.empty());
+    }
+}
+
+TEST_F(MeshIO, BadInputNamesTheFile) {
+    expectError(dir_ / "missing.obj", "not found");
+    expectError(write("mesh.xyz", "1 2 3\n"), "unsupported mesh format");
+    expectError(write("points.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\n"), "no faces");
+    expectError(write("degenerate.off", "OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 1\n"), "no triangles");
+    expectError(write("index.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 4\n"), "out of range");
+    expectError(write("nan.obj", "v 0 0 0\nv nan 0 0\nv 0 1 0\nv 1 1 0\nf 1 2 3\n"), "could not be read");
+    expectError(write("inf.obj", "v 0 0 0\nv 1 0 0\nv 0 inf 0\nf 1 2 3\n"), "could not be read");
+    expectError(write("garbage.off", "garbage"), "could not read");
+    expectError(write("no_end.ply", "ply\nformat ascii 1.0\nelement vertex 3\n"), "end_header");
+    const std::string plyHeader =
+        "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty float z\n"
+        "element face 2\nproperty list uchar int vertex_indices\nend_header\n";
+    const std::string plyVertices = "0 0 0\n1 0 0\n0 1 0\n";
+    expectError(write("cut.ply", plyHeader + plyVertices + "3 0 1 2\n"), "ends early");
+    expectError(write("nan.ply", plyHeader + "0 0 0\n1 nan 0\n0 1 0\n3 0 1 2\n3 0 2 1\n"), "not finite");
+    expectError(write("index.ply", plyHeader + plyVertices + "3 0 1 2\n3 0 1 7\n"), "out of range");
+
+    // Cut the bunny inside its vertex block: no face survives.
+    std::ifstream in(kMeshes / "bunny/bunny.obj", std::ios::binary);
+    const std::string bunny((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    expectError(write("truncated.obj", bunny.substr(0, bunny.size() / 5)), "no faces");
+
+    std::string stl(80, ' ');
+    const uint32_t count = 1;
+    stl.append(reinterpret_cast<const char*>(&count), 4);
+    const float facet[12] = {0, 0, 1, 0, 0, 0, std::nanf(""), 0, 0, 0, 1, 0};
+    stl.append(reinterpret_cast<const char*>(facet), sizeof(facet));
+    stl.append(2, '\0');
+    expectError(write("nan.stl", stl), "not finite");
+    expectError(write("nan_ascii.stl", "solid t\nfacet normal 0 0 1\nouter loop\nvertex 0 0 0\nvertex 1 nan 0\n"
+                                       "vertex 0 1 0\nendloop\nendfacet\nendsolid t\n"),
+                "not finite");
+}
