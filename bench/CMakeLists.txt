@@ -9,3 +9,5 @@ function(psdr_add_bench name)
 endfunction()
 
 add_subdirectory(ad)
+
+psdr_add_bench(psdr-bench-render render_bench.cpp LIBS psdr::psdr embree)

@@ -14,8 +14,27 @@ function(psdr_add_test name)
   if(T_LABELS)
     set(labels ${T_LABELS})
   endif()
-  gtest_discover_tests(${name} WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}
+  gtest_discover_tests(${name} WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR} NO_PRETTY_VALUES
     PROPERTIES LABELS "${labels}" DISCOVERY_TIMEOUT 60)
 endfunction()
 
 add_subdirectory(ad)
+add_subdirectory(loaders)
+
+add_library(psdr_test_support STATIC support/test_scene.cpp)
+target_link_libraries(psdr_test_support PUBLIC psdr::psdr nlohmann_json::nlohmann_json GTest::gtest)
+target_compile_definitions(psdr_test_support PRIVATE
+  PSDR_SOURCE_DIR="${PROJECT_SOURCE_DIR}" PSDR_SHARED_DATA_DIR="${PROJECT_SOURCE_DIR}/../shared/data")
+
+psdr_add_test(test_camera core/test_camera.cpp LIBS psdr_core)
+psdr_add_test(test_distribution core/test_distribution.cpp LIBS psdr_core)
+psdr_add_test(test_direct_lighting integrators/test_direct_lighting.cpp LIBS psdr_test_support)
+psdr_add_test(test_envmap_texture integrators/test_envmap_texture.cpp LIBS psdr_test_support)
+psdr_add_test(test_cli apps/test_cli.cpp LIBS psdr_test_support)
+target_compile_definitions(test_cli PRIVATE PSDR_CLI="$<TARGET_FILE:psdr-restir>")
+add_dependencies(test_cli psdr-restir)
+
+# The installed package works for a downstream CMake project (examples/render_scene).
+add_test(NAME install_and_build_consumer
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/apps/install_consumer.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
+set_tests_properties(install_and_build_consumer PROPERTIES LABELS "slow" TIMEOUT 600)

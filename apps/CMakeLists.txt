@@ -1,0 +1,5 @@
+find_package(CLI11 REQUIRED)
+add_executable(psdr-restir main.cpp)
+target_link_libraries(psdr-restir PRIVATE psdr::psdr CLI11::CLI11 nlohmann_json::nlohmann_json)
+target_compile_definitions(psdr-restir PRIVATE PSDR_VERSION="${PROJECT_VERSION}")
+install(TARGETS psdr-restir RUNTIME DESTINATION bin)

@@ -1,0 +1,109 @@
+#include "core/json_reader.h"
+
+#include <cmath>
+#include <fstream>
+#include <sstream>
+#include "core/error.h"
+
+namespace psdr {
+
+nlohmann::json parseJsonFile(const std::filesystem::path& path) {
+    std::ifstream in(path);
+    if (!in) psdr::fail(path.string(), "", std::filesystem::exists(path) ? "cannot read file" : "file not found");
+    std::stringstream text;
+    text << in.rdbuf();
+    try {
+        return nlohmann::json::parse(text.str());
+    } catch (const nlohmann::json::exception& e) {
+        // e.what() is "[json.exception.parse_error.101] parse error at line 3, column 5: ...";
+        // keep what follows the bracketed id.
+        const std::string what = e.what();
+        const size_t at = what.find("] ");
+        psdr::fail(path.string(), "", "malformed JSON: " + (at == std::string::npos ? what : what.substr(at + 2)));
+    }
+}
+
+void JsonReader::fail(const std::string& problem) const { psdr::fail(file_, path_, problem); }
+
+JsonReader JsonReader::operator[](const std::string& key) const {
+    requireObject();
+    if (!value_->contains(key)) psdr::fail(file_, path_.empty() ? key : path_ + "." + key, "missing field");
+    return JsonReader(value_->at(key), file_, path_.empty() ? key : path_ + "." + key);
+}
+
+JsonReader JsonReader::operator[](size_t index) const {
+    requireArray();
+    if (index >= value_->size()) fail("index " + std::to_string(index) + " out of range");
+    return JsonReader(value_->at(index), file_, path_ + "[" + std::to_string(index) + "]");
+}
+
+void JsonReader::requireObject() const {
+    if (!value_->is_object()) fail("expected an object");
+}
+
+void JsonReader::requireArray() const {
+    if (!value_->is_array()) fail("expected an array");
+}
+
+void JsonReader::allowOnly(std::initializer_list<const char*> allowed) const {
+    requireObject();
+    for (const auto& item : value_->items()) {
+        bool known = false;
+        for (const char* a : allowed) known = known || item.key() == a;
+        if (!known) psdr::fail(file_, path_.empty() ? item.key() : path_ + "." + item.key(), "unknown field");
+    }
+}
+
+std::string JsonReader::string() const {
+    if (!value_->is_string()) fail("expected a string");
+    return value_->get<std::string>();
+}
+
+double JsonReader::number() const {
+    if (!value_->is_number()) fail("expected a number");
+    const double v = value_->get<double>();
+    if (!std::isfinite(v)) fail("number is not finite");
+    return v;
+}
+
+double JsonReader::positive() const {
+    const double v = number();
+    if (!(v > 0.0)) fail("must be positive (got " + value_->dump() + ")");
+    return v;
+}
+
+double JsonReader::nonNegative() const {
+    const double v = number();
+    if (v < 0.0) fail("must not be negative (got " + value_->dump() + ")");
+    return v;
+}
+
+int JsonReader::integer(int lo, int hi) const {
+    const double v = number();
+    if (v != std::floor(v)) fail("expected an integer (got " + value_->dump() + ")");
+    if (v < lo || v > hi) fail("must be in [" + std::to_string(lo) + ", " + std::to_string(hi) + "] (got " + value_->dump() + ")");
+    return int(v);
+}
+
+bool JsonReader::boolean() const {
+    if (!value_->is_boolean()) fail("expected true or false");
+    return value_->get<bool>();
+}
+
+Vec2 JsonReader::vec2() const {
+    if (!value_->is_array() || value_->size() != 2) fail("expected an array of 2 numbers");
+    return Vec2(float((*this)[0].number()), float((*this)[1].number()));
+}
+
+Vec3 JsonReader::vec3() const {
+    if (!value_->is_array() || value_->size() != 3) fail("expected an array of 3 numbers");
+    return Vec3(float((*this)[0].number()), float((*this)[1].number()), float((*this)[2].number()));
+}
+
+Vec3 JsonReader::color() const {
+    if (value_->is_number()) return Vec3(float(nonNegative()));
+    if (!value_->is_array() || value_->size() != 3) fail("expected an RGB array of 3 numbers");
+    return Vec3(float((*this)[0].nonNegative()), float((*this)[1].nonNegative()), float((*this)[2].nonNegative()));
+}
+
+}  // namespace psdr

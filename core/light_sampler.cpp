@@ -1,0 +1,77 @@
+#include "core/light_sampler.h"
+
+namespace psdr {
+
+LightSampler::LightSampler(const Scene& scene) : scene_(&scene) {
+    slotOfTriangle_.assign(scene.triangleCount(), -1);
+    std::vector<float> weights;
+    double areaPower = 0.0;
+    for (const AreaEmitter& emitter : scene.emitters) {
+        const TriangleMesh& mesh = scene.shapes[emitter.mesh].mesh;
+        const float perArea = average(emitter.radiance) * emitter.powerFactor();
+        for (uint32_t t = 0; t < mesh.triangleCount(); ++t) {
+            const float w = perArea * mesh.area(t);
+            if (!(w > 0.0f)) continue;
+            const uint32_t id = scene.globalTriangle(uint32_t(emitter.mesh), t);
+            slotOfTriangle_[id] = int32_t(triangles_.size());
+            triangles_.push_back(id);
+            normals_.push_back(glm::normalize(mesh.areaNormal(t)));
+            weights.push_back(w);
+            areaPower += w;
+        }
+    }
+    distribution_ = Distribution1D(weights);
+    for (size_t i = 0; i < triangles_.size(); ++i) {
+        const TriangleRef ref = scene.locate(triangles_[i]);
+        areaPdf_.push_back(distribution_.probability(i) / scene.shapes[ref.shape].mesh.area(ref.local));
+    }
+    if (scene.envmap) {
+        // Flux of the environment through the scene's bounding sphere: (∫ L dω) · π r².
+        const float r = std::max(scene.bounds().radius(), 1e-6f);
+        const double envPower = double(scene.envmap->power()) * kPi * r * r;
+        environmentProbability_ = areaPower > 0.0 ? float(envPower / (envPower + areaPower)) : 1.0f;
+        if (!(envPower > 0.0)) environmentProbability_ = 0.0f;
+    }
+}
+
+LightSample LightSampler::sample(float u0, float u1, float u2) const {
+    LightSample y;
+    if (u0 < environmentProbability_) {
+        float pdfDir;
+        y.coords = scene_->envmap->directionToUV(scene_->envmap->sample(Vec2(u1, u2), &pdfDir));
+        return y;
+    }
+    // Reuse u0 within the area branch so one uniform picks both branch and triangle.
+    const float ua = environmentProbability_ > 0.0f
+                         ? std::min((u0 - environmentProbability_) / (1.0f - environmentProbability_), 0x1.fffffep-1f)
+                         : u0;
+    y.triangle = triangles_[distribution_.sample(ua)];
+    y.coords = uniformTriangleBarycentrics(u1, u2);
+    return y;
+}
+
+float LightSampler::pdf(const LightSample& y) const {
+    if (y.isEnvironment())
+        return environmentProbability_ * scene_->envmap->pdf(scene_->envmap->uvToDirection(y.coords));
+    const int32_t slot = slotOfTriangle_[y.triangle];
+    return slot < 0 ? 0.0f : (1.0f - environmentProbability_) * areaPdf_[size_t(slot)];
+}
+
+LightVertex LightSampler::resolve(const LightSample& y) const {
+    LightVertex v;
+    if (y.isEnvironment()) {
+        v.atInfinity = true;
+        v.direction = scene_->envmap->uvToDirection(y.coords);
+        return v;
+    }
+    const int32_t slot = slotOfTriangle_[y.triangle];
+    if (slot < 0) return v;  // not an emitter triangle: emitter stays null, nothing is emitted
+    const TriangleRef ref = scene_->locate(y.triangle);
+    const Shape& shape = scene_->shapes[ref.shape];
+    v.position = shape.mesh.point(ref.local, y.coords);
+    v.normal = normals_[size_t(slot)];
+    v.emitter = &scene_->emitters[shape.emitter];
+    return v;
+}
+
+}  // namespace psdr

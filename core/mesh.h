@@ -1,0 +1,39 @@
+// Triangle meshes: positions welded by index as loaded, per-corner attributes (uv, normals) so
+// seams never split the topology. World positions are derived from object positions and the
+// shape's transform, and are what every estimator reads.
+#pragma once
+#include <string>
+#include <vector>
+#include "core/math.h"
+#include "core/transform.h"
+
+namespace psdr {
+
+struct TriangleMesh {
+    std::vector<Vec3> objectPositions;
+    std::vector<glm::uvec3> triangles;
+    std::vector<Vec2> cornerUVs;      // empty, or 3 per triangle
+    std::vector<Vec3> cornerNormals;  // empty, or 3 per triangle (object space)
+    bool useVertexNormals = false;    // shade with cornerNormals instead of the geometric normal
+
+    Transform transform;
+    std::vector<Vec3> positions;      // world space, = transform(objectPositions)
+
+    size_t triangleCount() const { return triangles.size(); }
+    void updateWorldPositions();
+
+    Vec3 vertex(size_t tri, int corner) const { return positions[triangles[tri][corner]]; }
+    // Unnormalised geometric normal: (v1 - v0) x (v2 - v0); its length is twice the area.
+    Vec3 areaNormal(size_t tri) const;
+    float area(size_t tri) const { return 0.5f * glm::length(areaNormal(tri)); }
+    Vec2 uv(size_t tri, Vec2 bary) const;  // bary = (b1, b2), b0 = 1 - b1 - b2
+    Vec3 point(size_t tri, Vec2 bary) const;
+};
+
+// The contract's procedural shapes, in object space.
+TriangleMesh makeRectangle(float width, float height);
+TriangleMesh makeDisk(float radius, int segments);
+TriangleMesh makeCube(float size);
+TriangleMesh makeSphere(float radius, int subdivisions);
+
+}  // namespace psdr

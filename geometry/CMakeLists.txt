@@ -1,0 +1,7 @@
+add_library(psdr_geometry STATIC ray_tracer.cpp)
+add_library(psdr::geometry ALIAS psdr_geometry)
+target_include_directories(psdr_geometry PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}> $<INSTALL_INTERFACE:include/psdr>)
+target_link_libraries(psdr_geometry PUBLIC psdr_core PRIVATE embree)
+file(GLOB geometry_headers ${CMAKE_CURRENT_SOURCE_DIR}/*.h)
+install(FILES ${geometry_headers} DESTINATION include/psdr/geometry)
+install(TARGETS psdr_geometry EXPORT psdr_restirTargets ARCHIVE DESTINATION lib)

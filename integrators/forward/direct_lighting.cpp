@@ -1,0 +1,34 @@
+#include "integrators/forward/direct_lighting.h"
+
+namespace psdr {
+
+LightContribution unshadowedContribution(const SurfacePoint& x1, const Vec3& wo, const LightVertex& light,
+                                         const RayTracer& tracer, const Scene& scene) {
+    LightContribution c;
+    if (!x1.material) return c;
+    const float cosView = glm::dot(x1.geometricNormal, wo);
+    const Vec3 offsetOrigin = x1.position + std::copysign(tracer.epsilon(), cosView) * x1.geometricNormal;
+    if (light.atInfinity) {
+        const Vec3& wi = light.direction;
+        if (glm::dot(x1.geometricNormal, wi) * cosView <= 0.0f) return c;
+        const float cos1 = std::abs(glm::dot(x1.shadingNormal, wi));
+        c.value = scene.envmap->eval(wi) * x1.material->eval(x1.uv) * cos1;
+        c.shadowRay = Ray{offsetOrigin, wi, 0.0f, std::numeric_limits<float>::infinity()};
+        return c;
+    }
+    if (!light.emitter) return c;
+    const Vec3 d = light.position - x1.position;
+    const float r2 = glm::dot(d, d);
+    if (!(r2 > 0.0f)) return c;
+    const Vec3 wi = d / std::sqrt(r2);
+    if (glm::dot(x1.geometricNormal, wi) * cosView <= 0.0f) return c;
+    const float cos0 = -glm::dot(light.normal, wi);
+    const Color emitted = light.emitter->emitted(cos0);
+    if (emitted == Color(0.0f)) return c;
+    const float cos1 = std::abs(glm::dot(x1.shadingNormal, wi));
+    c.value = emitted * x1.material->eval(x1.uv) * (cos0 * cos1 / r2);
+    c.shadowRay = tracer.segment(offsetOrigin, light.position);
+    return c;
+}
+
+}  // namespace psdr

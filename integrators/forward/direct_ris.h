@@ -1,0 +1,28 @@
+// Baseline B.2 (RIS): streaming RIS (Algorithm 1) over M candidates from p_c with target
+// p̂ = L_e·f_s·G·V (Eq. 14), or without V (Eq. 17) testing only the chosen sample. The estimate
+// is f(y)·W (Eq. 6).
+#pragma once
+#include "core/rng.h"
+#include "integrators/forward/direct_pt.h"
+#include "reservoir/reservoir.h"
+
+namespace psdr {
+
+struct RisOptions {
+    int candidates = 8;
+    bool visibilityInTarget = true;  // Eq. 14 (true) or Eq. 17 (false)
+};
+
+// Scalar target from an RGB contribution (channel mean; see core/math.h average()).
+inline float targetFunction(const Color& contribution) { return average(contribution); }
+
+// Streaming RIS at x1; the returned reservoir's y, W and targetY describe the chosen light vertex.
+// `chosen` receives f(y) with visibility (0 when occluded).
+Reservoir<LightSample> streamingRIS(const SurfacePoint& x1, const Vec3& wo, const LightSampler& lights,
+                                    const RayTracer& tracer, const Scene& scene, const RisOptions& options,
+                                    Sampler& lightRng, RayCount& count, Color& chosen);
+
+Color estimateDirectRIS(const SurfacePoint& x1, const Vec3& wo, const LightSampler& lights, const RayTracer& tracer,
+                        const Scene& scene, const RisOptions& options, Sampler& lightRng, RayCount& count);
+
+}  // namespace psdr

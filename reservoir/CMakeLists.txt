@@ -1,0 +1,7 @@
+add_library(psdr_reservoir INTERFACE)
+add_library(psdr::reservoir ALIAS psdr_reservoir)
+target_include_directories(psdr_reservoir INTERFACE $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}> $<INSTALL_INTERFACE:include/psdr>)
+target_link_libraries(psdr_reservoir INTERFACE psdr_geometry psdr_core)
+file(GLOB reservoir_headers ${CMAKE_CURRENT_SOURCE_DIR}/*.h)
+install(FILES ${reservoir_headers} DESTINATION include/psdr/reservoir)
+install(TARGETS psdr_reservoir EXPORT psdr_restirTargets)

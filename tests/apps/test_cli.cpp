@@ -1,0 +1,118 @@
+// The command line as a user meets it: bad input gets one clear line naming the file and the
+// problem, a non-zero exit and no output file; good input writes the image and the stats JSON.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <array>
+#include <cstdio>
+#include <fstream>
+#include <nlohmann/json.hpp>
+
+#include "../support/test_scene.h"
+
+namespace psdr::test {
+namespace {
+
+struct CommandResult {
+    int exitCode;
+    std::string stderrText;
+};
+
+CommandResult run(const std::string& arguments, const TempDir& dir) {
+    const std::string errFile = (dir.path() / "stderr.txt").string();
+    const std::string command = std::string(PSDR_CLI) + " " + arguments + " >/dev/null 2>" + errFile;
+    const int status = std::system(command.c_str());
+    std::ifstream err(errFile);
+    std::string text((std::istreambuf_iterator<char>(err)), std::istreambuf_iterator<char>());
+    return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, text};
+}
+
+const char* kGoodScene = R"({
+  "camera": {"eye": [0,0,3], "target": [0,0,0], "up": [0,1,0], "fov_y_deg": 40, "width": 8, "height": 6},
+  "materials": {"white": {"type": "diffuse", "albedo": [0.8,0.8,0.8]}},
+  "shapes": [
+    {"name": "floor", "type": "rectangle", "size": [2,2], "material": "white"},
+    {"name": "light", "type": "rectangle", "size": [0.5,0.5], "emitter": {"radiance": [10,10,10]},
+     "transform": {"translate": [0,0,1], "rotate": {"axis": [1,0,0], "angle_deg": 180}}}
+  ]
+})";
+
+std::string replaced(std::string text, const std::string& from, const std::string& to) {
+    const size_t at = text.find(from);
+    EXPECT_NE(at, std::string::npos) << from;
+    return at == std::string::npos ? text : text.replace(at, from.size(), to);
+}
+
+struct BadCase {
+    const char* name;
+    std::string scene;
+    const char* expected;  // must appear in the error line
+};
+
+TEST(Cli, BadInputGivesOneClearLineAndNoOutput) {
+    const std::string good = kGoodScene;
+    const std::vector<BadCase> cases = {
+        {"malformed", "{\"camera\": ", "malformed JSON"},
+        {"unknown_shape", replaced(good, "\"type\": \"rectangle\", \"size\": [2,2]", "\"type\": \"torus\""), "unknown shape type 'torus'"},
+        {"missing_mesh", replaced(good, "\"type\": \"rectangle\", \"size\": [2,2]", "\"type\": \"mesh\", \"file\": \"nope.obj\""), "file not found"},
+        {"missing_texture", replaced(good, "\"albedo\": [0.8,0.8,0.8]", "\"albedo\": {\"texture\": \"nope.png\"}"), "file not found"},
+        {"negative_size", replaced(good, "[2,2]", "[-2,2]"), "shapes[0].size"},
+        {"nan", replaced(good, "[2,2]", "[NaN,2]"), "malformed JSON"},
+        {"overflow", replaced(good, "[2,2]", "[1e999,2]"), "number overflow"},
+        {"empty", "{\"camera\": {\"eye\": [0,0,3], \"target\": [0,0,0], \"fov_y_deg\": 40, \"width\": 8, \"height\": 6}}", "empty"},
+        {"no_emitter", replaced(good, "\"emitter\": {\"radiance\": [10,10,10]}", "\"material\": \"white\""), "no emitter"},
+        {"unknown_material", replaced(good, "\"material\": \"white\"", "\"material\": \"black\""), "unknown material 'black'"},
+        {"typo_field", replaced(good, "\"radiance\"", "\"radience\""), "radience: unknown field"},
+        {"zero_width", replaced(good, "\"width\": 8", "\"width\": 0"), "camera.width"},
+    };
+    for (const BadCase& c : cases) {
+        TempDir dir;
+        const auto scene = dir.write(std::string(c.name) + ".json", c.scene);
+        const auto out = dir.path() / "out.png";
+        const CommandResult r = run("render " + scene.string() + " -o " + out.string() + " --spp 1", dir);
+        EXPECT_NE(r.exitCode, 0) << c.name;
+        EXPECT_NE(r.stderrText.find(c.expected), std::string::npos) << c.name << ": " << r.stderrText;
+        EXPECT_NE(r.stderrText.find(scene.filename().string()), std::string::npos) << c.name << ": " << r.stderrText;
+        EXPECT_EQ(std::count(r.stderrText.begin(), r.stderrText.end(), '\n'), 1) << c.name << ": " << r.stderrText;
+        EXPECT_FALSE(std::filesystem::exists(out)) << c.name;
+        // Nothing half-written either (temporary files are removed).
+        for (const auto& entry : std::filesystem::directory_iterator(dir.path()))
+            EXPECT_EQ(entry.path().string().find(".tmp"), std::string::npos) << entry.path();
+    }
+}
+
+TEST(Cli, RenderWritesImageAndStats) {
+    TempDir dir;
+    const auto scene = dir.write("good.json", kGoodScene);
+    for (const char* ext : {".png", ".exr"}) {
+        const auto out = dir.path() / (std::string("out") + ext);
+        const auto stats = dir.path() / "stats.json";
+        const CommandResult r =
+            run("render " + scene.string() + " -o " + out.string() + " --spp 2 --method pt --stats " + stats.string(), dir);
+        ASSERT_EQ(r.exitCode, 0) << r.stderrText;
+        const Image image = readImage(out);
+        EXPECT_EQ(image.width(), 8);
+        EXPECT_EQ(image.height(), 6);
+        const nlohmann::json s = nlohmann::json::parse(std::ifstream(stats));
+        for (const char* key : {"seconds_load", "seconds_render", "seconds_per_frame", "frames", "spp", "rays", "peak_rss_mb"})
+            EXPECT_TRUE(s.contains(key)) << key;
+        EXPECT_EQ(s["spp"], 2);
+        // 48 pixels × 2 camera rays, plus at most one shadow ray each.
+        EXPECT_GE(s["rays"].get<int>(), 96);
+        EXPECT_LE(s["rays"].get<int>(), 192);
+    }
+}
+
+TEST(Cli, BadOptionsAreRejected) {
+    TempDir dir;
+    const auto scene = dir.write("good.json", kGoodScene);
+    EXPECT_NE(run("render " + scene.string() + " -o " + (dir.path() / "a.png").string() + " --method magic", dir).exitCode, 0);
+    EXPECT_NE(run("render " + scene.string() + " -o " + (dir.path() / "a.tiff").string(), dir).exitCode, 0);
+    EXPECT_NE(run("render " + scene.string() + " -o /nonexistent/dir/a.png", dir).exitCode, 0);
+    EXPECT_NE(run("render " + (dir.path() / "missing.json").string() + " -o " + (dir.path() / "a.png").string(), dir).exitCode, 0);
+    EXPECT_FALSE(std::filesystem::exists(dir.path() / "a.png"));
+    EXPECT_EQ(run("--version", dir).exitCode, 0);
+}
+
+}  // namespace
+}  // namespace psdr::test

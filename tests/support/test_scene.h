@@ -1,0 +1,51 @@
+// Test helpers: scenes written as JSON into a fresh temporary directory and loaded through the
+// real loader, and per-pixel sample statistics for unbiasedness tests.
+#pragma once
+#include <filesystem>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "core/light_sampler.h"
+#include "core/scene_loader.h"
+#include "geometry/ray_tracer.h"
+#include "integrators/forward/forward_renderer.h"
+
+namespace psdr::test {
+
+// A temporary directory removed when the object dies.
+class TempDir {
+public:
+    TempDir();
+    ~TempDir();
+    const std::filesystem::path& path() const { return path_; }
+    std::filesystem::path write(const std::string& name, const std::string& text) const;
+
+private:
+    std::filesystem::path path_;
+};
+
+// Everything needed to render a loaded scene.
+struct LoadedScene {
+    Scene scene;
+    std::unique_ptr<RayTracer> tracer;
+    std::unique_ptr<LightSampler> lights;
+    ForwardRenderer renderer() const { return ForwardRenderer(scene, *tracer, *lights); }
+};
+
+std::unique_ptr<LoadedScene> loadJsonScene(const TempDir& dir, const nlohmann::json& scene);
+std::unique_ptr<LoadedScene> loadSceneFile(const std::filesystem::path& path);
+
+// Mean and standard error of a pixel's camera-sample estimates (n independent samples).
+struct PixelStatistics {
+    double mean[3] = {0, 0, 0};
+    double standardError[3] = {0, 0, 0};
+};
+
+PixelStatistics pixelStatistics(const LoadedScene& s, const RenderOptions& options, int x, int y, int samples);
+
+// Paths of the assets in ../shared/data and of the project's own data/.
+std::filesystem::path sharedData(const std::string& relative);
+std::filesystem::path projectData(const std::string& relative);
+
+}  // namespace psdr::test
