@@ -8,7 +8,7 @@ namespace psdr::ad {
 
 // Coincident points (d·d = 0) give G = 0 with zero derivative rather than NaN.
 template <class T>
-inline T geometry_term(const Vec3<T>& x, const Vec3<T>& nx, const Vec3<T>& y, const Vec3<T>& ny) {
+PSDR_AD_INLINE T geometry_term(const Vec3<T>& x, const Vec3<T>& nx, const Vec3<T>& y, const Vec3<T>& ny) {
     const Vec3<T> d = y - x;
     const T r2 = dot(d, d);
     const T num = abs(dot(nx, d)) * abs(dot(ny, d));

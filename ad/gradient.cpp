@@ -9,21 +9,17 @@ namespace psdr::ad {
 void GradientBuffer::resize(std::size_t params) {
     if (params >= kNoParam) throw std::length_error("GradientBuffer: too many parameters");
     data_.assign(params, 0.0);
-    touched_.assign(params, 0);
-    list_.clear();
+}
+
+std::size_t GradientBuffer::count_nonzero() const {
+    return std::size_t(std::count_if(data_.begin(), data_.end(), [](double g) { return g != 0.0; }));
 }
 
 void GradientBuffer::accumulate_into(std::span<double> total) const {
-    for (ParamIndex i : list_) total[i] += data_[i];
+    for (std::size_t i = 0; i < data_.size(); ++i) total[i] += data_[i];
 }
 
-void GradientBuffer::clear() {
-    for (ParamIndex i : list_) {
-        data_[i] = 0.0;
-        touched_[i] = 0;
-    }
-    list_.clear();
-}
+void GradientBuffer::clear() { std::fill(data_.begin(), data_.end(), 0.0); }
 
 ThreadGradients::ThreadGradients(std::size_t threads, std::size_t params)
     : buffers_(std::max<std::size_t>(threads, 1)), params_(params) {

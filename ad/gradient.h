@@ -1,5 +1,5 @@
 // Gradient accumulation: one dense double buffer per thread, indexed by ParamIndex, reduced once
-// per iteration. Only touched entries are cleared and reduced, so sparse paths stay cheap.
+// per iteration. The hot add is a single double add (no bookkeeping, no atomics).
 #pragma once
 
 #include <cstddef>
@@ -20,25 +20,18 @@ class alignas(64) GradientBuffer {
     void resize(std::size_t params);
     std::size_t size() const { return data_.size(); }
 
-    void add(ParamIndex i, double g) {
-        if (!touched_[i]) [[unlikely]] {
-            touched_[i] = 1;
-            list_.push_back(i);
-        }
-        data_[i] += g;
-    }
+    void add(ParamIndex i, double g) { data_[i] += g; }
     double operator[](ParamIndex i) const { return data_[i]; }
-    std::span<const ParamIndex> touched() const { return list_; }
+    std::span<const double> values() const { return data_; }
+    std::size_t count_nonzero() const;
 
-    // total[i] += this[i] for every touched i.
+    // total[i] += this[i].
     void accumulate_into(std::span<double> total) const;
-    // Zeroes the touched entries; keeps all capacity (no allocation in the next iteration).
+    // Zeroes every entry; keeps the storage (no allocation in the next iteration).
     void clear();
 
   private:
     std::vector<double> data_;
-    std::vector<std::uint8_t> touched_;
-    std::vector<ParamIndex> list_;
 };
 
 // A fixed array of buffers, one per worker slot (e.g. tbb::this_task_arena::current_thread_index()).

@@ -15,7 +15,7 @@ template <class T> struct TriangleHit {
 };
 
 template <class T>
-inline TriangleHit<T> intersect_triangle(const Vec3<T>& o, const Vec3<T>& d, const Vec3<T>& v0,
+PSDR_AD_INLINE TriangleHit<T> intersect_triangle(const Vec3<T>& o, const Vec3<T>& d, const Vec3<T>& v0,
                                          const Vec3<T>& v1, const Vec3<T>& v2) {
     const Vec3<T> e1 = v1 - v0, e2 = v2 - v0;
     const Vec3<T> p = cross(d, e2);

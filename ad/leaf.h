@@ -9,23 +9,23 @@
 
 namespace psdr::ad {
 
-inline Var<float> param(float value, ParamIndex i) {
+PSDR_AD_INLINE Var<float> param(float value, ParamIndex i) {
     if (i == kNoParam) return Var<float>(value);
     return Var<float>(value, Tape<float>::local().leaf(std::int32_t(i)));
 }
 
 // Packet leaf: lane l belongs to parameter index[l] (kNoParam lanes are constants). Lanes that
 // name the same parameter all scatter into it.
-template <Pack V> inline Var<V> param(V value, index_of<V> index) {
+template <Pack V> PSDR_AD_INLINE Var<V> param(V value, index_of<V> index) {
     if (all(index == -1)) return Var<V>(value);
     return Var<V>(value, Tape<V>::local().leaf(index));
 }
-template <Pack V> inline Var<V> param(V value, ParamIndex i) {
+template <Pack V> PSDR_AD_INLINE Var<V> param(V value, ParamIndex i) {
     return param(value, index_of<V>{} + std::int32_t(i));
 }
 
 // One parameter read as any scalar type T (float: the plain value; packets: every lane).
-template <class T> inline T param(float value, ParamIndex i) {
+template <class T> PSDR_AD_INLINE T param(float value, ParamIndex i) {
     if constexpr (!is_taped<T>) return T(value);
     else if constexpr (lanes_of<T> == 1) return param(value, i);
     else return param(splat<value_t<T>>(value), i);
@@ -34,7 +34,7 @@ template <class T> inline T param(float value, ParamIndex i) {
 // values[offset] as T; with base != kNoParam it is the parameter base + offset. Lanes with
 // active = false read nothing and yield a constant 0.
 template <class T>
-inline T gather_param(const float* values, index_t<T> offset, ParamIndex base,
+PSDR_AD_INLINE T gather_param(const float* values, index_t<T> offset, ParamIndex base,
                       mask_t<T> active = true_mask<mask_t<T>>()) {
     using V = value_t<T>;
     if constexpr (!Pack<V>) {

@@ -12,6 +12,10 @@
 #define PSDR_SIMD_WIDTH 8
 #endif
 
+// Hot-path functions are forced inline: a recorded operation must compile to a few stores, and
+// GCC's size heuristics otherwise outline the taped operators.
+#define PSDR_AD_INLINE [[gnu::always_inline]] inline
+
 namespace psdr::ad {
 
 // vector_size cannot depend on a template argument through an alias, so widths are spelled out.
@@ -59,58 +63,51 @@ template <class V> using mask_of = typename LaneTypes<V>::Mask;
 template <class V> using index_of = typename LaneTypes<V>::Index;
 
 // A mask with every lane on (true for bool).
-template <class M> inline M true_mask() {
+template <class M> PSDR_AD_INLINE M true_mask() {
     if constexpr (std::is_same_v<M, bool>) return true;
     else return M{} == M{};
 }
 
-template <class V> inline V splat(float x) {
+template <class V> PSDR_AD_INLINE V splat(float x) {
     if constexpr (Pack<V>) return V{} + x;
     else return x;
 }
 
-template <Pack V> inline V select(mask_of<V> m, V a, V b) { return m ? a : b; }
-inline PackI<4> select(PackI<4> m, PackI<4> a, PackI<4> b) { return m ? a : b; }
-inline PackI<8> select(PackI<8> m, PackI<8> a, PackI<8> b) { return m ? a : b; }
+template <Pack V> PSDR_AD_INLINE V select(mask_of<V> m, V a, V b) { return m ? a : b; }
+PSDR_AD_INLINE PackI<4> select(PackI<4> m, PackI<4> a, PackI<4> b) { return m ? a : b; }
+PSDR_AD_INLINE PackI<8> select(PackI<8> m, PackI<8> a, PackI<8> b) { return m ? a : b; }
 #if defined(__AVX512F__)
-inline PackI<16> select(PackI<16> m, PackI<16> a, PackI<16> b) { return m ? a : b; }
+PSDR_AD_INLINE PackI<16> select(PackI<16> m, PackI<16> a, PackI<16> b) { return m ? a : b; }
 #endif
 
-template <int W> inline bool any_lane(PackI<W> m) {
-    for (int l = 0; l < W; ++l)
-        if (m[l]) return true;
-    return false;
-}
-template <int W> inline bool all_lanes(PackI<W> m) {
-    for (int l = 0; l < W; ++l)
-        if (!m[l]) return false;
-    return true;
-}
-inline bool any(PackI<4> m) { return any_lane<4>(m); }
-inline bool all(PackI<4> m) { return all_lanes<4>(m); }
-inline bool any(PackI<8> m) { return any_lane<8>(m); }
-inline bool all(PackI<8> m) { return all_lanes<8>(m); }
-#if defined(__AVX512F__)
-inline bool any(PackI<16> m) { return any_lane<16>(m); }
-inline bool all(PackI<16> m) { return all_lanes<16>(m); }
+// Lane tests via movemask: the sweep asks "any lane live?" once per node.
+PSDR_AD_INLINE bool any(PackI<4> m) { return _mm_movemask_ps(__m128(m)) != 0; }
+PSDR_AD_INLINE bool all(PackI<4> m) { return _mm_movemask_ps(__m128(m)) == 0xf; }
+#if defined(__AVX__)
+PSDR_AD_INLINE bool any(PackI<8> m) { return _mm256_movemask_ps(__m256(m)) != 0; }
+PSDR_AD_INLINE bool all(PackI<8> m) { return _mm256_movemask_ps(__m256(m)) == 0xff; }
 #endif
-template <class M> inline bool none(M m) { return !any(m); }
+#if defined(__AVX512F__)
+PSDR_AD_INLINE bool any(PackI<16> m) { return _mm512_test_epi32_mask(__m512i(m), __m512i(m)) != 0; }
+PSDR_AD_INLINE bool all(PackI<16> m) { return _mm512_test_epi32_mask(__m512i(m), __m512i(m)) == 0xffff; }
+#endif
+template <class M> PSDR_AD_INLINE bool none(M m) { return !any(m); }
 
 // Lane-wise application of a float function. Used for transcendentals so that every lane is
 // bit-identical to the float code path (the vector loops of libm would differ by an ulp or two).
-template <Pack V, class F> inline V map(V x, F f) {
+template <Pack V, class F> PSDR_AD_INLINE V map(V x, F f) {
     V r;
     for (int l = 0; l < lanes_v<V>; ++l) r[l] = f(x[l]);
     return r;
 }
-template <Pack V, class F> inline V map(V x, V y, F f) {
+template <Pack V, class F> PSDR_AD_INLINE V map(V x, V y, F f) {
     V r;
     for (int l = 0; l < lanes_v<V>; ++l) r[l] = f(x[l], y[l]);
     return r;
 }
 
 // Correctly rounded operations map to vector instructions (same result as float per lane).
-template <Pack V> inline V sqrt(V x) {
+template <Pack V> PSDR_AD_INLINE V sqrt(V x) {
     if constexpr (lanes_v<V> == 4) return _mm_sqrt_ps(x);
 #if defined(__AVX__)
     else if constexpr (lanes_v<V> == 8) return _mm256_sqrt_ps(x);
@@ -120,12 +117,12 @@ template <Pack V> inline V sqrt(V x) {
 #endif
     else return map(x, [](float a) { return std::sqrt(a); });
 }
-template <Pack V> inline V rsqrt(V x) { return 1.f / sqrt(x); }
-template <Pack V> inline V abs(V x) {
+template <Pack V> PSDR_AD_INLINE V rsqrt(V x) { return 1.f / sqrt(x); }
+template <Pack V> PSDR_AD_INLINE V abs(V x) {
     using I = PackI<lanes_v<V>>;
     return (V)((I)x & 0x7fffffff);
 }
-template <Pack V> inline V floor(V x) {
+template <Pack V> PSDR_AD_INLINE V floor(V x) {
 #if defined(__SSE4_1__)
     if constexpr (lanes_v<V> == 4) return _mm_floor_ps(x);
 #endif
@@ -138,10 +135,10 @@ template <Pack V> inline V floor(V x) {
     return map(x, [](float a) { return std::floor(a); });
 }
 // Ties and NaNs resolve like the float versions in float_math.h (first operand wins ties).
-template <Pack V> inline V min(V a, V b) { return b < a ? b : a; }
-template <Pack V> inline V max(V a, V b) { return a < b ? b : a; }
-template <Pack V> inline V clamp(V x, V lo, V hi) { return min(max(x, lo), hi); }
-template <Pack V> inline V fma(V a, V b, V c) {
+template <Pack V> PSDR_AD_INLINE V min(V a, V b) { return b < a ? b : a; }
+template <Pack V> PSDR_AD_INLINE V max(V a, V b) { return a < b ? b : a; }
+template <Pack V> PSDR_AD_INLINE V clamp(V x, V lo, V hi) { return min(max(x, lo), hi); }
+template <Pack V> PSDR_AD_INLINE V fma(V a, V b, V c) {
 #if defined(__FMA__)
     if constexpr (lanes_v<V> == 4) return _mm_fmadd_ps(a, b, c);
     if constexpr (lanes_v<V> == 8) return _mm256_fmadd_ps(a, b, c);
@@ -153,24 +150,24 @@ template <Pack V> inline V fma(V a, V b, V c) {
     for (int l = 0; l < lanes_v<V>; ++l) r[l] = std::fma(a[l], b[l], c[l]);
     return r;
 }
-template <Pack V> inline V exp(V x) { return map(x, [](float a) { return std::exp(a); }); }
-template <Pack V> inline V log(V x) { return map(x, [](float a) { return std::log(a); }); }
-template <Pack V> inline V sin(V x) { return map(x, [](float a) { return std::sin(a); }); }
-template <Pack V> inline V cos(V x) { return map(x, [](float a) { return std::cos(a); }); }
-template <Pack V> inline V acos(V x) {
+template <Pack V> PSDR_AD_INLINE V exp(V x) { return map(x, [](float a) { return std::exp(a); }); }
+template <Pack V> PSDR_AD_INLINE V log(V x) { return map(x, [](float a) { return std::log(a); }); }
+template <Pack V> PSDR_AD_INLINE V sin(V x) { return map(x, [](float a) { return std::sin(a); }); }
+template <Pack V> PSDR_AD_INLINE V cos(V x) { return map(x, [](float a) { return std::cos(a); }); }
+template <Pack V> PSDR_AD_INLINE V acos(V x) {
     return map(x, [](float a) { return std::acos(std::fmin(std::fmax(a, -1.f), 1.f)); });
 }
-template <Pack V> inline V atan2(V y, V x) {
+template <Pack V> PSDR_AD_INLINE V atan2(V y, V x) {
     return map(y, x, [](float a, float b) { return std::atan2(a, b); });
 }
-template <Pack V> inline V pow(V x, V y) {
+template <Pack V> PSDR_AD_INLINE V pow(V x, V y) {
     return map(x, y, [](float a, float b) { return std::pow(a, b); });
 }
 
-template <Pack V> inline V value(V x) { return x; }
-template <Pack V> inline V detach(V x) { return x; }
+template <Pack V> PSDR_AD_INLINE V value(V x) { return x; }
+template <Pack V> PSDR_AD_INLINE V detach(V x) { return x; }
 
-template <Pack V> inline index_of<V> to_int(V x) {
+template <Pack V> PSDR_AD_INLINE index_of<V> to_int(V x) {
     return __builtin_convertvector(x, PackI<lanes_v<V>>);
 }
 

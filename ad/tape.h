@@ -17,14 +17,14 @@ namespace psdr::ad {
 
 // V is the primal value type: float (scalar tape) or a float packet (one node holds W lanes).
 // Node 0 is a sink: unary nodes and constant operands point their unused edge at it, so that the
-// sweep has no branch on arity. Sizes are std::size_t so that stores of uint32 links and float
-// partials cannot alias them (the compiler keeps them in registers across recorded operations).
+// sweep has no branch on arity. Sizes are std::size_t so that the uint32/float stores of a node
+// cannot alias them under type-based alias analysis.
 template <class V> class Tape {
   public:
     static constexpr int W = lanes_v<V>;
     using Index = index_of<V>;
 
-    static Tape& local() {
+    PSDR_AD_INLINE static Tape& local() {
         static thread_local constinit Tape* current = nullptr;
         if (!current) [[unlikely]] current = make_local();
         return *current;
@@ -43,15 +43,14 @@ template <class V> class Tape {
     std::size_t size() const { return size_ - 1; }
     std::size_t leaf_count() const { return leaves_; }
 
-    std::uint32_t push(std::uint32_t a, V da, std::uint32_t b, V db) {
+    PSDR_AD_INLINE std::uint32_t push(std::uint32_t a, V da, std::uint32_t b, V db) {
         if (size_ == capacity_) [[unlikely]] grow_nodes();
-        links_[size_] = {a, b};
-        partials_[size_] = {da, db};
+        nodes_[size_] = {da, db, a, b};
         return std::uint32_t(size_++);
     }
 
     // A leaf node whose adjoint goes to the given parameter of each lane (kNoParam: none).
-    std::uint32_t leaf(Index param) {
+    PSDR_AD_INLINE std::uint32_t leaf(Index param) {
         if (leaves_ == leaf_capacity_) [[unlikely]] grow_leaves();
         std::uint32_t node = push(0, V{}, 0, V{});
         Leaf& l = leaf_[leaves_++];
@@ -70,8 +69,8 @@ template <class V> class Tape {
         adj_[out] = seed;
         for (std::size_t i = out; i >= 1; --i) {
             const V a = adj_[i];
-            const Links l = links_[i];
-            const Partials& p = partials_[i];
+            const Node& p = nodes_[i];
+            const Node& l = p;
             // Explicit fma in both variants: lane l of a packet rounds exactly like the scalar.
             if constexpr (W == 1) {
                 if (a == 0.f) continue;
@@ -119,11 +118,10 @@ template <class V> class Tape {
     }
 
   private:
-    struct Links {
-        std::uint32_t a, b;
-    };
-    struct Partials {
+    // One node: the partials towards its (at most) two parents. 16 bytes for scalars.
+    struct Node {
         V da, db;
+        std::uint32_t a, b;
     };
     struct Leaf {
         std::uint32_t node;
@@ -136,14 +134,12 @@ template <class V> class Tape {
     }
 
     void reserve(std::size_t nodes, std::size_t leaves) {
-        links_ = std::make_unique_for_overwrite<Links[]>(nodes);
-        partials_ = std::make_unique_for_overwrite<Partials[]>(nodes);
+        nodes_ = std::make_unique_for_overwrite<Node[]>(nodes);
         adj_ = std::make_unique_for_overwrite<V[]>(nodes);
         leaf_ = std::make_unique_for_overwrite<Leaf[]>(leaves);
         capacity_ = nodes;
         leaf_capacity_ = leaves;
-        links_[0] = {0, 0};
-        partials_[0] = {V{}, V{}};
+        nodes_[0] = {V{}, V{}, 0, 0};
         clear();
     }
 
@@ -155,8 +151,7 @@ template <class V> class Tape {
 
     [[gnu::noinline]] void grow_nodes() {
         const std::size_t n = capacity_ * 2;
-        regrow(links_, size_, n);
-        regrow(partials_, size_, n);
+        regrow(nodes_, size_, n);
         adj_ = std::make_unique_for_overwrite<V[]>(n);
         capacity_ = n;
     }
@@ -165,8 +160,7 @@ template <class V> class Tape {
         leaf_capacity_ *= 2;
     }
 
-    std::unique_ptr<Links[]> links_;
-    std::unique_ptr<Partials[]> partials_;
+    std::unique_ptr<Node[]> nodes_;
     std::unique_ptr<V[]> adj_;
     std::unique_ptr<Leaf[]> leaf_;
     std::size_t size_ = 1, capacity_ = 0;

@@ -21,7 +21,7 @@ struct TextureRef {
 
 namespace detail {
 // floor(s) as a texel index wrapped into [0, n); NaN and huge inputs end up clamped in range.
-template <class V> inline index_of<V> wrap_index(V s0, int n) {
+template <class V> PSDR_AD_INLINE index_of<V> wrap_index(V s0, int n) {
     using I = index_of<V>;
     const V q = floor(s0 * (1.f / float(n)));
     I i = to_int(s0 - q * float(n));
@@ -32,7 +32,7 @@ template <class V> inline index_of<V> wrap_index(V s0, int n) {
 }  // namespace detail
 
 template <class T>
-inline Vec3<T> bilinear(const TextureRef& tex, const Vec2<T>& uv,
+PSDR_AD_INLINE Vec3<T> bilinear(const TextureRef& tex, const Vec2<T>& uv,
                         mask_t<T> active = true_mask<mask_t<T>>()) {
     using V = value_t<T>;
     using I = index_t<T>;

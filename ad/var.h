@@ -27,46 +27,46 @@ template <class V> struct Var {
     bool active() const { return node != 0; }
 
     // ---- recording: one node per active result, local partials computed in the forward pass
-    static Var record(V r, const Var& x, V dx) {
+    PSDR_AD_INLINE static Var record(V r, const Var& x, V dx) {
         if (!x.node) return Var(r, 0);
         return Var(r, Tape<V>::local().push(x.node, dx, 0, V{}));
     }
-    static Var record(V r, const Var& x, V dx, const Var& y, V dy) {
+    PSDR_AD_INLINE static Var record(V r, const Var& x, V dx, const Var& y, V dy) {
         if (!(x.node | y.node)) return Var(r, 0);
         return Var(r, Tape<V>::local().push(x.node, dx, y.node, dy));
     }
 
     // ---- arithmetic (hidden friends: float and V operands convert to constants)
-    friend Var operator+(const Var& x, const Var& y) {
+    PSDR_AD_INLINE friend Var operator+(const Var& x, const Var& y) {
         return record(x.val + y.val, x, splat<V>(1.f), y, splat<V>(1.f));
     }
-    friend Var operator-(const Var& x, const Var& y) {
+    PSDR_AD_INLINE friend Var operator-(const Var& x, const Var& y) {
         return record(x.val - y.val, x, splat<V>(1.f), y, splat<V>(-1.f));
     }
-    friend Var operator*(const Var& x, const Var& y) {
+    PSDR_AD_INLINE friend Var operator*(const Var& x, const Var& y) {
         return record(x.val * y.val, x, y.val, y, x.val);
     }
-    friend Var operator/(const Var& x, const Var& y) {
+    PSDR_AD_INLINE friend Var operator/(const Var& x, const Var& y) {
         const V r = x.val / y.val, inv = 1.f / y.val;
         return record(r, x, inv, y, -r * inv);
     }
-    friend Var operator-(const Var& x) { return record(-x.val, x, splat<V>(-1.f)); }
-    friend Var operator+(const Var& x) { return x; }
-    Var& operator+=(const Var& y) { return *this = *this + y; }
-    Var& operator-=(const Var& y) { return *this = *this - y; }
-    Var& operator*=(const Var& y) { return *this = *this * y; }
-    Var& operator/=(const Var& y) { return *this = *this / y; }
+    PSDR_AD_INLINE friend Var operator-(const Var& x) { return record(-x.val, x, splat<V>(-1.f)); }
+    PSDR_AD_INLINE friend Var operator+(const Var& x) { return x; }
+    PSDR_AD_INLINE Var& operator+=(const Var& y) { return *this = *this + y; }
+    PSDR_AD_INLINE Var& operator-=(const Var& y) { return *this = *this - y; }
+    PSDR_AD_INLINE Var& operator*=(const Var& y) { return *this = *this * y; }
+    PSDR_AD_INLINE Var& operator/=(const Var& y) { return *this = *this / y; }
 
     // ---- comparisons act on primal values and yield a mask (bool for scalars)
-    friend Mask operator<(const Var& x, const Var& y) { return x.val < y.val; }
-    friend Mask operator<=(const Var& x, const Var& y) { return x.val <= y.val; }
-    friend Mask operator>(const Var& x, const Var& y) { return x.val > y.val; }
-    friend Mask operator>=(const Var& x, const Var& y) { return x.val >= y.val; }
-    friend Mask operator==(const Var& x, const Var& y) { return x.val == y.val; }
-    friend Mask operator!=(const Var& x, const Var& y) { return x.val != y.val; }
+    PSDR_AD_INLINE friend Mask operator<(const Var& x, const Var& y) { return x.val < y.val; }
+    PSDR_AD_INLINE friend Mask operator<=(const Var& x, const Var& y) { return x.val <= y.val; }
+    PSDR_AD_INLINE friend Mask operator>(const Var& x, const Var& y) { return x.val > y.val; }
+    PSDR_AD_INLINE friend Mask operator>=(const Var& x, const Var& y) { return x.val >= y.val; }
+    PSDR_AD_INLINE friend Mask operator==(const Var& x, const Var& y) { return x.val == y.val; }
+    PSDR_AD_INLINE friend Mask operator!=(const Var& x, const Var& y) { return x.val != y.val; }
 
     // ---- selection: scalars pick a Var (no node); packets blend lanes with 1/0 partials
-    friend Var select(const Mask& m, const Var& a, const Var& b) {
+    PSDR_AD_INLINE friend Var select(const Mask& m, const Var& a, const Var& b) {
         if constexpr (!Pack<V>) {
             return m ? a : b;
         } else {
@@ -77,11 +77,11 @@ template <class V> struct Var {
         }
     }
     // Ties send the gradient to the first operand (clamp: to x).
-    friend Var min(const Var& a, const Var& b) { return select(b.val < a.val, b, a); }
-    friend Var max(const Var& a, const Var& b) { return select(a.val < b.val, b, a); }
-    friend Var clamp(const Var& x, const Var& lo, const Var& hi) { return min(max(x, lo), hi); }
+    PSDR_AD_INLINE friend Var min(const Var& a, const Var& b) { return select(b.val < a.val, b, a); }
+    PSDR_AD_INLINE friend Var max(const Var& a, const Var& b) { return select(a.val < b.val, b, a); }
+    PSDR_AD_INLINE friend Var clamp(const Var& x, const Var& lo, const Var& hi) { return min(max(x, lo), hi); }
 
-    friend Var fma(const Var& a, const Var& b, const Var& c) {
+    PSDR_AD_INLINE friend Var fma(const Var& a, const Var& b, const Var& c) {
         const V r = ad::fma(a.val, b.val, c.val);
         const V one = splat<V>(1.f);
         if (!c.node) return record(r, a, b.val, b, a.val);
@@ -91,55 +91,55 @@ template <class V> struct Var {
     }
 
     // ---- elementary functions; subgradient conventions are listed in docs/ad.md
-    friend Var sqrt(const Var& x) {
+    PSDR_AD_INLINE friend Var sqrt(const Var& x) {
         const V r = ad::sqrt(x.val);
         if (!x.node) return Var(r, 0);
         return record(r, x, ad::select(r > 0.f, 0.5f / r, V{}));  // d/dx at 0 := 0
     }
     // sqrt(max(x, 0)): for radicands that may round slightly negative.
-    friend Var safe_sqrt(const Var& x) {
+    PSDR_AD_INLINE friend Var safe_sqrt(const Var& x) {
         const V r = ad::sqrt(ad::max(x.val, V{}));
         if (!x.node) return Var(r, 0);
         return record(r, x, ad::select(r > 0.f, 0.5f / r, V{}));
     }
-    friend Var rsqrt(const Var& x) {
+    PSDR_AD_INLINE friend Var rsqrt(const Var& x) {
         const V r = ad::rsqrt(x.val);
         return record(r, x, -0.5f * r * r * r);
     }
-    friend Var exp(const Var& x) {
+    PSDR_AD_INLINE friend Var exp(const Var& x) {
         const V r = ad::exp(x.val);
         return record(r, x, r);
     }
-    friend Var log(const Var& x) {
+    PSDR_AD_INLINE friend Var log(const Var& x) {
         const V r = ad::log(x.val);
         if (!x.node) return Var(r, 0);
         return record(r, x, 1.f / x.val);
     }
-    friend Var pow(const Var& x, const Var& y) {
+    PSDR_AD_INLINE friend Var pow(const Var& x, const Var& y) {
         const V r = ad::pow(x.val, y.val);
         if (!(x.node | y.node)) return Var(r, 0);
         const V dx = x.node ? y.val * ad::pow(x.val, y.val - 1.f) : V{};
         const V dy = y.node ? ad::select(x.val > 0.f, r * ad::log(x.val), V{}) : V{};  // 0 at x <= 0
         return record(r, x, dx, y, dy);
     }
-    friend Var sin(const Var& x) {
+    PSDR_AD_INLINE friend Var sin(const Var& x) {
         const V r = ad::sin(x.val);
         if (!x.node) return Var(r, 0);
         return record(r, x, ad::cos(x.val));
     }
-    friend Var cos(const Var& x) {
+    PSDR_AD_INLINE friend Var cos(const Var& x) {
         const V r = ad::cos(x.val);
         if (!x.node) return Var(r, 0);
         return record(r, x, -ad::sin(x.val));
     }
     // The primal clamps to [-1, 1]; outside the open interval the derivative is 0 (the clamp's).
-    friend Var acos(const Var& x) {
+    PSDR_AD_INLINE friend Var acos(const Var& x) {
         const V r = ad::acos(x.val);
         if (!x.node) return Var(r, 0);
         const V s = (1.f - x.val) * (1.f + x.val);
         return record(r, x, ad::select(s > 0.f, -ad::rsqrt(s), V{}));
     }
-    friend Var atan2(const Var& y, const Var& x) {
+    PSDR_AD_INLINE friend Var atan2(const Var& y, const Var& x) {
         const V r = ad::atan2(y.val, x.val);
         if (!(x.node | y.node)) return Var(r, 0);
         const V r2 = x.val * x.val + y.val * y.val;
@@ -147,16 +147,16 @@ template <class V> struct Var {
         return record(r, y, ad::select(ok, x.val / r2, V{}), x, ad::select(ok, -y.val / r2, V{}));
     }
     // sign(x), with 0 at x = 0.
-    friend Var abs(const Var& x) {
+    PSDR_AD_INLINE friend Var abs(const Var& x) {
         const V one = splat<V>(1.f);
         return record(ad::abs(x.val), x,
                       ad::select(x.val > 0.f, one, ad::select(x.val < 0.f, -one, V{})));
     }
     // Piecewise constant: detached.
-    friend Var floor(const Var& x) { return Var(ad::floor(x.val), 0); }
+    PSDR_AD_INLINE friend Var floor(const Var& x) { return Var(ad::floor(x.val), 0); }
 
-    friend V value(const Var& x) { return x.val; }
-    friend Var detach(const Var& x) { return Var(x.val, 0); }
+    PSDR_AD_INLINE friend V value(const Var& x) { return x.val; }
+    PSDR_AD_INLINE friend Var detach(const Var& x) { return Var(x.val, 0); }
 };
 
 using Real = Var<float>;    // taped scalar

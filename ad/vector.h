@@ -24,10 +24,10 @@ template <class T> struct Vec2 {
         requires(!std::is_same_v<T, U> && std::is_convertible_v<U, T>)
     Vec2(const Vec2<U>& v) : x(v.x), y(v.y) {}
 
-    friend Vec2 operator+(const Vec2& a, const Vec2& b) { return {a.x + b.x, a.y + b.y}; }
-    friend Vec2 operator-(const Vec2& a, const Vec2& b) { return {a.x - b.x, a.y - b.y}; }
-    friend Vec2 operator*(const Vec2& a, const T& s) { return {a.x * s, a.y * s}; }
-    friend Vec2 operator*(const T& s, const Vec2& a) { return {s * a.x, s * a.y}; }
+    PSDR_AD_INLINE friend Vec2 operator+(const Vec2& a, const Vec2& b) { return {a.x + b.x, a.y + b.y}; }
+    PSDR_AD_INLINE friend Vec2 operator-(const Vec2& a, const Vec2& b) { return {a.x - b.x, a.y - b.y}; }
+    PSDR_AD_INLINE friend Vec2 operator*(const Vec2& a, const T& s) { return {a.x * s, a.y * s}; }
+    PSDR_AD_INLINE friend Vec2 operator*(const T& s, const Vec2& a) { return {s * a.x, s * a.y}; }
 };
 
 template <class T> struct Vec3 {
@@ -43,14 +43,14 @@ template <class T> struct Vec3 {
     T& operator[](int i) { return i == 0 ? x : i == 1 ? y : z; }
     const T& operator[](int i) const { return i == 0 ? x : i == 1 ? y : z; }
 
-    friend Vec3 operator+(const Vec3& a, const Vec3& b) { return {a.x + b.x, a.y + b.y, a.z + b.z}; }
-    friend Vec3 operator-(const Vec3& a, const Vec3& b) { return {a.x - b.x, a.y - b.y, a.z - b.z}; }
-    friend Vec3 operator-(const Vec3& a) { return {-a.x, -a.y, -a.z}; }
+    PSDR_AD_INLINE friend Vec3 operator+(const Vec3& a, const Vec3& b) { return {a.x + b.x, a.y + b.y, a.z + b.z}; }
+    PSDR_AD_INLINE friend Vec3 operator-(const Vec3& a, const Vec3& b) { return {a.x - b.x, a.y - b.y, a.z - b.z}; }
+    PSDR_AD_INLINE friend Vec3 operator-(const Vec3& a) { return {-a.x, -a.y, -a.z}; }
     // Component-wise product (colours).
-    friend Vec3 operator*(const Vec3& a, const Vec3& b) { return {a.x * b.x, a.y * b.y, a.z * b.z}; }
-    friend Vec3 operator*(const Vec3& a, const T& s) { return {a.x * s, a.y * s, a.z * s}; }
-    friend Vec3 operator*(const T& s, const Vec3& a) { return {s * a.x, s * a.y, s * a.z}; }
-    friend Vec3 operator/(const Vec3& a, const T& s) {
+    PSDR_AD_INLINE friend Vec3 operator*(const Vec3& a, const Vec3& b) { return {a.x * b.x, a.y * b.y, a.z * b.z}; }
+    PSDR_AD_INLINE friend Vec3 operator*(const Vec3& a, const T& s) { return {a.x * s, a.y * s, a.z * s}; }
+    PSDR_AD_INLINE friend Vec3 operator*(const T& s, const Vec3& a) { return {s * a.x, s * a.y, s * a.z}; }
+    PSDR_AD_INLINE friend Vec3 operator/(const Vec3& a, const T& s) {
         const T inv = T(1.f) / s;
         return a * inv;
     }
@@ -59,39 +59,43 @@ template <class T> struct Vec3 {
     Vec3& operator*=(const T& s) { return *this = *this * s; }
 };
 
-template <class T> inline T dot(const Vec3<T>& a, const Vec3<T>& b) {
+// a * s + b, component-wise.
+template <class T> PSDR_AD_INLINE Vec3<T> fma(const Vec3<T>& a, const T& s, const Vec3<T>& b) {
+    return {fma(a.x, s, b.x), fma(a.y, s, b.y), fma(a.z, s, b.z)};
+}
+template <class T> PSDR_AD_INLINE T dot(const Vec3<T>& a, const Vec3<T>& b) {
     return fma(a.x, b.x, fma(a.y, b.y, a.z * b.z));
 }
-template <class T> inline Vec3<T> cross(const Vec3<T>& a, const Vec3<T>& b) {
+template <class T> PSDR_AD_INLINE Vec3<T> cross(const Vec3<T>& a, const Vec3<T>& b) {
     return {a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x};
 }
-template <class T> inline T squared_length(const Vec3<T>& v) { return dot(v, v); }
+template <class T> PSDR_AD_INLINE T squared_length(const Vec3<T>& v) { return dot(v, v); }
 // Subgradient at the zero vector: 0 (sqrt's convention).
-template <class T> inline T length(const Vec3<T>& v) { return sqrt(dot(v, v)); }
+template <class T> PSDR_AD_INLINE T length(const Vec3<T>& v) { return sqrt(dot(v, v)); }
 
 // Vectors with |v|^2 below FLT_MIN (|v| < ~1.1e-19) normalise to the zero vector with zero
 // derivative instead of inf/NaN. 1/sqrt rather than rsqrt: the rsqrt partial -|v|^-3/2 would
 // overflow float for |v| < ~1e-13, while 1/len and d len have partials of at most |v|^-2.
-template <class T> inline Vec3<T> normalize(const Vec3<T>& v) {
+template <class T> PSDR_AD_INLINE Vec3<T> normalize(const Vec3<T>& v) {
     const T l2 = dot(v, v);
     const T inv = select(l2 > T(FLT_MIN), T(1.f) / sqrt(l2), T(0.f));
     return v * inv;
 }
-template <class T> inline Vec3<T> lerp(const Vec3<T>& a, const Vec3<T>& b, const T& t) {
+template <class T> PSDR_AD_INLINE Vec3<T> lerp(const Vec3<T>& a, const Vec3<T>& b, const T& t) {
     return a + (b - a) * t;
 }
-template <class T> inline T lerp(const T& a, const T& b, const T& t) { return fma(t, b - a, a); }
+template <class T> PSDR_AD_INLINE T lerp(const T& a, const T& b, const T& t) { return fma(t, b - a, a); }
 
-template <class T> inline Vec3<value_t<T>> value(const Vec3<T>& v) {
+template <class T> PSDR_AD_INLINE Vec3<value_t<T>> value(const Vec3<T>& v) {
     return {value(v.x), value(v.y), value(v.z)};
 }
-template <class T> inline Vec2<value_t<T>> value(const Vec2<T>& v) { return {value(v.x), value(v.y)}; }
-template <class T> inline Vec3<T> detach(const Vec3<T>& v) {
+template <class T> PSDR_AD_INLINE Vec2<value_t<T>> value(const Vec2<T>& v) { return {value(v.x), value(v.y)}; }
+template <class T> PSDR_AD_INLINE Vec3<T> detach(const Vec3<T>& v) {
     return {detach(v.x), detach(v.y), detach(v.z)};
 }
-template <class T> inline Vec2<T> detach(const Vec2<T>& v) { return {detach(v.x), detach(v.y)}; }
+template <class T> PSDR_AD_INLINE Vec2<T> detach(const Vec2<T>& v) { return {detach(v.x), detach(v.y)}; }
 
-template <class T> inline Vec3<T> select(const mask_t<T>& m, const Vec3<T>& a, const Vec3<T>& b) {
+template <class T> PSDR_AD_INLINE Vec3<T> select(const mask_t<T>& m, const Vec3<T>& a, const Vec3<T>& b) {
     return {select(m, a.x, b.x), select(m, a.y, b.y), select(m, a.z, b.z)};
 }
 

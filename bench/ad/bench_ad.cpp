@@ -1,1 +1,243 @@
-int main(){}
+// psdr-bench-ad: cost of one representative path contribution (textured diffuse receiver, area
+// emitter, geometry term, vertex/radiance/texel parameters) as float primal, taped scalar with
+// backward and scatter, and taped packet. BM_Ratios reports grad_over_primal and packet_speedup
+// measured side by side in one run.
+#include <benchmark/benchmark.h>
+
+#include <chrono>
+#include <numbers>
+#include <random>
+#include <vector>
+
+#include "ad/ad.h"
+
+namespace psdr::ad {
+namespace {
+
+// Parameters: receiver vertices, emitter vertices, emitter radiance, albedo texels.
+struct Scene {
+    static constexpr int kGrid = 16, kTex = 256;
+    std::vector<float> params;
+    std::vector<std::int32_t> recv_tris, emit_tris;  // 3 vertex ids per triangle
+    std::vector<float> recv_uv;                      // 2 per receiver vertex (constant)
+    ParamIndex recv_base = 0, emit_base = 0, radiance = 0, texels = 0;
+
+    Scene() {
+        const int nv = (kGrid + 1) * (kGrid + 1);
+        for (int j = 0; j <= kGrid; ++j)
+            for (int i = 0; i <= kGrid; ++i) {
+                const float u = float(i) / kGrid, v = float(j) / kGrid;
+                params.insert(params.end(), {2.f * u - 1.f, 1.f - 2.f * v, 0.05f * std::sin(7.f * u * v)});
+                recv_uv.insert(recv_uv.end(), {u, v});
+            }
+        for (int j = 0; j < kGrid; ++j)
+            for (int i = 0; i < kGrid; ++i) {
+                const int a = j * (kGrid + 1) + i, b = a + 1, c = a + kGrid + 1, d = c + 1;
+                recv_tris.insert(recv_tris.end(), {a, c, b, b, c, d});
+            }
+        emit_base = ParamIndex(params.size());
+        params.insert(params.end(), {-0.25f, -0.25f, 2.f, -0.25f, 0.25f, 2.f, 0.25f, -0.25f, 2.f,
+                                     0.25f, 0.25f, 2.f});
+        emit_tris = {0, 2, 1, 1, 2, 3};  // normals face -z, towards the receiver
+        radiance = ParamIndex(params.size());
+        params.insert(params.end(), {10.f, 9.f, 8.f});
+        texels = ParamIndex(params.size());
+        for (int k = 0; k < 3 * kTex * kTex; ++k) params.push_back(0.2f + 0.6f * float((k * 7919) % 1000) / 1000.f);
+        (void)nv;
+    }
+    TextureRef texture() const { return {params.data() + texels, kTex, kTex, texels}; }
+};
+
+// Sampled path inputs (non-differentiable), SoA so that a packet loads consecutive paths.
+struct Samples {
+    std::vector<std::int32_t> recv_tri, emit_tri;
+    std::vector<float> b1, b2, c1, c2, seed;
+    explicit Samples(const Scene& s, int n) {
+        std::mt19937 rng(1);
+        std::uniform_real_distribution<float> U(0.f, 1.f);
+        for (int i = 0; i < n; ++i) {
+            recv_tri.push_back(std::int32_t(U(rng) * float(s.recv_tris.size() / 3 - 1)));
+            emit_tri.push_back(std::int32_t(U(rng) * 1.99f));
+            float a = U(rng), b = U(rng);
+            if (a + b > 1) a = 1 - a, b = 1 - b;
+            b1.push_back(a);
+            b2.push_back(b);
+            a = U(rng), b = U(rng);
+            if (a + b > 1) a = 1 - a, b = 1 - b;
+            c1.push_back(a);
+            c2.push_back(b);
+            seed.push_back(0.5f + U(rng));  // detach(dL/dI * W / pdf)
+        }
+    }
+};
+
+template <class T> T lanes(const float* a) {
+    if constexpr (lanes_of<T> == 1) return T(a[0]);
+    else {
+        value_t<T> v;
+        for (int l = 0; l < lanes_of<T>; ++l) v[l] = a[l];
+        return T(v);
+    }
+}
+template <class T> index_t<T> index_lanes(const std::int32_t* a) {
+    if constexpr (lanes_of<T> == 1) return a[0];
+    else {
+        index_t<T> v;
+        for (int l = 0; l < lanes_of<T>; ++l) v[l] = a[l];
+        return v;
+    }
+}
+template <class I> I gather_index(const std::int32_t* table, I i) {
+    if constexpr (std::is_integral_v<I>) return table[i];
+    else {
+        I r;
+        for (std::size_t l = 0; l < sizeof(I) / 4; ++l) r[l] = table[i[l]];
+        return r;
+    }
+}
+
+// Vertex k of triangle `tri` (vertex ids in `tris`, positions are parameters from `base`).
+template <class T>
+Vec3<T> vertex(const Scene& s, const std::vector<std::int32_t>& tris, ParamIndex base,
+               index_t<T> tri, int k) {
+    const index_t<T> v = gather_index(tris.data(), tri * 3 + k) * 3;
+    const float* p = s.params.data() + base;
+    return {gather_param<T>(p, v, base), gather_param<T>(p, v + 1, base), gather_param<T>(p, v + 2, base)};
+}
+
+// The path contribution, written once: L_e(y) * albedo(uv)/pi * G(x, y) * |J_y| per unit
+// reference area of the emitter, projected on the channel weights of dL/dI.
+template <class T> T contribution(const Scene& s, const Samples& in, int i) {
+    const index_t<T> rt = index_lanes<T>(&in.recv_tri[i]), et = index_lanes<T>(&in.emit_tri[i]);
+    const T b1 = lanes<T>(&in.b1[i]), b2 = lanes<T>(&in.b2[i]);
+    const T c1 = lanes<T>(&in.c1[i]), c2 = lanes<T>(&in.c2[i]);
+
+    const Vec3<T> v0 = vertex<T>(s, s.recv_tris, s.recv_base, rt, 0);
+    const Vec3<T> e1 = vertex<T>(s, s.recv_tris, s.recv_base, rt, 1) - v0;
+    const Vec3<T> e2 = vertex<T>(s, s.recv_tris, s.recv_base, rt, 2) - v0;
+    const Vec3<T> x = fma(e2, b2, fma(e1, b1, v0));
+    const Vec3<T> nx = normalize(cross(e1, e2));
+
+    const Vec3<T> u0 = vertex<T>(s, s.emit_tris, s.emit_base, et, 0);
+    const Vec3<T> f1 = vertex<T>(s, s.emit_tris, s.emit_base, et, 1) - u0;
+    const Vec3<T> f2 = vertex<T>(s, s.emit_tris, s.emit_base, et, 2) - u0;
+    const Vec3<T> y = fma(f2, c2, fma(f1, c1, u0));
+    const Vec3<T> cy = cross(f1, f2);
+    const T area2 = length(cy);  // |dA/d(c1,c2)|: the material-form Jacobian
+    const Vec3<T> ny = cy * (1.f / area2);
+
+    // uv at the shading point from constant vertex uvs.
+    Vec2<T> uv;
+    for (int k = 0; k < 3; ++k) {
+        const index_t<T> v = gather_index(s.recv_tris.data(), rt * 3 + k) * 2;
+        const T w = k == 0 ? 1.f - b1 - b2 : k == 1 ? b1 : b2;
+        uv.x = uv.x + gather_param<T>(s.recv_uv.data(), v, kNoParam) * w;
+        uv.y = uv.y + gather_param<T>(s.recv_uv.data(), v + 1, kNoParam) * w;
+    }
+    const Vec3<T> albedo = bilinear(s.texture(), uv);
+    const Vec3<T> Le(param<T>(s.params[s.radiance], s.radiance), param<T>(s.params[s.radiance + 1], s.radiance + 1),
+                     param<T>(s.params[s.radiance + 2], s.radiance + 2));
+
+    // One-sided emitter: the test needs values only, so it records nothing.
+    const auto front = dot(value(ny), value(x) - value(y)) > 0.f;
+    const T G = select(front, geometry_term(x, nx, y, ny) * area2, T(0.f));
+    const T rgb = dot(albedo * Le, Vec3<T>(0.3f / std::numbers::pi, 0.5f / std::numbers::pi, 0.2f / std::numbers::pi));
+    return rgb * G;
+}
+
+constexpr int kPaths = 4096;
+
+struct Fixture {
+    Scene scene;
+    Samples samples{scene, kPaths};
+    GradientBuffer grad{scene.params.size()};
+};
+Fixture& fixture() {
+    static Fixture f;
+    return f;
+}
+
+float run_primal(Fixture& f) {
+    float sum = 0;
+    for (int i = 0; i < kPaths; ++i) sum += contribution<float>(f.scene, f.samples, i);
+    return sum;
+}
+void run_grad(Fixture& f) {
+    for (int i = 0; i < kPaths; ++i) {
+        begin_path<Real>();
+        const Real out = contribution<Real>(f.scene, f.samples, i);
+        backward(out, f.samples.seed[i], f.grad);
+    }
+}
+void run_packet(Fixture& f) {
+    for (int i = 0; i < kPaths; i += kWidth) {
+        begin_path<RealP>();
+        const RealP out = contribution<RealP>(f.scene, f.samples, i);
+        backward(out, lanes<RealP>(&f.samples.seed[i]), f.grad);
+    }
+}
+
+void BM_Primal(benchmark::State& st) {
+    Fixture& f = fixture();
+    for (auto _ : st) benchmark::DoNotOptimize(run_primal(f));
+    st.SetItemsProcessed(st.iterations() * kPaths);
+}
+void BM_Gradient(benchmark::State& st) {
+    Fixture& f = fixture();
+    for (auto _ : st) {
+        run_grad(f);
+        f.grad.clear();
+    }
+    st.SetItemsProcessed(st.iterations() * kPaths);
+    st.counters["tape_nodes"] = double(Tape<float>::local().size());
+}
+void BM_Packet(benchmark::State& st) {
+    Fixture& f = fixture();
+    for (auto _ : st) {
+        run_packet(f);
+        f.grad.clear();
+    }
+    st.SetItemsProcessed(st.iterations() * kPaths);
+    st.counters["lanes"] = kWidth;
+}
+
+// The three variants interleaved in one loop, so the ratios come from the same process state.
+void BM_Ratios(benchmark::State& st) {
+    using Clock = std::chrono::steady_clock;
+    Fixture& f = fixture();
+    double t_primal = 0, t_grad = 0, t_packet = 0;
+    auto seconds = [](Clock::time_point a, Clock::time_point b) {
+        return std::chrono::duration<double>(b - a).count();
+    };
+    for (auto _ : st) {
+        const auto t0 = Clock::now();
+        benchmark::DoNotOptimize(run_primal(f));
+        const auto t1 = Clock::now();
+        run_grad(f);
+        const auto t2 = Clock::now();
+        run_packet(f);
+        const auto t3 = Clock::now();
+        f.grad.clear();
+        t_primal += seconds(t0, t1);
+        t_grad += seconds(t1, t2);
+        t_packet += seconds(t2, t3);
+    }
+    const double n = double(st.iterations()) * kPaths;
+    st.counters["ns_primal_per_path"] = 1e9 * t_primal / n;
+    st.counters["ns_grad_per_path"] = 1e9 * t_grad / n;
+    st.counters["ns_packet_per_path"] = 1e9 * t_packet / n;
+    st.counters["grad_over_primal"] = t_grad / t_primal;
+    st.counters["packet_speedup"] = t_grad / t_packet;
+    st.counters["lanes"] = kWidth;
+    st.counters["tape_nodes"] = double(Tape<float>::local().size());
+}
+
+BENCHMARK(BM_Primal)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_Gradient)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_Packet)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_Ratios)->Unit(benchmark::kMicrosecond)->MinTime(1.0);
+
+}  // namespace
+}  // namespace psdr::ad
+
+BENCHMARK_MAIN();

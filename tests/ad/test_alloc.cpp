@@ -59,7 +59,7 @@ TEST(AdAlloc, NoAllocationPerPathAfterWarmUp) {
             if (i % 64 == 63) g.clear();
         }
     };
-    run(200);  // warm-up: tapes and the touched list reach their working size
+    run(200);  // warm-up: the tapes reach their working size
     const long before = g_news;
     run(10000);
     EXPECT_EQ(g_news - before, 0);

@@ -49,7 +49,7 @@ TEST(AdTexture, HandDerivedWeightsAndWrap) {
     EXPECT_EQ(g[idx(2, 2, 1)], 0.25 * 0.25);
     EXPECT_EQ(g[idx(1, 3, 1)], 0.75 * 0.75);
     EXPECT_EQ(g[idx(2, 3, 1)], 0.25 * 0.75);
-    EXPECT_EQ(g.touched().size(), 4u);  // red and blue texels get nothing
+    EXPECT_EQ(g.count_nonzero(), 4u);  // red and blue texels get nothing
     const float* t = tex.data();
     auto T = [&](int x, int y, int ch) { return t[3 * (y * W + x) + ch]; };
     const float expect = 0.1875f * T(1, 2, 1) + 0.0625f * T(2, 2, 1) + 0.5625f * T(1, 3, 1) +
@@ -129,7 +129,7 @@ TEST(AdComposite, DiffuseShadingWithBilinearTexture) {
         }
         EXPECT_NEAR(g[ParamIndex(48 + c)], a * cosv * inv_pi, 1e-6);
     }
-    EXPECT_EQ(g.touched().size(), 15u);
+    EXPECT_EQ(g.count_nonzero(), 15u);
 }
 
 struct D3 {

@@ -195,7 +195,7 @@ void compare_lanes(bool smooth, double& worst_value_ulp, double& worst_grad_ulp)
         // The packet's scatter equals the sum of the scalar scatters.
         for (ParamIndex i = 0; i < kParams; ++i)
             ASSERT_NEAR(gp[i], gs[i], 1e-6 * std::max(1.0, std::abs(gs[i]))) << i;
-        ASSERT_EQ(gp.touched().size(), gs.touched().size());
+        ASSERT_EQ(gp.count_nonzero(), gs.count_nonzero());
     }
 }
 
@@ -232,7 +232,7 @@ TYPED_TEST(AdPacket, ManyLanesScatterToOneTexelSum) {
     EXPECT_EQ(g[ParamIndex(3 * (2 * 4 + 2))], seed_sum * 0.0625);
     EXPECT_EQ(g[ParamIndex(3 * (3 * 4 + 1))], seed_sum * 0.5625);
     EXPECT_EQ(g[ParamIndex(3 * (3 * 4 + 2))], seed_sum * 0.1875);
-    EXPECT_EQ(g.touched().size(), 4u);
+    EXPECT_EQ(g.count_nonzero(), 4u);
     // Lane-wise derivative of the shared parameter.
     const V d = derivative<V>(ParamIndex(3 * (3 * 4 + 1)));
     for (int l = 0; l < W; ++l) EXPECT_EQ(d[l], 0.5625f * seeds[l]);

@@ -70,7 +70,7 @@ TEST(AdTape, RepeatedReadsOfOneParameterSum) {
     EXPECT_EQ(g[5], 6.0);  // seeded with 0.5
     EXPECT_EQ(g[6], 4.5);
     EXPECT_EQ(g[0], 0.0);
-    ASSERT_EQ(g.touched().size(), 2u);
+    ASSERT_EQ(g.count_nonzero(), 2u);
     EXPECT_EQ(derivative<float>(4), 0.f);
 }
 
@@ -85,7 +85,7 @@ TEST(AdTape, SeedScalesAndAccumulatesAcrossPaths) {
     EXPECT_EQ(g[1], 0.0);
     g.clear();
     EXPECT_EQ(g[0], 0.0);
-    EXPECT_TRUE(g.touched().empty());
+    EXPECT_EQ(g.count_nonzero(), 0u);
 }
 
 TEST(AdTape, GrowsPastInitialCapacity) {
@@ -137,7 +137,7 @@ TEST(AdTape, ThreadGradientsReduceMatchesSerial) {
     threads.reduce(total);
     for (int p = 0; p < kParams; ++p) EXPECT_NEAR(total[p], serial[ParamIndex(p)], 1e-9 * std::abs(serial[ParamIndex(p)]));
     // Buffers are cleared by the reduction.
-    for (std::size_t t = 0; t < threads.slots(); ++t) EXPECT_TRUE(threads.local(t).touched().empty());
+    for (std::size_t t = 0; t < threads.slots(); ++t) EXPECT_EQ(threads.local(t).count_nonzero(), 0u);
 
     // The same with tbb::enumerable_thread_specific.
     tbb::enumerable_thread_specific<GradientBuffer> ets([] { return GradientBuffer(kParams); });
