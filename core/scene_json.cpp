@@ -7,6 +7,7 @@
 #include "core/gltf_loader.h"
 #include "core/json_reader.h"
 #include "core/mesh_io.h"
+#include "core/mitsuba_loader.h"
 #include "core/scene_loader.h"
 
 namespace psdr {
@@ -207,7 +208,8 @@ Scene loadScene(const std::filesystem::path& path) {
     const std::string ext = lowerExtension(path);
     if (ext == ".json") return loadSceneJson(path);
     if (ext == ".gltf" || ext == ".glb") return loadGltfScene(path);
-    fail(path.string(), "", "unknown scene format '" + ext + "' (expected .json, .gltf or .glb)");
+    if (ext == ".xml") return loadMitsubaScene(path);
+    fail(path.string(), "", "unknown scene format '" + ext + "' (expected .json, .gltf, .glb or .xml)");
 }
 
 }  // namespace psdr

@@ -1,0 +1,12 @@
+// Mitsuba 3 XML scenes (the subset differentiable-rendering users have): sensors, shapes,
+// diffuse BSDFs, area/envmap/constant emitters, with Mitsuba's own conventions mapped onto ours.
+// See docs/scene-format.md, "Mitsuba 3 XML".
+#pragma once
+#include <filesystem>
+#include "core/scene.h"
+
+namespace psdr {
+
+Scene loadMitsubaScene(const std::filesystem::path& path);
+
+}  // namespace psdr
