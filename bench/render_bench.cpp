@@ -22,15 +22,18 @@ struct BenchScene {
     std::unique_ptr<LightSampler> lights;
 };
 
-const BenchScene& cornell() {
-    static BenchScene s = [] {
-        BenchScene b;
-        b.scene = loadScene(std::string(PSDR_SOURCE_DIR) + "/data/scenes/cornell/cornell.json");
+// 0: the Cornell box (36 triangles: rays are nearly free, so shading overhead shows most);
+// 1: the glTF box scene; 2: the painting (texture lookups, spot lights).
+const BenchScene& benchScene(int index) {
+    static const char* files[] = {"cornell/cornell.json", "gltf_box/box.json", "painting/painting.json"};
+    static BenchScene scenes[3];
+    BenchScene& b = scenes[index];
+    if (!b.tracer) {
+        b.scene = loadScene(std::string(PSDR_SOURCE_DIR) + "/data/scenes/" + files[index]);
         b.tracer = std::make_unique<RayTracer>(b.scene);
         b.lights = std::make_unique<LightSampler>(b.scene);
-        return b;
-    }();
-    return s;
+    }
+    return b;
 }
 
 // The rays a 1-spp PT render traces: one camera ray per pixel and a shadow ray where the light
@@ -97,7 +100,7 @@ struct RawEmbree {
         rtcReleaseScene(scene);
         rtcReleaseDevice(device);
     }
-    void trace(RaySet rays) const {  // by value: Embree writes results into the rays
+    void trace(RaySet& rays) const {  // Embree writes its results into the rays
         RTCIntersectContext context;
         rtcInitIntersectContext(&context);
         for (RTCRayHit& rh : rays.camera) rtcIntersect1(scene, &context, &rh);
@@ -109,7 +112,7 @@ struct RawEmbree {
 // Single-threaded so the comparison is per core: the renderer at 1 spp with PT, against raw Embree
 // on the same camera and shadow rays.
 void BM_RendererVersusRawEmbree(benchmark::State& state) {
-    const BenchScene& s = cornell();
+    const BenchScene& s = benchScene(int(state.range(0)));
     const RaySet rays = ptRays(s);
     const RawEmbree raw(s.scene);
     const double rayCount = double(rays.camera.size() + rays.shadow.size());
@@ -122,8 +125,9 @@ void BM_RendererVersusRawEmbree(benchmark::State& state) {
     double rawSeconds = 0.0, renderSeconds = 0.0;
     uint64_t renderRays = 0;
     for (auto _ : state) {
+        RaySet fresh = rays;  // untouched copies, made outside the timed region
         Timer t;
-        raw.trace(rays);
+        raw.trace(fresh);
         rawSeconds += t.seconds();
         t.reset();
         const RenderResult r = renderer.render(options);
@@ -139,7 +143,7 @@ void BM_RendererVersusRawEmbree(benchmark::State& state) {
 // Time per candidate of streaming RIS with visibility in the target (Eq. 14): a camera ray, then
 // M candidates each with a shadow ray. Reported per candidate, it should be flat in M.
 void BM_RISPerCandidate(benchmark::State& state) {
-    const BenchScene& s = cornell();
+    const BenchScene& s = benchScene(0);
     RenderOptions options;
     options.method = Method::RIS;
     options.spp = 1;
@@ -157,6 +161,6 @@ void BM_RISPerCandidate(benchmark::State& state) {
 }  // namespace
 }  // namespace psdr
 
-BENCHMARK(psdr::BM_RendererVersusRawEmbree)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(psdr::BM_RendererVersusRawEmbree)->DenseRange(0, 2)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(psdr::BM_RISPerCandidate)->RangeMultiplier(2)->Range(1, 32)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK_MAIN();

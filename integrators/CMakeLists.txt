@@ -1,5 +1,5 @@
 add_library(psdr_integrators STATIC
-  forward/direct_lighting.cpp forward/direct_pt.cpp forward/direct_ris.cpp forward/forward_renderer.cpp)
+  forward/direct_lighting.cpp forward/direct_ris.cpp forward/forward_renderer.cpp forward/path_sample.cpp)
 add_library(psdr::integrators ALIAS psdr_integrators)
 target_include_directories(psdr_integrators PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}> $<INSTALL_INTERFACE:include/psdr>)
 target_link_libraries(psdr_integrators PUBLIC psdr_reservoir psdr_geometry psdr_core)

@@ -13,6 +13,11 @@ struct LightContribution {
     Ray shadowRay{};    // to test V(x0 <-> x1); meaningful when value > 0
 };
 
+// Rays traced, counted per tile and summed (a shared atomic per ray would cost more than the ray).
+struct RayCount {
+    uint64_t rays = 0;
+};
+
 // Both surfaces one-sided for emission; the receiver diffuse and two-sided, lit only from the
 // viewer's side.
 LightContribution unshadowedContribution(const SurfacePoint& x1, const Vec3& wo, const LightVertex& light,

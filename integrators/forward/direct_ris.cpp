@@ -37,11 +37,4 @@ Reservoir<LightSample> streamingRIS(const SurfacePoint& x1, const Vec3& wo, cons
     return r;
 }
 
-Color estimateDirectRIS(const SurfacePoint& x1, const Vec3& wo, const LightSampler& lights, const RayTracer& tracer,
-                        const Scene& scene, const RisOptions& options, Sampler& lightRng, RayCount& count) {
-    Color chosen;
-    const Reservoir<LightSample> r = streamingRIS(x1, wo, lights, tracer, scene, options, lightRng, count, chosen);
-    return chosen * r.W;
-}
-
 }  // namespace psdr

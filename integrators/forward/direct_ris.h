@@ -1,9 +1,9 @@
 // Baseline B.2 (RIS): streaming RIS (Algorithm 1) over M candidates from p_c with target
 // p̂ = L_e·f_s·G·V (Eq. 14), or without V (Eq. 17) testing only the chosen sample. The estimate
-// is f(y)·W (Eq. 6).
+// is f(y)·W (Eq. 6); PathSampler (path_sample.h) uses it for the light vertex.
 #pragma once
 #include "core/rng.h"
-#include "integrators/forward/direct_pt.h"
+#include "integrators/forward/direct_lighting.h"
 #include "reservoir/reservoir.h"
 
 namespace psdr {
@@ -21,8 +21,5 @@ inline float targetFunction(const Color& contribution) { return average(contribu
 Reservoir<LightSample> streamingRIS(const SurfacePoint& x1, const Vec3& wo, const LightSampler& lights,
                                     const RayTracer& tracer, const Scene& scene, const RisOptions& options,
                                     Sampler& lightRng, RayCount& count, Color& chosen);
-
-Color estimateDirectRIS(const SurfacePoint& x1, const Vec3& wo, const LightSampler& lights, const RayTracer& tracer,
-                        const Scene& scene, const RisOptions& options, Sampler& lightRng, RayCount& count);
 
 }  // namespace psdr

@@ -26,21 +26,9 @@ std::string methodName(Method method) {
 
 Color ForwardRenderer::radiance(const Camera& camera, float sx, float sy, const RenderOptions& options,
                                 Sampler& lightRng, RayCount& count) const {
-    const Vec3 dir = camera.direction(sx, sy);
-    ++count.rays;
-    const std::optional<Hit> hit = tracer_.intersect(Ray{camera.eye(), dir});
-    if (!hit) return scene_.envmap ? scene_.envmap->eval(dir) : Color(0.0f);
-    const SurfacePoint x1 = resolveSurfacePoint(scene_, hit->triangle, hit->bary);
-    const Vec3 wo = -dir;
-    Color L(0.0f);
-    if (x1.emitter) L += x1.emitter->emitted(glm::dot(x1.geometricNormal, wo));
-    if (!x1.material) return L;
-    switch (options.method) {
-        case Method::PT: L += estimateDirectPT(x1, wo, lights_, tracer_, scene_, lightRng, count); break;
-        case Method::RIS: L += estimateDirectRIS(x1, wo, lights_, tracer_, scene_, options.ris, lightRng, count); break;
-        case Method::ReSTIR: fail("", "--method", "restir forward rendering is not available yet");
-    }
-    return L;
+    if (options.method == Method::ReSTIR) fail("", "--method", "restir forward rendering is not available yet");
+    const PathSampler sampler{scene_, tracer_, lights_};
+    return sampler.sample(camera, Vec2(sx, sy), strategy(options.method), options.ris, lightRng, count).radiance();
 }
 
 RenderResult ForwardRenderer::render(const RenderOptions& options) const {

@@ -1,11 +1,11 @@
 // Forward rendering of direct illumination: box-filtered camera rays, emission seen directly, and
-// one bounce of emitted light estimated by PT (B.1) or RIS (B.2).
+// one bounce of emitted light estimated by PT (B.1) or RIS (B.2), one PathSample per camera ray.
 #pragma once
 #include <cstdint>
 #include <functional>
 #include <string>
 #include "core/image.h"
-#include "integrators/forward/direct_ris.h"
+#include "integrators/forward/path_sample.h"
 
 namespace psdr {
 
@@ -39,6 +39,9 @@ public:
     // Radiance of one camera ray through film point (sx, sy): emission seen + direct light.
     Color radiance(const Camera& camera, float sx, float sy, const RenderOptions& options, Sampler& lightRng,
                    RayCount& count) const;
+
+    // The light strategy of a method (ReSTIR's initial candidates are RIS).
+    static LightStrategy strategy(Method method) { return method == Method::PT ? LightStrategy::PT : LightStrategy::RIS; }
 
 private:
     const Scene& scene_;

@@ -1,0 +1,61 @@
+// Scene parameters: named blocks of scene state that gradients are taken with respect to
+// (DESIGN.md parameter names). Each block owns a range of global parameter indices into one flat
+// gradient vector; reading and writing a block goes straight to the scene's storage.
+#pragma once
+#include <span>
+#include <string>
+#include <vector>
+#include "ad/param.h"
+#include "core/scene.h"
+
+namespace psdr {
+
+enum class ParameterKind {
+    Albedo,       // <material>.albedo: 3 scalars (constant) or 3 per texel (texture, row-major RGB)
+    Radiance,     // <shape>.radiance: emitter radiance, 3 scalars
+    Vertices,     // <shape>.vertices: object-space vertex positions, 3 per vertex
+    Translate,    // <shape>.translate: 3 scalars
+    Rotate,       // <shape>.rotate: the angle about the transform's axis, in degrees, 1 scalar
+    Scale,        // <shape>.scale: 3 scalars
+};
+
+struct Parameter {
+    std::string name;
+    ParameterKind kind;
+    int target;            // material index (Albedo) or shape index (all others)
+    ad::ParamIndex base;   // first global index
+    uint32_t count;        // number of scalars
+
+    bool movesGeometry() const { return kind != ParameterKind::Albedo && kind != ParameterKind::Radiance; }
+};
+
+class ParameterSet {
+public:
+    ParameterSet() = default;
+    // Selects parameters by name (e.g. "paint.albedo", "box.translate"); throws psdr::Error naming
+    // `source` and the unknown name or the impossible choice (rotate of a matrix transform, …).
+    ParameterSet(const Scene& scene, const std::vector<std::string>& names, const std::string& source = "--param");
+
+    const std::vector<Parameter>& parameters() const { return parameters_; }
+    uint32_t size() const { return size_; }
+    bool empty() const { return parameters_.empty(); }
+    bool movesGeometry() const;   // any parameter that moves vertices (needs boundary terms)
+    const Parameter* find(const std::string& name) const;
+
+    std::vector<float> values(const Scene& scene) const;
+    // Writes values into the scene; call Scene::updateGeometry() (and refit, rebuild light
+    // tables) afterwards when movesGeometry() — see DifferentiableScene::setParameters.
+    void setValues(Scene& scene, std::span<const float> values) const;
+
+    // One scalar for `grad`: NAME, NAME.x|y|z|r|g|b, or NAME[i].c for vertices and texels.
+    ad::ParamIndex scalarIndex(const std::string& selector) const;
+
+    // Global index of the first scalar of a block, or kNoParam when not selected.
+    ad::ParamIndex base(ParameterKind kind, int target) const;
+
+private:
+    std::vector<Parameter> parameters_;
+    uint32_t size_ = 0;
+};
+
+}  // namespace psdr
