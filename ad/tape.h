@@ -1,12 +1,14 @@
-// The thread-local tape: a linear record of the active operations of one path contribution, each
-// with at most two parents and their local partials, swept once backwards to get adjoints.
+// The thread-local tape: a linear record of the active operations of one path contribution as
+// a flat list of weighted edges (local partials), swept once backwards to get adjoints.
 #pragma once
 
 #include <algorithm>
 #include <cstddef>
 #include <cstdint>
 #include <cstring>
-#include <memory>
+#include <stdexcept>
+
+#include <immintrin.h>
 
 #include "ad/float_math.h"
 #include "ad/gradient.h"
@@ -15,89 +17,142 @@
 
 namespace psdr::ad {
 
-// V is the primal value type: float (scalar tape) or a float packet (one node holds W lanes).
-// Node 0 is a sink: unary nodes and constant operands point their unused edge at it, so that the
-// sweep has no branch on arity. Sizes are std::size_t so that the uint32/float stores of a node
-// cannot alias them under type-based alias analysis.
+// V is the primal value type: float (scalar tape) or a float packet (one edge holds W lanes).
+//
+// Ids: an operation node is a positive id, a parameter leaf a negative id -1, -2, ... (stored
+// in the uint32 `Var::node`, read as int32); 0 is "constant". Nodes have any number of parents
+// (n-ary, fused operations); the tape stores only their edges, in recording order: partial[e]
+// (∂node/∂parent) and link[e] = 2·parent + last, where `last` marks the last edge of its node,
+// and the node's id is one past the position of that last edge. Every node has at least one edge
+// (a node is recorded only if an operand is active; edges to constants are not stored), so the
+// sweep walks the edges backwards and knows whose adjoint an edge carries from the marks: no node
+// table, no per-node loop, no arity branch. Leaves have no edges at all: a leaf is an adjoint
+// slot and a parameter index. Adjoints live in one array: leaves below `base`, nodes above.
 template <class V> class Tape {
   public:
     static constexpr int W = lanes_v<V>;
     using Index = index_of<V>;
 
-    PSDR_AD_INLINE static Tape& local() {
-        static thread_local constinit Tape* current = nullptr;
-        if (!current) [[unlikely]] current = make_local();
-        return *current;
-    }
+    // A constant-initialised thread_local with a trivial destructor: no guard, no TLS wrapper
+    // call, no null test on the hot path. Storage is allocated by the first push (cold path) and
+    // freed at thread exit by an owner registered then.
+    PSDR_AD_INLINE static Tape& local() { return tls_; }
 
-    Tape() { reserve(1024, 64); }
+    constexpr Tape() = default;
     Tape(const Tape&) = delete;
     Tape& operator=(const Tape&) = delete;
 
     // Forget the previous path; capacity is kept, so recording allocates nothing after warm-up.
     void clear() {
-        size_ = 1;
-        leaves_ = 0;
+        n_edges_ = 0;
+        n_leaves_ = 0;
     }
-    // Recorded nodes (leaves included), excluding the sink.
-    std::size_t size() const { return size_ - 1; }
-    std::size_t leaf_count() const { return leaves_; }
+    // Recorded nodes and leaves.
+    std::size_t size() const { return node_count() + n_leaves_; }
+    // Nodes are counted from their last-edge marks (diagnostics, not the hot path).
+    std::size_t node_count() const {
+        std::size_t c = 0;
+        for (std::size_t e = 0; e < n_edges_; ++e) c += std::size_t(link_[e] & 1);
+        return c;
+    }
+    std::size_t edge_count() const { return n_edges_; }
+    std::size_t leaf_count() const { return n_leaves_; }
 
-    PSDR_AD_INLINE std::uint32_t push(std::uint32_t a, V da, std::uint32_t b, V db) {
-        if (size_ == capacity_) [[unlikely]] grow_nodes();
-        nodes_[size_] = {da, db, a, b};
-        return std::uint32_t(size_++);
+    // Record a node with one edge per argument (each has `.id` and `.d` = ∂node/∂parent);
+    // edges to constants (id 0) are dropped without a branch. At least one id must be non-zero.
+    // The node's id is one past the position of its last edge, so there is no node counter to
+    // keep (it is always n_edges_ after the push). Variadic, not array arguments: the ids and
+    // partials stay in registers (an array would be built on the stack and reloaded, which GCC's
+    // SLP vectoriser turns into store-forwarding stalls).
+    template <class... E> PSDR_AD_INLINE std::uint32_t push(const E&... e) {
+        constexpr std::size_t N = sizeof...(E);
+        const std::size_t n = n_edges_;
+        if (n + N > edge_cap_) [[unlikely]] grow_edges(N);
+        V* const p = partial_ + n;
+        std::int32_t* const l = link_ + n;
+        std::size_t k = 0;
+        ((p[k] = e.d, l[k] = std::int32_t(e.id << 1), k += (e.id != 0)), ...);
+        l[k - 1] |= 1;  // last edge of the node
+        n_edges_ = n + k;
+        return std::uint32_t(n + k);
+    }
+    // Every argument known to be active (no compaction).
+    template <class... E> PSDR_AD_INLINE std::uint32_t push_active(const E&... e) {
+        constexpr std::size_t N = sizeof...(E);
+        const std::size_t n = n_edges_;
+        if (n + N > edge_cap_) [[unlikely]] grow_edges(N);
+        V* const p = partial_ + n;
+        std::int32_t* const l = link_ + n;
+        std::size_t k = 0;
+        ((p[k] = e.d, l[k] = std::int32_t((e.id << 1) | (k + 1 == N)), ++k), ...);
+        n_edges_ = n + N;
+        return std::uint32_t(n + N);
     }
 
-    // A leaf node whose adjoint goes to the given parameter of each lane (kNoParam: none).
+    // A leaf whose adjoint goes to the given parameter of each lane (kNoParam / -1: none).
     PSDR_AD_INLINE std::uint32_t leaf(Index param) {
-        if (leaves_ == leaf_capacity_) [[unlikely]] grow_leaves();
-        std::uint32_t node = push(0, V{}, 0, V{});
-        Leaf& l = leaf_[leaves_++];
-        l.node = node;
-        if constexpr (W == 1) l.param[0] = ParamIndex(param);
-        else
-            for (int k = 0; k < W; ++k) l.param[k] = ParamIndex(param[k]);
-        return node;
+        const std::size_t k = n_leaves_;
+        if (k == leaf_cap_) [[unlikely]] grow_leaves();
+        leaf_[k] = param;
+        n_leaves_ = k + 1;
+        return std::uint32_t(-std::int32_t(k + 1));
     }
 
     // Reverse sweep from node `out` seeded with `seed`. A zero adjoint lane contributes exactly
     // zero (never 0 * inf), so untaken branches and masked-off lanes cannot poison the result.
+    // Nodes recorded after `out` have zero adjoints and contribute nothing.
     void backward(std::uint32_t out, V seed) {
-        std::memset(static_cast<void*>(adj_.get()), 0, size_ * sizeof(V));
+        const std::size_t n = n_leaves_ + n_edges_ + 1;
+        if (n > adj_cap_) [[unlikely]] grow_adjoints(n);
+        std::memset(static_cast<void*>(adj_), 0, n * sizeof(V));
+        swept_leaves_ = n_leaves_;
+        swept_edges_ = n_edges_;
+        V* const base = adj_ + n_leaves_;
         if (out == 0) return;
-        adj_[out] = seed;
-        for (std::size_t i = out; i >= 1; --i) {
-            const V a = adj_[i];
-            const Node& p = nodes_[i];
-            const Node& l = p;
+        base[std::int32_t(out)] = seed;
+        const V* const partial = partial_;
+        const std::int32_t* const link = link_;
+        std::size_t src = n_edges_;
+        for (std::size_t e = n_edges_; e-- > 0;) {
+            const std::int32_t l = link[e];
+            src = (l & 1) ? e + 1 : src;  // the last edge of a node names it
+            V* const t = base + (l >> 1);
             // Explicit fma in both variants: lane l of a packet rounds exactly like the scalar.
             if constexpr (W == 1) {
-                if (a == 0.f) continue;
-                adj_[l.a] = fma(p.da, a, adj_[l.a]);
-                adj_[l.b] = fma(p.db, a, adj_[l.b]);
+#if defined(__FMA__)
+                // Branch-free: a compare mask ANDed into the partial (NaN adjoints propagate).
+                const __m128 a = _mm_load_ss(base + src);
+                const __m128 d = _mm_and_ps(_mm_cmpneq_ss(a, _mm_setzero_ps()), _mm_load_ss(partial + e));
+                _mm_store_ss(t, _mm_fmadd_ss(d, a, _mm_load_ss(t)));
+#else
+                const V a = base[src];
+                *t = fma(a != 0.f ? partial[e] : 0.f, a, *t);
+#endif
             } else {
-                const auto live = a != 0.f;
-                if (none(live)) continue;
-                adj_[l.a] = fma(select(live, p.da, V{}), a, adj_[l.a]);
-                adj_[l.b] = fma(select(live, p.db, V{}), a, adj_[l.b]);
+                const V a = base[src];
+                *t = fma(select(a != 0.f, partial[e], V{}), a, *t);
             }
         }
     }
 
-    // After backward: adjoint of a node (zero for node 0, i.e. constants).
-    V adjoint(std::uint32_t node) const { return node ? adj_[node] : V{}; }
+    // After backward: adjoint of a node or leaf id (zero for 0, i.e. constants).
+    V adjoint(std::uint32_t id) const {
+        const std::int32_t i = std::int32_t(id);
+        if (i == 0 || i > std::int32_t(swept_edges_) || -i > std::int32_t(swept_leaves_)) return V{};
+        return adj_[std::ptrdiff_t(swept_leaves_) + i];
+    }
 
     // After backward: d(out)/d(param) summed over all reads of that parameter (per lane).
     V derivative(ParamIndex param) const {
         V d{};
-        for (std::size_t k = 0; k < leaves_; ++k) {
-            const Leaf& l = leaf_[k];
+        const V* const base = adj_ + swept_leaves_;
+        for (std::size_t k = 0; k < swept_leaves_; ++k) {
+            const V a = base[-1 - std::ptrdiff_t(k)];
             if constexpr (W == 1) {
-                if (l.param[0] == param) d += adj_[l.node];
+                if (ParamIndex(leaf_[k]) == param) d += a;
             } else {
                 for (int j = 0; j < W; ++j)
-                    if (l.param[j] == param) d[j] += adj_[l.node][j];
+                    if (ParamIndex(leaf_[k][j]) == param) d[j] += a[j];
             }
         }
         return d;
@@ -106,65 +161,90 @@ template <class V> class Tape {
     // After backward: add every leaf adjoint to its parameter. Lanes that read the same
     // parameter add up; zero adjoints (masked lanes) are skipped.
     void scatter(GradientBuffer& g) const {
-        for (std::size_t k = 0; k < leaves_; ++k) {
-            const Leaf& l = leaf_[k];
-            for (int j = 0; j < W; ++j) {
-                float a;
-                if constexpr (W == 1) a = adj_[l.node];
-                else a = adj_[l.node][j];
-                if (a != 0.f && l.param[j] != kNoParam) g.add(l.param[j], double(a));
+        const V* const base = adj_ + swept_leaves_;
+        for (std::size_t k = 0; k < swept_leaves_; ++k) {
+            const V a = base[-1 - std::ptrdiff_t(k)];
+            if constexpr (W == 1) {
+                if (a != 0.f && leaf_[k] != -1) g.add(ParamIndex(leaf_[k]), double(a));
+            } else {
+                const Index idx = leaf_[k];
+                for (int j = 0; j < W; ++j)
+                    if (a[j] != 0.f && idx[j] != -1) g.add(ParamIndex(idx[j]), double(a[j]));
             }
         }
     }
 
   private:
-    // One node: the partials towards its (at most) two parents. 16 bytes for scalars.
-    struct Node {
-        V da, db;
-        std::uint32_t a, b;
-    };
-    struct Leaf {
-        std::uint32_t node;
-        ParamIndex param[W];
-    };
+    static thread_local Tape tls_;
 
-    [[gnu::noinline]] static Tape* make_local() {
-        static thread_local std::unique_ptr<Tape> owner = std::make_unique<Tape>();
-        return owner.get();
+    // Ids are 31-bit signed and shifted left once in the links: both counts stay below 2^29.
+    static constexpr std::size_t kMaxIds = std::size_t(1) << 29;
+
+    struct Owner {
+        ~Owner() { tls_.release(); }
+    };
+    [[gnu::noinline, gnu::cold]] static void own() {
+        static thread_local Owner owner;
+        (void)&owner;
     }
 
-    void reserve(std::size_t nodes, std::size_t leaves) {
-        nodes_ = std::make_unique_for_overwrite<Node[]>(nodes);
-        adj_ = std::make_unique_for_overwrite<V[]>(nodes);
-        leaf_ = std::make_unique_for_overwrite<Leaf[]>(leaves);
-        capacity_ = nodes;
-        leaf_capacity_ = leaves;
-        nodes_[0] = {V{}, V{}, 0, 0};
+    template <class E> static E* regrow(E* p, std::size_t used, std::size_t n) {
+        E* q = new E[n];
+        if (used) std::copy(p, p + used, q);
+        delete[] p;
+        return q;
+    }
+    static std::size_t next_capacity(std::size_t cap, std::size_t need, std::size_t min) {
+        std::size_t c = std::max(cap * 2, min);
+        while (c < need) c *= 2;
+        if (c > kMaxIds) throw std::length_error("psdr::ad::Tape: too many nodes");
+        return c;
+    }
+    [[gnu::noinline, gnu::cold]] void grow_edges(std::size_t extra) {
+        own();
+        const std::size_t c = next_capacity(edge_cap_, n_edges_ + extra, 4096);
+        partial_ = regrow(partial_, n_edges_, c);
+        link_ = regrow(link_, n_edges_, c);
+        edge_cap_ = c;
+    }
+    [[gnu::noinline, gnu::cold]] void grow_leaves() {
+        own();
+        const std::size_t c = next_capacity(leaf_cap_, n_leaves_ + 1, 256);
+        leaf_ = regrow(leaf_, n_leaves_, c);
+        leaf_cap_ = c;
+    }
+    [[gnu::noinline, gnu::cold]] void grow_adjoints(std::size_t n) {
+        own();
+        const std::size_t c = next_capacity(adj_cap_, n, 4096);
+        delete[] adj_;
+        adj_ = new V[c];
+        adj_cap_ = c;
+    }
+    void release() {
+        delete[] partial_;
+        delete[] link_;
+        delete[] leaf_;
+        delete[] adj_;
+        partial_ = nullptr;
+        link_ = nullptr;
+        leaf_ = nullptr;
+        adj_ = nullptr;
+        edge_cap_ = leaf_cap_ = adj_cap_ = 0;
         clear();
     }
 
-    template <class E> static void regrow(std::unique_ptr<E[]>& p, std::size_t used, std::size_t n) {
-        auto q = std::make_unique_for_overwrite<E[]>(n);
-        std::copy(p.get(), p.get() + used, q.get());
-        p = std::move(q);
-    }
-
-    [[gnu::noinline]] void grow_nodes() {
-        const std::size_t n = capacity_ * 2;
-        regrow(nodes_, size_, n);
-        adj_ = std::make_unique_for_overwrite<V[]>(n);
-        capacity_ = n;
-    }
-    [[gnu::noinline]] void grow_leaves() {
-        regrow(leaf_, leaves_, leaf_capacity_ * 2);
-        leaf_capacity_ *= 2;
-    }
-
-    std::unique_ptr<Node[]> nodes_;
-    std::unique_ptr<V[]> adj_;
-    std::unique_ptr<Leaf[]> leaf_;
-    std::size_t size_ = 1, capacity_ = 0;
-    std::size_t leaves_ = 0, leaf_capacity_ = 0;
+    // Raw pointers (trivial destructor, see local()). Counts are std::size_t so that the
+    // float/int32 stores of an edge cannot alias them under type-based alias analysis: the
+    // compiler keeps them in registers from one recorded operation to the next.
+    V* partial_ = nullptr;
+    std::int32_t* link_ = nullptr;
+    Index* leaf_ = nullptr;
+    V* adj_ = nullptr;
+    std::size_t n_edges_ = 0, edge_cap_ = 0;
+    std::size_t n_leaves_ = 0, leaf_cap_ = 0;
+    std::size_t adj_cap_ = 0, swept_leaves_ = 0, swept_edges_ = 0;
 };
+
+template <class V> constinit thread_local Tape<V> Tape<V>::tls_{};
 
 }  // namespace psdr::ad

@@ -31,15 +31,17 @@ template <class V> PSDR_AD_INLINE index_of<V> wrap_index(V s0, int n) {
 }
 }  // namespace detail
 
+// Taped: one node per channel with edges to its four texel leaves (partials = the bilinear
+// weights) and, if uv is active, to uv (partials = the finite-difference slopes of the cell).
 template <class T>
 PSDR_AD_INLINE Vec3<T> bilinear(const TextureRef& tex, const Vec2<T>& uv,
                         mask_t<T> active = true_mask<mask_t<T>>()) {
     using V = value_t<T>;
     using I = index_t<T>;
-    const T s = uv.x * float(tex.width) - 0.5f;
-    const T t = uv.y * float(tex.height) - 0.5f;
-    const V s0 = floor(value(s)), t0 = floor(value(t));
-    const T fx = s - s0, fy = t - t0;
+    const V s = value(uv.x) * float(tex.width) - 0.5f;
+    const V t = value(uv.y) * float(tex.height) - 0.5f;
+    const V s0 = floor(s), t0 = floor(t);
+    const V fx = s - s0, fy = t - t0;
 
     const I x0 = detail::wrap_index(s0, tex.width), y0 = detail::wrap_index(t0, tex.height);
     const I x1 = select(x0 + 1 == tex.width, I{}, x0 + 1);
@@ -47,15 +49,24 @@ PSDR_AD_INLINE Vec3<T> bilinear(const TextureRef& tex, const Vec2<T>& uv,
     const I k00 = 3 * (y0 * tex.width + x0), k10 = 3 * (y0 * tex.width + x1);
     const I k01 = 3 * (y1 * tex.width + x0), k11 = 3 * (y1 * tex.width + x1);
 
-    const T gx = 1.f - fx, gy = 1.f - fy;
-    const T w00 = gx * gy, w10 = fx * gy, w01 = gx * fy, w11 = fx * fy;
+    const V gx = 1.f - fx, gy = 1.f - fy;
+    const V w00 = gx * gy, w10 = fx * gy, w01 = gx * fy, w11 = fx * fy;
     Vec3<T> r;
     for (int c = 0; c < 3; ++c) {
         const T t00 = gather_param<T>(tex.texels, k00 + c, tex.base, active);
         const T t10 = gather_param<T>(tex.texels, k10 + c, tex.base, active);
         const T t01 = gather_param<T>(tex.texels, k01 + c, tex.base, active);
         const T t11 = gather_param<T>(tex.texels, k11 + c, tex.base, active);
-        r[c] = fma(t11, w11, fma(t01, w01, fma(t10, w10, t00 * w00)));
+        const V v00 = value(t00), v10 = value(t10), v01 = value(t01), v11 = value(t11);
+        const V rc = fma(v11, w11, fma(v01, w01, fma(v10, w10, v00 * w00)));
+        if constexpr (is_taped<T>) {
+            // d r / d fx and d fx / d u = width (the floor is piecewise constant).
+            const V du = (gy * (v10 - v00) + fy * (v11 - v01)) * float(tex.width);
+            const V dv = (gx * (v01 - v00) + fx * (v11 - v10)) * float(tex.height);
+            r[c] = T::record_n(rc, t00.edge(w00), t10.edge(w10), t01.edge(w01), t11.edge(w11), uv.x.edge(du), uv.y.edge(dv));
+        } else {
+            r[c] = rc;
+        }
     }
     return r;
 }

@@ -2,6 +2,7 @@
 // values push one node each onto the thread-local tape; constants are never recorded.
 #pragma once
 
+#include <cstddef>
 #include <cstdint>
 #include <type_traits>
 
@@ -15,7 +16,7 @@ template <class V> struct Var {
     using Mask = mask_of<V>;
 
     V val{};                 // primal value (W lanes for packets)
-    std::uint32_t node = 0;  // tape node; 0 = constant (inactive)
+    std::uint32_t node = 0;  // tape id: > 0 node, < 0 (as int32) leaf, 0 = constant (inactive)
 
     Var() = default;
     Var(float c) : val(splat<V>(c)) {}
@@ -26,14 +27,27 @@ template <class V> struct Var {
 
     bool active() const { return node != 0; }
 
-    // ---- recording: one node per active result, local partials computed in the forward pass
+    // ---- recording: one node per active result with one edge per active operand; the local
+    // partials are computed in the forward pass.
+    struct Edge {
+        std::uint32_t id;
+        V d;
+    };
+    // This operand as a parent with partial d (0 id: a constant, no edge is stored).
+    PSDR_AD_INLINE Edge edge(V d) const { return {node, d}; }
+
     PSDR_AD_INLINE static Var record(V r, const Var& x, V dx) {
         if (!x.node) return Var(r, 0);
-        return Var(r, Tape<V>::local().push(x.node, dx, 0, V{}));
+        return Var(r, Tape<V>::local().push_active(x.edge(dx)));
     }
     PSDR_AD_INLINE static Var record(V r, const Var& x, V dx, const Var& y, V dy) {
         if (!(x.node | y.node)) return Var(r, 0);
-        return Var(r, Tape<V>::local().push(x.node, dx, y.node, dy));
+        return Var(r, Tape<V>::local().push(x.edge(dx), y.edge(dy)));
+    }
+    // n-ary node (fused operations): record_n(r, a.edge(da), b.edge(db), ...).
+    template <class... E> PSDR_AD_INLINE static Var record_n(V r, const E&... e) {
+        if (!(e.id | ...)) return Var(r, 0);
+        return Var(r, Tape<V>::local().push(e...));
     }
 
     // ---- arithmetic (hidden friends: float and V operands convert to constants)
@@ -81,13 +95,10 @@ template <class V> struct Var {
     PSDR_AD_INLINE friend Var max(const Var& a, const Var& b) { return select(a.val < b.val, b, a); }
     PSDR_AD_INLINE friend Var clamp(const Var& x, const Var& lo, const Var& hi) { return min(max(x, lo), hi); }
 
+    // One node with up to three edges.
     PSDR_AD_INLINE friend Var fma(const Var& a, const Var& b, const Var& c) {
         const V r = ad::fma(a.val, b.val, c.val);
-        const V one = splat<V>(1.f);
-        if (!c.node) return record(r, a, b.val, b, a.val);
-        if (!a.node) return record(r, b, a.val, c, one);
-        if (!b.node) return record(r, a, b.val, c, one);
-        return record(r, a * b, one, c, one);  // three active operands: two nodes
+        return record_n(r, a.edge(b.val), b.edge(a.val), c.edge(splat<V>(1.f)));
     }
 
     // ---- elementary functions; subgradient conventions are listed in docs/ad.md

@@ -63,23 +63,67 @@ template <class T> struct Vec3 {
 template <class T> PSDR_AD_INLINE Vec3<T> fma(const Vec3<T>& a, const T& s, const Vec3<T>& b) {
     return {fma(a.x, s, b.x), fma(a.y, s, b.y), fma(a.z, s, b.z)};
 }
+// dot, cross, length and normalize are fused on taped types: one node per scalar result whose
+// edges carry the exact local partials (dot: one node with up to 6 edges instead of 5 nodes).
+// The primal values are computed with the same float operations as the untaped code, so float,
+// Real and RealP agree bit for bit.
 template <class T> PSDR_AD_INLINE T dot(const Vec3<T>& a, const Vec3<T>& b) {
-    return fma(a.x, b.x, fma(a.y, b.y, a.z * b.z));
+    if constexpr (is_taped<T>) {
+        using V = value_t<T>;
+        const V r = fma(a.x.val, b.x.val, fma(a.y.val, b.y.val, a.z.val * b.z.val));
+        return T::record_n(r, a.x.edge(b.x.val), a.y.edge(b.y.val), a.z.edge(b.z.val), b.x.edge(a.x.val), b.y.edge(a.y.val), b.z.edge(a.z.val));
+    } else {
+        return fma(a.x, b.x, fma(a.y, b.y, a.z * b.z));
+    }
 }
 template <class T> PSDR_AD_INLINE Vec3<T> cross(const Vec3<T>& a, const Vec3<T>& b) {
-    return {a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x};
+    if constexpr (is_taped<T>) {
+        const auto &ax = a.x.val, &ay = a.y.val, &az = a.z.val, &bx = b.x.val, &by = b.y.val, &bz = b.z.val;
+        return {T::record_n(ay * bz - az * by, a.y.edge(bz), b.z.edge(ay), a.z.edge(-by), b.y.edge(-az)),
+                T::record_n(az * bx - ax * bz, a.z.edge(bx), b.x.edge(az), a.x.edge(-bz), b.z.edge(-ax)),
+                T::record_n(ax * by - ay * bx, a.x.edge(by), b.y.edge(ax), a.y.edge(-bx), b.x.edge(-ay))};
+    } else {
+        return {a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x};
+    }
 }
 template <class T> PSDR_AD_INLINE T squared_length(const Vec3<T>& v) { return dot(v, v); }
-// Subgradient at the zero vector: 0 (sqrt's convention).
-template <class T> PSDR_AD_INLINE T length(const Vec3<T>& v) { return sqrt(dot(v, v)); }
+// Subgradient at the zero vector: 0 (sqrt's convention). Taped: one node, partials v / |v|.
+template <class T> PSDR_AD_INLINE T length(const Vec3<T>& v) {
+    if constexpr (is_taped<T>) {
+        using V = value_t<T>;
+        const V x = v.x.val, y = v.y.val, z = v.z.val;
+        const V r = sqrt(fma(x, x, fma(y, y, z * z)));
+        if (!(v.x.node | v.y.node | v.z.node)) return T(r, 0);
+        const auto ok = r > 0.f;
+        const V inv = select(ok, 1.f / r, V{});
+        return T::record_n(r, v.x.edge(x * inv), v.y.edge(y * inv), v.z.edge(z * inv));
+    } else {
+        return sqrt(dot(v, v));
+    }
+}
 
 // Vectors with |v|^2 below FLT_MIN (|v| < ~1.1e-19) normalise to the zero vector with zero
 // derivative instead of inf/NaN. 1/sqrt rather than rsqrt: the rsqrt partial -|v|^-3/2 would
-// overflow float for |v| < ~1e-13, while 1/len and d len have partials of at most |v|^-2.
+// overflow float for |v| < ~1e-13, while the exact Jacobian (I - n n^T)/|v| is at most |v|^-1.
+// Taped: three nodes of three edges each, carrying that Jacobian.
 template <class T> PSDR_AD_INLINE Vec3<T> normalize(const Vec3<T>& v) {
-    const T l2 = dot(v, v);
-    const T inv = select(l2 > T(FLT_MIN), T(1.f) / sqrt(l2), T(0.f));
-    return v * inv;
+    if constexpr (is_taped<T>) {
+        using V = value_t<T>;
+        const V x = v.x.val, y = v.y.val, z = v.z.val;
+        const V l2 = fma(x, x, fma(y, y, z * z));
+        const auto ok = l2 > FLT_MIN;
+        const V inv = select(ok, 1.f / sqrt(l2), V{});
+        const V nx = x * inv, ny = y * inv, nz = z * inv;
+        if (!(v.x.node | v.y.node | v.z.node)) return {T(nx, 0), T(ny, 0), T(nz, 0)};
+        const V mx = inv * nx, my = inv * ny, mz = inv * nz;  // partials inv (δij - n_i n_j)
+        return {T::record_n(nx, v.x.edge(inv - mx * nx), v.y.edge(-(mx * ny)), v.z.edge(-(mx * nz))),
+                T::record_n(ny, v.x.edge(-(my * nx)), v.y.edge(inv - my * ny), v.z.edge(-(my * nz))),
+                T::record_n(nz, v.x.edge(-(mz * nx)), v.y.edge(-(mz * ny)), v.z.edge(inv - mz * nz))};
+    } else {
+        const T l2 = dot(v, v);
+        const T inv = select(l2 > T(FLT_MIN), T(1.f) / sqrt(l2), T(0.f));
+        return v * inv;
+    }
 }
 template <class T> PSDR_AD_INLINE Vec3<T> lerp(const Vec3<T>& a, const Vec3<T>& b, const T& t) {
     return a + (b - a) * t;

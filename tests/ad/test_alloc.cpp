@@ -63,7 +63,8 @@ TEST(AdAlloc, NoAllocationPerPathAfterWarmUp) {
     const long before = g_news;
     run(10000);
     EXPECT_EQ(g_news - before, 0);
-    EXPECT_GT(Tape<float>::local().size(), 40u);
+    EXPECT_GT(Tape<float>::local().size(), 25u);  // 30 ids: fused nodes and leaves
+    EXPECT_GT(Tape<float>::local().edge_count(), 40u);
 }
 
 }  // namespace
