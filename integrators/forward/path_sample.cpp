@@ -1,5 +1,10 @@
 #include "integrators/forward/path_sample.h"
 
+#include <atomic>
+
+#include "core/error.h"
+#include "core/parallel.h"
+#include "core/progress.h"
 #include "core/surface_point.h"
 
 namespace psdr {
@@ -47,6 +52,42 @@ PathSample PathSampler::sample(const Camera& camera, Vec2 film, LightStrategy st
         path.reflected = chosen * r.W;
     }
     return path;
+}
+
+uint64_t samplePaths(const PathSampler& sampler, const ImageSampling& sampling,
+                     const std::function<void(int x, int y, const PathSample& path)>& visit) {
+    const Scene& scene = sampler.scene;
+    if (sampling.camera < 0 || size_t(sampling.camera) >= scene.cameras.size())
+        fail(scene.source, "camera", "camera index " + std::to_string(sampling.camera) + " out of range");
+    const Camera& camera = scene.cameras[size_t(sampling.camera)];
+    const int width = camera.width(), height = camera.height();
+    constexpr int kTile = 16;
+    const size_t tiles = size_t((width + kTile - 1) / kTile) * size_t((height + kTile - 1) / kTile);
+    Progress progress(sampling.label, sampling.showProgress ? tiles : 0);
+    std::atomic<uint64_t> rays{0};
+    // Views of a multi-camera scene get their own streams: the camera index lives in the key's
+    // high pixel bits.
+    const uint64_t view = uint64_t(sampling.camera) << 40;
+    parallelForTiles(
+        width, height, kTile,
+        [&](const Tile& tile) {
+            RayCount count;
+            for (int y = tile.y0; y < tile.y1; ++y)
+                for (int x = tile.x0; x < tile.x1; ++x) {
+                    const uint64_t pixel = view | (uint64_t(y) * uint64_t(width) + uint64_t(x));
+                    for (int s = 0; s < sampling.spp; ++s) {
+                        Sampler cameraRng(sampling.seed, kPurposeCamera, sampling.frame, pixel, uint64_t(s));
+                        Sampler lightRng(sampling.seed, kPurposeLight, sampling.frame, pixel, uint64_t(s));
+                        const Vec2 film(float(x) + cameraRng.next(), float(y) + cameraRng.next());
+                        visit(x, y, sampler.sample(camera, film, sampling.strategy, sampling.ris, lightRng, count));
+                    }
+                }
+            rays.fetch_add(count.rays, std::memory_order_relaxed);
+        },
+        [&] {
+            if (sampling.showProgress) progress.advance();
+        });
+    return rays.load();
 }
 
 }  // namespace psdr

@@ -3,6 +3,8 @@
 // drawn by PT or RIS, and its detached weight (1/p_c for PT, r.W for RIS). The forward renderer
 // evaluates it in float; the gradient pipeline re-evaluates the same path on the tape.
 #pragma once
+#include <functional>
+
 #include "core/rng.h"
 #include "integrators/forward/direct_ris.h"
 
@@ -34,5 +36,24 @@ struct PathSampler {
     PathSample sample(const Camera& camera, Vec2 film, LightStrategy strategy, const RisOptions& ris,
                       Sampler& lightRng, RayCount& count) const;
 };
+
+// How an image's camera paths are drawn: one PathSample per (pixel, sample index), keyed by
+// (seed, frame, camera, pixel, sample) so that a second pass over the same keys replays exactly the
+// same paths (the gradient pipeline's differentiable pass relies on it).
+struct ImageSampling {
+    int camera = 0;
+    int spp = 16;
+    LightStrategy strategy = LightStrategy::RIS;
+    RisOptions ris;
+    uint64_t seed = 1;
+    uint64_t frame = 0;
+    bool showProgress = true;
+    const char* label = "render";
+};
+
+// Calls visit(x, y, path) for every camera sample, in parallel over 16×16 tiles (the samples of
+// one pixel on one thread, in order); returns the number of rays traced.
+uint64_t samplePaths(const PathSampler& sampler, const ImageSampling& sampling,
+                     const std::function<void(int x, int y, const PathSample& path)>& visit);
 
 }  // namespace psdr

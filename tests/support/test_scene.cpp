@@ -6,6 +6,8 @@
 #include <cmath>
 #include <fstream>
 
+#include "integrators/interior/interior_estimator.h"
+
 namespace psdr::test {
 
 TempDir::TempDir() {
@@ -46,29 +48,69 @@ std::unique_ptr<LoadedScene> loadJsonScene(const TempDir& dir, const nlohmann::j
     return loadSceneFile(dir.write("scene.json", scene.dump(2)));
 }
 
+namespace {
+
+// Mean and standard error from per-sample values.
+struct Moments {
+    double sum[3] = {0, 0, 0}, sumSq[3] = {0, 0, 0};
+    int n = 0;
+    void add(const Color& v) {
+        for (int c = 0; c < 3; ++c) {
+            sum[c] += v[c];
+            sumSq[c] += double(v[c]) * v[c];
+        }
+        ++n;
+    }
+    PixelStatistics statistics() const {
+        PixelStatistics stats;
+        for (int c = 0; c < 3; ++c) {
+            stats.mean[c] = sum[c] / n;
+            const double variance = std::max(0.0, (sumSq[c] / n - stats.mean[c] * stats.mean[c]) * n / (n - 1));
+            stats.standardError[c] = std::sqrt(variance / n);
+        }
+        return stats;
+    }
+};
+
+}  // namespace
+
+PixelStatistics derivativeStatistics(const DifferentiableScene& s, const GradientOptions& options, ad::ParamIndex k,
+                                     int x, int y, int samples) {
+    const Camera& camera = s.scene().cameras[size_t(options.camera)];
+    const uint64_t pixel = (uint64_t(options.camera) << 40) | (uint64_t(y) * uint64_t(camera.width()) + uint64_t(x));
+    const PathSampler sampler{s.scene(), s.tracer(), s.lights()};
+    const ContributionContext ctx{s.scene(), s.geometry(), s.parameters(), camera};
+    RayCount count;
+    Moments moments;
+    for (int i = 0; i < samples; ++i) {
+        Sampler cameraRng(options.seed, kPurposeCamera, options.frame, pixel, uint64_t(i));
+        Sampler lightRng(options.seed, kPurposeLight, options.frame, pixel, uint64_t(i));
+        const Vec2 film(float(x) + cameraRng.next(), float(y) + cameraRng.next());
+        const PathSample path =
+            sampler.sample(camera, film, ForwardRenderer::strategy(options.method), options.ris, lightRng, count);
+        moments.add(interiorDerivative(ctx, path, k));
+    }
+    return moments.statistics();
+}
+
+std::unique_ptr<DifferentiableScene> differentiableScene(const TempDir& dir, const nlohmann::json& scene,
+                                                         const std::vector<std::string>& parameters) {
+    return std::make_unique<DifferentiableScene>(loadScene(dir.write("scene.json", scene.dump(2))), parameters);
+}
+
 PixelStatistics pixelStatistics(const LoadedScene& s, const RenderOptions& options, int x, int y, int samples) {
     const ForwardRenderer renderer = s.renderer();
     const Camera& camera = s.scene.cameras[size_t(options.camera)];
-    const uint64_t pixel = uint64_t(y) * uint64_t(camera.width()) + uint64_t(x);
-    double sum[3] = {0, 0, 0}, sumSq[3] = {0, 0, 0};
+    const uint64_t pixel = (uint64_t(options.camera) << 40) | (uint64_t(y) * uint64_t(camera.width()) + uint64_t(x));
     RayCount count;
+    Moments moments;
     for (int i = 0; i < samples; ++i) {
         Sampler cameraRng(options.seed, kPurposeCamera, options.frame, pixel, uint64_t(i));
         Sampler lightRng(options.seed, kPurposeLight, options.frame, pixel, uint64_t(i));
         const float sx = float(x) + cameraRng.next(), sy = float(y) + cameraRng.next();
-        const Color L = renderer.radiance(camera, sx, sy, options, lightRng, count);
-        for (int c = 0; c < 3; ++c) {
-            sum[c] += L[c];
-            sumSq[c] += double(L[c]) * L[c];
-        }
+        moments.add(renderer.radiance(camera, sx, sy, options, lightRng, count));
     }
-    PixelStatistics stats;
-    for (int c = 0; c < 3; ++c) {
-        stats.mean[c] = sum[c] / samples;
-        const double variance = std::max(0.0, (sumSq[c] / samples - stats.mean[c] * stats.mean[c]) * samples / (samples - 1));
-        stats.standardError[c] = std::sqrt(variance / samples);
-    }
-    return stats;
+    return moments.statistics();
 }
 
 }  // namespace psdr::test

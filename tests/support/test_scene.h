@@ -10,6 +10,7 @@
 #include "core/scene_loader.h"
 #include "geometry/ray_tracer.h"
 #include "integrators/forward/forward_renderer.h"
+#include "integrators/pipeline/gradient_renderer.h"
 
 namespace psdr::test {
 
@@ -43,6 +44,15 @@ struct PixelStatistics {
 };
 
 PixelStatistics pixelStatistics(const LoadedScene& s, const RenderOptions& options, int x, int y, int samples);
+
+// The same for the interior derivative dI/dθ_k at a pixel (per-sample estimates of the path's
+// derivative, keyed like the renderer's passes).
+PixelStatistics derivativeStatistics(const DifferentiableScene& s, const GradientOptions& options, ad::ParamIndex k,
+                                     int x, int y, int samples);
+
+// A DifferentiableScene from a JSON scene written into dir.
+std::unique_ptr<DifferentiableScene> differentiableScene(const TempDir& dir, const nlohmann::json& scene,
+                                                         const std::vector<std::string>& parameters);
 
 // Paths of the assets in ../shared/data and of the project's own data/.
 std::filesystem::path sharedData(const std::string& relative);

@@ -1,0 +1,75 @@
+// Material form (paper §3.3, note §2): the spatial position of a material point (triangle id,
+// barycentrics) as an AD function of the scene parameters, x(θ) = b0·v0(θ) + b1·v1(θ) + b2·v2(θ),
+// with each vertex v(θ) = R(θ)·(S(θ)·p(θ)) + t(θ) built from whichever of object-space vertices,
+// scale, rotation angle and translation are parameters. Unselected shapes are constants and
+// record nothing on the tape.
+#pragma once
+#include <array>
+#include <vector>
+#include <glm/gtc/matrix_access.hpp>
+
+#include "ad/ad.h"
+#include "core/parameters.h"
+
+namespace psdr {
+
+class DifferentiableGeometry {
+public:
+    DifferentiableGeometry(const Scene& scene, const ParameterSet& parameters);
+
+    // Whether any vertex of the shape depends on a parameter.
+    bool isActive(uint32_t shape) const { return bindings_[shape].active; }
+
+    template <class T>
+    std::array<ad::Vec3<T>, 3> triangle(uint32_t globalTriangle) const {
+        using namespace psdr::ad;
+        const TriangleRef ref = scene_->locate(globalTriangle);
+        const TriangleMesh& mesh = scene_->shapes[ref.shape].mesh;
+        const glm::uvec3& t = mesh.triangles[ref.local];
+        const Binding& b = bindings_[ref.shape];
+        if (!ad::is_taped<T> || !b.active)
+            return {ad::Vec3<T>(mesh.positions[t[0]]), ad::Vec3<T>(mesh.positions[t[1]]), ad::Vec3<T>(mesh.positions[t[2]])};
+        return {vertex<T>(mesh, b, t[0]), vertex<T>(mesh, b, t[1]), vertex<T>(mesh, b, t[2])};
+    }
+
+private:
+    struct Binding {
+        bool active = false;
+        ad::ParamIndex vertices = ad::kNoParam, translate = ad::kNoParam, rotate = ad::kNoParam, scale = ad::kNoParam;
+        Mat3 linear{1.0f};  // the constant part when rotation and scale are not parameters
+        psdr::Vec3 offset{0.0f};
+    };
+
+    template <class T>
+    ad::Vec3<T> vertex(const TriangleMesh& mesh, const Binding& b, uint32_t v) const {
+        using namespace psdr::ad;
+        const float* object = reinterpret_cast<const float*>(mesh.objectPositions.data());
+        ad::Vec3<T> p(ad::gather_param<T>(object, ad::index_t<T>(3 * v), b.vertices),
+                      ad::gather_param<T>(object, ad::index_t<T>(3 * v + 1), b.vertices),
+                      ad::gather_param<T>(object, ad::index_t<T>(3 * v + 2), b.vertices));
+        if (b.rotate == ad::kNoParam && b.scale == ad::kNoParam) {
+            p = ad::Vec3<T>(dot(ad::Vec3<T>(glm::row(b.linear, 0)), p), dot(ad::Vec3<T>(glm::row(b.linear, 1)), p),
+                            dot(ad::Vec3<T>(glm::row(b.linear, 2)), p));
+        } else {
+            const Transform& tr = mesh.transform;
+            const float* scale = &tr.scale.x;
+            p = ad::Vec3<T>(p.x * ad::param<T>(scale[0], b.scale == ad::kNoParam ? ad::kNoParam : b.scale),
+                            p.y * ad::param<T>(scale[1], b.scale == ad::kNoParam ? ad::kNoParam : b.scale + 1),
+                            p.z * ad::param<T>(scale[2], b.scale == ad::kNoParam ? ad::kNoParam : b.scale + 2));
+            // Rodrigues: R·p = p cosθ + (a × p) sinθ + a (a·p)(1 − cosθ), θ in degrees on the tape.
+            const T theta = ad::param<T>(tr.angleDegrees, b.rotate) * (kPi / 180.0f);
+            const T c = cos(theta), s = sin(theta);
+            const ad::Vec3<T> a(glm::normalize(tr.axis));
+            p = p * c + cross(a, p) * s + a * (dot(a, p) * (1.0f - c));
+        }
+        const float* translate = &mesh.transform.translate.x;
+        if (b.translate == ad::kNoParam) return p + ad::Vec3<T>(b.offset);
+        return p + ad::Vec3<T>(ad::param<T>(translate[0], b.translate), ad::param<T>(translate[1], b.translate + 1),
+                               ad::param<T>(translate[2], b.translate + 2));
+    }
+
+    const Scene* scene_;
+    std::vector<Binding> bindings_;
+};
+
+}  // namespace psdr

@@ -1,0 +1,32 @@
+#include "integrators/pipeline/differentiable_scene.h"
+
+#include <cmath>
+#include "core/error.h"
+
+namespace psdr {
+
+DifferentiableScene::DifferentiableScene(Scene scene, const std::vector<std::string>& parameterNames)
+    : scene_(std::move(scene)), parameters_(scene_, parameterNames) {
+    tracer_ = std::make_unique<RayTracer>(scene_);
+    lights_ = std::make_unique<LightSampler>(scene_);
+    geometry_ = std::make_unique<DifferentiableGeometry>(scene_, parameters_);
+}
+
+void DifferentiableScene::setParameterValues(std::span<const float> values) {
+    for (size_t i = 0; i < values.size(); ++i)
+        if (!std::isfinite(values[i])) fail("", "parameters", "value " + std::to_string(i) + " is not finite");
+    parameters_.setValues(scene_, values);
+    bool lightsChanged = false;
+    for (const Parameter& p : parameters_.parameters())
+        lightsChanged = lightsChanged || p.kind == ParameterKind::Radiance ||
+                        (p.movesGeometry() && scene_.shapes[size_t(p.target)].emitter >= 0);
+    if (parameters_.movesGeometry()) {
+        scene_.updateGeometry();
+        tracer_->updateGeometry();
+    }
+    if (lightsChanged) lights_ = std::make_unique<LightSampler>(scene_);
+    // Bindings hold the constant transform parts of each shape: rebuild them with the geometry.
+    if (parameters_.movesGeometry()) geometry_ = std::make_unique<DifferentiableGeometry>(scene_, parameters_);
+}
+
+}  // namespace psdr

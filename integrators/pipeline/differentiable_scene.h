@@ -1,0 +1,37 @@
+// A scene prepared for differentiation: the scene, its ray tracer and light tables, the selected
+// parameters and their material-form geometry, kept consistent when parameters change (only as
+// much is rebuilt as the change needs: texture/radiance updates touch no geometry).
+#pragma once
+#include <memory>
+#include <span>
+#include "core/light_sampler.h"
+#include "core/parameters.h"
+#include "geometry/differentiable_geometry.h"
+#include "geometry/ray_tracer.h"
+
+namespace psdr {
+
+class DifferentiableScene {
+public:
+    DifferentiableScene(Scene scene, const std::vector<std::string>& parameterNames);
+
+    const Scene& scene() const { return scene_; }
+    const RayTracer& tracer() const { return *tracer_; }
+    const LightSampler& lights() const { return *lights_; }
+    const ParameterSet& parameters() const { return parameters_; }
+    const DifferentiableGeometry& geometry() const { return *geometry_; }
+
+    std::vector<float> parameterValues() const { return parameters_.values(scene_); }
+    // Writes new values; refits the BVH when geometry moved, rebuilds the light tables when an
+    // emitter moved or changed radiance. Throws psdr::Error on non-finite values.
+    void setParameterValues(std::span<const float> values);
+
+private:
+    Scene scene_;
+    ParameterSet parameters_;
+    std::unique_ptr<RayTracer> tracer_;
+    std::unique_ptr<LightSampler> lights_;
+    std::unique_ptr<DifferentiableGeometry> geometry_;
+};
+
+}  // namespace psdr

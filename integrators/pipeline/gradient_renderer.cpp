@@ -1,0 +1,78 @@
+#include "integrators/pipeline/gradient_renderer.h"
+
+#include <tbb/task_arena.h>
+
+#include "core/error.h"
+#include "core/resources.h"
+#include "integrators/interior/interior_estimator.h"
+
+namespace psdr {
+
+ImageSampling GradientRenderer::sampling(const GradientOptions& options, const char* label) const {
+    if (options.method == Method::ReSTIR) fail("", "--method", "restir gradients are not available yet");
+    ImageSampling s;
+    s.camera = options.camera;
+    s.spp = options.spp;
+    s.strategy = ForwardRenderer::strategy(options.method);
+    s.ris = options.ris;
+    s.seed = options.seed;
+    s.frame = options.frame;
+    s.showProgress = options.showProgress;
+    s.label = label;
+    return s;
+}
+
+RenderResult GradientRenderer::render(const GradientOptions& options) const {
+    RenderOptions forward;
+    forward.method = options.method;
+    forward.spp = options.spp;
+    forward.ris = options.ris;
+    forward.seed = options.seed;
+    forward.frame = options.frame;
+    forward.camera = options.camera;
+    forward.showProgress = options.showProgress;
+    return ForwardRenderer(scene_.scene(), scene_.tracer(), scene_.lights()).render(forward);
+}
+
+GradientResult GradientRenderer::backward(const Image& adjoint, const GradientOptions& options) const {
+    const Scene& scene = scene_.scene();
+    const Camera& camera = scene.cameras.at(size_t(options.camera));
+    if (adjoint.width() != camera.width() || adjoint.height() != camera.height())
+        fail("", "adjoint", "the adjoint image size differs from the camera's film");
+    const ContributionContext ctx{scene, scene_.geometry(), scene_.parameters(), camera};
+    ad::ThreadGradients gradients(size_t(tbb::this_task_arena::max_concurrency()), scene_.parameters().size());
+    const float perSample = 1.0f / float(options.spp);
+    Timer timer;
+    GradientResult result;
+    result.rays = samplePaths(PathSampler{scene, scene_.tracer(), scene_.lights()}, sampling(options, "gradient"),
+                              [&](int x, int y, const PathSample& path) {
+                                  const Color a = adjoint(x, y) * perSample;
+                                  if (a == Color(0.0f)) return;
+                                  accumulateInterior(ctx, path, a,
+                                                     gradients.local(size_t(tbb::this_task_arena::current_thread_index())));
+                              });
+    result.gradient.assign(scene_.parameters().size(), 0.0);
+    gradients.reduce(result.gradient);
+    result.seconds = timer.seconds();
+    return result;
+}
+
+RenderResult GradientRenderer::derivativeImage(ad::ParamIndex k, const GradientOptions& options) const {
+    const Scene& scene = scene_.scene();
+    const Camera& camera = scene.cameras.at(size_t(options.camera));
+    const ContributionContext ctx{scene, scene_.geometry(), scene_.parameters(), camera};
+    std::vector<glm::dvec3> sums(size_t(camera.width()) * size_t(camera.height()), glm::dvec3(0.0));
+    Timer timer;
+    RenderResult result;
+    result.rays = samplePaths(PathSampler{scene, scene_.tracer(), scene_.lights()}, sampling(options, "derivative"),
+                              [&](int x, int y, const PathSample& path) {
+                                  const Color d = interiorDerivative(ctx, path, k);
+                                  if (isFinite(d)) sums[size_t(y) * size_t(camera.width()) + size_t(x)] += glm::dvec3(d);
+                              });
+    result.seconds = timer.seconds();
+    result.image = Image(camera.width(), camera.height());
+    for (size_t i = 0; i < sums.size(); ++i) result.image[i] = Color(sums[i] / double(options.spp));
+    return result;
+}
+
+}  // namespace psdr

@@ -1,0 +1,44 @@
+// The gradient pipeline (paper Algorithm 4 without reuse): a non-differentiable sampling pass
+// renders I; the caller's loss gives ∂L/∂I; a differentiable pass replays the same paths (same
+// random-number keys, so nothing is stored per sample and memory does not grow with spp) and
+// back-propagates each path's material-form contribution into dL/dθ.
+#pragma once
+#include <vector>
+#include "integrators/forward/forward_renderer.h"
+#include "integrators/pipeline/differentiable_scene.h"
+
+namespace psdr {
+
+struct GradientOptions {
+    Method method = Method::RIS;
+    int spp = 4;
+    RisOptions ris;
+    uint64_t seed = 1;
+    uint64_t frame = 0;
+    int camera = 0;
+    bool showProgress = false;
+};
+
+struct GradientResult {
+    std::vector<double> gradient;  // dL/dθ, one entry per parameter scalar
+    uint64_t rays = 0;
+    double seconds = 0.0;
+};
+
+class GradientRenderer {
+public:
+    explicit GradientRenderer(const DifferentiableScene& scene) : scene_(scene) {}
+
+    // The sampling pass: the image I that the loss is evaluated on.
+    RenderResult render(const GradientOptions& options) const;
+    // The interior term of dL/dθ (Eq. 13 by Eq. 16) for ∂L/∂I = adjoint.
+    GradientResult backward(const Image& adjoint, const GradientOptions& options) const;
+    // dI/dθ_k per pixel (the interior term), for derivative images and tests.
+    RenderResult derivativeImage(ad::ParamIndex k, const GradientOptions& options) const;
+
+private:
+    ImageSampling sampling(const GradientOptions& options, const char* label) const;
+    const DifferentiableScene& scene_;
+};
+
+}  // namespace psdr
