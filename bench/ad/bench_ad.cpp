@@ -229,7 +229,8 @@ void BM_Ratios(benchmark::State& st) {
     st.counters["grad_over_primal"] = t_grad / t_primal;
     st.counters["packet_speedup"] = t_grad / t_packet;
     st.counters["lanes"] = kWidth;
-    st.counters["tape_nodes"] = double(Tape<float>::local().size());
+    st.counters["tape_nodes"] = double(Tape<float>::local().size());  // nodes + leaves
+    st.counters["tape_edges"] = double(Tape<float>::local().edge_count());
 }
 
 BENCHMARK(BM_Primal)->Unit(benchmark::kMicrosecond);
