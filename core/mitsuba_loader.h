@@ -1,6 +1,6 @@
 // Mitsuba 3 XML scenes (the subset differentiable-rendering users have): sensors, shapes,
 // diffuse BSDFs, area/envmap/constant emitters, with Mitsuba's own conventions mapped onto ours.
-// See docs/scene-format.md, "Mitsuba 3 XML".
+// See docs/mitsuba.md.
 #pragma once
 #include <filesystem>
 #include "core/scene.h"

@@ -40,3 +40,4 @@ add_test(NAME install_and_build_consumer
 set_tests_properties(install_and_build_consumer PROPERTIES LABELS "slow" TIMEOUT 600)
 psdr_add_test(test_ray_tracer geometry/test_ray_tracer.cpp LIBS psdr_test_support)
 psdr_add_test(test_interior_gradient integrators/test_interior_gradient.cpp LIBS psdr_test_support)
+add_subdirectory(mitsuba)

@@ -30,16 +30,21 @@ Color ForwardRenderer::radiance(const Camera& camera, float sx, float sy, const 
     return sampler.sample(camera, Vec2(sx, sy), strategy(options.method), options.ris, lightRng, count).radiance();
 }
 
+ImageSampling ForwardRenderer::sampling(const RenderOptions& options, const char* label) {
+    if (options.method == Method::ReSTIR) fail("", "--method", "restir is not available yet");
+    ImageSampling s;
+    s.camera = options.camera;
+    s.spp = options.spp;
+    s.strategy = strategy(options.method);
+    s.ris = options.ris;
+    s.seed = options.seed;
+    s.frame = options.frame;
+    s.showProgress = options.showProgress;
+    s.label = label;
+    return s;
+}
+
 RenderResult ForwardRenderer::render(const RenderOptions& options) const {
-    if (options.method == Method::ReSTIR) fail("", "--method", "restir forward rendering is not available yet");
-    ImageSampling sampling;
-    sampling.camera = options.camera;
-    sampling.spp = options.spp;
-    sampling.strategy = strategy(options.method);
-    sampling.ris = options.ris;
-    sampling.seed = options.seed;
-    sampling.frame = options.frame;
-    sampling.showProgress = options.showProgress;
     if (options.camera < 0 || size_t(options.camera) >= scene_.cameras.size())
         fail(scene_.source, "camera", "camera index out of range");
     const Camera& camera = scene_.cameras[size_t(options.camera)];
@@ -47,7 +52,7 @@ RenderResult ForwardRenderer::render(const RenderOptions& options) const {
     std::vector<glm::dvec3> sums(size_t(camera.width()) * size_t(camera.height()), glm::dvec3(0.0));
     Timer timer;
     RenderResult result;
-    result.rays = samplePaths(PathSampler{scene_, tracer_, lights_}, sampling, [&](int x, int y, const PathSample& path) {
+    result.rays = samplePaths(PathSampler{scene_, tracer_, lights_}, sampling(options, "render"), [&](int x, int y, const PathSample& path) {
         const Color L = path.radiance();
         if (isFinite(L)) sums[size_t(y) * size_t(camera.width()) + size_t(x)] += glm::dvec3(L);
     });

@@ -42,6 +42,9 @@ public:
 
     // The light strategy of a method (ReSTIR's initial candidates are RIS).
     static LightStrategy strategy(Method method) { return method == Method::PT ? LightStrategy::PT : LightStrategy::RIS; }
+    // How a pass with these options draws its camera paths (every pass over the same options
+    // replays the same paths).
+    static ImageSampling sampling(const RenderOptions& options, const char* label);
 
 private:
     const Scene& scene_;

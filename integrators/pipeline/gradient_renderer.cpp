@@ -8,30 +8,8 @@
 
 namespace psdr {
 
-ImageSampling GradientRenderer::sampling(const GradientOptions& options, const char* label) const {
-    if (options.method == Method::ReSTIR) fail("", "--method", "restir gradients are not available yet");
-    ImageSampling s;
-    s.camera = options.camera;
-    s.spp = options.spp;
-    s.strategy = ForwardRenderer::strategy(options.method);
-    s.ris = options.ris;
-    s.seed = options.seed;
-    s.frame = options.frame;
-    s.showProgress = options.showProgress;
-    s.label = label;
-    return s;
-}
-
 RenderResult GradientRenderer::render(const GradientOptions& options) const {
-    RenderOptions forward;
-    forward.method = options.method;
-    forward.spp = options.spp;
-    forward.ris = options.ris;
-    forward.seed = options.seed;
-    forward.frame = options.frame;
-    forward.camera = options.camera;
-    forward.showProgress = options.showProgress;
-    return ForwardRenderer(scene_.scene(), scene_.tracer(), scene_.lights()).render(forward);
+    return ForwardRenderer(scene_.scene(), scene_.tracer(), scene_.lights()).render(options);
 }
 
 GradientResult GradientRenderer::backward(const Image& adjoint, const GradientOptions& options) const {
@@ -44,7 +22,7 @@ GradientResult GradientRenderer::backward(const Image& adjoint, const GradientOp
     const float perSample = 1.0f / float(options.spp);
     Timer timer;
     GradientResult result;
-    result.rays = samplePaths(PathSampler{scene, scene_.tracer(), scene_.lights()}, sampling(options, "gradient"),
+    result.rays = samplePaths(PathSampler{scene, scene_.tracer(), scene_.lights()}, ForwardRenderer::sampling(options, "gradient"),
                               [&](int x, int y, const PathSample& path) {
                                   const Color a = adjoint(x, y) * perSample;
                                   if (a == Color(0.0f)) return;
@@ -64,7 +42,7 @@ RenderResult GradientRenderer::derivativeImage(ad::ParamIndex k, const GradientO
     std::vector<glm::dvec3> sums(size_t(camera.width()) * size_t(camera.height()), glm::dvec3(0.0));
     Timer timer;
     RenderResult result;
-    result.rays = samplePaths(PathSampler{scene, scene_.tracer(), scene_.lights()}, sampling(options, "derivative"),
+    result.rays = samplePaths(PathSampler{scene, scene_.tracer(), scene_.lights()}, ForwardRenderer::sampling(options, "derivative"),
                               [&](int x, int y, const PathSample& path) {
                                   const Color d = interiorDerivative(ctx, path, k);
                                   if (isFinite(d)) sums[size_t(y) * size_t(camera.width()) + size_t(x)] += glm::dvec3(d);

@@ -9,15 +9,8 @@
 
 namespace psdr {
 
-struct GradientOptions {
-    Method method = Method::RIS;
-    int spp = 4;
-    RisOptions ris;
-    uint64_t seed = 1;
-    uint64_t frame = 0;
-    int camera = 0;
-    bool showProgress = false;
-};
+// The sampling and differentiable passes draw paths with the same options as a forward render.
+using GradientOptions = RenderOptions;
 
 struct GradientResult {
     std::vector<double> gradient;  // dL/dθ, one entry per parameter scalar
@@ -37,7 +30,6 @@ public:
     RenderResult derivativeImage(ad::ParamIndex k, const GradientOptions& options) const;
 
 private:
-    ImageSampling sampling(const GradientOptions& options, const char* label) const;
     const DifferentiableScene& scene_;
 };
 

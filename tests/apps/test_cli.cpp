@@ -114,5 +114,52 @@ TEST(Cli, BadOptionsAreRejected) {
     EXPECT_EQ(run("--version", dir).exitCode, 0);
 }
 
+// grad writes the AD derivative image and its false-colour PNG; for the emitter radiance under PT
+// with one emitter the image is exactly linear in the parameter for fixed samples, so --fd with
+// common random numbers must agree with AD to float rounding.
+TEST(Cli, GradMatchesFiniteDifferencesForALinearParameter) {
+    TempDir dir;
+    const auto scene = dir.write("good.json", kGoodScene);
+    const auto ad = dir.path() / "d.exr", fd = dir.path() / "fd.exr", stats = dir.path() / "s.json";
+    const std::string common = "grad " + scene.string() + " --param light.radiance.g --method pt --spp 4 ";
+    ASSERT_EQ(run(common + "-o " + ad.string() + " --stats " + stats.string(), dir).exitCode, 0);
+    ASSERT_EQ(run(common + "-o " + fd.string() + " --fd 0.5", dir).exitCode, 0);
+    EXPECT_TRUE(std::filesystem::exists(dir.path() / "d.png"));
+    const Image a = readImage(ad), f = readImage(fd);
+    double largest = 0.0;
+    for (size_t i = 0; i < a.pixelCount(); ++i) {
+        largest = std::max(largest, double(a[i].y));
+        EXPECT_NEAR(a[i].y, f[i].y, 1e-3f * std::abs(f[i].y) + 1e-6f) << i;
+        EXPECT_EQ(a[i].x, 0.0f);  // the red channel does not depend on the green radiance
+    }
+    EXPECT_GT(largest, 0.0);
+    const nlohmann::json s = nlohmann::json::parse(std::ifstream(stats));
+    EXPECT_EQ(s["param"], "light.radiance.g");
+    EXPECT_GT(s["png_scale"].get<double>(), 0.0);
+}
+
+TEST(Cli, GradRejectsBadSelectorsAndTerms) {
+    TempDir dir;
+    const auto scene = dir.write("good.json", kGoodScene);
+    const auto out = dir.path() / "d.exr";
+    const std::string base = "grad " + scene.string() + " -o " + out.string() + " --spp 1 ";
+    const std::vector<std::pair<std::string, std::string>> cases = {
+        {"--param nothing.albedo.r", "no material named 'nothing'"},
+        {"--param white.colour.r", "unknown parameter 'colour'"},
+        {"--param white.albedo", "pick one component"},
+        {"--param floor.vertices.x", "pick an element"},
+        {"--param floor.vertices[99].x", "out of range"},
+        {"--param floor.radiance.r", "not an emitter"},
+        {"--param light.translate.x --terms primary", "not implemented yet"},
+        {"--param light.translate.x --terms sideways", "unknown term 'sideways'"},
+    };
+    for (const auto& [arguments, expected] : cases) {
+        const CommandResult r = run(base + arguments, dir);
+        EXPECT_NE(r.exitCode, 0) << arguments;
+        EXPECT_NE(r.stderrText.find(expected), std::string::npos) << arguments << ": " << r.stderrText;
+        EXPECT_FALSE(std::filesystem::exists(out)) << arguments;
+    }
+}
+
 }  // namespace
 }  // namespace psdr::test

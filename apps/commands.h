@@ -1,0 +1,26 @@
+// The psdr-restir subcommands: their arguments (filled by CLI11 in main.cpp) and entry points.
+#pragma once
+#include <cstdint>
+#include <string>
+
+namespace psdr::cli {
+
+// Options shared by render and grad.
+struct CommonArgs {
+    std::string scene, output, method = "ris", stats;
+    int spp = 16, candidates = 8, threads = 0, camera = 0;
+    uint64_t seed = 1;
+    bool targetVisibility = true;
+};
+
+struct RenderArgs : CommonArgs {};
+
+struct GradArgs : CommonArgs {
+    std::string param, terms = "default";
+    double fd = 0.0;  // > 0: central finite differences with this step instead of AD
+};
+
+int runRender(const RenderArgs& args);
+int runGrad(const GradArgs& args);
+
+}  // namespace psdr::cli

@@ -1,0 +1,112 @@
+// psdr-restir grad: the derivative image dI/dθ of one scalar parameter, by the gradient pipeline
+// (interior term; the boundary terms arrive with their estimators) or, with --fd EPS, by central
+// finite differences of two renders with common random numbers. A diverging false-colour PNG is
+// written next to the EXR.
+#include <cstdio>
+#include <filesystem>
+
+#include "apps/cli_support.h"
+#include "core/colormap.h"
+#include "core/error.h"
+#include "core/parallel.h"
+#include "core/resources.h"
+#include "core/scene_loader.h"
+#include "integrators/pipeline/gradient_renderer.h"
+
+namespace psdr::cli {
+namespace {
+
+// "box.translate.x" → "box.translate"; "paint.albedo[3].r" → "paint.albedo"; "box.rotate" stays.
+std::string blockName(const std::string& selector) {
+    std::string name = selector;
+    if (const size_t open = name.find('['); open != std::string::npos) return name.substr(0, open);
+    const size_t last = name.rfind('.');
+    if (last != std::string::npos && last + 2 == name.size() && std::string("xyzrgb").find(name.back()) != std::string::npos)
+        name.resize(last);
+    return name;
+}
+
+std::vector<std::string> splitTerms(const std::string& terms) {
+    std::vector<std::string> out;
+    size_t start = 0;
+    while (start <= terms.size()) {
+        const size_t comma = terms.find(',', start);
+        out.push_back(terms.substr(start, comma == std::string::npos ? std::string::npos : comma - start));
+        if (comma == std::string::npos) break;
+        start = comma + 1;
+    }
+    return out;
+}
+
+// Only the interior estimator exists so far: asking for another term is an error, not a silent zero.
+void checkTerms(const GradArgs& args, const ParameterSet& parameters) {
+    if (args.terms == "default") {
+        if (parameters.movesGeometry())
+            std::fprintf(stderr, "psdr-restir: note: %s moves geometry; this build has the interior term only "
+                                 "(primary, pixel and secondary boundary terms are not implemented yet)\n",
+                         args.param.c_str());
+        return;
+    }
+    for (const std::string& term : splitTerms(args.terms)) {
+        if (term == "interior") continue;
+        if (term == "primary" || term == "pixel" || term == "secondary" || term == "all")
+            fail("", "--terms", "the " + term + " term is not implemented yet (available: interior)");
+        fail("", "--terms", "unknown term '" + term + "' (interior, primary, pixel, secondary, all)");
+    }
+}
+
+}  // namespace
+
+int runGrad(const GradArgs& args) {
+    checkOutputPath(args.output, "-o", true);
+    if (!args.stats.empty()) checkOutputPath(args.stats, "--stats", false);
+    const RenderOptions render = renderOptions(args);  // the passes sample like a render
+    const ThreadLimit threads(args.threads);
+
+    Timer loadTimer;
+    DifferentiableScene scene(loadScene(args.scene), {blockName(args.param)});
+    const ad::ParamIndex k = scene.parameters().scalarIndex(args.param);
+    checkTerms(args, scene.parameters());
+    if (size_t(args.camera) >= scene.scene().cameras.size())
+        fail(args.scene, "--camera", "the scene has " + std::to_string(scene.scene().cameras.size()) + " camera(s)");
+    const double secondsLoad = loadTimer.seconds();
+
+    const GradientOptions& options = render;
+
+    RenderResult result;
+    if (args.fd > 0.0) {
+        // Central differences with common random numbers: same seed, parameter at θ ± ε.
+        const std::vector<float> theta = scene.parameterValues();
+        auto renderAt = [&](double delta) {
+            std::vector<float> p = theta;
+            p[k] = float(double(theta[k]) + delta);
+            scene.setParameterValues(p);
+            return GradientRenderer(scene).render(options);
+        };
+        const RenderResult plus = renderAt(args.fd), minus = renderAt(-args.fd);
+        scene.setParameterValues(theta);
+        result.image = Image(plus.image.width(), plus.image.height());
+        const float inv = float(1.0 / (2.0 * args.fd));
+        for (size_t i = 0; i < result.image.pixelCount(); ++i) result.image[i] = (plus.image[i] - minus.image[i]) * inv;
+        result.rays = plus.rays + minus.rays;
+        result.seconds = plus.seconds + minus.seconds;
+    } else {
+        result = GradientRenderer(scene).derivativeImage(k, options);
+    }
+
+    writeImage(result.image, args.output);
+    std::filesystem::path png = args.output;
+    png.replace_extension(".png");
+    const float scale = robustSignedScale(result.image);
+    if (png != std::filesystem::path(args.output)) {
+        writeImage(divergingColormap(result.image, scale), png);
+        std::fprintf(stderr, "psdr-restir: wrote %s and %s (blue −%.4g … white 0 … red +%.4g)\n", args.output.c_str(),
+                     png.string().c_str(), double(scale), double(scale));
+    }
+    writeStats(args, secondsLoad, result.seconds, result.rays, result.image.width(), result.image.height(),
+               {{"param", args.param}, {"estimator", args.fd > 0.0 ? "finite_differences" : "interior"},
+                {"fd_step", args.fd}, {"png_scale", scale}});
+    return 0;
+}
+
+}  // namespace psdr::cli
