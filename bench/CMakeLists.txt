@@ -11,3 +11,4 @@ endfunction()
 add_subdirectory(ad)
 
 psdr_add_bench(psdr-bench-render render_bench.cpp LIBS psdr::psdr embree)
+psdr_add_bench(psdr-bench-gradient gradient_bench.cpp LIBS psdr::psdr)

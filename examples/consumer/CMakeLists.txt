@@ -1,0 +1,10 @@
+# A research project that uses the installed library: find_package(psdr_restir), link psdr::psdr.
+cmake_minimum_required(VERSION 3.20)
+project(psdr_example_consumer LANGUAGES CXX)
+set(CMAKE_CXX_STANDARD 20)
+find_package(psdr_restir REQUIRED)
+foreach(program render_scene gradient_step)
+  add_executable(${program} ${program}.cpp)
+  target_compile_options(${program} PRIVATE -march=x86-64-v3)
+  target_link_libraries(${program} PRIVATE psdr::psdr)
+endforeach()
