@@ -1,9 +1,11 @@
 #include "apps/cli_support.h"
 
+#include <algorithm>
 #include <filesystem>
 #include "core/atomic_file.h"
 #include "core/error.h"
 #include "core/resources.h"
+#include "core/scene_loader.h"
 
 namespace psdr::cli {
 
@@ -26,22 +28,61 @@ RenderOptions renderOptions(const CommonArgs& args) {
     options.ris.visibilityInTarget = args.targetVisibility;
     options.seed = args.seed;
     options.camera = args.camera;
+    options.restir.neighbours.count = args.neighbours;
+    options.restir.neighbours.radius = args.radius;
+    options.restir.neighbours.normalThreshold = args.normalThreshold;
+    options.restir.confidenceCap = args.confidenceCap;
     return options;
 }
 
-void writeStats(const CommonArgs& args, double secondsLoad, double secondsRender, uint64_t rays, int width, int height,
-                const nlohmann::json& extra) {
+SequenceOptions sequenceOptions(const CommonArgs& args) {
+    SequenceOptions sequence;
+    sequence.frames = args.frames;
+    sequence.burnIn = args.burnIn;
+    if (!args.animate.empty()) sequence.animation = parseAnimation(args.animate);
+    return sequence;
+}
+
+std::string parameterBlock(const std::string& selector) {
+    std::string name = selector;
+    if (const size_t open = name.find('['); open != std::string::npos) return name.substr(0, open);
+    const size_t last = name.rfind('.');
+    if (last != std::string::npos && last + 2 == name.size() && std::string("xyzrgb").find(name.back()) != std::string::npos)
+        name.resize(last);
+    return name;
+}
+
+std::unique_ptr<DifferentiableScene> loadDifferentiableScene(const CommonArgs& args, std::vector<std::string> names) {
+    if (!args.animate.empty()) {
+        const std::string animated = parameterBlock(parseAnimation(args.animate).selector);
+        if (std::find(names.begin(), names.end(), animated) == names.end()) names.push_back(animated);
+    }
+    auto scene = std::make_unique<DifferentiableScene>(loadScene(args.scene), names);
+    if (size_t(args.camera) >= scene->scene().cameras.size())
+        fail(args.scene, "--camera", "the scene has " + std::to_string(scene->scene().cameras.size()) + " camera(s)");
+    return scene;
+}
+
+void writeFrames(const CommonArgs& args, const SequenceResult& frames) {
+    writeImage(frames.last, args.output);
+    if (!args.meanOut.empty()) writeImage(frames.mean, args.meanOut);
+}
+
+void writeStats(const CommonArgs& args, double secondsLoad, const SequenceResult& frames, const nlohmann::json& extra) {
     if (args.stats.empty()) return;
     nlohmann::json stats = {{"seconds_load", secondsLoad},
-                            {"seconds_render", secondsRender},
-                            {"seconds_per_frame", secondsRender},
-                            {"frames", 1},
+                            {"seconds_render", frames.seconds},
+                            {"seconds_per_frame", frames.seconds / double(frames.frames + args.burnIn)},
+                            {"seconds_store_update", frames.storeSeconds},
+                            {"seconds_reuse_thread", frames.reuseSeconds},
+                            {"frames", frames.frames},
+                            {"burn_in", args.burnIn},
                             {"spp", args.spp},
                             {"method", args.method},
                             {"candidates", args.candidates},
-                            {"rays", rays},
-                            {"width", width},
-                            {"height", height},
+                            {"rays", frames.rays},
+                            {"width", frames.last.width()},
+                            {"height", frames.last.height()},
                             {"peak_rss_mb", peakRssMegabytes()}};
     stats.update(extra);
     writeTextFile(args.stats, stats.dump(2) + "\n");

@@ -3,7 +3,7 @@
 #include <nlohmann/json.hpp>
 #include <string>
 #include "apps/commands.h"
-#include "integrators/forward/forward_renderer.h"
+#include "integrators/pipeline/frame_sequence.h"
 
 namespace psdr::cli {
 
@@ -11,10 +11,20 @@ namespace psdr::cli {
 void checkOutputPath(const std::string& path, const std::string& option, bool image);
 
 RenderOptions renderOptions(const CommonArgs& args);
+SequenceOptions sequenceOptions(const CommonArgs& args);
+
+// The scene with the parameters `names` plus the animated one (if any) selected.
+std::unique_ptr<DifferentiableScene> loadDifferentiableScene(const CommonArgs& args, std::vector<std::string> names);
+
+// "box.translate.x" → "box.translate"; "paint.albedo[3].r" → "paint.albedo"; "box.rotate" stays.
+std::string parameterBlock(const std::string& selector);
+
+// Writes the sequence's last frame to args.output and, with --mean-out, the mean of all frames.
+void writeFrames(const CommonArgs& args, const SequenceResult& frames);
 
 // The --stats object of the contract: seconds_load, seconds_render, seconds_per_frame, frames,
 // spp, rays, peak_rss_mb, plus whatever `extra` adds.
-void writeStats(const CommonArgs& args, double secondsLoad, double secondsRender, uint64_t rays, int width,
-                int height, const nlohmann::json& extra = nlohmann::json::object());
+void writeStats(const CommonArgs& args, double secondsLoad, const SequenceResult& frames,
+                const nlohmann::json& extra = nlohmann::json::object());
 
 }  // namespace psdr::cli

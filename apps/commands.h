@@ -11,6 +11,12 @@ struct CommonArgs {
     int spp = 16, candidates = 8, threads = 0, camera = 0;
     uint64_t seed = 1;
     bool targetVisibility = true;
+    // Successive frames with temporal reuse.
+    int frames = 1, burnIn = 0;
+    std::string animate, meanOut;
+    // ReSTIR neighbour search and confidence cap.
+    int neighbours = 4;
+    float radius = 0.05f, normalThreshold = 0.9f, confidenceCap = 20.0f;
 };
 
 struct RenderArgs : CommonArgs {};

@@ -10,21 +10,10 @@
 #include "core/error.h"
 #include "core/parallel.h"
 #include "core/resources.h"
-#include "core/scene_loader.h"
-#include "integrators/pipeline/gradient_renderer.h"
+#include "integrators/pipeline/frame_sequence.h"
 
 namespace psdr::cli {
 namespace {
-
-// "box.translate.x" → "box.translate"; "paint.albedo[3].r" → "paint.albedo"; "box.rotate" stays.
-std::string blockName(const std::string& selector) {
-    std::string name = selector;
-    if (const size_t open = name.find('['); open != std::string::npos) return name.substr(0, open);
-    const size_t last = name.rfind('.');
-    if (last != std::string::npos && last + 2 == name.size() && std::string("xyzrgb").find(name.back()) != std::string::npos)
-        name.resize(last);
-    return name;
-}
 
 std::vector<std::string> splitTerms(const std::string& terms) {
     std::vector<std::string> out;
@@ -59,21 +48,22 @@ void checkTerms(const GradArgs& args, const ParameterSet& parameters) {
 
 int runGrad(const GradArgs& args) {
     checkOutputPath(args.output, "-o", true);
+    if (!args.meanOut.empty()) checkOutputPath(args.meanOut, "--mean-out", true);
     if (!args.stats.empty()) checkOutputPath(args.stats, "--stats", false);
-    const RenderOptions render = renderOptions(args);  // the passes sample like a render
+    const RenderOptions options = renderOptions(args);  // the passes sample like a render
+    const SequenceOptions sequence = sequenceOptions(args);
+    if (args.fd > 0.0 && (args.frames > 1 || args.burnIn > 0 || !args.animate.empty()))
+        fail("", "--fd", "finite differences are of a single frame (drop --frames, --burn-in, --animate)");
     const ThreadLimit threads(args.threads);
 
     Timer loadTimer;
-    DifferentiableScene scene(loadScene(args.scene), {blockName(args.param)});
+    const auto loaded = loadDifferentiableScene(args, {parameterBlock(args.param)});
+    DifferentiableScene& scene = *loaded;
     const ad::ParamIndex k = scene.parameters().scalarIndex(args.param);
     checkTerms(args, scene.parameters());
-    if (size_t(args.camera) >= scene.scene().cameras.size())
-        fail(args.scene, "--camera", "the scene has " + std::to_string(scene.scene().cameras.size()) + " camera(s)");
     const double secondsLoad = loadTimer.seconds();
 
-    const GradientOptions& options = render;
-
-    RenderResult result;
+    SequenceResult frames;
     if (args.fd > 0.0) {
         // Central differences with common random numbers: same seed, parameter at θ ± ε.
         const std::vector<float> theta = scene.parameterValues();
@@ -83,27 +73,30 @@ int runGrad(const GradArgs& args) {
             scene.setParameterValues(p);
             return GradientRenderer(scene).render(options);
         };
-        const RenderResult plus = renderAt(args.fd), minus = renderAt(-args.fd);
+        const RenderResult plus = renderAt(args.fd);
+        const RenderResult minus = renderAt(-args.fd);
         scene.setParameterValues(theta);
-        result.image = Image(plus.image.width(), plus.image.height());
+        frames.last = Image(plus.image.width(), plus.image.height());
         const float inv = float(1.0 / (2.0 * args.fd));
-        for (size_t i = 0; i < result.image.pixelCount(); ++i) result.image[i] = (plus.image[i] - minus.image[i]) * inv;
-        result.rays = plus.rays + minus.rays;
-        result.seconds = plus.seconds + minus.seconds;
+        for (size_t i = 0; i < frames.last.pixelCount(); ++i) frames.last[i] = (plus.image[i] - minus.image[i]) * inv;
+        frames.mean = frames.last;
+        frames.rays = plus.rays + minus.rays;
+        frames.seconds = plus.seconds + minus.seconds;
+        frames.frames = 1;
     } else {
-        result = GradientRenderer(scene).derivativeImage(k, options);
+        frames = derivativeSequence(scene, k, options, sequence);
     }
 
-    writeImage(result.image, args.output);
+    writeFrames(args, frames);
     std::filesystem::path png = args.output;
     png.replace_extension(".png");
-    const float scale = robustSignedScale(result.image);
+    const float scale = robustSignedScale(frames.last);
     if (png != std::filesystem::path(args.output)) {
-        writeImage(divergingColormap(result.image, scale), png);
+        writeImage(divergingColormap(frames.last, scale), png);
         std::fprintf(stderr, "psdr-restir: wrote %s and %s (blue −%.4g … white 0 … red +%.4g)\n", args.output.c_str(),
                      png.string().c_str(), double(scale), double(scale));
     }
-    writeStats(args, secondsLoad, result.seconds, result.rays, result.image.width(), result.image.height(),
+    writeStats(args, secondsLoad, frames,
                {{"param", args.param}, {"estimator", args.fd > 0.0 ? "finite_differences" : "interior"},
                 {"fd_step", args.fd}, {"png_scale", scale}});
     return 0;

@@ -17,7 +17,7 @@ void addCommonOptions(CLI::App* command, psdr::cli::CommonArgs& args, const char
     command->add_option("scene", args.scene, "Scene file (.json, .gltf, .glb, .xml)")->required();
     command->add_option("-o,--output", args.output, outputHelp)->required();
     command->add_option("--spp", args.spp, "Samples (camera rays) per pixel")->check(CLI::Range(1, 1 << 20))->capture_default_str();
-    command->add_option("--method", args.method, "Light sampling: pt (B.1) or ris (B.2)")
+    command->add_option("--method", args.method, "Light sampling: pt (B.1), ris (B.2) or restir (RIS with spatiotemporal reuse)")
         ->check(CLI::IsMember({"pt", "ris", "restir"}))
         ->capture_default_str();
     command->add_option("--candidates", args.candidates, "RIS candidates M per shading point")
@@ -31,6 +31,26 @@ void addCommonOptions(CLI::App* command, psdr::cli::CommonArgs& args, const char
         ->capture_default_str();
     command->add_option("--threads", args.threads, "Worker threads (0 = all cores)")->check(CLI::NonNegativeNumber)->capture_default_str();
     command->add_option("--stats", args.stats, "Write timings, ray count and peak memory as JSON");
+    command->add_option("--frames", args.frames, "Successive frames, each reusing the previous frame's reservoirs")
+        ->check(CLI::Range(1, 1 << 20))
+        ->capture_default_str();
+    command->add_option("--burn-in", args.burnIn, "Sampling-only frames before the first output frame (fills the store)")
+        ->check(CLI::NonNegativeNumber)
+        ->capture_default_str();
+    command->add_option("--animate", args.animate, "NAME.x:DELTA: move one parameter by DELTA after every frame");
+    command->add_option("--mean-out", args.meanOut, "Also write the mean over all frames to this image");
+    command->add_option("--neighbours", args.neighbours, "ReSTIR: previous reservoirs merged per shading point")
+        ->check(CLI::Range(0, 32))
+        ->capture_default_str();
+    command->add_option("--radius", args.radius, "ReSTIR: neighbour search radius, in scene bounding radii")
+        ->check(CLI::PositiveNumber)
+        ->capture_default_str();
+    command->add_option("--normal-threshold", args.normalThreshold, "ReSTIR: reject neighbours with n·n_i below this")
+        ->check(CLI::Range(-1.0, 1.0))
+        ->capture_default_str();
+    command->add_option("--confidence-cap", args.confidenceCap, "ReSTIR: cap on reused M, in multiples of --candidates")
+        ->check(CLI::PositiveNumber)
+        ->capture_default_str();
 }
 
 }  // namespace

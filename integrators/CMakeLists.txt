@@ -1,6 +1,7 @@
 add_library(psdr_integrators STATIC
   forward/direct_lighting.cpp forward/direct_ris.cpp forward/forward_renderer.cpp forward/path_sample.cpp
-  interior/interior_estimator.cpp pipeline/differentiable_scene.cpp pipeline/gradient_renderer.cpp)
+  interior/interior_estimator.cpp pipeline/differentiable_scene.cpp pipeline/frame_sequence.cpp
+  pipeline/gradient_renderer.cpp)
 add_library(psdr::integrators ALIAS psdr_integrators)
 target_include_directories(psdr_integrators PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}> $<INSTALL_INTERFACE:include/psdr>)
 target_link_libraries(psdr_integrators PUBLIC psdr_reservoir psdr_geometry psdr_core psdr_ad TBB::tbb)

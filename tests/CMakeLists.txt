@@ -21,7 +21,7 @@ endfunction()
 add_subdirectory(ad)
 add_subdirectory(loaders)
 
-add_library(psdr_test_support STATIC support/test_scene.cpp)
+add_library(psdr_test_support STATIC support/scenes.cpp support/test_scene.cpp)
 target_link_libraries(psdr_test_support PUBLIC psdr::psdr nlohmann_json::nlohmann_json GTest::gtest)
 target_compile_definitions(psdr_test_support PRIVATE
   PSDR_SOURCE_DIR="${PROJECT_SOURCE_DIR}" PSDR_SHARED_DATA_DIR="${PROJECT_SOURCE_DIR}/../shared/data")
@@ -41,3 +41,4 @@ set_tests_properties(install_and_build_consumer PROPERTIES LABELS "slow" TIMEOUT
 psdr_add_test(test_ray_tracer geometry/test_ray_tracer.cpp LIBS psdr_test_support)
 psdr_add_test(test_interior_gradient integrators/test_interior_gradient.cpp LIBS psdr_test_support)
 add_subdirectory(mitsuba)
+psdr_add_test(test_restir integrators/test_restir.cpp LIBS psdr_test_support)

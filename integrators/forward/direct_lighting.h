@@ -13,9 +13,17 @@ struct LightContribution {
     Ray shadowRay{};    // to test V(x0 <-> x1); meaningful when value > 0
 };
 
-// Rays traced, counted per tile and summed (a shared atomic per ray would cost more than the ray).
-struct RayCount {
+// What a pass did, counted per tile and summed (a shared atomic per ray would cost more than the
+// ray): rays traced, and the time spent in spatiotemporal reuse (neighbour search and merging).
+struct PassStatistics {
     uint64_t rays = 0;
+    uint64_t reuseNanoseconds = 0;
+
+    PassStatistics& operator+=(const PassStatistics& o) {
+        rays += o.rays;
+        reuseNanoseconds += o.reuseNanoseconds;
+        return *this;
+    }
 };
 
 // Both surfaces one-sided for emission; the receiver diffuse and two-sided, lit only from the

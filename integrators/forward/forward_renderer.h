@@ -17,6 +17,7 @@ struct RenderOptions {
     Method method = Method::RIS;
     int spp = 16;
     RisOptions ris;
+    RestirOptions restir;
     uint64_t seed = 1;
     uint64_t frame = 0;     // part of every random-number key (successive frames differ)
     int camera = 0;         // index into Scene::cameras
@@ -27,6 +28,7 @@ struct RenderResult {
     Image image;
     uint64_t rays = 0;
     double seconds = 0.0;
+    double reuseSeconds = 0.0;  // thread time in neighbour search and merging (ReSTIR)
 };
 
 class ForwardRenderer {
@@ -34,14 +36,19 @@ public:
     ForwardRenderer(const Scene& scene, const RayTracer& tracer, const LightSampler& lights)
         : scene_(scene), tracer_(tracer), lights_(lights) {}
 
-    RenderResult render(const RenderOptions& options) const;
+    // With ReSTIR, `previous` is the store reused from (null or empty: plain RIS) and `next`, when
+    // given, receives this pass's reservoirs (one slot per pixel sample).
+    RenderResult render(const RenderOptions& options, const ReservoirStore* previous = nullptr,
+                        ReservoirStore* next = nullptr) const;
 
     // Radiance of one camera ray through film point (sx, sy): emission seen + direct light.
     Color radiance(const Camera& camera, float sx, float sy, const RenderOptions& options, Sampler& lightRng,
-                   RayCount& count) const;
+                   PassStatistics& count) const;
 
-    // The light strategy of a method (ReSTIR's initial candidates are RIS).
-    static LightStrategy strategy(Method method) { return method == Method::PT ? LightStrategy::PT : LightStrategy::RIS; }
+    // The light strategy of a method.
+    static LightStrategy strategy(Method method) {
+        return method == Method::PT ? LightStrategy::PT : method == Method::RIS ? LightStrategy::RIS : LightStrategy::ReSTIR;
+    }
     // How a pass with these options draws its camera paths (every pass over the same options
     // replays the same paths).
     static ImageSampling sampling(const RenderOptions& options, const char* label);

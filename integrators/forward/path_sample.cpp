@@ -1,16 +1,18 @@
 #include "integrators/forward/path_sample.h"
 
-#include <atomic>
+#include <mutex>
 
 #include "core/error.h"
 #include "core/parallel.h"
 #include "core/progress.h"
+#include "core/resources.h"
 #include "core/surface_point.h"
+#include "reservoir/spatiotemporal_reuse.h"
 
 namespace psdr {
 
 PathSample PathSampler::sample(const Camera& camera, Vec2 film, LightStrategy strategy, const RisOptions& ris,
-                               Sampler& lightRng, RayCount& count) const {
+                               Sampler& lightRng, PassStatistics& count) const {
     PathSample path;
     path.film = film;
     path.direction = camera.direction(film.x, film.y);
@@ -44,7 +46,10 @@ PathSample PathSampler::sample(const Camera& camera, Vec2 film, LightStrategy st
         return path;
     }
     Color chosen;
-    const Reservoir<LightSample> r = streamingRIS(x1, wo, lights, tracer, scene, ris, lightRng, count, chosen);
+    Reservoir<LightSample> r = streamingRIS(x1, wo, lights, tracer, scene, ris, lightRng, count, chosen);
+    const float side = glm::dot(x1.geometricNormal, wo) >= 0.0f ? 1.0f : -1.0f;
+    if (strategy == LightStrategy::ReSTIR && previous) r = reuse(x1, wo, side * x1.geometricNormal, r, ris, lightRng, count, chosen);
+    path.reservoir = StoredReservoir{true, hit->triangle, hit->bary, side, r.y, r.W, r.M, x1.position, side * x1.geometricNormal};
     if (r.W > 0.0f && chosen != Color(0.0f)) {
         path.lit = true;
         path.y = r.y;
@@ -54,8 +59,52 @@ PathSample PathSampler::sample(const Camera& camera, Vec2 film, LightStrategy st
     return path;
 }
 
-uint64_t samplePaths(const PathSampler& sampler, const ImageSampling& sampling,
-                     const std::function<void(int x, int y, const PathSample& path)>& visit) {
+Reservoir<LightSample> PathSampler::reuse(const SurfacePoint& x1, const Vec3& wo, const Vec3& normal,
+                                          const Reservoir<LightSample>& current, const RisOptions& ris,
+                                          Sampler& lightRng, PassStatistics& count, Color& chosen) const {
+    constexpr int kMaxNeighbours = 32;
+    uint32_t slots[kMaxNeighbours];
+    NeighbourOptions options = restir.neighbours;
+    options.count = std::min(options.count, kMaxNeighbours);
+    const Timer timer;
+    const int n = previous->neighbours(x1.position, normal, options, scene.bounds().radius(), slots);
+    if (n == 0) {
+        count.reuseNanoseconds += uint64_t(timer.seconds() * 1e9);
+        return current;  // nothing to reuse: exactly streaming RIS
+    }
+
+    ReuseCandidate<LightSample> inputs[kMaxNeighbours + 1];
+    SurfacePoint points[kMaxNeighbours + 1];
+    Vec3 views[kMaxNeighbours + 1];
+    inputs[0] = {current.y, current.W, current.M, current.targetY};
+    points[0] = x1;
+    views[0] = wo;
+    for (int i = 0; i < n; ++i) {
+        const StoredReservoir& r = (*previous)[slots[i]];
+        inputs[i + 1] = {r.y, r.W, r.M};
+        points[i + 1] = resolveSurfacePoint(scene, r.triangle, r.bary);
+        views[i + 1] = r.normal;  // diffuse shading only needs the viewer's side
+    }
+    // p̂(y; p_i) with visibility (Eq. 14): without it the Z test would bias shadow boundaries.
+    auto target = [&](const LightSample& y, size_t i) {
+        const LightContribution c = unshadowedContribution(points[i], views[i], lights.resolve(y), tracer, scene);
+        const float t = targetFunction(c.value);
+        if (!(t > 0.0f)) return 0.0f;
+        ++count.rays;
+        return tracer.occluded(c.shadowRay) ? 0.0f : t;
+    };
+    float uniforms[kMaxNeighbours + 1];
+    for (int i = 0; i <= n; ++i) uniforms[i] = lightRng.next();
+    const Reservoir<LightSample> s = spatiotemporalReuse<LightSample>(
+        std::span(inputs, size_t(n + 1)), restir.confidenceCap * float(ris.candidates), target,
+        [&](size_t i) { return uniforms[i]; });
+    chosen = s.W > 0.0f ? unshadowedContribution(x1, wo, lights.resolve(s.y), tracer, scene).value : Color(0.0f);
+    count.reuseNanoseconds += uint64_t(timer.seconds() * 1e9);
+    return s;
+}
+
+PassStatistics samplePaths(const PathSampler& sampler, const ImageSampling& sampling,
+                     const std::function<void(int x, int y, int s, const PathSample& path)>& visit) {
     const Scene& scene = sampler.scene;
     if (sampling.camera < 0 || size_t(sampling.camera) >= scene.cameras.size())
         fail(scene.source, "camera", "camera index " + std::to_string(sampling.camera) + " out of range");
@@ -64,14 +113,15 @@ uint64_t samplePaths(const PathSampler& sampler, const ImageSampling& sampling,
     constexpr int kTile = 16;
     const size_t tiles = size_t((width + kTile - 1) / kTile) * size_t((height + kTile - 1) / kTile);
     Progress progress(sampling.label, sampling.showProgress ? tiles : 0);
-    std::atomic<uint64_t> rays{0};
+    PassStatistics total;
+    std::mutex totalMutex;
     // Views of a multi-camera scene get their own streams: the camera index lives in the key's
     // high pixel bits.
     const uint64_t view = uint64_t(sampling.camera) << 40;
     parallelForTiles(
         width, height, kTile,
         [&](const Tile& tile) {
-            RayCount count;
+            PassStatistics count;
             for (int y = tile.y0; y < tile.y1; ++y)
                 for (int x = tile.x0; x < tile.x1; ++x) {
                     const uint64_t pixel = view | (uint64_t(y) * uint64_t(width) + uint64_t(x));
@@ -79,15 +129,16 @@ uint64_t samplePaths(const PathSampler& sampler, const ImageSampling& sampling,
                         Sampler cameraRng(sampling.seed, kPurposeCamera, sampling.frame, pixel, uint64_t(s));
                         Sampler lightRng(sampling.seed, kPurposeLight, sampling.frame, pixel, uint64_t(s));
                         const Vec2 film(float(x) + cameraRng.next(), float(y) + cameraRng.next());
-                        visit(x, y, sampler.sample(camera, film, sampling.strategy, sampling.ris, lightRng, count));
+                        visit(x, y, s, sampler.sample(camera, film, sampling.strategy, sampling.ris, lightRng, count));
                     }
                 }
-            rays.fetch_add(count.rays, std::memory_order_relaxed);
+            const std::lock_guard lock(totalMutex);
+            total += count;
         },
         [&] {
             if (sampling.showProgress) progress.advance();
         });
-    return rays.load();
+    return total;
 }
 
 }  // namespace psdr

@@ -7,6 +7,7 @@
 
 #include "core/rng.h"
 #include "integrators/forward/direct_ris.h"
+#include "reservoir/reservoir_store.h"
 
 namespace psdr {
 
@@ -21,20 +22,35 @@ struct PathSample {
     float weight = 0.0f;        // 1 / p_c(y) for PT, r.W for RIS (detached)
     Color emitted{0.0f};        // radiance of p1 itself towards the camera (or the envmap on a miss)
     Color reflected{0.0f};      // f(y) · weight: the direct-light estimate at p1
+    StoredReservoir reservoir;  // RIS/ReSTIR: the reservoir at p1, for the next step's reuse
     Color radiance() const { return emitted + reflected; }
 };
 
-enum class LightStrategy { PT, RIS };
+enum class LightStrategy { PT, RIS, ReSTIR };
+
+// Spatiotemporal reuse (Algorithm 3) of the previous step's reservoirs.
+struct RestirOptions {
+    NeighbourOptions neighbours;
+    float confidenceCap = 20.0f;  // cap on a reused reservoir's M, in multiples of the candidate count
+};
 
 struct PathSampler {
     const Scene& scene;
     const RayTracer& tracer;
     const LightSampler& lights;
+    const ReservoirStore* previous = nullptr;  // ReSTIR: the store reused from (read only)
+    RestirOptions restir{};
 
     // The camera sample at film point (sx, sy) and its light vertex, with random numbers from
     // lightRng (so the same key replays the same path).
     PathSample sample(const Camera& camera, Vec2 film, LightStrategy strategy, const RisOptions& ris,
-                      Sampler& lightRng, RayCount& count) const;
+                      Sampler& lightRng, PassStatistics& count) const;
+
+private:
+    // Algorithm 3 at p1 with the previous store's neighbours; `chosen` receives f(s.y).
+    Reservoir<LightSample> reuse(const SurfacePoint& x1, const Vec3& wo, const Vec3& normal,
+                                 const Reservoir<LightSample>& current, const RisOptions& ris, Sampler& lightRng,
+                                 PassStatistics& count, Color& chosen) const;
 };
 
 // How an image's camera paths are drawn: one PathSample per (pixel, sample index), keyed by
@@ -51,9 +67,10 @@ struct ImageSampling {
     const char* label = "render";
 };
 
-// Calls visit(x, y, path) for every camera sample, in parallel over 16×16 tiles (the samples of
-// one pixel on one thread, in order); returns the number of rays traced.
-uint64_t samplePaths(const PathSampler& sampler, const ImageSampling& sampling,
-                     const std::function<void(int x, int y, const PathSample& path)>& visit);
+// Calls visit(x, y, s, path) for every camera sample s of every pixel, in parallel over 16×16
+// tiles (the samples of one pixel on one thread, in order); returns what the pass did.
+// The reservoir slot of a sample is (y·width + x)·spp + s.
+PassStatistics samplePaths(const PathSampler& sampler, const ImageSampling& sampling,
+                     const std::function<void(int x, int y, int s, const PathSample& path)>& visit);
 
 }  // namespace psdr

@@ -14,6 +14,9 @@ namespace psdr {
 class DifferentiableScene {
 public:
     DifferentiableScene(Scene scene, const std::vector<std::string>& parameterNames);
+    // The tracer, light tables and geometry point into the scene: not copyable or movable.
+    DifferentiableScene(const DifferentiableScene&) = delete;
+    DifferentiableScene& operator=(const DifferentiableScene&) = delete;
 
     const Scene& scene() const { return scene_; }
     const RayTracer& tracer() const { return *tracer_; }

@@ -8,11 +8,13 @@
 
 namespace psdr {
 
-RenderResult GradientRenderer::render(const GradientOptions& options) const {
-    return ForwardRenderer(scene_.scene(), scene_.tracer(), scene_.lights()).render(options);
+RenderResult GradientRenderer::render(const GradientOptions& options, const ReservoirStore* previous,
+                                      ReservoirStore* next) const {
+    return ForwardRenderer(scene_.scene(), scene_.tracer(), scene_.lights()).render(options, previous, next);
 }
 
-GradientResult GradientRenderer::backward(const Image& adjoint, const GradientOptions& options) const {
+GradientResult GradientRenderer::backward(const Image& adjoint, const GradientOptions& options,
+                                          const ReservoirStore* previous) const {
     const Scene& scene = scene_.scene();
     const Camera& camera = scene.cameras.at(size_t(options.camera));
     if (adjoint.width() != camera.width() || adjoint.height() != camera.height())
@@ -22,32 +24,40 @@ GradientResult GradientRenderer::backward(const Image& adjoint, const GradientOp
     const float perSample = 1.0f / float(options.spp);
     Timer timer;
     GradientResult result;
-    result.rays = samplePaths(PathSampler{scene, scene_.tracer(), scene_.lights()}, ForwardRenderer::sampling(options, "gradient"),
-                              [&](int x, int y, const PathSample& path) {
+    const PassStatistics stats = samplePaths(PathSampler{scene, scene_.tracer(), scene_.lights(), previous, options.restir}, ForwardRenderer::sampling(options, "gradient"),
+                              [&](int x, int y, int, const PathSample& path) {
                                   const Color a = adjoint(x, y) * perSample;
                                   if (a == Color(0.0f)) return;
                                   accumulateInterior(ctx, path, a,
                                                      gradients.local(size_t(tbb::this_task_arena::current_thread_index())));
                               });
+    result.rays = stats.rays;
     result.gradient.assign(scene_.parameters().size(), 0.0);
     gradients.reduce(result.gradient);
     result.seconds = timer.seconds();
     return result;
 }
 
-RenderResult GradientRenderer::derivativeImage(ad::ParamIndex k, const GradientOptions& options) const {
+RenderResult GradientRenderer::derivativeImage(ad::ParamIndex k, const GradientOptions& options,
+                                              const ReservoirStore* previous, ReservoirStore* next) const {
     const Scene& scene = scene_.scene();
     const Camera& camera = scene.cameras.at(size_t(options.camera));
     const ContributionContext ctx{scene, scene_.geometry(), scene_.parameters(), camera};
-    std::vector<glm::dvec3> sums(size_t(camera.width()) * size_t(camera.height()), glm::dvec3(0.0));
+    const size_t pixels = size_t(camera.width()) * size_t(camera.height());
+    std::vector<glm::dvec3> sums(pixels, glm::dvec3(0.0));
+    if (next) *next = ReservoirStore(pixels * size_t(options.spp));
     Timer timer;
     RenderResult result;
-    result.rays = samplePaths(PathSampler{scene, scene_.tracer(), scene_.lights()}, ForwardRenderer::sampling(options, "derivative"),
-                              [&](int x, int y, const PathSample& path) {
+    const PassStatistics stats = samplePaths(PathSampler{scene, scene_.tracer(), scene_.lights(), previous, options.restir}, ForwardRenderer::sampling(options, "derivative"),
+                              [&](int x, int y, int s, const PathSample& path) {
+                                  const size_t pixel = size_t(y) * size_t(camera.width()) + size_t(x);
                                   const Color d = interiorDerivative(ctx, path, k);
-                                  if (isFinite(d)) sums[size_t(y) * size_t(camera.width()) + size_t(x)] += glm::dvec3(d);
+                                  if (isFinite(d)) sums[pixel] += glm::dvec3(d);
+                                  if (next) (*next)[pixel * size_t(options.spp) + size_t(s)] = path.reservoir;
                               });
     result.seconds = timer.seconds();
+    result.rays = stats.rays;
+    result.reuseSeconds = double(stats.reuseNanoseconds) * 1e-9;
     result.image = Image(camera.width(), camera.height());
     for (size_t i = 0; i < sums.size(); ++i) result.image[i] = Color(sums[i] / double(options.spp));
     return result;

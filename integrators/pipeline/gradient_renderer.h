@@ -22,12 +22,18 @@ class GradientRenderer {
 public:
     explicit GradientRenderer(const DifferentiableScene& scene) : scene_(scene) {}
 
-    // The sampling pass: the image I that the loss is evaluated on.
-    RenderResult render(const GradientOptions& options) const;
-    // The interior term of dL/dθ (Eq. 13 by Eq. 16) for ∂L/∂I = adjoint.
-    GradientResult backward(const Image& adjoint, const GradientOptions& options) const;
-    // dI/dθ_k per pixel (the interior term), for derivative images and tests.
-    RenderResult derivativeImage(ad::ParamIndex k, const GradientOptions& options) const;
+    // The sampling pass: the image I that the loss is evaluated on. With ReSTIR, reservoirs are
+    // reused from `previous` and this step's are written to `next` (Algorithm 4, lines 3-19).
+    RenderResult render(const GradientOptions& options, const ReservoirStore* previous = nullptr,
+                        ReservoirStore* next = nullptr) const;
+    // The interior term of dL/dθ (Eq. 13 by Eq. 16) for ∂L/∂I = adjoint; `previous` must be the
+    // store the sampling pass reused from, so that the replay draws the same paths.
+    GradientResult backward(const Image& adjoint, const GradientOptions& options,
+                            const ReservoirStore* previous = nullptr) const;
+    // dI/dθ_k per pixel (the interior term), for derivative images and tests; the replay also
+    // yields this step's reservoirs, written to `next` when given.
+    RenderResult derivativeImage(ad::ParamIndex k, const GradientOptions& options,
+                                 const ReservoirStore* previous = nullptr, ReservoirStore* next = nullptr) const;
 
 private:
     const DifferentiableScene& scene_;

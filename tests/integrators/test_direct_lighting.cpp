@@ -7,6 +7,7 @@
 
 #include <cmath>
 #include "../support/analytic.h"
+#include "../support/scenes.h"
 #include "../support/test_scene.h"
 
 namespace psdr::test {
@@ -142,21 +143,7 @@ TEST(Emitter, SpotRadianceSeenByCameraFollowsCosinePower) {
 // with an occluder and eight lights of very different power.
 TEST(Estimators, PTAndRISAgreeWithOcclusionAndManyLights) {
     TempDir dir;
-    json shapes = {{{"name", "floor"}, {"type", "rectangle"}, {"size", {6, 6}}, {"material", "white"}},
-                   {{"name", "box"}, {"type", "cube"}, {"size", 0.6}, {"material", "white"},
-                    {"transform", {{"translate", {0.1, 0.0, 0.35}}}}}};
-    for (int i = 0; i < 8; ++i) {
-        const float phi = 2.0f * kPi * i / 8.0f;
-        shapes.push_back({{"name", "light" + std::to_string(i)},
-                          {"type", "rectangle"},
-                          {"size", {0.25, 0.25}},
-                          {"emitter", {{"radiance", {2.0 + 30.0 * (i % 3), 5.0, 1.0 + i}}, {"exponent", i % 2 ? 4 : 0}}},
-                          {"transform", {{"translate", {1.2 * std::cos(phi), 1.2 * std::sin(phi), 1.0 + 0.2 * i}},
-                                         {"rotate", {{"axis", {1, 0, 0}}, {"angle_deg", 180}}}}}});
-    }
-    json scene = {{"camera", camera({0.0f, -2.5f, 2.5f}, {0.0f, 0.0f, 0.0f}, 50.0f, 8, 8)},
-                  {"materials", {{"white", {{"type", "diffuse"}, {"albedo", {0.7, 0.6, 0.5}}}}}},
-                  {"shapes", shapes}};
+    const json scene = occludedManyLights();
     const auto s = loadJsonScene(dir, scene);
     RenderOptions pt, ris, risNoV;
     pt.method = Method::PT;

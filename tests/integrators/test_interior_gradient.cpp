@@ -8,6 +8,7 @@
 #include <gtest/gtest.h>
 
 #include "../support/analytic.h"
+#include "../support/scenes.h"
 #include "../support/test_scene.h"
 #include "core/loss.h"
 #include "core/transform.h"
@@ -17,18 +18,6 @@ namespace psdr::test {
 namespace {
 
 using nlohmann::json;
-
-json floorScene(json albedo = {0.5, 0.4, 0.3}) {
-    return {{"camera", {{"eye", {0.3, 0.2, 0.8}}, {"target", {0.3, 0.2, 0.0}}, {"fov_y_deg", 70}, {"width", 8}, {"height", 8}}},
-            {"materials", {{"floor", {{"type", "diffuse"}, {"albedo", albedo}}}}},
-            {"shapes",
-             {{{"name", "floor"}, {"type", "rectangle"}, {"size", {4, 4}}, {"material", "floor"}},
-              {{"name", "light"},
-               {"type", "rectangle"},
-               {"size", {1, 1}},
-               {"emitter", {{"radiance", {5, 4, 3}}}},
-               {"transform", {{"translate", {0.1, 0, 1}}, {"rotate", {{"axis", {1, 0, 0}}, {"angle_deg", 180}}}}}}}}};
-}
 
 // World corners of the scene's light for a given transform and object-space corner override.
 std::vector<glm::dvec3> lightPolygon(const Transform& t, std::vector<Vec3> corners = {{-0.5f, -0.5f, 0}, {0.5f, -0.5f, 0},
@@ -79,7 +68,7 @@ class InteriorGradient : public ::testing::TestWithParam<Method> {};
 
 TEST_P(InteriorGradient, EmitterRadiance) {
     TempDir dir;
-    const auto s = differentiableScene(dir, floorScene(), {"light.radiance"});
+    const auto s = differentiableScene(dir, floorUnderLight(), {"light.radiance"});
     const Transform t = s->scene().shapes[1].mesh.transform;
     expectDerivative(*s, "light.radiance.g", GetParam(), [&](glm::dvec3 p, int c) {
         return c == 1 ? kAlbedo[1] / M_PI * lambertIrradiance(p, lightPolygon(t), 1.0) : 0.0;
@@ -88,7 +77,7 @@ TEST_P(InteriorGradient, EmitterRadiance) {
 
 TEST_P(InteriorGradient, ConstantAlbedo) {
     TempDir dir;
-    const auto s = differentiableScene(dir, floorScene(), {"floor.albedo"});
+    const auto s = differentiableScene(dir, floorUnderLight(), {"floor.albedo"});
     const Transform t = s->scene().shapes[1].mesh.transform;
     expectDerivative(*s, "floor.albedo.r", GetParam(), [&](glm::dvec3 p, int c) {
         return c == 0 ? 1.0 / M_PI * lambertIrradiance(p, lightPolygon(t), kRadiance[0]) : 0.0;
@@ -97,7 +86,7 @@ TEST_P(InteriorGradient, ConstantAlbedo) {
 
 TEST_P(InteriorGradient, EmitterHeight) {
     TempDir dir;
-    const auto s = differentiableScene(dir, floorScene(), {"light.translate"});
+    const auto s = differentiableScene(dir, floorUnderLight(), {"light.translate"});
     const Transform t0 = s->scene().shapes[1].mesh.transform;
     expectDerivative(*s, "light.translate.z", GetParam(), [&](glm::dvec3 p, int c) {
         const double h = 1e-4;
@@ -112,7 +101,7 @@ TEST_P(InteriorGradient, EmitterHeight) {
 
 TEST_P(InteriorGradient, EmitterTilt) {
     TempDir dir;
-    const auto s = differentiableScene(dir, floorScene(), {"light.rotate"});
+    const auto s = differentiableScene(dir, floorUnderLight(), {"light.rotate"});
     const Transform t0 = s->scene().shapes[1].mesh.transform;
     expectDerivative(*s, "light.rotate", GetParam(), [&](glm::dvec3 p, int c) {
         Transform plus = t0, minus = t0;
@@ -126,7 +115,7 @@ TEST_P(InteriorGradient, EmitterTilt) {
 
 TEST_P(InteriorGradient, EmitterMeshVertex) {
     TempDir dir;
-    const auto s = differentiableScene(dir, floorScene(), {"light.vertices"});
+    const auto s = differentiableScene(dir, floorUnderLight(), {"light.vertices"});
     const Transform t = s->scene().shapes[1].mesh.transform;
     // Object vertex 1 is (0.5, −0.5, 0): moving it along x keeps the quad planar.
     expectDerivative(*s, "light.vertices[1].x", GetParam(), [&](glm::dvec3 p, int c) {
@@ -147,11 +136,11 @@ INSTANTIATE_TEST_SUITE_P(Methods, InteriorGradient, ::testing::Values(Method::PT
 // taped one has the same value.
 TEST(MaterialContribution, MatchesForwardEstimate) {
     TempDir dir;
-    const auto s = differentiableScene(dir, floorScene(), {"light.translate", "floor.albedo"});
+    const auto s = differentiableScene(dir, floorUnderLight(), {"light.translate", "floor.albedo"});
     const Camera& camera = s->scene().cameras[0];
     const PathSampler sampler{s->scene(), s->tracer(), s->lights()};
     const ContributionContext ctx{s->scene(), s->geometry(), s->parameters(), camera};
-    RayCount count;
+    PassStatistics count;
     int lit = 0;
     for (int i = 0; i < 200; ++i) {
         Sampler rng(3, kPurposeLight, 0, 0, uint64_t(i));
@@ -175,7 +164,7 @@ TEST(MaterialContribution, MatchesForwardEstimate) {
 TEST(GradientPipeline, BackwardEqualsAdjointTimesDerivativeImage) {
     TempDir dir;
     writeImage(Image(2, 2, Color(0.6f, 0.5f, 0.4f)), dir.path() / "paint.exr");
-    const auto s = differentiableScene(dir, floorScene({{"texture", "paint.exr"}}), {"light.translate", "floor.albedo", "light.radiance"});
+    const auto s = differentiableScene(dir, floorUnderLight({{"texture", "paint.exr"}}), {"light.translate", "floor.albedo", "light.radiance"});
     GradientOptions options;
     options.spp = 8;
     const GradientRenderer renderer(*s);
@@ -204,7 +193,7 @@ TEST(GradientPipeline, TexelGradientMatchesFiniteDifferencesOfTheLoss) {
     texture(0, 1) = Color(0.4f, 0.4f, 0.4f);
     texture(1, 1) = Color(0.6f, 0.8f, 0.2f);
     writeImage(texture, dir.path() / "paint.exr");
-    json scene = floorScene({{"texture", "paint.exr"}});
+    json scene = floorUnderLight({{"texture", "paint.exr"}});
     scene["shapes"][0]["size"] = {1.2, 1.2};  // the 2×2 texels cover the view
     auto s = differentiableScene(dir, scene, {"floor.albedo"});
     GradientOptions options;

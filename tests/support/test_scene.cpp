@@ -80,7 +80,7 @@ PixelStatistics derivativeStatistics(const DifferentiableScene& s, const Gradien
     const uint64_t pixel = (uint64_t(options.camera) << 40) | (uint64_t(y) * uint64_t(camera.width()) + uint64_t(x));
     const PathSampler sampler{s.scene(), s.tracer(), s.lights()};
     const ContributionContext ctx{s.scene(), s.geometry(), s.parameters(), camera};
-    RayCount count;
+    PassStatistics count;
     Moments moments;
     for (int i = 0; i < samples; ++i) {
         Sampler cameraRng(options.seed, kPurposeCamera, options.frame, pixel, uint64_t(i));
@@ -93,6 +93,18 @@ PixelStatistics derivativeStatistics(const DifferentiableScene& s, const Gradien
     return moments.statistics();
 }
 
+std::vector<PixelStatistics> statisticsOverRuns(int runs, uint64_t seed0, const std::function<Image(uint64_t seed)>& run) {
+    std::vector<Moments> moments;
+    for (int r = 0; r < runs; ++r) {
+        const Image image = run(seed0 + uint64_t(r));
+        if (moments.empty()) moments.resize(image.pixelCount());
+        for (size_t i = 0; i < image.pixelCount(); ++i) moments[i].add(image[i]);
+    }
+    std::vector<PixelStatistics> stats;
+    for (const Moments& m : moments) stats.push_back(m.statistics());
+    return stats;
+}
+
 std::unique_ptr<DifferentiableScene> differentiableScene(const TempDir& dir, const nlohmann::json& scene,
                                                          const std::vector<std::string>& parameters) {
     return std::make_unique<DifferentiableScene>(loadScene(dir.write("scene.json", scene.dump(2))), parameters);
@@ -102,7 +114,7 @@ PixelStatistics pixelStatistics(const LoadedScene& s, const RenderOptions& optio
     const ForwardRenderer renderer = s.renderer();
     const Camera& camera = s.scene.cameras[size_t(options.camera)];
     const uint64_t pixel = (uint64_t(options.camera) << 40) | (uint64_t(y) * uint64_t(camera.width()) + uint64_t(x));
-    RayCount count;
+    PassStatistics count;
     Moments moments;
     for (int i = 0; i < samples; ++i) {
         Sampler cameraRng(options.seed, kPurposeCamera, options.frame, pixel, uint64_t(i));

@@ -2,6 +2,7 @@
 // real loader, and per-pixel sample statistics for unbiasedness tests.
 #pragma once
 #include <filesystem>
+#include <functional>
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <string>
@@ -49,6 +50,11 @@ PixelStatistics pixelStatistics(const LoadedScene& s, const RenderOptions& optio
 // derivative, keyed like the renderer's passes).
 PixelStatistics derivativeStatistics(const DifferentiableScene& s, const GradientOptions& options, ad::ParamIndex k,
                                      int x, int y, int samples);
+
+// Per-pixel mean and standard error over independent runs (seeds seed0, seed0+1, ...) of an image
+// function, e.g. the frame mean of a ReSTIR sequence (frames within a run are correlated, runs are
+// not, so the spread across runs is an honest error).
+std::vector<PixelStatistics> statisticsOverRuns(int runs, uint64_t seed0, const std::function<Image(uint64_t seed)>& run);
 
 // A DifferentiableScene from a JSON scene written into dir.
 std::unique_ptr<DifferentiableScene> differentiableScene(const TempDir& dir, const nlohmann::json& scene,

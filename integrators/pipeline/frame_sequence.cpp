@@ -1,0 +1,83 @@
+#include "integrators/pipeline/frame_sequence.h"
+
+#include <charconv>
+#include <cmath>
+#include "core/error.h"
+#include "core/resources.h"
+
+namespace psdr {
+
+Animation parseAnimation(const std::string& text) {
+    const size_t colon = text.rfind(':');
+    if (colon == std::string::npos || colon == 0) fail("", "--animate", "expected NAME.x:DELTA (got '" + text + "')");
+    Animation a;
+    a.selector = text.substr(0, colon);
+    const std::string number = text.substr(colon + 1);
+    const auto [end, error] = std::from_chars(number.data(), number.data() + number.size(), a.delta);
+    if (error != std::errc() || end != number.data() + number.size() || !std::isfinite(a.delta))
+        fail("", "--animate", "bad step '" + number + "'");
+    return a;
+}
+
+namespace {
+
+// Runs burn-in and frames; `frame(options, previous, next, burnIn)` renders one frame, reusing
+// `previous` and filling `next`, and returns its image (burn-in frames need only sampling).
+template <class Frame>
+SequenceResult runSequence(DifferentiableScene& scene, RenderOptions options, const SequenceOptions& sequence,
+                           const Frame& frame) {
+    if (sequence.frames < 1) fail("", "--frames", "must be at least 1");
+    if (sequence.burnIn < 0) fail("", "--burn-in", "must not be negative");
+    std::optional<ad::ParamIndex> animated;
+    if (sequence.animation) animated = scene.parameters().scalarIndex(sequence.animation->selector);
+
+    SequenceResult result;
+    ReservoirStore previous, next;
+    std::vector<glm::dvec3> sum;
+    Timer timer;
+    for (int f = 0; f < sequence.burnIn + sequence.frames; ++f) {
+        options.frame = uint64_t(f);
+        const RenderResult r = frame(options, &previous, &next, f < sequence.burnIn);
+        result.rays += r.rays;
+        result.reuseSeconds += r.reuseSeconds;
+        if (f >= sequence.burnIn) {
+            if (sum.empty()) sum.assign(r.image.pixelCount(), glm::dvec3(0.0));
+            for (size_t i = 0; i < sum.size(); ++i) sum[i] += glm::dvec3(r.image[i]);
+            result.last = r.image;
+            ++result.frames;
+            if (animated && f + 1 < sequence.burnIn + sequence.frames) {
+                std::vector<float> theta = scene.parameterValues();
+                theta[*animated] += sequence.animation->delta;
+                scene.setParameterValues(theta);
+            }
+        }
+        Timer reuse;
+        previous = std::move(next);
+        previous.update(scene.scene());  // updateInteriorReservoirs (Algorithm 4, line 3)
+        result.storeSeconds += reuse.seconds();
+    }
+    result.seconds = timer.seconds();
+    result.mean = Image(result.last.width(), result.last.height());
+    for (size_t i = 0; i < sum.size(); ++i) result.mean[i] = Color(sum[i] / double(result.frames));
+    return result;
+}
+
+}  // namespace
+
+SequenceResult renderSequence(DifferentiableScene& scene, const RenderOptions& options, const SequenceOptions& sequence) {
+    return runSequence(scene, options, sequence,
+                       [&](const RenderOptions& o, const ReservoirStore* previous, ReservoirStore* next, bool) {
+                           return GradientRenderer(scene).render(o, previous, next);
+                       });
+}
+
+SequenceResult derivativeSequence(DifferentiableScene& scene, ad::ParamIndex k, const GradientOptions& options,
+                                  const SequenceOptions& sequence) {
+    return runSequence(scene, options, sequence,
+                       [&](const RenderOptions& o, const ReservoirStore* previous, ReservoirStore* next, bool burnIn) {
+                           const GradientRenderer renderer(scene);
+                           return burnIn ? renderer.render(o, previous, next) : renderer.derivativeImage(k, o, previous, next);
+                       });
+}
+
+}  // namespace psdr

@@ -1,0 +1,214 @@
+// ReSTIR (Algorithms 3-4): with an empty store it is streaming RIS bit for bit; forward frames are
+// unbiased against Lambert's closed form and against PT on an occluded many-light scene; stored
+// reservoirs follow moving geometry; neighbours across a crease are rejected by their normals; and
+// interior derivatives with reuse agree with the closed form. Statistical checks compare the mean
+// of F frames over R independent runs (frames within a run are correlated, runs are not) with a
+// per-pixel z-test: |z| < 5 on every pixel and mean z² < 1.6 (as in test_direct_lighting).
+#include <gtest/gtest.h>
+
+#include "../support/analytic.h"
+#include "../support/scenes.h"
+#include "../support/test_scene.h"
+#include "integrators/pipeline/frame_sequence.h"
+
+namespace psdr::test {
+namespace {
+
+using nlohmann::json;
+
+RenderOptions restirOptions(int spp = 2) {
+    RenderOptions o;
+    o.method = Method::ReSTIR;
+    o.spp = spp;
+    o.ris.candidates = 2;  // few candidates, so reuse carries most of the weight
+    o.showProgress = false;
+    return o;
+}
+
+// Mean of `frames` ReSTIR frames over 40 runs against PT at 64 spp over 40 runs: per-pixel z-test.
+void expectAgreesWithPT(DifferentiableScene& s, const RenderOptions& restir, int frames, uint64_t seed0) {
+    SequenceOptions sequence;
+    sequence.frames = frames;
+    const auto reused = statisticsOverRuns(40, seed0, [&](uint64_t seed) {
+        RenderOptions o = restir;
+        o.seed = seed;
+        return renderSequence(s, o, sequence).mean;
+    });
+    const auto pt = statisticsOverRuns(40, seed0 + 1000, [&](uint64_t seed) {
+        RenderOptions o;
+        o.method = Method::PT;
+        o.spp = 64;
+        o.seed = seed;
+        o.showProgress = false;
+        return GradientRenderer(s).render(o).image;
+    });
+    ZTest z;
+    double errorReused = 0.0, errorPT = 0.0;
+    for (size_t i = 0; i < reused.size(); ++i)
+        for (int c = 0; c < 3; ++c) {
+            z.add(reused[i].mean[c], std::hypot(reused[i].standardError[c], pt[i].standardError[c]), pt[i].mean[c]);
+            errorReused += reused[i].standardError[c];
+            errorPT += pt[i].standardError[c];
+        }
+    EXPECT_LT(z.maxAbsZ, 5.0);
+    EXPECT_LT(z.meanZ2(), 1.6);
+    std::printf("[ measured ] mean per-pixel standard error of one run: ReSTIR (%d frames x %d spp, M=%d) %.4g, PT (64 spp) %.4g\n",
+                frames, restir.spp, restir.ris.candidates, errorReused / (3.0 * reused.size()), errorPT / (3.0 * pt.size()));
+}
+
+TEST(Restir, EmptyStoreIsStreamingRISExactly) {
+    TempDir dir;
+    const auto s = differentiableScene(dir, occludedManyLights(), {});
+    RenderOptions ris = restirOptions(4);
+    ris.method = Method::RIS;
+    const Image a = GradientRenderer(*s).render(ris).image;
+    const ReservoirStore empty;
+    const Image b = GradientRenderer(*s).render(restirOptions(4), &empty).image;
+    const Image c = GradientRenderer(*s).render(restirOptions(4), nullptr).image;
+    for (size_t i = 0; i < a.pixelCount(); ++i) {
+        ASSERT_EQ(a[i], b[i]) << i;
+        ASSERT_EQ(a[i], c[i]) << i;
+    }
+}
+
+TEST(Restir, FramesAreUnbiasedUnderARectangularEmitter) {
+    TempDir dir;
+    const auto s = differentiableScene(dir, floorUnderLight(), {});
+    const std::vector<glm::dvec3> light = {{-0.4, -0.5, 1}, {0.6, -0.5, 1}, {0.6, 0.5, 1}, {-0.4, 0.5, 1}};
+    SequenceOptions sequence;
+    sequence.frames = 8;
+    const auto stats = statisticsOverRuns(40, 100, [&](uint64_t seed) {
+        RenderOptions o = restirOptions();
+        o.seed = seed;
+        return renderSequence(*s, o, sequence).mean;
+    });
+    ZTest z;
+    const double albedo[3] = {0.5, 0.4, 0.3}, radiance[3] = {5, 4, 3};
+    for (int y = 0; y < 8; ++y)
+        for (int x = 0; x < 8; ++x)
+            for (int c = 0; c < 3; ++c) {
+                const double ref = pixelAverage(s->scene().cameras[0], x, y, [&](glm::dvec3 p) {
+                    return albedo[c] / M_PI * lambertIrradiance(p, light, radiance[c]);
+                });
+                z.add(stats[size_t(y * 8 + x)].mean[c], stats[size_t(y * 8 + x)].standardError[c], ref);
+            }
+    EXPECT_LT(z.maxAbsZ, 5.0);
+    EXPECT_LT(z.meanZ2(), 1.6);
+}
+
+TEST(Restir, FramesAgreeWithPTOnAnOccludedManyLightScene) {
+    TempDir dir;
+    const auto s = differentiableScene(dir, occludedManyLights(), {});
+    expectAgreesWithPT(*s, restirOptions(), 8, 200);
+}
+
+// Wide reuse across a sharp shadow boundary: neighbours on the shadowed side cannot produce the
+// lit side's light samples, so the Z normalisation (line 9 of Algorithm 3, with visibility in p̂)
+// is what keeps the lit side from darkening. Compared with PT as above.
+TEST(Restir, WideReuseAcrossAShadowBoundaryStaysUnbiased) {
+    TempDir dir;
+    json scene = floorUnderLight();
+    scene["shapes"][1]["transform"]["translate"] = {-0.6, 0.2, 1.0};
+    scene["shapes"].push_back({{"name", "wall"}, {"type", "rectangle"}, {"size", {0.6, 4}}, {"material", "floor"},
+                               {"transform", {{"translate", {0.2, 0.0, 0.3}}, {"rotate", {{"axis", {0, 1, 0}}, {"angle_deg", 90}}}}}});
+    const auto s = differentiableScene(dir, scene, {});
+    RenderOptions wide = restirOptions();
+    wide.restir.neighbours.count = 8;
+    wide.restir.neighbours.radius = 0.2f;
+    expectAgreesWithPT(*s, wide, 8, 500);
+}
+
+TEST(Restir, StoredReservoirsFollowMovingGeometry) {
+    TempDir dir;
+    const auto s = differentiableScene(dir, floorUnderLight(), {"floor.translate", "light.translate"});
+    ReservoirStore store;
+    GradientRenderer(*s).render(restirOptions(), nullptr, &store);
+    store.update(s->scene());
+    ASSERT_GT(store.validCount(), 100u);
+    std::vector<Vec3> before, lightsBefore;
+    for (const StoredReservoir& r : store.reservoirs()) {
+        before.push_back(r.position);
+        lightsBefore.push_back(r.valid && r.W > 0.0f ? s->lights().resolve(r.y).position : Vec3(0.0f));
+    }
+    // Move the floor and the light by known translations.
+    const Vec3 floorShift(0.25f, -0.1f, 0.05f), lightShift(-0.3f, 0.2f, 0.4f);
+    std::vector<float> theta = s->parameterValues();
+    for (int c = 0; c < 3; ++c) {
+        theta[size_t(c)] += floorShift[c];
+        theta[size_t(3 + c)] += lightShift[c];
+    }
+    s->setParameterValues(theta);
+    store.update(s->scene());
+    int checkedLights = 0;
+    for (size_t i = 0; i < store.size(); ++i) {
+        const StoredReservoir& r = store[i];
+        if (!r.valid) continue;
+        EXPECT_NEAR(glm::distance(r.position, before[i] + floorShift), 0.0f, 1e-5f) << i;
+        if (r.W > 0.0f) {
+            EXPECT_NEAR(glm::distance(s->lights().resolve(r.y).position, lightsBefore[i] + lightShift), 0.0f, 1e-5f) << i;
+            ++checkedLights;
+        }
+    }
+    EXPECT_GT(checkedLights, 100);
+}
+
+TEST(Restir, NeighboursAcrossACreaseAreRejectedByNormal) {
+    TempDir dir;
+    // Looking at a cube's edge: two faces with perpendicular normals meet at x = 0.5.
+    const json scene = {{"camera", {{"eye", {2.0, 0.3, 2.0}}, {"target", {0.5, 0.0, 0.5}}, {"fov_y_deg", 30}, {"width", 16}, {"height", 16}}},
+                        {"materials", {{"white", {{"type", "diffuse"}, {"albedo", 0.5}}}}},
+                        {"shapes", {{{"name", "cube"}, {"type", "cube"}, {"size", 1.0}, {"material", "white"}},
+                                    {{"name", "light"}, {"type", "rectangle"}, {"size", {1, 1}}, {"emitter", {{"radiance", 5}}},
+                                     {"transform", {{"translate", {1.5, 2.0, 1.5}}, {"rotate", {{"axis", {1, 0, 0}}, {"angle_deg", 135}}}}}}}}};
+    const auto s = differentiableScene(dir, scene, {});
+    ReservoirStore store;
+    GradientRenderer(*s).render(restirOptions(4), nullptr, &store);
+    store.update(s->scene());
+    NeighbourOptions wide;
+    wide.count = 32;
+    wide.radius = 10.0f;  // every reservoir is in range: only the normal test can reject
+    const Vec3 onFrontFace(0.45f, 0.0f, 0.5f), frontNormal(0.0f, 0.0f, 1.0f);
+    uint32_t slots[32];
+    const int n = store.neighbours(onFrontFace, frontNormal, wide, s->scene().bounds().radius(), slots);
+    ASSERT_GT(n, 0);
+    for (int i = 0; i < n; ++i) EXPECT_GT(glm::dot(store[slots[i]].normal, frontNormal), 0.9f);
+    // Without the normal test the same query returns reservoirs of the side face too.
+    wide.normalThreshold = -1.0f;
+    const int all = store.neighbours(onFrontFace, frontNormal, wide, s->scene().bounds().radius(), slots);
+    int side = 0;
+    for (int i = 0; i < all; ++i) side += glm::dot(store[slots[i]].normal, frontNormal) < 0.5f;
+    EXPECT_GT(side, 0);
+}
+
+TEST(Restir, InteriorDerivativeWithReuseMatchesClosedForm) {
+    TempDir dir;
+    const auto s = differentiableScene(dir, floorUnderLight(), {"light.translate"});
+    const ad::ParamIndex k = s->parameters().scalarIndex("light.translate.z");
+    SequenceOptions sequence;
+    sequence.frames = 6;
+    const auto stats = statisticsOverRuns(40, 400, [&](uint64_t seed) {
+        RenderOptions o = restirOptions();
+        o.seed = seed;
+        return derivativeSequence(*s, k, o, sequence).mean;
+    });
+    auto polygon = [](double z) {
+        return std::vector<glm::dvec3>{{-0.4, -0.5, z}, {0.6, -0.5, z}, {0.6, 0.5, z}, {-0.4, 0.5, z}};
+    };
+    ZTest z;
+    const double albedo[3] = {0.5, 0.4, 0.3}, radiance[3] = {5, 4, 3};
+    for (int y = 0; y < 8; ++y)
+        for (int x = 0; x < 8; ++x)
+            for (int c = 0; c < 3; ++c) {
+                const double ref = pixelAverage(s->scene().cameras[0], x, y, [&](glm::dvec3 p) {
+                    return albedo[c] / M_PI *
+                           (lambertIrradiance(p, polygon(1.0001), radiance[c]) - lambertIrradiance(p, polygon(0.9999), radiance[c])) /
+                           2e-4;
+                });
+                z.add(stats[size_t(y * 8 + x)].mean[c], stats[size_t(y * 8 + x)].standardError[c], ref);
+            }
+    EXPECT_LT(z.maxAbsZ, 5.0);
+    EXPECT_LT(z.meanZ2(), 1.6);
+}
+
+}  // namespace
+}  // namespace psdr::test

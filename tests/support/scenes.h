@@ -1,0 +1,16 @@
+// Scenes shared by several tests, as scene JSON.
+#pragma once
+#include <nlohmann/json.hpp>
+
+namespace psdr::test {
+
+// A 4×4 floor (albedo (0.5, 0.4, 0.3) unless given) under a 1×1 Lambertian emitter of radiance
+// (5, 4, 3) at z = 1 facing down, centred at (0.1, 0, 1); an 8×8 camera between them looks down, so
+// it sees the lit floor and never the emitter.
+nlohmann::json floorUnderLight(nlohmann::json albedo = {0.5, 0.4, 0.3});
+
+// A floor with an occluding box and eight lights of very different power (some spot-like),
+// seen from above at an angle by an 8×8 camera.
+nlohmann::json occludedManyLights();
+
+}  // namespace psdr::test
