@@ -12,3 +12,7 @@ add_subdirectory(ad)
 
 psdr_add_bench(psdr-bench-render render_bench.cpp LIBS psdr::psdr embree)
 psdr_add_bench(psdr-bench-gradient gradient_bench.cpp LIBS psdr::psdr)
+find_package(CLI11 REQUIRED)
+add_executable(psdr-bench psdr_bench.cpp)
+target_link_libraries(psdr-bench PRIVATE psdr::psdr CLI11::CLI11 nlohmann_json::nlohmann_json)
+target_compile_definitions(psdr-bench PRIVATE PSDR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -138,6 +138,27 @@ TEST(Cli, GradMatchesFiniteDifferencesForALinearParameter) {
     EXPECT_GT(s["png_scale"].get<double>(), 0.0);
 }
 
+// render --method restir --frames writes the last frame, the mean and per-frame stats.
+TEST(Cli, RestirFramesWriteLastFrameMeanAndStats) {
+    TempDir dir;
+    const auto scene = dir.write("good.json", kGoodScene);
+    const auto last = dir.path() / "last.exr", mean = dir.path() / "mean.exr", stats = dir.path() / "s.json";
+    const CommandResult r = run("render " + scene.string() + " -o " + last.string() + " --mean-out " + mean.string() +
+                                    " --method restir --frames 5 --burn-in 2 --spp 2 --animate light.translate.z:0.01 --stats " +
+                                    stats.string(),
+                                dir);
+    ASSERT_EQ(r.exitCode, 0) << r.stderrText;
+    EXPECT_EQ(readImage(last).width(), 8);
+    EXPECT_GT(readImage(mean).mean().x, 0.0f);
+    const nlohmann::json s = nlohmann::json::parse(std::ifstream(stats));
+    EXPECT_EQ(s["frames"], 5);
+    EXPECT_EQ(s["burn_in"], 2);
+    EXPECT_GT(s["seconds_reuse_thread"].get<double>(), 0.0);
+    EXPECT_NEAR(s["seconds_per_frame"].get<double>() * 7.0, s["seconds_render"].get<double>(), 1e-9);
+    EXPECT_NE(run("render " + scene.string() + " -o " + last.string() + " --animate light.translate.z", dir).exitCode, 0);
+    EXPECT_NE(run("render " + scene.string() + " -o " + last.string() + " --animate nothing.translate.z:1", dir).exitCode, 0);
+}
+
 TEST(Cli, GradRejectsBadSelectorsAndTerms) {
     TempDir dir;
     const auto scene = dir.write("good.json", kGoodScene);
