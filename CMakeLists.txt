@@ -23,6 +23,7 @@ else()
   set(PSDR_ARCH_FLAGS -march=x86-64-v3)   # AVX2 + FMA baseline
 endif()
 add_compile_options(${PSDR_ARCH_FLAGS} -Wall -Wextra -Wno-unused-parameter)
+include(cmake/PsdrSanitize.cmake)
 
 # ---- dependencies (Debian packages; scripts/setup.sh installs them) ------------------------
 include(cmake/PsdrDependencies.cmake)
@@ -38,6 +39,9 @@ add_library(psdr INTERFACE)
 add_library(psdr::psdr ALIAS psdr)
 target_link_libraries(psdr INTERFACE psdr_integrators psdr_reservoir psdr_geometry psdr_core psdr_ad)
 
+if(PSDR_BUILD_TESTS OR PSDR_FUZZ)
+  add_subdirectory(fuzz)
+endif()
 if(PSDR_BUILD_APPS)
   add_subdirectory(apps)
 endif()

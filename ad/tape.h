@@ -158,20 +158,26 @@ template <class V> class Tape {
         return d;
     }
 
-    // After backward: add every leaf adjoint to its parameter. Lanes that read the same
-    // parameter add up; zero adjoints (masked lanes) are skipped.
-    void scatter(GradientBuffer& g) const {
+    // After backward: visit(param, adjoint) for every leaf adjoint (per lane), in leaf order.
+    // Lanes that read the same parameter are visited once each; zero adjoints (masked lanes) are
+    // skipped.
+    template <class Visit> PSDR_AD_INLINE void for_each_adjoint(Visit&& visit) const {
         const V* const base = adj_ + swept_leaves_;
         for (std::size_t k = 0; k < swept_leaves_; ++k) {
             const V a = base[-1 - std::ptrdiff_t(k)];
             if constexpr (W == 1) {
-                if (a != 0.f && leaf_[k] != -1) g.add(ParamIndex(leaf_[k]), double(a));
+                if (a != 0.f && leaf_[k] != -1) visit(ParamIndex(leaf_[k]), float(a));
             } else {
                 const Index idx = leaf_[k];
                 for (int j = 0; j < W; ++j)
-                    if (a[j] != 0.f && idx[j] != -1) g.add(ParamIndex(idx[j]), double(a[j]));
+                    if (a[j] != 0.f && idx[j] != -1) visit(ParamIndex(idx[j]), float(a[j]));
             }
         }
+    }
+
+    // After backward: add every leaf adjoint to its parameter.
+    void scatter(GradientBuffer& g) const {
+        for_each_adjoint([&g](ParamIndex i, float a) { g.add(i, double(a)); });
     }
 
   private:

@@ -81,6 +81,7 @@ void writeStats(const CommonArgs& args, double secondsLoad, const SequenceResult
                             {"method", args.method},
                             {"candidates", args.candidates},
                             {"rays", frames.rays},
+                            {"non_finite_samples", frames.nonFinite},
                             {"width", frames.last.width()},
                             {"height", frames.last.height()},
                             {"peak_rss_mb", peakRssMegabytes()}};

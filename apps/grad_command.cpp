@@ -81,6 +81,7 @@ int runGrad(const GradArgs& args) {
         for (size_t i = 0; i < frames.last.pixelCount(); ++i) frames.last[i] = (plus.image[i] - minus.image[i]) * inv;
         frames.mean = frames.last;
         frames.rays = plus.rays + minus.rays;
+        frames.nonFinite = plus.nonFinite + minus.nonFinite;
         frames.seconds = plus.seconds + minus.seconds;
         frames.frames = 1;
     } else {

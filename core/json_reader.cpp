@@ -66,6 +66,12 @@ double JsonReader::number() const {
     return v;
 }
 
+float JsonReader::single() const {
+    const double v = number();
+    if (!std::isfinite(float(v))) fail("number is out of the float range (got " + value_->dump() + ")");
+    return float(v);
+}
+
 double JsonReader::positive() const {
     const double v = number();
     if (!(v > 0.0)) fail("must be positive (got " + value_->dump() + ")");
@@ -92,18 +98,22 @@ bool JsonReader::boolean() const {
 
 Vec2 JsonReader::vec2() const {
     if (!value_->is_array() || value_->size() != 2) fail("expected an array of 2 numbers");
-    return Vec2(float((*this)[0].number()), float((*this)[1].number()));
+    return Vec2((*this)[0].single(), (*this)[1].single());
 }
 
 Vec3 JsonReader::vec3() const {
     if (!value_->is_array() || value_->size() != 3) fail("expected an array of 3 numbers");
-    return Vec3(float((*this)[0].number()), float((*this)[1].number()), float((*this)[2].number()));
+    return Vec3((*this)[0].single(), (*this)[1].single(), (*this)[2].single());
 }
 
 Vec3 JsonReader::color() const {
-    if (value_->is_number()) return Vec3(float(nonNegative()));
-    if (!value_->is_array() || value_->size() != 3) fail("expected an RGB array of 3 numbers");
-    return Vec3(float((*this)[0].nonNegative()), float((*this)[1].nonNegative()), float((*this)[2].nonNegative()));
+    if (!value_->is_number() && (!value_->is_array() || value_->size() != 3)) fail("expected an RGB array of 3 numbers");
+    auto channel = [](const JsonReader& c) {
+        c.nonNegative();
+        return c.single();
+    };
+    if (value_->is_number()) return Vec3(channel(*this));
+    return Vec3(channel((*this)[0]), channel((*this)[1]), channel((*this)[2]));
 }
 
 }  // namespace psdr

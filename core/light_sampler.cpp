@@ -1,25 +1,33 @@
 #include "core/light_sampler.h"
 
+#include <algorithm>
+
 namespace psdr {
 
 LightSampler::LightSampler(const Scene& scene) : scene_(&scene) {
     slotOfTriangle_.assign(scene.triangleCount(), -1);
-    std::vector<float> weights;
-    double areaPower = 0.0;
+    // Powers in double: radiance × area can pass the float range (weights are scaled to the
+    // largest before they become the float distribution).
+    std::vector<double> powers;
+    double areaPower = 0.0, largest = 0.0;
     for (const AreaEmitter& emitter : scene.emitters) {
         const TriangleMesh& mesh = scene.shapes[emitter.mesh].mesh;
-        const float perArea = average(emitter.radiance) * emitter.powerFactor();
+        const glm::dvec3 radiance(emitter.radiance);
+        const double perArea = (radiance.x + radiance.y + radiance.z) / 3.0 * double(emitter.powerFactor());
         for (uint32_t t = 0; t < mesh.triangleCount(); ++t) {
-            const float w = perArea * mesh.area(t);
+            const double w = perArea * double(mesh.area(t));
             if (!(w > 0.0f)) continue;
             const uint32_t id = scene.globalTriangle(uint32_t(emitter.mesh), t);
             slotOfTriangle_[id] = int32_t(triangles_.size());
             triangles_.push_back(id);
             normals_.push_back(glm::normalize(mesh.areaNormal(t)));
-            weights.push_back(w);
+            powers.push_back(w);
             areaPower += w;
+            largest = std::max(largest, w);
         }
     }
+    std::vector<float> weights;
+    for (double w : powers) weights.push_back(float(w / largest));
     distribution_ = Distribution1D(weights);
     for (size_t i = 0; i < triangles_.size(); ++i) {
         const TriangleRef ref = scene.locate(triangles_[i]);

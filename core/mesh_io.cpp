@@ -194,6 +194,9 @@ void checkPly(const std::filesystem::path& path) {
         words >> keyword >> a >> b >> c;
         if (keyword == "format") ascii = a == "ascii";
         if (keyword == "element") {
+            // OpenMesh's PLY reader loops forever on an element line it cannot parse.
+            if (b.empty() || !c.empty() || b.find_first_not_of("0123456789") != std::string::npos)
+                fail(file, "header line '" + line + "'", "expected 'element NAME COUNT'");
             element = a;
             if (firstElement.empty()) firstElement = a;
             property = 0;

@@ -2,12 +2,36 @@
 
 #include <sys/resource.h>
 
+#include <cstdio>
+#include <fstream>
+#include <limits>
+#include "core/error.h"
+
 namespace psdr {
 
 double peakRssMegabytes() {
     rusage usage{};
     getrusage(RUSAGE_SELF, &usage);
     return double(usage.ru_maxrss) / 1024.0;  // Linux reports KiB
+}
+
+double availableMemoryBytes() {
+    std::ifstream meminfo("/proc/meminfo");
+    std::string key;
+    double kib = 0.0;
+    std::string unit;
+    while (meminfo >> key >> kib >> unit)
+        if (key == "MemAvailable:") return kib * 1024.0;
+    return std::numeric_limits<double>::infinity();
+}
+
+void requireMemory(double bytes, const std::string& file, const std::string& field, const std::string& what) {
+    const double available = availableMemoryBytes();
+    if (bytes <= available) return;
+    char message[160];
+    std::snprintf(message, sizeof message, "%s needs about %.1f GiB, only %.1f GiB available", what.c_str(),
+                  bytes / double(1 << 30), available / double(1 << 30));
+    fail(file, field, message);
 }
 
 }  // namespace psdr

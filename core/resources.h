@@ -1,6 +1,7 @@
 // Wall-clock timing and process memory, for --stats and benchmarks.
 #pragma once
 #include <chrono>
+#include <string>
 
 namespace psdr {
 
@@ -16,5 +17,13 @@ private:
 
 // Peak resident set size of this process so far, in MiB.
 double peakRssMegabytes();
+
+// Memory the system can still give this process (MemAvailable of /proc/meminfo), in bytes;
+// +infinity when unknown.
+double availableMemoryBytes();
+
+// Fails up front, with the estimate, when `what` would need more memory than is available:
+// "file: field: <what> needs about X GiB, only Y GiB available".
+void requireMemory(double bytes, const std::string& file, const std::string& field, const std::string& what);
 
 }  // namespace psdr

@@ -43,7 +43,8 @@ Reservoir<Sample> spatiotemporalReuse(std::span<const ReuseCandidate<Sample>> in
         const float M = i == 0 ? inputs[i].M : std::min(inputs[i].M, confidenceCap);
         if (i == 0 || target(s.y, i) > 0.0f) Z += M;
     }
-    s.W = s.wSum / (Z * s.targetY);
+    // Z = 0 (no input with confidence could have produced s.y) leaves W at 0 rather than w/0.
+    if (Z > 0.0f) s.W = s.wSum / (Z * s.targetY);
     return s;
 }
 

@@ -42,3 +42,5 @@ psdr_add_test(test_ray_tracer geometry/test_ray_tracer.cpp LIBS psdr_test_suppor
 psdr_add_test(test_interior_gradient integrators/test_interior_gradient.cpp LIBS psdr_test_support)
 add_subdirectory(mitsuba)
 psdr_add_test(test_restir integrators/test_restir.cpp LIBS psdr_test_support)
+add_subdirectory(fuzz_regressions)
+add_subdirectory(stress)

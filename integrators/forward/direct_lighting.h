@@ -14,14 +14,17 @@ struct LightContribution {
 };
 
 // What a pass did, counted per tile and summed (a shared atomic per ray would cost more than the
-// ray): rays traced, and the time spent in spatiotemporal reuse (neighbour search and merging).
+// ray): rays traced, the time spent in spatiotemporal reuse (neighbour search and merging), and
+// the samples dropped because their value was not finite.
 struct PassStatistics {
     uint64_t rays = 0;
     uint64_t reuseNanoseconds = 0;
+    uint64_t nonFinite = 0;
 
     PassStatistics& operator+=(const PassStatistics& o) {
         rays += o.rays;
         reuseNanoseconds += o.reuseNanoseconds;
+        nonFinite += o.nonFinite;
         return *this;
     }
 };

@@ -42,6 +42,16 @@ ImageSampling ForwardRenderer::sampling(const RenderOptions& options, const char
     return s;
 }
 
+double filmBytes(const Camera& camera, int spp, bool storeReservoirs) {
+    const double pixels = double(camera.width()) * double(camera.height());
+    const double perPixel = double(sizeof(glm::dvec3) + sizeof(Color)) + (storeReservoirs ? double(spp) * sizeof(StoredReservoir) : 0.0);
+    return pixels * perPixel;
+}
+
+std::string filmDescription(const Camera& camera, int spp) {
+    return "a " + std::to_string(camera.width()) + "x" + std::to_string(camera.height()) + " film at " + std::to_string(spp) + " spp";
+}
+
 RenderResult ForwardRenderer::render(const RenderOptions& options, const ReservoirStore* previous,
                                      ReservoirStore* next) const {
     if (options.camera < 0 || size_t(options.camera) >= scene_.cameras.size())
@@ -49,6 +59,7 @@ RenderResult ForwardRenderer::render(const RenderOptions& options, const Reservo
     const Camera& camera = scene_.cameras[size_t(options.camera)];
     // Per-pixel double sums; each pixel is visited by one thread, in sample order.
     const size_t pixels = size_t(camera.width()) * size_t(camera.height());
+    requireMemory(filmBytes(camera, options.spp, next != nullptr), scene_.source, "camera", filmDescription(camera, options.spp));
     std::vector<glm::dvec3> sums(pixels, glm::dvec3(0.0));
     if (next) *next = ReservoirStore(pixels * size_t(options.spp));
     Timer timer;
@@ -56,13 +67,13 @@ RenderResult ForwardRenderer::render(const RenderOptions& options, const Reservo
     const PathSampler sampler{scene_, tracer_, lights_, previous, options.restir};
     const PassStatistics stats = samplePaths(sampler, sampling(options, "render"), [&](int x, int y, int s, const PathSample& path) {
         const size_t pixel = size_t(y) * size_t(camera.width()) + size_t(x);
-        const Color L = path.radiance();
-        if (isFinite(L)) sums[pixel] += glm::dvec3(L);
+        sums[pixel] += glm::dvec3(path.radiance());
         if (next) (*next)[pixel * size_t(options.spp) + size_t(s)] = path.reservoir;
     });
     result.seconds = timer.seconds();
     result.rays = stats.rays;
     result.reuseSeconds = double(stats.reuseNanoseconds) * 1e-9;
+    result.nonFinite = stats.nonFinite;
     result.image = Image(camera.width(), camera.height());
     for (size_t i = 0; i < sums.size(); ++i) result.image[i] = Color(sums[i] / double(options.spp));
     return result;

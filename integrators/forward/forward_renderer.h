@@ -24,11 +24,18 @@ struct RenderOptions {
     bool showProgress = true;
 };
 
+// Memory a pass over this film needs: per-pixel double sums and the image, plus one stored
+// reservoir per pixel sample when the pass keeps them (ReSTIR). Passes check it against the
+// available memory before allocating (requireMemory), so a huge film fails up front.
+double filmBytes(const Camera& camera, int spp, bool storeReservoirs);
+std::string filmDescription(const Camera& camera, int spp);  // "a 640x480 film at 16 spp"
+
 struct RenderResult {
     Image image;
     uint64_t rays = 0;
     double seconds = 0.0;
     double reuseSeconds = 0.0;  // thread time in neighbour search and merging (ReSTIR)
+    uint64_t nonFinite = 0;     // samples dropped because their value was not finite
 };
 
 class ForwardRenderer {

@@ -110,7 +110,7 @@ PassStatistics samplePaths(const PathSampler& sampler, const ImageSampling& samp
         fail(scene.source, "camera", "camera index " + std::to_string(sampling.camera) + " out of range");
     const Camera& camera = scene.cameras[size_t(sampling.camera)];
     const int width = camera.width(), height = camera.height();
-    constexpr int kTile = 16;
+    constexpr int kTile = kSampleTile;
     const size_t tiles = size_t((width + kTile - 1) / kTile) * size_t((height + kTile - 1) / kTile);
     Progress progress(sampling.label, sampling.showProgress ? tiles : 0);
     PassStatistics total;
@@ -129,7 +129,14 @@ PassStatistics samplePaths(const PathSampler& sampler, const ImageSampling& samp
                         Sampler cameraRng(sampling.seed, kPurposeCamera, sampling.frame, pixel, uint64_t(s));
                         Sampler lightRng(sampling.seed, kPurposeLight, sampling.frame, pixel, uint64_t(s));
                         const Vec2 film(float(x) + cameraRng.next(), float(y) + cameraRng.next());
-                        visit(x, y, s, sampler.sample(camera, film, sampling.strategy, sampling.ris, lightRng, count));
+                        PathSample path = sampler.sample(camera, film, sampling.strategy, sampling.ris, lightRng, count);
+                        if (!isFinite(path.radiance())) {
+                            ++count.nonFinite;
+                            path.emitted = path.reflected = Color(0.0f);
+                            path.lit = false;
+                            path.reservoir.valid = false;
+                        }
+                        visit(x, y, s, path);
                     }
                 }
             const std::lock_guard lock(totalMutex);

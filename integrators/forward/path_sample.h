@@ -67,9 +67,13 @@ struct ImageSampling {
     const char* label = "render";
 };
 
-// Calls visit(x, y, s, path) for every camera sample s of every pixel, in parallel over 16×16
-// tiles (the samples of one pixel on one thread, in order); returns what the pass did.
-// The reservoir slot of a sample is (y·width + x)·spp + s.
+// Side of the square tiles samplePaths hands to threads.
+constexpr int kSampleTile = 16;
+
+// Calls visit(x, y, s, path) for every camera sample s of every pixel, in parallel over
+// kSampleTile² tiles (all samples of one tile on one thread, in order); returns what the pass did.
+// A path whose radiance is not finite is visited as a black path (not lit, no reservoir) and
+// counted in nonFinite. The reservoir slot of a sample is (y·width + x)·spp + s.
 PassStatistics samplePaths(const PathSampler& sampler, const ImageSampling& sampling,
                      const std::function<void(int x, int y, int s, const PathSample& path)>& visit);
 

@@ -40,6 +40,7 @@ SequenceResult runSequence(DifferentiableScene& scene, RenderOptions options, co
         const RenderResult r = frame(options, &previous, &next, f < sequence.burnIn);
         result.rays += r.rays;
         result.reuseSeconds += r.reuseSeconds;
+        result.nonFinite += r.nonFinite;
         if (f >= sequence.burnIn) {
             if (sum.empty()) sum.assign(r.image.pixelCount(), glm::dvec3(0.0));
             for (size_t i = 0; i < sum.size(); ++i) sum[i] += glm::dvec3(r.image[i]);

@@ -27,6 +27,7 @@ struct SequenceResult {
     double seconds = 0.0;        // all frames, burn-in included
     double storeSeconds = 0.0;   // store update and k-d tree rebuild between frames
     double reuseSeconds = 0.0;   // thread time in neighbour search and merging
+    uint64_t nonFinite = 0;      // samples dropped because their value was not finite
     int frames = 0;
 };
 

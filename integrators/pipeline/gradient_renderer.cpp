@@ -2,11 +2,64 @@
 
 #include <tbb/task_arena.h>
 
+#include <atomic>
 #include "core/error.h"
 #include "core/resources.h"
 #include "integrators/interior/interior_estimator.h"
 
 namespace psdr {
+namespace {
+
+// dL/dθ summed in an order that does not depend on the thread count, so gradients are
+// bit-identical at any number of threads: the paths of one sampling tile (visited by one thread,
+// in a fixed order) are summed in double into that thread's dense scratch buffer; when the thread
+// moves on to another tile, the tile's non-zero sums move into the tile's own sparse list, and the
+// lists are added up in tile order at the end. Memory: one dense buffer per thread plus about one
+// entry per (tile, parameter read in it).
+class TileOrderedGradients {
+public:
+    TileOrderedGradients(size_t params, size_t tiles, size_t threads) : tiles_(tiles), slots_(threads) {
+        for (Slot& slot : slots_) slot.sums.assign(params, 0.0);
+    }
+
+    void add(size_t thread, size_t tile, ad::ParamIndex i, double g) {
+        Slot& slot = slots_[thread];
+        if (slot.tile != tile) flush(slot, tile);
+        if (slot.sums[i] == 0.0) slot.touched.push_back(i);  // a repeat after an exact 0 is harmless
+        slot.sums[i] += g;
+    }
+
+    // Call once, after every add: total = Σ over tiles in tile order.
+    void reduce(std::vector<double>& total) {
+        for (Slot& slot : slots_) flush(slot, kNone);
+        for (const auto& entries : tiles_)
+            for (const auto& [i, g] : entries) total[i] += g;
+    }
+
+private:
+    static constexpr size_t kNone = ~size_t(0);
+    struct alignas(64) Slot {
+        std::vector<double> sums;
+        std::vector<ad::ParamIndex> touched;
+        size_t tile = kNone;
+    };
+
+    void flush(Slot& slot, size_t nextTile) {
+        if (slot.tile != kNone)
+            for (const ad::ParamIndex i : slot.touched)
+                if (slot.sums[i] != 0.0) {
+                    tiles_[slot.tile].emplace_back(i, slot.sums[i]);
+                    slot.sums[i] = 0.0;
+                }
+        slot.touched.clear();
+        slot.tile = nextTile;
+    }
+
+    std::vector<std::vector<std::pair<ad::ParamIndex, double>>> tiles_;  // each written by one thread
+    std::vector<Slot> slots_;
+};
+
+}  // namespace
 
 RenderResult GradientRenderer::render(const GradientOptions& options, const ReservoirStore* previous,
                                       ReservoirStore* next) const {
@@ -20,7 +73,10 @@ GradientResult GradientRenderer::backward(const Image& adjoint, const GradientOp
     if (adjoint.width() != camera.width() || adjoint.height() != camera.height())
         fail("", "adjoint", "the adjoint image size differs from the camera's film");
     const ContributionContext ctx{scene, scene_.geometry(), scene_.parameters(), camera};
-    ad::ThreadGradients gradients(size_t(tbb::this_task_arena::max_concurrency()), scene_.parameters().size());
+    const size_t tilesX = size_t((camera.width() + kSampleTile - 1) / kSampleTile);
+    const size_t tiles = tilesX * size_t((camera.height() + kSampleTile - 1) / kSampleTile);
+    TileOrderedGradients gradients(scene_.parameters().size(), tiles, size_t(tbb::this_task_arena::max_concurrency()));
+    std::atomic<uint64_t> nonFinite{0};
     const float perSample = 1.0f / float(options.spp);
     Timer timer;
     GradientResult result;
@@ -28,10 +84,13 @@ GradientResult GradientRenderer::backward(const Image& adjoint, const GradientOp
                               [&](int x, int y, int, const PathSample& path) {
                                   const Color a = adjoint(x, y) * perSample;
                                   if (a == Color(0.0f)) return;
-                                  accumulateInterior(ctx, path, a,
-                                                     gradients.local(size_t(tbb::this_task_arena::current_thread_index())));
+                                  const size_t thread = size_t(tbb::this_task_arena::current_thread_index());
+                                  const size_t tile = size_t(y / kSampleTile) * tilesX + size_t(x / kSampleTile);
+                                  if (!accumulateInterior(ctx, path, a, [&](ad::ParamIndex i, float g) { gradients.add(thread, tile, i, g); }))
+                                      nonFinite.fetch_add(1, std::memory_order_relaxed);
                               });
     result.rays = stats.rays;
+    result.nonFinite = stats.nonFinite + nonFinite.load();
     result.gradient.assign(scene_.parameters().size(), 0.0);
     gradients.reduce(result.gradient);
     result.seconds = timer.seconds();
@@ -44,20 +103,26 @@ RenderResult GradientRenderer::derivativeImage(ad::ParamIndex k, const GradientO
     const Camera& camera = scene.cameras.at(size_t(options.camera));
     const ContributionContext ctx{scene, scene_.geometry(), scene_.parameters(), camera};
     const size_t pixels = size_t(camera.width()) * size_t(camera.height());
+    requireMemory(filmBytes(camera, options.spp, next != nullptr), scene.source, "camera", filmDescription(camera, options.spp));
     std::vector<glm::dvec3> sums(pixels, glm::dvec3(0.0));
     if (next) *next = ReservoirStore(pixels * size_t(options.spp));
+    std::atomic<uint64_t> nonFinite{0};
     Timer timer;
     RenderResult result;
     const PassStatistics stats = samplePaths(PathSampler{scene, scene_.tracer(), scene_.lights(), previous, options.restir}, ForwardRenderer::sampling(options, "derivative"),
                               [&](int x, int y, int s, const PathSample& path) {
                                   const size_t pixel = size_t(y) * size_t(camera.width()) + size_t(x);
                                   const Color d = interiorDerivative(ctx, path, k);
-                                  if (isFinite(d)) sums[pixel] += glm::dvec3(d);
+                                  if (isFinite(d))
+                                      sums[pixel] += glm::dvec3(d);
+                                  else
+                                      nonFinite.fetch_add(1, std::memory_order_relaxed);
                                   if (next) (*next)[pixel * size_t(options.spp) + size_t(s)] = path.reservoir;
                               });
     result.seconds = timer.seconds();
     result.rays = stats.rays;
     result.reuseSeconds = double(stats.reuseNanoseconds) * 1e-9;
+    result.nonFinite = stats.nonFinite + nonFinite.load();
     result.image = Image(camera.width(), camera.height());
     for (size_t i = 0; i < sums.size(); ++i) result.image[i] = Color(sums[i] / double(options.spp));
     return result;

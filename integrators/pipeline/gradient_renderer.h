@@ -15,6 +15,7 @@ using GradientOptions = RenderOptions;
 struct GradientResult {
     std::vector<double> gradient;  // dL/dθ, one entry per parameter scalar
     uint64_t rays = 0;
+    uint64_t nonFinite = 0;        // paths dropped because their value or gradient was not finite
     double seconds = 0.0;
 };
 

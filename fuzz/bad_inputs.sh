@@ -1,0 +1,61 @@
+#!/usr/bin/env bash
+# Tries the command line on malformed inputs and prints the markdown table of docs/robustness.md:
+# input, exit status, first line of stderr. Usage: fuzz/bad_inputs.sh BUILD_DIR
+set -uo pipefail
+here=$(cd "$(dirname "$0")/.." && pwd)
+cli=$(cd "${1:-$here/build}" && pwd)/apps/psdr-restir
+work=$(mktemp -d)
+trap 'rm -rf "$work"' EXIT
+cd "$work"
+good='{"camera":{"eye":[0,0,3],"target":[0,0,0],"fov_y_deg":40,"width":8,"height":8},
+ "materials":{"w":{"type":"diffuse","albedo":[0.5,0.5,0.5]}},
+ "shapes":[{"name":"floor","type":"rectangle","size":[2,2],"material":"w"},
+  {"name":"light","type":"rectangle","size":[0.5,0.5],"emitter":{"radiance":[5,5,5]},
+   "transform":{"translate":[0,0,1],"rotate":{"axis":[1,0,0],"angle_deg":180}}}]}'
+scene() { python3 -c "import json,sys; s=json.loads(sys.argv[1]); exec(sys.argv[2]); print(json.dumps(s))" "$good" "$1" > "$2"; }
+row() {  # description, then the command's arguments
+  local what=$1; shift
+  local err status
+  err=$("$cli" "$@" 2>&1 >/dev/null | grep -v '^\[' | head -n 1); status=$?
+  "$cli" "$@" >/dev/null 2>&1; status=$?
+  err=${err//$work\//}
+  printf '| %s | %s | %s |\n' "$what" "$status" "${err//|/\\|}"
+}
+echo '| input | exit | message |'
+echo '|---|---|---|'
+printf '%s' "$good" | head -c 120 > truncated.json;                row "truncated scene JSON" render truncated.json -o o.exr
+printf '' > empty.json;                                            row "empty file" render empty.json -o o.exr
+scene 's["camera"]["width"]="64"' t1.json;                         row "wrong type: width as a string" render t1.json -o o.exr
+scene 's["camera"]["width"]=0' t2.json;                            row "out of range: width 0" render t2.json -o o.exr
+scene 's["camera"]["width"]=20000' t3.json;                        row "out of range: width 20000" render t3.json -o o.exr
+scene 's["camera"]["fov_y_deg"]=180' t4.json;                      row "out of range: fov 180" render t4.json -o o.exr
+scene 's["shapes"][1]["emitter"]["radiance"]=[-1,0,0]' t5.json;    row "negative radiance" render t5.json -o o.exr
+scene 's["shapes"][1]["emitter"]["radiance"]=[1e39,0,0]' t6.json;  row "radiance beyond float range" render t6.json -o o.exr
+scene 's["shapes"][1]["emitter"]["radiance"]=[1,1]' t7.json;       row "radiance with 2 components" render t7.json -o o.exr
+scene 's["shapes"][0]["radience"]=1' t8.json;                      row "unknown field (typo)" render t8.json -o o.exr
+scene 's["shapes"][0]["material"]="nope"' t9.json;                 row "unknown material" render t9.json -o o.exr
+scene 's["shapes"][0]["type"]="torus"' t10.json;                   row "unknown shape type" render t10.json -o o.exr
+scene 's["shapes"][1]["name"]="floor"' t11.json;                   row "duplicate shape name" render t11.json -o o.exr
+scene 's["shapes"][0]={"type":"mesh","file":"missing.obj","material":"w"}' t12.json; row "missing mesh file" render t12.json -o o.exr
+scene 's["materials"]["w"]["albedo"]={"texture":"missing.png"}' t13.json;         row "missing texture" render t13.json -o o.exr
+printf 'v 0 0 0\nv 1 0 0\nf 1 2 3\n' > badindex.obj
+scene 's["shapes"][0]={"type":"mesh","file":"badindex.obj","material":"w"}' t14.json; row "OBJ face with a missing vertex" render t14.json -o o.exr
+printf '# nothing\n' > empty.obj
+scene 's["shapes"][0]={"type":"mesh","file":"empty.obj","material":"w"}' t15.json;  row "empty mesh" render t15.json -o o.exr
+printf 'v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 0 1\nv 0 -1 0\nf 1 2 3\nf 1 2 4\nf 1 2 5\n' > nonmanifold.obj
+scene 's["shapes"][0]={"type":"mesh","file":"nonmanifold.obj","material":"w"}' t16.json; row "non-manifold mesh (3 faces on an edge)" render t16.json -o o.exr
+printf 'v 0 0 0\nv 1 0 nan\nv 0 1 0\nf 1 2 3\n' > nan.obj
+scene 's["shapes"][0]={"type":"mesh","file":"nan.obj","material":"w"}' t17.json;   row "NaN vertex coordinate" render t17.json -o o.exr
+printf 'ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\n' > trunc.ply
+scene 's["shapes"][0]={"type":"mesh","file":"trunc.ply","material":"w"}' t18.json; row "truncated PLY header" render t18.json -o o.exr
+printf 'glTF\x02\x00\x00\x00' > trunc.glb;                         row "truncated GLB" render trunc.glb -o o.exr
+printf '<scene version="3.0.0"><shape type="obj">' > trunc.xml;    row "truncated Mitsuba XML" render trunc.xml -o o.exr
+printf '<scene version="3.0.0"><shape type="obj"><ref id="nope"/></shape></scene>' > ref.xml; row "Mitsuba reference to an unknown id" render ref.xml -o o.exr
+scene 's["camera"]["width"]=16384; s["camera"]["height"]=16384' huge.json
+row "16384² film, ReSTIR, --spp 1024 (store of 2.7e11 reservoirs)" render huge.json -o o.exr --spp 1024 --method restir --frames 2
+row "unknown --method" render t1.json -o o.exr --method mlt
+scene 'pass' ok.json
+row "unknown output extension" render ok.json -o o.bmp
+row "output directory missing" render ok.json -o nodir/o.exr
+row "grad: unknown parameter" grad ok.json --param nope.albedo -o d.exr
+row "grad: component out of range" grad ok.json --param w.albedo.w -o d.exr
