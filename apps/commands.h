@@ -26,7 +26,15 @@ struct GradArgs : CommonArgs {
     double fd = 0.0;  // > 0: central finite differences with this step instead of AD
 };
 
+// optimize CONFIG.json -o OUTDIR [--resume] (docs/optimize.md).
+struct OptimizeArgs {
+    std::string config, output;
+    bool resume = false;
+    int threads = 0;
+};
+
 int runRender(const RenderArgs& args);
 int runGrad(const GradArgs& args);
+int runOptimize(const OptimizeArgs& args);
 
 }  // namespace psdr::cli

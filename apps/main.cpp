@@ -74,6 +74,14 @@ int main(int argc, char** argv) {
     gradCmd->add_option("--fd", grad.fd, "Central finite differences with step EPS (common random numbers) instead of AD")
         ->check(CLI::PositiveNumber);
 
+    psdr::cli::OptimizeArgs optimize;
+    CLI::App* optimizeCmd = app.add_subcommand("optimize", "Recover textures and emitter radiance from target images");
+    optimizeCmd->add_option("config", optimize.config, "Optimisation config (.json, see docs/optimize.md)")->required();
+    optimizeCmd->add_option("-o,--output", optimize.output, "Output directory (created; loss.csv, snapshots, index.html, checkpoint)")
+        ->required();
+    optimizeCmd->add_flag("--resume", optimize.resume, "Continue from OUTDIR/checkpoint.cbor");
+    optimizeCmd->add_option("--threads", optimize.threads, "Worker threads (0 = all cores)")->check(CLI::NonNegativeNumber)->capture_default_str();
+
     try {
         app.parse(argc, argv);
     } catch (const CLI::ParseError& e) {
@@ -82,6 +90,7 @@ int main(int argc, char** argv) {
     try {
         if (renderCmd->parsed()) return psdr::cli::runRender(render);
         if (gradCmd->parsed()) return psdr::cli::runGrad(grad);
+        if (optimizeCmd->parsed()) return psdr::cli::runOptimize(optimize);
     } catch (const psdr::Error& e) {
         std::fprintf(stderr, "psdr-restir: error: %s\n", e.what());
         return 1;

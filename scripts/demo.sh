@@ -1,9 +1,9 @@
 #!/usr/bin/env bash
-# The README's first command: set everything up, then run the main job on a bundled scene.
+# The README's first command: set everything up, then run a short complete optimisation on a
+# bundled scene (recover a 32x32 painting texture from grey with ReSTIR; docs/optimize.md).
 set -euo pipefail
 here=$(cd "$(dirname "$0")/.." && pwd)
 "$here/scripts/setup.sh"
 mkdir -p "$here/out"
-"$here/build/apps/psdr-restir" render "$here/data/scenes/cornell/cornell.json" \
-  -o "$here/out/cornell.png" --spp 64 --method ris --candidates 8 --stats "$here/out/cornell-stats.json"
-echo "demo: wrote $here/out/cornell.png (timings in out/cornell-stats.json)"
+"$here/build/apps/psdr-restir" optimize "$here/data/optimize/texture_demo/config.json" -o "$here/out/texture_demo"
+echo "demo: open $here/out/texture_demo/index.html (loss.csv, snapshots and the checkpoint are beside it)"

@@ -1,0 +1,29 @@
+// The state --resume continues from: parameters, optimiser moments and step, the iteration count,
+// the loss history and the reservoir store. Random numbers need no state of their own: they are
+// keyed by (seed, iteration, view, pixel, sample). Written atomically (core/atomic_file.h) as CBOR
+// with the large arrays as raw little-endian blobs.
+#pragma once
+#include <filesystem>
+#include <nlohmann/json.hpp>
+#include <vector>
+#include "integrators/optimize/optimization_loop.h"
+
+namespace psdr {
+
+struct Checkpoint {
+    nlohmann::json config;                 // the config it was made with
+    int iteration = 0;                     // iterations completed
+    bool burnedIn = false;
+    double seconds = 0.0;
+    uint64_t skippedGradients = 0;
+    std::vector<float> parameters;
+    OptimizerState optimizer;
+    // The store's material coordinates, W and M; positions are recomputed by ReservoirStore::update.
+    std::vector<StoredReservoir> reservoirs;
+    std::vector<IterationRecord> history;
+};
+
+void writeCheckpoint(const Checkpoint& checkpoint, const std::filesystem::path& path);
+Checkpoint readCheckpoint(const std::filesystem::path& path);  // throws psdr::Error naming the file
+
+}  // namespace psdr

@@ -1,0 +1,325 @@
+#include "integrators/optimize/optimization_loop.h"
+
+#include <cmath>
+#include <fstream>
+#include <limits>
+#include "core/atomic_file.h"
+#include "core/error.h"
+#include "core/json_reader.h"
+#include "core/resources.h"
+#include "core/rng.h"
+#include "core/scene_loader.h"
+#include "integrators/optimize/checkpoint.h"
+#include "integrators/pipeline/gradient_renderer.h"
+
+namespace psdr {
+namespace {
+
+// Random-number purposes of the loop, apart from those of core/rng.h.
+constexpr uint64_t kPurposeBatch = 0x6261746368ull;    // "batch": which views an iteration uses
+constexpr uint64_t kTargetSeedSalt = 0x746172676574ull;  // "target": targets are independent of the loop
+// Snapshot renders and the independent loss renders use frames of their own, far from the loop's.
+constexpr uint64_t kSnapshotFrame = uint64_t(1) << 62;
+constexpr uint64_t kLossFrame = uint64_t(1) << 61;
+
+std::string sizeText(int width, int height) { return std::to_string(width) + "x" + std::to_string(height); }
+
+void requireFile(const OptimizationConfig& c, const std::string& field, const std::filesystem::path& path) {
+    if (!std::filesystem::is_regular_file(path)) fail(c.file.string(), field, "file not found: " + path.string());
+}
+
+// Reads an image for a config field; its problems are reported under that field.
+Image readFieldImage(const OptimizationConfig& c, const std::string& field, const std::filesystem::path& path) {
+    requireFile(c, field, path);
+    try {
+        return readImage(path);
+    } catch (const Error& e) {
+        fail(c.file.string(), field, e.what());
+    }
+}
+
+std::string textOf(const std::filesystem::path& path) {
+    std::ifstream in(path, std::ios::binary);
+    return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+}
+
+void checkViews(const OptimizationConfig& c, const std::string& field, const Scene& scene, const std::vector<Image>& images) {
+    for (size_t v = 0; v < images.size(); ++v) {
+        const Camera& camera = scene.cameras[v];
+        if (images[v].width() != camera.width() || images[v].height() != camera.height())
+            fail(c.file.string(), field == "targets" ? "targets[" + std::to_string(v) + "]" : field,
+                 "image is " + sizeText(images[v].width(), images[v].height()) + " but camera " + std::to_string(v) +
+                     " of the scene is " + sizeText(camera.width(), camera.height()));
+    }
+}
+
+}  // namespace
+
+OptimizationLoop::~OptimizationLoop() = default;
+
+OptimizationLoop::OptimizationLoop(OptimizationConfig config, const std::filesystem::path& targetCache)
+    : config_(std::move(config)) {
+    const std::string file = config_.file.string();
+    requireFile(config_, "scene", config_.scene);
+    Scene scene = loadScene(config_.scene);
+
+    std::vector<std::string> names;
+    for (size_t i = 0; i < config_.parameters.size(); ++i) {
+        const std::string field = "parameters[" + std::to_string(i) + "].name";
+        const std::string& name = config_.parameters[i].name;
+        bool movesGeometry = false;
+        try {
+            movesGeometry = ParameterSet(scene, {name}, "").movesGeometry();
+        } catch (const Error& e) {
+            fail(file, field, e.what());
+        }
+        if (movesGeometry) {
+            if (!config_.allowInteriorOnlyShapes)
+                fail(file, field, "'" + name + "' moves geometry, which needs the boundary terms (not implemented yet); "
+                                  "set \"allow_interior_only_shapes\": true to optimise it with the interior term only");
+            notes_.push_back(name + " moves geometry: only the interior term of its gradient is used (no boundary terms yet)");
+        }
+        names.push_back(name);
+    }
+    if (config_.batch > int(scene.cameras.size()))
+        fail(file, "batch", "must not exceed the number of views (" + std::to_string(scene.cameras.size()) + " camera(s) in the scene)");
+    scene_ = std::make_unique<DifferentiableScene>(std::move(scene), names);
+    const ParameterSet& set = scene_->parameters();
+
+    // Learning rates and bounds per scalar.
+    std::vector<double> rates(set.size());
+    std::vector<float> lower(set.size(), std::numeric_limits<float>::lowest()), upper(set.size(), std::numeric_limits<float>::max());
+    references_.resize(config_.parameters.size());
+    for (const ParameterConfig& pc : config_.parameters) {
+        const Parameter& p = *set.find(pc.name);
+        const bool albedo = p.kind == ParameterKind::Albedo, nonNegative = albedo || p.kind == ParameterKind::Radiance;
+        for (uint32_t k = p.base; k < p.base + p.count; ++k) {
+            rates[k] = pc.lr;
+            lower[k] = pc.min.value_or(nonNegative ? 0.0f : lower[k]);
+            upper[k] = pc.max.value_or(albedo ? 1.0f : upper[k]);
+        }
+    }
+    optimizer_ = std::make_unique<Optimizer>(config_.optimizer, std::move(rates), std::move(lower), std::move(upper));
+
+    for (const ParameterReference& ref : config_.references) {
+        const std::string field = "reference." + ref.name;
+        const Parameter& p = *set.find(ref.name);
+        size_t index = 0;
+        while (config_.parameters[index].name != ref.name) ++index;
+        std::vector<float>& values = references_[index];
+        if (!ref.image.empty()) {
+            const Texture& albedo = scene_->scene().materials[size_t(p.target)].albedo;
+            if (p.kind != ParameterKind::Albedo || albedo.isConstant())
+                fail(file, field, "an image reference needs a texture parameter; give numbers for '" + ref.name + "'");
+            const Image image = readFieldImage(config_, field, ref.image);
+            const Image& texture = *albedo.image();
+            if (image.width() != texture.width() || image.height() != texture.height())
+                fail(file, field, "image is " + sizeText(image.width(), image.height()) + " but the texture is " +
+                                      sizeText(texture.width(), texture.height()));
+            for (const Color& c : image.pixels()) values.insert(values.end(), {c.x, c.y, c.z});
+        } else if (ref.values.size() == 1) {
+            values.assign(p.count, ref.values[0]);
+        } else {
+            if (ref.values.size() != p.count)
+                fail(file, field, "expected " + std::to_string(p.count) + " numbers (got " + std::to_string(ref.values.size()) + ")");
+            values = ref.values;
+        }
+    }
+
+    // Targets: one image per camera, from files or rendered from the target scene.
+    const size_t views = scene_->scene().cameras.size();
+    if (!config_.targets.empty()) {
+        if (config_.targets.size() != views)
+            fail(file, "targets", std::to_string(config_.targets.size()) + " image(s) for " + std::to_string(views) + " camera(s)");
+        for (size_t v = 0; v < views; ++v)
+            targets_.push_back(readFieldImage(config_, "targets[" + std::to_string(v) + "]", config_.targets[v]));
+        checkViews(config_, "targets", scene_->scene(), targets_);
+    } else {
+        requireFile(config_, "target_scene", config_.targetScene);
+        const nlohmann::json key = {{"target_scene", textOf(config_.targetScene)},
+                                    {"target_spp", config_.targetSpp},
+                                    {"candidates", config_.render.ris.candidates},
+                                    {"seed", config_.render.seed}};
+        const std::filesystem::path dir = targetCache / "targets", keyFile = dir / "key.json";
+        auto viewFile = [&](size_t v) { return dir / ("view" + std::to_string(v) + ".exr"); };
+        bool cached = !targetCache.empty() && std::filesystem::exists(keyFile);
+        for (size_t v = 0; cached && v < views; ++v) cached = std::filesystem::exists(viewFile(v));
+        if (cached && parseJsonFile(keyFile) == key) {
+            for (size_t v = 0; v < views; ++v) targets_.push_back(readImage(viewFile(v)));
+        } else {
+            const DifferentiableScene target(loadScene(config_.targetScene), {});
+            if (target.scene().cameras.size() != views)
+                fail(file, "target_scene", "has " + std::to_string(target.scene().cameras.size()) + " camera(s), the scene " +
+                                               std::to_string(views));
+            GradientOptions options = config_.render;
+            options.method = Method::RIS;
+            options.spp = config_.targetSpp;
+            options.seed = mix64(config_.render.seed ^ kTargetSeedSalt);
+            options.showProgress = true;
+            for (size_t v = 0; v < views; ++v) {
+                options.camera = int(v);
+                targets_.push_back(GradientRenderer(target).render(options).image);
+            }
+            checkViews(config_, "target_scene", scene_->scene(), targets_);
+            if (!targetCache.empty()) {
+                std::filesystem::create_directories(dir);
+                for (size_t v = 0; v < views; ++v) writeImage(targets_[v], viewFile(v));
+                writeTextFile(keyFile, key.dump() + "\n");
+            }
+        }
+    }
+
+    if (reuses()) {
+        offsets_.push_back(0);
+        for (const Camera& camera : scene_->scene().cameras)
+            offsets_.push_back(offsets_.back() + size_t(camera.width()) * size_t(camera.height()) * size_t(config_.render.spp));
+        store_ = ReservoirStore(offsets_.back());
+    }
+}
+
+GradientOptions OptimizationLoop::viewOptions(size_t view, uint64_t frame) const {
+    GradientOptions options = config_.render;
+    options.camera = int(view);
+    options.frame = frame;
+    options.showProgress = false;
+    return options;
+}
+
+std::vector<size_t> OptimizationLoop::batchViews(int iteration) const {
+    std::vector<size_t> views(viewCount());
+    for (size_t v = 0; v < views.size(); ++v) views[v] = v;
+    if (size_t(config_.batch) >= views.size()) return views;
+    // Partial Fisher-Yates shuffle keyed by (seed, iteration).
+    Sampler rng(config_.render.seed, kPurposeBatch, uint64_t(iteration), 0, 0);
+    for (size_t i = 0; i < size_t(config_.batch); ++i) {
+        const size_t j = std::min(views.size() - 1, i + size_t(rng.next() * float(views.size() - i)));
+        std::swap(views[i], views[j]);
+    }
+    views.resize(size_t(config_.batch));
+    return views;
+}
+
+void OptimizationLoop::keepReservoirs(size_t view, const ReservoirStore& pass) {
+    for (size_t i = 0; i < pass.size(); ++i) store_[offsets_[view] + i] = pass[i];
+}
+
+void OptimizationLoop::burnIn() {
+    burnedIn_ = true;
+    if (!reuses()) return;
+    const GradientRenderer renderer(*scene_);
+    std::vector<ReservoirStore> passes(viewCount());
+    for (int b = 0; b < config_.burnIn; ++b) {
+        // Every view reuses the same previous store; the store changes only after the whole pass.
+        for (size_t v = 0; v < viewCount(); ++v) renderer.render(viewOptions(v, uint64_t(b)), &store_, &passes[v]);
+        for (size_t v = 0; v < viewCount(); ++v) keepReservoirs(v, passes[v]);
+        store_.update(scene_->scene());
+    }
+}
+
+IterationRecord OptimizationLoop::step() {
+    Timer timer;
+    if (!burnedIn_) burnIn();
+    const std::vector<size_t> views = batchViews(iteration_);
+    const GradientRenderer renderer(*scene_);
+    const ReservoirStore* previous = reuses() ? &store_ : nullptr;
+    std::vector<ReservoirStore> passes(views.size());
+    std::vector<double> gradient(scene_->parameters().size(), 0.0);
+    IterationRecord record{iteration_, 0.0, 0.0, parameterError()};
+    const double perView = 1.0 / double(views.size());
+    for (size_t i = 0; i < views.size(); ++i) {
+        const GradientOptions options = viewOptions(views[i], uint64_t(config_.burnIn + iteration_));
+        const RenderResult image = renderer.render(options, previous, reuses() ? &passes[i] : nullptr);
+        const LossResult loss =
+            evaluateLoss(config_.loss,
+                         config_.decorrelateLoss ? renderer.render(viewOptions(views[i], kLossFrame + options.frame), previous).image
+                                                 : image.image,
+                         targets_[views[i]]);
+        // The replay reuses from the same previous store, so it differentiates the paths just drawn.
+        const GradientResult g = renderer.backward(loss.gradient, options, previous);
+        for (size_t k = 0; k < gradient.size(); ++k) gradient[k] += g.gradient[k] * perView;
+        record.loss += loss.value * perView;
+    }
+    std::vector<float> theta = scene_->parameterValues();
+    skippedGradients_ += optimizer_->step(theta, gradient, config_.schedule.scale(iteration_));
+    scene_->setParameterValues(theta);
+    if (reuses()) {
+        // Views outside the batch keep (forward) their reservoirs; the batch's are replaced.
+        for (size_t i = 0; i < views.size(); ++i) keepReservoirs(views[i], passes[i]);
+        store_.update(scene_->scene());
+    }
+    ++iteration_;
+    seconds_ += timer.seconds();
+    record.seconds = seconds_;
+    history_.push_back(record);
+    return record;
+}
+
+std::optional<double> OptimizationLoop::parameterError() const {
+    if (config_.references.empty()) return std::nullopt;
+    const std::vector<float> theta = scene_->parameterValues();
+    double sum = 0.0;
+    size_t count = 0;
+    for (size_t i = 0; i < config_.parameters.size(); ++i) {
+        const std::vector<float>& ref = references_[i];
+        const uint32_t base = scene_->parameters().find(config_.parameters[i].name)->base;
+        for (size_t k = 0; k < ref.size(); ++k) {
+            const double d = double(theta[base + k]) - double(ref[k]);
+            sum += d * d;
+        }
+        count += ref.size();
+    }
+    return std::sqrt(sum / double(count));
+}
+
+Image OptimizationLoop::referenceImage(const std::string& name) const {
+    const Parameter* p = scene_->parameters().find(name);
+    if (!p || p->kind != ParameterKind::Albedo) return Image();
+    const Texture& albedo = scene_->scene().materials[size_t(p->target)].albedo;
+    for (size_t i = 0; i < config_.parameters.size(); ++i) {
+        if (config_.parameters[i].name != name || references_[i].empty() || albedo.isConstant()) continue;
+        Image image(albedo.image()->width(), albedo.image()->height());
+        const std::vector<float>& ref = references_[i];
+        for (size_t t = 0; t < image.pixelCount(); ++t) image[t] = Color(ref[3 * t], ref[3 * t + 1], ref[3 * t + 2]);
+        return image;
+    }
+    return Image();
+}
+
+Image OptimizationLoop::renderView(size_t view) const {
+    const GradientOptions options = viewOptions(view, kSnapshotFrame + uint64_t(iteration_));
+    return GradientRenderer(*scene_).render(options, reuses() ? &store_ : nullptr).image;
+}
+
+Checkpoint OptimizationLoop::checkpoint() const {
+    Checkpoint c;
+    c.config = config_.json;
+    c.iteration = iteration_;
+    c.burnedIn = burnedIn_;
+    c.seconds = seconds_;
+    c.skippedGradients = skippedGradients_;
+    c.parameters = scene_->parameterValues();
+    c.optimizer = optimizer_->state();
+    c.reservoirs.assign(store_.reservoirs().begin(), store_.reservoirs().end());
+    c.history = history_;
+    return c;
+}
+
+void OptimizationLoop::restore(const Checkpoint& c) {
+    const std::string file = config_.file.string();
+    if (const auto field = fieldChangedForResume(c.config, config_.json))
+        fail(file, *field, "differs from the checkpoint's config (--resume may change only iterations, checkpoint_every "
+                           "and snapshot_every)");
+    if (c.parameters.size() != scene_->parameters().size() || c.reservoirs.size() != store_.size())
+        fail(file, "", "the checkpoint does not fit this config's scene (parameter or reservoir count differs)");
+    scene_->setParameterValues(c.parameters);
+    optimizer_->setState(c.optimizer);
+    for (size_t i = 0; i < c.reservoirs.size(); ++i) store_[i] = c.reservoirs[i];
+    if (reuses()) store_.update(scene_->scene());
+    iteration_ = c.iteration;
+    burnedIn_ = c.burnedIn;
+    seconds_ = c.seconds;
+    skippedGradients_ = c.skippedGradients;
+    history_ = c.history;
+}
+
+}  // namespace psdr

@@ -1,0 +1,92 @@
+// The optimisation loop of paper Algorithms 7-8, restricted to the interior term: burn-in passes
+// that only fill the reservoir store, then per iteration a mini-batch of views, each rendered with
+// reuse from the store, compared with its target, and differentiated by replaying the same paths;
+// the batch's mean gradient drives an Adam/SGD step with bounds, and the store follows the new
+// parameters. Every random number is keyed by (seed, iteration, view, pixel, sample), so the loop's
+// state is its parameters, optimiser moments, iteration count and store (see checkpoint.h).
+#pragma once
+#include <filesystem>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+#include "integrators/optimize/optimization_config.h"
+#include "integrators/optimize/optimizer.h"
+#include "integrators/pipeline/differentiable_scene.h"
+#include "reservoir/reservoir_store.h"
+
+namespace psdr {
+
+// One row of loss.csv: the state at the start of an iteration (before its update).
+struct IterationRecord {
+    int iteration = 0;                 // 0-based
+    double loss = 0.0;                 // mean over the batch's views
+    double seconds = 0.0;              // loop time so far, burn-in included (snapshots excluded)
+    std::optional<double> paramError;  // RMSE against the config's references
+};
+
+struct Checkpoint;
+
+class OptimizationLoop {
+public:
+    // Loads the scene, checks the parameters, references and targets against it, and renders the
+    // targets of a target_scene (cached in targetCache/targets when targetCache is not empty: a
+    // rerun with the same target scene text, spp, candidates and seed reuses them). Throws
+    // psdr::Error naming the config file and field.
+    OptimizationLoop(OptimizationConfig config, const std::filesystem::path& targetCache = {});
+    ~OptimizationLoop();
+
+    const OptimizationConfig& config() const { return config_; }
+    const DifferentiableScene& scene() const { return *scene_; }
+    size_t viewCount() const { return targets_.size(); }
+    const Image& target(size_t view) const { return targets_[view]; }
+    // Notes for the user (e.g. a shape parameter optimised with the interior term only).
+    const std::vector<std::string>& notes() const { return notes_; }
+
+    int iteration() const { return iteration_; }  // iterations completed
+    bool finished() const { return iteration_ >= config_.iterations; }
+    const std::vector<IterationRecord>& history() const { return history_; }
+    uint64_t skippedGradients() const { return skippedGradients_; }
+
+    // Runs the burn-in first if it has not run yet; returns the iteration's record.
+    IterationRecord step();
+
+    // RMSE of the current parameters against the references, when the config gives any.
+    std::optional<double> parameterError() const;
+    // The reference of a texture parameter as an image (empty when there is none).
+    Image referenceImage(const std::string& name) const;
+    // The view at the current parameters, for snapshots: its own random-number keys and read-only
+    // use of the store, so it never changes what the optimisation does.
+    Image renderView(size_t view) const;
+
+    Checkpoint checkpoint() const;
+    // Continues from a checkpoint of the same config; throws psdr::Error when it does not fit.
+    void restore(const Checkpoint& checkpoint);
+
+private:
+    bool reuses() const { return config_.render.method == Method::ReSTIR; }
+    GradientOptions viewOptions(size_t view, uint64_t frame) const;
+    std::vector<size_t> batchViews(int iteration) const;
+    void burnIn();
+    // Writes a pass's reservoirs into the view's segment of the shared store.
+    void keepReservoirs(size_t view, const ReservoirStore& pass);
+
+    OptimizationConfig config_;
+    std::unique_ptr<DifferentiableScene> scene_;
+    std::vector<Image> targets_;
+    std::vector<std::vector<float>> references_;  // per parameter (empty when none), flat like its values
+    std::unique_ptr<Optimizer> optimizer_;
+    std::vector<std::string> notes_;
+
+    // One store for all views: view v owns slots [offsets_[v], offsets_[v + 1]).
+    ReservoirStore store_;
+    std::vector<size_t> offsets_;
+
+    bool burnedIn_ = false;
+    int iteration_ = 0;
+    double seconds_ = 0.0;
+    uint64_t skippedGradients_ = 0;
+    std::vector<IterationRecord> history_;
+};
+
+}  // namespace psdr

@@ -1,0 +1,191 @@
+// psdr-restir optimize as a user meets it: bad configs get one clear line naming the file and the
+// field and leave no output; a good run writes loss.csv, snapshots, the report and an atomic
+// checkpoint; --resume continues bit for bit; SIGTERM stops with a checkpoint and status 130.
+#include <gtest/gtest.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <fstream>
+#include <thread>
+#include "optimize_fixture.h"
+
+namespace psdr::test {
+namespace {
+
+struct CommandResult {
+    int exitCode;
+    std::string stderrText;
+};
+
+CommandResult run(const std::string& arguments, const TempDir& dir) {
+    const std::string errFile = (dir.path() / "stderr.txt").string();
+    const int status = std::system((std::string(PSDR_CLI) + " " + arguments + " >/dev/null 2>" + errFile).c_str());
+    std::ifstream err(errFile);
+    return {WIFEXITED(status) ? WEXITSTATUS(status) : -1,
+            std::string((std::istreambuf_iterator<char>(err)), std::istreambuf_iterator<char>())};
+}
+
+std::vector<std::string> lines(const std::filesystem::path& path) {
+    std::ifstream in(path);
+    std::vector<std::string> out;
+    for (std::string line; std::getline(in, line);) out.push_back(line);
+    return out;
+}
+
+std::string optimize(const TempDir& dir, const nlohmann::json& config, const std::string& name, const std::string& out,
+                     const std::string& extra = "") {
+    return "optimize " + dir.write(name, config.dump(2)).string() + " -o " + (dir.path() / out).string() + " " + extra;
+}
+
+TEST(OptimizeCli, BadConfigsGetOneClearLineAndNoOutput) {
+    TempDir dir;
+    const nlohmann::json good = writeCanvasProblem(dir);
+    writeImage(Image(16, 16, Color(0.5f)), dir.path() / "small.exr");
+    auto with = [&](const std::function<void(nlohmann::json&)>& edit) {
+        nlohmann::json c = good;
+        edit(c);
+        return c.dump();
+    };
+    auto targets = [](const char* file) {
+        return [file](nlohmann::json& c) {
+            c.erase("target_scene");
+            c.erase("target_spp");
+            c["targets"] = {file};
+        };
+    };
+    auto rename = [](const char* name) {
+        return [name](nlohmann::json& c) {
+            c["parameters"][0]["name"] = name;
+            c.erase("reference");
+        };
+    };
+    const std::vector<std::tuple<std::string, std::string, std::string>> cases = {
+        {"malformed", "{\"scene\": ", "malformed JSON"},
+        {"unknown_field", with([](auto& c) { c["iteratons"] = 5; }), "iteratons: unknown field"},
+        {"unknown_parameter", with(rename("canvas.colour")), "parameters[0].name: canvas.colour: unknown parameter 'colour'"},
+        {"unknown_material", with(rename("paint.albedo")), "parameters[0].name: paint.albedo: no material named 'paint'"},
+        {"target_size", with(targets("small.exr")), "targets[0]: image is 16x16 but camera 0 of the scene is 32x32"},
+        {"missing_target", with(targets("nope.exr")), "targets[0]: file not found"},
+        {"negative_lr", with([](auto& c) { c["parameters"][0]["lr"] = -0.1; }), "parameters[0].lr: must be positive"},
+        {"zero_iterations", with([](auto& c) { c["iterations"] = 0; }), "iterations: must be in [1, "},
+        {"shape_parameter", with(rename("canvas.translate")), "parameters[0].name: 'canvas.translate' moves geometry"},
+        {"reference_size", with([](auto& c) { c["reference"]["canvas.albedo"] = "small.exr"; }),
+         "reference.canvas.albedo: image is 16x16 but the texture is 8x8"},
+        {"unknown_method", with([](auto& c) { c["method"] = "magic"; }), "method: unknown method 'magic'"},
+    };
+    for (const auto& [name, text, expected] : cases) {
+        const auto config = dir.write(name + ".json", text);
+        const auto out = dir.path() / ("out_" + name);
+        const CommandResult r = run("optimize " + config.string() + " -o " + out.string(), dir);
+        EXPECT_EQ(r.exitCode, 1) << name;
+        EXPECT_NE(r.stderrText.find(expected), std::string::npos) << name << ": " << r.stderrText;
+        EXPECT_NE(r.stderrText.find(name + ".json"), std::string::npos) << name << ": " << r.stderrText;
+        EXPECT_EQ(std::count(r.stderrText.begin(), r.stderrText.end(), '\n'), 1) << name << ": " << r.stderrText;
+        EXPECT_FALSE(std::filesystem::exists(out)) << name;
+    }
+    EXPECT_NE(run("optimize " + (dir.path() / "missing.json").string() + " -o " + (dir.path() / "o").string(), dir).exitCode, 0);
+    EXPECT_NE(run("optimize " + dir.write("ok.json", good.dump()).string() + " -o " + (dir.path() / "o").string() + " --resume", dir)
+                  .exitCode,
+              0);  // nothing to resume from
+}
+
+TEST(OptimizeCli, WritesLossCsvSnapshotsReportAndAnAtomicCheckpoint) {
+    TempDir dir;
+    nlohmann::json config = writeCanvasProblem(dir);
+    config["iterations"] = 6;
+    config["snapshot_every"] = 3;
+    config["checkpoint_every"] = 2;
+    const CommandResult r = run(optimize(dir, config, "config.json", "out"), dir);
+    ASSERT_EQ(r.exitCode, 0) << r.stderrText;
+    EXPECT_NE(r.stderrText.find("report: " + (dir.path() / "out" / "index.html").string()), std::string::npos) << r.stderrText;
+    const std::filesystem::path out = dir.path() / "out";
+    const std::vector<std::string> csv = lines(out / "loss.csv");
+    ASSERT_EQ(csv.size(), 7u);
+    EXPECT_EQ(csv[0], "iteration,loss,seconds,param_error");
+    EXPECT_EQ(csv[1].rfind("0,", 0), 0u);
+    EXPECT_EQ(csv[6].rfind("5,", 0), 0u);
+    for (const char* file : {"index.html", "loss.svg", "params.json", "config.json", "checkpoint.cbor", "targets/view0.exr",
+                             "reference/canvas.albedo.png", "snapshots/000003/view0.png", "snapshots/000006/view0.png",
+                             "snapshots/000006/canvas.albedo.png", "snapshots/000006/canvas.albedo.exr"})
+        EXPECT_TRUE(std::filesystem::exists(out / file)) << file;
+    const Image view = readImage(out / "snapshots/000006/view0.png");
+    EXPECT_EQ(view.width(), 3 * 32 + 4);  // rendered | target | difference
+    EXPECT_EQ(readImage(out / "snapshots/000006/canvas.albedo.exr").width(), 8);
+    for (const auto& entry : std::filesystem::recursive_directory_iterator(out))
+        EXPECT_EQ(entry.path().filename().string().find(".tmp"), std::string::npos) << entry.path();
+
+    // A rerun renders nothing new for the targets: they are cached in OUTDIR.
+    const auto stamp = std::filesystem::last_write_time(out / "targets/view0.exr");
+    ASSERT_EQ(run(optimize(dir, config, "config.json", "out"), dir).exitCode, 0);
+    EXPECT_EQ(std::filesystem::last_write_time(out / "targets/view0.exr"), stamp);
+}
+
+// N iterations in one go and N/2 + --resume + N/2 give bit-identical parameters and losses (one
+// thread: gradient reduction across threads is not bit-deterministic).
+TEST(OptimizeCli, ResumeContinuesBitForBit) {
+    TempDir dir;
+    nlohmann::json config = writeCanvasProblem(dir);
+    config["iterations"] = 8;
+    config["batch"] = 1;
+    ASSERT_EQ(run(optimize(dir, config, "full.json", "full", "--threads 1"), dir).exitCode, 0);
+    nlohmann::json half = config;
+    half["iterations"] = 4;
+    ASSERT_EQ(run(optimize(dir, half, "half.json", "split", "--threads 1"), dir).exitCode, 0);
+    const CommandResult resumed = run(optimize(dir, config, "rest.json", "split", "--threads 1 --resume"), dir);
+    ASSERT_EQ(resumed.exitCode, 0) << resumed.stderrText;
+
+    const Image a = readImage(dir.path() / "full/snapshots/000008/canvas.albedo.exr");
+    const Image b = readImage(dir.path() / "split/snapshots/000008/canvas.albedo.exr");
+    ASSERT_EQ(a.pixelCount(), b.pixelCount());
+    for (size_t i = 0; i < a.pixelCount(); ++i) EXPECT_EQ(a[i], b[i]) << i;
+    const std::vector<std::string> csvA = lines(dir.path() / "full/loss.csv"), csvB = lines(dir.path() / "split/loss.csv");
+    ASSERT_EQ(csvA.size(), 9u);
+    ASSERT_EQ(csvB.size(), 9u);
+    auto withoutSeconds = [](const std::string& row) {  // iteration,loss,seconds,param_error
+        const size_t second = row.find(',', row.find(',') + 1), third = row.find(',', second + 1);
+        return row.substr(0, second) + row.substr(third);
+    };
+    for (size_t i = 1; i < csvA.size(); ++i) EXPECT_EQ(withoutSeconds(csvA[i]), withoutSeconds(csvB[i])) << i;
+
+    // Only the run length and output cadence may change on resume.
+    nlohmann::json changed = config;
+    changed["parameters"][0]["lr"] = 0.01;
+    const CommandResult refused = run(optimize(dir, changed, "changed.json", "split", "--resume"), dir);
+    EXPECT_EQ(refused.exitCode, 1);
+    EXPECT_NE(refused.stderrText.find("changed.json: parameters: differs from the checkpoint's config"), std::string::npos)
+        << refused.stderrText;
+}
+
+TEST(OptimizeCli, SigtermWritesACheckpointAndExitsWith130) {
+    TempDir dir;
+    nlohmann::json config = writeCanvasProblem(dir);
+    config["iterations"] = 1000000;
+    const std::string command = "exec " + std::string(PSDR_CLI) + " " + optimize(dir, config, "long.json", "out", "--threads 1") +
+                                " >/dev/null 2>/dev/null";
+    const pid_t pid = fork();
+    ASSERT_GE(pid, 0);
+    if (pid == 0) {
+        execl("/bin/sh", "sh", "-c", command.c_str(), static_cast<char*>(nullptr));
+        _exit(127);
+    }
+    const std::filesystem::path csv = dir.path() / "out" / "loss.csv";
+    for (int wait = 0; wait < 600 && lines(csv).size() < 4; ++wait) std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    kill(pid, SIGTERM);
+    int status = 0;
+    waitpid(pid, &status, 0);
+    ASSERT_TRUE(WIFEXITED(status));
+    EXPECT_EQ(WEXITSTATUS(status), 130);
+    const size_t done = lines(csv).size() - 1;
+    EXPECT_GE(done, 3u);
+    ASSERT_TRUE(std::filesystem::exists(dir.path() / "out" / "checkpoint.cbor"));
+
+    config["iterations"] = int(done) + 2;
+    const CommandResult resumed = run(optimize(dir, config, "long.json", "out", "--resume"), dir);
+    ASSERT_EQ(resumed.exitCode, 0) << resumed.stderrText;
+    EXPECT_EQ(lines(csv).size(), done + 3);
+}
+
+}  // namespace
+}  // namespace psdr::test

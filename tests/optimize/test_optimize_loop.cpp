@@ -1,0 +1,68 @@
+// The optimisation loop as research code calls it: texture recovery for each method, the
+// optimiser's bounds and non-finite handling, the learning-rate schedules.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include "integrators/optimize/optimization_loop.h"
+#include "optimize_fixture.h"
+
+namespace psdr::test {
+namespace {
+
+double recover(const std::string& method, int iterations, bool decorrelate) {
+    TempDir dir;
+    nlohmann::json config = writeCanvasProblem(dir);
+    config["method"] = method;
+    config["iterations"] = iterations;
+    config["decorrelate_loss"] = decorrelate;
+    OptimizationLoop loop(readOptimizationConfig(dir.write("config.json", config.dump(2))));
+    EXPECT_NEAR(*loop.parameterError(), 0.23, 0.02);  // the grey start
+    while (!loop.finished()) loop.step();
+    std::printf("%s%s: parameter RMSE %.4f after %d iterations\n", method.c_str(), decorrelate ? " (independent ∂L/∂I)" : "",
+                *loop.parameterError(), iterations);
+    return *loop.parameterError();
+}
+
+// From the grey start (RMSE 0.23) Adam at lr 0.05 with 2 spp must reach these errors. Measured
+// (seed 1, 2 threads): restir 0.027 after 100 iterations, ris 0.052 and pt 0.080 after 300 with
+// ∂L/∂I from independent samples; the thresholds leave ~1.5× room. ReSTIR gets there first because
+// its reused reservoirs put the spot's light into far more of the canvas's paths per iteration.
+TEST(OptimizeLoop, RestirRecoversTheTexture) { EXPECT_LT(recover("restir", 100, false), 0.04); }
+TEST(OptimizeLoop, RisRecoversTheTexture) { EXPECT_LT(recover("ris", 300, true), 0.075); }
+TEST(OptimizeLoop, PtRecoversTheTexture) { EXPECT_LT(recover("pt", 300, true), 0.12); }
+
+// With the image and its derivative from the same paths, the L2 gradient's expectation is
+// 2(a·E[X²] − T·E[X]) for albedo a and lighting estimate X, so a noisy estimator settles below the
+// truth; an independent render for ∂L/∂I removes that (PT here: 0.17 → 0.08).
+TEST(OptimizeLoop, IndependentLossSamplesRemoveTheCorrelationBias) {
+    EXPECT_LT(recover("pt", 300, true), 0.7 * recover("pt", 300, false));
+}
+
+TEST(Optimizer, AdamStepsByTheLearningRateAndRespectsBounds) {
+    Optimizer adam(OptimizerConfig{}, {0.1, 0.1, 0.1}, {0.0f, 0.0f, 0.0f}, {1.0f, 1.0f, 1.0f});
+    std::vector<float> theta = {0.5f, 0.05f, 0.5f};
+    const std::vector<double> g = {2.0, 1.0, std::nan("")};
+    EXPECT_EQ(adam.step(theta, g, 1.0), 1u);
+    EXPECT_NEAR(theta[0], 0.4f, 1e-6f);   // the first Adam step is lr · sign(g)
+    EXPECT_EQ(theta[1], 0.0f);            // clamped at the lower bound
+    EXPECT_EQ(theta[2], 0.5f);            // the non-finite entry is not applied ...
+    EXPECT_EQ(adam.state().m[2], 0.0);    // ... and leaves its moments alone
+    Optimizer sgd(OptimizerConfig{OptimizerConfig::Type::SGD}, {0.1}, {-10.0f}, {10.0f});
+    std::vector<float> x = {1.0f};
+    sgd.step(x, std::vector<double>{3.0}, 0.5);
+    EXPECT_NEAR(x[0], 1.0f - 0.15f, 1e-6f);
+}
+
+TEST(Optimizer, Schedules) {
+    LearningRateSchedule step{LearningRateSchedule::Type::Step, 10, 0.5};
+    EXPECT_EQ(step.scale(9), 1.0);
+    EXPECT_EQ(step.scale(10), 0.5);
+    EXPECT_EQ(step.scale(25), 0.25);
+    LearningRateSchedule exponential{LearningRateSchedule::Type::Exponential, 2, 0.81};
+    EXPECT_NEAR(exponential.scale(1), 0.9, 1e-12);
+    EXPECT_EQ(LearningRateSchedule{}.scale(1000), 1.0);
+}
+
+}  // namespace
+}  // namespace psdr::test
