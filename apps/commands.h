@@ -23,6 +23,7 @@ struct RenderArgs : CommonArgs {};
 
 struct GradArgs : CommonArgs {
     std::string param, terms = "default";
+    int primarySamples = 0, pixelSamples = 0;  // 0: pixel count × spp
     double fd = 0.0;  // > 0: central finite differences with this step instead of AD
 };
 

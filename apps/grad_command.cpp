@@ -27,21 +27,28 @@ std::vector<std::string> splitTerms(const std::string& terms) {
     return out;
 }
 
-// Only the interior estimator exists so far: asking for another term is an error, not a silent zero.
-void checkTerms(const GradArgs& args, const ParameterSet& parameters) {
+// --terms: "default" is what the parameters need (note §4): the boundary terms only when geometry
+// moves. The secondary boundary is not implemented yet: asking for it is an error, not a silent zero.
+GradientTerms parseTerms(const GradArgs& args, const ParameterSet& parameters) {
+    GradientTerms terms;
     if (args.terms == "default") {
+        terms.primary = terms.pixel = parameters.movesGeometry();
         if (parameters.movesGeometry())
-            std::fprintf(stderr, "psdr-restir: note: %s moves geometry; this build has the interior term only "
-                                 "(primary, pixel and secondary boundary terms are not implemented yet)\n",
+            std::fprintf(stderr, "psdr-restir: note: %s moves geometry; the secondary boundary term (shadows) is not "
+                                 "implemented yet, the derivative has the interior, primary and pixel terms\n",
                          args.param.c_str());
-        return;
+        return terms;
     }
+    terms.interior = false;
     for (const std::string& term : splitTerms(args.terms)) {
-        if (term == "interior") continue;
-        if (term == "primary" || term == "pixel" || term == "secondary" || term == "all")
-            fail("", "--terms", "the " + term + " term is not implemented yet (available: interior)");
-        fail("", "--terms", "unknown term '" + term + "' (interior, primary, pixel, secondary, all)");
+        if (term == "interior") terms.interior = true;
+        else if (term == "primary") terms.primary = true;
+        else if (term == "pixel") terms.pixel = true;
+        else if (term == "all") terms.interior = terms.primary = terms.pixel = true;
+        else if (term == "secondary") fail("", "--terms", "the secondary term is not implemented yet (available: interior, primary, pixel)");
+        else fail("", "--terms", "unknown term '" + term + "' (interior, primary, pixel, secondary, all)");
     }
+    return terms;
 }
 
 }  // namespace
@@ -50,7 +57,9 @@ int runGrad(const GradArgs& args) {
     checkOutputPath(args.output, "-o", true);
     if (!args.meanOut.empty()) checkOutputPath(args.meanOut, "--mean-out", true);
     if (!args.stats.empty()) checkOutputPath(args.stats, "--stats", false);
-    const RenderOptions options = renderOptions(args);  // the passes sample like a render
+    GradientOptions options(renderOptions(args));  // the passes sample like a render
+    options.primarySamples = args.primarySamples;
+    options.pixelSamples = args.pixelSamples;
     const SequenceOptions sequence = sequenceOptions(args);
     if (args.fd > 0.0 && (args.frames > 1 || args.burnIn > 0 || !args.animate.empty()))
         fail("", "--fd", "finite differences are of a single frame (drop --frames, --burn-in, --animate)");
@@ -60,7 +69,7 @@ int runGrad(const GradArgs& args) {
     const auto loaded = loadDifferentiableScene(args, {parameterBlock(args.param)});
     DifferentiableScene& scene = *loaded;
     const ad::ParamIndex k = scene.parameters().scalarIndex(args.param);
-    checkTerms(args, scene.parameters());
+    options.terms = parseTerms(args, scene.parameters());
     const double secondsLoad = loadTimer.seconds();
 
     SequenceResult frames;

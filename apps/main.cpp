@@ -70,7 +70,11 @@ int main(int argc, char** argv) {
     addCommonOptions(gradCmd, grad, "Output derivative image (.exr, signed; a false-colour .png is written beside it)");
     gradCmd->add_option("--param", grad.param, "NAME.x|y|z (r|g|b), NAME[i].c for vertices/texels, or NAME for rotate")
         ->required();
-    gradCmd->add_option("--terms", grad.terms, "Comma-separated: interior (default: what the parameter needs)");
+    gradCmd->add_option("--terms", grad.terms, "Comma-separated: interior, primary, pixel, all (default: what the parameter needs)");
+    gradCmd->add_option("--primary-samples", grad.primarySamples, "Primary-boundary (silhouette) samples (0: pixels × spp)")
+        ->check(CLI::NonNegativeNumber);
+    gradCmd->add_option("--pixel-samples", grad.pixelSamples, "Pixel-boundary samples (0: pixels × spp)")
+        ->check(CLI::NonNegativeNumber);
     gradCmd->add_option("--fd", grad.fd, "Central finite differences with step EPS (common random numbers) instead of AD")
         ->check(CLI::PositiveNumber);
 

@@ -72,7 +72,7 @@ Run runMethod(DifferentiableScene& scene, const std::string& quantity, ad::Param
     SequenceOptions sequence;
     sequence.frames = frames;
     const SequenceResult r = quantity == "forward" ? renderSequence(scene, options, sequence)
-                                                   : derivativeSequence(scene, k, options, sequence);
+                                                   : derivativeSequence(scene, k, GradientOptions(options), sequence);
     return {r.last, r.seconds / frames};
 }
 

@@ -32,6 +32,15 @@ public:
         return {vertex<T>(mesh, b, t[0]), vertex<T>(mesh, b, t[1]), vertex<T>(mesh, b, t[2])};
     }
 
+    // One vertex of a shape's mesh (edge end points of the boundary terms).
+    template <class T>
+    ad::Vec3<T> vertex(uint32_t shape, uint32_t index) const {
+        const TriangleMesh& mesh = scene_->shapes[shape].mesh;
+        const Binding& b = bindings_[shape];
+        if (!ad::is_taped<T> || !b.active) return ad::Vec3<T>(mesh.positions[index]);
+        return vertex<T>(mesh, b, index);
+    }
+
 private:
     struct Binding {
         bool active = false;

@@ -43,5 +43,6 @@ psdr_add_test(test_interior_gradient integrators/test_interior_gradient.cpp LIBS
 add_subdirectory(mitsuba)
 psdr_add_test(test_restir integrators/test_restir.cpp LIBS psdr_test_support)
 add_subdirectory(fuzz_regressions)
-add_subdirectory(stress)
 add_subdirectory(optimize)
+add_subdirectory(boundary)
+add_subdirectory(stress)

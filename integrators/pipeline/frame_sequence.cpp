@@ -23,8 +23,8 @@ namespace {
 
 // Runs burn-in and frames; `frame(options, previous, next, burnIn)` renders one frame, reusing
 // `previous` and filling `next`, and returns its image (burn-in frames need only sampling).
-template <class Frame>
-SequenceResult runSequence(DifferentiableScene& scene, RenderOptions options, const SequenceOptions& sequence,
+template <class Options, class Frame>
+SequenceResult runSequence(DifferentiableScene& scene, Options options, const SequenceOptions& sequence,
                            const Frame& frame) {
     if (sequence.frames < 1) fail("", "--frames", "must be at least 1");
     if (sequence.burnIn < 0) fail("", "--burn-in", "must not be negative");
@@ -75,7 +75,7 @@ SequenceResult renderSequence(DifferentiableScene& scene, const RenderOptions& o
 SequenceResult derivativeSequence(DifferentiableScene& scene, ad::ParamIndex k, const GradientOptions& options,
                                   const SequenceOptions& sequence) {
     return runSequence(scene, options, sequence,
-                       [&](const RenderOptions& o, const ReservoirStore* previous, ReservoirStore* next, bool burnIn) {
+                       [&](const GradientOptions& o, const ReservoirStore* previous, ReservoirStore* next, bool burnIn) {
                            const GradientRenderer renderer(scene);
                            return burnIn ? renderer.render(o, previous, next) : renderer.derivativeImage(k, o, previous, next);
                        });

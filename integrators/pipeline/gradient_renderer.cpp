@@ -6,6 +6,7 @@
 #include "core/error.h"
 #include "core/resources.h"
 #include "integrators/interior/interior_estimator.h"
+#include "integrators/pipeline/boundary_terms.h"
 
 namespace psdr {
 namespace {
@@ -61,7 +62,7 @@ private:
 
 }  // namespace
 
-RenderResult GradientRenderer::render(const GradientOptions& options, const ReservoirStore* previous,
+RenderResult GradientRenderer::render(const RenderOptions& options, const ReservoirStore* previous,
                                       ReservoirStore* next) const {
     return ForwardRenderer(scene_.scene(), scene_.tracer(), scene_.lights()).render(options, previous, next);
 }
@@ -83,7 +84,7 @@ GradientResult GradientRenderer::backward(const Image& adjoint, const GradientOp
     const PassStatistics stats = samplePaths(PathSampler{scene, scene_.tracer(), scene_.lights(), previous, options.restir}, ForwardRenderer::sampling(options, "gradient"),
                               [&](int x, int y, int, const PathSample& path) {
                                   const Color a = adjoint(x, y) * perSample;
-                                  if (a == Color(0.0f)) return;
+                                  if (a == Color(0.0f) || !options.terms.interior) return;
                                   const size_t thread = size_t(tbb::this_task_arena::current_thread_index());
                                   const size_t tile = size_t(y / kSampleTile) * tilesX + size_t(x / kSampleTile);
                                   if (!accumulateInterior(ctx, path, a, [&](ad::ParamIndex i, float g) { gradients.add(thread, tile, i, g); }))
@@ -93,6 +94,7 @@ GradientResult GradientRenderer::backward(const Image& adjoint, const GradientOp
     result.nonFinite = stats.nonFinite + nonFinite.load();
     result.gradient.assign(scene_.parameters().size(), 0.0);
     gradients.reduce(result.gradient);
+    result.rays += accumulateBoundaryGradient(scene_, adjoint, options, previous, result.gradient).rays;
     result.seconds = timer.seconds();
     return result;
 }
@@ -112,7 +114,7 @@ RenderResult GradientRenderer::derivativeImage(ad::ParamIndex k, const GradientO
     const PassStatistics stats = samplePaths(PathSampler{scene, scene_.tracer(), scene_.lights(), previous, options.restir}, ForwardRenderer::sampling(options, "derivative"),
                               [&](int x, int y, int s, const PathSample& path) {
                                   const size_t pixel = size_t(y) * size_t(camera.width()) + size_t(x);
-                                  const Color d = interiorDerivative(ctx, path, k);
+                                  const Color d = options.terms.interior ? interiorDerivative(ctx, path, k) : Color(0.0f);
                                   if (isFinite(d))
                                       sums[pixel] += glm::dvec3(d);
                                   else
@@ -123,8 +125,10 @@ RenderResult GradientRenderer::derivativeImage(ad::ParamIndex k, const GradientO
     result.rays = stats.rays;
     result.reuseSeconds = double(stats.reuseNanoseconds) * 1e-9;
     result.nonFinite = stats.nonFinite + nonFinite.load();
+    std::vector<glm::dvec3> boundary(pixels, glm::dvec3(0.0));
+    result.rays += accumulateBoundaryDerivative(scene_, k, options, previous, boundary).rays;
     result.image = Image(camera.width(), camera.height());
-    for (size_t i = 0; i < sums.size(); ++i) result.image[i] = Color(sums[i] / double(options.spp));
+    for (size_t i = 0; i < sums.size(); ++i) result.image[i] = Color(sums[i] / double(options.spp) + boundary[i]);
     return result;
 }
 

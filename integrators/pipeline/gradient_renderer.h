@@ -9,8 +9,23 @@
 
 namespace psdr {
 
-// The sampling and differentiable passes draw paths with the same options as a forward render.
-using GradientOptions = RenderOptions;
+// Which terms of dL/dθ (Eq. 9/12) to estimate.
+struct GradientTerms {
+    bool interior = true;
+    bool primary = false;  // primary boundary: silhouettes against their background (§5.1)
+    bool pixel = false;    // pixel boundary: material crossing pixel borders (§6)
+};
+
+// The sampling and differentiable passes draw paths with the same options as a forward render;
+// boundary terms add their own sample counts (0: pixel count × spp).
+struct GradientOptions : RenderOptions {
+    GradientOptions() = default;
+    // Implicit: every forward-render option set is a gradient option set with the default terms.
+    GradientOptions(const RenderOptions& render, GradientTerms t = {}) : RenderOptions(render), terms(t) {}
+    GradientTerms terms;
+    int primarySamples = 0;
+    int pixelSamples = 0;
+};
 
 struct GradientResult {
     std::vector<double> gradient;  // dL/dθ, one entry per parameter scalar
@@ -25,7 +40,7 @@ public:
 
     // The sampling pass: the image I that the loss is evaluated on. With ReSTIR, reservoirs are
     // reused from `previous` and this step's are written to `next` (Algorithm 4, lines 3-19).
-    RenderResult render(const GradientOptions& options, const ReservoirStore* previous = nullptr,
+    RenderResult render(const RenderOptions& options, const ReservoirStore* previous = nullptr,
                         ReservoirStore* next = nullptr) const;
     // The interior term of dL/dθ (Eq. 13 by Eq. 16) for ∂L/∂I = adjoint; `previous` must be the
     // store the sampling pass reused from, so that the replay draws the same paths.

@@ -189,7 +189,7 @@ TEST(Restir, InteriorDerivativeWithReuseMatchesClosedForm) {
     const auto stats = statisticsOverRuns(40, 400, [&](uint64_t seed) {
         RenderOptions o = restirOptions();
         o.seed = seed;
-        return derivativeSequence(*s, k, o, sequence).mean;
+        return derivativeSequence(*s, k, GradientOptions(o), sequence).mean;
     });
     auto polygon = [](double z) {
         return std::vector<glm::dvec3>{{-0.4, -0.5, z}, {0.6, -0.5, z}, {0.6, 0.5, z}, {-0.4, 0.5, z}};

@@ -1,0 +1,26 @@
+// Pixel-boundary paths (paper §6, note §3 "Pixel boundary"): the box filter jumps at pixel borders,
+// which are fixed in film space, so material points crossing them carry radiance from one pixel
+// into its neighbour. Border points are sampled uniformly over all pixel borders (image border
+// included, where the neighbour is outside and receives nothing); the visible surface is the same
+// on both sides, and its motion is the material point's own film motion.
+#pragma once
+#include "integrators/boundary/boundary_sample.h"
+
+namespace psdr {
+
+class PixelBoundarySampler {
+public:
+    PixelBoundarySampler(const PathSampler& paths, const Camera& camera, int cameraIndex, int sampleCount);
+
+    std::optional<BoundarySample> sample(uint32_t i, uint64_t seed, uint64_t frame, LightStrategy strategy,
+                                         const RisOptions& ris, PassStatistics& count) const;
+
+private:
+    const PathSampler& paths_;
+    const Camera& camera_;
+    uint64_t view_;
+    int sampleCount_;
+    double verticalLength_, totalLength_;
+};
+
+}  // namespace psdr

@@ -1,0 +1,30 @@
+// Primary-boundary paths (paper §5.1, Algorithm 5): Monte Carlo edge sampling of points on the
+// silhouettes projected onto the film, the background just past the silhouette as the visible
+// side, and its light vertex by RIS with spatiotemporal reuse of the interior reservoirs (no new
+// reservoirs are stored, as in the paper). In material form the jump is the background's radiance
+// and the velocity is the silhouette's film motion relative to the background's material (note §3).
+#pragma once
+#include "geometry/silhouette.h"
+#include "integrators/boundary/boundary_sample.h"
+
+namespace psdr {
+
+class PrimaryBoundarySampler {
+public:
+    PrimaryBoundarySampler(const PathSampler& paths, const Camera& camera, const SilhouetteSampler& silhouettes,
+                           int cameraIndex, int sampleCount);
+
+    // Sample i of `sampleCount` (keyed by seed, frame, camera, i); nullopt when the sampled
+    // silhouette point is hidden behind something else or nothing can be differentiated.
+    std::optional<BoundarySample> sample(uint32_t i, uint64_t seed, uint64_t frame, LightStrategy strategy,
+                                         const RisOptions& ris, PassStatistics& count) const;
+
+private:
+    const PathSampler& paths_;
+    const Camera& camera_;
+    const SilhouetteSampler& silhouettes_;
+    uint64_t view_;
+    int sampleCount_;
+};
+
+}  // namespace psdr

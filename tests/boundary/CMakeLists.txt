@@ -1,0 +1,1 @@
+psdr_add_test(test_primary_pixel_boundary test_primary_pixel_boundary.cpp LIBS psdr_test_support)
