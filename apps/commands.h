@@ -24,6 +24,8 @@ struct RenderArgs : CommonArgs {};
 struct GradArgs : CommonArgs {
     std::string param, terms = "default";
     int primarySamples = 0, pixelSamples = 0;  // 0: pixel count × spp
+    int antithetic = 0;
+    bool independentNeighbours = false;        // antithetic paths search their own neighbours
     double fd = 0.0;  // > 0: central finite differences with this step instead of AD
 };
 

@@ -59,6 +59,8 @@ int runGrad(const GradArgs& args) {
     if (!args.stats.empty()) checkOutputPath(args.stats, "--stats", false);
     GradientOptions options(renderOptions(args));  // the passes sample like a render
     options.primarySamples = args.primarySamples;
+    options.antithetic = args.antithetic;
+    options.restir.shareAntitheticNeighbours = !args.independentNeighbours;
     options.pixelSamples = args.pixelSamples;
     const SequenceOptions sequence = sequenceOptions(args);
     if (args.fd > 0.0 && (args.frames > 1 || args.burnIn > 0 || !args.animate.empty()))

@@ -75,6 +75,11 @@ int main(int argc, char** argv) {
         ->check(CLI::NonNegativeNumber);
     gradCmd->add_option("--pixel-samples", grad.pixelSamples, "Pixel-boundary samples (0: pixels × spp)")
         ->check(CLI::NonNegativeNumber);
+    gradCmd->add_option("--antithetic", grad.antithetic, "Correlated camera rays mirrored about the pixel centre: 0, 2 or 4")
+        ->check(CLI::IsMember({0, 2, 4}))
+        ->capture_default_str();
+    gradCmd->add_flag("--independent-neighbours", grad.independentNeighbours,
+                      "ReSTIR: let antithetic paths pick their own neighbours instead of one shared set Q*");
     gradCmd->add_option("--fd", grad.fd, "Central finite differences with step EPS (common random numbers) instead of AD")
         ->check(CLI::PositiveNumber);
 

@@ -35,6 +35,7 @@ ImageSampling ForwardRenderer::sampling(const RenderOptions& options, const char
     s.spp = options.spp;
     s.strategy = strategy(options.method);
     s.ris = options.ris;
+    s.antithetic = options.antithetic;
     s.seed = options.seed;
     s.frame = options.frame;
     s.showProgress = options.showProgress;

@@ -18,6 +18,7 @@ struct RenderOptions {
     int spp = 16;
     RisOptions ris;
     RestirOptions restir;
+    int antithetic = 0;  // 0, 2 or 4 correlated camera rays per group (§6); spp must be a multiple
     uint64_t seed = 1;
     uint64_t frame = 0;     // part of every random-number key (successive frames differ)
     int camera = 0;         // index into Scene::cameras

@@ -12,7 +12,7 @@
 namespace psdr {
 
 PathSample PathSampler::sample(const Camera& camera, Vec2 film, LightStrategy strategy, const RisOptions& ris,
-                               Sampler& lightRng, PassStatistics& count) const {
+                               Sampler& lightRng, PassStatistics& count, const NeighbourSet* forced) const {
     PathSample path;
     path.film = film;
     path.direction = camera.direction(film.x, film.y);
@@ -48,7 +48,12 @@ PathSample PathSampler::sample(const Camera& camera, Vec2 film, LightStrategy st
     Color chosen;
     Reservoir<LightSample> r = streamingRIS(x1, wo, lights, tracer, scene, ris, lightRng, count, chosen);
     const float side = glm::dot(x1.geometricNormal, wo) >= 0.0f ? 1.0f : -1.0f;
-    if (strategy == LightStrategy::ReSTIR && previous) r = reuse(x1, wo, side * x1.geometricNormal, r, ris, lightRng, count, chosen);
+    if (strategy == LightStrategy::ReSTIR && previous) {
+        const Timer timer;
+        const NeighbourSet neighbours = forced ? *forced : pickNeighbours(x1, side * x1.geometricNormal);
+        count.reuseNanoseconds += uint64_t(timer.seconds() * 1e9);
+        r = reuse(x1, wo, neighbours, r, ris, lightRng, count, chosen);
+    }
     path.reservoir = StoredReservoir{true, hit->triangle, hit->bary, side, r.y, r.W, r.M, x1.position, side * x1.geometricNormal};
     if (r.W > 0.0f && chosen != Color(0.0f)) {
         path.lit = true;
@@ -59,19 +64,31 @@ PathSample PathSampler::sample(const Camera& camera, Vec2 film, LightStrategy st
     return path;
 }
 
-Reservoir<LightSample> PathSampler::reuse(const SurfacePoint& x1, const Vec3& wo, const Vec3& normal,
+NeighbourSet PathSampler::pickNeighbours(const SurfacePoint& x1, const Vec3& normal) const {
+    NeighbourSet set;
+    NeighbourOptions options = restir.neighbours;
+    options.count = std::min(options.count, NeighbourSet::kMax);
+    set.count = previous->neighbours(x1.position, normal, options, scene.bounds().radius(), set.slots);
+    return set;
+}
+
+NeighbourSet PathSampler::neighboursAt(const Camera& camera, Vec2 film, PassStatistics& count) const {
+    ++count.rays;
+    const std::optional<Hit> hit = tracer.intersect(Ray{camera.eye(), camera.direction(film.x, film.y)});
+    if (!hit || !previous) return {};
+    const SurfacePoint x1 = resolveSurfacePoint(scene, hit->triangle, hit->bary);
+    const float side = glm::dot(x1.geometricNormal, camera.eye() - x1.position) >= 0.0f ? 1.0f : -1.0f;
+    return pickNeighbours(x1, side * x1.geometricNormal);
+}
+
+Reservoir<LightSample> PathSampler::reuse(const SurfacePoint& x1, const Vec3& wo, const NeighbourSet& neighbours,
                                           const Reservoir<LightSample>& current, const RisOptions& ris,
                                           Sampler& lightRng, PassStatistics& count, Color& chosen) const {
-    constexpr int kMaxNeighbours = 32;
-    uint32_t slots[kMaxNeighbours];
-    NeighbourOptions options = restir.neighbours;
-    options.count = std::min(options.count, kMaxNeighbours);
+    constexpr int kMaxNeighbours = NeighbourSet::kMax;
+    const uint32_t* slots = neighbours.slots;
+    const int n = neighbours.count;
+    if (n == 0) return current;  // nothing to reuse: exactly streaming RIS
     const Timer timer;
-    const int n = previous->neighbours(x1.position, normal, options, scene.bounds().radius(), slots);
-    if (n == 0) {
-        count.reuseNanoseconds += uint64_t(timer.seconds() * 1e9);
-        return current;  // nothing to reuse: exactly streaming RIS
-    }
 
     ReuseCandidate<LightSample> inputs[kMaxNeighbours + 1];
     SurfacePoint points[kMaxNeighbours + 1];
@@ -103,6 +120,21 @@ Reservoir<LightSample> PathSampler::reuse(const SurfacePoint& x1, const Vec3& wo
     return s;
 }
 
+namespace {
+
+// Film offset of antithetic member m for the uniform offset u: point symmetry about the pixel
+// centre (m = 1) and, for four rays, the two mirror images across the pixel's axes (Fig. 4a).
+Vec2 mirrored(Vec2 u, int member) {
+    switch (member) {
+        case 1: return Vec2(1.0f - u.x, 1.0f - u.y);
+        case 2: return Vec2(1.0f - u.x, u.y);
+        case 3: return Vec2(u.x, 1.0f - u.y);
+        default: return u;
+    }
+}
+
+}  // namespace
+
 PassStatistics samplePaths(const PathSampler& sampler, const ImageSampling& sampling,
                      const std::function<void(int x, int y, int s, const PathSample& path)>& visit) {
     const Scene& scene = sampler.scene;
@@ -110,6 +142,10 @@ PassStatistics samplePaths(const PathSampler& sampler, const ImageSampling& samp
         fail(scene.source, "camera", "camera index " + std::to_string(sampling.camera) + " out of range");
     const Camera& camera = scene.cameras[size_t(sampling.camera)];
     const int width = camera.width(), height = camera.height();
+    const int antithetic = sampling.antithetic;
+    if (antithetic != 0 && antithetic != 2 && antithetic != 4) fail("", "--antithetic", "must be 0, 2 or 4");
+    if (antithetic > 1 && sampling.spp % antithetic != 0)
+        fail("", "--spp", "must be a multiple of --antithetic (" + std::to_string(antithetic) + ")");
     constexpr int kTile = kSampleTile;
     const size_t tiles = size_t((width + kTile - 1) / kTile) * size_t((height + kTile - 1) / kTile);
     Progress progress(sampling.label, sampling.showProgress ? tiles : 0);
@@ -125,11 +161,24 @@ PassStatistics samplePaths(const PathSampler& sampler, const ImageSampling& samp
             for (int y = tile.y0; y < tile.y1; ++y)
                 for (int x = tile.x0; x < tile.x1; ++x) {
                     const uint64_t pixel = view | (uint64_t(y) * uint64_t(width) + uint64_t(x));
+                    NeighbourSet shared;
                     for (int s = 0; s < sampling.spp; ++s) {
-                        Sampler cameraRng(sampling.seed, kPurposeCamera, sampling.frame, pixel, uint64_t(s));
-                        Sampler lightRng(sampling.seed, kPurposeLight, sampling.frame, pixel, uint64_t(s));
-                        const Vec2 film(float(x) + cameraRng.next(), float(y) + cameraRng.next());
-                        PathSample path = sampler.sample(camera, film, sampling.strategy, sampling.ris, lightRng, count);
+                        // Antithetic groups (§6): the members of a group share every random number and
+                        // mirror the film offset about the pixel centre.
+                        const int group = antithetic > 1 ? s / antithetic : s, member = antithetic > 1 ? s % antithetic : 0;
+                        Sampler cameraRng(sampling.seed, kPurposeCamera, sampling.frame, pixel, uint64_t(group));
+                        Sampler lightRng(sampling.seed, kPurposeLight, sampling.frame, pixel, uint64_t(group));
+                        const Vec2 u(cameraRng.next(), cameraRng.next());
+                        const Vec2 film = Vec2(float(x), float(y)) + mirrored(u, member);
+                        // With ReSTIR all members reuse the neighbours Q* of one member picked at random.
+                        const bool share = antithetic > 1 && sampling.strategy == LightStrategy::ReSTIR &&
+                                           sampler.previous && sampler.restir.shareAntitheticNeighbours;
+                        if (share && member == 0) {
+                            const int chosen = std::min(int(cameraRng.next() * float(antithetic)), antithetic - 1);
+                            shared = sampler.neighboursAt(camera, Vec2(float(x), float(y)) + mirrored(u, chosen), count);
+                        }
+                        PathSample path = sampler.sample(camera, film, sampling.strategy, sampling.ris, lightRng, count,
+                                                         share ? &shared : nullptr);
                         if (!isFinite(path.radiance())) {
                             ++count.nonFinite;
                             path.emitted = path.reflected = Color(0.0f);

@@ -32,6 +32,14 @@ enum class LightStrategy { PT, RIS, ReSTIR };
 struct RestirOptions {
     NeighbourOptions neighbours;
     float confidenceCap = 20.0f;  // cap on a reused reservoir's M, in multiples of the candidate count
+    bool shareAntitheticNeighbours = true;  // one neighbour set Q* for all antithetic paths (Eq. 28-29)
+};
+
+// A neighbour set Q picked once and imposed on several paths (the antithetic Q* of §6).
+struct NeighbourSet {
+    static constexpr int kMax = 32;
+    int count = 0;
+    uint32_t slots[kMax];
 };
 
 struct PathSampler {
@@ -43,14 +51,19 @@ struct PathSampler {
 
     // The camera sample at film point (sx, sy) and its light vertex, with random numbers from
     // lightRng (so the same key replays the same path).
+    // `forced`, when given, replaces the path's own neighbour search (antithetic Q*).
     PathSample sample(const Camera& camera, Vec2 film, LightStrategy strategy, const RisOptions& ris,
-                      Sampler& lightRng, PassStatistics& count) const;
+                      Sampler& lightRng, PassStatistics& count, const NeighbourSet* forced = nullptr) const;
+
+    // PickNeighbors at the shading point seen through a film point (empty on a miss).
+    NeighbourSet neighboursAt(const Camera& camera, Vec2 film, PassStatistics& count) const;
 
 private:
     // Algorithm 3 at p1 with the previous store's neighbours; `chosen` receives f(s.y).
-    Reservoir<LightSample> reuse(const SurfacePoint& x1, const Vec3& wo, const Vec3& normal,
+    Reservoir<LightSample> reuse(const SurfacePoint& x1, const Vec3& wo, const NeighbourSet& neighbours,
                                  const Reservoir<LightSample>& current, const RisOptions& ris, Sampler& lightRng,
                                  PassStatistics& count, Color& chosen) const;
+    NeighbourSet pickNeighbours(const SurfacePoint& x1, const Vec3& normal) const;
 };
 
 // How an image's camera paths are drawn: one PathSample per (pixel, sample index), keyed by
@@ -61,6 +74,7 @@ struct ImageSampling {
     int spp = 16;
     LightStrategy strategy = LightStrategy::RIS;
     RisOptions ris;
+    int antithetic = 0;  // 0, or 2 / 4 camera rays mirrored about the pixel centre sharing random numbers (§6)
     uint64_t seed = 1;
     uint64_t frame = 0;
     bool showProgress = true;

@@ -1,1 +1,2 @@
 psdr_add_test(test_primary_pixel_boundary test_primary_pixel_boundary.cpp LIBS psdr_test_support)
+psdr_add_test(test_antithetic test_antithetic.cpp LIBS psdr_test_support)
