@@ -8,24 +8,13 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 
+#include "../support/cli_runner.h"
 #include "../support/test_scene.h"
 
 namespace psdr::test {
 namespace {
 
-struct CommandResult {
-    int exitCode;
-    std::string stderrText;
-};
-
-CommandResult run(const std::string& arguments, const TempDir& dir) {
-    const std::string errFile = (dir.path() / "stderr.txt").string();
-    const std::string command = std::string(PSDR_CLI) + " " + arguments + " >/dev/null 2>" + errFile;
-    const int status = std::system(command.c_str());
-    std::ifstream err(errFile);
-    std::string text((std::istreambuf_iterator<char>(err)), std::istreambuf_iterator<char>());
-    return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, text};
-}
+CommandResult run(const std::string& arguments, const TempDir& dir) { return runCli(PSDR_CLI, arguments, dir); }
 
 const char* kGoodScene = R"({
   "camera": {"eye": [0,0,3], "target": [0,0,0], "up": [0,1,0], "fov_y_deg": 40, "width": 8, "height": 6},

@@ -9,23 +9,13 @@
 #include <chrono>
 #include <fstream>
 #include <thread>
+#include "../support/cli_runner.h"
 #include "optimize_fixture.h"
 
 namespace psdr::test {
 namespace {
 
-struct CommandResult {
-    int exitCode;
-    std::string stderrText;
-};
-
-CommandResult run(const std::string& arguments, const TempDir& dir) {
-    const std::string errFile = (dir.path() / "stderr.txt").string();
-    const int status = std::system((std::string(PSDR_CLI) + " " + arguments + " >/dev/null 2>" + errFile).c_str());
-    std::ifstream err(errFile);
-    return {WIFEXITED(status) ? WEXITSTATUS(status) : -1,
-            std::string((std::istreambuf_iterator<char>(err)), std::istreambuf_iterator<char>())};
-}
+CommandResult run(const std::string& arguments, const TempDir& dir) { return runCli(PSDR_CLI, arguments, dir); }
 
 std::vector<std::string> lines(const std::filesystem::path& path) {
     std::ifstream in(path);
