@@ -25,8 +25,9 @@ template <class V> PSDR_AD_INLINE index_of<V> wrap_index(V s0, int n) {
     using I = index_of<V>;
     const V q = floor(s0 * (1.f / float(n)));
     I i = to_int(s0 - q * float(n));
-    i = select(i >= n, i - n, i);
-    i = select(i < 0, i + n, i);
+    // Compares, not i ± n: NaN and huge inputs convert to INT_MIN, where i − n would overflow.
+    i = select(i == n, I{}, i);               // s0 − q·n rounded up to n
+    i = select(i == -1, I{} + (n - 1), i);    // or down to −1
     return select(i < 0, I{}, select(i >= n, I{} + (n - 1), i));
 }
 }  // namespace detail
