@@ -14,6 +14,7 @@
 #include "../support/analytic.h"
 #include "../support/test_scene.h"
 #include "core/transform.h"
+#include "integrators/pipeline/frame_sequence.h"
 
 namespace psdr::test {
 namespace {
@@ -235,6 +236,54 @@ TEST(Boundary, PlaneFillingTheViewMovingAlongItsNormal) {
             compared += std::abs(fd) > 0.005;
         }
     EXPECT_GT(compared, 300);
+}
+
+// The primary-boundary estimate with the background lit through light sampling: PT, RIS and
+// ReSTIR (reusing the interior store over frames, Alg. 5) must agree in expectation. A lit diffuse
+// floor behind an emissive square, several lights; per-pixel z-tests between methods over runs.
+TEST(Boundary, PrimaryBoundaryIsUnbiasedWithAndWithoutReuse) {
+    TempDir dir;
+    json scene = occluderScene(kPose);
+    scene["materials"] = {{"floor", {{"type", "diffuse"}, {"albedo", {0.6, 0.5, 0.4}}}}};
+    scene["shapes"][0] = {{"name", "floor"}, {"type", "rectangle"}, {"size", {6, 6}}, {"material", "floor"}};
+    for (int i = 0; i < 3; ++i)
+        scene["shapes"].push_back({{"name", "light" + std::to_string(i)}, {"type", "rectangle"}, {"size", {0.3, 0.3}},
+                                   {"emitter", {{"radiance", {20.0 + 20.0 * i, 30.0, 15.0}}}},
+                                   {"transform", {{"translate", {-1.0 + 1.0 * i, 0.8 - 0.8 * i, 2.5}},
+                                                  {"rotate", {{"axis", {1, 0, 0}}, {"angle_deg", 180}}}}}});
+    const auto s = differentiableScene(dir, scene, {"occluder.translate"});
+    const ad::ParamIndex k = s->parameters().scalarIndex("occluder.translate.x");
+    auto primary = [&](Method method, uint64_t seed0) {
+        return statisticsOverRuns(24, seed0, [&](uint64_t seed) {
+            GradientOptions o;
+            o.method = method;
+            o.spp = 2;
+            o.ris.candidates = 2;
+            o.seed = seed;
+            o.showProgress = false;
+            o.terms = {false, true, false};
+            o.primarySamples = 4 * kSize * kSize * o.spp;
+            SequenceOptions sequence;
+            sequence.frames = method == Method::ReSTIR ? 4 : 1;
+            return derivativeSequence(*s, k, o, sequence).last;
+        });
+    };
+    const auto pt = primary(Method::PT, 300), ris = primary(Method::RIS, 400), restir = primary(Method::ReSTIR, 500);
+    ZTest risVsPT, restirVsPT;
+    double largest = 0.0;
+    for (size_t i = 0; i < pt.size(); ++i)
+        for (int c = 0; c < 3; ++c) {
+            largest = std::max(largest, std::abs(pt[i].mean[c]));
+            const double a = std::hypot(pt[i].standardError[c], ris[i].standardError[c]);
+            const double b = std::hypot(pt[i].standardError[c], restir[i].standardError[c]);
+            if (a > 0.0) risVsPT.add(ris[i].mean[c], a, pt[i].mean[c]);
+            if (b > 0.0) restirVsPT.add(restir[i].mean[c], b, pt[i].mean[c]);
+        }
+    EXPECT_GT(largest, 0.1);
+    EXPECT_LT(risVsPT.maxAbsZ, 5.0);
+    EXPECT_LT(restirVsPT.maxAbsZ, 5.0);
+    EXPECT_LT(risVsPT.meanZ2(), 1.6);
+    EXPECT_LT(restirVsPT.meanZ2(), 1.6);
 }
 
 // The same cube as 8 welded vertices and as 24 (one copy per face, as flat-shaded exports have):
