@@ -11,6 +11,7 @@
 #include <fstream>
 #include <iterator>
 #include <optional>
+#include <set>
 #include <sstream>
 #include <string>
 #include <unordered_map>
@@ -163,6 +164,67 @@ size_t countObjVertexLines(const std::filesystem::path& path) {
     return count;
 }
 
+// OpenMesh's OBJ reader asserts (aborts the process) on a face line none of whose corners
+// parses, e.g. "f /5/2". Every corner must be v, v/vt, v//vn or v/vt/vn with integer indices.
+void checkObjFaces(const std::filesystem::path& path) {
+    std::ifstream in(path);
+    std::string line;
+    for (size_t number = 1; std::getline(in, line); ++number) {
+        std::istringstream words(line);
+        std::string keyword, corner;
+        if (!(words >> keyword) || keyword != "f") continue;
+        int corners = 0;
+        for (; words >> corner; ++corners) {
+            size_t slash = 0;
+            for (int part = 0; part < 3 && slash != std::string::npos; ++part) {
+                const size_t end = corner.find('/', slash);
+                const std::string index = corner.substr(slash, end == std::string::npos ? std::string::npos : end - slash);
+                const size_t sign = !index.empty() && index[0] == '-' ? 1 : 0;
+                const bool integer = index.size() > sign && index.find_first_not_of("0123456789", sign) == std::string::npos;
+                if (!integer && !(part > 0 && index.empty()))  // an empty vt as in v//vn is fine
+                    fail(path.string(), "line " + std::to_string(number), "face corner '" + corner + "' is not v, v/vt, v//vn or v/vt/vn");
+                slash = end == std::string::npos ? end : end + 1;
+            }
+        }
+        if (corners < 3) fail(path.string(), "line " + std::to_string(number), "a face needs at least 3 corners");
+    }
+}
+
+// OpenMesh's OFF reader trusts a face's corner count: a garbled one makes it allocate gigabytes.
+// Each face line must start with a count in [3, vertex count] followed by that many indices.
+void checkOffFaces(const std::filesystem::path& path) {
+    std::ifstream in(path);
+    std::string line;
+    size_t number = 0;
+    auto nextLine = [&] {  // the next line with content, comments stripped
+        while (std::getline(in, line)) {
+            ++number;
+            line = line.substr(0, line.find('#'));
+            if (line.find_first_not_of(" \t\r") != std::string::npos) return true;
+        }
+        return false;
+    };
+    auto bad = [&](const std::string& problem) { fail(path.string(), "line " + std::to_string(number), problem); };
+    if (!nextLine()) return;  // OpenMesh rejects files without a header itself
+    std::istringstream header(line);
+    std::string magic;
+    header >> magic;
+    if (magic.find("OFF") == std::string::npos) return;
+    long long vertices = -1, faces = -1;
+    if (!(header >> vertices) && !(nextLine() && std::istringstream(line) >> vertices >> faces)) bad("expected the vertex and face counts");
+    if (faces < 0) header >> faces;
+    if (vertices < 0 || faces < 0) bad("expected non-negative vertex and face counts");
+    for (long long v = 0; v < vertices; ++v)
+        if (!nextLine()) bad("the file ends before its " + std::to_string(vertices) + " vertices");
+    for (long long f = 0; f < faces && nextLine(); ++f) {
+        std::istringstream words(line);
+        long long corners = 0, index = 0;
+        if (!(words >> corners) || corners < 3 || corners > vertices) bad("a face needs 3 to " + std::to_string(vertices) + " corners");
+        for (long long c = 0; c < corners; ++c)
+            if (!(words >> index)) bad("a face lists fewer indices than its corner count");
+    }
+}
+
 bool isFiniteNumber(const std::string& token) {
     char* end = nullptr;
     const float value = std::strtof(token.c_str(), &end);
@@ -192,7 +254,13 @@ void checkPly(const std::filesystem::path& path) {
         std::istringstream words(line);
         std::string keyword, a, b, c;
         words >> keyword >> a >> b >> c;
-        if (keyword == "format") ascii = a == "ascii";
+        if (keyword == "format") {
+            if ((a != "ascii" && a != "binary_little_endian" && a != "binary_big_endian") || b != "1.0" || !c.empty())
+                fail(file, "header line '" + line + "'", "expected 'format ascii|binary_little_endian|binary_big_endian 1.0'");
+            ascii = a == "ascii";
+        }
+        // OpenMesh crashes on a property before any element.
+        if (keyword == "property" && element.empty()) fail(file, "header line '" + line + "'", "property before any element");
         if (keyword == "element") {
             // OpenMesh's PLY reader loops forever on an element line it cannot parse.
             if (b.empty() || !c.empty() || b.find_first_not_of("0123456789") != std::string::npos)
@@ -205,10 +273,22 @@ void checkPly(const std::filesystem::path& path) {
             if (element == "vertex") vertices = count;
         }
         if (keyword == "property") {
+            // The same for property lines: TYPE NAME, or list COUNT_TYPE ITEM_TYPE NAME.
+            static const std::set<std::string> types = {"char", "uchar", "short", "ushort", "int", "uint", "float",
+                "double", "int8", "uint8", "int16", "uint16", "int32", "uint32", "float32", "float64"};
+            std::string name, extra;
+            words >> name >> extra;
+            const bool list = a == "list";
+            if (!(list ? types.count(b) && types.count(c) && !name.empty() && extra.empty()
+                       : types.count(a) && !b.empty() && c.empty()))
+                fail(file, "header line '" + line + "'", "expected 'property TYPE NAME' or 'property list TYPE TYPE NAME'");
             if (element == "vertex" && (b == "x" || b == "y" || b == "z")) xyz.push_back(property);
             ++property;
         }
         headerEnded = keyword == "end_header";
+        if (!headerEnded && keyword != "format" && keyword != "comment" && keyword != "obj_info" && keyword != "element" &&
+            keyword != "property")
+            fail(file, "header line '" + line + "'", "unknown PLY header keyword '" + keyword + "'");
     }
     if (!headerEnded) fail(file, "", "PLY header has no end_header line");
     // Binary bodies: OpenMesh reports a short file, and NaN/inf reach the check after reading.
@@ -270,6 +350,8 @@ TriangleMesh readWithOpenMesh(const std::filesystem::path& path, const std::stri
     const std::string file = path.string();
     if (ext == ".ply") checkPly(path);
     if (ext == ".stl") checkStl(path);
+    if (ext == ".obj") checkObjFaces(path);
+    if (ext == ".off") checkOffFaces(path);
     CornerImporter importer;
     omio::Options options = omio::Options::VertexNormal | omio::Options::VertexTexCoord | omio::Options::FaceTexCoord;
     if (!omio::IOManager().read(file, importer, options))
