@@ -32,7 +32,7 @@ for ((i = 0; i < ${#loaders[@]}; i += 2)); do
   for j in "${!pids[@]}"; do
     loader=${loaders[i + j]}
     if wait "${pids[j]}"; then
-      echo "fuzz_$loader: $(grep -o 'stat::number_of_executed_units: [0-9]*' "$build/fuzz_$loader.log" | grep -o '[0-9]*$') executions, no failure"
+      echo "fuzz_$loader: $(grep -a -o 'stat::number_of_executed_units: [0-9]*' "$build/fuzz_$loader.log" | grep -o '[0-9]*$') executions, no failure"
     else
       echo "fuzz_$loader: FAILED; inputs in $build/artifacts/" >&2
       tail -n 60 "$build/fuzz_$loader.log" >&2
