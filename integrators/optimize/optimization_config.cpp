@@ -23,14 +23,27 @@ std::filesystem::path resolve(const std::filesystem::path& config, const JsonRea
     return p.is_absolute() ? p : config.parent_path() / p;
 }
 
+LaplacianConfig readLaplacian(const JsonReader& r) {
+    r.allowOnly({"weight", "weights"});
+    LaplacianConfig l;
+    l.weight = r["weight"].nonNegative();
+    if (r.has("weights")) {
+        const std::string weights = r["weights"].string();
+        if (weights == "cotangent") l.weights = LaplacianWeights::Cotangent;
+        else if (weights != "uniform") r["weights"].fail("unknown weights '" + weights + "' (uniform or cotangent)");
+    }
+    return l;
+}
+
 ParameterConfig readParameter(const JsonReader& r) {
-    r.allowOnly({"name", "lr", "min", "max"});
+    r.allowOnly({"name", "lr", "min", "max", "laplacian"});
     ParameterConfig p;
     p.name = r["name"].string();
     p.lr = r["lr"].positive();
-    if (r.has("min")) p.min = float(r["min"].number());
-    if (r.has("max")) p.max = float(r["max"].number());
+    if (r.has("min")) p.min = r["min"].single();
+    if (r.has("max")) p.max = r["max"].single();
     if (p.min && p.max && !(*p.min < *p.max)) r["max"].fail("must be greater than min");
+    if (r.has("laplacian")) p.laplacian = readLaplacian(r["laplacian"]);
     return p;
 }
 
@@ -89,11 +102,11 @@ ParameterReference readReference(const std::filesystem::path& file, const std::s
     if (r.isString()) {
         ref.image = resolve(file, r);
     } else if (r.isNumber()) {
-        ref.values = {float(r.number())};
+        ref.values = {r.single()};
     } else {
         r.requireArray();
         if (r.size() == 0) r.fail("expected an image file, a number or an array of numbers");
-        for (size_t i = 0; i < r.size(); ++i) ref.values.push_back(float(r[i].number()));
+        for (size_t i = 0; i < r.size(); ++i) ref.values.push_back(r[i].single());
     }
     return ref;
 }

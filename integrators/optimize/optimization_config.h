@@ -7,14 +7,22 @@
 #include <string>
 #include <vector>
 #include "core/loss.h"
+#include "integrators/optimize/mesh_laplacian.h"
 #include "integrators/pipeline/gradient_renderer.h"
 
 namespace psdr {
+
+// The Laplacian penalty of a vertex parameter (mesh_laplacian.h), added to the loss.
+struct LaplacianConfig {
+    double weight = 0.0;  // w in R(x) = (w / N) Σ ‖δ_i‖²
+    LaplacianWeights weights = LaplacianWeights::Uniform;
+};
 
 struct ParameterConfig {
     std::string name;               // e.g. "canvas.albedo"
     double lr = 0.0;                // > 0
     std::optional<float> min, max;  // bounds after every step (albedo defaults to [0, 1])
+    std::optional<LaplacianConfig> laplacian;  // <shape>.vertices only (checked by the loop)
 };
 
 // Multiplies every learning rate at optimisation iteration t (0-based).

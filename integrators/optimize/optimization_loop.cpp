@@ -1,6 +1,7 @@
 #include "integrators/optimize/optimization_loop.h"
 
 #include <cmath>
+#include <cstdio>
 #include <fstream>
 #include <limits>
 #include "core/atomic_file.h"
@@ -100,6 +101,7 @@ OptimizationLoop::OptimizationLoop(OptimizationConfig config, const std::filesys
         }
     }
     optimizer_ = std::make_unique<Optimizer>(config_.optimizer, std::move(rates), std::move(lower), std::move(upper));
+    prepareVertexParameters();
 
     for (const ParameterReference& ref : config_.references) {
         const std::string field = "reference." + ref.name;
@@ -177,6 +179,27 @@ OptimizationLoop::OptimizationLoop(OptimizationConfig config, const std::filesys
     }
 }
 
+void OptimizationLoop::prepareVertexParameters() {
+    for (size_t i = 0; i < config_.parameters.size(); ++i) {
+        const ParameterConfig& pc = config_.parameters[i];
+        const Parameter& p = *scene_->parameters().find(pc.name);
+        if (p.kind != ParameterKind::Vertices) {
+            if (pc.laplacian)
+                fail(config_.file.string(), "parameters[" + std::to_string(i) + "].laplacian",
+                     "only <shape>.vertices parameters have a mesh to smooth (got '" + pc.name + "')");
+            continue;
+        }
+        const TriangleMesh& mesh = scene_->scene().shapes[size_t(p.target)].mesh;
+        watched_.push_back({i, p.base, p.count, TriangleGuard(mesh.objectPositions, mesh.triangles), {}});
+        if (!pc.laplacian) continue;
+        regularizers_.push_back(
+            {p.base, p.count, pc.laplacian->weight, MeshLaplacian(mesh.objectPositions, mesh.triangles, pc.laplacian->weights)});
+        if (const size_t skipped = regularizers_.back().laplacian.skippedFaces())
+            notes_.push_back(pc.name + ": " + std::to_string(skipped) +
+                             " non-manifold or degenerate face(s) take no part in its Laplacian");
+    }
+}
+
 GradientOptions OptimizationLoop::viewOptions(size_t view, uint64_t frame) const {
     GradientOptions options = config_.render;
     options.camera = int(view);
@@ -240,7 +263,10 @@ IterationRecord OptimizationLoop::step() {
         record.loss += loss.value * perView;
     }
     std::vector<float> theta = scene_->parameterValues();
+    addRegularization(theta, gradient);
+    // The optimiser skips non-finite entries and clamps in double: theta stays finite.
     skippedGradients_ += optimizer_->step(theta, gradient, config_.schedule.scale(iteration_));
+    watchTriangles(theta);
     scene_->setParameterValues(theta);
     if (reuses()) {
         // Views outside the batch keep (forward) their reservoirs; the batch's are replaced.
@@ -252,6 +278,45 @@ IterationRecord OptimizationLoop::step() {
     record.seconds = seconds_;
     history_.push_back(record);
     return record;
+}
+
+void OptimizationLoop::addRegularization(std::span<const float> theta, std::vector<double>& gradient) const {
+    for (const VertexRegularizer& r : regularizers_)
+        r.laplacian.addGradient(theta.subspan(r.base, r.count), r.weight, std::span(gradient).subspan(r.base, r.count));
+}
+
+double OptimizationLoop::regularization() const {
+    const std::vector<float> theta = scene_->parameterValues();
+    double sum = 0.0;
+    for (const VertexRegularizer& r : regularizers_) sum += r.laplacian.penalty(std::span(theta).subspan(r.base, r.count), r.weight);
+    return sum;
+}
+
+void OptimizationLoop::watchTriangles(std::span<const float> theta) {
+    for (WatchedMesh& w : watched_) {
+        const TriangleIssues issues = w.guard.check(theta.subspan(w.base, w.count));
+        if (issues == w.reported) continue;
+        w.reported = issues;
+        const char* name = config_.parameters[w.parameter].name.c_str();
+        std::fprintf(stderr, "psdr-restir: warning: %s: parameters[%zu]: after iteration %d, ", config_.file.string().c_str(), w.parameter,
+                     iteration_);
+        if (issues.any())
+            std::fprintf(stderr,
+                         "%zu of %zu triangles of %s are flipped (normal reversed since the start) and %zu degenerate (area "
+                         "below %g of the start); continuing\n",
+                         issues.flipped, w.guard.triangleCount(), name, issues.degenerate, TriangleGuard::kDegenerateAreaFraction);
+        else
+            std::fprintf(stderr, "no triangle of %s is flipped or degenerate any more\n", name);
+    }
+}
+
+TriangleIssues OptimizationLoop::triangleIssues() const {
+    TriangleIssues total;
+    for (const WatchedMesh& w : watched_) {
+        total.flipped += w.reported.flipped;
+        total.degenerate += w.reported.degenerate;
+    }
+    return total;
 }
 
 std::optional<double> OptimizationLoop::parameterError() const {

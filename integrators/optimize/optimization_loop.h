@@ -1,8 +1,9 @@
 // The optimisation loop of paper Algorithms 7-8, restricted to the interior term: burn-in passes
 // that only fill the reservoir store, then per iteration a mini-batch of views, each rendered with
 // reuse from the store, compared with its target, and differentiated by replaying the same paths;
-// the batch's mean gradient drives an Adam/SGD step with bounds, and the store follows the new
-// parameters. Every random number is keyed by (seed, iteration, view, pixel, sample), so the loop's
+// the batch's mean gradient, plus the gradient of any Laplacian penalty on vertex parameters,
+// drives an Adam/SGD step with bounds, and the store follows the new parameters; flipped or
+// degenerate triangles after a step are reported on stderr, not fatal. Every random number is keyed by (seed, iteration, view, pixel, sample), so the loop's
 // state is its parameters, optimiser moments, iteration count and store (see checkpoint.h).
 #pragma once
 #include <filesystem>
@@ -10,8 +11,10 @@
 #include <optional>
 #include <string>
 #include <vector>
+#include "integrators/optimize/mesh_laplacian.h"
 #include "integrators/optimize/optimization_config.h"
 #include "integrators/optimize/optimizer.h"
+#include "integrators/optimize/triangle_guard.h"
 #include "integrators/pipeline/differentiable_scene.h"
 #include "reservoir/reservoir_store.h"
 
@@ -51,6 +54,11 @@ public:
     // Runs the burn-in first if it has not run yet; returns the iteration's record.
     IterationRecord step();
 
+    // The Laplacian penalties at the current parameters (0 without any); not part of `loss`.
+    double regularization() const;
+    // Flipped and degenerate triangles of all vertex parameters after the latest update.
+    TriangleIssues triangleIssues() const;
+
     // RMSE of the current parameters against the references, when the config gives any.
     std::optional<double> parameterError() const;
     // The reference of a texture parameter as an image (empty when there is none).
@@ -70,6 +78,27 @@ private:
     void burnIn();
     // Writes a pass's reservoirs into the view's segment of the shared store.
     void keepReservoirs(size_t view, const ReservoirStore& pass);
+    // Sets up the Laplacian penalties and the triangle guards of the vertex parameters.
+    void prepareVertexParameters();
+    void addRegularization(std::span<const float> theta, std::vector<double>& gradient) const;
+    // Checks the triangles of every vertex parameter and warns when their state changed.
+    void watchTriangles(std::span<const float> theta);
+
+    // A Laplacian penalty on one vertex parameter.
+    struct VertexRegularizer {
+        ad::ParamIndex base;
+        uint32_t count;
+        double weight;
+        MeshLaplacian laplacian;
+    };
+    // The triangles of one vertex parameter and what was last reported about them.
+    struct WatchedMesh {
+        size_t parameter;  // index into config_.parameters
+        ad::ParamIndex base;
+        uint32_t count;
+        TriangleGuard guard;
+        TriangleIssues reported;
+    };
 
     OptimizationConfig config_;
     std::unique_ptr<DifferentiableScene> scene_;
@@ -77,6 +106,8 @@ private:
     std::vector<std::vector<float>> references_;  // per parameter (empty when none), flat like its values
     std::unique_ptr<Optimizer> optimizer_;
     std::vector<std::string> notes_;
+    std::vector<VertexRegularizer> regularizers_;
+    std::vector<WatchedMesh> watched_;
 
     // One store for all views: view v owns slots [offsets_[v], offsets_[v + 1]).
     ReservoirStore store_;

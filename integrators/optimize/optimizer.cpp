@@ -34,8 +34,9 @@ size_t Optimizer::step(std::span<float> theta, std::span<const double> gradient,
         } else {
             delta = g;
         }
+        // Clamped in double, so that a huge step cannot overflow the float to ±inf.
         const double next = double(theta[i]) - lrScale * learningRates_[i] * delta;
-        theta[i] = std::clamp(float(next), lower_[i], upper_[i]);
+        theta[i] = float(std::clamp(next, double(lower_[i]), double(upper_[i])));
     }
     return skipped;
 }

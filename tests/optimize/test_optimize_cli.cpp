@@ -64,6 +64,12 @@ TEST(OptimizeCli, BadConfigsGetOneClearLineAndNoOutput) {
         {"reference_size", with([](auto& c) { c["reference"]["canvas.albedo"] = "small.exr"; }),
          "reference.canvas.albedo: image is 16x16 but the texture is 8x8"},
         {"unknown_method", with([](auto& c) { c["method"] = "magic"; }), "method: unknown method 'magic'"},
+        {"laplacian_weights", with([](auto& c) { c["parameters"][0]["laplacian"] = {{"weight", 1}, {"weights", "harmonic"}}; }),
+         "parameters[0].laplacian.weights: unknown weights 'harmonic' (uniform or cotangent)"},
+        {"laplacian_on_texture", with([](auto& c) { c["parameters"][0]["laplacian"] = {{"weight", 1}}; }),
+         "parameters[0].laplacian: only <shape>.vertices parameters have a mesh to smooth (got 'canvas.albedo')"},
+        {"bound_beyond_float", with([](auto& c) { c["parameters"][0]["max"] = 1e39; }),
+         "parameters[0].max: number is out of the float range"},
     };
     for (const auto& [name, text, expected] : cases) {
         const auto config = dir.write(name + ".json", text);
