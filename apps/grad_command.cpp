@@ -1,5 +1,5 @@
 // psdr-restir grad: the derivative image dI/dθ of one scalar parameter, by the gradient pipeline
-// (interior term; the boundary terms arrive with their estimators) or, with --fd EPS, by central
+// (interior, primary, pixel and secondary boundary terms) or, with --fd EPS, by central
 // finite differences of two renders with common random numbers. A diverging false-colour PNG is
 // written next to the EXR.
 #include <cstdio>
@@ -28,15 +28,11 @@ std::vector<std::string> splitTerms(const std::string& terms) {
 }
 
 // --terms: "default" is what the parameters need (note §4): the boundary terms only when geometry
-// moves. The secondary boundary is not implemented yet: asking for it is an error, not a silent zero.
+// moves.
 GradientTerms parseTerms(const GradArgs& args, const ParameterSet& parameters) {
     GradientTerms terms;
     if (args.terms == "default") {
-        terms.primary = terms.pixel = parameters.movesGeometry();
-        if (parameters.movesGeometry())
-            std::fprintf(stderr, "psdr-restir: note: %s moves geometry; the secondary boundary term (shadows) is not "
-                                 "implemented yet, the derivative has the interior, primary and pixel terms\n",
-                         args.param.c_str());
+        terms.primary = terms.pixel = terms.secondary = parameters.movesGeometry();
         return terms;
     }
     terms.interior = false;
@@ -44,8 +40,8 @@ GradientTerms parseTerms(const GradArgs& args, const ParameterSet& parameters) {
         if (term == "interior") terms.interior = true;
         else if (term == "primary") terms.primary = true;
         else if (term == "pixel") terms.pixel = true;
-        else if (term == "all") terms.interior = terms.primary = terms.pixel = true;
-        else if (term == "secondary") fail("", "--terms", "the secondary term is not implemented yet (available: interior, primary, pixel)");
+        else if (term == "secondary") terms.secondary = true;
+        else if (term == "all") terms = GradientTerms{true, true, true, true};
         else fail("", "--terms", "unknown term '" + term + "' (interior, primary, pixel, secondary, all)");
     }
     return terms;
@@ -62,6 +58,8 @@ int runGrad(const GradArgs& args) {
     options.antithetic = args.antithetic;
     options.restir.shareAntitheticNeighbours = !args.independentNeighbours;
     options.pixelSamples = args.pixelSamples;
+    options.secondarySamples = args.secondarySamples;
+    options.edgeGuide = EdgeGuideOptions{!args.noEdgeGuide, float(args.edgeEpsilon)};
     const SequenceOptions sequence = sequenceOptions(args);
     if (args.fd > 0.0 && (args.frames > 1 || args.burnIn > 0 || !args.animate.empty()))
         fail("", "--fd", "finite differences are of a single frame (drop --frames, --burn-in, --animate)");

@@ -70,11 +70,18 @@ int main(int argc, char** argv) {
     addCommonOptions(gradCmd, grad, "Output derivative image (.exr, signed; a false-colour .png is written beside it)");
     gradCmd->add_option("--param", grad.param, "NAME.x|y|z (r|g|b), NAME[i].c for vertices/texels, or NAME for rotate")
         ->required();
-    gradCmd->add_option("--terms", grad.terms, "Comma-separated: interior, primary, pixel, all (default: what the parameter needs)");
+    gradCmd->add_option("--terms", grad.terms,
+                        "Comma-separated: interior, primary, pixel, secondary, all (default: what the parameter needs)");
     gradCmd->add_option("--primary-samples", grad.primarySamples, "Primary-boundary (silhouette) samples (0: pixels × spp)")
         ->check(CLI::NonNegativeNumber);
     gradCmd->add_option("--pixel-samples", grad.pixelSamples, "Pixel-boundary samples (0: pixels × spp)")
         ->check(CLI::NonNegativeNumber);
+    gradCmd->add_option("--secondary-samples", grad.secondarySamples, "Secondary-boundary (shadow edge) samples (0: pixels × spp)")
+        ->check(CLI::NonNegativeNumber);
+    gradCmd->add_option("--edge-epsilon", grad.edgeEpsilon, "ReSTIR: ε of the edge importance sampling of Eq. 27")
+        ->check(CLI::PositiveNumber)
+        ->capture_default_str();
+    gradCmd->add_flag("--no-edge-guide", grad.noEdgeGuide, "ReSTIR: pick shadow edges by length only (no Eq. 27)");
     gradCmd->add_option("--antithetic", grad.antithetic, "Correlated camera rays mirrored about the pixel centre: 0, 2 or 4")
         ->check(CLI::IsMember({0, 2, 4}))
         ->capture_default_str();

@@ -1,4 +1,4 @@
-add_library(psdr_geometry STATIC differentiable_geometry.cpp ray_tracer.cpp silhouette.cpp)
+add_library(psdr_geometry STATIC differentiable_geometry.cpp mesh_edges.cpp ray_tracer.cpp silhouette.cpp)
 add_library(psdr::geometry ALIAS psdr_geometry)
 target_include_directories(psdr_geometry PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}> $<INSTALL_INTERFACE:include/psdr>)
 target_link_libraries(psdr_geometry PUBLIC psdr_core PRIVATE embree)

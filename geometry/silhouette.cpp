@@ -1,53 +1,14 @@
 #include "geometry/silhouette.h"
 
 #include <algorithm>
-#include <map>
 
 namespace psdr {
-
-std::vector<MeshEdge> buildEdges(const Scene& scene, const std::vector<uint32_t>& shapes) {
-    std::vector<MeshEdge> edges;
-    for (uint32_t s : shapes) {
-        const TriangleMesh& mesh = scene.shapes[s].mesh;
-        // Weld by exact object-space position: equal positions are one vertex of the topology.
-        std::map<std::tuple<float, float, float>, uint32_t> canonical;
-        std::vector<uint32_t> weld(mesh.objectPositions.size());
-        for (uint32_t v = 0; v < weld.size(); ++v) {
-            const Vec3& p = mesh.objectPositions[v];
-            weld[v] = canonical.try_emplace({p.x, p.y, p.z}, v).first->second;
-        }
-        std::map<std::pair<uint32_t, uint32_t>, size_t> index;
-        for (uint32_t t = 0; t < mesh.triangles.size(); ++t)
-            for (int c = 0; c < 3; ++c) {
-                uint32_t a = weld[mesh.triangles[t][c]], b = weld[mesh.triangles[t][(c + 1) % 3]];
-                if (a == b) continue;  // degenerate (zero-length) edge
-                if (a > b) std::swap(a, b);
-                auto [it, inserted] = index.try_emplace({a, b}, edges.size());
-                if (inserted) {
-                    edges.push_back(MeshEdge{s, a, b, t});
-                } else if (edges[it->second].face1 == UINT32_MAX) {
-                    edges[it->second].face1 = t;
-                }
-                // A third face on one edge (non-manifold) is ignored: the first two define it.
-            }
-    }
-    return edges;
-}
 
 namespace {
 
 // Signed side of the camera centre relative to a triangle's plane (> 0: front faces the camera).
 float facing(const TriangleMesh& mesh, uint32_t t, const Vec3& eye) {
     return glm::dot(mesh.areaNormal(t), eye - mesh.vertex(t, 0));
-}
-
-// The vertex of triangle t that is not on the edge (a, b), by welded position.
-Vec3 oppositeVertex(const TriangleMesh& mesh, uint32_t t, const Vec3& a, const Vec3& b) {
-    for (int c = 0; c < 3; ++c) {
-        const Vec3 v = mesh.vertex(t, c);
-        if (v != a && v != b) return v;
-    }
-    return mesh.vertex(t, 0);
 }
 
 // Liang–Barsky clip of the film segment a + t(b − a), t in [t0, t1], to [0, W] × [0, H].
@@ -77,7 +38,7 @@ SilhouetteSampler::SilhouetteSampler(const Scene& scene, const Camera& camera, s
         const MeshEdge& e = edges_[i];
         const TriangleMesh& mesh = scene.shapes[e.shape].mesh;
         const float f0 = facing(mesh, e.face0, eye);
-        const bool boundary = e.face1 == UINT32_MAX;
+        const bool boundary = e.isBoundary();
         if (!boundary && (f0 > 0.0f) == (facing(mesh, e.face1, eye) > 0.0f)) continue;  // not a contour
         Vec3 p0 = mesh.positions[e.v0], p1 = mesh.positions[e.v1];
         // Clip the 3D edge against the near plane so both ends project.
@@ -91,8 +52,8 @@ SilhouetteSampler::SilhouetteSampler(const Scene& scene, const Camera& camera, s
         if (!a || !b || *a == *b) continue;
         // The occluder lies on the side of the projected front face (both faces of a contour
         // project to the same side; on a boundary edge it is the only face).
-        const uint32_t front = boundary || f0 > 0.0f ? e.face0 : e.face1;
-        const auto opposite = camera.project(oppositeVertex(mesh, front, p0, p1));
+        const bool frontIsFace0 = boundary || f0 > 0.0f;
+        const auto opposite = camera.project(mesh.positions[frontIsFace0 ? e.opposite0 : e.opposite1]);
         Vec2 normal(-(b->y - a->y), b->x - a->x);
         normal = glm::normalize(normal);
         if (opposite && glm::dot(*opposite - *a, normal) < 0.0f) normal = -normal;

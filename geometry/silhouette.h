@@ -8,18 +8,9 @@
 #include <vector>
 #include "core/distribution.h"
 #include "core/scene.h"
+#include "geometry/mesh_edges.h"
 
 namespace psdr {
-
-// An edge of a shape's welded topology, with up to two adjacent triangles.
-struct MeshEdge {
-    uint32_t shape;
-    uint32_t v0, v1;                       // vertex indices (of the shape's mesh)
-    uint32_t face0, face1 = UINT32_MAX;    // local triangle indices; face1 absent on boundary edges
-};
-
-// Welded edge lists of every shape whose geometry can move (others cannot make boundaries move).
-std::vector<MeshEdge> buildEdges(const Scene& scene, const std::vector<uint32_t>& shapes);
 
 struct SilhouetteSample {
     uint32_t edge;      // index into the sampler's edge list

@@ -1,7 +1,9 @@
 add_library(psdr_integrators STATIC
   forward/direct_lighting.cpp forward/direct_ris.cpp forward/forward_renderer.cpp forward/path_sample.cpp
   interior/interior_estimator.cpp pixel_boundary/pixel_boundary_sampler.cpp
-  primary_boundary/primary_boundary_sampler.cpp pipeline/boundary_terms.cpp pipeline/differentiable_scene.cpp pipeline/frame_sequence.cpp
+  primary_boundary/primary_boundary_sampler.cpp
+  secondary_boundary/secondary_boundary_sampler.cpp secondary_boundary/secondary_path.cpp secondary_boundary/shadow_edge_sampler.cpp
+  pipeline/boundary_terms.cpp pipeline/differentiable_scene.cpp pipeline/frame_sequence.cpp
   pipeline/gradient_renderer.cpp
   optimize/checkpoint.cpp optimize/mesh_laplacian.cpp optimize/optimization_config.cpp optimize/optimization_loop.cpp
   optimize/optimizer.cpp optimize/triangle_guard.cpp)
@@ -9,7 +11,7 @@ add_library(psdr::integrators ALIAS psdr_integrators)
 target_include_directories(psdr_integrators PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}> $<INSTALL_INTERFACE:include/psdr>)
 target_link_libraries(psdr_integrators PUBLIC psdr_reservoir psdr_geometry psdr_core psdr_ad TBB::tbb)
 target_link_libraries(psdr_integrators PRIVATE OpenMeshCore)  # the Laplacian's adjacency (optimize/mesh_laplacian.cpp)
-foreach(dir boundary forward interior optimize pipeline pixel_boundary primary_boundary)
+foreach(dir boundary forward interior optimize pipeline pixel_boundary primary_boundary secondary_boundary)
   file(GLOB headers ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/*.h)
   install(FILES ${headers} DESTINATION include/psdr/integrators/${dir})
 endforeach()

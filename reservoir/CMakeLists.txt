@@ -1,4 +1,4 @@
-add_library(psdr_reservoir STATIC reservoir_store.cpp)
+add_library(psdr_reservoir STATIC edge_reservoir_store.cpp point_index.cpp reservoir_store.cpp)
 add_library(psdr::reservoir ALIAS psdr_reservoir)
 target_include_directories(psdr_reservoir PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}> $<INSTALL_INTERFACE:include/psdr>)
 target_link_libraries(psdr_reservoir PUBLIC psdr_geometry psdr_core PRIVATE nanoflann::nanoflann)

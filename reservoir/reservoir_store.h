@@ -9,6 +9,7 @@
 #include <vector>
 #include "core/light_sampler.h"
 #include "core/surface_point.h"
+#include "reservoir/point_index.h"
 
 namespace psdr {
 
@@ -56,10 +57,9 @@ public:
                    std::span<uint32_t> out) const;
 
 private:
-    struct Tree;
     std::vector<StoredReservoir> reservoirs_;
     std::vector<uint32_t> indexOfPoint_;  // k-d tree point -> slot
-    std::unique_ptr<Tree> tree_;
+    PointIndex index_;
 };
 
 }  // namespace psdr

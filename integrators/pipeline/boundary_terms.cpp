@@ -2,93 +2,130 @@
 
 #include <tbb/task_arena.h>
 
+#include <atomic>
 #include <map>
 #include <mutex>
 #include "core/parallel.h"
+#include "integrators/pipeline/ordered_gradients.h"
 #include "integrators/pixel_boundary/pixel_boundary_sampler.h"
 #include "integrators/primary_boundary/primary_boundary_sampler.h"
+#include "integrators/secondary_boundary/secondary_boundary_sampler.h"
 
 namespace psdr {
 namespace {
 
-// Every shape's edges: a static occluder's silhouette still moves relative to a moving background.
-std::vector<MeshEdge> allEdges(const Scene& scene) {
-    std::vector<uint32_t> shapes(scene.shapes.size());
-    for (uint32_t s = 0; s < shapes.size(); ++s) shapes[s] = s;
-    return buildEdges(scene, shapes);
-}
+constexpr size_t kChunk = 256;
 
 int sampleCount(int requested, const Camera& camera, int spp) {
     return requested > 0 ? requested : camera.width() * camera.height() * spp;
 }
 
 // Draws the selected boundary samples in fixed chunks (deterministic keys) and hands each to visit
-// on the worker that drew it; visit(chunk, sample).
+// on the worker that drew it; visit(chunk, sample). With RIS, the secondary samples' edge
+// reservoirs are written to edges.next (slot = sample index) and its k-d tree is built.
 template <class Visit>
 PassStatistics forEachBoundarySample(const DifferentiableScene& scene, const GradientOptions& options,
-                                     const ReservoirStore* previous, const Visit& visit) {
+                                     const ReservoirStore* previous, EdgeReservoirs edges, const Image* adjoint,
+                                     const Visit& visit) {
     PassStatistics total;
-    if (!scene.parameters().movesGeometry() || (!options.terms.primary && !options.terms.pixel)) return total;
+    const GradientTerms& terms = options.terms;
+    if (!scene.parameters().movesGeometry() || (!terms.primary && !terms.pixel && !terms.secondary)) return total;
     const Camera& camera = scene.scene().cameras.at(size_t(options.camera));
     const PathSampler paths{scene.scene(), scene.tracer(), scene.lights(), previous, options.restir};
     const LightStrategy strategy = ForwardRenderer::strategy(options.method);
-    const int primaryCount = options.terms.primary ? sampleCount(options.primarySamples, camera, options.spp) : 0;
-    const int pixelCount = options.terms.pixel ? sampleCount(options.pixelSamples, camera, options.spp) : 0;
-    const SilhouetteSampler silhouettes(scene.scene(), camera, options.terms.primary ? allEdges(scene.scene()) : std::vector<MeshEdge>{});
+    const int primaryCount = terms.primary ? sampleCount(options.primarySamples, camera, options.spp) : 0;
+    const int pixelCount = terms.pixel ? sampleCount(options.pixelSamples, camera, options.spp) : 0;
+    const int secondaryCount = terms.secondary ? sampleCount(options.secondarySamples, camera, options.spp) : 0;
+    const std::span<const MeshEdge> none;
+    const SilhouetteSampler silhouettes(scene.scene(), camera,
+                                        terms.primary ? std::vector<MeshEdge>(scene.edges().begin(), scene.edges().end())
+                                                      : std::vector<MeshEdge>{});
+    const bool reuseEdges = strategy == LightStrategy::ReSTIR && edges.previous;
+    const ShadowEdgeSampler shadowEdges(scene.scene(), terms.secondary ? scene.edges() : none,
+                                        reuseEdges ? edges.previous : nullptr, options.edgeGuide);
     const PrimaryBoundarySampler primary(paths, camera, silhouettes, options.camera, primaryCount);
     const PixelBoundarySampler pixel(paths, camera, options.camera, pixelCount);
+    const SecondaryBoundarySampler secondary(paths, camera, shadowEdges, reuseEdges ? edges.previous : nullptr,
+                                             adjoint, options.camera, secondaryCount);
+    const bool storeEdges = edges.next && strategy != LightStrategy::PT;
+    if (edges.next) *edges.next = EdgeReservoirStore(storeEdges ? size_t(secondaryCount) : 0);
     std::mutex mutex;
-    constexpr size_t kChunk = 256;
-    const size_t samples = size_t(primaryCount) + size_t(pixelCount);
+    const size_t first = size_t(primaryCount), second = first + size_t(pixelCount);
+    const size_t samples = second + size_t(secondaryCount);
     parallelFor((samples + kChunk - 1) / kChunk, [&](size_t begin, size_t end) {
         PassStatistics count;
         for (size_t chunk = begin; chunk < end; ++chunk)
             for (size_t i = chunk * kChunk; i < std::min(samples, (chunk + 1) * kChunk); ++i) {
-                const std::optional<BoundarySample> b =
-                    i < size_t(primaryCount)
-                        ? primary.sample(uint32_t(i), options.seed, options.frame, strategy, options.ris, count)
-                        : pixel.sample(uint32_t(i - size_t(primaryCount)), options.seed, options.frame, strategy, options.ris, count);
+                std::optional<BoundarySample> b;
+                if (i < first) b = primary.sample(uint32_t(i), options.seed, options.frame, strategy, options.ris, count);
+                else if (i < second)
+                    b = pixel.sample(uint32_t(i - first), options.seed, options.frame, strategy, options.ris, count);
+                else
+                    b = secondary.sample(uint32_t(i - second), options.seed, options.frame, strategy, options.ris, count,
+                                         storeEdges ? &(*edges.next)[i - second] : nullptr);
                 if (b) visit(chunk, *b);
             }
         const std::lock_guard lock(mutex);
         total += count;
     });
+    if (storeEdges) edges.next->update(scene.scene());
     return total;
+}
+
+size_t chunkCount(const GradientOptions& options, const Camera& camera) {
+    const GradientTerms& t = options.terms;
+    const size_t samples = size_t(t.primary ? sampleCount(options.primarySamples, camera, options.spp) : 0) +
+                           size_t(t.pixel ? sampleCount(options.pixelSamples, camera, options.spp) : 0) +
+                           size_t(t.secondary ? sampleCount(options.secondarySamples, camera, options.spp) : 0);
+    return (samples + kChunk - 1) / kChunk;
 }
 
 }  // namespace
 
 PassStatistics accumulateBoundaryGradient(const DifferentiableScene& scene, const Image& adjoint,
                                           const GradientOptions& options, const ReservoirStore* previous,
-                                          std::span<double> gradient) {
+                                          EdgeReservoirs edges, std::span<double> gradient) {
     const Camera& camera = scene.scene().cameras.at(size_t(options.camera));
     const ContributionContext ctx{scene.scene(), scene.geometry(), scene.parameters(), camera};
-    ad::ThreadGradients buffers(size_t(tbb::this_task_arena::max_concurrency()), scene.parameters().size());
-    const PassStatistics stats = forEachBoundarySample(scene, options, previous, [&](size_t, const BoundarySample& b) {
-        // Eq. 20: detach(Σ_j sign_j ∂L/∂I[q_j] · Δf / pdf) · motion(θ).
+    TileOrderedGradients gradients(scene.parameters().size(), chunkCount(options, camera),
+                                   size_t(tbb::this_task_arena::max_concurrency()));
+    std::atomic<uint64_t> nonFinite{0};
+    PassStatistics stats = forEachBoundarySample(scene, options, previous, edges, &adjoint, [&](size_t chunk, const BoundarySample& b) {
+        // Eq. 20 / 26: detach(Σ_j sign_j ∂L/∂I[q_j] · Δf / pdf) · motion(θ).
         float seed = 0.0f;
         for (int j = 0; j < 2; ++j)
             if (b.pixels[j] >= 0) seed += b.signs[j] * glm::dot(adjoint[size_t(b.pixels[j])], b.radiance);
         if (seed == 0.0f) return;
         ad::begin_path<ad::Real>();
         const ad::Real motion = b.motion<ad::Real>(scene.geometry(), ctx);
-        ad::backward(motion, ad::Real(seed), buffers.local(size_t(tbb::this_task_arena::current_thread_index())));
+        ad::backward(motion, ad::Real(seed));
+        // A sample with a non-finite adjoint is dropped whole and counted, like interior paths.
+        const ad::Tape<float>& tape = ad::Tape<float>::local();
+        bool finite = true;
+        tape.for_each_adjoint([&](ad::ParamIndex, float g) { finite = finite && std::isfinite(g); });
+        if (!finite) {
+            nonFinite.fetch_add(1, std::memory_order_relaxed);
+            return;
+        }
+        const size_t thread = size_t(tbb::this_task_arena::current_thread_index());
+        tape.for_each_adjoint([&](ad::ParamIndex i, float g) { gradients.add(thread, chunk, i, g); });
     });
+    stats.nonFinite += nonFinite.load();
     std::vector<double> boundary(scene.parameters().size(), 0.0);
-    buffers.reduce(boundary);
+    gradients.reduce(boundary);
     for (size_t i = 0; i < boundary.size(); ++i) gradient[i] += boundary[i];
     return stats;
 }
 
 PassStatistics accumulateBoundaryDerivative(const DifferentiableScene& scene, ad::ParamIndex k,
                                             const GradientOptions& options, const ReservoirStore* previous,
-                                            std::vector<glm::dvec3>& sums) {
+                                            EdgeReservoirs edges, std::vector<glm::dvec3>& sums) {
     const Camera& camera = scene.scene().cameras.at(size_t(options.camera));
     const ContributionContext ctx{scene.scene(), scene.geometry(), scene.parameters(), camera};
     // Deposits are kept per chunk and added in chunk order, so the image does not depend on threads.
     std::map<size_t, std::vector<std::pair<int, glm::dvec3>>> deposits;
     std::mutex mutex;
-    const PassStatistics stats = forEachBoundarySample(scene, options, previous, [&](size_t chunk, const BoundarySample& b) {
+    const PassStatistics stats = forEachBoundarySample(scene, options, previous, edges, nullptr, [&](size_t chunk, const BoundarySample& b) {
         ad::begin_path<ad::Real>();
         const ad::Real motion = b.motion<ad::Real>(scene.geometry(), ctx);
         ad::backward(motion, ad::Real(1.0f));

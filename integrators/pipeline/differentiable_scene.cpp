@@ -10,6 +10,13 @@ DifferentiableScene::DifferentiableScene(Scene scene, const std::vector<std::str
     tracer_ = std::make_unique<RayTracer>(scene_);
     lights_ = std::make_unique<LightSampler>(scene_);
     geometry_ = std::make_unique<DifferentiableGeometry>(scene_, parameters_);
+    // Every shape's edges: a static occluder's silhouette still moves relative to a moving
+    // background or receiver.
+    if (parameters_.movesGeometry()) {
+        std::vector<uint32_t> shapes(scene_.shapes.size());
+        for (uint32_t s = 0; s < shapes.size(); ++s) shapes[s] = s;
+        edges_ = buildEdges(scene_, shapes);
+    }
 }
 
 void DifferentiableScene::setParameterValues(std::span<const float> values) {

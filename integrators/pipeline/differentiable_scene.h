@@ -7,6 +7,7 @@
 #include "core/light_sampler.h"
 #include "core/parameters.h"
 #include "geometry/differentiable_geometry.h"
+#include "geometry/mesh_edges.h"
 #include "geometry/ray_tracer.h"
 
 namespace psdr {
@@ -23,6 +24,9 @@ public:
     const LightSampler& lights() const { return *lights_; }
     const ParameterSet& parameters() const { return parameters_; }
     const DifferentiableGeometry& geometry() const { return *geometry_; }
+    // Every shape's welded edges (the topology never changes; empty when no parameter moves
+    // geometry, since then no boundary term exists).
+    std::span<const MeshEdge> edges() const { return edges_; }
 
     std::vector<float> parameterValues() const { return parameters_.values(scene_); }
     // Writes new values; refits the BVH when geometry moved, rebuilds the light tables when an
@@ -35,6 +39,7 @@ private:
     std::unique_ptr<RayTracer> tracer_;
     std::unique_ptr<LightSampler> lights_;
     std::unique_ptr<DifferentiableGeometry> geometry_;
+    std::vector<MeshEdge> edges_;
 };
 
 }  // namespace psdr

@@ -21,6 +21,12 @@ Animation parseAnimation(const std::string& text) {
 
 namespace {
 
+// The two reservoir sets carried from frame to frame (Algorithm 7: "resvr" and "edgeResvr").
+struct Reservoirs {
+    ReservoirStore interior;
+    EdgeReservoirStore edges;
+};
+
 // Runs burn-in and frames; `frame(options, previous, next, burnIn)` renders one frame, reusing
 // `previous` and filling `next`, and returns its image (burn-in frames need only sampling).
 template <class Options, class Frame>
@@ -32,12 +38,12 @@ SequenceResult runSequence(DifferentiableScene& scene, Options options, const Se
     if (sequence.animation) animated = scene.parameters().scalarIndex(sequence.animation->selector);
 
     SequenceResult result;
-    ReservoirStore previous, next;
+    Reservoirs previous, next;
     std::vector<glm::dvec3> sum;
     Timer timer;
     for (int f = 0; f < sequence.burnIn + sequence.frames; ++f) {
         options.frame = uint64_t(f);
-        const RenderResult r = frame(options, &previous, &next, f < sequence.burnIn);
+        const RenderResult r = frame(options, previous, next, f < sequence.burnIn);
         result.rays += r.rays;
         result.reuseSeconds += r.reuseSeconds;
         result.nonFinite += r.nonFinite;
@@ -53,8 +59,9 @@ SequenceResult runSequence(DifferentiableScene& scene, Options options, const Se
             }
         }
         Timer reuse;
-        previous = std::move(next);
-        previous.update(scene.scene());  // updateInteriorReservoirs (Algorithm 4, line 3)
+        std::swap(previous, next);
+        previous.interior.update(scene.scene());  // updateInteriorReservoirs (Algorithm 4, line 3)
+        previous.edges.update(scene.scene());     // updateEdgeReservoirs (Algorithm 6, line 5)
         result.storeSeconds += reuse.seconds();
     }
     result.seconds = timer.seconds();
@@ -67,17 +74,28 @@ SequenceResult runSequence(DifferentiableScene& scene, Options options, const Se
 
 SequenceResult renderSequence(DifferentiableScene& scene, const RenderOptions& options, const SequenceOptions& sequence) {
     return runSequence(scene, options, sequence,
-                       [&](const RenderOptions& o, const ReservoirStore* previous, ReservoirStore* next, bool) {
-                           return GradientRenderer(scene).render(o, previous, next);
+                       [&](const RenderOptions& o, const Reservoirs& previous, Reservoirs& next, bool) {
+                           return GradientRenderer(scene).render(o, &previous.interior, &next.interior);
                        });
 }
 
 SequenceResult derivativeSequence(DifferentiableScene& scene, ad::ParamIndex k, const GradientOptions& options,
                                   const SequenceOptions& sequence) {
     return runSequence(scene, options, sequence,
-                       [&](const GradientOptions& o, const ReservoirStore* previous, ReservoirStore* next, bool burnIn) {
+                       [&](const GradientOptions& o, const Reservoirs& previous, Reservoirs& next, bool burnIn) {
                            const GradientRenderer renderer(scene);
-                           return burnIn ? renderer.render(o, previous, next) : renderer.derivativeImage(k, o, previous, next);
+                           if (!burnIn)
+                               return renderer.derivativeImage(k, o, &previous.interior, &next.interior, &previous.edges,
+                                                               &next.edges);
+                           // Burn-in fills both stores: the camera paths' reservoirs, and the edge
+                           // reservoirs of a secondary-only pass (its derivative is discarded).
+                           RenderResult r = renderer.render(o, &previous.interior, &next.interior);
+                           if (o.terms.secondary) {
+                               GradientOptions edgesOnly = o;
+                               edgesOnly.terms = GradientTerms{false, false, false, true};
+                               r.rays += renderer.derivativeImage(k, edgesOnly, nullptr, nullptr, &previous.edges, &next.edges).rays;
+                           }
+                           return r;
                        });
 }
 

@@ -7,60 +7,9 @@
 #include "core/resources.h"
 #include "integrators/interior/interior_estimator.h"
 #include "integrators/pipeline/boundary_terms.h"
+#include "integrators/pipeline/ordered_gradients.h"
 
 namespace psdr {
-namespace {
-
-// dL/dθ summed in an order that does not depend on the thread count, so gradients are
-// bit-identical at any number of threads: the paths of one sampling tile (visited by one thread,
-// in a fixed order) are summed in double into that thread's dense scratch buffer; when the thread
-// moves on to another tile, the tile's non-zero sums move into the tile's own sparse list, and the
-// lists are added up in tile order at the end. Memory: one dense buffer per thread plus about one
-// entry per (tile, parameter read in it).
-class TileOrderedGradients {
-public:
-    TileOrderedGradients(size_t params, size_t tiles, size_t threads) : tiles_(tiles), slots_(threads) {
-        for (Slot& slot : slots_) slot.sums.assign(params, 0.0);
-    }
-
-    void add(size_t thread, size_t tile, ad::ParamIndex i, double g) {
-        Slot& slot = slots_[thread];
-        if (slot.tile != tile) flush(slot, tile);
-        if (slot.sums[i] == 0.0) slot.touched.push_back(i);  // a repeat after an exact 0 is harmless
-        slot.sums[i] += g;
-    }
-
-    // Call once, after every add: total = Σ over tiles in tile order.
-    void reduce(std::vector<double>& total) {
-        for (Slot& slot : slots_) flush(slot, kNone);
-        for (const auto& entries : tiles_)
-            for (const auto& [i, g] : entries) total[i] += g;
-    }
-
-private:
-    static constexpr size_t kNone = ~size_t(0);
-    struct alignas(64) Slot {
-        std::vector<double> sums;
-        std::vector<ad::ParamIndex> touched;
-        size_t tile = kNone;
-    };
-
-    void flush(Slot& slot, size_t nextTile) {
-        if (slot.tile != kNone)
-            for (const ad::ParamIndex i : slot.touched)
-                if (slot.sums[i] != 0.0) {
-                    tiles_[slot.tile].emplace_back(i, slot.sums[i]);
-                    slot.sums[i] = 0.0;
-                }
-        slot.touched.clear();
-        slot.tile = nextTile;
-    }
-
-    std::vector<std::vector<std::pair<ad::ParamIndex, double>>> tiles_;  // each written by one thread
-    std::vector<Slot> slots_;
-};
-
-}  // namespace
 
 RenderResult GradientRenderer::render(const RenderOptions& options, const ReservoirStore* previous,
                                       ReservoirStore* next) const {
@@ -68,7 +17,8 @@ RenderResult GradientRenderer::render(const RenderOptions& options, const Reserv
 }
 
 GradientResult GradientRenderer::backward(const Image& adjoint, const GradientOptions& options,
-                                          const ReservoirStore* previous) const {
+                                          const ReservoirStore* previous, const EdgeReservoirStore* previousEdges,
+                                          EdgeReservoirStore* nextEdges) const {
     const Scene& scene = scene_.scene();
     const Camera& camera = scene.cameras.at(size_t(options.camera));
     if (adjoint.width() != camera.width() || adjoint.height() != camera.height())
@@ -94,13 +44,17 @@ GradientResult GradientRenderer::backward(const Image& adjoint, const GradientOp
     result.nonFinite = stats.nonFinite + nonFinite.load();
     result.gradient.assign(scene_.parameters().size(), 0.0);
     gradients.reduce(result.gradient);
-    result.rays += accumulateBoundaryGradient(scene_, adjoint, options, previous, result.gradient).rays;
+    const PassStatistics boundary =
+        accumulateBoundaryGradient(scene_, adjoint, options, previous, {previousEdges, nextEdges}, result.gradient);
+    result.rays += boundary.rays;
+    result.nonFinite += boundary.nonFinite;
     result.seconds = timer.seconds();
     return result;
 }
 
 RenderResult GradientRenderer::derivativeImage(ad::ParamIndex k, const GradientOptions& options,
-                                              const ReservoirStore* previous, ReservoirStore* next) const {
+                                              const ReservoirStore* previous, ReservoirStore* next,
+                                              const EdgeReservoirStore* previousEdges, EdgeReservoirStore* nextEdges) const {
     const Scene& scene = scene_.scene();
     const Camera& camera = scene.cameras.at(size_t(options.camera));
     const ContributionContext ctx{scene, scene_.geometry(), scene_.parameters(), camera};
@@ -111,7 +65,8 @@ RenderResult GradientRenderer::derivativeImage(ad::ParamIndex k, const GradientO
     std::atomic<uint64_t> nonFinite{0};
     Timer timer;
     RenderResult result;
-    const PassStatistics stats = samplePaths(PathSampler{scene, scene_.tracer(), scene_.lights(), previous, options.restir}, ForwardRenderer::sampling(options, "derivative"),
+    // The camera paths are needed for the interior term and for this step's reservoirs.
+    const PassStatistics stats = !options.terms.interior && !next ? PassStatistics{} : samplePaths(PathSampler{scene, scene_.tracer(), scene_.lights(), previous, options.restir}, ForwardRenderer::sampling(options, "derivative"),
                               [&](int x, int y, int s, const PathSample& path) {
                                   const size_t pixel = size_t(y) * size_t(camera.width()) + size_t(x);
                                   const Color d = options.terms.interior ? interiorDerivative(ctx, path, k) : Color(0.0f);
@@ -121,12 +76,15 @@ RenderResult GradientRenderer::derivativeImage(ad::ParamIndex k, const GradientO
                                       nonFinite.fetch_add(1, std::memory_order_relaxed);
                                   if (next) (*next)[pixel * size_t(options.spp) + size_t(s)] = path.reservoir;
                               });
-    result.seconds = timer.seconds();
     result.rays = stats.rays;
     result.reuseSeconds = double(stats.reuseNanoseconds) * 1e-9;
     result.nonFinite = stats.nonFinite + nonFinite.load();
     std::vector<glm::dvec3> boundary(pixels, glm::dvec3(0.0));
-    result.rays += accumulateBoundaryDerivative(scene_, k, options, previous, boundary).rays;
+    const PassStatistics boundaryStats =
+        accumulateBoundaryDerivative(scene_, k, options, previous, {previousEdges, nextEdges}, boundary);
+    result.rays += boundaryStats.rays;
+    result.nonFinite += boundaryStats.nonFinite;
+    result.seconds = timer.seconds();
     result.image = Image(camera.width(), camera.height());
     for (size_t i = 0; i < sums.size(); ++i) result.image[i] = Color(sums[i] / double(options.spp) + boundary[i]);
     return result;

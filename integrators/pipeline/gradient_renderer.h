@@ -6,6 +6,7 @@
 #include <vector>
 #include "integrators/forward/forward_renderer.h"
 #include "integrators/pipeline/differentiable_scene.h"
+#include "integrators/secondary_boundary/shadow_edge_sampler.h"
 
 namespace psdr {
 
@@ -14,6 +15,7 @@ struct GradientTerms {
     bool interior = true;
     bool primary = false;  // primary boundary: silhouettes against their background (§5.1)
     bool pixel = false;    // pixel boundary: material crossing pixel borders (§6)
+    bool secondary = false; // secondary boundary: shadow edges on emitters (§5.2)
 };
 
 // The sampling and differentiable passes draw paths with the same options as a forward render;
@@ -25,6 +27,8 @@ struct GradientOptions : RenderOptions {
     GradientTerms terms;
     int primarySamples = 0;
     int pixelSamples = 0;
+    int secondarySamples = 0;
+    EdgeGuideOptions edgeGuide;  // Eq. 27 edge importance sampling (ReSTIR with edge reservoirs)
 };
 
 struct GradientResult {
@@ -42,14 +46,19 @@ public:
     // reused from `previous` and this step's are written to `next` (Algorithm 4, lines 3-19).
     RenderResult render(const RenderOptions& options, const ReservoirStore* previous = nullptr,
                         ReservoirStore* next = nullptr) const;
-    // The interior term of dL/dθ (Eq. 13 by Eq. 16) for ∂L/∂I = adjoint; `previous` must be the
-    // store the sampling pass reused from, so that the replay draws the same paths.
+    // dL/dθ for ∂L/∂I = adjoint: the interior term (Eq. 13 by Eq. 16) and the selected boundary
+    // terms (EstimateGradient of Algorithm 7). `previous` must be the store the sampling pass
+    // reused from, so that the replay draws the same paths; the secondary boundary reuses
+    // `previousEdges` and writes this step's edge reservoirs to `nextEdges` (Algorithm 6).
     GradientResult backward(const Image& adjoint, const GradientOptions& options,
-                            const ReservoirStore* previous = nullptr) const;
-    // dI/dθ_k per pixel (the interior term), for derivative images and tests; the replay also
-    // yields this step's reservoirs, written to `next` when given.
+                            const ReservoirStore* previous = nullptr, const EdgeReservoirStore* previousEdges = nullptr,
+                            EdgeReservoirStore* nextEdges = nullptr) const;
+    // dI/dθ_k per pixel (the selected terms), for derivative images and tests; the replay also
+    // yields this step's reservoirs, written to `next` (and `nextEdges`) when given.
     RenderResult derivativeImage(ad::ParamIndex k, const GradientOptions& options,
-                                 const ReservoirStore* previous = nullptr, ReservoirStore* next = nullptr) const;
+                                 const ReservoirStore* previous = nullptr, ReservoirStore* next = nullptr,
+                                 const EdgeReservoirStore* previousEdges = nullptr,
+                                 EdgeReservoirStore* nextEdges = nullptr) const;
 
 private:
     const DifferentiableScene& scene_;

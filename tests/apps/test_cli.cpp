@@ -160,7 +160,6 @@ TEST(Cli, GradRejectsBadSelectorsAndTerms) {
         {"--param floor.vertices.x", "pick an element"},
         {"--param floor.vertices[99].x", "out of range"},
         {"--param floor.radiance.r", "not an emitter"},
-        {"--param light.translate.x --terms secondary", "not implemented yet"},
         {"--param light.translate.x --terms sideways", "unknown term 'sideways'"},
     };
     for (const auto& [arguments, expected] : cases) {

@@ -1,2 +1,4 @@
 psdr_add_test(test_primary_pixel_boundary test_primary_pixel_boundary.cpp LIBS psdr_test_support)
 psdr_add_test(test_antithetic test_antithetic.cpp LIBS psdr_test_support)
+psdr_add_test(test_boundary_jacobian test_boundary_jacobian.cpp LIBS psdr_core)
+psdr_add_test(test_secondary_boundary test_secondary_boundary.cpp LIBS psdr_test_support)

@@ -1,0 +1,129 @@
+#include "integrators/secondary_boundary/secondary_boundary_sampler.h"
+
+#include "core/image.h"
+#include "core/resources.h"
+#include "reservoir/spatiotemporal_reuse.h"
+
+namespace psdr {
+
+SecondaryBoundarySampler::SecondaryBoundarySampler(const PathSampler& paths, const Camera& camera,
+                                                   const ShadowEdgeSampler& edges, const EdgeReservoirStore* previous,
+                                                   const Image* adjoint, int cameraIndex, int sampleCount)
+    : paths_(paths), camera_(camera), edges_(edges), previous_(previous), adjoint_(adjoint),
+      view_(uint64_t(cameraIndex) << 40), sampleCount_(sampleCount) {}
+
+SecondaryBoundarySampler::Candidate SecondaryBoundarySampler::evaluate(const MeshEdge& edge, const Vec3& xB,
+                                                                       const LightSample& y,
+                                                                       PassStatistics& count) const {
+    Candidate c;
+    c.path = connectSecondaryPath(paths_.scene, paths_.tracer, camera_, edge, xB, y, paths_.lights.resolve(y), count);
+    if (!c.path.valid) return c;
+    // Eq. 24: p̂ = |F_bnd| = |∂L/∂I[q] · f · J^B| (without ∂L/∂I for derivative images).
+    c.target = adjoint_ ? std::abs(glm::dot((*adjoint_)[size_t(c.path.pixel)], c.path.value))
+                        : targetFunction(c.path.value);
+    if (!std::isfinite(c.target)) c.target = 0.0f;
+    return c;
+}
+
+std::optional<BoundarySample> SecondaryBoundarySampler::sample(uint32_t i, uint64_t seed, uint64_t frame,
+                                                               LightStrategy strategy, const RisOptions& ris,
+                                                               PassStatistics& count, EdgeReservoir* reservoir) const {
+    Sampler rng(seed, kPurposeBoundary, frame, view_ | (1ull << 38) | i, 0);
+    const float e0 = rng.next(), e1 = rng.next();
+    const std::optional<ShadowEdgePoint> point = edges_.sample(e0, e1);
+    if (!point) return std::nullopt;
+    const MeshEdge& edge = edges_.edge(point->edge);
+    const LightSampler& lights = paths_.lights;
+
+    // S.1: the light vertex and its detached weight 1/p(p0 | p^B).
+    Candidate chosen;
+    float weight = 0.0f;
+    if (strategy == LightStrategy::PT) {
+        const float u0 = rng.next(), u1 = rng.next(), u2 = rng.next();
+        const LightSample y = lights.sample(u0, u1, u2);
+        const float pdf = lights.pdf(y);
+        if (!(pdf > 0.0f)) return std::nullopt;
+        chosen = evaluate(edge, point->position, y, count);
+        weight = 1.0f / pdf;
+    } else {
+        Reservoir<LightSample> r;
+        for (int m = 0; m < ris.candidates; ++m) {
+            const float u0 = rng.next(), u1 = rng.next(), u2 = rng.next(), uSelect = rng.next();
+            const LightSample y = lights.sample(u0, u1, u2);
+            const float pc = lights.pdf(y);
+            const Candidate c = pc > 0.0f ? evaluate(edge, point->position, y, count) : Candidate{};
+            if (r.update(y, pc > 0.0f ? c.target / pc : 0.0f, c.target, uSelect)) chosen = c;
+        }
+        r.finalize();
+        const float meanWeight = r.M > 0.0f ? r.wSum / r.M : 0.0f;
+        if (strategy == LightStrategy::ReSTIR && previous_) {
+            const LightSample before = r.y;
+            r = reuse(*point, r, ris, rng, count);
+            if (r.W > 0.0f && (r.y.triangle != before.triangle || r.y.coords != before.coords))
+                chosen = evaluate(edge, point->position, r.y, count);
+        }
+        weight = r.W;
+        if (reservoir) {
+            *reservoir = EdgeReservoir{true, edge.shape, edge.v0, edge.v1, point->u, r.y, r.W, r.M, meanWeight,
+                                       chosen.path.reachedReceiver, chosen.path.receiverTriangle,
+                                       chosen.path.receiverBary, point->position};
+        }
+    }
+    const SecondaryPath& path = chosen.path;
+    if (!path.valid || !(weight > 0.0f)) return std::nullopt;
+
+    BoundarySample b;
+    b.pixels[0] = path.pixel;
+    b.radiance = path.value * (weight / (point->pdf * float(sampleCount_)));
+    if (!isFinite(b.radiance)) return std::nullopt;
+    b.onEdge = true;
+    b.shape = edge.shape;
+    b.v0 = edge.v0;
+    b.v1 = edge.v1;
+    b.u = point->u;
+    b.onSurface = true;
+    b.triangle = path.receiverTriangle;
+    b.bary = path.receiverBary;
+    b.onEmitter = true;
+    b.emitterTriangle = path.emitterTriangle;
+    b.emitterNormal = path.normal;
+    return b;
+}
+
+Reservoir<LightSample> SecondaryBoundarySampler::reuse(const ShadowEdgePoint& point,
+                                                       const Reservoir<LightSample>& current, const RisOptions& ris,
+                                                       Sampler& rng, PassStatistics& count) const {
+    constexpr int kMax = NeighbourSet::kMax;
+    const NeighbourOptions& options = paths_.restir.neighbours;
+    uint32_t slots[kMax];
+    const Timer timer;
+    const int n = previous_->neighbours(point.position, std::min(options.count, kMax),
+                                        options.radius * paths_.scene.bounds().radius(), slots);
+    count.reuseNanoseconds += uint64_t(timer.seconds() * 1e9);
+    if (n == 0) return current;  // exactly streaming RIS
+
+    // Input i's edge point: 0 is the current one, i > 0 the neighbours' (on the current geometry).
+    ReuseCandidate<LightSample> inputs[kMax + 1];
+    const MeshEdge* edges[kMax + 1];
+    Vec3 positions[kMax + 1];
+    inputs[0] = {current.y, current.W, current.M, current.targetY};
+    edges[0] = &edges_.edge(point.edge);
+    positions[0] = point.position;
+    for (int i = 0; i < n; ++i) {
+        const EdgeReservoir& r = (*previous_)[slots[i]];
+        const std::optional<uint32_t> k = edges_.find(r.shape, r.v0, r.v1);
+        inputs[i + 1] = {r.y, k ? r.W : 0.0f, r.M};
+        edges[i + 1] = k ? &edges_.edge(*k) : nullptr;
+        positions[i + 1] = r.position;
+    }
+    // p̂(y; p^B_i) = |F_bnd| at input i's edge point, visibility included (Eq. 24).
+    auto target = [&](const LightSample& y, size_t i) {
+        return edges[i] ? evaluate(*edges[i], positions[i], y, count).target : 0.0f;
+    };
+    float uniforms[kMax + 1];
+    for (int i = 0; i <= n; ++i) uniforms[i] = rng.next();
+    return spatiotemporalReuse<LightSample>(std::span(inputs, size_t(n + 1)), paths_.restir.confidenceCap * float(ris.candidates),
+                                            target, [&](size_t i) { return uniforms[i]; });
+}
+
+}  // namespace psdr

@@ -1,0 +1,47 @@
+// Secondary-boundary paths (paper §5.2, Algorithm 6): an edge point p^B (Eq. 27 with edge
+// reservoirs as the guide), its light vertex p0 by PT (p_c), streaming RIS with p̂ = F_bnd
+// (Eq. 24, the gradient factor left out) or RIS with spatiotemporal reuse of the previous step's
+// edge reservoirs (neighbours picked on p^B, Algorithm 3), then x1 and the pixel (S.2-S.3).
+// Each sample gives a BoundarySample whose weight is F_bnd·r.W / (p(p^B)·N_snd) (Eq. 25; PT:
+// 1/p_c instead of r.W) and, with RIS, its edge reservoir for the next step.
+#pragma once
+#include "integrators/boundary/boundary_sample.h"
+#include "integrators/forward/path_sample.h"
+#include "integrators/secondary_boundary/secondary_path.h"
+#include "integrators/secondary_boundary/shadow_edge_sampler.h"
+
+namespace psdr {
+
+class SecondaryBoundarySampler {
+public:
+    // `previous`: the edge reservoirs to reuse (ReSTIR; null otherwise). `adjoint`: ∂L/∂I, the
+    // factor of F_bnd in the RIS target (Eq. 24); null for derivative images (target f·J^B).
+    SecondaryBoundarySampler(const PathSampler& paths, const Camera& camera, const ShadowEdgeSampler& edges,
+                             const EdgeReservoirStore* previous, const Image* adjoint, int cameraIndex,
+                             int sampleCount);
+
+    // Sample i of `sampleCount` (keyed by seed, frame, camera, i). `reservoir`, when given,
+    // receives the sample's edge reservoir (RIS and ReSTIR).
+    std::optional<BoundarySample> sample(uint32_t i, uint64_t seed, uint64_t frame, LightStrategy strategy,
+                                         const RisOptions& ris, PassStatistics& count,
+                                         EdgeReservoir* reservoir = nullptr) const;
+
+private:
+    struct Candidate {
+        SecondaryPath path;
+        float target = 0.0f;
+    };
+    Candidate evaluate(const MeshEdge& edge, const Vec3& xB, const LightSample& y, PassStatistics& count) const;
+    Reservoir<LightSample> reuse(const ShadowEdgePoint& point, const Reservoir<LightSample>& current,
+                                 const RisOptions& ris, Sampler& rng, PassStatistics& count) const;
+
+    const PathSampler& paths_;
+    const Camera& camera_;
+    const ShadowEdgeSampler& edges_;
+    const EdgeReservoirStore* previous_;
+    const Image* adjoint_;
+    uint64_t view_;
+    int sampleCount_;
+};
+
+}  // namespace psdr
