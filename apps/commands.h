@@ -24,7 +24,7 @@ struct RenderArgs : CommonArgs {};
 struct GradArgs : CommonArgs {
     std::string param, terms = "default";
     int primarySamples = 0, pixelSamples = 0, secondarySamples = 0;  // 0: pixel count × spp
-    double edgeEpsilon = 0.1;                  // ε of Eq. 27
+    double edgeEpsilon = 0.1;                  // ε of Eq. 27 (fraction of samples by length)
     bool noEdgeGuide = false;                  // secondary edges by length only
     int antithetic = 0;
     bool independentNeighbours = false;        // antithetic paths search their own neighbours

@@ -78,8 +78,9 @@ int main(int argc, char** argv) {
         ->check(CLI::NonNegativeNumber);
     gradCmd->add_option("--secondary-samples", grad.secondarySamples, "Secondary-boundary (shadow edge) samples (0: pixels × spp)")
         ->check(CLI::NonNegativeNumber);
-    gradCmd->add_option("--edge-epsilon", grad.edgeEpsilon, "ReSTIR: ε of the edge importance sampling of Eq. 27")
-        ->check(CLI::PositiveNumber)
+    gradCmd->add_option("--edge-epsilon", grad.edgeEpsilon,
+                        "ReSTIR: ε of Eq. 27 edge importance sampling, as the fraction of edge samples drawn by length")
+        ->check(CLI::Range(1e-6, 0.999999))
         ->capture_default_str();
     gradCmd->add_flag("--no-edge-guide", grad.noEdgeGuide, "ReSTIR: pick shadow edges by length only (no Eq. 27)");
     gradCmd->add_option("--antithetic", grad.antithetic, "Correlated camera rays mirrored about the pixel centre: 0, 2 or 4")

@@ -1,6 +1,7 @@
 #include "integrators/secondary_boundary/shadow_edge_sampler.h"
 
 #include <array>
+#include "core/error.h"
 
 namespace psdr {
 namespace {
@@ -39,6 +40,8 @@ uint64_t edgeKey(uint32_t v0, uint32_t v1) { return uint64_t(v0) << 32 | v1; }
 ShadowEdgeSampler::ShadowEdgeSampler(const Scene& scene, std::span<const MeshEdge> edges,
                                      const EdgeReservoirStore* guide, const EdgeGuideOptions& options)
     : scene_(scene), lookup_(scene.shapes.size()) {
+    if (options.enabled && !(options.epsilon > 0.0f && options.epsilon < 1.0f))
+        fail("", "--edge-epsilon", "must lie in (0, 1): it is the fraction of edge samples drawn by length");
     std::vector<std::vector<Vec3>> hulls;
     for (const Shape& shape : scene.shapes)
         if (shape.emitter >= 0) hulls.push_back(emitterHull(shape.mesh));
@@ -56,26 +59,27 @@ ShadowEdgeSampler::ShadowEdgeSampler(const Scene& scene, std::span<const MeshEdg
 
     std::vector<float> weights = lengths_;
     if (guide && options.enabled) {
-        // Eq. 27: mean r.w_sum/r.M per edge.
+        // Eq. 27: the mean r.w_sum/r.M of the reservoirs on each edge (0 where there is none).
         std::vector<double> sum(edges_.size(), 0.0);
         std::vector<uint32_t> count(edges_.size(), 0);
-        double total = 0.0;
-        size_t guided = 0;
         for (const EdgeReservoir& r : guide->reservoirs()) {
             if (!r.valid || !std::isfinite(r.meanWeight)) continue;
-            const std::optional<uint32_t> k = find(r.shape, r.v0, r.v1);
-            if (!k) continue;
-            sum[*k] += r.meanWeight;
-            ++count[*k];
-            total += r.meanWeight;
-            ++guided;
-        }
-        const double mean = guided > 0 ? total / double(guided) : 0.0;
-        if (mean > 0.0)
-            for (size_t k = 0; k < edges_.size(); ++k) {
-                const double edgeMean = count[k] > 0 ? sum[k] / count[k] : mean;
-                weights[k] = float((edgeMean + double(options.epsilon) * mean) * lengths_[k]);
+            if (const std::optional<uint32_t> k = find(r.shape, r.v0, r.v1)) {
+                sum[*k] += r.meanWeight;
+                ++count[*k];
             }
+        }
+        double guided = 0.0, length = 0.0;
+        for (size_t k = 0; k < edges_.size(); ++k) {
+            if (count[k] > 0) sum[k] /= count[k];
+            guided += sum[k] * lengths_[k];
+            length += lengths_[k];
+        }
+        // ε such that its term draws the fraction f of the samples: ε·Σℓ = f/(1−f)·Σ mean_k·ℓ_k.
+        const double f = double(options.epsilon);
+        const double epsilon = f / (1.0 - f) * guided / length;
+        if (guided > 0.0)
+            for (size_t k = 0; k < edges_.size(); ++k) weights[k] = float((sum[k] + epsilon) * lengths_[k]);
     }
     distribution_ = Distribution1D(weights);
 }

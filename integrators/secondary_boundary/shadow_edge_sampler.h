@@ -29,15 +29,20 @@ struct ShadowEdgePoint {
     float pdf;         // p(p^B) per unit length
 };
 
+// ε of Eq. 27 is given as the fraction of edge samples its term draws (by length alone), and
+// converted each step to the absolute ε = f/(1 − f) · Σ_k mean_k·ℓ_k / Σ_k ℓ_k. An absolute ε has
+// the units of the scene's radiance and no good default; relative to the mean weight it lets a
+// mesh with a large total length of hidden edges take most samples back from the few edges that
+// matter.
 struct EdgeGuideOptions {
     bool enabled = true;    // Eq. 27 when a previous edge store exists; length alone otherwise
-    float epsilon = 0.1f;   // ε of Eq. 27, in units of the mean r.w_sum/r.M over all guide reservoirs
+    float epsilon = 0.1f;   // the fraction f in (0, 1) of edge samples drawn by length
 };
 
 class ShadowEdgeSampler {
 public:
-    // `guide`: the previous step's edge reservoirs (null: sample by length alone). Edges on which
-    // no guide reservoir lies are weighted by length times the mean guide weight.
+    // `guide`: the previous step's edge reservoirs (null, or none with weight: sample by length
+    // alone). An edge on which no guide reservoir lies has mean 0: only the ε term reaches it.
     ShadowEdgeSampler(const Scene& scene, std::span<const MeshEdge> edges, const EdgeReservoirStore* guide,
                       const EdgeGuideOptions& options);
 

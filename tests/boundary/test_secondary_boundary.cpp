@@ -237,5 +237,35 @@ TEST(SecondaryBoundary, OccluderBetweenTwoEmittersOneOfThemPartlyBlocked) {
         expectShadowDerivative(setup, "occluder.translate", "occluder.translate.x", translateX, 1e-3, method, 5.0);
 }
 
+// Eq. 27: a finely tessellated sphere under the floor has thousands of edges that can be
+// silhouettes of the emitter but that the floor hides from it; by length alone almost every edge
+// sample lands there and is wasted. With the previous frames' edge reservoirs as a guide the
+// sampler learns that only the occluder's edges carry weight. Same ReSTIR sequence and sample
+// counts with the guide on and off; the variance across runs of the derivative image is compared.
+TEST(SecondaryBoundary, EdgeImportanceSamplingLowersVarianceWhenMostEdgesAreHidden) {
+    TempDir dir;
+    json scene = ShadowSetup{}.scene();
+    scene["shapes"].push_back({{"name", "clutter"}, {"type", "sphere"}, {"radius", 0.8}, {"subdivisions", 4},
+                               {"material", "black"}, {"transform", {{"translate", {0, 0, -1}}}}});
+    const auto s = differentiableScene(dir, scene, {"occluder.translate"});
+    const ad::ParamIndex k = s->parameters().scalarIndex("occluder.translate.x");
+    auto meanVariance = [&](bool guided) {
+        const int runs = 16;
+        const auto stats = statisticsOverRuns(runs, 300, [&](uint64_t seed) {
+            GradientOptions o = secondaryOptions(Method::ReSTIR, seed);
+            o.terms = GradientTerms{false, false, false, true};
+            o.edgeGuide.enabled = guided;
+            return derivativeSequence(*s, k, o, SequenceOptions{3, 2, std::nullopt}).last;
+        });
+        double sum = 0.0;
+        for (const PixelStatistics& p : stats) sum += p.standardError[0] * p.standardError[0] * runs;
+        return sum / double(stats.size());
+    };
+    const double byLength = meanVariance(false), guided = meanVariance(true);
+    std::printf("secondary derivative, mean per-pixel variance over runs: by length %.4g, Eq. 27 guide %.4g (%.1fx lower)\n",
+                byLength, guided, byLength / guided);
+    EXPECT_LT(guided * 3.0, byLength);
+}
+
 }  // namespace
 }  // namespace psdr::test
