@@ -6,11 +6,13 @@ add_library(psdr_integrators STATIC
   pipeline/boundary_terms.cpp pipeline/differentiable_scene.cpp pipeline/frame_sequence.cpp
   pipeline/gradient_renderer.cpp
   optimize/checkpoint.cpp optimize/mesh_laplacian.cpp optimize/optimization_config.cpp optimize/optimization_loop.cpp
-  optimize/optimizer.cpp optimize/triangle_guard.cpp)
+  optimize/large_steps.cpp optimize/optimizer.cpp optimize/triangle_guard.cpp)
 add_library(psdr::integrators ALIAS psdr_integrators)
 target_include_directories(psdr_integrators PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}> $<INSTALL_INTERFACE:include/psdr>)
 target_link_libraries(psdr_integrators PUBLIC psdr_reservoir psdr_geometry psdr_core psdr_ad TBB::tbb)
-target_link_libraries(psdr_integrators PRIVATE OpenMeshCore)  # the Laplacian's adjacency (optimize/mesh_laplacian.cpp)
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+# The Laplacian's adjacency and the large-steps solve (optimize/); Eigen is header-only and not exported.
+target_link_libraries(psdr_integrators PRIVATE OpenMeshCore $<BUILD_INTERFACE:Eigen3::Eigen>)
 foreach(dir boundary forward interior optimize pipeline pixel_boundary primary_boundary secondary_boundary)
   file(GLOB headers ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/*.h)
   install(FILES ${headers} DESTINATION include/psdr/integrators/${dir})

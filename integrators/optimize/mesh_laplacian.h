@@ -21,6 +21,10 @@ public:
     // Faces OpenMesh's halfedge structure refuses (non-manifold edges, repeated corners): their
     // edges take no part in the one-rings.
     size_t skippedFaces() const { return skippedFaces_; }
+    // The one-ring of a vertex (the adjacency the large-steps preconditioner also uses).
+    std::span<const uint32_t> neighbours(size_t vertex) const {
+        return std::span(neighbour_).subspan(rowStart_[vertex], rowStart_[vertex + 1] - rowStart_[vertex]);
+    }
 
     // R(x) for x = 3 floats per vertex.
     double penalty(std::span<const float> xyz, double weight) const;

@@ -36,7 +36,7 @@ LaplacianConfig readLaplacian(const JsonReader& r) {
 }
 
 ParameterConfig readParameter(const JsonReader& r) {
-    r.allowOnly({"name", "lr", "min", "max", "laplacian"});
+    r.allowOnly({"name", "lr", "min", "max", "laplacian", "large_steps"});
     ParameterConfig p;
     p.name = r["name"].string();
     p.lr = r["lr"].positive();
@@ -44,6 +44,11 @@ ParameterConfig readParameter(const JsonReader& r) {
     if (r.has("max")) p.max = r["max"].single();
     if (p.min && p.max && !(*p.min < *p.max)) r["max"].fail("must be greater than min");
     if (r.has("laplacian")) p.laplacian = readLaplacian(r["laplacian"]);
+    if (r.has("large_steps")) {
+        const JsonReader largeSteps = r["large_steps"];
+        largeSteps.allowOnly({"lambda"});
+        p.largeStepsLambda = largeSteps["lambda"].positive();
+    }
     return p;
 }
 

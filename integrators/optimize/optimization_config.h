@@ -23,6 +23,7 @@ struct ParameterConfig {
     double lr = 0.0;                // > 0
     std::optional<float> min, max;  // bounds after every step (albedo defaults to [0, 1])
     std::optional<LaplacianConfig> laplacian;  // <shape>.vertices only (checked by the loop)
+    std::optional<double> largeStepsLambda;    // λ of the (I + λL)⁻¹ preconditioner, <shape>.vertices only
 };
 
 // Multiplies every learning rate at optimisation iteration t (0-based).

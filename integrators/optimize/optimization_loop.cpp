@@ -184,13 +184,18 @@ void OptimizationLoop::prepareVertexParameters() {
         const ParameterConfig& pc = config_.parameters[i];
         const Parameter& p = *scene_->parameters().find(pc.name);
         if (p.kind != ParameterKind::Vertices) {
-            if (pc.laplacian)
-                fail(config_.file.string(), "parameters[" + std::to_string(i) + "].laplacian",
-                     "only <shape>.vertices parameters have a mesh to smooth (got '" + pc.name + "')");
+            for (const auto& [field, given] : {std::pair("laplacian", pc.laplacian.has_value()), std::pair("large_steps", pc.largeStepsLambda.has_value())})
+                if (given)
+                    fail(config_.file.string(), "parameters[" + std::to_string(i) + "]." + field,
+                         "only <shape>.vertices parameters have a mesh to smooth (got '" + pc.name + "')");
             continue;
         }
         const TriangleMesh& mesh = scene_->scene().shapes[size_t(p.target)].mesh;
         watched_.push_back({i, p.base, p.count, TriangleGuard(mesh.objectPositions, mesh.triangles), {}});
+        if (pc.largeStepsLambda)
+            preconditioners_.push_back({p.base, p.count,
+                                        LargeStepsPreconditioner(MeshLaplacian(mesh.objectPositions, mesh.triangles, LaplacianWeights::Uniform),
+                                                                 *pc.largeStepsLambda)});
         if (!pc.laplacian) continue;
         regularizers_.push_back(
             {p.base, p.count, pc.laplacian->weight, MeshLaplacian(mesh.objectPositions, mesh.triangles, pc.laplacian->weights)});
@@ -264,6 +269,7 @@ IterationRecord OptimizationLoop::step() {
     }
     std::vector<float> theta = scene_->parameterValues();
     addRegularization(theta, gradient);
+    precondition(gradient);
     // The optimiser skips non-finite entries and clamps in double: theta stays finite.
     skippedGradients_ += optimizer_->step(theta, gradient, config_.schedule.scale(iteration_));
     watchTriangles(theta);
@@ -283,6 +289,10 @@ IterationRecord OptimizationLoop::step() {
 void OptimizationLoop::addRegularization(std::span<const float> theta, std::vector<double>& gradient) const {
     for (const VertexRegularizer& r : regularizers_)
         r.laplacian.addGradient(theta.subspan(r.base, r.count), r.weight, std::span(gradient).subspan(r.base, r.count));
+}
+
+void OptimizationLoop::precondition(std::vector<double>& gradient) const {
+    for (const VertexPreconditioner& p : preconditioners_) p.solver.apply(std::span(gradient).subspan(p.base, p.count));
 }
 
 double OptimizationLoop::regularization() const {

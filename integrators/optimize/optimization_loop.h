@@ -11,6 +11,7 @@
 #include <optional>
 #include <string>
 #include <vector>
+#include "integrators/optimize/large_steps.h"
 #include "integrators/optimize/mesh_laplacian.h"
 #include "integrators/optimize/optimization_config.h"
 #include "integrators/optimize/optimizer.h"
@@ -78,9 +79,10 @@ private:
     void burnIn();
     // Writes a pass's reservoirs into the view's segment of the shared store.
     void keepReservoirs(size_t view, const ReservoirStore& pass);
-    // Sets up the Laplacian penalties and the triangle guards of the vertex parameters.
+    // Sets up the Laplacian penalties, preconditioners and triangle guards of the vertex parameters.
     void prepareVertexParameters();
     void addRegularization(std::span<const float> theta, std::vector<double>& gradient) const;
+    void precondition(std::vector<double>& gradient) const;
     // Checks the triangles of every vertex parameter and warns when their state changed.
     void watchTriangles(std::span<const float> theta);
 
@@ -90,6 +92,12 @@ private:
         uint32_t count;
         double weight;
         MeshLaplacian laplacian;
+    };
+    // The large-steps preconditioner of one vertex parameter.
+    struct VertexPreconditioner {
+        ad::ParamIndex base;
+        uint32_t count;
+        LargeStepsPreconditioner solver;
     };
     // The triangles of one vertex parameter and what was last reported about them.
     struct WatchedMesh {
@@ -107,6 +115,7 @@ private:
     std::unique_ptr<Optimizer> optimizer_;
     std::vector<std::string> notes_;
     std::vector<VertexRegularizer> regularizers_;
+    std::vector<VertexPreconditioner> preconditioners_;
     std::vector<WatchedMesh> watched_;
 
     // One store for all views: view v owns slots [offsets_[v], offsets_[v + 1]).
