@@ -14,6 +14,7 @@
 #include "core/mesh_io.h"
 #include "core/mitsuba_loader.h"
 #include "core/scene_loader.h"
+#include "integrators/optimize/optimization_config.h"
 
 namespace psdr::fuzz {
 namespace {
@@ -73,6 +74,7 @@ Loader parseLoader(const std::string& name) {
     if (name == "mitsuba_xml") return Loader::MitsubaXml;
     if (name == "mesh") return Loader::Mesh;
     if (name == "gltf") return Loader::Gltf;
+    if (name == "optimize_config") return Loader::OptimizeConfig;
     throw std::invalid_argument("unknown fuzz loader '" + name + "'");
 }
 
@@ -98,6 +100,15 @@ void load(Loader loader, std::span<const uint8_t> data) {
             const auto path = writeInput(binary ? "scene.glb" : "scene.gltf", data);
             rejectingCleanly([&] { loadGltfScene(path); });
             rejectingCleanly([&] { readGltfMesh(path); });
+            return;
+        }
+        case Loader::OptimizeConfig: {
+            const auto path = writeInput("config.json", data);
+            rejectingCleanly([&] {
+                // --resume compares a checkpoint's config with the new one: here an accepted config with itself.
+                const OptimizationConfig config = readOptimizationConfig(path);
+                if (fieldChangedForResume(config.json, config.json)) throw std::logic_error("a config differs from itself");
+            });
             return;
         }
     }

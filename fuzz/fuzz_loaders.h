@@ -14,9 +14,10 @@ enum class Loader {
     MitsubaXml,  // loadMitsubaScene on scene.xml
     Mesh,        // readMeshFile on mesh.ply/.off/.stl/.obj, the extension chosen from the content
     Gltf,        // loadGltfScene and readGltfMesh on scene.glb ("glTF" magic) or scene.gltf
+    OptimizeConfig,  // readOptimizationConfig on config.json
 };
 
-// "scene_json", "mitsuba_xml", "mesh", "gltf"; throws std::invalid_argument otherwise.
+// "scene_json", "mitsuba_xml", "mesh", "gltf", "optimize_config"; throws std::invalid_argument otherwise.
 Loader parseLoader(const std::string& name);
 
 // Runs the loader on the bytes; returns normally for success and for a psdr::Error.

@@ -13,7 +13,7 @@
 namespace psdr::fuzz {
 namespace {
 
-const char* const kLoaders[] = {"scene_json", "mitsuba_xml", "mesh", "gltf"};
+const char* const kLoaders[] = {"scene_json", "mitsuba_xml", "mesh", "gltf", "optimize_config"};
 
 size_t replay(const std::filesystem::path& directory, Loader loader) {
     size_t count = 0;
