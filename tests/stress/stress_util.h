@@ -47,7 +47,12 @@ inline EstimatorRun runAllEstimators(DifferentiableScene& s, int spp = 4) {
         run.nonFinite += frames.nonFinite;
         (method == Method::PT ? run.pt : method == Method::RIS ? run.ris : run.restir) = frames.last;
 
-        const GradientOptions gradientOptions = options;
+        // Every term, boundaries included, when geometry moves.
+        GradientOptions gradientOptions = options;
+        if (s.parameters().movesGeometry()) {
+            gradientOptions.terms = GradientTerms{true, true, true, true};
+            gradientOptions.primarySamples = gradientOptions.pixelSamples = gradientOptions.secondarySamples = 2048;
+        }
         const RenderResult image = renderer.render(gradientOptions);
         const Image black(image.image.width(), image.image.height(), Color(0.0f));
         const GradientResult g = renderer.backward(evaluateLoss(LossType::L2, image.image, black).gradient, gradientOptions);

@@ -1,6 +1,7 @@
 // Same seed → bit-identical images and dL/dθ at 1 and 2 threads, for PT, RIS and ReSTIR (3
 // frames): images because each pixel is summed on one thread in sample order, gradients because
-// backward() adds per-tile sums in tile order (gradient_renderer.cpp).
+// backward() adds per-tile sums in tile order (gradient_renderer.cpp) and the boundary terms
+// (primary, pixel, secondary) per-chunk sums in chunk order (boundary_terms.cpp).
 #include <gtest/gtest.h>
 
 #include <cstring>
@@ -27,7 +28,10 @@ Outputs run(DifferentiableScene& s, Method method, int threads) {
     const GradientRenderer renderer(s);
     const Image image = renderer.render(options).image;
     const Image target(image.width(), image.height(), Color(0.1f));
-    out.gradient = renderer.backward(evaluateLoss(LossType::L2, image, target).gradient, options).gradient;
+    GradientOptions gradient = options;
+    gradient.terms = GradientTerms{true, true, true, true};
+    gradient.secondarySamples = 4096;
+    out.gradient = renderer.backward(evaluateLoss(LossType::L2, image, target).gradient, gradient).gradient;
     return out;
 }
 
