@@ -1,0 +1,63 @@
+#include "bench/bench_support.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+
+#include "core/atomic_file.h"
+#include "core/error.h"
+#include "core/scene_loader.h"
+
+namespace psdr::bench {
+
+namespace {
+
+double squaredDistance(const Image& a, const Image& b) {
+    double sum = 0.0;
+    for (size_t i = 0; i < a.pixelCount(); ++i)
+        for (int c = 0; c < 3; ++c) sum += (double(a[i][c]) - double(b[i][c])) * (double(a[i][c]) - double(b[i][c]));
+    return sum;
+}
+
+}  // namespace
+
+nlohmann::json readJson(const std::filesystem::path& file) {
+    std::ifstream in(file);
+    if (!in) fail(file.string(), "", "cannot read");
+    return nlohmann::json::parse(in);
+}
+
+double relativeError(const Image& a, const Image& reference) {
+    const double norm = squaredDistance(reference, Image(reference.width(), reference.height()));
+    return norm > 0.0 ? std::sqrt(squaredDistance(a, reference) / norm) : 0.0;
+}
+
+std::unique_ptr<DifferentiableScene> loadBenchScene(const std::filesystem::path& file, int resolution,
+                                                    const std::vector<std::string>& blocks) {
+    Scene scene = loadScene(file.string());
+    const Camera& c = scene.cameras[0];
+    scene.cameras[0] = Camera(c.eye(), c.eye() + c.forward(), c.up(), c.fovYDegrees(), resolution, resolution);
+    return std::make_unique<DifferentiableScene>(std::move(scene), blocks);
+}
+
+Reference cachedReference(const std::filesystem::path& file, const std::function<Image(uint64_t seed)>& half) {
+    const std::filesystem::path errorFile = file.string() + ".json";
+    if (std::filesystem::exists(file) && std::filesystem::exists(errorFile))
+        return {readImage(file), readJson(errorFile).at("relative_error").get<double>()};
+    std::fprintf(stderr, "psdr-bench: building reference %s\n", file.filename().c_str());
+    const Image a = half(1000001), b = half(1000002);
+    Image mean(a.width(), a.height());
+    for (size_t i = 0; i < a.pixelCount(); ++i) mean[i] = 0.5f * (a[i] + b[i]);
+    const double norm = squaredDistance(mean, Image(mean.width(), mean.height()));
+    const Reference reference{mean, norm > 0.0 ? 0.5 * std::sqrt(squaredDistance(a, b) / norm) : 0.0};
+    writeImage(mean, file);
+    writeTextFile(errorFile, nlohmann::json{{"relative_error", reference.relativeError}}.dump() + "\n");
+    return reference;
+}
+
+bool selected(const std::vector<std::string>& only, const std::string& suite) {
+    return only.empty() || std::find(only.begin(), only.end(), suite) != only.end();
+}
+
+}  // namespace psdr::bench

@@ -1,0 +1,29 @@
+// Equal-time comparison from sample-count ladders: each method is run at increasing sample counts,
+// giving (seconds, error) points; errors are compared at one common wall time by interpolating
+// log error linearly in log time between the rungs that bracket it. Outside a method's ladder
+// the Monte Carlo rate error ∝ t^(−1/2) is assumed from the nearest rung, and the result is
+// flagged as extrapolated.
+#pragma once
+#include <vector>
+
+namespace psdr::bench {
+
+struct LadderPoint {
+    double seconds;  // wall time per derivative frame
+    double error;    // relative L2 error (mean over seeds)
+};
+
+struct Interpolated {
+    double value;
+    bool extrapolated;
+};
+
+// Error of a method at `seconds`, from its ladder (any order, at least one point).
+Interpolated errorAtTime(std::vector<LadderPoint> ladder, double seconds);
+// Time a method needs to reach `error` (the inverse of errorAtTime, same rules).
+Interpolated timeForError(std::vector<LadderPoint> ladder, double error);
+// The common time: the geometric middle of the time range all ladders cover, or, when they do
+// not overlap, the geometric middle of the `anchor` ladder's range.
+double commonTime(const std::vector<std::vector<LadderPoint>>& ladders, const std::vector<LadderPoint>& anchor);
+
+}  // namespace psdr::bench

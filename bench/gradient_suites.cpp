@@ -1,0 +1,241 @@
+#include "bench/gradient_suites.h"
+
+#include <cstdio>
+
+#include "bench/equal_time.h"
+#include "core/resources.h"
+#include "integrators/pipeline/frame_sequence.h"
+
+namespace psdr::bench {
+namespace {
+
+constexpr GradientTerms kInterior{true, false, false, false};
+constexpr GradientTerms kAllTerms{true, true, true, true};
+constexpr int kCandidates = 4;
+
+// A derivative-image estimator: the sum of one or more timed parts. Fig. 7's "ReSTIR on some terms"
+// is such a sum (a RIS part for some terms, a ReSTIR part for the others), because GradientOptions
+// has one light strategy for all terms.
+struct Variant {
+    std::string name;
+    std::vector<GradientOptions> parts;
+};
+
+struct Suite {
+    std::string name, figure, sceneDir;  // sceneDir under data/scenes/paper
+    GradientTerms terms;                 // of the reference
+    int referenceSpp;                    // quick mode; times GradientSettings::referenceScale
+    std::vector<Variant> variants;
+    std::string anchor;                  // the variant the others are compared with
+};
+
+GradientOptions options(Method method, int spp, GradientTerms terms) {
+    RenderOptions o;
+    o.method = method;
+    o.spp = spp;
+    o.ris.candidates = kCandidates;
+    o.showProgress = false;
+    return GradientOptions(o, terms);
+}
+
+// Eq. 27 on or off; `lengthFraction` is its ε, the fraction of edge samples drawn by length alone.
+GradientOptions withEdgeGuide(GradientOptions o, bool enabled, float lengthFraction = EdgeGuideOptions{}.epsilon) {
+    o.edgeGuide = {enabled, lengthFraction};
+    return o;
+}
+
+GradientOptions antithetic(GradientOptions o, int group, bool sharedNeighbours) {
+    o.antithetic = group;
+    o.restir.shareAntitheticNeighbours = sharedNeighbours;
+    return o;
+}
+
+std::vector<Suite> suites() {
+    const GradientTerms interiorPrimaryPixel{true, true, true, false};
+    const GradientTerms boundaries{false, true, true, true};
+    const GradientTerms secondary{false, false, false, true};
+    return {
+        {"fig9_tree", "Fig. 9: full derivative (all terms) of a tree's shadow", "tree", kAllTerms, 4096,
+         {{"pt", {options(Method::PT, 1, kAllTerms)}},
+          {"ris", {options(Method::RIS, 1, kAllTerms)}},
+          {"restir", {options(Method::ReSTIR, 1, kAllTerms)}},
+          {"restir_no_edge_guide", {withEdgeGuide(options(Method::ReSTIR, 1, kAllTerms), false)}},
+          {"restir_edge_guide_eps0.5", {withEdgeGuide(options(Method::ReSTIR, 1, kAllTerms), true, 0.5f)}}},
+         "restir"},
+        {"fig7_knot", "Fig. 7: ReSTIR applied to some terms (all terms estimated)", "knot", kAllTerms, 4096,
+         {{"ris", {options(Method::RIS, 1, kAllTerms)}},
+          {"b1_restir_interior", {options(Method::ReSTIR, 1, kInterior), options(Method::RIS, 1, boundaries)}},
+          {"b2_restir_interior_primary_pixel",
+           {options(Method::ReSTIR, 1, interiorPrimaryPixel), options(Method::RIS, 1, secondary)}},
+          {"b3_restir_all", {withEdgeGuide(options(Method::ReSTIR, 1, kAllTerms), false)}},
+          {"b4_restir_all_edge_guide", {withEdgeGuide(options(Method::ReSTIR, 1, kAllTerms), true)}}},
+         "b4_restir_all_edge_guide"},
+        {"fig8_pig", "Fig. 8: interior derivative, antithetic sampling", "pig", kInterior, 1024,
+         {{"ris_anti0", {options(Method::RIS, 4, kInterior)}},
+          {"ris_anti2", {antithetic(options(Method::RIS, 4, kInterior), 2, true)}},
+          {"ris_anti4", {antithetic(options(Method::RIS, 4, kInterior), 4, true)}},
+          {"restir_anti0", {options(Method::ReSTIR, 4, kInterior)}},
+          {"restir_anti2_independent", {antithetic(options(Method::ReSTIR, 4, kInterior), 2, false)}},
+          {"restir_anti2_shared", {antithetic(options(Method::ReSTIR, 4, kInterior), 2, true)}},
+          {"restir_anti4_independent", {antithetic(options(Method::ReSTIR, 4, kInterior), 4, false)}},
+          {"restir_anti4_shared", {antithetic(options(Method::ReSTIR, 4, kInterior), 4, true)}}},
+         "restir_anti0"},
+    };
+}
+
+struct Run {
+    Image image;
+    double seconds;             // wall time per derivative frame
+    double storeSeconds = 0.0;  // of which: reservoir store updates and k-d tree builds
+    double reuseSeconds = 0.0;  // thread time in neighbour search and merging, per derivative frame
+};
+
+// A ReSTIR part runs as a frame sequence (burn-in, then frames reusing the interior and edge
+// reservoirs) and is charged the whole sequence's time, burn-in included, per derivative frame;
+// other parts need no history and are one timed frame.
+Run runPart(DifferentiableScene& scene, ad::ParamIndex k, const GradientOptions& o, const GradientSettings& s) {
+    if (o.method == Method::ReSTIR) {
+        SequenceOptions sequence;
+        sequence.frames = s.frames;
+        sequence.burnIn = s.burnIn;
+        const SequenceResult r = derivativeSequence(scene, k, o, sequence);
+        return {r.last, r.seconds / s.frames, r.storeSeconds / s.frames, r.reuseSeconds / s.frames};
+    }
+    Timer timer;
+    Image image = GradientRenderer(scene).derivativeImage(k, o).image;
+    return {std::move(image), timer.seconds()};
+}
+
+Run runVariant(DifferentiableScene& scene, ad::ParamIndex k, const Variant& v, int sppScale, uint64_t seed,
+               const GradientSettings& s) {
+    Run total{Image(s.resolution, s.resolution), 0.0};
+    for (GradientOptions o : v.parts) {
+        o.spp *= sppScale;
+        o.seed = seed;
+        const Run part = runPart(scene, k, o, s);
+        for (size_t i = 0; i < part.image.pixelCount(); ++i) total.image[i] += part.image[i];
+        total.seconds += part.seconds;
+        total.storeSeconds += part.storeSeconds;
+        total.reuseSeconds += part.reuseSeconds;
+    }
+    return total;
+}
+
+// PT with many samples, all of the suite's terms, in two independent halves.
+Reference suiteReference(DifferentiableScene& scene, ad::ParamIndex k, const Suite& suite, const GradientSettings& s,
+                         const std::filesystem::path& dir) {
+    const int spp = suite.referenceSpp * s.referenceScale;
+    const std::filesystem::path file =
+        dir / ("reference_" + suite.name + "_" + std::to_string(s.resolution) + "_" + std::to_string(spp) + ".exr");
+    return cachedReference(file, [&](uint64_t seed) {
+        GradientOptions o = options(Method::PT, spp / 2, suite.terms);
+        o.seed = seed;
+        return GradientRenderer(scene).derivativeImage(k, o).image;
+    });
+}
+
+struct VariantResult {
+    std::vector<int> spp;
+    std::vector<LadderPoint> ladder;
+};
+
+VariantResult measureVariant(DifferentiableScene& scene, ad::ParamIndex k, const Suite& suite, const Variant& v,
+                             const Reference& reference, const std::string& parameter, const GradientSettings& s,
+                             Report& report) {
+    VariantResult result;
+    for (int scale : s.ladder) {
+        LadderPoint mean{0.0, 0.0};
+        for (int seed = 1; seed <= s.seeds; ++seed) {
+            const Run r = runVariant(scene, k, v, scale, uint64_t(seed), s);
+            const double error = relativeError(r.image, reference.image);
+            mean.seconds += r.seconds / s.seeds;
+            mean.error += error / s.seeds;
+            report.record({{"suite", suite.name}, {"scene", suite.sceneDir}, {"parameter", parameter}, {"variant", v.name},
+                           {"spp", v.parts.front().spp * scale}, {"seed", seed}, {"time_s", r.seconds},
+                           {"store_s", r.storeSeconds}, {"reuse_thread_s", r.reuseSeconds}, {"rel_error", error}, {"frames", s.frames}, {"burn_in", s.burnIn},
+                           {"resolution", s.resolution}, {"reference_rel_error", reference.relativeError}});
+        }
+        result.spp.push_back(v.parts.front().spp * scale);
+        result.ladder.push_back(mean);
+    }
+    return result;
+}
+
+template <class T, class Format>
+std::string joined(const std::vector<T>& values, const Format& format) {
+    std::string text;
+    for (const T& v : values) text += (text.empty() ? "" : ", ") + format(v);
+    return text;
+}
+
+std::string number(const char* format, double value) {
+    char text[64];
+    std::snprintf(text, sizeof text, format, value);
+    return text;
+}
+
+// The equal-time table of one suite: every variant's ladder, its error at the common time, the
+// ratio to the anchor's, and how long it needs to reach the anchor's error.
+std::string equalTimeTable(const Suite& suite, const std::vector<VariantResult>& results, Report& report) {
+    std::vector<std::vector<LadderPoint>> ladders;
+    size_t anchor = 0;
+    for (size_t i = 0; i < results.size(); ++i) {
+        ladders.push_back(results[i].ladder);
+        if (suite.variants[i].name == suite.anchor) anchor = i;
+    }
+    const double time = commonTime(ladders, ladders[anchor]);
+    const Interpolated anchorError = errorAtTime(ladders[anchor], time);
+    std::string table = "Common time " + number("%.4f", time) + " s per derivative frame.\n\n"
+                        "| variant | spp ladder | s/frame | rel. error | error at common time | error / " + suite.anchor +
+                        " | time to " + suite.anchor + "'s error / common time |\n|---|---|---|---|---|---|---|\n";
+    for (size_t i = 0; i < results.size(); ++i) {
+        const Interpolated e = errorAtTime(ladders[i], time);
+        const Interpolated t = timeForError(ladders[i], anchorError.value);
+        const char* mark = e.extrapolated ? " (extrap.)" : "";
+        table += "| " + suite.variants[i].name + " | " + joined(results[i].spp, [](int n) { return std::to_string(n); }) +
+                 " | " + joined(ladders[i], [](const LadderPoint& p) { return number("%.3f", p.seconds); }) + " | " +
+                 joined(ladders[i], [](const LadderPoint& p) { return number("%.4f", p.error); }) + " | " +
+                 number("%.4f", e.value) + mark + " | " + number("%.2f", e.value / anchorError.value) + " | " +
+                 number("%.2f", t.value / time) + (t.extrapolated ? " (extrap.)" : "") + " |\n";
+        report.record({{"suite", suite.name}, {"variant", suite.variants[i].name}, {"kind", "equal_time"},
+                       {"common_time_s", time}, {"error_at_common_time", e.value}, {"extrapolated", e.extrapolated},
+                       {"error_ratio_to_anchor", e.value / anchorError.value}, {"anchor", suite.anchor},
+                       {"time_to_anchor_error_s", t.value}});
+    }
+    return table;
+}
+
+void runSuite(const Suite& suite, const GradientSettings& s, const std::filesystem::path& dir, Report& report) {
+    const std::filesystem::path sceneDir = std::filesystem::path(PSDR_SOURCE_DIR) / "data/scenes/paper" / suite.sceneDir;
+    if (!std::filesystem::exists(sceneDir / "bench.json")) {
+        std::fprintf(stderr, "psdr-bench: %s skipped: %s missing\n", suite.name.c_str(), sceneDir.c_str());
+        report.markdown += "## " + suite.figure + "\n\nSkipped: " + sceneDir.string() + " is missing.\n\n";
+        return;
+    }
+    Timer timer;
+    // bench.json names the differentiated scalar and the parameter blocks.
+    const nlohmann::json bench = readJson(sceneDir / "bench.json");
+    const std::string parameter = bench.at("derivatives").at(0).at("param");
+    auto scene = loadBenchScene(sceneDir / bench.at("scene").get<std::string>(), s.resolution,
+                                bench.at("optimize").get<std::vector<std::string>>());
+    const ad::ParamIndex k = scene->parameters().scalarIndex(parameter);
+    const Reference reference = suiteReference(*scene, k, suite, s, dir);
+    std::vector<VariantResult> results;
+    for (const Variant& v : suite.variants) results.push_back(measureVariant(*scene, k, suite, v, reference, parameter, s, report));
+    report.markdown += "## " + suite.figure + "\n\nScene `" + suite.sceneDir + "`, dI/d`" + parameter + "`, " +
+                       std::to_string(s.resolution) + "² pixels; reference PT at " + std::to_string(suite.referenceSpp * s.referenceScale) +
+                       " spp (relative error " + number("%.4f", reference.relativeError) + "); errors are means over " +
+                       std::to_string(s.seeds) + " seeds; suite time " + number("%.0f", timer.seconds()) + " s.\n\n" +
+                       equalTimeTable(suite, results, report) + "\n";
+    std::fprintf(stderr, "psdr-bench: %s done in %.0f s\n", suite.name.c_str(), timer.seconds());
+}
+
+}  // namespace
+
+void runGradientSuites(const GradientSettings& settings, const std::filesystem::path& dir, Report& report,
+                       const std::vector<std::string>& only) {
+    for (const Suite& suite : suites())
+        if (selected(only, suite.name)) runSuite(suite, settings, dir, report);
+}
+
+}  // namespace psdr::bench
