@@ -12,6 +12,7 @@ add_subdirectory(ad)
 
 psdr_add_bench(psdr-bench-render render_bench.cpp LIBS psdr::psdr embree)
 psdr_add_bench(psdr-bench-gradient gradient_bench.cpp LIBS psdr::psdr)
+psdr_add_bench(psdr-bench-reservoir reservoir_bench.cpp LIBS psdr::psdr)
 find_package(CLI11 REQUIRED)
 add_executable(psdr-bench psdr_bench.cpp bench_support.cpp equal_time.cpp gradient_suites.cpp)
 target_link_libraries(psdr-bench PRIVATE psdr::psdr CLI11::CLI11 nlohmann_json::nlohmann_json)

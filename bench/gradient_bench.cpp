@@ -1,9 +1,10 @@
 // The cost of differentiation against sampling: the differentiable pass (replay + tape + sweep +
 // scatter) over the sampling pass (render) for a texture parameter and for vertex parameters, and
-// peak memory as spp grows (per-path tapes: memory must not grow with spp).
+// peak memory as spp grows (per-path tapes: memory must not grow with spp); 1 → 2 thread scaling.
 #include <benchmark/benchmark.h>
 
 #include "core/loss.h"
+#include "core/parallel.h"
 #include "core/resources.h"
 #include "core/scene_loader.h"
 #include "integrators/pipeline/gradient_renderer.h"
@@ -49,8 +50,23 @@ void BM_DifferentiableOverSampling(benchmark::State& state) {
     state.SetLabel(kCases[state.range(0)].parameter);
 }
 
+// 1 → 2 thread scaling of a derivative image with all terms (the glTF box's first vertex, RIS,
+// 4 spp): the interior pass and the boundary samples both run in parallel chunks.
+void BM_DerivativeThreads(benchmark::State& state) {
+    const DifferentiableScene& scene = sceneFor(1);
+    GradientOptions options;
+    options.spp = 4;
+    options.showProgress = false;
+    options.terms = GradientTerms{true, true, true, true};
+    const ad::ParamIndex k = scene.parameters().scalarIndex("box.vertices[0].x");
+    const GradientRenderer renderer(scene);
+    const ThreadLimit threads(int(state.range(0)));
+    for (auto _ : state) benchmark::DoNotOptimize(renderer.derivativeImage(k, options).image.pixels().data());
+}
+
 }  // namespace
 }  // namespace psdr
+
 
 // Runs in this order, so peak_rss_mb after 256 spp shows any growth over 1 and 16 spp.
 BENCHMARK(psdr::BM_DifferentiableOverSampling)
@@ -58,4 +74,5 @@ BENCHMARK(psdr::BM_DifferentiableOverSampling)
     ->Iterations(1)
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
+BENCHMARK(psdr::BM_DerivativeThreads)->DenseRange(1, 2)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK_MAIN();

@@ -1,6 +1,6 @@
 // Forward rendering cost against the cost of its rays alone: the renderer's rays per second next
 // to raw Embree closest-hit + occlusion queries on exactly the same rays, as a ratio measured in
-// one process; and the cost of RIS per candidate (B.2) as M grows.
+// one process; the cost of RIS per candidate (B.2) as M grows; 1 → 2 thread scaling.
 #include <benchmark/benchmark.h>
 #include <embree3/rtcore.h>
 
@@ -158,9 +158,21 @@ void BM_RISPerCandidate(benchmark::State& state) {
                            benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
 }
 
+// 1 → 2 thread scaling of a forward render (the painting, RIS, 4 spp): compare the two rows.
+void BM_RenderThreads(benchmark::State& state) {
+    const BenchScene& s = benchScene(2);
+    RenderOptions options;
+    options.spp = 4;
+    options.showProgress = false;
+    const ForwardRenderer renderer(s.scene, *s.tracer, *s.lights);
+    const ThreadLimit threads(int(state.range(0)));
+    for (auto _ : state) benchmark::DoNotOptimize(renderer.render(options).image.pixels().data());
+}
+
 }  // namespace
 }  // namespace psdr
 
+BENCHMARK(psdr::BM_RenderThreads)->DenseRange(1, 2)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(psdr::BM_RendererVersusRawEmbree)->DenseRange(0, 2)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(psdr::BM_RISPerCandidate)->RangeMultiplier(2)->Range(1, 32)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK_MAIN();
