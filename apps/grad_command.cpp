@@ -27,23 +27,13 @@ std::vector<std::string> splitTerms(const std::string& terms) {
     return out;
 }
 
-// --terms: "default" is what the parameters need (note §4): the boundary terms only when geometry
-// moves.
+// --terms: "default" is what the parameters need (note §4).
 GradientTerms parseTerms(const GradArgs& args, const ParameterSet& parameters) {
-    GradientTerms terms;
-    if (args.terms == "default") {
-        terms.primary = terms.pixel = terms.secondary = parameters.movesGeometry();
-        return terms;
-    }
-    terms.interior = false;
-    for (const std::string& term : splitTerms(args.terms)) {
-        if (term == "interior") terms.interior = true;
-        else if (term == "primary") terms.primary = true;
-        else if (term == "pixel") terms.pixel = true;
-        else if (term == "secondary") terms.secondary = true;
-        else if (term == "all") terms = GradientTerms{true, true, true, true};
-        else fail("", "--terms", "unknown term '" + term + "' (interior, primary, pixel, secondary, all)");
-    }
+    if (args.terms == "default") return neededGradientTerms(parameters);
+    GradientTerms terms{false, false, false, false};
+    for (const std::string& term : splitTerms(args.terms))
+        if (!selectGradientTerm(terms, term))
+            fail("", "--terms", "unknown term '" + term + "' (interior, primary, pixel, secondary, all)");
     return terms;
 }
 
@@ -107,7 +97,7 @@ int runGrad(const GradArgs& args) {
                      png.string().c_str(), double(scale), double(scale));
     }
     writeStats(args, secondsLoad, frames,
-               {{"param", args.param}, {"estimator", args.fd > 0.0 ? "finite_differences" : "interior"},
+               {{"param", args.param}, {"estimator", args.fd > 0.0 ? "finite_differences" : "pipeline"},
                 {"fd_step", args.fd}, {"png_scale", scale}});
     return 0;
 }

@@ -12,7 +12,7 @@ namespace {
 
 static_assert(std::endian::native == std::endian::little, "checkpoint blobs are little-endian");
 
-constexpr int kFormatVersion = 1;
+constexpr int kFormatVersion = 2;  // 2: edge reservoirs
 
 // Appends and reads back trivially copyable values as raw bytes.
 struct ByteWriter {
@@ -87,6 +87,50 @@ std::vector<StoredReservoir> reservoirsFromBlob(const nlohmann::json& j, size_t 
     return reservoirs;
 }
 
+nlohmann::json edgeReservoirBlob(const std::vector<EdgeReservoir>& reservoirs) {
+    ByteWriter w;
+    for (const EdgeReservoir& r : reservoirs) {
+        w.put(uint8_t(r.valid));
+        w.put(r.shape);
+        w.put(r.v0);
+        w.put(r.v1);
+        w.put(r.u);
+        w.put(r.y.triangle);
+        w.put(r.y.coords);
+        w.put(r.W);
+        w.put(r.M);
+        w.put(r.meanWeight);
+        w.put(uint8_t(r.reachedReceiver));
+        w.put(r.receiverTriangle);
+        w.put(r.receiverBary);
+    }
+    return nlohmann::json::binary(std::move(w.bytes));
+}
+
+std::vector<EdgeReservoir> edgeReservoirsFromBlob(const nlohmann::json& j, const std::string& file) {
+    if (!j.is_binary()) fail(file, "", "corrupt checkpoint");
+    ByteReader r{j.get_binary(), file};
+    std::vector<EdgeReservoir> reservoirs;
+    while (r.at < j.get_binary().size()) {
+        EdgeReservoir e;
+        e.valid = r.get<uint8_t>() != 0;
+        e.shape = r.get<uint32_t>();
+        e.v0 = r.get<uint32_t>();
+        e.v1 = r.get<uint32_t>();
+        e.u = r.get<float>();
+        e.y.triangle = r.get<uint32_t>();
+        e.y.coords = r.get<Vec2>();
+        e.W = r.get<float>();
+        e.M = r.get<float>();
+        e.meanWeight = r.get<float>();
+        e.reachedReceiver = r.get<uint8_t>() != 0;
+        e.receiverTriangle = r.get<uint32_t>();
+        e.receiverBary = r.get<Vec2>();
+        reservoirs.push_back(e);
+    }
+    return reservoirs;
+}
+
 }  // namespace
 
 void writeCheckpoint(const Checkpoint& c, const std::filesystem::path& path) {
@@ -96,6 +140,8 @@ void writeCheckpoint(const Checkpoint& c, const std::filesystem::path& path) {
         if (r.paramError) row.push_back(*r.paramError);
         history.push_back(row);
     }
+    nlohmann::json edgeViews = nlohmann::json::array();
+    for (const std::vector<EdgeReservoir>& view : c.edgeReservoirs) edgeViews.push_back(edgeReservoirBlob(view));
     const nlohmann::json j = {{"format", "psdr-restir checkpoint"},
                               {"version", kFormatVersion},
                               {"config", c.config},
@@ -109,6 +155,7 @@ void writeCheckpoint(const Checkpoint& c, const std::filesystem::path& path) {
                               {"optimizer_step", c.optimizer.step},
                               {"reservoir_count", c.reservoirs.size()},
                               {"reservoirs", reservoirBlob(c.reservoirs)},
+                              {"edge_reservoirs", edgeViews},
                               {"history", history}};
     const std::vector<uint8_t> bytes = nlohmann::json::to_cbor(j);
     writeTextFile(path, std::string(bytes.begin(), bytes.end()));
@@ -136,6 +183,7 @@ Checkpoint readCheckpoint(const std::filesystem::path& path) {
         c.optimizer.v = unblob<double>(j.at("adam_v"), file);
         c.optimizer.step = j.at("optimizer_step").get<uint64_t>();
         c.reservoirs = reservoirsFromBlob(j.at("reservoirs"), j.at("reservoir_count").get<size_t>(), file);
+        for (const nlohmann::json& view : j.at("edge_reservoirs")) c.edgeReservoirs.push_back(edgeReservoirsFromBlob(view, file));
         for (const nlohmann::json& row : j.at("history")) {
             IterationRecord r{row.at(0).get<int>(), row.at(1).get<double>(), row.at(2).get<double>(), std::nullopt};
             if (row.size() > 3) r.paramError = row.at(3).get<double>();

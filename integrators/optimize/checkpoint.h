@@ -20,6 +20,8 @@ struct Checkpoint {
     OptimizerState optimizer;
     // The store's material coordinates, W and M; positions are recomputed by ReservoirStore::update.
     std::vector<StoredReservoir> reservoirs;
+    // Per view, the edge reservoirs of the secondary boundary (p^B by edge and parameter).
+    std::vector<std::vector<EdgeReservoir>> edgeReservoirs;
     std::vector<IterationRecord> history;
 };
 

@@ -116,6 +116,21 @@ ParameterReference readReference(const std::filesystem::path& file, const std::s
     return ref;
 }
 
+// "terms": "all" or an array of interior, primary, pixel, secondary.
+GradientTerms readTerms(const JsonReader& j) {
+    GradientTerms terms{false, false, false, false};
+    if (j.isString()) {
+        if (j.string() != "all") j.fail("expected \"all\" or an array of interior, primary, pixel, secondary");
+        return GradientTerms{true, true, true, true};
+    }
+    j.requireArray();
+    if (j.size() == 0) j.fail("at least one term is needed");
+    for (size_t i = 0; i < j.size(); ++i)
+        if (!selectGradientTerm(terms, j[i].string()))
+            j[i].fail("unknown term '" + j[i].string() + "' (interior, primary, pixel, secondary, all)");
+    return terms;
+}
+
 }  // namespace
 
 OptimizationConfig readOptimizationConfig(const std::filesystem::path& file) {
@@ -125,7 +140,8 @@ OptimizationConfig readOptimizationConfig(const std::filesystem::path& file) {
     const JsonReader root(c.json, file.string(), "");
     root.allowOnly({"scene", "target_scene", "targets", "target_spp", "parameters", "reference", "optimizer", "schedule",
                     "loss", "iterations", "method", "spp", "candidates", "target_visibility", "restir", "burn_in", "batch",
-                    "seed", "checkpoint_every", "snapshot_every", "allow_interior_only_shapes", "decorrelate_loss", "comment"});
+                    "seed", "checkpoint_every", "snapshot_every", "terms", "primary_samples", "pixel_samples",
+                    "secondary_samples", "edge_epsilon", "decorrelate_loss", "comment"});
     c.scene = resolve(file, root["scene"]);
     if (root.has("target_scene") == root.has("targets")) root.fail("give exactly one of \"target_scene\" or \"targets\"");
     if (root.has("target_scene")) c.targetScene = resolve(file, root["target_scene"]);
@@ -184,7 +200,15 @@ OptimizationConfig readOptimizationConfig(const std::filesystem::path& file) {
     if (root.has("seed")) c.render.seed = uint64_t(root["seed"].integer(0, INT_MAX));
     if (root.has("checkpoint_every")) c.checkpointEvery = root["checkpoint_every"].integer(0, INT_MAX);
     if (root.has("snapshot_every")) c.snapshotEvery = root["snapshot_every"].integer(1, INT_MAX);
-    if (root.has("allow_interior_only_shapes")) c.allowInteriorOnlyShapes = root["allow_interior_only_shapes"].boolean();
+    if (root.has("terms")) c.terms = readTerms(root["terms"]);
+    if (root.has("primary_samples")) c.render.primarySamples = root["primary_samples"].integer(0, 1 << 30);
+    if (root.has("pixel_samples")) c.render.pixelSamples = root["pixel_samples"].integer(0, 1 << 30);
+    if (root.has("secondary_samples")) c.render.secondarySamples = root["secondary_samples"].integer(0, 1 << 30);
+    if (root.has("edge_epsilon")) {
+        const double e = root["edge_epsilon"].number();
+        if (!(e > 0.0 && e < 1.0)) root["edge_epsilon"].fail("must lie in (0, 1): the fraction of edge samples drawn by length");
+        c.render.edgeGuide.epsilon = float(e);
+    }
     if (root.has("decorrelate_loss")) c.decorrelateLoss = root["decorrelate_loss"].boolean();
     c.render.showProgress = false;
     return c;

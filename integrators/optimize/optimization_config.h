@@ -67,7 +67,7 @@ struct OptimizationConfig {
     int batch = 1;                 // views per iteration
     int checkpointEvery = 0;       // 0: only at the end and on SIGINT/SIGTERM
     int snapshotEvery = 10;
-    bool allowInteriorOnlyShapes = false;
+    std::optional<GradientTerms> terms;  // "terms"; default: what the parameters need (note §4)
     // ∂L/∂I from an independent render instead of the paths being differentiated: one more
     // sampling pass per view, but E[gradient] = ∇L for L2 even when the image is noisy.
     bool decorrelateLoss = false;

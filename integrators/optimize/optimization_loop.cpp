@@ -68,17 +68,10 @@ OptimizationLoop::OptimizationLoop(OptimizationConfig config, const std::filesys
     for (size_t i = 0; i < config_.parameters.size(); ++i) {
         const std::string field = "parameters[" + std::to_string(i) + "].name";
         const std::string& name = config_.parameters[i].name;
-        bool movesGeometry = false;
         try {
-            movesGeometry = ParameterSet(scene, {name}, "").movesGeometry();
+            (void)ParameterSet(scene, {name}, "");
         } catch (const Error& e) {
             fail(file, field, e.what());
-        }
-        if (movesGeometry) {
-            if (!config_.allowInteriorOnlyShapes)
-                fail(file, field, "'" + name + "' moves geometry, which needs the boundary terms (not implemented yet); "
-                                  "set \"allow_interior_only_shapes\": true to optimise it with the interior term only");
-            notes_.push_back(name + " moves geometry: only the interior term of its gradient is used (no boundary terms yet)");
         }
         names.push_back(name);
     }
@@ -86,6 +79,7 @@ OptimizationLoop::OptimizationLoop(OptimizationConfig config, const std::filesys
         fail(file, "batch", "must not exceed the number of views (" + std::to_string(scene.cameras.size()) + " camera(s) in the scene)");
     scene_ = std::make_unique<DifferentiableScene>(std::move(scene), names);
     const ParameterSet& set = scene_->parameters();
+    config_.render.terms = config_.terms.value_or(neededGradientTerms(set));
 
     // Learning rates and bounds per scalar.
     std::vector<double> rates(set.size());
@@ -176,6 +170,7 @@ OptimizationLoop::OptimizationLoop(OptimizationConfig config, const std::filesys
         for (const Camera& camera : scene_->scene().cameras)
             offsets_.push_back(offsets_.back() + size_t(camera.width()) * size_t(camera.height()) * size_t(config_.render.spp));
         store_ = ReservoirStore(offsets_.back());
+        edgePasses_.resize(scene_->scene().cameras.size());
     }
 }
 
@@ -231,16 +226,41 @@ void OptimizationLoop::keepReservoirs(size_t view, const ReservoirStore& pass) {
     for (size_t i = 0; i < pass.size(); ++i) store_[offsets_[view] + i] = pass[i];
 }
 
+void OptimizationLoop::keepEdgeReservoirs(size_t view, EdgeReservoirStore&& pass) { edgePasses_[view] = std::move(pass); }
+
+void OptimizationLoop::updateStores() {
+    store_.update(scene_->scene());
+    size_t total = 0;
+    for (const EdgeReservoirStore& pass : edgePasses_) total += pass.size();
+    edgeStore_ = EdgeReservoirStore(total);
+    size_t slot = 0;
+    for (const EdgeReservoirStore& pass : edgePasses_)
+        for (const EdgeReservoir& r : pass.reservoirs()) edgeStore_[slot++] = r;
+    edgeStore_.update(scene_->scene());
+}
+
 void OptimizationLoop::burnIn() {
     burnedIn_ = true;
     if (!reuses()) return;
     const GradientRenderer renderer(*scene_);
     std::vector<ReservoirStore> passes(viewCount());
+    std::vector<EdgeReservoirStore> edgePasses(viewCount());
     for (int b = 0; b < config_.burnIn; ++b) {
-        // Every view reuses the same previous store; the store changes only after the whole pass.
-        for (size_t v = 0; v < viewCount(); ++v) renderer.render(viewOptions(v, uint64_t(b)), &store_, &passes[v]);
-        for (size_t v = 0; v < viewCount(); ++v) keepReservoirs(v, passes[v]);
-        store_.update(scene_->scene());
+        // Every view reuses the same previous stores; they change only after the whole pass.
+        for (size_t v = 0; v < viewCount(); ++v) {
+            const GradientOptions options = viewOptions(v, uint64_t(b));
+            renderer.render(options, &store_, &passes[v]);
+            if (!options.terms.secondary) continue;
+            // The edge reservoirs come from a secondary-only pass whose derivative is discarded.
+            GradientOptions edgesOnly = options;
+            edgesOnly.terms = GradientTerms{false, false, false, true};
+            renderer.derivativeImage(0, edgesOnly, nullptr, nullptr, &edgeStore_, &edgePasses[v]);
+        }
+        for (size_t v = 0; v < viewCount(); ++v) {
+            keepReservoirs(v, passes[v]);
+            if (config_.render.terms.secondary) keepEdgeReservoirs(v, std::move(edgePasses[v]));
+        }
+        updateStores();
     }
 }
 
@@ -250,7 +270,9 @@ IterationRecord OptimizationLoop::step() {
     const std::vector<size_t> views = batchViews(iteration_);
     const GradientRenderer renderer(*scene_);
     const ReservoirStore* previous = reuses() ? &store_ : nullptr;
+    const EdgeReservoirStore* previousEdges = reuses() ? &edgeStore_ : nullptr;
     std::vector<ReservoirStore> passes(views.size());
+    std::vector<EdgeReservoirStore> edgePasses(views.size());
     std::vector<double> gradient(scene_->parameters().size(), 0.0);
     IterationRecord record{iteration_, 0.0, 0.0, parameterError()};
     const double perView = 1.0 / double(views.size());
@@ -263,7 +285,8 @@ IterationRecord OptimizationLoop::step() {
                                                  : image.image,
                          targets_[views[i]]);
         // The replay reuses from the same previous store, so it differentiates the paths just drawn.
-        const GradientResult g = renderer.backward(loss.gradient, options, previous);
+        const GradientResult g =
+            renderer.backward(loss.gradient, options, previous, previousEdges, reuses() ? &edgePasses[i] : nullptr);
         for (size_t k = 0; k < gradient.size(); ++k) gradient[k] += g.gradient[k] * perView;
         record.loss += loss.value * perView;
     }
@@ -275,9 +298,13 @@ IterationRecord OptimizationLoop::step() {
     watchTriangles(theta);
     scene_->setParameterValues(theta);
     if (reuses()) {
-        // Views outside the batch keep (forward) their reservoirs; the batch's are replaced.
-        for (size_t i = 0; i < views.size(); ++i) keepReservoirs(views[i], passes[i]);
-        store_.update(scene_->scene());
+        // Algorithm 8: views outside the batch keep (forward) their reservoirs, interior and edge;
+        // the batch's are replaced.
+        for (size_t i = 0; i < views.size(); ++i) {
+            keepReservoirs(views[i], passes[i]);
+            if (config_.render.terms.secondary) keepEdgeReservoirs(views[i], std::move(edgePasses[i]));
+        }
+        updateStores();
     }
     ++iteration_;
     seconds_ += timer.seconds();
@@ -375,6 +402,7 @@ Checkpoint OptimizationLoop::checkpoint() const {
     c.parameters = scene_->parameterValues();
     c.optimizer = optimizer_->state();
     c.reservoirs.assign(store_.reservoirs().begin(), store_.reservoirs().end());
+    for (const EdgeReservoirStore& pass : edgePasses_) c.edgeReservoirs.emplace_back(pass.reservoirs().begin(), pass.reservoirs().end());
     c.history = history_;
     return c;
 }
@@ -384,12 +412,17 @@ void OptimizationLoop::restore(const Checkpoint& c) {
     if (const auto field = fieldChangedForResume(c.config, config_.json))
         fail(file, *field, "differs from the checkpoint's config (--resume may change only iterations, checkpoint_every "
                            "and snapshot_every)");
-    if (c.parameters.size() != scene_->parameters().size() || c.reservoirs.size() != store_.size())
+    if (c.parameters.size() != scene_->parameters().size() || c.reservoirs.size() != store_.size() ||
+        (!c.edgeReservoirs.empty() && c.edgeReservoirs.size() != edgePasses_.size()))
         fail(file, "", "the checkpoint does not fit this config's scene (parameter or reservoir count differs)");
     scene_->setParameterValues(c.parameters);
     optimizer_->setState(c.optimizer);
     for (size_t i = 0; i < c.reservoirs.size(); ++i) store_[i] = c.reservoirs[i];
-    if (reuses()) store_.update(scene_->scene());
+    for (size_t v = 0; v < c.edgeReservoirs.size(); ++v) {
+        edgePasses_[v] = EdgeReservoirStore(c.edgeReservoirs[v].size());
+        for (size_t i = 0; i < c.edgeReservoirs[v].size(); ++i) edgePasses_[v][i] = c.edgeReservoirs[v][i];
+    }
+    if (reuses()) updateStores();
     iteration_ = c.iteration;
     burnedIn_ = c.burnedIn;
     seconds_ = c.seconds;

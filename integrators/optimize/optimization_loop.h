@@ -79,6 +79,9 @@ private:
     void burnIn();
     // Writes a pass's reservoirs into the view's segment of the shared store.
     void keepReservoirs(size_t view, const ReservoirStore& pass);
+    void keepEdgeReservoirs(size_t view, EdgeReservoirStore&& pass);
+    // Re-evaluates both stores on the current geometry (Algorithm 7: updateReservoirs).
+    void updateStores();
     // Sets up the Laplacian penalties, preconditioners and triangle guards of the vertex parameters.
     void prepareVertexParameters();
     void addRegularization(std::span<const float> theta, std::vector<double>& gradient) const;
@@ -118,9 +121,12 @@ private:
     std::vector<VertexPreconditioner> preconditioners_;
     std::vector<WatchedMesh> watched_;
 
-    // One store for all views: view v owns slots [offsets_[v], offsets_[v + 1]).
+    // One store for all views: view v owns slots [offsets_[v], offsets_[v + 1]). The edge
+    // reservoirs of the secondary boundary are kept per view and joined into one store.
     ReservoirStore store_;
     std::vector<size_t> offsets_;
+    std::vector<EdgeReservoirStore> edgePasses_;
+    EdgeReservoirStore edgeStore_;
 
     bool burnedIn_ = false;
     int iteration_ = 0;

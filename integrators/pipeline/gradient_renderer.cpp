@@ -11,6 +11,21 @@
 
 namespace psdr {
 
+bool selectGradientTerm(GradientTerms& terms, const std::string& name) {
+    if (name == "interior") terms.interior = true;
+    else if (name == "primary") terms.primary = true;
+    else if (name == "pixel") terms.pixel = true;
+    else if (name == "secondary") terms.secondary = true;
+    else if (name == "all") terms = GradientTerms{true, true, true, true};
+    else return false;
+    return true;
+}
+
+GradientTerms neededGradientTerms(const ParameterSet& parameters) {
+    const bool moves = parameters.movesGeometry();
+    return GradientTerms{true, moves, moves, moves};
+}
+
 RenderResult GradientRenderer::render(const RenderOptions& options, const ReservoirStore* previous,
                                       ReservoirStore* next) const {
     return ForwardRenderer(scene_.scene(), scene_.tracer(), scene_.lights()).render(options, previous, next);

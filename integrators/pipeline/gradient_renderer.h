@@ -18,6 +18,12 @@ struct GradientTerms {
     bool secondary = false; // secondary boundary: shadow edges on emitters (§5.2)
 };
 
+// Adds the term called `name` (interior, primary, pixel, secondary; "all" selects every one) to
+// `terms`; false for an unknown name.
+bool selectGradientTerm(GradientTerms& terms, const std::string& name);
+// Every term when a parameter moves geometry, the interior alone otherwise (note §4).
+GradientTerms neededGradientTerms(const ParameterSet& parameters);
+
 // The sampling and differentiable passes draw paths with the same options as a forward render;
 // boundary terms add their own sample counts (0: pixel count × spp).
 struct GradientOptions : RenderOptions {

@@ -169,7 +169,7 @@ std::unique_ptr<OptimizationLoop> gridLoop(const TempDir& dir, nlohmann::json pa
     dir.write("scene.json", gridScene().dump(2));
     parameter["name"] = "grid.vertices";
     const nlohmann::json config = {{"scene", "scene.json"}, {"target_scene", "scene.json"}, {"target_spp", 4},
-                                   {"parameters", {parameter}}, {"optimizer", optimizer},  {"allow_interior_only_shapes", true},
+                                   {"parameters", {parameter}}, {"optimizer", optimizer},
                                    {"iterations", iterations},  {"method", "ris"},         {"spp", 1}};
     return std::make_unique<OptimizationLoop>(readOptimizationConfig(dir.write("config.json", config.dump(2))));
 }
