@@ -39,6 +39,41 @@ TEST(OptimizeLoop, IndependentLossSamplesRemoveTheCorrelationBias) {
     EXPECT_LT(recover("pt", 300, true), 0.7 * recover("pt", 300, false));
 }
 
+// A floor, a square occluder above it and an area emitter, seen by a camera between occluder and
+// floor: only the shadow shows where the occluder is (paper Fig. 10 analogue).
+nlohmann::json shadowOnlyScene(double occluderX) {
+    return {{"camera", {{"eye", {0.0, 0.0, 0.45}}, {"target", {0.0, 0.0, 0.0}}, {"up", {0, 1, 0}}, {"fov_y_deg", 90},
+                        {"width", 16}, {"height", 16}}},
+            {"materials", {{"floor", {{"type", "diffuse"}, {"albedo", 0.5}}}, {"black", {{"type", "diffuse"}, {"albedo", 0.0}}}}},
+            {"shapes",
+             {{{"name", "floor"}, {"type", "rectangle"}, {"size", {6, 6}}, {"material", "floor"}},
+              {{"name", "occluder"}, {"type", "rectangle"}, {"size", {0.4, 0.4}}, {"material", "black"},
+               {"transform", {{"translate", {occluderX, -0.02, 0.6}}}}},
+              {{"name", "light"}, {"type", "rectangle"}, {"size", {1, 1}}, {"emitter", {{"radiance", {4, 4, 4}}}},
+               {"transform", {{"translate", {0, 0, 1.5}}, {"rotate", {{"axis", {1, 0, 0}}, {"angle_deg", 180}}}}}}}}};
+}
+
+// The occluder's translation recovered from its shadow alone: the whole gradient is the secondary
+// boundary term (the occluder is never seen). From x = −0.05 to the true 0.08 (RMSE over the three
+// coordinates 0.075); measured 0.0058 after 60 iterations with RIS. With ReSTIR the same run does
+// not converge yet (RMSE 0.060): its forward images spike (loss 0.003 → 3.6) once the occluder
+// has moved, the reuse of reservoirs made on the old geometry — open in issue 8.
+TEST(OptimizeLoop, RisRecoversATranslationFromItsShadowOnly) {
+    TempDir dir;
+    dir.write("scene.json", shadowOnlyScene(-0.05).dump(2));
+    dir.write("target.json", shadowOnlyScene(0.08).dump(2));
+    const nlohmann::json config = {{"scene", "scene.json"}, {"target_scene", "target.json"}, {"target_spp", 256},
+                                   {"parameters", {{{"name", "occluder.translate"}, {"lr", 0.004}}}},
+                                   {"reference", {{"occluder.translate", {0.08, -0.02, 0.6}}}},
+                                   {"loss", "l2"}, {"iterations", 60}, {"method", "ris"}, {"spp", 4}, {"secondary_samples", 8192},
+                                   {"candidates", 4}, {"burn_in", 4}, {"seed", 1}, {"snapshot_every", 1000}};
+    OptimizationLoop loop(readOptimizationConfig(dir.write("config.json", config.dump(2))));
+    EXPECT_NEAR(*loop.parameterError(), 0.075, 1e-3);
+    while (!loop.finished()) loop.step();
+    std::printf("shadow-only translation: parameter RMSE %.4f after 60 iterations (start 0.075)\n", *loop.parameterError());
+    EXPECT_LT(*loop.parameterError(), 0.015);
+}
+
 TEST(Optimizer, AdamStepsByTheLearningRateAndRespectsBounds) {
     Optimizer adam(OptimizerConfig{}, {0.1, 0.1, 0.1}, {0.0f, 0.0f, 0.0f}, {1.0f, 1.0f, 1.0f});
     std::vector<float> theta = {0.5f, 0.05f, 0.5f};
