@@ -23,6 +23,7 @@ Reservoir<Sample> spatiotemporalReuse(std::span<const ReuseCandidate<Sample>> in
                                       const Target& target, const Uniform& uniform) {
     Reservoir<Sample> s;
     float totalM = 0.0f;
+    size_t producer = 0;  // the input s.y came from
     for (size_t i = 0; i < inputs.size(); ++i) {
         const ReuseCandidate<Sample>& r = inputs[i];
         const float M = i == 0 ? r.M : std::min(r.M, confidenceCap);
@@ -33,15 +34,19 @@ Reservoir<Sample> spatiotemporalReuse(std::span<const ReuseCandidate<Sample>> in
         if (w > 0.0f && uniform(i) * s.wSum < w) {
             s.y = r.y;
             s.targetY = targetAtCurrent;
+            producer = i;
         }
     }
     s.M = totalM;
     if (!(s.targetY > 0.0f)) return s;  // nothing usable: W stays 0
-    // Z: the confidence of every input that could have produced s.y (p̂(s.y; p_i) > 0).
+    // Z: the confidence of every input that could have produced s.y (p̂(s.y; p_i) > 0). The
+    // input that did produce it always counts: its domain held s.y when it was made, even if the
+    // geometry has moved since and p̂ on the current geometry says otherwise (testing it there
+    // drops its M from Z but not its weight from w_sum, and makes fireflies of W).
     float Z = 0.0f;
     for (size_t i = 0; i < inputs.size(); ++i) {
         const float M = i == 0 ? inputs[i].M : std::min(inputs[i].M, confidenceCap);
-        if (i == 0 || target(s.y, i) > 0.0f) Z += M;
+        if (i == 0 || i == producer || target(s.y, i) > 0.0f) Z += M;
     }
     // Z = 0 (no input with confidence could have produced s.y) leaves W at 0 rather than w/0.
     if (Z > 0.0f) s.W = s.wSum / (Z * s.targetY);

@@ -6,6 +6,8 @@
 // per-pixel z-test: |z| < 5 on every pixel and mean z² < 1.6 (as in test_direct_lighting).
 #include <gtest/gtest.h>
 
+#include "reservoir/spatiotemporal_reuse.h"
+
 #include "../support/analytic.h"
 #include "../support/scenes.h"
 #include "../support/test_scene.h"
@@ -54,6 +56,19 @@ void expectAgreesWithPT(DifferentiableScene& s, const RenderOptions& restir, int
     EXPECT_LT(z.meanZ2(), 1.6);
     std::printf("[ measured ] mean per-pixel standard error of one run: ReSTIR (%d frames x %d spp, M=%d) %.4g, PT (64 spp) %.4g\n",
                 frames, restir.spp, restir.ris.candidates, errorReused / (3.0 * reused.size()), errorPT / (3.0 * pt.size()));
+}
+
+// Algorithm 3's Z counts the input that produced s.y even when p̂ on the current geometry says it
+// could not have (its shading point no longer sees the light after an occluder moved): that input
+// made s.y in its own domain. Dropping it from Z but not its weight from w_sum scaled W by
+// (Z + M_j)/Z: fireflies behind a moving shadow (measured: max pixel 5.6 vs 0.34 without motion).
+TEST(Restir, ZCountsTheInputThatProducedTheSample) {
+    const ReuseCandidate<int> inputs[2] = {{0, 0.0f, 4.0f, 0.0f}, {7, 1.0f, 4.0f}};  // current found nothing
+    auto target = [](int y, size_t i) { return y == 7 && i == 0 ? 2.0f : 0.0f; };  // neighbour 1 now occluded
+    const Reservoir<int> s = spatiotemporalReuse<int>(std::span(inputs, 2), 100.0f, target, [](size_t) { return 0.5f; });
+    ASSERT_EQ(s.y, 7);
+    // w_sum = p̂(7; p0)·W·M = 8, Z = 4 + 4: W = 8 / (8 · 2).
+    EXPECT_FLOAT_EQ(s.W, 0.5f);
 }
 
 TEST(Restir, EmptyStoreIsStreamingRISExactly) {
