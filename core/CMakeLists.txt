@@ -6,7 +6,7 @@ add_library(psdr::core ALIAS psdr_core)
 target_include_directories(psdr_core PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}> $<INSTALL_INTERFACE:include/psdr>)
 target_link_libraries(psdr_core
   PUBLIC psdr_ad glm::glm TBB::tbb
-  PRIVATE OpenImageIO::OpenImageIO nlohmann_json::nlohmann_json TinyGLTF::TinyGLTF OpenMeshCore pugixml::pugixml)
+  PRIVATE OpenImageIO::OpenImageIO nlohmann_json::nlohmann_json OpenMeshCore pugixml::pugixml)
 file(GLOB core_headers ${CMAKE_CURRENT_SOURCE_DIR}/*.h)
 install(FILES ${core_headers} DESTINATION include/psdr/core)
 install(TARGETS psdr_core EXPORT psdr_restirTargets ARCHIVE DESTINATION lib)

@@ -1,5 +1,12 @@
 #include "core/gltf_loader.h"
 
+// tinygltf is compiled here, without stb_image: Debian's libtinygltf decodes images with stb_image,
+// which read past the buffer of a GLB whose image bufferView ends beyond it (fuzz_gltf, see
+// docs/robustness.md). Images are kept encoded and decoded by OpenImageIO (decodeImage), only
+// when a material uses them.
+#define TINYGLTF_IMPLEMENTATION
+#define TINYGLTF_NO_STB_IMAGE
+#define TINYGLTF_NO_STB_IMAGE_WRITE
 #include <tiny_gltf.h>
 
 #include <algorithm>
@@ -14,11 +21,13 @@
 #include <map>
 #include <optional>
 #include <set>
+#include <span>
 #include <string>
 #include <unordered_map>
 #include <vector>
 
 #include "core/error.h"
+#include "core/image.h"
 
 namespace psdr {
 namespace {
@@ -31,16 +40,23 @@ std::string lowerExtension(const std::filesystem::path& path) {
     return ext;
 }
 
-// Parses the file; images are decoded by tinygltf only when the caller needs them.
-tinygltf::Model loadModel(const std::filesystem::path& path, bool decodeImages) {
+// tinygltf's image callback decodes nothing. With `keep` (a bool*) set, an image given by a uri
+// (data: or a file) keeps its encoded bytes in Image::image for linearImage. An image in a
+// bufferView keeps none: tinygltf passes its bytes without checking the bufferView against its
+// buffer, so they are taken from the buffer once bufferViewBytes has checked it.
+bool keepEncodedImage(tinygltf::Image* image, const int, std::string*, std::string*, int, int, const unsigned char* bytes,
+                      int size, void* keep) {
+    if (*static_cast<const bool*>(keep) && image->bufferView < 0 && bytes && size > 0) image->image.assign(bytes, bytes + size);
+    return true;
+}
+
+// Parses the file; images stay encoded (their bytes kept only when the caller will decode them).
+tinygltf::Model loadModel(const std::filesystem::path& path, bool keepImages) {
     const std::string file = path.string();
     std::error_code ec;
     if (!std::filesystem::exists(path, ec)) fail(file, "", "glTF file not found");
     tinygltf::TinyGLTF gltf;
-    if (!decodeImages)
-        gltf.SetImageLoader([](tinygltf::Image*, const int, std::string*, std::string*, int, int, const unsigned char*,
-                               int, void*) { return true; },
-                            nullptr);
+    gltf.SetImageLoader(keepEncodedImage, &keepImages);
     tinygltf::Model model;
     std::string error, warning;
     const bool binary = lowerExtension(path) == ".glb";
@@ -65,6 +81,18 @@ struct AccessorView {
     bool normalized = false;
 };
 
+// The bytes of a bufferView, checked against its buffer (tinygltf does not check); errors name `field`.
+std::span<const unsigned char> bufferViewBytes(const tinygltf::Model& model, int index, const std::string& file,
+                                               const std::string& field) {
+    if (index < 0 || size_t(index) >= model.bufferViews.size()) fail(file, field, "bufferView does not exist");
+    const tinygltf::BufferView& view = model.bufferViews[index];
+    if (view.buffer < 0 || size_t(view.buffer) >= model.buffers.size()) fail(file, field, "bufferView refers to a missing buffer");
+    const std::vector<unsigned char>& buffer = model.buffers[view.buffer].data;
+    if (view.byteOffset > buffer.size() || view.byteLength > buffer.size() - view.byteOffset)
+        fail(file, field, "bufferView extends past the end of its buffer");
+    return {buffer.data() + view.byteOffset, view.byteLength};
+}
+
 AccessorView viewAccessor(const tinygltf::Model& model, int index, const std::string& file) {
     const std::string field = "accessors[" + std::to_string(index) + "]";
     if (index < 0 || size_t(index) >= model.accessors.size()) fail(file, field, "accessor does not exist");
@@ -73,9 +101,7 @@ AccessorView viewAccessor(const tinygltf::Model& model, int index, const std::st
     if (accessor.bufferView < 0 || size_t(accessor.bufferView) >= model.bufferViews.size())
         fail(file, field, "accessor has no valid bufferView");
     const tinygltf::BufferView& bufferView = model.bufferViews[accessor.bufferView];
-    if (bufferView.buffer < 0 || size_t(bufferView.buffer) >= model.buffers.size())
-        fail(file, field, "bufferView refers to a missing buffer");
-    const tinygltf::Buffer& buffer = model.buffers[bufferView.buffer];
+    const std::span<const unsigned char> bytes = bufferViewBytes(model, accessor.bufferView, file, field);
 
     AccessorView view;
     view.count = accessor.count;
@@ -88,13 +114,12 @@ AccessorView viewAccessor(const tinygltf::Model& model, int index, const std::st
     if (componentSize <= 0 || view.components <= 0 || stride <= 0) fail(file, field, "invalid type or byteStride");
     view.stride = size_t(stride);
 
+    // The last element must end inside the bufferView (in this order, nothing can overflow).
     const size_t elementSize = size_t(componentSize) * size_t(view.components);
-    const size_t viewEnd = bufferView.byteOffset + bufferView.byteLength;
-    const size_t accessorEnd =
-        view.count == 0 ? 0 : bufferView.byteOffset + accessor.byteOffset + view.stride * (view.count - 1) + elementSize;
-    if (viewEnd > buffer.data.size()) fail(file, field, "bufferView extends past the end of its buffer");
-    if (accessorEnd > viewEnd) fail(file, field, "accessor extends past the end of its bufferView");
-    view.data = buffer.data.data() + bufferView.byteOffset + accessor.byteOffset;
+    if (view.count > 0 && (accessor.byteOffset > bytes.size() || elementSize > bytes.size() - accessor.byteOffset ||
+                           view.count - 1 > (bytes.size() - accessor.byteOffset - elementSize) / view.stride))
+        fail(file, field, "accessor extends past the end of its bufferView");
+    view.data = bytes.data() + accessor.byteOffset;
     return view;
 }
 
@@ -309,28 +334,22 @@ bool readTrianglePrimitive(const tinygltf::Model& model, const tinygltf::Primiti
 
 // ---- materials -----------------------------------------------------------------------------------
 
-// A decoded glTF image as linear RGB (colour images are sRGB-encoded; alpha is dropped).
+// A texture's image, decoded by OpenImageIO as linear RGB (colour images are sRGB-encoded; alpha
+// is dropped). Its bytes are its bufferView's or, for a uri, those keepEncodedImage kept.
 std::shared_ptr<Image> linearImage(const tinygltf::Model& model, int textureIndex, const std::string& file,
                                    const std::string& field) {
     if (textureIndex < 0 || size_t(textureIndex) >= model.textures.size()) fail(file, field, "texture does not exist");
     const int source = model.textures[textureIndex].source;
     if (source < 0 || size_t(source) >= model.images.size()) fail(file, field, "texture has no PNG/JPEG image source");
     const tinygltf::Image& src = model.images[source];
-    const int channels = src.component, bytesPerChannel = src.bits / 8;
-    if (src.width <= 0 || src.height <= 0 || channels < 1 || channels > 4 || (bytesPerChannel != 1 && bytesPerChannel != 2) ||
-        src.image.size() < size_t(src.width) * size_t(src.height) * size_t(channels) * size_t(bytesPerChannel))
-        fail(file, "images[" + std::to_string(source) + "]", "image could not be decoded");
-
-    auto image = std::make_shared<Image>(src.width, src.height);
-    const float maxValue = bytesPerChannel == 1 ? 255.0f : 65535.0f;
-    auto channel = [&](size_t texel, int c) {
-        const unsigned char* p = src.image.data() + (texel * size_t(channels) + size_t(c)) * size_t(bytesPerChannel);
-        return srgbToLinear(float(bytesPerChannel == 1 ? *p : load<uint16_t>(p)) / maxValue);
-    };
-    const bool grey = channels < 3;  // grey or grey + alpha
-    for (size_t i = 0; i < image->pixelCount(); ++i)
-        (*image)[i] = grey ? Color(channel(i, 0)) : Color(channel(i, 0), channel(i, 1), channel(i, 2));
-    return image;
+    const std::string imageField = "images[" + std::to_string(source) + "]";
+    std::span<const unsigned char> encoded = src.image;
+    if (src.bufferView >= 0)
+        encoded = bufferViewBytes(model, src.bufferView, file, imageField + ".bufferView");
+    else if (encoded.empty())
+        fail(file, imageField, src.uri.rfind("data:", 0) == 0 || src.uri.empty() ? "image has no data"
+                                                                               : "image file '" + src.uri + "' could not be read");
+    return std::make_shared<Image>(decodeImage(encoded, file, imageField));
 }
 
 Color toColor(const std::vector<double>& v, Color fallback) {

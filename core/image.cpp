@@ -1,5 +1,6 @@
 #include "core/image.h"
 
+#include <OpenImageIO/filesystem.h>
 #include <OpenImageIO/imageio.h>
 
 #include <algorithm>
@@ -25,19 +26,25 @@ float linearToSrgb(float v) {
     return v <= 0.0031308f ? 12.92f * v : 1.055f * std::pow(v, 1.0f / 2.4f) - 0.055f;
 }
 
-Image readImage(const std::filesystem::path& path) {
-    const std::string name = path.string();
-    if (!std::filesystem::exists(path)) fail(name, "", "file not found");
-    auto input = OIIO::ImageInput::open(name);
-    if (!input) fail(name, "", "cannot read image (" + OIIO::geterror() + ")");
-    const OIIO::ImageSpec& spec = input->spec();
+namespace {
+
+// OpenImageIO's messages can span lines; the error contract wants one.
+std::string oneLine(std::string message) {
+    std::replace(message.begin(), message.end(), '\n', ' ');
+    while (!message.empty() && message.back() == ' ') message.pop_back();
+    return message;
+}
+
+// The pixels of an opened image, converted as readImage documents; errors name `name` and `field`.
+Image readPixels(OIIO::ImageInput& input, const std::string& name, const std::string& field) {
+    const OIIO::ImageSpec& spec = input.spec();
     const int width = spec.width, height = spec.height, channels = spec.nchannels;
-    if (width <= 0 || height <= 0 || channels <= 0) fail(name, "", "image has no pixels");
+    if (width <= 0 || height <= 0 || channels <= 0) fail(name, field, "image has no pixels");
     const bool isFloat = spec.format.is_floating_point();
     std::vector<float> data(size_t(width) * height * channels);
-    if (!input->read_image(0, 0, 0, channels, OIIO::TypeDesc::FLOAT, data.data()))
-        fail(name, "", "cannot decode image (" + input->geterror() + ")");
-    input->close();
+    if (!input.read_image(0, 0, 0, channels, OIIO::TypeDesc::FLOAT, data.data()))
+        fail(name, field, "cannot decode image (" + oneLine(input.geterror()) + ")");
+    input.close();
 
     Image image(width, height);
     for (size_t i = 0; i < image.pixelCount(); ++i) {
@@ -45,11 +52,63 @@ Image readImage(const std::filesystem::path& path) {
         Color c = channels >= 3 ? Color(p[0], p[1], p[2]) : Color(p[0]);
         if (!isFloat) c = Color(srgbToLinear(c.x), srgbToLinear(c.y), srgbToLinear(c.z));
         if (!isFinite(c))
-            fail(name, "pixel (" + std::to_string(i % width) + ", " + std::to_string(i / width) + ")",
+            fail(name, (field.empty() ? "" : field + " ") + "pixel (" + std::to_string(i % width) + ", " +
+                           std::to_string(i / width) + ")",
                  "non-finite value");
         image[i] = c;
     }
     return image;
+}
+
+bool startsWith(std::span<const unsigned char> bytes, std::initializer_list<unsigned char> magic) {
+    return bytes.size() >= magic.size() && std::equal(magic.begin(), magic.end(), bytes.begin());
+}
+
+// Whether every chunk of a PNG, up to IEND, lies inside `png`. Then libpng never reads past the
+// end: OpenImageIO 2.4's PNG read callback leaks its error message when it does (it longjmps
+// past the std::string), which LeakSanitizer reports.
+bool pngChunksFit(std::span<const unsigned char> png) {
+    size_t at = 8;  // after the signature
+    while (png.size() - at >= 12) {  // length, type, CRC
+        const size_t length = size_t(png[at]) << 24 | size_t(png[at + 1]) << 16 | size_t(png[at + 2]) << 8 | png[at + 3];
+        if (length > png.size() - at - 12) return false;
+        if (std::equal(png.begin() + at + 4, png.begin() + at + 8, "IEND")) return true;
+        at += 12 + length;
+    }
+    return false;
+}
+
+}  // namespace
+
+Image readImage(const std::filesystem::path& path) {
+    const std::string name = path.string();
+    if (!std::filesystem::exists(path)) fail(name, "", "file not found");
+    auto input = OIIO::ImageInput::open(name);
+    if (!input) fail(name, "", "cannot read image (" + OIIO::geterror() + ")");
+    return readPixels(*input, name, "");
+}
+
+Image decodeImage(std::span<const unsigned char> encoded, const std::string& name, const std::string& field) {
+    // The format comes from the magic bytes, so OpenImageIO never guesses (nor looks for a file).
+    const char* format = startsWith(encoded, {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'}) ? "png"
+                         : startsWith(encoded, {0xff, 0xd8, 0xff})                       ? "jpeg"
+                                                                                         : nullptr;
+    if (!format) fail(name, field, "image is neither PNG nor JPEG");
+    if (format == std::string("png") && !pngChunksFit(encoded)) fail(name, field, "PNG chunks run past the end of the image data");
+    OIIO::Filesystem::IOMemReader memory(encoded.data(), encoded.size());  // outlives the reader, which closes it
+    auto input = OIIO::ImageInput::create(format);
+    if (!input || !input->supports("ioproxy"))
+        fail(name, field, std::string("OpenImageIO cannot read ") + format + " from memory (" + oneLine(OIIO::geterror()) + ")");
+    OIIO::ImageSpec config, spec;
+    config.attribute("oiio:UnassociatedAlpha", 1);  // glTF colour is not premultiplied
+    if (!input->set_ioproxy(&memory) || !input->open(std::string("embedded.") + format, spec, config))
+        fail(name, field, std::string("cannot read ") + format + " image (" + oneLine(input->geterror()) + ")");
+    constexpr int kMaxSide = 16384;
+    if (spec.width > kMaxSide || spec.height > kMaxSide)
+        fail(name, field,
+             "image is " + std::to_string(spec.width) + "x" + std::to_string(spec.height) + ", more than " +
+                 std::to_string(kMaxSide) + " texels a side");
+    return readPixels(*input, name, field);
 }
 
 void writeImage(const Image& image, const std::filesystem::path& path) {

@@ -2,6 +2,8 @@
 // EXR is linear float; PNG (and other 8-bit formats) are sRGB-encoded on disk.
 #pragma once
 #include <filesystem>
+#include <span>
+#include <string>
 #include <vector>
 #include "core/math.h"
 
@@ -39,6 +41,11 @@ float linearToSrgb(float v);
 // linear; float images (EXR, HDR) are taken as linear. Alpha is dropped, grey is replicated.
 // Throws psdr::Error naming the file on failure or on non-finite texels.
 Image readImage(const std::filesystem::path& path);
+
+// readImage for a PNG or JPEG file held in memory (an image embedded in a glTF file): the same
+// conversions, except that colour next to alpha is taken as stored, not premultiplied. Errors name
+// `name` and `field`; anything else than PNG or JPEG, and more than 16384 texels a side, is refused.
+Image decodeImage(std::span<const unsigned char> encoded, const std::string& name, const std::string& field);
 
 // Writes by extension: .exr (linear float RGB) or .png/.jpg (sRGB 8-bit, clamped). The file is
 // written under a temporary name and renamed, so a failed write never leaves a partial file.

@@ -5,8 +5,11 @@
 #include <unistd.h>
 
 #include <cmath>
+#include <cstdint>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <nlohmann/json.hpp>
 #include <string>
 
@@ -90,6 +93,49 @@ bool containsPoint(const std::vector<Vec3>& points, const Vec3& p, float toleran
 }
 
 Color srgb8(int r, int g, int b) { return Color(srgbToLinear(r / 255.0f), srgbToLinear(g / 255.0f), srgbToLinear(b / 255.0f)); }
+
+// A GLB's two chunks, to derive variants of the binary sample assets.
+struct Glb {
+    json gltf;
+    std::string bin;
+};
+
+Glb readGlb(const fs::path& path) {
+    std::ifstream in(path, std::ios::binary);
+    const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    auto word = [&bytes](size_t offset) {
+        uint32_t value;
+        std::memcpy(&value, bytes.data() + offset, 4);
+        return size_t(value);
+    };
+    const size_t jsonLength = word(12), binOffset = 20 + jsonLength;
+    return {json::parse(bytes.substr(20, jsonLength)), bytes.substr(binOffset + 8, word(binOffset))};
+}
+
+void writeGlb(const Glb& glb, const fs::path& path) {
+    std::string text = glb.gltf.dump(), bin = glb.bin;
+    text.resize((text.size() + 3) / 4 * 4, ' ');
+    bin.resize((bin.size() + 3) / 4 * 4, '\0');
+    std::string out = "glTF";
+    auto word = [&out](size_t value) {
+        const uint32_t v = uint32_t(value);
+        out.append(reinterpret_cast<const char*>(&v), 4);
+    };
+    word(2);
+    word(12 + 8 + text.size() + 8 + bin.size());
+    word(text.size());
+    out += "JSON" + text;
+    word(bin.size());
+    out += std::string("BIN\0", 4) + bin;
+    std::ofstream(path, std::ios::binary) << out;
+}
+
+// BoxTextured.glb with its material emitting (1,1,1); its texture is a PNG in a bufferView.
+Glb emissiveBoxTexturedGlb() {
+    Glb glb = readGlb(kGltf / "BoxTextured/glTF-Binary/BoxTextured.glb");
+    for (json& material : glb.gltf["materials"]) material["emissiveFactor"] = {1.0, 1.0, 1.0};
+    return glb;
+}
 
 }  // namespace
 
@@ -178,6 +224,30 @@ TEST_F(Gltf, BoxTexturedDecodesTheBaseColorTexture) {
         EXPECT_EQ(same.triangles, mesh.triangles);
         EXPECT_EQ(same.cornerUVs, mesh.cornerUVs);
     }
+}
+
+// OpenImageIO decodes the texture from its bufferView (GLB), data: uri (embedded) or file to the
+// texels readImage gives for the PNG file.
+TEST_F(Gltf, BoxTexturedImagesDecodeAsTheirPngFile) {
+    const Image png = readImage(kGltf / "BoxTextured/glTF/CesiumLogoFlat.png");
+    writeGlb(emissiveBoxTexturedGlb(), dir_ / "box.glb");
+    auto texels = [](const fs::path& file) {
+        const std::shared_ptr<Image> image = loadGltfScene(file).materials.at(0).albedo.image();
+        return image ? image->pixels() : std::vector<Color>();
+    };
+    EXPECT_EQ(texels(dir_ / "box.glb"), png.pixels());
+    EXPECT_EQ(texels(emissiveCopy(kGltf / "BoxTextured/glTF-Embedded/BoxTextured.gltf")), png.pixels());
+    EXPECT_EQ(texels(emissiveCopy(kGltf / "BoxTextured/glTF/BoxTextured.gltf")), png.pixels());
+
+    // A JPEG image file: the same texels up to the compression error.
+    writeImage(png, dir_ / "logo.jpg");
+    const fs::path gltf = emissiveCopy(kGltf / "BoxTextured/glTF/BoxTextured.gltf");
+    json patched = json::parse(std::ifstream(gltf));
+    patched["images"][0]["uri"] = "logo.jpg";
+    std::ofstream(gltf) << patched.dump();
+    const std::vector<Color> jpeg = texels(gltf);
+    ASSERT_EQ(jpeg.size(), png.pixelCount());
+    EXPECT_LT(glm::length(jpeg[50 + 30 * 211] - png(50, 30)), 0.05f);
 }
 
 TEST_F(Gltf, DuckHasItsCamera) {
@@ -338,4 +408,44 @@ TEST_F(Gltf, BadFilesNameTheFile) {
     const fs::path garbage = dir_ / "garbage.gltf";
     std::ofstream(garbage) << "{ \"asset\": ";
     expectError(garbage, "not a readable glTF", loadScene);
+}
+
+TEST_F(Gltf, BadImagesNameTheFileAndTheImage) {
+    const Glb glb = emissiveBoxTexturedGlb();
+    const size_t view = glb.gltf["images"][0]["bufferView"], offset = glb.gltf["bufferViews"][view]["byteOffset"];
+    auto variant = [&](const std::string& name, const std::function<void(Glb&)>& change) {
+        Glb copy = glb;
+        change(copy);
+        writeGlb(copy, dir_ / name);
+        return dir_ / name;
+    };
+    // The fuzz_gltf finding (fuzz/regressions/gltf/): the image's bufferView ends beyond the buffer.
+    const fs::path pastEnd = variant("past-end.glb", [&](Glb& g) { g.gltf["bufferViews"][view]["byteLength"] = g.bin.size(); });
+    expectError(pastEnd, "images[0].bufferView: bufferView extends past the end of its buffer", loadScene);
+    EXPECT_EQ(readGltfMesh(pastEnd).triangleCount(), 12u);  // a mesh decodes no image
+    // Chunks past the end of the data are refused before libpng reads them (OpenImageIO leaks then).
+    expectError(variant("truncated.glb", [&](Glb& g) { g.gltf["bufferViews"][view]["byteLength"] = 1000; }),
+                "images[0]: PNG chunks run past the end of the image data", loadScene);
+    expectError(variant("bad-ihdr.glb", [&](Glb& g) { g.bin.replace(offset + 16, 13, 13, 'x'); }),
+                "images[0]: cannot read png image (", loadScene);
+    expectError(variant("not-png.glb", [&](Glb& g) { g.bin[offset] = 'x'; }), "images[0]: image is neither PNG nor JPEG",
+                loadScene);
+    expectError(variant("huge.glb",
+                        [&](Glb& g) {
+                            // IHDR with width 20000; libpng checks the chunk's CRC, so it is recomputed.
+                            const char ihdr[] = "IHDR\x00\x00\x4e\x20\x00\x00\x00\xd3\x08\x02\x00\x00\x00";
+                            uint32_t crc = 0xffffffffu;
+                            for (size_t i = 0; i < 17; ++i) {
+                                crc ^= uint8_t(ihdr[i]);
+                                for (int k = 0; k < 8; ++k) crc = (crc >> 1) ^ (0xedb88320u & (0u - (crc & 1u)));
+                            }
+                            crc = ~crc;
+                            g.bin.replace(offset + 12, 17, ihdr, 17);
+                            for (int k = 0; k < 4; ++k) g.bin[offset + 29 + k] = char(crc >> (24 - 8 * k));
+                        }),
+                "images[0]: image is 20000x211, more than 16384 texels a side", loadScene);
+
+    const fs::path missing = emissiveCopy(kGltf / "BoxTextured/glTF/BoxTextured.gltf");
+    fs::remove(dir_ / "CesiumLogoFlat.png");
+    expectError(missing, "images[0]: image file 'CesiumLogoFlat.png' could not be read", loadScene);
 }
