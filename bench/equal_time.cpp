@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <tuple>
 
 namespace psdr::bench {
 namespace {
@@ -45,23 +44,6 @@ Interpolated timeForError(std::vector<LadderPoint> ladder, double error) {
     sortBy(ladder, &LadderPoint::error);
     return interpolateLogLog(column(ladder, &LadderPoint::error), column(ladder, &LadderPoint::seconds), error,
                              1.0 / kMonteCarloSlope);
-}
-
-double commonTime(const std::vector<std::vector<LadderPoint>>& ladders, const std::vector<LadderPoint>& anchor) {
-    auto range = [](const std::vector<LadderPoint>& l) {
-        const auto [lo, hi] = std::minmax_element(l.begin(), l.end(), [](const LadderPoint& a, const LadderPoint& b) {
-            return a.seconds < b.seconds;
-        });
-        return std::pair{lo->seconds, hi->seconds};
-    };
-    double lo = 0.0, hi = INFINITY;
-    for (const auto& l : ladders) {
-        const auto [a, b] = range(l);
-        lo = std::max(lo, a);
-        hi = std::min(hi, b);
-    }
-    if (lo > hi) std::tie(lo, hi) = range(anchor);
-    return std::sqrt(lo * hi);
 }
 
 }  // namespace psdr::bench

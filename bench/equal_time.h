@@ -22,8 +22,5 @@ struct Interpolated {
 Interpolated errorAtTime(std::vector<LadderPoint> ladder, double seconds);
 // Time a method needs to reach `error` (the inverse of errorAtTime, same rules).
 Interpolated timeForError(std::vector<LadderPoint> ladder, double error);
-// The common time: the geometric middle of the time range all ladders cover, or, when they do
-// not overlap, the geometric middle of the `anchor` ladder's range.
-double commonTime(const std::vector<std::vector<LadderPoint>>& ladders, const std::vector<LadderPoint>& anchor);
 
 }  // namespace psdr::bench

@@ -1,5 +1,7 @@
 #include "bench/gradient_suites.h"
 
+#include <algorithm>
+#include <cmath>
 #include <cstdio>
 
 #include "bench/equal_time.h"
@@ -139,26 +141,51 @@ struct VariantResult {
     std::vector<LadderPoint> ladder;
 };
 
-VariantResult measureVariant(DifferentiableScene& scene, ad::ParamIndex k, const Suite& suite, const Variant& v,
-                             const Reference& reference, const std::string& parameter, const GradientSettings& s,
-                             Report& report) {
+// What every measurement of one suite shares.
+struct SuiteRun {
+    DifferentiableScene& scene;
+    ad::ParamIndex k;
+    const Suite& suite;
+    const std::string& parameter;
+    const Reference& reference;
+    const GradientSettings& settings;
+    Report& report;
+};
+
+// The variant at each spp multiplier of its base, over the seeds (one JSON record per run).
+VariantResult measureVariant(const SuiteRun& run, const Variant& v, const std::vector<int>& scales) {
+    const GradientSettings& s = run.settings;
     VariantResult result;
-    for (int scale : s.ladder) {
+    for (int scale : scales) {
         LadderPoint mean{0.0, 0.0};
         for (int seed = 1; seed <= s.seeds; ++seed) {
-            const Run r = runVariant(scene, k, v, scale, uint64_t(seed), s);
-            const double error = relativeError(r.image, reference.image);
+            const Run r = runVariant(run.scene, run.k, v, scale, uint64_t(seed), s);
+            const double error = relativeError(r.image, run.reference.image);
             mean.seconds += r.seconds / s.seeds;
             mean.error += error / s.seeds;
-            report.record({{"suite", suite.name}, {"scene", suite.sceneDir}, {"parameter", parameter}, {"variant", v.name},
-                           {"spp", v.parts.front().spp * scale}, {"seed", seed}, {"time_s", r.seconds},
-                           {"store_s", r.storeSeconds}, {"reuse_thread_s", r.reuseSeconds}, {"rel_error", error}, {"frames", s.frames}, {"burn_in", s.burnIn},
-                           {"resolution", s.resolution}, {"reference_rel_error", reference.relativeError}});
+            run.report.record({{"suite", run.suite.name}, {"scene", run.suite.sceneDir}, {"parameter", run.parameter},
+                               {"variant", v.name}, {"spp", v.parts.front().spp * scale}, {"seed", seed},
+                               {"time_s", r.seconds}, {"store_s", r.storeSeconds}, {"reuse_thread_s", r.reuseSeconds},
+                               {"rel_error", error}, {"frames", s.frames}, {"burn_in", s.burnIn},
+                               {"resolution", s.resolution}, {"reference_rel_error", run.reference.relativeError}});
         }
         result.spp.push_back(v.parts.front().spp * scale);
         result.ladder.push_back(mean);
     }
     return result;
+}
+
+// Spp multipliers whose predicted times (linear in spp from one pilot run at the base spp) are
+// the settings' fractions of `time`, so that the ladder brackets the common time; at least two.
+std::vector<int> matchedScales(const SuiteRun& run, const Variant& v, double time) {
+    const double pilot = runVariant(run.scene, run.k, v, 1, 99, run.settings).seconds;
+    std::vector<int> scales;
+    for (double fraction : run.settings.matchedFractions) {
+        const int scale = std::max(1, int(std::lround(fraction * time / pilot)));
+        if (scales.empty() || scale > scales.back()) scales.push_back(scale);
+    }
+    if (scales.size() == 1) scales.push_back(2 * scales.back());
+    return scales;
 }
 
 template <class T, class Format>
@@ -176,25 +203,20 @@ std::string number(const char* format, double value) {
 
 // The equal-time table of one suite: every variant's ladder, its error at the common time, the
 // ratio to the anchor's, and how long it needs to reach the anchor's error.
-std::string equalTimeTable(const Suite& suite, const std::vector<VariantResult>& results, Report& report) {
-    std::vector<std::vector<LadderPoint>> ladders;
-    size_t anchor = 0;
-    for (size_t i = 0; i < results.size(); ++i) {
-        ladders.push_back(results[i].ladder);
-        if (suite.variants[i].name == suite.anchor) anchor = i;
-    }
-    const double time = commonTime(ladders, ladders[anchor]);
-    const Interpolated anchorError = errorAtTime(ladders[anchor], time);
+std::string equalTimeTable(const Suite& suite, const std::vector<VariantResult>& results, size_t anchor, double time,
+                           Report& report) {
+    const Interpolated anchorError = errorAtTime(results[anchor].ladder, time);
     std::string table = "Common time " + number("%.4f", time) + " s per derivative frame.\n\n"
                         "| variant | spp ladder | s/frame | rel. error | error at common time | error / " + suite.anchor +
                         " | time to " + suite.anchor + "'s error / common time |\n|---|---|---|---|---|---|---|\n";
     for (size_t i = 0; i < results.size(); ++i) {
-        const Interpolated e = errorAtTime(ladders[i], time);
-        const Interpolated t = timeForError(ladders[i], anchorError.value);
+        const std::vector<LadderPoint>& ladder = results[i].ladder;
+        const Interpolated e = errorAtTime(ladder, time);
+        const Interpolated t = timeForError(ladder, anchorError.value);
         const char* mark = e.extrapolated ? " (extrap.)" : "";
         table += "| " + suite.variants[i].name + " | " + joined(results[i].spp, [](int n) { return std::to_string(n); }) +
-                 " | " + joined(ladders[i], [](const LadderPoint& p) { return number("%.3f", p.seconds); }) + " | " +
-                 joined(ladders[i], [](const LadderPoint& p) { return number("%.4f", p.error); }) + " | " +
+                 " | " + joined(ladder, [](const LadderPoint& p) { return number("%.3f", p.seconds); }) + " | " +
+                 joined(ladder, [](const LadderPoint& p) { return number("%.4f", p.error); }) + " | " +
                  number("%.4f", e.value) + mark + " | " + number("%.2f", e.value / anchorError.value) + " | " +
                  number("%.2f", t.value / time) + (t.extrapolated ? " (extrap.)" : "") + " |\n";
         report.record({{"suite", suite.name}, {"variant", suite.variants[i].name}, {"kind", "equal_time"},
@@ -220,13 +242,22 @@ void runSuite(const Suite& suite, const GradientSettings& s, const std::filesyst
                                 bench.at("optimize").get<std::vector<std::string>>());
     const ad::ParamIndex k = scene->parameters().scalarIndex(parameter);
     const Reference reference = suiteReference(*scene, k, suite, s, dir);
-    std::vector<VariantResult> results;
-    for (const Variant& v : suite.variants) results.push_back(measureVariant(*scene, k, suite, v, reference, parameter, s, report));
+    const SuiteRun run{*scene, k, suite, parameter, reference, s, report};
+    // The anchor's ladder sets the common time (the geometric middle of its range); the other
+    // variants' ladders are placed around that time.
+    const size_t anchor = size_t(std::find_if(suite.variants.begin(), suite.variants.end(),
+                                              [&](const Variant& v) { return v.name == suite.anchor; }) -
+                                 suite.variants.begin());
+    std::vector<VariantResult> results(suite.variants.size());
+    results[anchor] = measureVariant(run, suite.variants[anchor], s.anchorLadder);
+    const double time = std::sqrt(results[anchor].ladder.front().seconds * results[anchor].ladder.back().seconds);
+    for (size_t i = 0; i < suite.variants.size(); ++i)
+        if (i != anchor) results[i] = measureVariant(run, suite.variants[i], matchedScales(run, suite.variants[i], time));
     report.markdown += "## " + suite.figure + "\n\nScene `" + suite.sceneDir + "`, dI/d`" + parameter + "`, " +
                        std::to_string(s.resolution) + "² pixels; reference PT at " + std::to_string(suite.referenceSpp * s.referenceScale) +
                        " spp (relative error " + number("%.4f", reference.relativeError) + "); errors are means over " +
                        std::to_string(s.seeds) + " seeds; suite time " + number("%.0f", timer.seconds()) + " s.\n\n" +
-                       equalTimeTable(suite, results, report) + "\n";
+                       equalTimeTable(suite, results, anchor, time, report) + "\n";
     std::fprintf(stderr, "psdr-bench: %s done in %.0f s\n", suite.name.c_str(), timer.seconds());
 }
 

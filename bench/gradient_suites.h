@@ -13,7 +13,8 @@ namespace psdr::bench {
 struct GradientSettings {
     int resolution, frames, burnIn, seeds;
     int referenceScale;       // multiplies each suite's reference spp
-    std::vector<int> ladder;  // sample-count multipliers of every variant's base spp
+    std::vector<int> anchorLadder;          // spp multipliers of the anchor variant's base spp
+    std::vector<double> matchedFractions;   // the other variants' ladders: these fractions of the common time
 };
 
 // Runs the suites named in `only` (all when empty): fig9_tree, fig7_knot, fig8_pig.

@@ -142,8 +142,8 @@ void runForwardSuite(const Settings& s, const std::filesystem::path& dir, bench:
 int runBench(const std::string& mode, const std::filesystem::path& dir, const std::vector<std::string>& only) {
     const bool quick = mode == "quick";
     const Settings forward = quick ? Settings{128, 16, 3, 512, 32} : Settings{256, 64, 5, 2048, 64};
-    const bench::GradientSettings gradient = quick ? bench::GradientSettings{64, 6, 2, 2, 1, {1, 2, 4}}
-                                                   : bench::GradientSettings{128, 16, 4, 4, 4, {1, 2, 4, 8}};
+    const bench::GradientSettings gradient = quick ? bench::GradientSettings{64, 6, 2, 2, 1, {1, 2, 4}, {0.5, 1.0, 2.0}}
+                                                   : bench::GradientSettings{128, 16, 4, 4, 4, {1, 2, 4, 8}, {0.35, 0.7, 1.4, 2.8}};
     std::filesystem::create_directories(dir);
     Timer total;
     bench::Report report;
