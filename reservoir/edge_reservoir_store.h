@@ -18,6 +18,7 @@ struct EdgeReservoir {
     LightSample y{};
     float W = 0.0f, M = 0.0f;
     float meanWeight = 0.0f;             // w_sum/M of its own streaming RIS: the edge guide of Eq. 27
+    float edgePdf = 0.0f;                // p(p^B) it was drawn with (per unit length)
     bool reachedReceiver = false;        // p1 found (the path may still miss the camera)
     uint32_t receiverTriangle = 0;       // p1 as a material point
     Vec2 receiverBary{0.0f};

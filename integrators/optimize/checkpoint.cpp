@@ -100,6 +100,7 @@ nlohmann::json edgeReservoirBlob(const std::vector<EdgeReservoir>& reservoirs) {
         w.put(r.W);
         w.put(r.M);
         w.put(r.meanWeight);
+        w.put(r.edgePdf);
         w.put(uint8_t(r.reachedReceiver));
         w.put(r.receiverTriangle);
         w.put(r.receiverBary);
@@ -123,6 +124,7 @@ std::vector<EdgeReservoir> edgeReservoirsFromBlob(const nlohmann::json& j, const
         e.W = r.get<float>();
         e.M = r.get<float>();
         e.meanWeight = r.get<float>();
+        e.edgePdf = r.get<float>();
         e.reachedReceiver = r.get<uint8_t>() != 0;
         e.receiverTriangle = r.get<uint32_t>();
         e.receiverBary = r.get<Vec2>();

@@ -65,7 +65,7 @@ std::optional<BoundarySample> SecondaryBoundarySampler::sample(uint32_t i, uint6
         weight = r.W;
         if (reservoir) {
             *reservoir = EdgeReservoir{true, edge.shape, edge.v0, edge.v1, point->u, r.y, r.W, r.M, meanWeight,
-                                       chosen.path.reachedReceiver, chosen.path.receiverTriangle,
+                                       point->pdf, chosen.path.reachedReceiver, chosen.path.receiverTriangle,
                                        chosen.path.receiverBary, point->position};
         }
     }

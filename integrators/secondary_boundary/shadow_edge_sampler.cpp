@@ -59,19 +59,27 @@ ShadowEdgeSampler::ShadowEdgeSampler(const Scene& scene, std::span<const MeshEdg
 
     std::vector<float> weights = lengths_;
     if (guide && options.enabled) {
-        // Eq. 27: the mean r.w_sum/r.M of the reservoirs on each edge (0 where there is none).
+        // Eq. 27's mean r.w_sum/r.M per edge, shrunk towards a prior by one pseudo-reservoir: the
+        // mean weight per unit length over all edges, estimated from every guide reservoir
+        // weighted by 1/p(p^B) (the guide's own samples are concentrated on bright edges, so their
+        // plain average would overrate edges nobody has looked at). An edge without reservoirs
+        // gets the prior: length sampling at the right scale.
         std::vector<double> sum(edges_.size(), 0.0);
         std::vector<uint32_t> count(edges_.size(), 0);
+        double weighted = 0.0, inverseDensity = 0.0;
         for (const EdgeReservoir& r : guide->reservoirs()) {
-            if (!r.valid || !std::isfinite(r.meanWeight)) continue;
+            if (!r.valid || !std::isfinite(r.meanWeight) || !(r.edgePdf > 0.0f)) continue;
+            weighted += double(r.meanWeight) / r.edgePdf;
+            inverseDensity += 1.0 / double(r.edgePdf);
             if (const std::optional<uint32_t> k = find(r.shape, r.v0, r.v1)) {
                 sum[*k] += r.meanWeight;
                 ++count[*k];
             }
         }
+        const double prior = inverseDensity > 0.0 ? weighted / inverseDensity : 0.0;
         double guided = 0.0, length = 0.0;
         for (size_t k = 0; k < edges_.size(); ++k) {
-            if (count[k] > 0) sum[k] /= count[k];
+            sum[k] = (sum[k] + prior) / double(count[k] + 1);
             guided += sum[k] * lengths_[k];
             length += lengths_[k];
         }
