@@ -1,0 +1,3 @@
+# Reparameterised visibility (issue 10) building blocks: the rotation of Eq. 29 and the
+# von Mises–Fisher kernel of §4.2 / Appendix D.
+psdr_add_test(test_reparam_rotation test_rotation.cpp LIBS psdr_ad psdr_core)
