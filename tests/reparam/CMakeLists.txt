@@ -1,3 +1,4 @@
 # Reparameterised visibility (issue 10) building blocks: the rotation of Eq. 29 and the
 # von Mises–Fisher kernel of §4.2 / Appendix D.
 psdr_add_test(test_reparam_rotation test_rotation.cpp LIBS psdr_ad psdr_core)
+psdr_add_test(test_reparam_von_mises_fisher test_von_mises_fisher.cpp LIBS psdr_ad psdr_core)
