@@ -1,12 +1,15 @@
 // The von Mises–Fisher kernel (integrators/reparam/von_mises_fisher.h): its pdf integrates to 1
-// over the sphere (Eq. 17), samples have the analytic mean cosine coth κ − 1/κ and stay finite
-// for extreme κ and u, the pdf is differentiable on the tape, and the hemisphere correction C of
-// Appendix D (Eq. 34) has its exact values and matches the fraction of samples above the plane.
+// over the sphere (Eq. 17), samples have the analytic mean cosine coth κ − 1/κ and the kernel's
+// radial and azimuthal laws (Kolmogorov–Smirnov) and stay finite for extreme κ and u, the pdf is
+// differentiable on the tape, and the hemisphere correction C of Appendix D (Eq. 34) has its exact
+// values and matches the fraction of samples above the plane.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <random>
+#include <vector>
 
 #include "integrators/reparam/von_mises_fisher.h"
 
@@ -86,6 +89,40 @@ TEST(VonMisesFisher, SampleMeanCosine) {
         std::printf("κ = %g: E[1 − μ·ω] %.6e, analytic %.6e, (sample − analytic)/σ = %+.2f\n", kappa, sampleMean,
                     expected, (sampleMean - expected) / standardError);
         EXPECT_NEAR(sampleMean, expected, 5 * standardError) << "kappa " << kappa;
+    }
+}
+
+// The whole radial law, not only its mean: F(1 − μ·ω) = (1 − e^{−κd}) / (1 − e^{−2κ}) of the
+// samples is uniform, and so is their azimuth about μ (Kolmogorov–Smirnov, 1.63/√N is the 1%
+// critical value).
+double kolmogorovSmirnov(std::vector<double> values) {
+    std::sort(values.begin(), values.end());
+    double worst = 0;
+    for (std::size_t i = 0; i < values.size(); ++i)
+        worst = std::max({worst, std::abs(values[i] - double(i) / values.size()), std::abs(values[i] - double(i + 1) / values.size())});
+    return worst;
+}
+
+TEST(VonMisesFisher, SamplesFollowTheKernel) {
+    constexpr int kSamples = 20000;
+    std::mt19937 rng(4);
+    for (const float kappa : kKappas) {
+        const Vec3 mean = randomDirection(rng);
+        Vec3 t, b;
+        orthonormalBasis(mean, t, b);
+        std::vector<double> radial, azimuth;
+        for (int i = 0; i < kSamples; ++i) {
+            const Vec3 w = sampleVonMisesFisher(mean, kappa, Vec2(uniform(rng), uniform(rng)));
+            const glm::dvec3 offset = glm::dvec3(w) - glm::dvec3(mean);
+            const double d = 0.5 * glm::dot(offset, offset);
+            radial.push_back(-std::expm1(-kappa * d) / -std::expm1(-2.0 * kappa));
+            azimuth.push_back(std::atan2(glm::dot(offset, glm::dvec3(b)), glm::dot(offset, glm::dvec3(t))) / (2 * M_PI) + 0.5);
+        }
+        const double ksRadial = kolmogorovSmirnov(radial), ksAzimuth = kolmogorovSmirnov(azimuth);
+        std::printf("κ = %g: KS radial %.4f, azimuth %.4f (1%% critical %.4f)\n", kappa, ksRadial, ksAzimuth,
+                    1.63 / std::sqrt(kSamples));
+        EXPECT_LT(ksRadial, 1.63 / std::sqrt(kSamples)) << kappa;
+        EXPECT_LT(ksAzimuth, 1.63 / std::sqrt(kSamples)) << kappa;
     }
 }
 
