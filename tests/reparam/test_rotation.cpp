@@ -1,6 +1,7 @@
 // R(ω_a → ω_b) of Eq. 29 (integrators/reparam/rotation.h): maps ω_a onto ω_b, is a proper
 // rotation, is exactly I with a finite derivative at ω_a = ω_b, its tape derivative matches
-// central differences of the literal Eq. 29 in double, and ω_b = −ω_a gives the documented identity.
+// central differences of the literal Eq. 29 in double, packet lanes equal the scalar tape, and
+// ω_b = −ω_a gives the documented identity.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -124,6 +125,32 @@ TEST(ReparamRotation, DerivativeAtEqualDirections) {
     std::printf("at ω_a = ω_b: vs central differences %.2e, vs (ω_a × dω_b) × v %.2e\n", worstFd, worstClosedForm);
     EXPECT_LT(worstFd, kTol);
     EXPECT_LT(worstClosedForm, 1e-6);
+}
+
+// RealP (W paths in lanes): every lane's value and derivatives equal the scalar Real ones bit for
+// bit (the vocabulary rounds identically, docs/ad.md).
+TEST(ReparamRotation, PacketLanesEqualScalar) {
+    constexpr int W = lanes_of<RealP>;
+    std::mt19937 rng(19);
+    const ad::Vec3<float> v = randomDirection(rng);
+    ad::Vec3<float> a[W], p[W];
+    ad::Vec3<FloatP> aLanes, pLanes;
+    for (int l = 0; l < W; ++l) {
+        a[l] = randomDirection(rng);
+        p[l] = randomDirection(rng) * 1.3f;
+        for (int k = 0; k < 3; ++k) aLanes[k][l] = a[l][k], pLanes[k][l] = p[l][k];
+    }
+    begin_path<RealP>();
+    const ad::Vec3<RealP> from(RealP(aLanes.x), RealP(aLanes.y), RealP(aLanes.z));
+    const ad::Vec3<RealP> to = normalize(ad::Vec3<RealP>(param(pLanes.x, 0), param(pLanes.y, 1), param(pLanes.z, 2)));
+    const RealP Rvy = rotationBetween(from, to)(ad::Vec3<RealP>(RealP(v.x), RealP(v.y), RealP(v.z))).y;
+    backward(Rvy, RealP(1.f));
+    const FloatP d[3] = {derivative<FloatP>(0), derivative<FloatP>(1), derivative<FloatP>(2)};
+    for (int l = 0; l < W; ++l) {
+        ASSERT_EQ(Rvy.val[l], rotationBetween(a[l], normalize(p[l]))(v).y) << l;
+        const test::Matrix J = tapeJacobian(a[l], p[l], v);
+        for (int k = 0; k < 3; ++k) ASSERT_EQ(float(J[1][k]), d[k][l]) << l << " " << k;
+    }
 }
 
 // ω_b = −ω_a: no unique rotation; the guarded formula returns exactly I with finite derivatives
