@@ -2,7 +2,7 @@
 // over the sphere (Eq. 17), samples have the analytic mean cosine coth κ − 1/κ and the kernel's
 // radial and azimuthal laws (Kolmogorov–Smirnov) and stay finite for extreme κ and u, the pdf is
 // differentiable on the tape, and the hemisphere correction C of Appendix D (Eq. 34) has its exact
-// values and matches the fraction of samples above the plane.
+// values, matches the fraction of samples above the plane, and its table matches it.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -115,7 +115,7 @@ TEST(VonMisesFisher, SamplesFollowTheKernel) {
             const Vec3 w = sampleVonMisesFisher(mean, kappa, Vec2(uniform(rng), uniform(rng)));
             const glm::dvec3 offset = glm::dvec3(w) - glm::dvec3(mean);
             const double d = 0.5 * glm::dot(offset, offset);
-            radial.push_back(-std::expm1(-kappa * d) / -std::expm1(-2.0 * kappa));
+            radial.push_back(vmfRadialCdf(kappa, d));
             azimuth.push_back(std::atan2(glm::dot(offset, glm::dvec3(b)), glm::dot(offset, glm::dvec3(t))) / (2 * M_PI) + 0.5);
         }
         const double ksRadial = kolmogorovSmirnov(radial), ksAzimuth = kolmogorovSmirnov(azimuth);
@@ -156,13 +156,13 @@ TEST(VonMisesFisher, PdfDerivativeOnTape) {
 }
 
 // C(0) = 1/2 (grazing), C(−c) = 1 − C(c), and at c = 1 the mass of the hemisphere around the mean
-// 1/(1 + e^{−κ}), to the midpoint rule's 1/(2·1024) there.
+// 1/(1 + e^{−κ}).
 TEST(VonMisesFisher, HemisphereCorrectionExactValues) {
     for (const float kappa : kKappas) {
         EXPECT_EQ(vmfHemisphereCorrection(0.f, kappa), 0.5f) << kappa;
         for (const float c : {0.01f, 0.3f, 0.9f})
             EXPECT_NEAR(vmfHemisphereCorrection(-c, kappa), 1 - vmfHemisphereCorrection(c, kappa), 1e-6) << kappa;
-        EXPECT_NEAR(vmfHemisphereCorrection(1.f, kappa), 1 / (1 + std::exp(-double(kappa))), 0.5 / 1024) << kappa;
+        EXPECT_NEAR(vmfHemisphereCorrection(1.f, kappa), 1 / (1 + std::exp(-double(kappa))), 1e-6) << kappa;
     }
 }
 
@@ -181,6 +181,33 @@ TEST(VonMisesFisher, HemisphereCorrectionMatchesSampling) {
             std::printf("κ = %g, μ·n = %+.2f: C = %.5f, sampled %.5f\n", kappa, c, C, fraction);
             EXPECT_NEAR(fraction, C, 5 * standardError + 1e-6) << kappa << " " << c;
         }
+}
+
+// The table (1025 nodes over [−w, w]) against the direct quadrature at 2000 random c, to 2e-5, and
+// its tape derivative (the cell's slope) against central differences of the direct C with
+// h = w/400, to 1 % of max |dC/dc| (linear interpolation: the slope error is O(node spacing)).
+TEST(VonMisesFisher, HemisphereTableMatchesDirectCorrection) {
+    std::mt19937 rng(6);
+    for (const float kappa : kKappas) {
+        const VmfHemisphereTable table(kappa);
+        const double w = std::min(1.0, 8 / std::sqrt(double(kappa))), h = w / 400;
+        double worstValue = 0, worstSlope = 0, maxSlope = 0;
+        for (int i = 0; i < 2000; ++i) {
+            const float c = std::uniform_real_distribution<float>(-1.f, 1.f)(rng) * float(i % 2 ? w : 1.0);
+            worstValue = std::max(worstValue, std::abs(double(table(c)) - vmfHemisphereCorrection(c, kappa)));
+            ad::begin_path<ad::Real>();
+            const ad::Real C = table(ad::param(c, 0));
+            ad::backward(C, 1.f);
+            const double slope = (vmfHemisphereCorrection(float(c + h), kappa) - vmfHemisphereCorrection(float(c - h), kappa)) / (2 * h);
+            if (std::abs(c) + h >= w) continue;  // the clamp's kink at ±w
+            worstSlope = std::max(worstSlope, std::abs(ad::derivative<float>(0) - slope));
+            maxSlope = std::max(maxSlope, std::abs(slope));
+        }
+        std::printf("κ = %g: table − C ≤ %.1e, dC/dc error ≤ %.1e (max |dC/dc| %.3g)\n", kappa, worstValue, worstSlope,
+                    maxSlope);
+        EXPECT_LT(worstValue, 2e-5) << kappa;
+        EXPECT_LT(worstSlope, 1e-2 * maxSlope) << kappa;
+    }
 }
 
 }  // namespace
