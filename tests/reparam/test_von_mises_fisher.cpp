@@ -210,5 +210,25 @@ TEST(VonMisesFisher, HemisphereTableMatchesDirectCorrection) {
     }
 }
 
+// RealP lanes read the table like the scalar tape, values and slopes bit for bit.
+TEST(VonMisesFisher, HemisphereTablePacketLanesEqualScalar) {
+    using ad::RealP;
+    constexpr int W = ad::lanes_of<RealP>;
+    const VmfHemisphereTable table(1000.f);
+    ad::FloatP c;
+    for (int l = 0; l < W; ++l) c[l] = -0.3f + 0.6f * float(l) / W;
+    ad::begin_path<RealP>();
+    const RealP C = table(ad::param(c, 0));
+    ad::backward(C, RealP(1.f));
+    const ad::FloatP slopes = ad::derivative<ad::FloatP>(0);
+    for (int l = 0; l < W; ++l) {
+        ad::begin_path<ad::Real>();
+        const ad::Real scalar = table(ad::param(c[l], 0));
+        ad::backward(scalar, 1.f);
+        ASSERT_EQ(C.val[l], scalar.val) << l;
+        ASSERT_EQ(slopes[l], ad::derivative<float>(0)) << l;
+    }
+}
+
 }  // namespace
 }  // namespace psdr
