@@ -5,10 +5,11 @@
 // Appendix B, Eq. 29: R = α I + [β]× + β βᵀ / (1 + α), α = ω_a·ω_b, β = ω_a × ω_b (Eq. 30).
 // For unit vectors α² + |β|² = 1 and [β]×² = β βᵀ − |β|² I, so Eq. 29 equals
 //     R = I + [β]× + [β]×² / (1 + α),
-// which is what we evaluate (both inputs must be unit vectors, ω_b normalised on the tape: off the
-// sphere the two forms differ, and so would their derivatives along ω_b): at ω_a = ω_b (bitwise) β is exactly 0 and R is exactly I, while the
+// which is what we evaluate. At ω_a = ω_b (bitwise) β is exactly 0 and R is exactly I, while the
 // α I of the literal form would be off by the rounding of |ω|². The derivative there is
 // d(R v) = dβ × v: the quadratic term has zero derivative at β = 0 and no axis is normalised.
+// Both inputs must be unit vectors (ω_b normalised on the tape): off the sphere the two forms
+// differ, and so would their derivatives along ω_b.
 //
 // ω_b = −ω_a is the formula's one singular case: the rotation is not unique (any half turn about
 // an axis ⊥ ω_a) and [β]×² / (1 + α) is 0/0. The denominator is kept ≥ FLT_MIN, so the result
