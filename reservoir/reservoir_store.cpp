@@ -10,7 +10,8 @@ ReservoirStore::ReservoirStore(ReservoirStore&&) noexcept = default;
 ReservoirStore& ReservoirStore::operator=(ReservoirStore&&) noexcept = default;
 ReservoirStore::ReservoirStore(size_t slots) : reservoirs_(slots) {}
 
-void ReservoirStore::update(const Scene& scene) {
+void ReservoirStore::update(const Scene& scene, const RayTracer* domain) {
+    domain_ = domain;
     indexOfPoint_.clear();
     std::vector<Vec3> points;
     for (uint32_t slot = 0; slot < reservoirs_.size(); ++slot) {

@@ -9,6 +9,7 @@
 #include <vector>
 #include "core/light_sampler.h"
 #include "core/surface_point.h"
+#include "geometry/ray_tracer.h"
 #include "reservoir/point_index.h"
 
 namespace psdr {
@@ -23,6 +24,10 @@ struct StoredReservoir {
     // Derived from the material coordinates by update():
     Vec3 position{0.0f};
     Vec3 normal{0.0f};      // unit, facing the viewer that created the reservoir
+    // Where it was made (its target's domain, §3.2): the shading point and unit geometric normal
+    // on the geometry of that pass; update() leaves them.
+    Vec3 domainPosition{0.0f};
+    Vec3 domainNormal{0.0f};
 };
 
 struct NeighbourOptions {
@@ -48,8 +53,11 @@ public:
     std::span<const StoredReservoir> reservoirs() const { return reservoirs_; }
 
     // Recomputes every valid reservoir's position and normal from its material coordinates on the
-    // scene's current geometry and rebuilds the k-d tree.
-    void update(const Scene& scene);
+    // scene's current geometry and rebuilds the k-d tree. `domain`, when given, is a tracer over the
+    // geometry the reservoirs were made on (after a parameter update: the previous one); reuse
+    // then evaluates the neighbours' targets there, as unbiased temporal reuse needs (§3.2).
+    void update(const Scene& scene, const RayTracer* domain = nullptr);
+    const RayTracer* domain() const { return domain_; }
 
     // Up to options.count nearest valid reservoirs within the radius whose normal agrees with
     // `normal`; writes slots into out and returns how many (deterministic for a given store).
@@ -60,6 +68,7 @@ private:
     std::vector<StoredReservoir> reservoirs_;
     std::vector<uint32_t> indexOfPoint_;  // k-d tree point -> slot
     PointIndex index_;
+    const RayTracer* domain_ = nullptr;
 };
 
 }  // namespace psdr

@@ -54,7 +54,8 @@ PathSample PathSampler::sample(const Camera& camera, Vec2 film, LightStrategy st
         count.reuseNanoseconds += uint64_t(timer.seconds() * 1e9);
         r = reuse(x1, wo, neighbours, r, ris, lightRng, count, chosen);
     }
-    path.reservoir = StoredReservoir{true, hit->triangle, hit->bary, side, r.y, r.W, r.M, x1.position, side * x1.geometricNormal};
+    path.reservoir = StoredReservoir{true, hit->triangle, hit->bary, side, r.y, r.W, r.M, x1.position, side * x1.geometricNormal,
+                                     x1.position, x1.geometricNormal};
     if (r.W > 0.0f && chosen != Color(0.0f)) {
         path.lit = true;
         path.y = r.y;
@@ -96,19 +97,27 @@ Reservoir<LightSample> PathSampler::reuse(const SurfacePoint& x1, const Vec3& wo
     inputs[0] = {current.y, current.W, current.M, current.targetY};
     points[0] = x1;
     views[0] = wo;
+    // Neighbours' targets on the geometry they were made on (the store's domain), when known.
+    const RayTracer* domain = previous->domain();
     for (int i = 0; i < n; ++i) {
         const StoredReservoir& r = (*previous)[slots[i]];
         inputs[i + 1] = {r.y, r.W, r.M};
         points[i + 1] = resolveSurfacePoint(scene, r.triangle, r.bary);
-        views[i + 1] = r.normal;  // diffuse shading only needs the viewer's side
+        if (domain) {
+            points[i + 1].position = r.domainPosition;
+            points[i + 1].geometricNormal = r.domainNormal;
+        }
+        views[i + 1] = r.side * points[i + 1].geometricNormal;  // diffuse shading only needs the viewer's side
     }
     // p̂(y; p_i) with visibility (Eq. 14): without it the Z test would bias shadow boundaries.
+    // Only its support (p̂ > 0) is read for i > 0, so the current shading normal may stand in.
     auto target = [&](const LightSample& y, size_t i) {
-        const LightContribution c = unshadowedContribution(points[i], views[i], lights.resolve(y), tracer, scene);
+        const RayTracer& geometry = i > 0 && domain ? *domain : tracer;
+        const LightContribution c = unshadowedContribution(points[i], views[i], lights.resolve(y), geometry, scene);
         const float t = targetFunction(c.value);
         if (!(t > 0.0f)) return 0.0f;
         ++count.rays;
-        return tracer.occluded(c.shadowRay) ? 0.0f : t;
+        return geometry.occluded(c.shadowRay) ? 0.0f : t;
     };
     float uniforms[kMaxNeighbours + 1];
     for (int i = 0; i <= n; ++i) uniforms[i] = lightRng.next();

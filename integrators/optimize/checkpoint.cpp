@@ -12,7 +12,7 @@ namespace {
 
 static_assert(std::endian::native == std::endian::little, "checkpoint blobs are little-endian");
 
-constexpr int kFormatVersion = 2;  // 2: edge reservoirs
+constexpr int kFormatVersion = 2;  // 2: edge reservoirs, previous parameters, reservoir domains
 
 // Appends and reads back trivially copyable values as raw bytes.
 struct ByteWriter {
@@ -65,6 +65,8 @@ nlohmann::json reservoirBlob(const std::vector<StoredReservoir>& reservoirs) {
         w.put(r.y.coords);
         w.put(r.W);
         w.put(r.M);
+        w.put(r.domainPosition);
+        w.put(r.domainNormal);
     }
     return nlohmann::json::binary(std::move(w.bytes));
 }
@@ -82,6 +84,8 @@ std::vector<StoredReservoir> reservoirsFromBlob(const nlohmann::json& j, size_t 
         s.y.coords = r.get<Vec2>();
         s.W = r.get<float>();
         s.M = r.get<float>();
+        s.domainPosition = r.get<Vec3>();
+        s.domainNormal = r.get<Vec3>();
     }
     if (r.at != j.get_binary().size()) fail(file, "", "corrupt checkpoint");
     return reservoirs;
@@ -152,6 +156,7 @@ void writeCheckpoint(const Checkpoint& c, const std::filesystem::path& path) {
                               {"seconds", c.seconds},
                               {"skipped_gradients", c.skippedGradients},
                               {"parameters", blob(c.parameters)},
+                              {"previous_parameters", blob(c.previousParameters)},
                               {"adam_m", blob(c.optimizer.m)},
                               {"adam_v", blob(c.optimizer.v)},
                               {"optimizer_step", c.optimizer.step},
@@ -181,6 +186,7 @@ Checkpoint readCheckpoint(const std::filesystem::path& path) {
         c.seconds = j.at("seconds").get<double>();
         c.skippedGradients = j.at("skipped_gradients").get<uint64_t>();
         c.parameters = unblob<float>(j.at("parameters"), file);
+        c.previousParameters = unblob<float>(j.at("previous_parameters"), file);
         c.optimizer.m = unblob<double>(j.at("adam_m"), file);
         c.optimizer.v = unblob<double>(j.at("adam_v"), file);
         c.optimizer.step = j.at("optimizer_step").get<uint64_t>();

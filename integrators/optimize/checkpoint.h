@@ -17,6 +17,7 @@ struct Checkpoint {
     double seconds = 0.0;
     uint64_t skippedGradients = 0;
     std::vector<float> parameters;
+    std::vector<float> previousParameters;  // before the last update: the stored reservoirs' geometry
     OptimizerState optimizer;
     // The store's material coordinates, W and M; positions are recomputed by ReservoirStore::update.
     std::vector<StoredReservoir> reservoirs;

@@ -228,8 +228,9 @@ void OptimizationLoop::keepReservoirs(size_t view, const ReservoirStore& pass) {
 
 void OptimizationLoop::keepEdgeReservoirs(size_t view, EdgeReservoirStore&& pass) { edgePasses_[view] = std::move(pass); }
 
-void OptimizationLoop::updateStores() {
-    store_.update(scene_->scene());
+void OptimizationLoop::updateStores(bool moved) {
+    // After a parameter update the reservoirs' targets stay on the geometry they were made on.
+    store_.update(scene_->scene(), moved && scene_->parameters().movesGeometry() ? &scene_->previousTracer() : nullptr);
     size_t total = 0;
     for (const EdgeReservoirStore& pass : edgePasses_) total += pass.size();
     edgeStore_ = EdgeReservoirStore(total);
@@ -260,7 +261,7 @@ void OptimizationLoop::burnIn() {
             keepReservoirs(v, passes[v]);
             if (config_.render.terms.secondary) keepEdgeReservoirs(v, std::move(edgePasses[v]));
         }
-        updateStores();
+        updateStores(false);
     }
 }
 
@@ -296,6 +297,7 @@ IterationRecord OptimizationLoop::step() {
     // The optimiser skips non-finite entries and clamps in double: theta stays finite.
     skippedGradients_ += optimizer_->step(theta, gradient, config_.schedule.scale(iteration_));
     watchTriangles(theta);
+    previousParameters_ = scene_->parameterValues();
     scene_->setParameterValues(theta);
     if (reuses()) {
         // Algorithm 8: views outside the batch keep (forward) their reservoirs, interior and edge;
@@ -304,7 +306,7 @@ IterationRecord OptimizationLoop::step() {
             keepReservoirs(views[i], passes[i]);
             if (config_.render.terms.secondary) keepEdgeReservoirs(views[i], std::move(edgePasses[i]));
         }
-        updateStores();
+        updateStores(true);
     }
     ++iteration_;
     seconds_ += timer.seconds();
@@ -400,6 +402,7 @@ Checkpoint OptimizationLoop::checkpoint() const {
     c.seconds = seconds_;
     c.skippedGradients = skippedGradients_;
     c.parameters = scene_->parameterValues();
+    c.previousParameters = previousParameters_;
     c.optimizer = optimizer_->state();
     c.reservoirs.assign(store_.reservoirs().begin(), store_.reservoirs().end());
     for (const EdgeReservoirStore& pass : edgePasses_) c.edgeReservoirs.emplace_back(pass.reservoirs().begin(), pass.reservoirs().end());
@@ -415,14 +418,17 @@ void OptimizationLoop::restore(const Checkpoint& c) {
     if (c.parameters.size() != scene_->parameters().size() || c.reservoirs.size() != store_.size() ||
         (!c.edgeReservoirs.empty() && c.edgeReservoirs.size() != edgePasses_.size()))
         fail(file, "", "the checkpoint does not fit this config's scene (parameter or reservoir count differs)");
+    // The previous parameters first, so the previous geometry is where the stored reservoirs were made.
+    if (c.previousParameters.size() == c.parameters.size()) scene_->setParameterValues(c.previousParameters);
     scene_->setParameterValues(c.parameters);
+    previousParameters_ = c.previousParameters;
     optimizer_->setState(c.optimizer);
     for (size_t i = 0; i < c.reservoirs.size(); ++i) store_[i] = c.reservoirs[i];
     for (size_t v = 0; v < c.edgeReservoirs.size(); ++v) {
         edgePasses_[v] = EdgeReservoirStore(c.edgeReservoirs[v].size());
         for (size_t i = 0; i < c.edgeReservoirs[v].size(); ++i) edgePasses_[v][i] = c.edgeReservoirs[v][i];
     }
-    if (reuses()) updateStores();
+    if (reuses()) updateStores(!previousParameters_.empty());
     iteration_ = c.iteration;
     burnedIn_ = c.burnedIn;
     seconds_ = c.seconds;

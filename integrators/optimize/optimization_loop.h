@@ -80,8 +80,9 @@ private:
     // Writes a pass's reservoirs into the view's segment of the shared store.
     void keepReservoirs(size_t view, const ReservoirStore& pass);
     void keepEdgeReservoirs(size_t view, EdgeReservoirStore&& pass);
-    // Re-evaluates both stores on the current geometry (Algorithm 7: updateReservoirs).
-    void updateStores();
+    // Re-evaluates both stores on the current geometry (Algorithm 7: updateReservoirs); `moved`:
+    // the parameters changed since the reservoirs were made.
+    void updateStores(bool moved);
     // Sets up the Laplacian penalties, preconditioners and triangle guards of the vertex parameters.
     void prepareVertexParameters();
     void addRegularization(std::span<const float> theta, std::vector<double>& gradient) const;
@@ -128,6 +129,7 @@ private:
     std::vector<EdgeReservoirStore> edgePasses_;
     EdgeReservoirStore edgeStore_;
 
+    std::vector<float> previousParameters_;  // before the last update (empty before the first)
     bool burnedIn_ = false;
     int iteration_ = 0;
     double seconds_ = 0.0;

@@ -13,6 +13,7 @@ DifferentiableScene::DifferentiableScene(Scene scene, const std::vector<std::str
     // Every shape's edges: a static occluder's silhouette still moves relative to a moving
     // background or receiver.
     if (parameters_.movesGeometry()) {
+        previousTracer_ = std::make_unique<RayTracer>(scene_);
         std::vector<uint32_t> shapes(scene_.shapes.size());
         for (uint32_t s = 0; s < shapes.size(); ++s) shapes[s] = s;
         edges_ = buildEdges(scene_, shapes);
@@ -22,6 +23,7 @@ DifferentiableScene::DifferentiableScene(Scene scene, const std::vector<std::str
 void DifferentiableScene::setParameterValues(std::span<const float> values) {
     for (size_t i = 0; i < values.size(); ++i)
         if (!std::isfinite(values[i])) fail("", "parameters", "value " + std::to_string(i) + " is not finite");
+    if (previousTracer_) previousTracer_->updateGeometry();  // still the old positions
     parameters_.setValues(scene_, values);
     bool lightsChanged = false;
     for (const Parameter& p : parameters_.parameters())

@@ -21,6 +21,9 @@ public:
 
     const Scene& scene() const { return scene_; }
     const RayTracer& tracer() const { return *tracer_; }
+    // The geometry before the last setParameterValues (the current one before any): where the
+    // reservoirs of the previous step were made.
+    const RayTracer& previousTracer() const { return previousTracer_ ? *previousTracer_ : *tracer_; }
     const LightSampler& lights() const { return *lights_; }
     const ParameterSet& parameters() const { return parameters_; }
     const DifferentiableGeometry& geometry() const { return *geometry_; }
@@ -37,6 +40,7 @@ private:
     Scene scene_;
     ParameterSet parameters_;
     std::unique_ptr<RayTracer> tracer_;
+    std::unique_ptr<RayTracer> previousTracer_;  // only when a parameter moves geometry
     std::unique_ptr<LightSampler> lights_;
     std::unique_ptr<DifferentiableGeometry> geometry_;
     std::vector<MeshEdge> edges_;

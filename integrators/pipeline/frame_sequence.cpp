@@ -52,16 +52,19 @@ SequenceResult runSequence(DifferentiableScene& scene, Options options, const Se
             for (size_t i = 0; i < sum.size(); ++i) sum[i] += glm::dvec3(r.image[i]);
             result.last = r.image;
             ++result.frames;
-            if (animated && f + 1 < sequence.burnIn + sequence.frames) {
-                std::vector<float> theta = scene.parameterValues();
-                theta[*animated] += sequence.animation->delta;
-                scene.setParameterValues(theta);
-            }
+        }
+        const bool moved = animated && f >= sequence.burnIn && f + 1 < sequence.burnIn + sequence.frames;
+        if (moved) {
+            std::vector<float> theta = scene.parameterValues();
+            theta[*animated] += sequence.animation->delta;
+            scene.setParameterValues(theta);
         }
         Timer reuse;
         std::swap(previous, next);
-        previous.interior.update(scene.scene());  // updateInteriorReservoirs (Algorithm 4, line 3)
-        previous.edges.update(scene.scene());     // updateEdgeReservoirs (Algorithm 6, line 5)
+        // updateInteriorReservoirs (Algorithm 4, line 3); their targets stay on the geometry they
+        // were made on, which is the previous one only when this frame moved it.
+        previous.interior.update(scene.scene(), moved ? &scene.previousTracer() : nullptr);
+        previous.edges.update(scene.scene());  // updateEdgeReservoirs (Algorithm 6, line 5)
         result.storeSeconds += reuse.seconds();
     }
     result.seconds = timer.seconds();

@@ -267,5 +267,57 @@ TEST(SecondaryBoundary, EdgeImportanceSamplingLowersVarianceWhenMostEdgesAreHidd
     EXPECT_LT(guided * 3.0, byLength);
 }
 
+// Forward ReSTIR frames while the occluder moves (an animated shadow, as in an optimisation of its
+// pose): each frame reuses reservoirs made on the previous frame's geometry, whose targets in the
+// Z test must be evaluated on that geometry (§3.2). Per-pixel z-tests of the last of 10 frames
+// over 48 runs against the exact image at the final pose.
+ZTest movingShadowStatistics(float confidenceCap) {
+    const ShadowSetup start;
+    ShadowSetup end = start;
+    constexpr int kFrames = 10;
+    constexpr double kStep = 0.006;
+    end.occluder.x += kStep * (kFrames - 1);
+    TempDir dir;
+    const auto s = differentiableScene(dir, start.scene(), {"occluder.translate"});
+    const auto stats = statisticsOverRuns(48, 500, [&](uint64_t seed) {
+        s->setParameterValues(std::vector<float>{float(start.occluder.x), float(start.occluder.y), float(start.occluder.z)});
+        RenderOptions o = secondaryOptions(Method::ReSTIR, seed);
+        o.restir.confidenceCap = confidenceCap;
+        return renderSequence(*s, o, SequenceOptions{kFrames, 0, Animation{"occluder.translate.x", float(kStep)}}).last;
+    });
+    ZTest z;
+    const Camera& camera = s->scene().cameras[0];
+    for (int y = 0; y < kSize; ++y)
+        for (int x = 0; x < kSize; ++x) {
+            const double reference = exactPixel(camera, x, y, end);
+            const PixelStatistics& p = stats[size_t(y * kSize + x)];
+            for (int c = 0; c < 3; ++c) {
+                // In the umbra every run gives exactly 0.
+                if (p.standardError[c] == 0.0) EXPECT_NEAR(p.mean[c], reference, 1e-6);
+                else z.add(p.mean[c], p.standardError[c], reference);
+            }
+        }
+    std::printf("ReSTIR frames under a moving shadow, confidence cap %g: max |z| %.2f, mean z² %.2f over %d values\n",
+                double(confidenceCap), z.maxAbsZ, z.meanZ2(), z.count);
+    return z;
+}
+
+// With a confidence cap of 1 (a one-frame history) the frames are unbiased: max |z| 3.1, mean z²
+// 1.13. Evaluating the neighbours' targets on the current geometry instead gave mean z² 9.6 here
+// (the image darkens where the shadow moves), and 44 with the default cap.
+TEST(SecondaryBoundary, RestirFramesUnderAMovingShadowAreUnbiased) {
+    const ZTest z = movingShadowStatistics(1.0f);
+    EXPECT_LT(z.maxAbsZ, 5.0);
+    EXPECT_LT(z.meanZ2(), 1.6);
+}
+
+// With the default cap (20 candidate counts) a residual bias remains, growing with the motion
+// per frame and the history length: 3-5% darker where the shadow uncovers the floor (mean z²
+// 2.8; 1.3 without motion). Open in issue 8; this guards against the 44 of the old reuse.
+TEST(SecondaryBoundary, RestirResidualBiasUnderAMovingShadowWithLongHistories) {
+    const ZTest z = movingShadowStatistics(RestirOptions{}.confidenceCap);
+    EXPECT_LT(z.meanZ2(), 4.0);
+}
+
 }  // namespace
 }  // namespace psdr::test

@@ -55,24 +55,29 @@ nlohmann::json shadowOnlyScene(double occluderX) {
 
 // The occluder's translation recovered from its shadow alone: the whole gradient is the secondary
 // boundary term (the occluder is never seen). From x = −0.05 to the true 0.08 (RMSE over the three
-// coordinates 0.075); measured 0.0058 after 60 iterations with RIS. With ReSTIR the same run does
-// not converge yet (RMSE 0.060): its forward images spike (loss 0.003 → 3.6) once the occluder
-// has moved, the reuse of reservoirs made on the old geometry — open in issue 8.
-TEST(OptimizeLoop, RisRecoversATranslationFromItsShadowOnly) {
+// coordinates 0.075). Measured after 60 iterations: RIS 0.0058, ReSTIR 0.0158 (its z drifts more;
+// before the reuse evaluated neighbours on the geometry they were made on, ReSTIR's images spiked
+// and it ended at 0.060).
+double recoverFromShadow(const std::string& method) {
     TempDir dir;
     dir.write("scene.json", shadowOnlyScene(-0.05).dump(2));
     dir.write("target.json", shadowOnlyScene(0.08).dump(2));
     const nlohmann::json config = {{"scene", "scene.json"}, {"target_scene", "target.json"}, {"target_spp", 256},
                                    {"parameters", {{{"name", "occluder.translate"}, {"lr", 0.004}}}},
                                    {"reference", {{"occluder.translate", {0.08, -0.02, 0.6}}}},
-                                   {"loss", "l2"}, {"iterations", 60}, {"method", "ris"}, {"spp", 4}, {"secondary_samples", 8192},
-                                   {"candidates", 4}, {"burn_in", 4}, {"seed", 1}, {"snapshot_every", 1000}};
+                                   {"loss", "l2"}, {"iterations", 60}, {"method", method}, {"spp", 4},
+                                   {"secondary_samples", 8192}, {"candidates", 4}, {"burn_in", 4}, {"seed", 1},
+                                   {"snapshot_every", 1000}};
     OptimizationLoop loop(readOptimizationConfig(dir.write("config.json", config.dump(2))));
     EXPECT_NEAR(*loop.parameterError(), 0.075, 1e-3);
     while (!loop.finished()) loop.step();
-    std::printf("shadow-only translation: parameter RMSE %.4f after 60 iterations (start 0.075)\n", *loop.parameterError());
-    EXPECT_LT(*loop.parameterError(), 0.015);
+    std::printf("shadow-only translation, %s: parameter RMSE %.4f after 60 iterations (start 0.075)\n", method.c_str(),
+                *loop.parameterError());
+    return *loop.parameterError();
 }
+
+TEST(OptimizeLoop, RisRecoversATranslationFromItsShadowOnly) { EXPECT_LT(recoverFromShadow("ris"), 0.015); }
+TEST(OptimizeLoop, RestirRecoversATranslationFromItsShadowOnly) { EXPECT_LT(recoverFromShadow("restir"), 0.03); }
 
 TEST(Optimizer, AdamStepsByTheLearningRateAndRespectsBounds) {
     Optimizer adam(OptimizerConfig{}, {0.1, 0.1, 0.1}, {0.0f, 0.0f, 0.0f}, {1.0f, 1.0f, 1.0f});

@@ -233,12 +233,14 @@ TEST(Stress, ReservoirsWithZeroWeightOrConfidence) {
     // All weights zero; all confidences zero.
     EXPECT_EQ(merged({{1, 0.0f, 4.0f, 1.0f}, {2, 0.0f, 4.0f}}, positive).W, 0.0f);
     EXPECT_EQ(merged({{1, 1.0f, 0.0f, 1.0f}, {2, 1.0f, 0.0f}}, positive).W, 0.0f);
-    // A current reservoir with M = 0 and a neighbour that could not have produced its own sample
-    // (its target there is 0 now, e.g. newly occluded): no input accounts for s.y, Z = 0.
+    // A current reservoir with M = 0 and a neighbour whose target at its own sample is 0 now (e.g.
+    // newly occluded): the neighbour produced s.y, so it still counts in Z (Z = 4, not 0) and W is
+    // w_sum / (Z·p̂) = 4 / 4, finite. Z = 0 cannot happen once a sample is selected: the producer
+    // has w > 0, hence M > 0.
     const auto onlyCurrent = [](int, size_t i) { return i == 0 ? 1.0f : 0.0f; };
     const Reservoir<int> s = merged({{1, 0.0f, 0.0f, 1.0f}, {2, 1.0f, 4.0f}}, onlyCurrent);
-    EXPECT_TRUE(std::isfinite(s.W));
-    EXPECT_EQ(s.W, 0.0f);
+    EXPECT_EQ(s.y, 2);
+    EXPECT_EQ(s.W, 1.0f);
 }
 
 }  // namespace
