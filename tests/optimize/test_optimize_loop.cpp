@@ -79,6 +79,56 @@ double recoverFromShadow(const std::string& method) {
 TEST(OptimizeLoop, RisRecoversATranslationFromItsShadowOnly) { EXPECT_LT(recoverFromShadow("ris"), 0.015); }
 TEST(OptimizeLoop, RestirRecoversATranslationFromItsShadowOnly) { EXPECT_LT(recoverFromShadow("restir"), 0.03); }
 
+// A sphere of 162 vertices seen by three cameras under an area light, its vertex positions
+// optimised towards an ellipsoid (the same mesh stretched by 1.3 along x): the target's object-
+// space vertices are the reference, so the parameter error is the per-vertex RMS distance to the
+// target mesh. Every gradient term (interior, primary, pixel, secondary) and the large-steps
+// preconditioner; RIS, 4 spp.
+nlohmann::json blobScene(double stretchX) {
+    nlohmann::json cameras = nlohmann::json::array();
+    for (int v = 0; v < 3; ++v) {
+        const double phi = 2.0 * M_PI * v / 3.0;
+        cameras.push_back({{"eye", {1.6 * std::cos(phi), 1.6 * std::sin(phi), 0.9}}, {"target", {0, 0, 0.3}}, {"up", {0, 0, 1}},
+                           {"fov_y_deg", 35}, {"width", 32}, {"height", 32}});
+    }
+    return {{"cameras", cameras},
+            {"materials", {{"white", {{"type", "diffuse"}, {"albedo", 0.7}}}, {"floor", {{"type", "diffuse"}, {"albedo", 0.4}}}}},
+            {"shapes",
+             {{{"name", "floor"}, {"type", "rectangle"}, {"size", {6, 6}}, {"material", "floor"}},
+              {{"name", "blob"}, {"type", "sphere"}, {"radius", 0.25}, {"subdivisions", 2}, {"material", "white"},
+               {"transform", {{"translate", {0, 0, 0.3}}, {"scale", {stretchX, 1, 1}}}}},
+              {{"name", "light"}, {"type", "rectangle"}, {"size", {1, 1}}, {"emitter", {{"radiance", {6, 6, 6}}}},
+               {"transform", {{"translate", {0.4, 0.3, 2.0}}, {"rotate", {{"axis", {1, 0, 0}}, {"angle_deg", 180}}}}}}}}};
+}
+
+TEST(OptimizeLoop, MultiViewVertexOptimisationApproachesTheTargetMesh) {
+    TempDir dir;
+    // The start's vertex parameters are object-space positions with scale 1; the target bakes the
+    // stretch into them, so both scenes have scale 1 and the reference is the stretched mesh.
+    const auto target = loadJsonScene(dir, blobScene(1.3));
+    std::vector<float> reference;
+    for (const Vec3& p : target->scene.shapes[1].mesh.objectPositions) {
+        const Vec3 stretched = p * Vec3(1.3f, 1.0f, 1.0f);
+        reference.insert(reference.end(), {stretched.x, stretched.y, stretched.z});
+    }
+    nlohmann::json targetScene = blobScene(1.0);
+    targetScene["shapes"][1]["transform"]["scale"] = {1.3, 1, 1};
+    dir.write("scene.json", blobScene(1.0).dump(2));
+    dir.write("target.json", targetScene.dump(2));
+    const nlohmann::json config = {{"scene", "scene.json"}, {"target_scene", "target.json"}, {"target_spp", 128},
+                                   {"parameters", {{{"name", "blob.vertices"}, {"lr", 0.002}, {"large_steps", {{"lambda", 10}}}}}},
+                                   {"reference", {{"blob.vertices", reference}}},
+                                   {"loss", "l2"}, {"iterations", 40}, {"method", "ris"}, {"spp", 4}, {"candidates", 4},
+                                   {"seed", 1}, {"snapshot_every", 1000}};
+    OptimizationLoop loop(readOptimizationConfig(dir.write("config.json", config.dump(2))));
+    const double start = *loop.parameterError();
+    while (!loop.finished()) loop.step();
+    // Measured: 0.0250 -> 0.0119.
+    std::printf("multi-view vertex optimisation: per-vertex RMS distance to the target %.4f -> %.4f in 40 iterations\n", start,
+                *loop.parameterError());
+    EXPECT_LT(*loop.parameterError(), 0.6 * start);
+}
+
 TEST(Optimizer, AdamStepsByTheLearningRateAndRespectsBounds) {
     Optimizer adam(OptimizerConfig{}, {0.1, 0.1, 0.1}, {0.0f, 0.0f, 0.0f}, {1.0f, 1.0f, 1.0f});
     std::vector<float> theta = {0.5f, 0.05f, 0.5f};
