@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include "integrators/optimize/checkpoint.h"
 #include "integrators/optimize/optimization_loop.h"
 #include "optimize_fixture.h"
 
@@ -74,6 +75,32 @@ double recoverFromShadow(const std::string& method) {
     std::printf("shadow-only translation, %s: parameter RMSE %.4f after 60 iterations (start 0.075)\n", method.c_str(),
                 *loop.parameterError());
     return *loop.parameterError();
+}
+
+// Resume is exact for shape parameters with ReSTIR too: the checkpoint carries the edge
+// reservoirs, the reservoirs' domains and the parameters before the last update (whose geometry
+// the reuse evaluates neighbours on). 3 + write/read checkpoint + 3 iterations against 6.
+TEST(OptimizeLoop, ShapeResumeWithRestirIsExact) {
+    TempDir dir;
+    dir.write("scene.json", shadowOnlyScene(-0.05).dump(2));
+    dir.write("target.json", shadowOnlyScene(0.08).dump(2));
+    nlohmann::json config = {{"scene", "scene.json"}, {"target_scene", "target.json"}, {"target_spp", 16},
+                             {"parameters", {{{"name", "occluder.translate"}, {"lr", 0.004}}}}, {"loss", "l2"},
+                             {"iterations", 6}, {"method", "restir"}, {"spp", 2}, {"candidates", 2}, {"burn_in", 2},
+                             {"seed", 3}, {"snapshot_every", 1000}};
+    const std::filesystem::path file = dir.write("config.json", config.dump(2));
+    OptimizationLoop whole(readOptimizationConfig(file));
+    while (!whole.finished()) whole.step();
+    OptimizationLoop first(readOptimizationConfig(file));
+    for (int i = 0; i < 3; ++i) first.step();
+    writeCheckpoint(first.checkpoint(), dir.path() / "checkpoint.cbor");
+    OptimizationLoop second(readOptimizationConfig(file));
+    second.restore(readCheckpoint(dir.path() / "checkpoint.cbor"));
+    while (!second.finished()) second.step();
+    const std::vector<float> a = whole.scene().parameterValues(), b = second.scene().parameterValues();
+    ASSERT_EQ(a.size(), b.size());
+    for (size_t i = 0; i < a.size(); ++i) EXPECT_EQ(a[i], b[i]) << i;
+    EXPECT_NE(a[0], -0.05f);
 }
 
 TEST(OptimizeLoop, RisRecoversATranslationFromItsShadowOnly) { EXPECT_LT(recoverFromShadow("ris"), 0.015); }
