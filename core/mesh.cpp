@@ -5,7 +5,34 @@
 
 namespace psdr {
 
+void TriangleMesh::enableDisplacement() {
+    if (displacement) return;
+    Displacement d;
+    d.base = objectPositions;
+    // Area-weighted normals accumulated on welded positions, so seams (duplicated vertices) move
+    // together and the surface does not crack.
+    std::map<std::tuple<float, float, float>, Vec3> normals;
+    for (const glm::uvec3& t : triangles) {
+        const Vec3 n = glm::cross(objectPositions[t[1]] - objectPositions[t[0]], objectPositions[t[2]] - objectPositions[t[0]]);
+        for (int c = 0; c < 3; ++c) {
+            const Vec3& p = objectPositions[t[c]];
+            normals[{p.x, p.y, p.z}] += n;
+        }
+    }
+    d.directions.resize(objectPositions.size(), Vec3(0.0f));
+    for (size_t v = 0; v < objectPositions.size(); ++v) {
+        const Vec3& p = objectPositions[v];
+        const auto it = normals.find({p.x, p.y, p.z});
+        if (it != normals.end() && glm::length(it->second) > 0.0f) d.directions[v] = glm::normalize(it->second);
+    }
+    d.heights.assign(objectPositions.size(), 0.0f);
+    displacement = std::move(d);
+}
+
 void TriangleMesh::updateWorldPositions() {
+    if (displacement)
+        for (size_t v = 0; v < objectPositions.size(); ++v)
+            objectPositions[v] = displacement->base[v] + displacement->heights[v] * displacement->directions[v];
     const Mat4 m = transform.toWorld();
     positions.resize(objectPositions.size());
     for (size_t i = 0; i < objectPositions.size(); ++i) positions[i] = Vec3(m * Vec4(objectPositions[i], 1.0f));

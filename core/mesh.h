@@ -2,6 +2,7 @@
 // seams never split the topology. World positions are derived from object positions and the
 // shape's transform, and are what every estimator reads.
 #pragma once
+#include <optional>
 #include <string>
 #include <vector>
 #include "core/math.h"
@@ -18,6 +19,16 @@ struct TriangleMesh {
 
     Transform transform;
     std::vector<Vec3> positions;      // world space, = transform(objectPositions)
+
+    // Displacement along the start normals (the `<shape>.displacement` parameter): once enabled,
+    // objectPositions = base + height·direction, recomputed by updateWorldPositions().
+    struct Displacement {
+        std::vector<Vec3> base;        // object positions when enabled
+        std::vector<Vec3> directions;  // unit area-weighted vertex normals, equal for welded duplicates
+        std::vector<float> heights;    // the parameter, 0 when enabled
+    };
+    std::optional<Displacement> displacement;
+    void enableDisplacement();
 
     size_t triangleCount() const { return triangles.size(); }
     void updateWorldPositions();

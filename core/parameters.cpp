@@ -12,7 +12,8 @@ struct KindName {
 };
 constexpr KindName kKinds[] = {{"albedo", ParameterKind::Albedo},       {"radiance", ParameterKind::Radiance},
                                {"vertices", ParameterKind::Vertices},   {"translate", ParameterKind::Translate},
-                               {"rotate", ParameterKind::Rotate},       {"scale", ParameterKind::Scale}};
+                               {"rotate", ParameterKind::Rotate},       {"scale", ParameterKind::Scale},
+                               {"displacement", ParameterKind::Displacement}};
 
 int componentIndex(char c) {
     switch (c) {
@@ -28,12 +29,12 @@ int componentIndex(char c) {
 ParameterSet::ParameterSet(const Scene& scene, const std::vector<std::string>& names, const std::string& source) {
     for (const std::string& name : names) {
         const size_t dot = name.rfind('.');
-        if (dot == std::string::npos) fail(source, name, "expected <material>.albedo or <shape>.<radiance|vertices|translate|rotate|scale>");
+        if (dot == std::string::npos) fail(source, name, "expected <material>.albedo or <shape>.<radiance|vertices|translate|rotate|scale|displacement>");
         const std::string owner = name.substr(0, dot), what = name.substr(dot + 1);
         const KindName* kind = nullptr;
         for (const KindName& k : kKinds)
             if (what == k.suffix) kind = &k;
-        if (!kind) fail(source, name, "unknown parameter '" + what + "' (albedo, radiance, vertices, translate, rotate, scale)");
+        if (!kind) fail(source, name, "unknown parameter '" + what + "' (albedo, radiance, vertices, translate, rotate, scale, displacement)");
         if (find(name)) fail(source, name, "parameter given twice");
 
         Parameter p{name, kind->kind, -1, ad::ParamIndex(size_), 0};
@@ -52,6 +53,7 @@ ParameterSet::ParameterSet(const Scene& scene, const std::vector<std::string>& n
                     p.count = 3;
                     break;
                 case ParameterKind::Vertices: p.count = uint32_t(3 * shape.mesh.objectPositions.size()); break;
+                case ParameterKind::Displacement: p.count = uint32_t(shape.mesh.objectPositions.size()); break;
                 case ParameterKind::Rotate: p.count = 1; break;
                 default: p.count = 3; break;
             }
@@ -59,6 +61,9 @@ ParameterSet::ParameterSet(const Scene& scene, const std::vector<std::string>& n
                 shape.mesh.transform.matrix)
                 fail(source, name, "shape '" + owner + "' has a matrix transform; give it translate/rotate/scale to optimise them");
         }
+        const ParameterKind other = p.kind == ParameterKind::Vertices ? ParameterKind::Displacement : ParameterKind::Vertices;
+        if ((p.kind == ParameterKind::Vertices || p.kind == ParameterKind::Displacement) && base(other, p.target) != ad::kNoParam)
+            fail(source, name, "a shape's vertices and displacement cannot both be parameters");
         size_ += p.count;
         parameters_.push_back(std::move(p));
     }
@@ -100,6 +105,11 @@ static std::span<float> storage(Scene& scene, const Parameter& p) {
         case ParameterKind::Translate: return floats(scene.shapes[size_t(p.target)].mesh.transform.translate);
         case ParameterKind::Rotate: return floats(scene.shapes[size_t(p.target)].mesh.transform.angleDegrees);
         case ParameterKind::Scale: return floats(scene.shapes[size_t(p.target)].mesh.transform.scale);
+        case ParameterKind::Displacement: {
+            TriangleMesh& mesh = scene.shapes[size_t(p.target)].mesh;
+            if (!mesh.displacement) fail(scene.source, p.name, "displacement is not enabled on this shape (DifferentiableScene does it)");
+            return mesh.displacement->heights;
+        }
     }
     return {};
 }
@@ -139,6 +149,11 @@ ad::ParamIndex ParameterSet::scalarIndex(const std::string& selector) const {
     }
     const Parameter* p = find(name);
     if (!p) fail("--param", selector, "not a selected parameter");
+    if (p->kind == ParameterKind::Displacement) {
+        if (component >= 0 || element < 0) fail("--param", selector, "pick a vertex: " + p->name + "[i]");
+        if (element >= long(p->count)) fail("--param", selector, "element index out of range");
+        return p->base + ad::ParamIndex(element);
+    }
     if (p->count == 1) {
         if (component > 0 || element >= 0) fail("--param", selector, p->name + " is a single number");
         return p->base;

@@ -17,6 +17,7 @@ enum class ParameterKind {
     Translate,    // <shape>.translate: 3 scalars
     Rotate,       // <shape>.rotate: the angle about the transform's axis, in degrees, 1 scalar
     Scale,        // <shape>.scale: 3 scalars
+    Displacement, // <shape>.displacement: 1 height per vertex along its start normal (object space)
 };
 
 struct Parameter {
@@ -47,7 +48,8 @@ public:
     // tables) afterwards when movesGeometry() — see DifferentiableScene::setParameters.
     void setValues(Scene& scene, std::span<const float> values) const;
 
-    // One scalar for `grad`: NAME, NAME.x|y|z|r|g|b, or NAME[i].c for vertices and texels.
+    // One scalar for `grad`: NAME, NAME.x|y|z|r|g|b, NAME[i].c for vertices and texels, NAME[i]
+    // for displacement heights.
     ad::ParamIndex scalarIndex(const std::string& selector) const;
 
     // Global index of the first scalar of a block, or kNoParam when not selected.

@@ -10,8 +10,9 @@ DifferentiableGeometry::DifferentiableGeometry(const Scene& scene, const Paramet
         b.translate = parameters.base(ParameterKind::Translate, int(s));
         b.rotate = parameters.base(ParameterKind::Rotate, int(s));
         b.scale = parameters.base(ParameterKind::Scale, int(s));
+        b.displacement = parameters.base(ParameterKind::Displacement, int(s));
         b.active = b.vertices != ad::kNoParam || b.translate != ad::kNoParam || b.rotate != ad::kNoParam ||
-                   b.scale != ad::kNoParam;
+                   b.scale != ad::kNoParam || b.displacement != ad::kNoParam;
         const Mat4 m = scene.shapes[s].mesh.transform.toWorld();
         b.linear = Mat3(m);
         b.offset = Vec3(m[3]);

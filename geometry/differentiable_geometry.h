@@ -44,18 +44,31 @@ public:
 private:
     struct Binding {
         bool active = false;
-        ad::ParamIndex vertices = ad::kNoParam, translate = ad::kNoParam, rotate = ad::kNoParam, scale = ad::kNoParam;
+        ad::ParamIndex vertices = ad::kNoParam, translate = ad::kNoParam, rotate = ad::kNoParam, scale = ad::kNoParam,
+                       displacement = ad::kNoParam;
         Mat3 linear{1.0f};  // the constant part when rotation and scale are not parameters
         psdr::Vec3 offset{0.0f};
     };
 
+    // The object-space vertex: a parameter block of positions, or base + h·direction with the
+    // displacement height h on the tape (base and direction fixed).
+    template <class T>
+    static ad::Vec3<T> objectVertex(const TriangleMesh& mesh, const Binding& b, uint32_t v) {
+        if (b.displacement != ad::kNoParam) {
+            const TriangleMesh::Displacement& d = *mesh.displacement;
+            const T h = ad::gather_param<T>(d.heights.data(), ad::index_t<T>(v), b.displacement);
+            return ad::Vec3<T>(d.base[v]) + ad::Vec3<T>(d.directions[v]) * h;
+        }
+        const float* object = reinterpret_cast<const float*>(mesh.objectPositions.data());
+        return ad::Vec3<T>(ad::gather_param<T>(object, ad::index_t<T>(3 * v), b.vertices),
+                           ad::gather_param<T>(object, ad::index_t<T>(3 * v + 1), b.vertices),
+                           ad::gather_param<T>(object, ad::index_t<T>(3 * v + 2), b.vertices));
+    }
+
     template <class T>
     ad::Vec3<T> vertex(const TriangleMesh& mesh, const Binding& b, uint32_t v) const {
         using namespace psdr::ad;
-        const float* object = reinterpret_cast<const float*>(mesh.objectPositions.data());
-        ad::Vec3<T> p(ad::gather_param<T>(object, ad::index_t<T>(3 * v), b.vertices),
-                      ad::gather_param<T>(object, ad::index_t<T>(3 * v + 1), b.vertices),
-                      ad::gather_param<T>(object, ad::index_t<T>(3 * v + 2), b.vertices));
+        ad::Vec3<T> p = objectVertex<T>(mesh, b, v);
         if (b.rotate == ad::kNoParam && b.scale == ad::kNoParam) {
             p = ad::Vec3<T>(dot(ad::Vec3<T>(glm::row(b.linear, 0)), p), dot(ad::Vec3<T>(glm::row(b.linear, 1)), p),
                             dot(ad::Vec3<T>(glm::row(b.linear, 2)), p));

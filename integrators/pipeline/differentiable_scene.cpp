@@ -5,8 +5,23 @@
 
 namespace psdr {
 
+namespace {
+
+// Displacement parameters need their base positions and directions before they are read.
+Scene withDisplacement(Scene scene, const std::vector<std::string>& names) {
+    for (const std::string& name : names) {
+        const std::string suffix = ".displacement";
+        if (name.size() <= suffix.size() || name.compare(name.size() - suffix.size(), suffix.size(), suffix) != 0) continue;
+        const int shape = scene.findShape(name.substr(0, name.size() - suffix.size()));
+        if (shape >= 0) scene.shapes[size_t(shape)].mesh.enableDisplacement();
+    }
+    return scene;
+}
+
+}  // namespace
+
 DifferentiableScene::DifferentiableScene(Scene scene, const std::vector<std::string>& parameterNames)
-    : scene_(std::move(scene)), parameters_(scene_, parameterNames) {
+    : scene_(withDisplacement(std::move(scene), parameterNames)), parameters_(scene_, parameterNames) {
     tracer_ = std::make_unique<RayTracer>(scene_);
     lights_ = std::make_unique<LightSampler>(scene_);
     geometry_ = std::make_unique<DifferentiableGeometry>(scene_, parameters_);

@@ -184,11 +184,12 @@ TEST(Boundary, OneVertexOnTheSilhouette) {
                              areaDerivativeOf(scene, [](Transform&, std::vector<glm::dvec3>& c, double h) { c[2].x += h; }, 1e-3));
 }
 
-// A textured plane filling the view under a constant environment, moving along its normal: no
-// silhouette, so interior + pixel boundary is the whole derivative. The reference is central
-// differences of high-spp renders with common random numbers (the texture is bilinear, so with
-// the same samples the image changes smoothly and the differences have little noise).
-TEST(Boundary, PlaneFillingTheViewMovingAlongItsNormal) {
+// A textured plane filling the view under a constant environment: with no silhouette in view,
+// interior + pixel boundary is the whole derivative. The reference is central differences of
+// high-spp renders with common random numbers (the texture is bilinear, so with the same samples
+// the image changes smoothly and the differences have little noise). Returns how many values had
+// a clear derivative (|fd| > 0.005).
+int expectPlaneMatchesCentralDifferences(const std::string& block, const std::string& selector, float h) {
     TempDir dir;
     Image texture(4, 4);
     for (int y = 0; y < 4; ++y)
@@ -200,20 +201,19 @@ TEST(Boundary, PlaneFillingTheViewMovingAlongItsNormal) {
                         {"shapes", {{{"name", "plane"}, {"type", "rectangle"}, {"size", {4, 4}}, {"material", "paint"},
                                      {"transform", {{"translate", {0.0, 0.0, 0.5}}}}}}},
                         {"envmap", {{"file", "sky.exr"}}}};
-    auto s = differentiableScene(dir, scene, {"plane.translate"});
-    const ad::ParamIndex k = s->parameters().scalarIndex("plane.translate.z");
+    auto s = differentiableScene(dir, scene, {block});
+    const ad::ParamIndex k = s->parameters().scalarIndex(selector);
     GradientOptions o;
     o.method = Method::PT;
     o.showProgress = false;
     o.spp = 4096;
     const std::vector<float> theta = s->parameterValues();
-    auto renderAt = [&](float dz) {
+    auto renderAt = [&](float delta) {
         std::vector<float> p = theta;
-        p[k] += dz;
+        p[k] += delta;
         s->setParameterValues(p);
         return GradientRenderer(*s).render(o).image;
     };
-    const float h = 2e-3f;
     const Image plus = renderAt(h), minus = renderAt(-h);
     s->setParameterValues(theta);
     const auto stats = statisticsOverRuns(16, 50, [&](uint64_t seed) {
@@ -232,10 +232,21 @@ TEST(Boundary, PlaneFillingTheViewMovingAlongItsNormal) {
             // The FD estimate's own noise is bounded by the texture's change over 4096 samples
             // (its maximal slope times the footprint shift); 2% of |fd| + 4e-3 covers it.
             const double tolerance = 5.0 * stats[i].standardError[c] + 0.02 * std::abs(fd) + 4e-3;
-            EXPECT_NEAR(stats[i].mean[c], fd, tolerance) << "pixel " << i << " channel " << c;
+            EXPECT_NEAR(stats[i].mean[c], fd, tolerance) << selector << " pixel " << i << " channel " << c;
             compared += std::abs(fd) > 0.005;
         }
-    EXPECT_GT(compared, 300);
+    return compared;
+}
+
+// The plane moving along its normal.
+TEST(Boundary, PlaneFillingTheViewMovingAlongItsNormal) {
+    EXPECT_GT(expectPlaneMatchesCentralDifferences("plane.translate", "plane.translate.z", 2e-3f), 300);
+}
+
+// One corner (outside the view) displaced along the start normal: the plane tilts
+// (`<shape>.displacement`, docs/gradients.md).
+TEST(Boundary, PlaneCornerDisplacedAlongItsNormal) {
+    EXPECT_GT(expectPlaneMatchesCentralDifferences("plane.displacement", "plane.displacement[2]", 2e-3f), 100);
 }
 
 // The primary-boundary estimate with the background lit through light sampling: PT, RIS and
