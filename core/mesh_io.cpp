@@ -4,6 +4,8 @@
 #include <OpenMesh/Core/IO/importer/BaseImporter.hh>
 
 #include <algorithm>
+#include <regex>
+#include <charconv>
 #include <cctype>
 #include <cmath>
 #include <cstdlib>
@@ -210,10 +212,23 @@ void checkOffFaces(const std::filesystem::path& path) {
     std::string magic;
     header >> magic;
     if (magic.find("OFF") == std::string::npos) return;
-    long long vertices = -1, faces = -1;
-    if (!(header >> vertices) && !(nextLine() && std::istringstream(line) >> vertices >> faces)) bad("expected the vertex and face counts");
-    if (faces < 0) header >> faces;
-    if (vertices < 0 || faces < 0) bad("expected non-negative vertex and face counts");
+    // OpenMesh reads a garbled header such as "OFF5 1 -" as counts of its own and then adds faces
+    // until memory runs out: accept only the 3D ASCII headers and counts that parse as integers.
+    static const std::regex kHeader("(ST)?C?N?OFF");
+    if (!std::regex_match(magic, kHeader)) bad("unsupported OFF header '" + magic + "' (OFF, COFF, NOFF, CNOFF, STOFF, ...)");
+    std::vector<std::string> counts{std::istream_iterator<std::string>(header), std::istream_iterator<std::string>()};
+    if (counts.empty() && nextLine()) {
+        std::istringstream next(line);
+        counts.assign(std::istream_iterator<std::string>(next), std::istream_iterator<std::string>());
+    }
+    if (!counts.empty() && counts[0] == "BINARY") bad("binary OFF files are not supported");
+    auto integer = [](const std::string& token) {
+        long long value = -1;
+        const auto [end, error] = std::from_chars(token.data(), token.data() + token.size(), value);
+        return error == std::errc() && end == token.data() + token.size() ? value : -1;
+    };
+    const long long vertices = counts.size() >= 2 ? integer(counts[0]) : -1, faces = counts.size() >= 2 ? integer(counts[1]) : -1;
+    if (vertices < 0 || faces < 0) bad("expected non-negative integer vertex and face counts");
     for (long long v = 0; v < vertices; ++v)
         if (!nextLine()) bad("the file ends before its " + std::to_string(vertices) + " vertices");
     for (long long f = 0; f < faces && nextLine(); ++f) {
