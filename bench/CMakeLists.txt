@@ -9,6 +9,7 @@ function(psdr_add_bench name)
 endfunction()
 
 add_subdirectory(ad)
+add_subdirectory(scaling)
 
 psdr_add_bench(psdr-bench-render render_bench.cpp LIBS psdr::psdr embree)
 psdr_add_bench(psdr-bench-gradient gradient_bench.cpp LIBS psdr::psdr)
