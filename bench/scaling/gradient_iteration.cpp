@@ -1,0 +1,61 @@
+#include "bench/scaling/gradient_iteration.h"
+
+#include <algorithm>
+
+#include "core/loss.h"
+#include "core/resources.h"
+
+namespace psdr::scaling {
+
+GradientIteration::GradientIteration(const DifferentiableScene& scene, const GradientOptions& options)
+    : scene_(scene), options_(options) {
+    const Camera& camera = scene.scene().cameras.at(size_t(options.camera));
+    target_ = Image(camera.width(), camera.height(), Color(0.1f));
+}
+
+IterationTime GradientIteration::run() {
+    const bool reuses = options_.method == Method::ReSTIR;
+    const GradientRenderer renderer(scene_);
+    IterationTime time;
+    Timer timer;
+    const RenderResult image = renderer.render(options_, reuses ? &previous_ : nullptr, reuses ? &next_ : nullptr);
+    time.sampling = timer.seconds();
+    time.reuseThread = image.reuseSeconds;
+    timer.reset();
+    const LossResult loss = evaluateLoss(LossType::L2, image.image, target_);
+    renderer.backward(loss.gradient, options_, reuses ? &previous_ : nullptr, reuses ? &previousEdges_ : nullptr,
+                      reuses ? &nextEdges_ : nullptr);
+    time.backward = timer.seconds();
+    if (reuses) {
+        timer.reset();
+        std::swap(previous_, next_);
+        std::swap(previousEdges_, nextEdges_);
+        previous_.update(scene_.scene());
+        previousEdges_.update(scene_.scene());
+        time.store = timer.seconds();
+    }
+    ++options_.frame;
+    return time;
+}
+
+double median(std::vector<double> values) {
+    std::sort(values.begin(), values.end());
+    const size_t n = values.size();
+    return n == 0 ? 0.0 : n % 2 ? values[n / 2] : 0.5 * (values[n / 2 - 1] + values[n / 2]);
+}
+
+IterationTime medianIteration(const DifferentiableScene& scene, const GradientOptions& options, int warmUp, int repeats) {
+    GradientIteration iteration(scene, options);
+    for (int i = 0; i < warmUp; ++i) iteration.run();
+    std::vector<double> sampling, backward, store, reuse;
+    for (int i = 0; i < repeats; ++i) {
+        const IterationTime t = iteration.run();
+        sampling.push_back(t.sampling);
+        backward.push_back(t.backward);
+        store.push_back(t.store);
+        reuse.push_back(t.reuseThread);
+    }
+    return {median(sampling), median(backward), median(store), median(reuse)};
+}
+
+}  // namespace psdr::scaling

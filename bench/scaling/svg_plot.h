@@ -1,0 +1,21 @@
+// A small SVG line plot with several series and linear or logarithmic axes, for the scaling
+// report. (apps/optimize_report's lossPlotSvg draws only loss against iteration.)
+#pragma once
+#include <string>
+#include <vector>
+
+namespace psdr::scaling {
+
+struct Series {
+    std::string label, colour;
+    std::vector<double> x, y;  // positive where the axis is logarithmic
+};
+
+struct PlotAxes {
+    std::string title, xLabel, yLabel;
+    bool logX = true, logY = true;
+};
+
+std::string plotSvg(const PlotAxes& axes, const std::vector<Series>& series);
+
+}  // namespace psdr::scaling
