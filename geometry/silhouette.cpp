@@ -29,8 +29,8 @@ bool clipToFilm(Vec2 a, Vec2 b, float w, float h, float& t0, float& t1) {
 
 }  // namespace
 
-SilhouetteSampler::SilhouetteSampler(const Scene& scene, const Camera& camera, std::vector<MeshEdge> edges)
-    : scene_(scene), camera_(camera), edges_(std::move(edges)) {
+SilhouetteSampler::SilhouetteSampler(const Scene& scene, const Camera& camera, std::span<const MeshEdge> edges)
+    : scene_(scene), camera_(camera), edges_(edges) {
     const Vec3 eye = camera.eye();
     const float nearDepth = 1e-4f * std::max(scene.bounds().radius(), 1e-3f);
     std::vector<float> lengths;

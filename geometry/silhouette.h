@@ -5,6 +5,7 @@
 // flat-shaded exports) grow no spurious boundary edges; flat edges are never contours.
 #pragma once
 #include <optional>
+#include <span>
 #include <vector>
 #include "core/distribution.h"
 #include "core/scene.h"
@@ -22,7 +23,8 @@ struct SilhouetteSample {
 
 class SilhouetteSampler {
 public:
-    SilhouetteSampler(const Scene& scene, const Camera& camera, std::vector<MeshEdge> edges);
+    // `edges` must outlive the sampler (the scene's edge list).
+    SilhouetteSampler(const Scene& scene, const Camera& camera, std::span<const MeshEdge> edges);
 
     bool empty() const { return distribution_.empty(); }
     size_t silhouetteCount() const { return silhouettes_.size(); }
@@ -39,7 +41,7 @@ private:
     };
     const Scene& scene_;
     const Camera& camera_;
-    std::vector<MeshEdge> edges_;
+    std::span<const MeshEdge> edges_;
     std::vector<Projected> silhouettes_;
     Distribution1D distribution_;
 };

@@ -16,9 +16,23 @@ namespace {
 
 constexpr size_t kChunk = 256;
 
-int sampleCount(int requested, const Camera& camera, int spp) {
-    return requested > 0 ? requested : camera.width() * camera.height() * spp;
-}
+// The pass's sample counts per selected term (0 for an unselected one), in drawing order.
+struct BoundarySampleCounts {
+    size_t primary = 0, pixel = 0, secondary = 0;
+
+    BoundarySampleCounts(const GradientOptions& options, const Camera& camera) {
+        const GradientTerms& t = options.terms;
+        const auto count = [&](bool selected, int requested) {
+            if (!selected) return size_t(0);
+            return size_t(requested > 0 ? requested : camera.width() * camera.height() * options.spp);
+        };
+        primary = count(t.primary, options.primarySamples);
+        pixel = count(t.pixel, options.pixelSamples);
+        secondary = count(t.secondary, options.secondarySamples);
+    }
+    size_t total() const { return primary + pixel + secondary; }
+    size_t chunks() const { return (total() + kChunk - 1) / kChunk; }
+};
 
 // Draws the selected boundary samples in fixed chunks (deterministic keys) and hands each to visit
 // on the worker that drew it; visit(chunk, sample). With RIS, the secondary samples' edge
@@ -33,26 +47,21 @@ PassStatistics forEachBoundarySample(const DifferentiableScene& scene, const Gra
     const Camera& camera = scene.scene().cameras.at(size_t(options.camera));
     const PathSampler paths{scene.scene(), scene.tracer(), scene.lights(), previous, options.restir};
     const LightStrategy strategy = ForwardRenderer::strategy(options.method);
-    const int primaryCount = terms.primary ? sampleCount(options.primarySamples, camera, options.spp) : 0;
-    const int pixelCount = terms.pixel ? sampleCount(options.pixelSamples, camera, options.spp) : 0;
-    const int secondaryCount = terms.secondary ? sampleCount(options.secondarySamples, camera, options.spp) : 0;
+    const BoundarySampleCounts counts(options, camera);
     const std::span<const MeshEdge> none;
-    const SilhouetteSampler silhouettes(scene.scene(), camera,
-                                        terms.primary ? std::vector<MeshEdge>(scene.edges().begin(), scene.edges().end())
-                                                      : std::vector<MeshEdge>{});
+    const SilhouetteSampler silhouettes(scene.scene(), camera, terms.primary ? scene.edges() : none);
     const bool reuseEdges = strategy == LightStrategy::ReSTIR && edges.previous;
     const ShadowEdgeSampler shadowEdges(scene.scene(), terms.secondary ? scene.edges() : none,
                                         reuseEdges ? edges.previous : nullptr, options.edgeGuide);
-    const PrimaryBoundarySampler primary(paths, camera, silhouettes, options.camera, primaryCount);
-    const PixelBoundarySampler pixel(paths, camera, options.camera, pixelCount);
+    const PrimaryBoundarySampler primary(paths, camera, silhouettes, options.camera, int(counts.primary));
+    const PixelBoundarySampler pixel(paths, camera, options.camera, int(counts.pixel));
     const SecondaryBoundarySampler secondary(paths, camera, shadowEdges, reuseEdges ? edges.previous : nullptr,
-                                             adjoint, options.camera, secondaryCount);
+                                             adjoint, options.camera, int(counts.secondary));
     const bool storeEdges = edges.next && strategy != LightStrategy::PT;
-    if (edges.next) *edges.next = EdgeReservoirStore(storeEdges ? size_t(secondaryCount) : 0);
+    if (edges.next) *edges.next = EdgeReservoirStore(storeEdges ? counts.secondary : 0);
     std::mutex mutex;
-    const size_t first = size_t(primaryCount), second = first + size_t(pixelCount);
-    const size_t samples = second + size_t(secondaryCount);
-    parallelFor((samples + kChunk - 1) / kChunk, [&](size_t begin, size_t end) {
+    const size_t first = counts.primary, second = first + counts.pixel, samples = counts.total();
+    parallelFor(counts.chunks(), [&](size_t begin, size_t end) {
         PassStatistics count;
         for (size_t chunk = begin; chunk < end; ++chunk)
             for (size_t i = chunk * kChunk; i < std::min(samples, (chunk + 1) * kChunk); ++i) {
@@ -72,14 +81,6 @@ PassStatistics forEachBoundarySample(const DifferentiableScene& scene, const Gra
     return total;
 }
 
-size_t chunkCount(const GradientOptions& options, const Camera& camera) {
-    const GradientTerms& t = options.terms;
-    const size_t samples = size_t(t.primary ? sampleCount(options.primarySamples, camera, options.spp) : 0) +
-                           size_t(t.pixel ? sampleCount(options.pixelSamples, camera, options.spp) : 0) +
-                           size_t(t.secondary ? sampleCount(options.secondarySamples, camera, options.spp) : 0);
-    return (samples + kChunk - 1) / kChunk;
-}
-
 }  // namespace
 
 PassStatistics accumulateBoundaryGradient(const DifferentiableScene& scene, const Image& adjoint,
@@ -87,7 +88,7 @@ PassStatistics accumulateBoundaryGradient(const DifferentiableScene& scene, cons
                                           EdgeReservoirs edges, std::span<double> gradient) {
     const Camera& camera = scene.scene().cameras.at(size_t(options.camera));
     const ContributionContext ctx{scene.scene(), scene.geometry(), scene.parameters(), camera};
-    TileOrderedGradients gradients(scene.parameters().size(), chunkCount(options, camera),
+    TileOrderedGradients gradients(scene.parameters().size(), BoundarySampleCounts(options, camera).chunks(),
                                    size_t(tbb::this_task_arena::max_concurrency()));
     std::atomic<uint64_t> nonFinite{0};
     PassStatistics stats = forEachBoundarySample(scene, options, previous, edges, &adjoint, [&](size_t chunk, const BoundarySample& b) {
