@@ -14,14 +14,16 @@ static_assert(std::endian::native == std::endian::little, "checkpoint blobs are 
 
 constexpr int kFormatVersion = 2;  // 2: edge reservoirs, previous parameters, reservoir domains
 
-// Appends and reads back trivially copyable values as raw bytes.
+// Appends and reads back trivially copyable values as raw bytes. Both are archives for the field
+// lists below, so that a record's fields are listed once for writing and reading.
 struct ByteWriter {
     std::vector<uint8_t> bytes;
     template <class T>
-    void put(const T& value) {
+    void operator()(const T& value) {
         const auto* p = reinterpret_cast<const uint8_t*>(&value);
         bytes.insert(bytes.end(), p, p + sizeof(T));
     }
+    void flag(bool value) { (*this)(uint8_t(value)); }
 };
 
 struct ByteReader {
@@ -29,112 +31,58 @@ struct ByteReader {
     const std::string& file;
     size_t at = 0;
     template <class T>
-    T get() {
+    void operator()(T& value) {
         if (at + sizeof(T) > bytes.size()) fail(file, "", "truncated checkpoint");
-        T value;
         std::memcpy(&value, bytes.data() + at, sizeof(T));
         at += sizeof(T);
-        return value;
+    }
+    void flag(bool& value) {
+        uint8_t byte;
+        (*this)(byte);
+        value = byte != 0;
     }
 };
 
-template <class T>
-nlohmann::json blob(const std::vector<T>& values) {
+// Field lists: R is the record, const when writing.
+struct ValueFields {
+    template <class Archive, class R>
+    void operator()(Archive& a, R& value) const { a(value); }
+};
+
+struct StoredReservoirFields {
+    template <class Archive, class R>
+    void operator()(Archive& a, R& r) const {
+        a.flag(r.valid);
+        a(r.triangle), a(r.bary), a(r.side), a(r.y.triangle), a(r.y.coords), a(r.W), a(r.M);
+        a(r.domainPosition), a(r.domainNormal);
+    }
+};
+
+struct EdgeReservoirFields {
+    template <class Archive, class R>
+    void operator()(Archive& a, R& r) const {
+        a.flag(r.valid);
+        a(r.shape), a(r.v0), a(r.v1), a(r.u), a(r.y.triangle), a(r.y.coords), a(r.W), a(r.M);
+        a(r.meanWeight), a(r.edgePdf);
+        a.flag(r.reachedReceiver);
+        a(r.receiverTriangle), a(r.receiverBary);
+    }
+};
+
+template <class Fields = ValueFields, class T>
+nlohmann::json blob(const std::vector<T>& records) {
     ByteWriter w;
-    for (const T& v : values) w.put(v);
+    for (const T& r : records) Fields{}(w, r);
     return nlohmann::json::binary(std::move(w.bytes));
 }
 
-template <class T>
+template <class T, class Fields = ValueFields>
 std::vector<T> unblob(const nlohmann::json& j, const std::string& file) {
-    if (!j.is_binary() || j.get_binary().size() % sizeof(T) != 0) fail(file, "", "corrupt checkpoint");
-    ByteReader r{j.get_binary(), file};
-    std::vector<T> values(j.get_binary().size() / sizeof(T));
-    for (T& v : values) v = r.get<T>();
-    return values;
-}
-
-nlohmann::json reservoirBlob(const std::vector<StoredReservoir>& reservoirs) {
-    ByteWriter w;
-    for (const StoredReservoir& r : reservoirs) {
-        w.put(uint8_t(r.valid));
-        w.put(r.triangle);
-        w.put(r.bary);
-        w.put(r.side);
-        w.put(r.y.triangle);
-        w.put(r.y.coords);
-        w.put(r.W);
-        w.put(r.M);
-        w.put(r.domainPosition);
-        w.put(r.domainNormal);
-    }
-    return nlohmann::json::binary(std::move(w.bytes));
-}
-
-std::vector<StoredReservoir> reservoirsFromBlob(const nlohmann::json& j, size_t count, const std::string& file) {
     if (!j.is_binary()) fail(file, "", "corrupt checkpoint");
     ByteReader r{j.get_binary(), file};
-    std::vector<StoredReservoir> reservoirs(count);
-    for (StoredReservoir& s : reservoirs) {
-        s.valid = r.get<uint8_t>() != 0;
-        s.triangle = r.get<uint32_t>();
-        s.bary = r.get<Vec2>();
-        s.side = r.get<float>();
-        s.y.triangle = r.get<uint32_t>();
-        s.y.coords = r.get<Vec2>();
-        s.W = r.get<float>();
-        s.M = r.get<float>();
-        s.domainPosition = r.get<Vec3>();
-        s.domainNormal = r.get<Vec3>();
-    }
-    if (r.at != j.get_binary().size()) fail(file, "", "corrupt checkpoint");
-    return reservoirs;
-}
-
-nlohmann::json edgeReservoirBlob(const std::vector<EdgeReservoir>& reservoirs) {
-    ByteWriter w;
-    for (const EdgeReservoir& r : reservoirs) {
-        w.put(uint8_t(r.valid));
-        w.put(r.shape);
-        w.put(r.v0);
-        w.put(r.v1);
-        w.put(r.u);
-        w.put(r.y.triangle);
-        w.put(r.y.coords);
-        w.put(r.W);
-        w.put(r.M);
-        w.put(r.meanWeight);
-        w.put(r.edgePdf);
-        w.put(uint8_t(r.reachedReceiver));
-        w.put(r.receiverTriangle);
-        w.put(r.receiverBary);
-    }
-    return nlohmann::json::binary(std::move(w.bytes));
-}
-
-std::vector<EdgeReservoir> edgeReservoirsFromBlob(const nlohmann::json& j, const std::string& file) {
-    if (!j.is_binary()) fail(file, "", "corrupt checkpoint");
-    ByteReader r{j.get_binary(), file};
-    std::vector<EdgeReservoir> reservoirs;
-    while (r.at < j.get_binary().size()) {
-        EdgeReservoir e;
-        e.valid = r.get<uint8_t>() != 0;
-        e.shape = r.get<uint32_t>();
-        e.v0 = r.get<uint32_t>();
-        e.v1 = r.get<uint32_t>();
-        e.u = r.get<float>();
-        e.y.triangle = r.get<uint32_t>();
-        e.y.coords = r.get<Vec2>();
-        e.W = r.get<float>();
-        e.M = r.get<float>();
-        e.meanWeight = r.get<float>();
-        e.edgePdf = r.get<float>();
-        e.reachedReceiver = r.get<uint8_t>() != 0;
-        e.receiverTriangle = r.get<uint32_t>();
-        e.receiverBary = r.get<Vec2>();
-        reservoirs.push_back(e);
-    }
-    return reservoirs;
+    std::vector<T> records;
+    while (r.at < r.bytes.size()) Fields{}(r, records.emplace_back());
+    return records;
 }
 
 }  // namespace
@@ -147,7 +95,7 @@ void writeCheckpoint(const Checkpoint& c, const std::filesystem::path& path) {
         history.push_back(row);
     }
     nlohmann::json edgeViews = nlohmann::json::array();
-    for (const std::vector<EdgeReservoir>& view : c.edgeReservoirs) edgeViews.push_back(edgeReservoirBlob(view));
+    for (const std::vector<EdgeReservoir>& view : c.edgeReservoirs) edgeViews.push_back(blob<EdgeReservoirFields>(view));
     const nlohmann::json j = {{"format", "psdr-restir checkpoint"},
                               {"version", kFormatVersion},
                               {"config", c.config},
@@ -161,7 +109,7 @@ void writeCheckpoint(const Checkpoint& c, const std::filesystem::path& path) {
                               {"adam_v", blob(c.optimizer.v)},
                               {"optimizer_step", c.optimizer.step},
                               {"reservoir_count", c.reservoirs.size()},
-                              {"reservoirs", reservoirBlob(c.reservoirs)},
+                              {"reservoirs", blob<StoredReservoirFields>(c.reservoirs)},
                               {"edge_reservoirs", edgeViews},
                               {"history", history}};
     const std::vector<uint8_t> bytes = nlohmann::json::to_cbor(j);
@@ -190,8 +138,9 @@ Checkpoint readCheckpoint(const std::filesystem::path& path) {
         c.optimizer.m = unblob<double>(j.at("adam_m"), file);
         c.optimizer.v = unblob<double>(j.at("adam_v"), file);
         c.optimizer.step = j.at("optimizer_step").get<uint64_t>();
-        c.reservoirs = reservoirsFromBlob(j.at("reservoirs"), j.at("reservoir_count").get<size_t>(), file);
-        for (const nlohmann::json& view : j.at("edge_reservoirs")) c.edgeReservoirs.push_back(edgeReservoirsFromBlob(view, file));
+        c.reservoirs = unblob<StoredReservoir, StoredReservoirFields>(j.at("reservoirs"), file);
+        if (c.reservoirs.size() != j.at("reservoir_count").get<size_t>()) fail(file, "", "corrupt checkpoint");
+        for (const nlohmann::json& view : j.at("edge_reservoirs")) c.edgeReservoirs.push_back(unblob<EdgeReservoir, EdgeReservoirFields>(view, file));
         for (const nlohmann::json& row : j.at("history")) {
             IterationRecord r{row.at(0).get<int>(), row.at(1).get<double>(), row.at(2).get<double>(), std::nullopt};
             if (row.size() > 3) r.paramError = row.at(3).get<double>();
