@@ -78,6 +78,7 @@ OptimizationLoop::OptimizationLoop(OptimizationConfig config, const std::filesys
     if (config_.batch > int(scene.cameras.size()))
         fail(file, "batch", "must not exceed the number of views (" + std::to_string(scene.cameras.size()) + " camera(s) in the scene)");
     scene_ = std::make_unique<DifferentiableScene>(std::move(scene), names);
+    if (config_.render.method == Method::ReSTIR) scene_->keepPreviousGeometry();
     const ParameterSet& set = scene_->parameters();
     config_.render.terms = config_.terms.value_or(neededGradientTerms(set));
 

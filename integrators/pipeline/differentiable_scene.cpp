@@ -5,34 +5,25 @@
 
 namespace psdr {
 
-namespace {
-
-// Displacement parameters need their base positions and directions before they are read.
-Scene withDisplacement(Scene scene, const std::vector<std::string>& names) {
-    for (const std::string& name : names) {
-        const std::string suffix = ".displacement";
-        if (name.size() <= suffix.size() || name.compare(name.size() - suffix.size(), suffix.size(), suffix) != 0) continue;
-        const int shape = scene.findShape(name.substr(0, name.size() - suffix.size()));
-        if (shape >= 0) scene.shapes[size_t(shape)].mesh.enableDisplacement();
-    }
-    return scene;
-}
-
-}  // namespace
-
 DifferentiableScene::DifferentiableScene(Scene scene, const std::vector<std::string>& parameterNames)
-    : scene_(withDisplacement(std::move(scene), parameterNames)), parameters_(scene_, parameterNames) {
+    : scene_(std::move(scene)), parameters_(scene_, parameterNames) {
+    // Displacement parameters need their base positions and directions before they are read.
+    for (const Parameter& p : parameters_.parameters())
+        if (p.kind == ParameterKind::Displacement) scene_.shapes[size_t(p.target)].mesh.enableDisplacement();
     tracer_ = std::make_unique<RayTracer>(scene_);
     lights_ = std::make_unique<LightSampler>(scene_);
     geometry_ = std::make_unique<DifferentiableGeometry>(scene_, parameters_);
     // Every shape's edges: a static occluder's silhouette still moves relative to a moving
     // background or receiver.
     if (parameters_.movesGeometry()) {
-        previousTracer_ = std::make_unique<RayTracer>(scene_);
         std::vector<uint32_t> shapes(scene_.shapes.size());
         for (uint32_t s = 0; s < shapes.size(); ++s) shapes[s] = s;
         edges_ = buildEdges(scene_, shapes);
     }
+}
+
+void DifferentiableScene::keepPreviousGeometry() {
+    if (parameters_.movesGeometry() && !previousTracer_) previousTracer_ = std::make_unique<RayTracer>(scene_);
 }
 
 void DifferentiableScene::setParameterValues(std::span<const float> values) {

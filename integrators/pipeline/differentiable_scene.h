@@ -21,9 +21,13 @@ public:
 
     const Scene& scene() const { return scene_; }
     const RayTracer& tracer() const { return *tracer_; }
-    // The geometry before the last setParameterValues (the current one before any): where the
-    // reservoirs of the previous step were made.
+    // The geometry before the last setParameterValues (the current one before any, and always
+    // unless keepPreviousGeometry was called): where the reservoirs of the previous step were made.
     const RayTracer& previousTracer() const { return previousTracer_ ? *previousTracer_ : *tracer_; }
+    // From now on keep a tracer over the geometry before each update, for ReSTIR's reuse on the
+    // geometry the reservoirs were made on (§3.2); costs one BVH refit per update. Does nothing
+    // when no parameter moves geometry.
+    void keepPreviousGeometry();
     const LightSampler& lights() const { return *lights_; }
     const ParameterSet& parameters() const { return parameters_; }
     const DifferentiableGeometry& geometry() const { return *geometry_; }
@@ -40,7 +44,7 @@ private:
     Scene scene_;
     ParameterSet parameters_;
     std::unique_ptr<RayTracer> tracer_;
-    std::unique_ptr<RayTracer> previousTracer_;  // only when a parameter moves geometry
+    std::unique_ptr<RayTracer> previousTracer_;  // only after keepPreviousGeometry()
     std::unique_ptr<LightSampler> lights_;
     std::unique_ptr<DifferentiableGeometry> geometry_;
     std::vector<MeshEdge> edges_;

@@ -36,6 +36,7 @@ SequenceResult runSequence(DifferentiableScene& scene, Options options, const Se
     if (sequence.burnIn < 0) fail("", "--burn-in", "must not be negative");
     std::optional<ad::ParamIndex> animated;
     if (sequence.animation) animated = scene.parameters().scalarIndex(sequence.animation->selector);
+    if (options.method == Method::ReSTIR) scene.keepPreviousGeometry();
 
     SequenceResult result;
     Reservoirs previous, next;
