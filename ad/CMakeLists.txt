@@ -34,6 +34,6 @@ target_link_libraries(psdr_ad PUBLIC glm::glm)
 
 set(PSDR_AD_HEADERS
   ad.h backward.h float_math.h geometry_term.h gradient.h intersect.h leaf.h packet.h param.h
-  tape.h texture.h traits.h var.h vector.h)
+  tape.h texture.h traits.h triangle.h var.h vector.h)
 install(FILES ${PSDR_AD_HEADERS} DESTINATION include/psdr/ad)
 install(TARGETS psdr_ad EXPORT psdr_restirTargets ARCHIVE DESTINATION lib)

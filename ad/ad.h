@@ -13,5 +13,6 @@
 #include "ad/tape.h"
 #include "ad/texture.h"
 #include "ad/traits.h"
+#include "ad/triangle.h"
 #include "ad/var.h"
 #include "ad/vector.h"

@@ -19,15 +19,17 @@ namespace psdr::ad {
 
 // V is the primal value type: float (scalar tape) or a float packet (one edge holds W lanes).
 //
-// Ids: an operation node is a positive id, a parameter leaf a negative id -1, -2, ... (stored
-// in the uint32 `Var::node`, read as int32); 0 is "constant". Nodes have any number of parents
-// (n-ary, fused operations); the tape stores only their edges, in recording order: partial[e]
-// (∂node/∂parent) and link[e] = 2·parent + last, where `last` marks the last edge of its node,
-// and the node's id is one past the position of that last edge. Every node has at least one edge
-// (a node is recorded only if an operand is active; edges to constants are not stored), so the
-// sweep walks the edges backwards and knows whose adjoint an edge carries from the marks: no node
-// table, no per-node loop, no arity branch. Leaves have no edges at all: a leaf is an adjoint
-// slot and a parameter index. Adjoints live in one array: leaves below `base`, nodes above.
+// Ids: an operation node is a positive id 1, 2, ... in recording order, a parameter leaf a
+// negative id -1, -2, ... (stored in the uint32 `Var::node`, read as int32); 0 is "constant".
+// Nodes have any number of parents (n-ary, fused operations); the tape stores only their edges,
+// in recording order: partial[e] (∂node/∂parent) and link[e] = 2·parent + last, where `last`
+// marks the last edge of its node. A node is recorded only if an operand is active; its edges to
+// constant operands are kept, at fixed positions, and point at the constant's slot 0, a sink that
+// is never read (storing them costs less than compacting them away). The sweep walks the edges
+// backwards and counts the node ids down at the marks: no node table, no per-node loop, no arity
+// branch. Leaves have no edges at all: a leaf is an adjoint slot and a parameter index. Adjoints
+// live in one array indexed by id, leaves below `base`, nodes above, so clearing them costs one
+// slot per node, not per edge (a packet slot is W floats).
 template <class V> class Tape {
   public:
     static constexpr int W = lanes_v<V>;
@@ -45,39 +47,20 @@ template <class V> class Tape {
     // Forget the previous path; capacity is kept, so recording allocates nothing after warm-up.
     void clear() {
         n_edges_ = 0;
+        n_nodes_ = 0;
         n_leaves_ = 0;
     }
     // Recorded nodes and leaves.
     std::size_t size() const { return node_count() + n_leaves_; }
-    // Nodes are counted from their last-edge marks (diagnostics, not the hot path).
-    std::size_t node_count() const {
-        std::size_t c = 0;
-        for (std::size_t e = 0; e < n_edges_; ++e) c += std::size_t(link_[e] & 1);
-        return c;
-    }
+    std::size_t node_count() const { return n_nodes_; }
     std::size_t edge_count() const { return n_edges_; }
     std::size_t leaf_count() const { return n_leaves_; }
 
-    // Record a node with one edge per argument (each has `.id` and `.d` = ∂node/∂parent);
-    // edges to constants (id 0) are dropped without a branch. At least one id must be non-zero.
-    // The node's id is one past the position of its last edge, so there is no node counter to
-    // keep (it is always n_edges_ after the push). Variadic, not array arguments: the ids and
-    // partials stay in registers (an array would be built on the stack and reloaded, which GCC's
-    // SLP vectoriser turns into store-forwarding stalls).
+    // Record a node with one edge per argument (each has `.id` and `.d` = ∂node/∂parent; edges to
+    // constants have id 0 and land in the sink). At least one id must be non-zero. Variadic, not
+    // array arguments: the ids and partials stay in registers (an array would be built on the
+    // stack and reloaded, which GCC's SLP vectoriser turns into store-forwarding stalls).
     template <class... E> PSDR_AD_INLINE std::uint32_t push(const E&... e) {
-        constexpr std::size_t N = sizeof...(E);
-        const std::size_t n = n_edges_;
-        if (n + N > edge_cap_) [[unlikely]] grow_edges(N);
-        V* const p = partial_ + n;
-        std::int32_t* const l = link_ + n;
-        std::size_t k = 0;
-        ((p[k] = e.d, l[k] = std::int32_t(e.id << 1), k += (e.id != 0)), ...);
-        l[k - 1] |= 1;  // last edge of the node
-        n_edges_ = n + k;
-        return std::uint32_t(n + k);
-    }
-    // Every argument known to be active (no compaction).
-    template <class... E> PSDR_AD_INLINE std::uint32_t push_active(const E&... e) {
         constexpr std::size_t N = sizeof...(E);
         const std::size_t n = n_edges_;
         if (n + N > edge_cap_) [[unlikely]] grow_edges(N);
@@ -86,7 +69,7 @@ template <class V> class Tape {
         std::size_t k = 0;
         ((p[k] = e.d, l[k] = std::int32_t((e.id << 1) | (k + 1 == N)), ++k), ...);
         n_edges_ = n + N;
-        return std::uint32_t(n + N);
+        return std::uint32_t(++n_nodes_);
     }
 
     // A leaf whose adjoint goes to the given parameter of each lane (kNoParam / -1: none).
@@ -102,20 +85,20 @@ template <class V> class Tape {
     // zero (never 0 * inf), so untaken branches and masked-off lanes cannot poison the result.
     // Nodes recorded after `out` have zero adjoints and contribute nothing.
     void backward(std::uint32_t out, V seed) {
-        const std::size_t n = n_leaves_ + n_edges_ + 1;
+        const std::size_t n = n_leaves_ + n_nodes_ + 1;
         if (n > adj_cap_) [[unlikely]] grow_adjoints(n);
         std::memset(static_cast<void*>(adj_), 0, n * sizeof(V));
         swept_leaves_ = n_leaves_;
-        swept_edges_ = n_edges_;
+        swept_nodes_ = n_nodes_;
         V* const base = adj_ + n_leaves_;
         if (out == 0) return;
         base[std::int32_t(out)] = seed;
         const V* const partial = partial_;
         const std::int32_t* const link = link_;
-        std::size_t src = n_edges_;
+        std::size_t src = n_nodes_ + 1;
         for (std::size_t e = n_edges_; e-- > 0;) {
             const std::int32_t l = link[e];
-            src = (l & 1) ? e + 1 : src;  // the last edge of a node names it
+            src -= std::size_t(l & 1);  // the last edge of a node starts the previous node's edges
             V* const t = base + (l >> 1);
             // Explicit fma in both variants: lane l of a packet rounds exactly like the scalar.
             if constexpr (W == 1) {
@@ -138,7 +121,7 @@ template <class V> class Tape {
     // After backward: adjoint of a node or leaf id (zero for 0, i.e. constants).
     V adjoint(std::uint32_t id) const {
         const std::int32_t i = std::int32_t(id);
-        if (i == 0 || i > std::int32_t(swept_edges_) || -i > std::int32_t(swept_leaves_)) return V{};
+        if (i == 0 || i > std::int32_t(swept_nodes_) || -i > std::int32_t(swept_leaves_)) return V{};
         return adj_[std::ptrdiff_t(swept_leaves_) + i];
     }
 
@@ -246,9 +229,9 @@ template <class V> class Tape {
     std::int32_t* link_ = nullptr;
     Index* leaf_ = nullptr;
     V* adj_ = nullptr;
-    std::size_t n_edges_ = 0, edge_cap_ = 0;
+    std::size_t n_edges_ = 0, n_nodes_ = 0, edge_cap_ = 0;
     std::size_t n_leaves_ = 0, leaf_cap_ = 0;
-    std::size_t adj_cap_ = 0, swept_leaves_ = 0, swept_edges_ = 0;
+    std::size_t adj_cap_ = 0, swept_leaves_ = 0, swept_nodes_ = 0;
 };
 
 template <class V> constinit thread_local Tape<V> Tape<V>::tls_{};

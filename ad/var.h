@@ -38,7 +38,7 @@ template <class V> struct Var {
 
     PSDR_AD_INLINE static Var record(V r, const Var& x, V dx) {
         if (!x.node) return Var(r, 0);
-        return Var(r, Tape<V>::local().push_active(x.edge(dx)));
+        return Var(r, Tape<V>::local().push(x.edge(dx)));
     }
     PSDR_AD_INLINE static Var record(V r, const Var& x, V dx, const Var& y, V dy) {
         if (!(x.node | y.node)) return Var(r, 0);

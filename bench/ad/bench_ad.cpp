@@ -113,16 +113,16 @@ template <class T> T contribution(const Scene& s, const Samples& in, int i) {
     const T c1 = lanes<T>(&in.c1[i]), c2 = lanes<T>(&in.c2[i]);
 
     const Vec3<T> v0 = vertex<T>(s, s.recv_tris, s.recv_base, rt, 0);
-    const Vec3<T> e1 = vertex<T>(s, s.recv_tris, s.recv_base, rt, 1) - v0;
-    const Vec3<T> e2 = vertex<T>(s, s.recv_tris, s.recv_base, rt, 2) - v0;
-    const Vec3<T> x = fma(e2, b2, fma(e1, b1, v0));
-    const Vec3<T> nx = normalize(cross(e1, e2));
+    const Vec3<T> v1 = vertex<T>(s, s.recv_tris, s.recv_base, rt, 1);
+    const Vec3<T> v2 = vertex<T>(s, s.recv_tris, s.recv_base, rt, 2);
+    const Vec3<T> x = barycentric(v0, v1, v2, value(b1), value(b2));
+    const Vec3<T> nx = normalize(area_normal(v0, v1, v2));
 
     const Vec3<T> u0 = vertex<T>(s, s.emit_tris, s.emit_base, et, 0);
-    const Vec3<T> f1 = vertex<T>(s, s.emit_tris, s.emit_base, et, 1) - u0;
-    const Vec3<T> f2 = vertex<T>(s, s.emit_tris, s.emit_base, et, 2) - u0;
-    const Vec3<T> y = fma(f2, c2, fma(f1, c1, u0));
-    const Vec3<T> cy = cross(f1, f2);
+    const Vec3<T> u1 = vertex<T>(s, s.emit_tris, s.emit_base, et, 1);
+    const Vec3<T> u2 = vertex<T>(s, s.emit_tris, s.emit_base, et, 2);
+    const Vec3<T> y = barycentric(u0, u1, u2, value(c1), value(c2));
+    const Vec3<T> cy = area_normal(u0, u1, u2);
     const T area2 = length(cy);  // |dA/d(c1,c2)|: the material-form Jacobian
     const Vec3<T> ny = cy * (1.f / area2);
 

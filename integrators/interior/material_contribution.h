@@ -52,8 +52,8 @@ struct MaterialPoint {
     MaterialPoint(const ContributionContext& ctx, uint32_t triangle, psdr::Vec2 bary) {
         using namespace psdr::ad;
         const auto v = ctx.geometry.triangle<T>(triangle);
-        position = v[0] * (1.0f - bary.x - bary.y) + v[1] * bary.x + v[2] * bary.y;
-        const ad::Vec3<T> areaNormal = cross(v[1] - v[0], v[2] - v[0]);
+        position = barycentric(v[0], v[1], v[2], bary.x, bary.y);  // fused: one node per component
+        const ad::Vec3<T> areaNormal = area_normal(v[0], v[1], v[2]);
         const T twiceArea = length(areaNormal);
         normal = areaNormal / twiceArea;
         areaJacobian = twiceArea * (1.0f / value(twiceArea));

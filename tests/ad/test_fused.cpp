@@ -1,5 +1,5 @@
-// The fused (n-ary) taped operations: dot, cross, length, normalize, fma, geometry_term and the
-// bilinear channel nodes record one node per scalar result with edges carrying the exact local
+// The fused (n-ary) taped operations: dot, cross, length, normalize, fma, geometry_term,
+// barycentric, area_normal and the bilinear channel nodes record one node per scalar result with edges carrying the exact local
 // partials. Each is checked (1) against central differences of a double reference (h = 1e-6,
 // tolerance 2e-5 relative, as test_ops.cpp), (2) against the unfused composition of primitive
 // taped operations written out below (values bit-identical, gradients within 8 float ulp of the
@@ -37,6 +37,12 @@ Real gterm_u(const Vec3<Real>& x, const Vec3<Real>& nx, const Vec3<Real>& y, con
     const Real r2 = dot_u(d, d);
     const Real num = abs(dot_u(nx, d)) * abs(dot_u(ny, d));
     return select(r2 > 0.f, num / (r2 * r2), Real(0.f));
+}
+Vec3<Real> barycentric_u(const Vec3<Real>& v0, const Vec3<Real>& v1, const Vec3<Real>& v2, float b1, float b2) {
+    return v0 * Real(1.f - b1 - b2) + v1 * Real(b1) + v2 * Real(b2);
+}
+Vec3<Real> area_normal_u(const Vec3<Real>& v0, const Vec3<Real>& v1, const Vec3<Real>& v2) {
+    return cross_u(v1 - v0, v2 - v0);
 }
 Vec3<Real> bilinear_u(const TextureRef& tex, const Vec2<Real>& uv) {
     const Real s = uv.x * float(tex.width) - 0.5f, t = uv.y * float(tex.height) - 0.5f;
@@ -116,28 +122,38 @@ TEST(AdFused, TapeSizes) {
     const Vec3<Real> b(param(2.f, 3), Real(0.5f), param(-0.4f, 5));  // b.y constant
     EXPECT_EQ(tape.leaf_count(), 5u);
     EXPECT_EQ(tape.node_count(), 0u);
-    (void)dot(a, b);  // one node, edges to the 5 active components
+    // Edges to constant components (b.y) are kept at fixed positions, pointing at the sink.
+    (void)dot(a, b);  // one node, 6 edges
     EXPECT_EQ(tape.node_count(), 1u);
-    EXPECT_EQ(tape.edge_count(), 5u);
-    (void)cross(a, b);  // three nodes, 4 + 3 + 3 edges (b.y has none)
+    EXPECT_EQ(tape.edge_count(), 6u);
+    (void)cross(a, b);  // three nodes x 4 edges
     EXPECT_EQ(tape.node_count(), 4u);
-    EXPECT_EQ(tape.edge_count(), 15u);
+    EXPECT_EQ(tape.edge_count(), 18u);
     (void)normalize(a);  // 3 nodes x 3 edges
     EXPECT_EQ(tape.node_count(), 7u);
-    EXPECT_EQ(tape.edge_count(), 24u);
+    EXPECT_EQ(tape.edge_count(), 27u);
     (void)length(a);
     EXPECT_EQ(tape.node_count(), 8u);
-    EXPECT_EQ(tape.edge_count(), 27u);
+    EXPECT_EQ(tape.edge_count(), 30u);
     const Vec3<Real> c(0.f, 0.f, 1.f);
-    (void)geometry_term(a, c, b, c);  // constant normals: edges to x and y only (5)
+    (void)geometry_term(a, c, b, c);  // one node x 12 edges, those to the normals in the sink
     EXPECT_EQ(tape.node_count(), 9u);
-    EXPECT_EQ(tape.edge_count(), 32u);
+    EXPECT_EQ(tape.edge_count(), 42u);
+    (void)barycentric(a, c, b, 0.2f, 0.3f);  // 3 nodes x 3 edges (v0, v1, v2)
+    EXPECT_EQ(tape.node_count(), 12u);
+    EXPECT_EQ(tape.edge_count(), 51u);
+    (void)area_normal(a, c, b);  // 3 nodes x 6 edges
+    EXPECT_EQ(tape.node_count(), 15u);
+    EXPECT_EQ(tape.edge_count(), 69u);
     // All-constant operands: nothing.
     (void)dot(c, c);
     (void)normalize(c);
     (void)geometry_term(c, c, Vec3<Real>(1.f, 2.f, 3.f), c);
-    EXPECT_EQ(tape.node_count(), 9u);
-    EXPECT_EQ(tape.size(), 14u);  // 9 nodes + 5 leaves
+    (void)barycentric(c, c, c, 0.2f, 0.3f);
+    (void)area_normal(c, Vec3<Real>(1.f, 0.f, 0.f), Vec3<Real>(0.f, 1.f, 0.f));
+    EXPECT_EQ(tape.node_count(), 15u);
+    EXPECT_EQ(tape.edge_count(), 69u);
+    EXPECT_EQ(tape.size(), 20u);  // 15 nodes + 5 leaves
 }
 
 TEST(AdFused, NormalizeEdgeCasesMatchUnfused) {
@@ -184,6 +200,43 @@ TEST(AdFused, GeometryTermMatchesFiniteDifferencesAndUnfused) {
     // Perpendicular normal (A = 0: the abs subgradient 0) and coincident points.
     expect_same_as_unfused(f, u, {0.f, 0.f, 0.f, 1.f, 0.f, 0.f, 0.f, 0.f, 2.f, 0.f, 0.f, -1.f});
     expect_same_as_unfused(f, u, {1.f, 1.f, 1.f, 0.f, 0.f, 1.f, 1.f, 1.f, 1.f, 0.f, 0.f, -1.f});
+}
+
+TEST(AdFused, TrianglePointAndAreaNormalMatchFiniteDifferencesAndUnfused) {
+    const std::vector<std::vector<float>> triangles = {
+        {0.1f, -0.2f, 0.3f, 1.2f, 0.1f, -0.4f, -0.3f, 0.9f, 0.5f},
+        {1e3f, 2e3f, -5e2f, 1e3f + 0.5f, 2e3f, -5e2f, 1e3f, 2e3f + 0.25f, -5e2f + 0.125f},  // small, far away
+        {0.f, 0.f, 0.f, 1.f, 1.f, 1.f, 2.f, 2.f, 2.f},  // degenerate: zero area normal
+    };
+    for (auto [b1, b2] : {std::pair{0.2f, 0.3f}, {0.f, 1.f}, {0.7f, 0.05f}}) {
+        const Fn f = [=](const std::vector<Real>& in) {
+            const Vec3<Real> p = barycentric(v3(in, 0), v3(in, 3), v3(in, 6), b1, b2);
+            const Vec3<Real> n = area_normal(v3(in, 0), v3(in, 3), v3(in, 6));
+            return std::vector{p.x, p.y, p.z, n.x, n.y, n.z};
+        };
+        const Fn u = [=](const std::vector<Real>& in) {
+            const Vec3<Real> p = barycentric_u(v3(in, 0), v3(in, 3), v3(in, 6), b1, b2);
+            const Vec3<Real> n = area_normal_u(v3(in, 0), v3(in, 3), v3(in, 6));
+            return std::vector{p.x, p.y, p.z, n.x, n.y, n.z};
+        };
+        for (const auto& x : triangles) {
+            auto F = test::fd_jacobian([=](const std::vector<double>& in) {
+                std::vector<double> r(6);
+                double e1[3], e2[3];
+                for (int k = 0; k < 3; ++k) {
+                    r[k] = in[k] * (1.0 - b1 - b2) + in[3 + k] * b1 + in[6 + k] * b2;
+                    e1[k] = in[3 + k] - in[k];
+                    e2[k] = in[6 + k] - in[k];
+                }
+                r[3] = e1[1] * e2[2] - e1[2] * e2[1];
+                r[4] = e1[2] * e2[0] - e1[0] * e2[2];
+                r[5] = e1[0] * e2[1] - e1[1] * e2[0];
+                return r;
+            }, x, kH);
+            EXPECT_LE(test::max_rel_error(test::ad_jacobian(f, x), F), kTol);
+            expect_same_as_unfused(f, u, x);
+        }
+    }
 }
 
 TEST(AdFused, BilinearChannelsMatchUnfusedInTexelsAndUv) {
@@ -234,7 +287,16 @@ TEST(AdFused, PacketLanesEqualScalar) {
         Vec3<T> a(get(0), get(1), get(2)), b(get(3), get(4), get(5)), c(get(6), get(7), get(8)),
             d(get(9), get(10), get(11));
         const Vec3<T> n = normalize(cross(a, b));
-        return geometry_term(a, n, c, normalize(d)) * length(b) + dot(n, d);
+        auto weight = [&](int k) {  // detached barycentrics, one per lane
+            if constexpr (std::is_same_v<T, Real>) return 0.3f * in[k][lane] * in[k][lane];
+            else {
+                V v;
+                for (int l = 0; l < Wd; ++l) v[l] = 0.3f * in[k][l] * in[k][l];
+                return v;
+            }
+        };
+        const Vec3<T> p = barycentric(a, c, d, weight(1), weight(4)), m = area_normal(b, c, d);
+        return geometry_term(a, n, c, normalize(d)) * length(b) + dot(n, d) + dot(p, m);
     };
     begin_path<RealP>();
     const RealP p = build(RealP{}, 0);

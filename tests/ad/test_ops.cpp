@@ -126,20 +126,21 @@ TEST(AdOps, TernaryFmaAndClamp) {
         }, x, kH);
         EXPECT_LE(test::max_rel_error(J, F), kTol);
     }
-    // fma with one, two and three active operands records one node each, with 1, 2 and 3 edges.
+    // fma with one, two and three active operands records one node each, always with 3 edges
+    // (edges to constants point at the constant sink).
     auto& tape = Tape<float>::local();
     tape.clear();
     Real a = param(2.f, 0), b = param(3.f, 1), c = param(4.f, 2);
     const std::size_t leaves = tape.size();
     Real r1 = fma(a, Real(5.f), Real(1.f));
     EXPECT_EQ(tape.size(), leaves + 1);
-    EXPECT_EQ(tape.edge_count(), 1u);
+    EXPECT_EQ(tape.edge_count(), 3u);
     Real r2 = fma(a, b, Real(1.f));
     EXPECT_EQ(tape.size(), leaves + 2);
-    EXPECT_EQ(tape.edge_count(), 3u);
+    EXPECT_EQ(tape.edge_count(), 6u);
     Real r3 = fma(a, b, c);
     EXPECT_EQ(tape.size(), leaves + 3);
-    EXPECT_EQ(tape.edge_count(), 6u);
+    EXPECT_EQ(tape.edge_count(), 9u);
     EXPECT_EQ(r1.val, 11.f);
     EXPECT_EQ(r2.val, 7.f);
     EXPECT_EQ(r3.val, 10.f);
