@@ -17,6 +17,7 @@ struct CommonArgs {
     // ReSTIR neighbour search and confidence cap.
     int neighbours = 4;
     float radius = 0.05f, normalThreshold = 0.9f, confidenceCap = 20.0f;
+    std::string reuseWeights = "algorithm3";
 };
 
 struct RenderArgs : CommonArgs {};
@@ -29,6 +30,8 @@ struct GradArgs : CommonArgs {
     int antithetic = 0;
     bool independentNeighbours = false;        // antithetic paths search their own neighbours
     double fd = 0.0;  // > 0: central finite differences with this step instead of AD
+    std::string boundary = "edge";             // edge | reparam (Loubet et al. 2019)
+    int reparamRays = 4;                       // auxiliary rays per reparameterised integral
 };
 
 // optimize CONFIG.json -o OUTDIR [--resume] (docs/optimize.md).

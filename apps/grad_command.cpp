@@ -50,6 +50,8 @@ int runGrad(const GradArgs& args) {
     options.pixelSamples = args.pixelSamples;
     options.secondarySamples = args.secondarySamples;
     options.edgeGuide = EdgeGuideOptions{!args.noEdgeGuide, float(args.edgeEpsilon)};
+    options.visibility = args.boundary == "reparam" ? VisibilityMethod::Reparam : VisibilityMethod::Edge;
+    options.reparam.auxiliaryRays = args.reparamRays;
     const SequenceOptions sequence = sequenceOptions(args);
     if (args.fd > 0.0 && (args.frames > 1 || args.burnIn > 0 || !args.animate.empty()))
         fail("", "--fd", "finite differences are of a single frame (drop --frames, --burn-in, --animate)");

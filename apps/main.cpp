@@ -51,6 +51,10 @@ void addCommonOptions(CLI::App* command, psdr::cli::CommonArgs& args, const char
     command->add_option("--confidence-cap", args.confidenceCap, "ReSTIR: cap on reused M, in multiples of --candidates")
         ->check(CLI::PositiveNumber)
         ->capture_default_str();
+    command->add_option("--reuse-weights", args.reuseWeights,
+                        "ReSTIR: algorithm3 (the paper's Z normalisation) or pairwise (pairwise MIS, bounded under motion)")
+        ->check(CLI::IsMember({"algorithm3", "pairwise"}))
+        ->capture_default_str();
 }
 
 }  // namespace
@@ -88,6 +92,13 @@ int main(int argc, char** argv) {
         ->capture_default_str();
     gradCmd->add_flag("--independent-neighbours", grad.independentNeighbours,
                       "ReSTIR: let antithetic paths pick their own neighbours instead of one shared set Q*");
+    gradCmd->add_option("--boundary", grad.boundary,
+                        "Visibility derivatives: edge (boundary terms by edge sampling) or reparam (Loubet et al. 2019)")
+        ->check(CLI::IsMember({"edge", "reparam"}))
+        ->capture_default_str();
+    gradCmd->add_option("--reparam-rays", grad.reparamRays, "--boundary reparam: auxiliary rays per integral")
+        ->check(CLI::Range(1, 16))
+        ->capture_default_str();
     gradCmd->add_option("--fd", grad.fd, "Central finite differences with step EPS (common random numbers) instead of AD")
         ->check(CLI::PositiveNumber);
 

@@ -8,6 +8,7 @@
 #include "integrators/interior/interior_estimator.h"
 #include "integrators/pipeline/boundary_terms.h"
 #include "integrators/pipeline/ordered_gradients.h"
+#include "integrators/reparam/reparam_estimator.h"
 
 namespace psdr {
 
@@ -20,6 +21,17 @@ bool selectGradientTerm(GradientTerms& terms, const std::string& name) {
     else return false;
     return true;
 }
+
+namespace {
+
+// Builds the reparameterised estimator when it is selected and something moves (otherwise the
+// interior term is the whole derivative and there is no visibility to reparameterise).
+void makeReparamEstimator(std::optional<ReparamEstimator>& estimator, const DifferentiableScene& scene,
+                          const GradientOptions& options) {
+    if (options.visibility == VisibilityMethod::Reparam && scene.parameters().movesGeometry()) estimator.emplace(scene, options);
+}
+
+}  // namespace
 
 GradientTerms neededGradientTerms(const ParameterSet& parameters) {
     const bool moves = parameters.movesGeometry();
@@ -46,21 +58,24 @@ GradientResult GradientRenderer::backward(const Image& adjoint, const GradientOp
     const float perSample = 1.0f / float(options.spp);
     Timer timer;
     GradientResult result;
+    std::optional<ReparamEstimator> reparam;
+    makeReparamEstimator(reparam, scene_, options);
     const PassStatistics stats = samplePaths(PathSampler{scene, scene_.tracer(), scene_.lights(), previous, options.restir}, ForwardRenderer::sampling(options, "gradient"),
-                              [&](int x, int y, int, const PathSample& path) {
+                              [&](int x, int y, int s, const PathSample& path) {
                                   const Color a = adjoint(x, y) * perSample;
                                   if (a == Color(0.0f) || !options.terms.interior) return;
                                   const size_t thread = size_t(tbb::this_task_arena::current_thread_index());
                                   const size_t tile = size_t(y / kSampleTile) * tilesX + size_t(x / kSampleTile);
-                                  if (!accumulateInterior(ctx, path, a, [&](ad::ParamIndex i, float g) { gradients.add(thread, tile, i, g); }))
+                                  const auto sink = [&](ad::ParamIndex i, float g) { gradients.add(thread, tile, i, g); };
+                                  if (!(reparam ? accumulateReparam(*reparam, x, y, s, path, a, sink) : accumulateInterior(ctx, path, a, sink)))
                                       nonFinite.fetch_add(1, std::memory_order_relaxed);
                               });
     result.rays = stats.rays;
     result.nonFinite = stats.nonFinite + nonFinite.load();
     result.gradient.assign(scene_.parameters().size(), 0.0);
     gradients.reduce(result.gradient);
-    const PassStatistics boundary =
-        accumulateBoundaryGradient(scene_, adjoint, options, previous, {previousEdges, nextEdges}, result.gradient);
+    const PassStatistics boundary = reparam ? PassStatistics{reparam->rays()}
+        : accumulateBoundaryGradient(scene_, adjoint, options, previous, {previousEdges, nextEdges}, result.gradient);
     result.rays += boundary.rays;
     result.nonFinite += boundary.nonFinite;
     result.seconds = timer.seconds();
@@ -80,11 +95,15 @@ RenderResult GradientRenderer::derivativeImage(ad::ParamIndex k, const GradientO
     std::atomic<uint64_t> nonFinite{0};
     Timer timer;
     RenderResult result;
+    std::optional<ReparamEstimator> reparam;
+    makeReparamEstimator(reparam, scene_, options);
     // The camera paths are needed for the interior term and for this step's reservoirs.
     const PassStatistics stats = !options.terms.interior && !next ? PassStatistics{} : samplePaths(PathSampler{scene, scene_.tracer(), scene_.lights(), previous, options.restir}, ForwardRenderer::sampling(options, "derivative"),
                               [&](int x, int y, int s, const PathSample& path) {
                                   const size_t pixel = size_t(y) * size_t(camera.width()) + size_t(x);
-                                  const Color d = options.terms.interior ? interiorDerivative(ctx, path, k) : Color(0.0f);
+                                  const Color d = !options.terms.interior ? Color(0.0f)
+                                                  : reparam ? reparamDerivative(*reparam, x, y, s, path, k)
+                                                            : interiorDerivative(ctx, path, k);
                                   if (isFinite(d))
                                       sums[pixel] += glm::dvec3(d);
                                   else
@@ -95,8 +114,8 @@ RenderResult GradientRenderer::derivativeImage(ad::ParamIndex k, const GradientO
     result.reuseSeconds = double(stats.reuseNanoseconds) * 1e-9;
     result.nonFinite = stats.nonFinite + nonFinite.load();
     std::vector<glm::dvec3> boundary(pixels, glm::dvec3(0.0));
-    const PassStatistics boundaryStats =
-        accumulateBoundaryDerivative(scene_, k, options, previous, {previousEdges, nextEdges}, boundary);
+    const PassStatistics boundaryStats = reparam ? PassStatistics{reparam->rays()}
+        : accumulateBoundaryDerivative(scene_, k, options, previous, {previousEdges, nextEdges}, boundary);
     result.rays += boundaryStats.rays;
     result.nonFinite += boundaryStats.nonFinite;
     result.seconds = timer.seconds();

@@ -6,6 +6,7 @@
 #include <vector>
 #include "integrators/forward/forward_renderer.h"
 #include "integrators/pipeline/differentiable_scene.h"
+#include "integrators/reparam/reparam_options.h"
 #include "integrators/secondary_boundary/shadow_edge_sampler.h"
 
 namespace psdr {
@@ -24,6 +25,11 @@ bool selectGradientTerm(GradientTerms& terms, const std::string& name);
 // Every term when a parameter moves geometry, the interior alone otherwise (note §4).
 GradientTerms neededGradientTerms(const ParameterSet& parameters);
 
+// How visibility derivatives are estimated: edge sampling (the primary, pixel and secondary boundary
+// terms) or the reparameterised interior of Loubet et al. 2019 (integrators/reparam/), which
+// replaces them.
+enum class VisibilityMethod { Edge, Reparam };
+
 // The sampling and differentiable passes draw paths with the same options as a forward render;
 // boundary terms add their own sample counts (0: pixel count × spp).
 struct GradientOptions : RenderOptions {
@@ -35,6 +41,8 @@ struct GradientOptions : RenderOptions {
     int pixelSamples = 0;
     int secondarySamples = 0;
     EdgeGuideOptions edgeGuide;  // Eq. 27 edge importance sampling (ReSTIR with edge reservoirs)
+    VisibilityMethod visibility = VisibilityMethod::Edge;  // --boundary edge|reparam
+    ReparamOptions reparam;
 };
 
 struct GradientResult {

@@ -2,3 +2,6 @@
 # von Mises–Fisher kernel of §4.2 / Appendix D.
 psdr_add_test(test_reparam_rotation test_rotation.cpp LIBS psdr_ad psdr_core)
 psdr_add_test(test_reparam_von_mises_fisher test_von_mises_fisher.cpp LIBS psdr_ad psdr_core)
+# The reparameterised estimator (--boundary reparam) against finite differences.
+psdr_add_test(test_reparam_visibility test_reparam_visibility.cpp LIBS psdr_test_support)
+psdr_add_test(test_reparam_occluder_selection test_occluder_selection.cpp LIBS psdr_integrators)

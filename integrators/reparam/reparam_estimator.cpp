@@ -1,0 +1,305 @@
+#include "integrators/reparam/reparam_estimator.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "core/error.h"
+#include "geometry/film_projection.h"
+#include "geometry/mesh_edges.h"
+#include "integrators/reparam/occluder_selection.h"
+
+namespace psdr {
+namespace {
+
+using ad::Real;
+using V3 = ad::Vec3<Real>;
+
+// Keeps the auxiliary rays' random numbers apart from the camera and light streams.
+constexpr uint64_t kPurposeReparam = 0x5245504152414dull;
+constexpr int kMaxAuxiliaryRays = 16;
+
+V3 constant(const Vec3& v) { return V3(v); }
+
+// The point where the ray (o, d) meets the plane of a triangle, on the tape: it slides over the
+// surface as the ray turns and as the triangle moves (not a material point).
+struct RayPoint {
+    V3 position, normal;
+    ad::Vec2<Real> bary;  // (b1, b2), extended beyond the triangle
+};
+
+RayPoint intersectOnTape(const DifferentiableGeometry& geometry, uint32_t triangle, const V3& o, const V3& d) {
+    const auto v = geometry.triangle<Real>(triangle);
+    const ad::TriangleHit<Real> h = intersect_triangle(o, d, v[0], v[1], v[2]);
+    return {o + d * h.t, normalize(cross(v[1] - v[0], v[2] - v[0])), {h.b1, h.b2}};
+}
+
+V3 materialPosition(const DifferentiableGeometry& geometry, uint32_t triangle, Vec2 bary) {
+    const auto v = geometry.triangle<Real>(triangle);
+    return v[0] * (1.0f - bary.x - bary.y) + v[1] * bary.x + v[2] * bary.y;
+}
+
+// Eq. 19: R(θ0) = I and ∂R ω_P0 = ∂ω_P, with ω_P the unit direction from `origin` to the selected
+// point (Appendix B's rotation from its detached value to itself).
+Rotation<Real> following(const V3& origin, const V3& point) {
+    const V3 omega = normalize(point - origin);
+    return rotationBetween(V3(Vec3(value(omega.x), value(omega.y), value(omega.z))), omega);
+}
+
+Rotation<Real> identity() { return rotationBetween(V3(Vec3(0, 0, 1)), V3(Vec3(0, 0, 1))); }
+
+AuxiliaryHit auxiliaryHit(const Scene& scene, uint32_t triangle, Vec2 bary) {
+    const SurfacePoint p = resolveSurfacePoint(scene, triangle, bary);
+    return {triangle, bary, p.position, p.geometricNormal, scene.locate(triangle).shape};
+}
+
+// The albedo at a uv on the tape (it moves with the ray point).
+ad::Vec3<Real> albedoAt(const ContributionContext& ctx, int materialIndex, const ad::Vec2<Real>& uv) {
+    const DiffuseMaterial& material = ctx.scene.materials[size_t(materialIndex)];
+    if (material.albedo.isConstant()) return ctx.albedo<Real>(material, materialIndex, Vec2(0.0f));
+    const Image& image = *material.albedo.image();
+    const ad::TextureRef ref{reinterpret_cast<const float*>(image.pixels().data()), image.width(), image.height(),
+                             ctx.parameters.base(ParameterKind::Albedo, materialIndex)};
+    return ad::bilinear(ref, uv);
+}
+
+ad::Vec2<Real> uvOnTape(const TriangleMesh& mesh, uint32_t local, const ad::Vec2<Real>& b) {
+    if (mesh.cornerUVs.empty()) return b;
+    const Vec2 *c = &mesh.cornerUVs[3 * size_t(local)];
+    const Real b0 = Real(1.0f) - b.x - b.y;
+    return {b0 * c[0].x + b.x * c[1].x + b.y * c[2].x, b0 * c[0].y + b.x * c[1].y + b.y * c[2].y};
+}
+
+}  // namespace
+
+ReparamEstimator::ReparamEstimator(const DifferentiableScene& scene, const GradientOptions& options)
+    : scene_(scene),
+      camera_(scene.scene().cameras.at(size_t(options.camera))),
+      ctx_{scene.scene(), scene.geometry(), scene.parameters(), camera_},
+      options_(options),
+      borderPaths_{scene.scene(), scene.tracer(), scene.lights(), nullptr, options.restir} {
+    if (options.reparam.auxiliaryRays < 1 || options.reparam.auxiliaryRays > kMaxAuxiliaryRays)
+        fail("", "--reparam-rays", "must be between 1 and " + std::to_string(kMaxAuxiliaryRays));
+    const Scene& s = scene.scene();
+    emitterArea_.resize(s.shapes.size());
+    std::vector<uint32_t> emitters;
+    for (uint32_t i = 0; i < s.shapes.size(); ++i) {
+        if (s.shapes[i].emitter < 0) continue;
+        emitters.push_back(i);
+        const TriangleMesh& mesh = s.shapes[i].mesh;
+        std::vector<float> areas(mesh.triangles.size());
+        for (size_t t = 0; t < areas.size(); ++t)
+            areas[t] = glm::length(glm::cross(mesh.vertex(t, 1) - mesh.vertex(t, 0), mesh.vertex(t, 2) - mesh.vertex(t, 0)));
+        emitterArea_[i] = Distribution1D(areas);
+    }
+    std::vector<float> lengths;
+    outlineOfShape_.assign(s.shapes.size(), 0.0);
+    for (const MeshEdge& e : buildEdges(s, emitters)) {
+        if (!e.isBoundary()) continue;
+        const TriangleMesh& mesh = s.shapes[e.shape].mesh;
+        const Vec3 a = mesh.positions[e.v0], b = mesh.positions[e.v1], c = mesh.positions[e.opposite0];
+        const Vec3 n = glm::cross(mesh.vertex(e.face0, 1) - mesh.vertex(e.face0, 0), mesh.vertex(e.face0, 2) - mesh.vertex(e.face0, 0));
+        Vec3 outward = glm::normalize(glm::cross(b - a, n));
+        if (glm::dot(outward, c - a) > 0.0f) outward = -outward;
+        outline_.push_back({e.shape, e.v0, e.v1, e.face0, outward});
+        lengths.push_back(glm::length(b - a));
+        outlineOfShape_[e.shape] += double(lengths.back());
+    }
+    outlineLength_ = Distribution1D(lengths);
+    outlineTotal_ = outlineLength_.total();
+}
+
+Rotation<Real> ReparamEstimator::pixelRotation(int x, int y, Sampler& rng) const {
+    // Auxiliary film points stratified over the footprint square around the pixel centre.
+    const int n = options_.reparam.auxiliaryRays, strata = int(std::sqrt(float(n)));
+    const float side = options_.reparam.pixelFootprint;
+    AuxiliaryHit hits[kMaxAuxiliaryRays];
+    int count = 0;
+    for (int i = 0; i < n; ++i) {
+        Vec2 u(rng.next(), rng.next());
+        if (i < strata * strata) u = (Vec2(float(i % strata), float(i / strata)) + u) / float(strata);
+        const Vec2 film = Vec2(float(x) + 0.5f, float(y) + 0.5f) + (u - 0.5f) * side;
+        const std::optional<Hit> hit = scene_.tracer().intersect(Ray{camera_.eye(), camera_.direction(film.x, film.y)});
+        if (hit) hits[count++] = auxiliaryHit(scene_.scene(), hit->triangle, hit->bary);
+    }
+    rays_.fetch_add(uint64_t(n), std::memory_order_relaxed);
+    const int chosen = selectOccluder(camera_.eye(), std::span(hits, size_t(count)));
+    if (chosen < 0) return identity();
+    return following(constant(camera_.eye()), materialPosition(scene_.geometry(), hits[chosen].triangle, hits[chosen].bary));
+}
+
+ad::Vec3<Real> ReparamEstimator::pixelBorderFlux(int x, int y, const Rotation<Real>& pixel, Sampler& rng) const {
+    // −∮ L (v_R·n) dl over the pixel border (length 4). Paired: two points at the same parameter on
+    // opposite sides (weight 2 each), whose fluxes of a near-uniform film motion cancel where L is
+    // the same at both; unpaired: one point on one of the four sides.
+    const bool paired = options_.reparam.pairedBorders;
+    const int side0 = std::min(int(rng.next() * 4.0f), 3);
+    const float t = rng.next();
+    const LightStrategy strategy = options_.method == Method::PT ? LightStrategy::PT : LightStrategy::RIS;
+    V3 flux(Vec3(0.0f));
+    for (int i = 0; i < (paired ? 2 : 1); ++i) {
+        const int side = (side0 + 2 * i) % 4;  // 0 top, 1 right, 2 bottom, 3 left
+        const Vec2 offset = side == 0 ? Vec2(t, 0) : side == 1 ? Vec2(1, t) : side == 2 ? Vec2(t, 1) : Vec2(0, t);
+        const Vec2 normal = side == 0 ? Vec2(0, -1) : side == 1 ? Vec2(1, 0) : side == 2 ? Vec2(0, 1) : Vec2(-1, 0);
+        const Vec2 film = Vec2(float(x), float(y)) + offset;
+        PassStatistics count;
+        const Color L = borderPaths_.sample(camera_, film, strategy, options_.ris, rng, count).radiance();
+        rays_.fetch_add(count.rays, std::memory_order_relaxed);
+        if (L == Color(0.0f) || !isFinite(L)) continue;
+        // v_R·n: the film motion of the rotated border ray along n.
+        const ad::Vec2<Real> moved = projectToFilm(camera_, constant(camera_.eye()) + pixel(constant(camera_.direction(film.x, film.y))));
+        const Real motion = moved.x * normal.x + moved.y * normal.y;
+        flux += constant(L) * ((motion - value(motion)) * (paired ? -2.0f : -4.0f));
+    }
+    return flux;
+}
+
+ReparamEstimator::EmitterFrame ReparamEstimator::emitterFrame(const Shading& x1, uint32_t shape, Sampler& rng) const {
+    // Auxiliary rays towards points of the emitter (the support of its integral), stratified by
+    // area. A ray that reaches its point contributes the emitter point itself.
+    const Scene& s = scene_.scene();
+    const int n = options_.reparam.auxiliaryRays;
+    AuxiliaryHit hits[kMaxAuxiliaryRays];
+    int reached = 0;
+    for (int i = 0; i < n; ++i) {
+        float remapped = 0.0f;
+        const uint32_t local = uint32_t(emitterArea_[shape].sample((float(i) + rng.next()) / float(n), &remapped));
+        const Vec2 bary = uniformTriangleBarycentrics(remapped, rng.next());
+        const uint32_t triangle = s.globalTriangle(shape, local);
+        const std::optional<Hit> hit = scene_.tracer().intersect(scene_.tracer().segment(x1.origin, s.shapes[shape].mesh.point(local, bary)));
+        hits[i] = hit ? auxiliaryHit(s, hit->triangle, hit->bary) : auxiliaryHit(s, triangle, bary);
+        reached += !hit;
+    }
+    rays_.fetch_add(uint64_t(n), std::memory_order_relaxed);
+    const AuxiliaryHit& chosen = hits[selectOccluder(x1.origin, std::span(hits, size_t(n)))];
+    return {following(x1.position, materialPosition(scene_.geometry(), chosen.triangle, chosen.bary)), float(reached) / float(n)};
+}
+
+ad::Vec3<Real> ReparamEstimator::emitterIntegrand(const Shading& x1, const Rotation<Real>& rotation, const Vec3& wi,
+                                                  uint32_t triangle, float weight) const {
+    // Eq. 15 for the emitter integral in solid angle at x1(θ): ω_i fixed, R ω_i met with the
+    // emitter triangle; `weight` = 1/p(ω_i) at θ0 (detached). Visibility is constant.
+    const Scene& scene = scene_.scene();
+    const uint32_t shape = scene.locate(triangle).shape;
+    const V3 w = rotation(constant(wi));
+    const RayPoint x0 = intersectOnTape(scene_.geometry(), triangle, x1.position, w);
+    const Real cos0 = -dot(x0.normal, w), cos1 = abs(dot(x1.normal, w));
+    const float exponent = scene.emitters[size_t(scene.shapes[shape].emitter)].exponent;
+    const Real lobe = exponent == 0.0f ? Real(1.0f) : pow(cos0, Real(exponent));
+    return ctx_.radiance<Real>(int(shape)) * x1.reflectance * (lobe * cos1 * weight);
+}
+
+ad::Vec3<Real> ReparamEstimator::outlineFlux(const Shading& x1, const std::optional<EmitterFrame>& light,
+                                             uint32_t lightShape, Sampler& rng) const {
+    if (outline_.empty()) return V3(Vec3(0.0f));
+    // A point uniform by length on the emitters' outlines: −∮ f_A V (v·n) dl, v the motion of the
+    // rotated ray's point on the emitter relative to the emitter's own border.
+    float u = 0.0f;
+    const OutlineEdge& e = outline_[outlineLength_.sample(rng.next(), &u)];
+    const Scene& s = scene_.scene();
+    const TriangleMesh& mesh = s.shapes[e.shape].mesh;
+    const Vec3 a = mesh.positions[e.v0], b = mesh.positions[e.v1], xb = a + (b - a) * u;
+    const Vec3 normal = glm::normalize(glm::cross(mesh.vertex(e.face, 1) - mesh.vertex(e.face, 0), mesh.vertex(e.face, 2) - mesh.vertex(e.face, 0)));
+    const AreaEmitter* emitter = &s.emitters[size_t(s.shapes[e.shape].emitter)];
+    const LightContribution c = unshadowedContribution(x1.point, x1.wo, LightVertex{false, xb, Vec3(0.0f), normal, emitter}, scene_.tracer(), s);
+    bool visible = false;
+    if (c.value != Color(0.0f)) {
+        rays_.fetch_add(1, std::memory_order_relaxed);
+        visible = !scene_.tracer().occluded(c.shadowRay);
+    }
+    const EmitterFrame frame = light && lightShape == e.shape ? *light : emitterFrame(x1, e.shape, rng);
+    // Eq. 25-26 with α = the frame's visible fraction (it depends on the auxiliary rays only): a
+    // rotation keeps solid angle, so the unshadowed flux ∮ f v·n equals ∫ ∂f(Rω) dω over the
+    // emitter and the two cancel in expectation; with α = 1 a fully lit emitter gives exactly 0.
+    const float alpha = options_.reparam.controlVariates ? frame.visible : 0.0f;
+    V3 out(Vec3(0.0f));
+    if (c.value != Color(0.0f) && (visible || alpha > 0.0f)) {
+        const V3 q = intersectOnTape(scene_.geometry(), s.globalTriangle(e.shape, e.face), x1.position,
+                                     frame.rotation(constant(glm::normalize(xb - x1.point.position)))).position;
+        const DifferentiableGeometry& g = scene_.geometry();
+        const V3 va = g.vertex<Real>(e.shape, e.v0), vb = g.vertex<Real>(e.shape, e.v1);
+        const Real motion = dot(constant(e.outward), q - (va + (vb - va) * Real(u)));
+        out += constant(c.value) * ((motion - value(motion)) * float(-outlineTotal_ * ((visible ? 1.0 : 0.0) - alpha)));
+    }
+    if (alpha > 0.0f) {
+        // The unshadowed ∫ ∂f(Rω) dω over this emitter, one point uniform by area, divided by the
+        // probability (its outline's share of the length) of having picked this emitter.
+        float remapped = 0.0f;
+        const uint32_t local = uint32_t(emitterArea_[e.shape].sample(rng.next(), &remapped));
+        const Vec2 bary = uniformTriangleBarycentrics(remapped, rng.next());
+        const Vec3 toLight = mesh.point(local, bary) - x1.point.position;
+        const float r2 = glm::dot(toLight, toLight);
+        const Vec3 wi = toLight / std::sqrt(r2);
+        const SurfacePoint y = resolveSurfacePoint(s, s.globalTriangle(e.shape, local), bary);
+        const LightContribution cv = unshadowedContribution(x1.point, x1.wo, LightVertex{false, y.position, Vec3(0.0f), y.geometricNormal, emitter}, scene_.tracer(), s);
+        if (cv.value != Color(0.0f)) {
+            const float weight = float(emitterArea_[e.shape].total() * 0.5 * outlineTotal_ / outlineOfShape_[e.shape]) *
+                                 -glm::dot(y.geometricNormal, wi) / r2;
+            const V3 f = emitterIntegrand(x1, frame.rotation, wi, s.globalTriangle(e.shape, local), weight);
+            out += (f - V3(Vec3(value(f.x), value(f.y), value(f.z)))) * -alpha;
+        }
+    }
+    return out;
+}
+
+ad::Vec3<Real> ReparamEstimator::record(int x, int y, int s, const PathSample& path) const {
+    const Scene& scene = scene_.scene();
+    const uint64_t pixel = (uint64_t(options_.camera) << 40) | (uint64_t(y) * uint64_t(camera_.width()) + uint64_t(x));
+    Sampler rng(options_.seed, kPurposeReparam, options_.frame, pixel, uint64_t(s));
+    const Rotation<Real> pixelR = pixelRotation(x, y, rng);
+    V3 out = pixelBorderFlux(x, y, pixelR, rng);
+    if (path.hit) {
+        // Eq. 15 for the pixel integral: the camera ray turned by R, met with the surface it hit at
+        // θ0; film area per solid angle ∝ (f·ω)⁻³, so ω ↦ Rω has the film Jacobian (f·ω / f·Rω)³.
+        const V3 d = pixelR(constant(path.direction));
+        const RayPoint x1 = intersectOnTape(scene_.geometry(), path.triangle, constant(camera_.eye()), d);
+        const Real ratio = glm::dot(camera_.forward(), path.direction) / dot(constant(camera_.forward()), d);
+        const Real jacobian = ratio * ratio * ratio;
+        const TriangleRef ref1 = scene.locate(path.triangle);
+        const Shape& shape1 = scene.shapes[ref1.shape];
+        V3 f(Vec3(0.0f));
+        if (shape1.emitter >= 0) {
+            const AreaEmitter& e = scene.emitters[size_t(shape1.emitter)];
+            const Real cosE = -dot(x1.normal, d);
+            if (value(cosE) > 0.0f) f += ctx_.radiance<Real>(int(ref1.shape)) * (e.exponent == 0.0f ? Real(1.0f) : pow(cosE, Real(e.exponent)));
+        }
+        if (shape1.material >= 0) {
+            const SurfacePoint p = resolveSurfacePoint(scene, path.triangle, path.bary);
+            const Vec3 wo = -path.direction;
+            const Vec3 origin = p.position + std::copysign(scene_.tracer().epsilon(), glm::dot(p.geometricNormal, wo)) * p.geometricNormal;
+            const Shading x{p, wo, origin, x1.position,
+                            shape1.mesh.useVertexNormals ? constant(p.shadingNormal) : x1.normal,  // fixed (docs/gradients.md)
+                            albedoAt(ctx_, shape1.material, uvOnTape(shape1.mesh, ref1.local, x1.bary)) * kInvPi};
+            std::optional<EmitterFrame> light;
+            uint32_t lightShape = 0;
+            if (path.lit && path.y.isEnvironment()) {
+                // Environment light: the direction is not reparameterised (its occluders are missed).
+                const Vec3 w = scene.envmap->uvToDirection(path.y.coords);
+                f += constant(scene.envmap->eval(w)) * x.reflectance * (abs(dot(x.normal, constant(w))) * path.weight);
+            } else if (path.lit) {
+                const LightVertex vertex = scene_.lights().resolve(path.y);
+                const Vec3 toLight = vertex.position - p.position;
+                const float r2 = glm::dot(toLight, toLight);
+                const Vec3 wi = toLight / std::sqrt(r2);
+                lightShape = scene.locate(path.y.triangle).shape;
+                light = emitterFrame(x, lightShape, rng);
+                // 1/p(ω_i) = weight · cos θ0 / r² (the path's weight is per unit area).
+                f += emitterIntegrand(x, light->rotation, wi, path.y.triangle, path.weight * -glm::dot(vertex.normal, wi) / r2);
+            }
+            out += outlineFlux(x, light, lightShape, rng);
+        }
+        out += f * jacobian;
+    }
+    return out;
+}
+
+Color reparamDerivative(const ReparamEstimator& estimator, int x, int y, int s, const PathSample& path, ad::ParamIndex k) {
+    ad::begin_path<ad::Real>();
+    const ad::Vec3<ad::Real> f = estimator.record(x, y, s, path);
+    auto derivative = [k](const ad::Real& channel) {
+        ad::backward(channel, ad::Real(1.0f));
+        return ad::derivative<float>(k);
+    };
+    return Color(derivative(f.x), derivative(f.y), derivative(f.z));
+}
+
+}  // namespace psdr

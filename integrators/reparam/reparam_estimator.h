@@ -1,0 +1,97 @@
+// The reparameterised estimator of visibility derivatives (Loubet et al. 2019) for direct
+// illumination, `--boundary reparam`: per camera sample, the pixel integral and the emitter integral
+// at the shading point are each re-parameterised by a rotation R(θ) (Eq. 19) that follows the
+// occluder found by a few auxiliary rays (§4.3, Appendix C), so that their discontinuities do not
+// move with θ (Eq. 14-15) and the tape derivative of the estimate already holds the visibility
+// derivatives. The primary, pixel and secondary boundary terms are not sampled.
+//
+// Two discontinuities of our scenes are not silhouettes and do not move with R: the box filter's
+// pixel border and the outline of a (sharp) area emitter. The reparameterised integral runs over
+// the pre-image of the pixel (of the emitter) under R, whose border moves; its derivative is the
+// flux −∮ f (v_R·n) dl through that fixed, known border, sampled with one point per integral
+// (Reynolds transport; the paper avoids it with smooth filters and smooth emitters, §6).
+#pragma once
+#include <atomic>
+#include <optional>
+#include <vector>
+
+#include "core/distribution.h"
+#include "core/rng.h"
+#include "integrators/interior/material_contribution.h"
+#include "integrators/pipeline/differentiable_scene.h"
+#include "integrators/pipeline/gradient_renderer.h"
+#include "integrators/reparam/rotation.h"
+
+namespace psdr {
+
+class ReparamEstimator {
+public:
+    ReparamEstimator(const DifferentiableScene& scene, const GradientOptions& options);
+
+    // Records on the current tape (the caller begins the path) the estimate of camera sample s of
+    // pixel (x, y), whose θ-derivative is that sample's dI/dθ (RGB, before division by spp).
+    ad::Vec3<ad::Real> record(int x, int y, int s, const PathSample& path) const;
+
+    // Rays traced by record() so far (auxiliary, border and outline rays).
+    uint64_t rays() const { return rays_.load(std::memory_order_relaxed); }
+
+private:
+    // A boundary edge of an emitter's mesh with its outward normal in the emitter's plane.
+    struct OutlineEdge {
+        uint32_t shape, v0, v1, face;
+        Vec3 outward;
+    };
+    // The reparameterisation of one emitter's integral at a shading point: its rotation and the
+    // fraction of auxiliary rays that reached the emitter (the control variate's α, §5).
+    struct EmitterFrame {
+        Rotation<ad::Real> rotation;
+        float visible;
+    };
+    // What the emitter terms read of the shading point, on the tape.
+    struct Shading {
+        const SurfacePoint& point;
+        Vec3 wo, origin;  // towards the camera; the offset origin of rays leaving the point
+        ad::Vec3<ad::Real> position, normal, reflectance;  // x1(θ), n1, f_s
+    };
+
+    Rotation<ad::Real> pixelRotation(int x, int y, Sampler& rng) const;
+    ad::Vec3<ad::Real> pixelBorderFlux(int x, int y, const Rotation<ad::Real>& pixel, Sampler& rng) const;
+    EmitterFrame emitterFrame(const Shading& x1, uint32_t shape, Sampler& rng) const;
+    ad::Vec3<ad::Real> emitterIntegrand(const Shading& x1, const Rotation<ad::Real>& rotation, const Vec3& wi,
+                                        uint32_t triangle, float weight) const;
+    ad::Vec3<ad::Real> outlineFlux(const Shading& x1, const std::optional<EmitterFrame>& light, uint32_t lightShape,
+                                   Sampler& rng) const;
+
+    const DifferentiableScene& scene_;
+    const Camera& camera_;
+    ContributionContext ctx_;
+    const GradientOptions& options_;
+    PathSampler borderPaths_;                // the radiance at a pixel-border point (no reuse)
+    std::vector<Distribution1D> emitterArea_;  // per shape: its triangles by area (emitters only)
+    std::vector<double> outlineOfShape_;       // per shape: the length of its outline
+    std::vector<OutlineEdge> outline_;
+    Distribution1D outlineLength_;
+    double outlineTotal_ = 0.0;
+    mutable std::atomic<uint64_t> rays_{0};
+};
+
+// dI/dθ_k of one camera sample (RGB, before division by spp); NaN-free or reported non-finite.
+Color reparamDerivative(const ReparamEstimator& estimator, int x, int y, int s, const PathSample& path,
+                        ad::ParamIndex k);
+
+// Calls sink(param, dL/dθ_param) for the sample's adjoints, `adjoint` being ∂L/∂I[pixel]/spp;
+// false (and nothing called) when an adjoint is not finite.
+template <class Sink>
+bool accumulateReparam(const ReparamEstimator& estimator, int x, int y, int s, const PathSample& path,
+                       const Color& adjoint, Sink&& sink) {
+    ad::begin_path<ad::Real>();
+    const ad::Vec3<ad::Real> f = estimator.record(x, y, s, path);
+    ad::backward(f.x * adjoint.x + f.y * adjoint.y + f.z * adjoint.z, ad::Real(1.0f));
+    const ad::Tape<float>& tape = ad::Tape<float>::local();
+    bool finite = true;
+    tape.for_each_adjoint([&](ad::ParamIndex, float g) { finite = finite && std::isfinite(g); });
+    if (finite) tape.for_each_adjoint(sink);
+    return finite;
+}
+
+}  // namespace psdr
