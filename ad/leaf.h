@@ -45,8 +45,7 @@ PSDR_AD_INLINE T gather_param(const float* values, index_t<T> offset, ParamIndex
             return v;
         }
     } else {
-        V v;
-        for (int l = 0; l < lanes_v<V>; ++l) v[l] = active[l] ? values[offset[l]] : 0.f;
+        const V v = gather<V>(values, offset, active);
         if constexpr (is_taped<T>) {
             if (base == kNoParam) return T(v);
             const index_of<V> idx = select(active, offset + std::int32_t(base), index_of<V>{} - 1);

@@ -93,6 +93,38 @@ PSDR_AD_INLINE bool all(PackI<16> m) { return _mm512_test_epi32_mask(__m512i(m),
 #endif
 template <class M> PSDR_AD_INLINE bool none(M m) { return !any(m); }
 
+// Bit l set for each true lane l.
+template <int W> PSDR_AD_INLINE unsigned lane_bits(PackI<W> m) {
+#if defined(__AVX512F__)
+    if constexpr (W == 16) return _mm512_test_epi32_mask(__m512i(m), __m512i(m));
+#endif
+#if defined(__AVX__)
+    if constexpr (W == 8) return unsigned(_mm256_movemask_ps(__m256(m)));
+#endif
+    if constexpr (W == 4) return unsigned(_mm_movemask_ps(__m128(m)));
+    unsigned bits = 0;
+    for (int l = 0; l < W; ++l) bits |= unsigned(m[l] != 0) << l;
+    return bits;
+}
+
+// values[offset[l]] in the active lanes, 0 elsewhere (inactive offsets are not read): one
+// hardware gather where the ISA has it.
+template <Pack V> PSDR_AD_INLINE V gather(const float* values, index_of<V> offset, mask_of<V> active) {
+#if defined(__AVX512F__)
+    if constexpr (lanes_v<V> == 16)
+        return V(_mm512_mask_i32gather_ps(_mm512_setzero_ps(), __mmask16(lane_bits<16>(active)), __m512i(offset), values, 4));
+#endif
+#if defined(__AVX2__)
+    if constexpr (lanes_v<V> == 8)
+        return V(_mm256_mask_i32gather_ps(_mm256_setzero_ps(), values, __m256i(offset), __m256(active), 4));
+    if constexpr (lanes_v<V> == 4)
+        return V(_mm_mask_i32gather_ps(_mm_setzero_ps(), values, __m128i(offset), __m128(active), 4));
+#endif
+    V v;
+    for (int l = 0; l < lanes_v<V>; ++l) v[l] = active[l] ? values[offset[l]] : 0.f;
+    return v;
+}
+
 // Lane-wise application of a float function. Used for transcendentals so that every lane is
 // bit-identical to the float code path (the vector loops of libm would differ by an ulp or two).
 template <Pack V, class F> PSDR_AD_INLINE V map(V x, F f) {

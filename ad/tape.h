@@ -152,8 +152,12 @@ template <class V> class Tape {
                 if (a != 0.f && leaf_[k] != -1) visit(ParamIndex(leaf_[k]), float(a));
             } else {
                 const Index idx = leaf_[k];
-                for (int j = 0; j < W; ++j)
-                    if (a[j] != 0.f && idx[j] != -1) visit(ParamIndex(idx[j]), float(a[j]));
+                // One test per leaf, then only the lanes that carry something (usually all or
+                // none: a data-dependent branch per lane mispredicts).
+                for (unsigned bits = lane_bits<W>((a != 0.f) & (idx != -1)); bits; bits &= bits - 1) {
+                    const int j = __builtin_ctz(bits);
+                    visit(ParamIndex(idx[j]), float(a[j]));
+                }
             }
         }
     }

@@ -269,5 +269,25 @@ TYPED_TEST(AdPacket, MaskedNanLanesScatterNothing) {
     EXPECT_TRUE(std::isfinite(g[0]));
 }
 
+// The masked hardware gather of gather_param equals the per-lane loads and reads nothing in
+// inactive lanes (their offsets point far outside the array); lane_bits is one bit per lane.
+TYPED_TEST(AdPacket, MaskedGatherReadsActiveLanesOnly) {
+    using V = TypeParam;
+    constexpr int W = lanes_v<V>;
+    const std::vector<float> values = {0.5f, -1.f, 2.f, 7.f, 3.25f, -0.125f};
+    index_of<V> offset{};
+    mask_of<V> active{};
+    unsigned expect_bits = 0;
+    for (int l = 0; l < W; ++l) {
+        const bool on = l % 3 != 1;
+        offset[l] = on ? (5 * l + 2) % 6 : 1 << 30;
+        active[l] = on ? -1 : 0;
+        expect_bits |= unsigned(on) << l;
+    }
+    EXPECT_EQ(lane_bits<W>(active), expect_bits);
+    const V v = gather<V>(values.data(), offset, active);
+    for (int l = 0; l < W; ++l) EXPECT_EQ(v[l], active[l] ? values[std::size_t(offset[l])] : 0.f) << l;
+}
+
 }  // namespace
 }  // namespace psdr::ad
