@@ -1,11 +1,22 @@
 #include "bench/scaling/gradient_iteration.h"
 
+#include <time.h>
+
 #include <algorithm>
 
 #include "core/loss.h"
 #include "core/resources.h"
 
 namespace psdr::scaling {
+namespace {
+
+double processCpuSeconds() {
+    timespec t{};
+    clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
+    return double(t.tv_sec) + 1e-9 * double(t.tv_nsec);
+}
+
+}  // namespace
 
 GradientIteration::GradientIteration(const DifferentiableScene& scene, const GradientOptions& options)
     : scene_(scene), options_(options) {
@@ -17,6 +28,7 @@ IterationTime GradientIteration::run() {
     const bool reuses = options_.method == Method::ReSTIR;
     const GradientRenderer renderer(scene_);
     IterationTime time;
+    const double cpuStart = processCpuSeconds();
     Timer timer;
     const RenderResult image = renderer.render(options_, reuses ? &previous_ : nullptr, reuses ? &next_ : nullptr);
     time.sampling = timer.seconds();
@@ -35,6 +47,7 @@ IterationTime GradientIteration::run() {
         time.store = timer.seconds();
     }
     ++options_.frame;
+    time.cpu = processCpuSeconds() - cpuStart;
     return time;
 }
 
@@ -47,15 +60,16 @@ double median(std::vector<double> values) {
 IterationTime medianIteration(const DifferentiableScene& scene, const GradientOptions& options, int warmUp, int repeats) {
     GradientIteration iteration(scene, options);
     for (int i = 0; i < warmUp; ++i) iteration.run();
-    std::vector<double> sampling, backward, store, reuse;
+    std::vector<double> sampling, backward, store, reuse, cpu;
     for (int i = 0; i < repeats; ++i) {
         const IterationTime t = iteration.run();
         sampling.push_back(t.sampling);
         backward.push_back(t.backward);
         store.push_back(t.store);
         reuse.push_back(t.reuseThread);
+        cpu.push_back(t.cpu);
     }
-    return {median(sampling), median(backward), median(store), median(reuse)};
+    return {median(sampling), median(backward), median(store), median(reuse), median(cpu)};
 }
 
 }  // namespace psdr::scaling

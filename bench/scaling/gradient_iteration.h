@@ -15,6 +15,9 @@ struct IterationTime {
     double backward = 0.0;     // the differentiable pass, all needed terms
     double store = 0.0;        // ReSTIR store update and k-d tree rebuilds
     double reuseThread = 0.0;  // thread seconds of neighbour search and merging in the sampling pass
+    // Process CPU seconds of the whole iteration: the work, less sensitive than wall time to other
+    // processes sharing the cores (they delay this one's threads but do not add to its CPU time).
+    double cpu = 0.0;
     double total() const { return sampling + backward + store; }
 };
 

@@ -8,7 +8,7 @@
 namespace psdr::scaling {
 namespace {
 
-constexpr double kWidth = 560, kHeight = 360, kLeft = 70, kRight = 130, kTop = 34, kBottom = 46;
+constexpr double kWidth = 600, kHeight = 360, kLeft = 70, kRight = 150, kTop = 34, kBottom = 46;
 
 // One axis: data value → [0, 1] along it, with its tick values.
 struct Axis {
@@ -85,14 +85,15 @@ std::string plotSvg(const PlotAxes& axes, const std::vector<Series>& series) {
         << axes.yLabel << "</text>\n";
     for (size_t i = 0; i < series.size(); ++i) {
         const Series& s = series[i];
-        svg << "<polyline fill=\"none\" stroke=\"" << s.colour << "\" stroke-width=\"1.5\" points=\"";
+        const std::string dash = s.dashed ? "\" stroke-dasharray=\"5,3" : "";
+        svg << "<polyline fill=\"none\" stroke=\"" << s.colour << dash << "\" stroke-width=\"1.5\" points=\"";
         for (size_t k = 0; k < s.x.size(); ++k) svg << px(s.x[k]) << "," << py(s.y[k]) << " ";
         svg << "\"/>\n";
         for (size_t k = 0; k < s.x.size(); ++k)
             svg << "<circle cx=\"" << px(s.x[k]) << "\" cy=\"" << py(s.y[k]) << "\" r=\"3\" fill=\"" << s.colour << "\"/>\n";
         const double legendY = kTop + 14 + 18 * double(i);
         svg << "<line x1=\"" << plotRight + 10 << "\" y1=\"" << legendY - 4 << "\" x2=\"" << plotRight + 30 << "\" y2=\""
-            << legendY - 4 << "\" stroke=\"" << s.colour << "\" stroke-width=\"2\"/><text x=\"" << plotRight + 36
+            << legendY - 4 << "\" stroke=\"" << s.colour << dash << "\" stroke-width=\"2\"/><text x=\"" << plotRight + 36
             << "\" y=\"" << legendY << "\">" << s.label << "</text>\n";
     }
     svg << "</svg>\n";

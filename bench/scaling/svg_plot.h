@@ -9,6 +9,7 @@ namespace psdr::scaling {
 struct Series {
     std::string label, colour;
     std::vector<double> x, y;  // positive where the axis is logarithmic
+    bool dashed = false;
 };
 
 struct PlotAxes {
