@@ -32,6 +32,7 @@ RenderOptions renderOptions(const CommonArgs& args) {
     options.restir.neighbours.radius = args.radius;
     options.restir.neighbours.normalThreshold = args.normalThreshold;
     options.restir.confidenceCap = args.confidenceCap;
+    options.restir.weights = *parseReuseWeights(args.reuseWeights);  // checked by the option
     return options;
 }
 

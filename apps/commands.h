@@ -17,7 +17,7 @@ struct CommonArgs {
     // ReSTIR neighbour search and confidence cap.
     int neighbours = 4;
     float radius = 0.05f, normalThreshold = 0.9f, confidenceCap = 20.0f;
-    std::string reuseWeights = "algorithm3";
+    std::string reuseWeights = "auto";
 };
 
 struct RenderArgs : CommonArgs {};

@@ -52,8 +52,9 @@ void addCommonOptions(CLI::App* command, psdr::cli::CommonArgs& args, const char
         ->check(CLI::PositiveNumber)
         ->capture_default_str();
     command->add_option("--reuse-weights", args.reuseWeights,
-                        "ReSTIR: algorithm3 (the paper's Z normalisation) or pairwise (pairwise MIS, bounded under motion)")
-        ->check(CLI::IsMember({"algorithm3", "pairwise"}))
+                        "ReSTIR: algorithm3 (the paper's Z normalisation), pairwise (pairwise MIS, bounded under motion) "
+                        "or auto (pairwise when --animate moves geometry)")
+        ->check(CLI::IsMember({"auto", "algorithm3", "pairwise"}))
         ->capture_default_str();
 }
 

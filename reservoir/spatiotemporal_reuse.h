@@ -2,12 +2,29 @@
 // the current reservoir r0 and neighbours r1..rk are resampled with weights p̂(r_i.y; p0)·r_i.W·r_i.M,
 // and the result's W is normalised by Z = Σ_i [p̂(s.y; p_i) > 0]·r_i.M so that the estimator stays
 // unbiased when the neighbours' domains differ. Confidence M of reused reservoirs is capped.
+// pairwiseReuse is the alternative weighting (ReuseWeights::Pairwise): generalised pairwise MIS
+// (after Bitterli 2022 and Lin et al. 2022), which stays bounded where the domains differ.
 #pragma once
 #include <algorithm>
 #include <span>
 #include "reservoir/reservoir.h"
 
 namespace psdr {
+
+// How the inputs of a reuse are weighted.
+enum class ReuseWeights {
+    Auto,        // Pairwise when the geometry moves between the passes, Algorithm3 otherwise
+    Algorithm3,  // the paper's: w_i = p̂(y_i; p0)·W_i·M_i, W = w_sum / (Z·p̂(y; p0))
+    Pairwise,    // pairwise MIS between the current reservoir and each neighbour
+};
+
+// What Auto stands for. Under motion Algorithm 3 is unbiased only with every neighbour's exact
+// domain, and even then its W ∝ 1/p̂_i makes fireflies that feed on themselves (an optimised
+// relief: loss 0.02 → 1.8 in 8 iterations); pairwise MIS stays bounded (docs/restir.md).
+inline ReuseWeights resolveReuseWeights(ReuseWeights requested, bool geometryMoves) {
+    if (requested != ReuseWeights::Auto) return requested;
+    return geometryMoves ? ReuseWeights::Pairwise : ReuseWeights::Algorithm3;
+}
 
 template <class Sample>
 struct ReuseCandidate {
@@ -51,6 +68,75 @@ Reservoir<Sample> spatiotemporalReuse(std::span<const ReuseCandidate<Sample>> in
     // Z = 0 (no input with confidence could have produced s.y) leaves W at 0 rather than w/0.
     if (Z > 0.0f) s.W = s.wSum / (Z * s.targetY);
     return s;
+}
+
+// Pairwise MIS reuse. With confidences c_0 (the current reservoir) and c_i (neighbours, capped),
+// C_n = Σ_{i≥1} c_i, pair weights ω_i = c_i / C_n and the current input's confidence within pair i
+// a_i = c_0·c_i / C_n, the MIS weights
+//   m_i(x) = ω_i·c_i·p̂_i(x) / D_i(x),   m_0(x) = Σ_i ω_i·a_i·p̂_0(x) / D_i(x),
+//   D_i(x) = c_i·p̂_i(x) + a_i·p̂_0(x),
+// sum to 1 wherever p̂_0(x) > 0, and equal the confidence-weighted balance heuristic c_i / Σ c when
+// all domains agree. Resampling weights are m_i(y_i)·p̂_0(y_i)·W_i and W = w_sum / p̂_0(s.y). A
+// neighbour whose domain gives its own sample a low p̂_i(y_i) gets a weight that falls with it,
+// where Algorithm 3 multiplies its W (∝ 1/p̂_i) by p̂_0 and makes a firefly. target(y, i) is p̂ of
+// y at input i's shading point on input i's geometry; 2 evaluations per neighbour plus p̂_0(y_i).
+template <class Sample, class Target, class Uniform>
+Reservoir<Sample> pairwiseReuse(std::span<const ReuseCandidate<Sample>> inputs, float confidenceCap,
+                                const Target& target, const Uniform& uniform) {
+    constexpr size_t kMaxInputs = 33;
+    const size_t n = std::min(inputs.size(), kMaxInputs);
+    float c[kMaxInputs], ownTarget[kMaxInputs], currentAtNeighbour[kMaxInputs];
+    float neighbourConfidence = 0.0f;
+    for (size_t i = 0; i < n; ++i) {
+        c[i] = i == 0 ? inputs[i].M : std::min(inputs[i].M, confidenceCap);
+        if (i > 0) neighbourConfidence += c[i];
+    }
+    if (!(neighbourConfidence > 0.0f)) {
+        Reservoir<Sample> current;
+        current.y = inputs[0].y, current.W = inputs[0].W, current.M = inputs[0].M;
+        current.targetY = inputs[0].targetAtCurrent;
+        return current;
+    }
+    const ReuseCandidate<Sample>& r0 = inputs[0];
+    const float current = r0.W > 0.0f ? r0.targetAtCurrent : 0.0f;  // p̂_0(y_0)
+    for (size_t i = 1; i < n; ++i) {
+        ownTarget[i] = inputs[i].W > 0.0f ? target(inputs[i].y, i) : 0.0f;  // p̂_i(y_i)
+        currentAtNeighbour[i] = current > 0.0f ? target(r0.y, i) : 0.0f;   // p̂_i(y_0)
+    }
+    auto ratio = [](float numerator, float denominator) { return denominator > 0.0f ? numerator / denominator : 0.0f; };
+
+    Reservoir<Sample> s;
+    s.M = c[0] + neighbourConfidence;
+    for (size_t i = 0; i < n; ++i) {
+        float m = 0.0f, targetAtCurrent = 0.0f;
+        if (i == 0) {
+            targetAtCurrent = current;
+            for (size_t j = 1; j < n; ++j) {
+                const float a = c[0] * c[j] / neighbourConfidence;
+                m += c[j] / neighbourConfidence * ratio(a * current, c[j] * currentAtNeighbour[j] + a * current);
+            }
+        } else if (ownTarget[i] > 0.0f) {
+            targetAtCurrent = inputs[i].targetAtCurrent >= 0.0f ? inputs[i].targetAtCurrent : target(inputs[i].y, size_t(0));
+            const float a = c[0] * c[i] / neighbourConfidence;
+            m = c[i] / neighbourConfidence * ratio(c[i] * ownTarget[i], c[i] * ownTarget[i] + a * targetAtCurrent);
+        }
+        const float w = m * targetAtCurrent * inputs[i].W;
+        s.wSum += w;
+        if (w > 0.0f && uniform(i) * s.wSum < w) {
+            s.y = inputs[i].y;
+            s.targetY = targetAtCurrent;
+        }
+    }
+    if (s.targetY > 0.0f) s.W = s.wSum / s.targetY;
+    return s;
+}
+
+// The reuse of `weights` (Auto unresolved: Algorithm 3).
+template <class Sample, class Target, class Uniform>
+Reservoir<Sample> reuseReservoirs(ReuseWeights weights, std::span<const ReuseCandidate<Sample>> inputs,
+                                  float confidenceCap, const Target& target, const Uniform& uniform) {
+    return weights == ReuseWeights::Pairwise ? pairwiseReuse<Sample>(inputs, confidenceCap, target, uniform)
+                                             : spatiotemporalReuse<Sample>(inputs, confidenceCap, target, uniform);
 }
 
 }  // namespace psdr

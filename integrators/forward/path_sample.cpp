@@ -11,6 +11,13 @@
 
 namespace psdr {
 
+std::optional<ReuseWeights> parseReuseWeights(const std::string& name) {
+    if (name == "auto") return ReuseWeights::Auto;
+    if (name == "algorithm3") return ReuseWeights::Algorithm3;
+    if (name == "pairwise") return ReuseWeights::Pairwise;
+    return std::nullopt;
+}
+
 PathSample PathSampler::sample(const Camera& camera, Vec2 film, LightStrategy strategy, const RisOptions& ris,
                                Sampler& lightRng, PassStatistics& count, const NeighbourSet* forced) const {
     PathSample path;
@@ -110,7 +117,8 @@ Reservoir<LightSample> PathSampler::reuse(const SurfacePoint& x1, const Vec3& wo
         views[i + 1] = r.side * points[i + 1].geometricNormal;  // diffuse shading only needs the viewer's side
     }
     // p̂(y; p_i) with visibility (Eq. 14): without it the Z test would bias shadow boundaries.
-    // Only its support (p̂ > 0) is read for i > 0, so the current shading normal may stand in.
+    // Algorithm 3 reads only its support for i > 0, pairwise MIS its value; both read the same
+    // function in every weight, so the current shading normal standing in keeps them unbiased.
     auto target = [&](const LightSample& y, size_t i) {
         const RayTracer& geometry = i > 0 && domain ? *domain : tracer;
         const LightContribution c = unshadowedContribution(points[i], views[i], lights.resolve(y), geometry, scene);
@@ -121,8 +129,8 @@ Reservoir<LightSample> PathSampler::reuse(const SurfacePoint& x1, const Vec3& wo
     };
     float uniforms[kMaxNeighbours + 1];
     for (int i = 0; i <= n; ++i) uniforms[i] = lightRng.next();
-    const Reservoir<LightSample> s = spatiotemporalReuse<LightSample>(
-        std::span(inputs, size_t(n + 1)), restir.confidenceCap * float(ris.candidates), target,
+    const Reservoir<LightSample> s = reuseReservoirs<LightSample>(
+        restir.weights, std::span(inputs, size_t(n + 1)), restir.confidenceCap * float(ris.candidates), target,
         [&](size_t i) { return uniforms[i]; });
     chosen = s.W > 0.0f ? unshadowedContribution(x1, wo, lights.resolve(s.y), tracer, scene).value : Color(0.0f);
     count.reuseNanoseconds += uint64_t(timer.seconds() * 1e9);

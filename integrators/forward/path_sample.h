@@ -8,6 +8,7 @@
 #include "core/rng.h"
 #include "integrators/forward/direct_ris.h"
 #include "reservoir/reservoir_store.h"
+#include "reservoir/spatiotemporal_reuse.h"
 
 namespace psdr {
 
@@ -29,10 +30,14 @@ struct PathSample {
 enum class LightStrategy { PT, RIS, ReSTIR };
 
 // Spatiotemporal reuse (Algorithm 3) of the previous step's reservoirs.
+// "auto" | "algorithm3" | "pairwise"; nullopt for anything else.
+std::optional<ReuseWeights> parseReuseWeights(const std::string& name);
+
 struct RestirOptions {
     NeighbourOptions neighbours;
     float confidenceCap = 20.0f;  // cap on a reused reservoir's M, in multiples of the candidate count
     bool shareAntitheticNeighbours = true;  // one neighbour set Q* for all antithetic paths (Eq. 28-29)
+    ReuseWeights weights = ReuseWeights::Auto;  // how reused reservoirs are weighted
 };
 
 // A neighbour set Q picked once and imposed on several paths (the antithetic Q* of §6).

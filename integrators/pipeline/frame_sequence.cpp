@@ -37,6 +37,10 @@ SequenceResult runSequence(DifferentiableScene& scene, Options options, const Se
     std::optional<ad::ParamIndex> animated;
     if (sequence.animation) animated = scene.parameters().scalarIndex(sequence.animation->selector);
     if (options.method == Method::ReSTIR) scene.keepPreviousGeometry();
+    bool geometryMoves = false;
+    for (const Parameter& p : scene.parameters().parameters())
+        geometryMoves = geometryMoves || (animated && p.movesGeometry() && *animated >= p.base && *animated < p.base + p.count);
+    options.restir.weights = resolveReuseWeights(options.restir.weights, geometryMoves);
 
     SequenceResult result;
     Reservoirs previous, next;

@@ -122,8 +122,9 @@ Reservoir<LightSample> SecondaryBoundarySampler::reuse(const ShadowEdgePoint& po
     };
     float uniforms[kMax + 1];
     for (int i = 0; i <= n; ++i) uniforms[i] = rng.next();
-    return spatiotemporalReuse<LightSample>(std::span(inputs, size_t(n + 1)), paths_.restir.confidenceCap * float(ris.candidates),
-                                            target, [&](size_t i) { return uniforms[i]; });
+    return reuseReservoirs<LightSample>(paths_.restir.weights, std::span(inputs, size_t(n + 1)),
+                                        paths_.restir.confidenceCap * float(ris.candidates), target,
+                                        [&](size_t i) { return uniforms[i]; });
 }
 
 }  // namespace psdr

@@ -271,7 +271,7 @@ TEST(SecondaryBoundary, EdgeImportanceSamplingLowersVarianceWhenMostEdgesAreHidd
 // pose): each frame reuses reservoirs made on the previous frame's geometry, whose targets in the
 // Z test must be evaluated on that geometry (§3.2). Per-pixel z-tests of the last of 10 frames
 // over 48 runs against the exact image at the final pose.
-ZTest movingShadowStatistics(float confidenceCap) {
+ZTest movingShadowStatistics(float confidenceCap, ReuseWeights weights = ReuseWeights::Algorithm3) {
     const ShadowSetup start;
     ShadowSetup end = start;
     constexpr int kFrames = 10;
@@ -283,6 +283,7 @@ ZTest movingShadowStatistics(float confidenceCap) {
         s->setParameterValues(std::vector<float>{float(start.occluder.x), float(start.occluder.y), float(start.occluder.z)});
         RenderOptions o = secondaryOptions(Method::ReSTIR, seed);
         o.restir.confidenceCap = confidenceCap;
+        o.restir.weights = weights;
         return renderSequence(*s, o, SequenceOptions{kFrames, 0, Animation{"occluder.translate.x", float(kStep)}}).last;
     });
     ZTest z;
@@ -297,8 +298,9 @@ ZTest movingShadowStatistics(float confidenceCap) {
                 else z.add(p.mean[c], p.standardError[c], reference);
             }
         }
-    std::printf("ReSTIR frames under a moving shadow, confidence cap %g: max |z| %.2f, mean z² %.2f over %d values\n",
-                double(confidenceCap), z.maxAbsZ, z.meanZ2(), z.count);
+    std::printf("ReSTIR frames under a moving shadow, %s weights, confidence cap %g: max |z| %.2f, mean z² %.2f over %d values\n",
+                weights == ReuseWeights::Pairwise ? "pairwise" : "Algorithm 3", double(confidenceCap), z.maxAbsZ,
+                z.meanZ2(), z.count);
     return z;
 }
 
@@ -317,6 +319,13 @@ TEST(SecondaryBoundary, RestirFramesUnderAMovingShadowAreUnbiased) {
 TEST(SecondaryBoundary, RestirResidualBiasUnderAMovingShadowWithLongHistories) {
     const ZTest z = movingShadowStatistics(RestirOptions{}.confidenceCap);
     EXPECT_LT(z.meanZ2(), 4.0);
+}
+
+// Pairwise MIS weights (ReuseWeights::Pairwise) with the default cap: no residual bias.
+TEST(SecondaryBoundary, PairwiseReuseUnderAMovingShadowWithLongHistoriesIsUnbiased) {
+    const ZTest z = movingShadowStatistics(RestirOptions{}.confidenceCap, ReuseWeights::Pairwise);
+    EXPECT_LT(z.maxAbsZ, 5.0);
+    EXPECT_LT(z.meanZ2(), 1.6);
 }
 
 }  // namespace

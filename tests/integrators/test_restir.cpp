@@ -6,6 +6,8 @@
 // per-pixel z-test: |z| < 5 on every pixel and mean z² < 1.6 (as in test_direct_lighting).
 #include <gtest/gtest.h>
 
+#include <random>
+
 #include "reservoir/spatiotemporal_reuse.h"
 
 #include "../support/analytic.h"
@@ -69,6 +71,104 @@ TEST(Restir, ZCountsTheInputThatProducedTheSample) {
     ASSERT_EQ(s.y, 7);
     // w_sum = p̂(7; p0)·W·M = 8, Z = 4 + 4: W = 8 / (8 · 2).
     EXPECT_FLOAT_EQ(s.W, 0.5f);
+}
+
+// Reuse on a discrete domain x ∈ {0..7}: the current input and three neighbours run streaming RIS
+// (uniform candidates) on their own targets p̂_i, which vanish where others do not; f = p̂_0·h.
+// E[f(s.y)·s.W] must be Σ_x f(x) for both weightings (the domains are exact here).
+struct DiscreteReuse {
+    static constexpr int kValues = 8;
+    static constexpr float kTargets[4][kValues] = {{1, 2, 0.5f, 3, 0, 1, 4, 0.2f},
+                                                   {2, 0, 1, 3, 1, 0.1f, 4, 0},
+                                                   {0.05f, 1, 1, 0, 2, 2, 0.5f, 1},
+                                                   {1, 1, 1, 1, 1, 1, 1, 1}};
+    static constexpr float kH[kValues] = {1, 0.5f, 2, 1, 3, 1, 0.7f, 1.5f};
+    static float f(int x) { return kTargets[0][x] * kH[x]; }
+
+    // Mean and variance of f(s.y)·s.W over `trials`.
+    static std::pair<double, double> estimate(ReuseWeights weights, int trials) {
+        std::mt19937 rng(7);
+        std::uniform_real_distribution<float> uniform(0.0f, 1.0f);
+        auto ris = [&](int input, int candidates) {
+            Reservoir<int> r;
+            for (int k = 0; k < candidates; ++k) {
+                const int x = std::min(int(uniform(rng) * kValues), kValues - 1);
+                const float target = kTargets[input][x];
+                r.update(x, target * kValues, target, uniform(rng));  // w = p̂ / (1/8)
+            }
+            r.finalize();
+            return r;
+        };
+        double sum = 0.0, sum2 = 0.0;
+        for (int t = 0; t < trials; ++t) {
+            ReuseCandidate<int> inputs[4];
+            const Reservoir<int> current = ris(0, 2);
+            inputs[0] = {current.y, current.W, current.M, current.targetY};
+            for (int i = 1; i < 4; ++i) {
+                const Reservoir<int> r = ris(i, 6);
+                inputs[i] = {r.y, r.W, r.M};
+            }
+            float u[4];
+            for (float& v : u) v = uniform(rng);
+            const auto target = [](int y, size_t i) { return kTargets[i][y]; };
+            const Reservoir<int> s = reuseReservoirs<int>(weights, std::span<const ReuseCandidate<int>>(inputs, 4), 100.0f,
+                                                          target, [&](size_t i) { return u[i]; });
+            const double e = s.W > 0.0f ? double(f(s.y)) * s.W : 0.0;
+            sum += e;
+            sum2 += e * e;
+        }
+        const double mean = sum / trials;
+        return {mean, sum2 / trials - mean * mean};
+    }
+};
+
+TEST(Restir, BothReuseWeightingsAreUnbiasedAcrossDifferentDomains) {
+    double exact = 0.0;
+    for (int x = 0; x < DiscreteReuse::kValues; ++x) exact += DiscreteReuse::f(x);
+    constexpr int kTrials = 200000;
+    for (ReuseWeights weights : {ReuseWeights::Algorithm3, ReuseWeights::Pairwise}) {
+        const auto [mean, variance] = DiscreteReuse::estimate(weights, kTrials);
+        const double z = (mean - exact) / std::sqrt(variance / kTrials);
+        std::printf("[ measured ] %s: mean %.5f (exact %.5f, z = %.2f), variance %.4f\n",
+                    weights == ReuseWeights::Pairwise ? "pairwise" : "Algorithm 3", mean, exact, z, variance);
+        EXPECT_LT(std::abs(z), 4.0);
+    }
+}
+
+// When every input shares one domain (same p̂, all positive), pairwise MIS is the confidence-
+// weighted balance heuristic, which is exactly Algorithm 3's weighting: same sample, same W.
+TEST(Restir, PairwiseReuseOnACommonDomainIsAlgorithm3) {
+    std::mt19937 rng(3);
+    std::uniform_real_distribution<float> uniform(0.1f, 2.0f);
+    for (int trial = 0; trial < 100; ++trial) {
+        float p[5];
+        for (float& v : p) v = uniform(rng);
+        const auto target = [&](int y, size_t) { return p[y]; };
+        ReuseCandidate<int> inputs[5];
+        for (int i = 0; i < 5; ++i) inputs[i] = {i, uniform(rng), 2.0f + float(i), i == 0 ? p[0] : -1.0f};
+        const float u = uniform(rng) / 2.0f;
+        const auto pick = [&](size_t) { return u; };
+        const std::span<const ReuseCandidate<int>> span(inputs, 5);
+        const Reservoir<int> a = spatiotemporalReuse<int>(span, 100.0f, target, pick);
+        const Reservoir<int> b = pairwiseReuse<int>(span, 100.0f, target, pick);
+        EXPECT_EQ(a.y, b.y);
+        EXPECT_NEAR(a.W, b.W, 1e-5f * a.W);
+        EXPECT_EQ(a.M, b.M);
+    }
+}
+
+// A neighbour made where its sample was barely lit (p̂_1(y) = 0.001, so W = 1000) that the current
+// point sees fully (p̂_0 = 1): Algorithm 3 weights it by p̂_0·W·M and returns W ≈ 500, a firefly;
+// pairwise MIS weights it by p̂_1 against p̂_0 and W stays near the current reservoir's.
+TEST(Restir, PairwiseReuseBoundsANeighbourFromAFadedDomain) {
+    const ReuseCandidate<int> inputs[2] = {{1, 1.0f, 4.0f, 1.0f}, {2, 1000.0f, 4.0f}};
+    const auto target = [](int y, size_t i) { return i == 0 ? 1.0f : y == 2 ? 0.001f : 1.0f; };
+    const std::span<const ReuseCandidate<int>> span(inputs, 2);
+    const Reservoir<int> z = spatiotemporalReuse<int>(span, 100.0f, target, [](size_t) { return 0.5f; });
+    const Reservoir<int> pairwise = pairwiseReuse<int>(span, 100.0f, target, [](size_t) { return 0.5f; });
+    EXPECT_GT(z.W, 400.0f);
+    // m_0(1) = a/(c_1·p̂_1(1) + a) = 4/8, m_1(2) = 4·0.001/(0.004 + 4): w_sum = 0.5 + 0.999 = 1.499.
+    EXPECT_NEAR(pairwise.W, 0.5f + 4000.0f * 0.001f / 4.004f, 1e-4f);
 }
 
 TEST(Restir, EmptyStoreIsStreamingRISExactly) {

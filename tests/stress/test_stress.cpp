@@ -241,6 +241,20 @@ TEST(Stress, ReservoirsWithZeroWeightOrConfidence) {
     const Reservoir<int> s = merged({{1, 0.0f, 0.0f, 1.0f}, {2, 1.0f, 4.0f}}, onlyCurrent);
     EXPECT_EQ(s.y, 2);
     EXPECT_EQ(s.W, 1.0f);
+
+    // Pairwise MIS on the same degenerate inputs: zero weights give W = 0, neighbours without
+    // confidence return the current reservoir, and a neighbour whose own target is now 0 gets
+    // weight 0 (no division by its p̂).
+    auto pairwise = [](std::vector<ReuseCandidate<int>> inputs, auto target) {
+        return pairwiseReuse<int>(std::span<const ReuseCandidate<int>>(inputs), 20.0f, target, [](size_t) { return 0.5f; });
+    };
+    EXPECT_EQ(pairwise({{1, 0.0f, 4.0f, 1.0f}, {2, 0.0f, 4.0f}}, positive).W, 0.0f);
+    const Reservoir<int> alone = pairwise({{1, 0.5f, 4.0f, 1.0f}, {2, 1.0f, 0.0f}}, positive);
+    EXPECT_EQ(alone.y, 1);
+    EXPECT_EQ(alone.W, 0.5f);
+    const Reservoir<int> faded = pairwise({{1, 0.0f, 0.0f, 1.0f}, {2, 1.0f, 4.0f}}, onlyCurrent);
+    EXPECT_EQ(faded.W, 0.0f);
+    EXPECT_TRUE(std::isfinite(faded.wSum));
 }
 
 }  // namespace
