@@ -36,8 +36,7 @@ double relativeError(const Image& a, const Image& reference) {
 std::unique_ptr<DifferentiableScene> loadBenchScene(const std::filesystem::path& file, int resolution,
                                                     const std::vector<std::string>& blocks) {
     Scene scene = loadScene(file.string());
-    const Camera& c = scene.cameras[0];
-    scene.cameras[0] = Camera(c.eye(), c.eye() + c.forward(), c.up(), c.fovYDegrees(), resolution, resolution);
+    scene.cameras[0] = scene.cameras[0].withFilmSize(resolution, resolution);
     return std::make_unique<DifferentiableScene>(std::move(scene), blocks);
 }
 

@@ -18,6 +18,7 @@
 #include "core/resources.h"
 #include "bench/bench_support.h"
 #include "bench/gradient_suites.h"
+#include "bench/inverse_suite.h"
 #include "integrators/pipeline/frame_sequence.h"
 
 namespace psdr {
@@ -144,11 +145,13 @@ int runBench(const std::string& mode, const std::filesystem::path& dir, const st
     const Settings forward = quick ? Settings{128, 16, 3, 512, 32} : Settings{256, 64, 5, 2048, 64};
     const bench::GradientSettings gradient = quick ? bench::GradientSettings{64, 6, 2, 2, 1, {1, 2, 4}, {0.5, 1.0, 2.0}}
                                                    : bench::GradientSettings{128, 16, 4, 4, 4, {1, 2, 4, 8}, {0.35, 0.7, 1.4, 2.8}};
+    const bench::InverseSettings inverse = quick ? bench::InverseSettings{64, 1.0, 2} : bench::InverseSettings{128, 2.0, 3};
     std::filesystem::create_directories(dir);
     Timer total;
     bench::Report report;
     if (bench::selected(only, "equal_time")) runForwardSuite(forward, dir, report);
     bench::runGradientSuites(gradient, dir, report, only);
+    bench::runInverseSuites(inverse, dir, report, only);
     writeTextFile(dir / "results.jsonl", report.jsonl);
     char footer[128];
     std::snprintf(footer, sizeof footer, "Total bench time %.1f s.\n", total.seconds());
@@ -169,8 +172,9 @@ int main(int argc, char** argv) {
     for (const char* mode : {"quick", "full"}) {
         CLI::App* sub = app.add_subcommand(mode, std::string(mode) == "quick" ? "A few minutes on 2 cores" : "The full suite");
         sub->add_option("--out", out, "Output directory (results.jsonl, report.md, cached references)")->capture_default_str();
-        sub->add_option("--only", only, "Run only these suites")
-            ->check(CLI::IsMember({"equal_time", "fig9_tree", "fig7_knot", "fig8_pig"}));
+        std::vector<std::string> suites = {"equal_time", "fig9_tree", "fig7_knot", "fig8_pig"};
+        for (const std::string& name : psdr::bench::inverseSuiteNames()) suites.push_back(name);
+        sub->add_option("--only", only, "Run only these suites")->check(CLI::IsMember(suites));
     }
     try {
         app.parse(argc, argv);

@@ -91,7 +91,7 @@ OptimizerConfig readOptimizer(const JsonReader& r) {
 }
 
 void readRestir(const JsonReader& r, RestirOptions& restir) {
-    r.allowOnly({"neighbours", "radius", "normal_threshold", "confidence_cap"});
+    r.allowOnly({"neighbours", "radius", "normal_threshold", "confidence_cap", "weights"});
     if (r.has("neighbours")) restir.neighbours.count = r["neighbours"].integer(0, 32);
     if (r.has("radius")) restir.neighbours.radius = float(r["radius"].positive());
     if (r.has("normal_threshold")) {
@@ -99,12 +99,20 @@ void readRestir(const JsonReader& r, RestirOptions& restir) {
         if (std::abs(restir.neighbours.normalThreshold) > 1.0f) r["normal_threshold"].fail("must be in [-1, 1]");
     }
     if (r.has("confidence_cap")) restir.confidenceCap = float(r["confidence_cap"].positive());
+    if (r.has("weights")) {
+        const std::string name = r["weights"].string();
+        const std::optional<ReuseWeights> weights = parseReuseWeights(name);
+        if (!weights) r["weights"].fail("unknown reuse weights '" + name + "' (auto, algorithm3 or pairwise)");
+        restir.weights = *weights;
+    }
 }
 
 ParameterReference readReference(const std::filesystem::path& file, const std::string& name, const JsonReader& r) {
     ParameterReference ref;
     ref.name = name;
-    if (r.isString()) {
+    if (r.isString() && r.string() == "target_scene") {
+        ref.fromTargetScene = true;
+    } else if (r.isString()) {
         ref.image = resolve(file, r);
     } else if (r.isNumber()) {
         ref.values = {r.single()};
@@ -141,7 +149,7 @@ OptimizationConfig readOptimizationConfig(const std::filesystem::path& file) {
     root.allowOnly({"scene", "target_scene", "targets", "target_spp", "parameters", "reference", "optimizer", "schedule",
                     "loss", "iterations", "method", "spp", "candidates", "target_visibility", "restir", "burn_in", "batch",
                     "seed", "checkpoint_every", "snapshot_every", "terms", "primary_samples", "pixel_samples",
-                    "secondary_samples", "edge_epsilon", "decorrelate_loss", "comment"});
+                    "secondary_samples", "edge_epsilon", "decorrelate_loss", "resolution", "comment"});
     c.scene = resolve(file, root["scene"]);
     if (root.has("target_scene") == root.has("targets")) root.fail("give exactly one of \"target_scene\" or \"targets\"");
     if (root.has("target_scene")) c.targetScene = resolve(file, root["target_scene"]);
@@ -150,6 +158,12 @@ OptimizationConfig readOptimizationConfig(const std::filesystem::path& file) {
         targets.requireArray();
         if (targets.size() == 0) targets.fail("at least one target image is needed");
         for (size_t i = 0; i < targets.size(); ++i) c.targets.push_back(resolve(file, targets[i]));
+    }
+    if (root.has("resolution")) {
+        const JsonReader size = root["resolution"];
+        size.requireArray();
+        if (size.size() != 2) size.fail("expected [width, height]");
+        c.resolution = glm::ivec2(size[0].integer(1, 1 << 14), size[1].integer(1, 1 << 14));
     }
     if (root.has("target_spp")) {
         if (!root.has("target_scene")) root["target_spp"].fail("only used with \"target_scene\"");
@@ -173,6 +187,8 @@ OptimizationConfig readOptimizationConfig(const std::filesystem::path& file) {
             for (const ParameterConfig& p : c.parameters) selected = selected || p.name == item.key();
             if (!selected) r.fail("not one of the optimised parameters");
             c.references.push_back(readReference(file, item.key(), r));
+            if (c.references.back().fromTargetScene && !root.has("target_scene"))
+                r.fail("\"target_scene\" needs a target scene");
         }
     }
 

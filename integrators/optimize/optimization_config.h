@@ -45,6 +45,7 @@ struct OptimizerConfig {
 // otherwise (checked against the scene when the loop starts).
 struct ParameterReference {
     std::string name;
+    bool fromTargetScene = false;  // the same parameter's values in the target scene
     std::filesystem::path image;   // texture reference, or empty
     std::vector<float> values;     // numeric reference
 };
@@ -55,6 +56,7 @@ struct OptimizationConfig {
     std::filesystem::path scene;   // paths are resolved against the config's directory
     std::filesystem::path targetScene;              // either this ...
     std::vector<std::filesystem::path> targets;     // ... or one image per camera
+    std::optional<glm::ivec2> resolution;           // film size of every view of both scenes
     std::vector<ParameterConfig> parameters;
     std::vector<ParameterReference> references;
     OptimizerConfig optimizer;

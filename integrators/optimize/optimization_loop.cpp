@@ -54,6 +54,32 @@ void checkViews(const OptimizationConfig& c, const std::string& field, const Sce
     }
 }
 
+// A scene of the config, its views at the config's film size when it gives one.
+Scene loadConfigScene(const OptimizationConfig& c, const std::filesystem::path& path) {
+    Scene scene = loadScene(path);
+    if (c.resolution)
+        for (Camera& camera : scene.cameras) camera = camera.withFilmSize(c.resolution->x, c.resolution->y);
+    return scene;
+}
+
+// The values of parameter `p` in the target scene, for a "target_scene" reference.
+std::vector<float> targetSceneValues(const OptimizationConfig& c, const std::string& field, const Parameter& p) {
+    requireFile(c, "target_scene", c.targetScene);
+    if (p.kind == ParameterKind::Displacement)
+        fail(c.file.string(), field, "a target scene has no displacement heights; give numbers for '" + p.name + "'");
+    const Scene target = loadScene(c.targetScene);
+    ParameterSet set;
+    try {
+        set = ParameterSet(target, {p.name}, "");
+    } catch (const Error& e) {
+        fail(c.file.string(), field, std::string("in the target scene: ") + e.what());
+    }
+    if (set.size() != p.count)
+        fail(c.file.string(), field, "the target scene's '" + p.name + "' has " + std::to_string(set.size()) +
+                                         " scalars, the scene's " + std::to_string(p.count));
+    return set.values(target);
+}
+
 }  // namespace
 
 OptimizationLoop::~OptimizationLoop() = default;
@@ -62,7 +88,7 @@ OptimizationLoop::OptimizationLoop(OptimizationConfig config, const std::filesys
     : config_(std::move(config)) {
     const std::string file = config_.file.string();
     requireFile(config_, "scene", config_.scene);
-    Scene scene = loadScene(config_.scene);
+    Scene scene = loadConfigScene(config_, config_.scene);
 
     std::vector<std::string> names;
     for (size_t i = 0; i < config_.parameters.size(); ++i) {
@@ -79,6 +105,7 @@ OptimizationLoop::OptimizationLoop(OptimizationConfig config, const std::filesys
         fail(file, "batch", "must not exceed the number of views (" + std::to_string(scene.cameras.size()) + " camera(s) in the scene)");
     scene_ = std::make_unique<DifferentiableScene>(std::move(scene), names);
     if (config_.render.method == Method::ReSTIR) scene_->keepPreviousGeometry();
+    config_.render.restir.weights = resolveReuseWeights(config_.render.restir.weights, scene_->parameters().movesGeometry());
     const ParameterSet& set = scene_->parameters();
     config_.render.terms = config_.terms.value_or(neededGradientTerms(set));
 
@@ -104,7 +131,9 @@ OptimizationLoop::OptimizationLoop(OptimizationConfig config, const std::filesys
         size_t index = 0;
         while (config_.parameters[index].name != ref.name) ++index;
         std::vector<float>& values = references_[index];
-        if (!ref.image.empty()) {
+        if (ref.fromTargetScene) {
+            values = targetSceneValues(config_, field, p);
+        } else if (!ref.image.empty()) {
             const Texture& albedo = scene_->scene().materials[size_t(p.target)].albedo;
             if (p.kind != ParameterKind::Albedo || albedo.isConstant())
                 fail(file, field, "an image reference needs a texture parameter; give numbers for '" + ref.name + "'");
@@ -136,7 +165,9 @@ OptimizationLoop::OptimizationLoop(OptimizationConfig config, const std::filesys
         const nlohmann::json key = {{"target_scene", textOf(config_.targetScene)},
                                     {"target_spp", config_.targetSpp},
                                     {"candidates", config_.render.ris.candidates},
-                                    {"seed", config_.render.seed}};
+                                    {"seed", config_.render.seed},
+                                    {"resolution", config_.resolution ? nlohmann::json{config_.resolution->x, config_.resolution->y}
+                                                                      : nlohmann::json()}};
         const std::filesystem::path dir = targetCache / "targets", keyFile = dir / "key.json";
         auto viewFile = [&](size_t v) { return dir / ("view" + std::to_string(v) + ".exr"); };
         bool cached = !targetCache.empty() && std::filesystem::exists(keyFile);
@@ -144,7 +175,7 @@ OptimizationLoop::OptimizationLoop(OptimizationConfig config, const std::filesys
         if (cached && parseJsonFile(keyFile) == key) {
             for (size_t v = 0; v < views; ++v) targets_.push_back(readImage(viewFile(v)));
         } else {
-            const DifferentiableScene target(loadScene(config_.targetScene), {});
+            const DifferentiableScene target(loadConfigScene(config_, config_.targetScene), {});
             if (target.scene().cameras.size() != views)
                 fail(file, "target_scene", "has " + std::to_string(target.scene().cameras.size()) + " camera(s), the scene " +
                                                std::to_string(views));

@@ -65,6 +65,16 @@ TEST(OptimizeCli, BadConfigsGetOneClearLineAndNoOutput) {
         {"reference_size", with([](auto& c) { c["reference"]["canvas.albedo"] = "small.exr"; }),
          "reference.canvas.albedo: image is 16x16 but the texture is 8x8"},
         {"unknown_method", with([](auto& c) { c["method"] = "magic"; }), "method: unknown method 'magic'"},
+        {"resolution_shape", with([](auto& c) { c["resolution"] = {64}; }), "resolution: expected [width, height]"},
+        {"resolution_zero", with([](auto& c) { c["resolution"] = {64, 0}; }), "resolution[1]: must be in [1, "},
+        {"reuse_weights", with([](auto& c) { c["restir"] = {{"weights", "magic"}}; }),
+         "restir.weights: unknown reuse weights 'magic' (auto, algorithm3 or pairwise)"},
+        {"reference_without_target_scene",
+         with([&](auto& c) {
+             targets("small.exr")(c);
+             c["reference"]["canvas.albedo"] = "target_scene";
+         }),
+         "reference.canvas.albedo: \"target_scene\" needs a target scene"},
         {"laplacian_weights", with([](auto& c) { c["parameters"][0]["laplacian"] = {{"weight", 1}, {"weights", "harmonic"}}; }),
          "parameters[0].laplacian.weights: unknown weights 'harmonic' (uniform or cotangent)"},
         {"laplacian_on_texture", with([](auto& c) { c["parameters"][0]["laplacian"] = {{"weight", 1}}; }),

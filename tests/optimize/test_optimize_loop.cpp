@@ -33,6 +33,21 @@ TEST(OptimizeLoop, RestirRecoversTheTexture) { EXPECT_LT(recover("restir", 100, 
 TEST(OptimizeLoop, RisRecoversTheTexture) { EXPECT_LT(recover("ris", 300, true), 0.075); }
 TEST(OptimizeLoop, PtRecoversTheTexture) { EXPECT_LT(recover("pt", 300, true), 0.12); }
 
+// "resolution" renders every view (and the targets) at another film size; a "target_scene"
+// reference reads the true texture from the target scene, the same values as the image reference.
+TEST(OptimizeLoop, ResolutionOverrideAndTargetSceneReference) {
+    TempDir dir;
+    nlohmann::json config = writeCanvasProblem(dir);
+    const OptimizationLoop byImage(readOptimizationConfig(dir.write("image.json", config.dump(2))));
+    config["resolution"] = {16, 12};
+    config["reference"]["canvas.albedo"] = "target_scene";
+    const OptimizationLoop byScene(readOptimizationConfig(dir.write("scene.json.config", config.dump(2))));
+    EXPECT_EQ(byScene.target(0).width(), 16);
+    EXPECT_EQ(byScene.target(0).height(), 12);
+    EXPECT_EQ(byScene.scene().scene().cameras[0].width(), 16);
+    EXPECT_EQ(*byScene.parameterError(), *byImage.parameterError());
+}
+
 // With the image and its derivative from the same paths, the L2 gradient's expectation is
 // 2(a·E[X²] − T·E[X]) for albedo a and lighting estimate X, so a noisy estimator settles below the
 // truth; an independent render for ∂L/∂I removes that (PT here: 0.17 → 0.08).
