@@ -71,9 +71,9 @@ nlohmann::json shadowOnlyScene(double occluderX) {
 
 // The occluder's translation recovered from its shadow alone: the whole gradient is the secondary
 // boundary term (the occluder is never seen). From x = −0.05 to the true 0.08 (RMSE over the three
-// coordinates 0.075). Measured after 60 iterations: RIS 0.0058, ReSTIR 0.0158 (its z drifts more;
-// before the reuse evaluated neighbours on the geometry they were made on, ReSTIR's images spiked
-// and it ended at 0.060).
+// coordinates 0.075). Measured after 60 iterations: RIS 0.0058, ReSTIR 0.0116 with its default
+// pairwise reuse weights (0.0158 with Algorithm 3's; before the reuse evaluated neighbours on the
+// geometry they were made on, ReSTIR's images spiked and it ended at 0.060).
 double recoverFromShadow(const std::string& method) {
     TempDir dir;
     dir.write("scene.json", shadowOnlyScene(-0.05).dump(2));
