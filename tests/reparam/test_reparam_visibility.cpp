@@ -163,7 +163,7 @@ const Case kShadow{shadowScene(), "occluder.translate", "occluder.translate.x", 
 // Primary visibility: the pixel footprint is ~0.5° wide, so a rotation moves the silhouette inside
 // it almost exactly like the square's motion; what is left is the pixels where no auxiliary ray
 // (2×2 strata over a 2×2-pixel footprint) hit the square, which lose their derivative. Measured
-// L1 above noise: 0.05 (translation), 0.10 (rotation); bound 0.15.
+// L1 above noise: 0.08 (translation), 0.07 (rotation); bound 0.15.
 TEST(ReparamVisibility, PrimarySilhouetteTranslation) {
     expectWithin(measure(kPrimaryTranslation, reparamOptions(Method::PT, 8), 16, "primary, translate.x"), 0.15, "translate");
 }
@@ -185,7 +185,7 @@ TEST(ReparamVisibility, ShadowOfATranslatingOccluder) {
 // With the paper's 4 rays, floor points that see only a sliver of the occluder in front of the
 // light often get no ray on it (probability (1 − a)⁴ for a covered fraction a): their rotation
 // follows the light and the shadow's motion is missed, so the derivative is too small — the bias
-// §4.3 describes. Measured image sum 11.5 ± 0.7 against 15.0 (−23%): it must be low, by less than 40%.
+// §4.3 describes. Measured image sum 11.4 ± 0.9 against 15.0 (−24%): it must be low, by less than 40%.
 TEST(ReparamVisibility, ShadowWithFourRaysMissesPartOfTheDerivative) {
     const Measured m = measure(kShadow, reparamOptions(Method::PT, 8), 16, "shadow, translate.x, 4 rays");
     EXPECT_LT(m.reparam.sum, m.reparam.reference - 3.0 * std::hypot(m.reparam.sumError, m.reparam.referenceError));

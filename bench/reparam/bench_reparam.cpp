@@ -1,0 +1,130 @@
+// Reparameterised visibility derivatives (--boundary reparam) against edge sampling at equal time:
+// dI/dθ of a floor's image for the translation of an occluder seen only through its shadow. The
+// simple scene's occluder is a square (4 edges); the complex one is a sphere of 327 680 triangles
+// (many shadow silhouettes). Each method runs independent seeds until its time budget is spent;
+// the reference is the edge-sampling estimate with many samples (its own noise is printed).
+// Reported per method: seconds per run, the relative bias Σ|mean − ref| / Σ|ref| (with the part
+// noise alone explains) and the error of one budget's worth of runs, RMS over pixels relative to
+// the reference's RMS. Usage: psdr-bench-reparam OUTDIR [budget seconds = 20].
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <nlohmann/json.hpp>
+
+#include "core/progress.h"
+#include "core/scene_loader.h"
+#include "integrators/pipeline/frame_sequence.h"
+
+namespace {
+
+using namespace psdr;
+using nlohmann::json;
+
+json shadowScene(const json& occluder) {
+    return {{"camera", {{"eye", {0.0, 0.0, 0.45}}, {"target", {0.0, 0.0, 0.0}}, {"up", {0, 1, 0}}, {"fov_y_deg", 90},
+                        {"width", 32}, {"height", 32}}},
+            {"materials", {{"floor", {{"type", "diffuse"}, {"albedo", 0.5}}}, {"black", {{"type", "diffuse"}, {"albedo", 0.0}}}}},
+            {"shapes",
+             {{{"name", "floor"}, {"type", "rectangle"}, {"size", {6, 6}}, {"material", "floor"}}, occluder,
+              {{"name", "light"}, {"type", "rectangle"}, {"size", {1.0, 1.0}}, {"emitter", {{"radiance", {4.0, 4.0, 4.0}}}},
+               {"transform", {{"translate", {0.0, 0.0, 1.5}}, {"rotate", {{"axis", {1, 0, 0}}, {"angle_deg", 180}}}}}}}}};
+}
+
+struct Estimate {
+    std::vector<double> sum, sum2;
+    int runs = 0;
+    double seconds = 0.0;
+};
+
+// Runs seeds from seed0 until `budget` seconds (at least 2 runs).
+Estimate runFor(DifferentiableScene& scene, ad::ParamIndex k, const GradientOptions& options, double budget, uint64_t seed0) {
+    Estimate e;
+    const Timer timer;
+    while (e.runs < 2 || timer.seconds() < budget) {
+        GradientOptions o = options;
+        o.seed = seed0 + uint64_t(e.runs);
+        o.showProgress = false;
+        const Image image = options.method == Method::ReSTIR
+                                ? derivativeSequence(scene, k, o, SequenceOptions{2, 2, std::nullopt}).mean
+                                : GradientRenderer(scene).derivativeImage(k, o).image;
+        if (e.sum.empty()) e.sum.assign(image.pixelCount(), 0.0), e.sum2.assign(image.pixelCount(), 0.0);
+        for (size_t i = 0; i < image.pixelCount(); ++i) {
+            const double v = image[i].x;
+            e.sum[i] += v, e.sum2[i] += v * v;
+        }
+        ++e.runs;
+    }
+    e.seconds = timer.seconds();
+    return e;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+    if (argc < 2) {
+        std::fprintf(stderr, "usage: psdr-bench-reparam OUTDIR [budget seconds]\n");
+        return 1;
+    }
+    const std::filesystem::path out = argv[1];
+    const double budget = argc > 2 ? std::atof(argv[2]) : 20.0;
+    std::filesystem::create_directories(out);
+    const json square = {{"name", "occluder"}, {"type", "rectangle"}, {"size", {0.4, 0.4}}, {"material", "black"},
+                         {"transform", {{"translate", {0.05, -0.02, 0.6}}, {"rotate", {{"axis", {0, 0, 1}}, {"angle_deg", 20}}}}}};
+    const json sphere = {{"name", "occluder"}, {"type", "sphere"}, {"radius", 0.15}, {"subdivisions", 7}, {"material", "black"},
+                         {"transform", {{"translate", {0.05, -0.02, 0.75}}}}};  // above the camera
+    std::ofstream results(out / "results.jsonl");
+    std::printf("| scene | method | visibility | s/run | runs | bias (noise part) | error at equal time |\n|---|---|---|---|---|---|---|\n");
+    for (const auto& [name, occluder] : {std::pair{"square (4 edges)", square}, std::pair{"sphere (327680 triangles)", sphere}}) {
+        const std::filesystem::path file = out / (std::string(name).substr(0, 6) + ".json");
+        std::ofstream(file) << shadowScene(occluder).dump();
+        DifferentiableScene scene(loadScene(file), {"occluder.translate"});
+        const ad::ParamIndex k = scene.parameters().scalarIndex("occluder.translate.x");
+        GradientOptions reference;
+        reference.method = Method::PT;
+        reference.spp = 64;
+        reference.terms = GradientTerms{true, true, true, true};
+        const Estimate ref = runFor(scene, k, reference, 4.0 * budget, 1000);
+        const size_t n = ref.sum.size();
+        std::vector<double> refMean(n);
+        double refAbs = 0.0, refSquares = 0.0, refNoise = 0.0;
+        for (size_t i = 0; i < n; ++i) {
+            refMean[i] = ref.sum[i] / ref.runs;
+            refAbs += std::abs(refMean[i]);
+            refSquares += refMean[i] * refMean[i];
+            refNoise += std::sqrt(std::max(0.0, ref.sum2[i] / ref.runs - refMean[i] * refMean[i]) / ref.runs);
+        }
+        std::printf("| %s | reference: edge PT 64 spp, %d runs | | | | noise %.3f | |\n", name, ref.runs, refNoise / refAbs);
+        for (const Method method : {Method::PT, Method::ReSTIR})
+            for (const VisibilityMethod visibility : {VisibilityMethod::Edge, VisibilityMethod::Reparam}) {
+                GradientOptions o;
+                o.method = method;
+                o.spp = 4;
+                o.ris.candidates = 4;
+                o.terms = GradientTerms{true, true, true, true};
+                o.visibility = visibility;
+                const Estimate e = runFor(scene, k, o, budget, 1);
+                const double perRun = e.seconds / e.runs;
+                double bias = 0.0, noise = 0.0, variance = 0.0;
+                for (size_t i = 0; i < n; ++i) {
+                    const double mean = e.sum[i] / e.runs, var = std::max(0.0, e.sum2[i] / e.runs - mean * mean);
+                    bias += std::abs(mean - refMean[i]);
+                    noise += std::sqrt(2.0 / M_PI * var / e.runs);
+                    variance += var;
+                }
+                // One budget's worth of runs: variance / (budget / perRun), plus the squared bias.
+                double biasSquares = 0.0;
+                for (size_t i = 0; i < n; ++i) biasSquares += std::pow(e.sum[i] / e.runs - refMean[i], 2);
+                const double equalTime = std::sqrt((variance * perRun / budget + biasSquares) / refSquares);
+                const char* vis = visibility == VisibilityMethod::Edge ? "edge" : "reparam";
+                std::printf("| %s | %s | %s | %.3f | %d | %.3f (%.3f) | %.3f |\n", name, methodName(method).c_str(), vis, perRun,
+                            e.runs, bias / refAbs, noise / refAbs, equalTime);
+                std::fflush(stdout);
+                results << json{{"scene", name}, {"method", methodName(method)}, {"visibility", vis}, {"seconds_per_run", perRun},
+                                {"runs", e.runs}, {"relative_bias", bias / refAbs}, {"bias_noise_part", noise / refAbs},
+                                {"relative_error_equal_time", equalTime}, {"budget_s", budget}}
+                               .dump()
+                        << "\n";
+            }
+    }
+    return 0;
+}
