@@ -10,6 +10,7 @@ endfunction()
 
 add_subdirectory(ad)
 add_subdirectory(scaling)
+add_subdirectory(reparam)
 
 psdr_add_bench(psdr-bench-render render_bench.cpp LIBS psdr::psdr embree)
 psdr_add_bench(psdr-bench-gradient gradient_bench.cpp LIBS psdr::psdr)
