@@ -85,6 +85,30 @@ std::vector<Suite> suites() {
     };
 }
 
+// Issue 9's table: each derivative component alone, PT vs RIS vs ReSTIR at equal time, on the
+// Knot, Key and Tree (every term) and on Oxalis (the interior term of a texel).
+std::vector<Suite> componentSuites() {
+    const std::pair<const char*, GradientTerms> terms[] = {{"interior", kInterior},
+                                                           {"primary", {false, true, false, false}},
+                                                           {"pixel", {false, false, true, false}},
+                                                           {"secondary", {false, false, false, true}}};
+    auto suite = [](const std::string& scene, const std::string& term, GradientTerms t) {
+        return Suite{"components_" + scene + "_" + term,
+                     "Component " + term + " of the " + scene + " derivative",
+                     scene,
+                     t,
+                     1024,
+                     {{"pt", {options(Method::PT, 1, t)}}, {"ris", {options(Method::RIS, 1, t)}},
+                      {"restir", {options(Method::ReSTIR, 1, t)}}},
+                     "restir"};
+    };
+    std::vector<Suite> all;
+    for (const char* scene : {"knot", "key", "tree"})
+        for (const auto& [name, t] : terms) all.push_back(suite(scene, name, t));
+    all.push_back(suite("oxalis", "interior", kInterior));
+    return all;
+}
+
 struct Run {
     Image image;
     double seconds;             // wall time per derivative frame
@@ -267,6 +291,16 @@ void runGradientSuites(const GradientSettings& settings, const std::filesystem::
                        const std::vector<std::string>& only) {
     for (const Suite& suite : suites())
         if (selected(only, suite.name)) runSuite(suite, settings, dir, report);
+    for (const Suite& suite : componentSuites())
+        if (selected(only, "components") || selected(only, suite.name)) runSuite(suite, settings, dir, report);
+}
+
+std::vector<std::string> gradientSuiteNames() {
+    std::vector<std::string> names;
+    for (const Suite& suite : suites()) names.push_back(suite.name);
+    names.push_back("components");
+    for (const Suite& suite : componentSuites()) names.push_back(suite.name);
+    return names;
 }
 
 }  // namespace psdr::bench

@@ -17,8 +17,13 @@ struct GradientSettings {
     std::vector<double> matchedFractions;   // the other variants' ladders: these fractions of the common time
 };
 
-// Runs the suites named in `only` (all when empty): fig9_tree, fig7_knot, fig8_pig.
+// Runs the suites named in `only` (all when empty): fig9_tree, fig7_knot, fig8_pig, and the
+// per-component suites components_<knot|key|tree>_<interior|primary|pixel|secondary> and
+// components_oxalis_interior ("components" selects all of them).
 void runGradientSuites(const GradientSettings& settings, const std::filesystem::path& dir, Report& report,
                        const std::vector<std::string>& only);
+
+// Every name runGradientSuites accepts in `only`.
+std::vector<std::string> gradientSuiteNames();
 
 }  // namespace psdr::bench

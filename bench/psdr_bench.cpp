@@ -172,7 +172,8 @@ int main(int argc, char** argv) {
     for (const char* mode : {"quick", "full"}) {
         CLI::App* sub = app.add_subcommand(mode, std::string(mode) == "quick" ? "A few minutes on 2 cores" : "The full suite");
         sub->add_option("--out", out, "Output directory (results.jsonl, report.md, cached references)")->capture_default_str();
-        std::vector<std::string> suites = {"equal_time", "fig9_tree", "fig7_knot", "fig8_pig"};
+        std::vector<std::string> suites = psdr::bench::gradientSuiteNames();
+        suites.insert(suites.begin(), "equal_time");
         for (const std::string& name : psdr::bench::inverseSuiteNames()) suites.push_back(name);
         sub->add_option("--only", only, "Run only these suites")->check(CLI::IsMember(suites));
     }

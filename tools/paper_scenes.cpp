@@ -87,8 +87,9 @@ Json withMeshFile(Json scene, const std::string& shape, const std::string& file)
 }
 
 struct Comparison {
-    std::string paper, parameter, target;  // target: target.json or scene.json
-    Json parameterConfig;                  // {"name", "lr", ...}
+    std::string paper, target;  // target: target.json or scene.json
+    Json parameterConfig;       // {"name", "lr", ...}
+    Json reference;             // "target_scene" or the true values
     int iterations, batch, burnIn;
 };
 
@@ -102,7 +103,7 @@ Json optimizationDocument(const SceneFolder& folder, const Comparison& c) {
                 {"target_spp", 512},
                 {"resolution", Json::array({64, 64})},
                 {"parameters", Json::array({c.parameterConfig})},
-                {"reference", Json{{c.parameter, "target_scene"}}},
+                {"reference", Json{{c.parameterConfig["name"].get<std::string>(), c.reference}}},
                 {"iterations", c.iterations},
                 {"method", "restir"},
                 {"spp", 1},
@@ -124,20 +125,19 @@ void writeTextureComparison(const SceneFolder& folder, const Json& scene, const 
     writeTextFile(folder.path / "start.json", layoutJson(withAlbedoTexture(scene, material, "grey.png")));
     const std::string parameter = material + ".albedo";
     writeTextFile(folder.path / "optimize.json",
-                  layoutJson(optimizationDocument(folder, {paper, parameter, "target.json", Json{{"name", parameter}, {"lr", 0.03}},
-                                                   200, std::min(views, 4), 4})));
+                  layoutJson(optimizationDocument(folder, {paper, "target.json", Json{{"name", parameter}, {"lr", 0.03}},
+                                                           "target_scene", 200, std::min(views, 4), 4})));
 }
 
 // A shape comparison: start from `startMesh` (the same vertices and faces as the scene's mesh of
-// `shape`), recover the scene's vertices.
+// `shape`) and recover the scene's shape through `parameterConfig`.
 void writeShapeComparison(const SceneFolder& folder, const Json& scene, const std::string& shape, const Mesh& startMesh,
-                          const std::string& paper, double lr, int iterations, int batch) {
+                          const std::string& paper, const Json& parameterConfig, const Json& reference, int iterations,
+                          int batch) {
     writeObj(startMesh, folder.path / "start.obj", "The starting shape of the inverse-rendering comparison. " + kGenerated);
     writeTextFile(folder.path / "start.json", layoutJson(withMeshFile(scene, shape, "start.obj")));
-    const std::string parameter = shape + ".vertices";
-    const Json parameterConfig{{"name", parameter}, {"lr", lr}, {"large_steps", Json{{"lambda", 20}}}};
     writeTextFile(folder.path / "optimize.json",
-                  layoutJson(optimizationDocument(folder, {paper, parameter, "scene.json", parameterConfig, iterations, batch, 2})));
+                  layoutJson(optimizationDocument(folder, {paper, "scene.json", parameterConfig, reference, iterations, batch, 2})));
 }
 
 Json floorRectangle(double side, const std::string& material) {
@@ -498,7 +498,9 @@ void writeOctagon(const SceneFolder& folder) {
     // The paper starts from a sphere: the blob's vertices pulled onto one of its mean radius.
     Mesh sphere = blob;
     for (dvec3& p : sphere.positions) p = 0.42 * glm::normalize(p);
-    writeShapeComparison(folder, scene, "blob", sphere, "Paper Fig. 13 (Octagon)", 0.004, 60, 3);
+    writeShapeComparison(folder, scene, "blob", sphere, "Paper Fig. 13 (Octagon)",
+                         Json{{"name", "blob.vertices"}, {"lr", 0.004}, {"large_steps", Json{{"lambda", 20}}}}, "target_scene",
+                         60, 3);
     writeScene(
         folder, scene,
         benchDocument("Fig. 13: Octagon", {{"blob.vertices[0].x", kAllTerms, ""}}, {"blob.vertices"}));
@@ -531,10 +533,14 @@ std::function<double(double, double)> continents(dvec2 size) {
 void writeWorldmap(const SceneFolder& folder) {
     const dvec2 size(1.6, 1.0);
     const int columns = 96, rows = 60;
-    writeObj(
-        heightField(size, columns, rows, continents(size)), folder.path / "relief.obj",
-        "A relief: a displaced " + std::to_string(columns) + " x " + std::to_string(rows) + " grid. " + kGenerated);
+    const Mesh relief = heightField(size, columns, rows, continents(size));
+    writeObj(relief, folder.path / "relief.obj",
+             "A relief: a displaced " + std::to_string(columns) + " x " + std::to_string(rows) + " grid. " + kGenerated);
+    // The comparison starts flat and recovers one height per vertex along the grid's normal (+z):
+    // the relief's own z values, as 6-digit numbers like the OBJ's.
     const Mesh flat = heightField(size, columns, rows, [](double, double) { return 0.0; });
+    Json heights = Json::array();
+    for (const dvec3& p : relief.positions) heights.push_back(std::stod(formatNumber(p.z)));
     const dvec3 reliefCentre(0, 1.2, -1.995);
     const Json materials{{"wall", diffuse({0.6, 0.6, 0.6})}, {"relief", diffuse({0.7, 0.66, 0.55})}};
     Json shapes = Json::array({rectangle("wall", {5, 3}, "wall", translated({0, 1.5, -2})),
@@ -554,7 +560,8 @@ void writeWorldmap(const SceneFolder& folder) {
     const Json scene = sceneDocument("Paper Fig. 14 analogue (World map): a relief on a wall lit by a large emitter "
                                      "through a window; its vertices are reconstructed from six views.",
                                      cameras, materials, shapes);
-    writeShapeComparison(folder, scene, "relief", flat, "Paper Fig. 14 (World map)", 0.002, 60, 2);
+    writeShapeComparison(folder, scene, "relief", flat, "Paper Fig. 14 (World map)",
+                         Json{{"name", "relief.displacement"}, {"lr", 0.002}}, heights, 60, 2);
     writeScene(folder, scene,
                benchDocument("Fig. 14: World map",
                              {{"relief.vertices[" + std::to_string(centreVertex) + "].z", kAllTerms, ""}},
