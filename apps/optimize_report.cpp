@@ -64,12 +64,14 @@ OptimizationReport::OptimizationReport(std::filesystem::path outdir, const Optim
 }
 
 void OptimizationReport::writeLossFiles() const {
-    const bool withError = !loop_.config().references.empty();
+    const bool withError = !loop_.config().references.empty(), withShape = loop_.hasVertexParameters();
     std::ostringstream csv;
-    csv << (withError ? "iteration,loss,seconds,param_error\n" : "iteration,loss,seconds\n");
+    csv << "iteration,loss,seconds" << (withError ? ",param_error" : "") << (withShape ? ",regularization,flipped,degenerate" : "")
+        << '\n';
     for (const IterationRecord& r : loop_.history()) {
         csv << r.iteration << ',' << number(r.loss, "%.9g") << ',' << number(r.seconds, "%.6f");
         if (withError) csv << ',' << number(r.paramError.value_or(NAN), "%.9g");
+        if (withShape) csv << ',' << number(r.regularization, "%.9g") << ',' << r.triangles.flipped << ',' << r.triangles.degenerate;
         csv << '\n';
     }
     writeTextFile(outdir_ / "loss.csv", csv.str());

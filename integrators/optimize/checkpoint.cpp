@@ -12,7 +12,8 @@ namespace {
 
 static_assert(std::endian::native == std::endian::little, "checkpoint blobs are little-endian");
 
-constexpr int kFormatVersion = 2;  // 2: edge reservoirs, previous parameters, reservoir domains
+// 2: edge reservoirs, previous parameters, reservoir domains; 3: history rows with penalty and triangles
+constexpr int kFormatVersion = 3;
 
 // Appends and reads back trivially copyable values as raw bytes. Both are archives for the field
 // lists below, so that a record's fields are listed once for writing and reading.
@@ -90,8 +91,10 @@ std::vector<T> unblob(const nlohmann::json& j, const std::string& file) {
 void writeCheckpoint(const Checkpoint& c, const std::filesystem::path& path) {
     nlohmann::json history = nlohmann::json::array();
     for (const IterationRecord& r : c.history) {
-        nlohmann::json row = {r.iteration, r.loss, r.seconds};
-        if (r.paramError) row.push_back(*r.paramError);
+        nlohmann::json row = {{"iteration", r.iteration}, {"loss", r.loss}, {"seconds", r.seconds},
+                              {"regularization", r.regularization}, {"flipped", r.triangles.flipped},
+                              {"degenerate", r.triangles.degenerate}};
+        if (r.paramError) row["param_error"] = *r.paramError;
         history.push_back(row);
     }
     nlohmann::json edgeViews = nlohmann::json::array();
@@ -142,8 +145,10 @@ Checkpoint readCheckpoint(const std::filesystem::path& path) {
         if (c.reservoirs.size() != j.at("reservoir_count").get<size_t>()) fail(file, "", "corrupt checkpoint");
         for (const nlohmann::json& view : j.at("edge_reservoirs")) c.edgeReservoirs.push_back(unblob<EdgeReservoir, EdgeReservoirFields>(view, file));
         for (const nlohmann::json& row : j.at("history")) {
-            IterationRecord r{row.at(0).get<int>(), row.at(1).get<double>(), row.at(2).get<double>(), std::nullopt};
-            if (row.size() > 3) r.paramError = row.at(3).get<double>();
+            IterationRecord r{row.at("iteration").get<int>(), row.at("loss").get<double>(), row.at("seconds").get<double>(),
+                              std::nullopt, row.at("regularization").get<double>(),
+                              TriangleIssues{row.at("flipped").get<size_t>(), row.at("degenerate").get<size_t>()}};
+            if (row.contains("param_error")) r.paramError = row.at("param_error").get<double>();
             c.history.push_back(r);
         }
         return c;

@@ -307,7 +307,7 @@ IterationRecord OptimizationLoop::step() {
     std::vector<ReservoirStore> passes(views.size());
     std::vector<EdgeReservoirStore> edgePasses(views.size());
     std::vector<double> gradient(scene_->parameters().size(), 0.0);
-    IterationRecord record{iteration_, 0.0, 0.0, parameterError()};
+    IterationRecord record{iteration_, 0.0, 0.0, parameterError(), regularization(), triangleIssues()};
     const double perView = 1.0 / double(views.size());
     for (size_t i = 0; i < views.size(); ++i) {
         const GradientOptions options = viewOptions(views[i], uint64_t(config_.burnIn + iteration_));

@@ -27,6 +27,8 @@ struct IterationRecord {
     double loss = 0.0;                 // mean over the batch's views
     double seconds = 0.0;              // loop time so far, burn-in included (snapshots excluded)
     std::optional<double> paramError;  // RMSE against the config's references
+    double regularization = 0.0;       // the Laplacian penalties (not part of `loss`)
+    TriangleIssues triangles;          // of all vertex parameters
 };
 
 struct Checkpoint;
@@ -59,6 +61,8 @@ public:
     double regularization() const;
     // Flipped and degenerate triangles of all vertex parameters after the latest update.
     TriangleIssues triangleIssues() const;
+    // Whether any parameter is a mesh's vertices (the penalty and triangle columns apply).
+    bool hasVertexParameters() const { return !watched_.empty(); }
 
     // RMSE of the current parameters against the references, when the config gives any.
     std::optional<double> parameterError() const;

@@ -189,6 +189,13 @@ TEST(OptimizeShape, FlippingStepIsReportedAndTheRunContinues) {
     EXPECT_NE(warning.find("config.json: parameters[0]: after iteration 0, "), std::string::npos) << warning;
     EXPECT_NE(warning.find("triangles of grid.vertices are flipped"), std::string::npos) << warning;
     EXPECT_TRUE(std::isfinite(first.loss));
+    // The records (loss.csv's regularization/flipped/degenerate) describe the start of each
+    // iteration: nothing flipped before the first update, the reported issues after it.
+    EXPECT_EQ(first.triangles, TriangleIssues{});
+    const IterationRecord second = loop->step();
+    EXPECT_EQ(second.triangles, issues);
+    EXPECT_TRUE(second.regularization > 0.0 && std::isfinite(second.regularization));
+    EXPECT_TRUE(first.regularization >= 0.0 && std::isfinite(first.regularization));
     while (!loop->finished()) EXPECT_TRUE(std::isfinite(loop->step().loss));
     for (float v : loop->scene().parameterValues()) EXPECT_TRUE(std::isfinite(v));
     EXPECT_EQ(loop->skippedGradients(), 0u);
