@@ -5,6 +5,8 @@
 #include <cstdio>
 
 #include "bench/equal_time.h"
+#include "bench/svg_plot.h"
+#include "core/atomic_file.h"
 #include "core/resources.h"
 #include "integrators/pipeline/frame_sequence.h"
 
@@ -14,6 +16,8 @@ namespace {
 constexpr GradientTerms kInterior{true, false, false, false};
 constexpr GradientTerms kAllTerms{true, true, true, true};
 constexpr int kCandidates = 4;
+// Series colours of the error-against-time plots (the anchor is drawn solid, the others dashed).
+const char* const kPlotColours[] = {"#1f77b4", "#d62728", "#2ca02c", "#9467bd", "#ff7f0e", "#8c564b", "#e377c2", "#17becf"};
 
 // A derivative-image estimator: the sum of one or more timed parts. Fig. 7's "ReSTIR on some terms"
 // is such a sum (a RIS part for some terms, a ReSTIR part for the others), because GradientOptions
@@ -277,11 +281,21 @@ void runSuite(const Suite& suite, const GradientSettings& s, const std::filesyst
     const double time = std::sqrt(results[anchor].ladder.front().seconds * results[anchor].ladder.back().seconds);
     for (size_t i = 0; i < suite.variants.size(); ++i)
         if (i != anchor) results[i] = measureVariant(run, suite.variants[i], matchedScales(run, suite.variants[i], time));
+    // Error against time per variant, log-log, with the common time marked by the anchor's point.
+    std::vector<Series> series;
+    for (size_t i = 0; i < suite.variants.size(); ++i) {
+        Series line{suite.variants[i].name, kPlotColours[i % std::size(kPlotColours)], {}, {}, i != anchor};
+        for (const LadderPoint& p : results[i].ladder) line.x.push_back(p.seconds), line.y.push_back(p.error);
+        series.push_back(std::move(line));
+    }
+    writeTextFile(dir / (suite.name + ".svg"),
+                  plotSvg({suite.figure, "seconds per derivative frame", "relative error", true, true}, series));
     report.markdown += "## " + suite.figure + "\n\nScene `" + suite.sceneDir + "`, dI/d`" + parameter + "`, " +
                        std::to_string(s.resolution) + "² pixels; reference PT at " + std::to_string(suite.referenceSpp * s.referenceScale) +
                        " spp (relative error " + number("%.4f", reference.relativeError) + "); errors are means over " +
                        std::to_string(s.seeds) + " seeds; suite time " + number("%.0f", timer.seconds()) + " s.\n\n" +
-                       equalTimeTable(suite, results, anchor, time, report) + "\n";
+                       equalTimeTable(suite, results, anchor, time, report) + "\n![error against time](" + suite.name +
+                       ".svg)\n\n";
     std::fprintf(stderr, "psdr-bench: %s done in %.0f s\n", suite.name.c_str(), timer.seconds());
 }
 

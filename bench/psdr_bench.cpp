@@ -37,10 +37,15 @@ struct BenchScene {
 
 // Paper analogues: Fig. 1/9 lighting (spots, dim fill, an occluded bright light) and the Oxalis-like
 // painting. The derivative is taken w.r.t. a receiver's albedo (what texture recovery needs): its
-// derivative image is the irradiance, so it carries all of the light-sampling noise.
+// derivative image is the irradiance, so it carries all of the light-sampling noise. The Knot, Key,
+// Tree and Oxalis rows of issue 9's table: their interior derivative of the bench.json parameter.
 const BenchScene kScenes[] = {
     {"occluded_lights", "occluded_lights/occluded_lights.json", "floor.albedo", "floor.albedo.g"},
     {"painting", "painting/painting.json", "wall.albedo", "wall.albedo.g"},
+    {"knot", "paper/knot/scene.json", "knot.translate", "knot.translate.x"},
+    {"key", "paper/key/scene.json", "key.rotate", "key.rotate"},
+    {"tree", "paper/tree/scene.json", "tree.rotate", "tree.rotate"},
+    {"oxalis", "paper/oxalis/scene.json", "canvas.albedo", "canvas.albedo[5408].g"},
 };
 
 struct Settings {
@@ -151,7 +156,9 @@ int runBench(const std::string& mode, const std::filesystem::path& dir, const st
     bench::Report report;
     if (bench::selected(only, "equal_time")) runForwardSuite(forward, dir, report);
     bench::runGradientSuites(gradient, dir, report, only);
-    bench::runInverseSuites(inverse, dir, report, only);
+    // The inverse-rendering comparisons take longer than the rest of the quick suite together: in
+    // quick mode they run only when named.
+    if (!quick || !only.empty()) bench::runInverseSuites(inverse, dir, report, only);
     writeTextFile(dir / "results.jsonl", report.jsonl);
     char footer[128];
     std::snprintf(footer, sizeof footer, "Total bench time %.1f s.\n", total.seconds());

@@ -17,7 +17,7 @@
 #include "bench/scaling/fit.h"
 #include "bench/scaling/gradient_iteration.h"
 #include "bench/scaling/scaling_scene.h"
-#include "bench/scaling/svg_plot.h"
+#include "bench/svg_plot.h"
 #include "core/atomic_file.h"
 #include "core/parallel.h"
 #include "core/resources.h"
@@ -25,6 +25,9 @@
 namespace psdr::scaling {
 namespace {
 
+using bench::PlotAxes;
+using bench::plotSvg;
+using bench::Series;
 using nlohmann::json;
 
 const Method kMethods[] = {Method::PT, Method::RIS, Method::ReSTIR};

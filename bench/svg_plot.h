@@ -1,10 +1,10 @@
 // A small SVG line plot with several series and linear or logarithmic axes, for the scaling
-// report. (apps/optimize_report's lossPlotSvg draws only loss against iteration.)
+// report and psdr-bench's error-against-time plots. (apps/optimize_report's lossPlotSvg draws only loss against iteration.)
 #pragma once
 #include <string>
 #include <vector>
 
-namespace psdr::scaling {
+namespace psdr::bench {
 
 struct Series {
     std::string label, colour;
@@ -19,4 +19,4 @@ struct PlotAxes {
 
 std::string plotSvg(const PlotAxes& axes, const std::vector<Series>& series);
 
-}  // namespace psdr::scaling
+}  // namespace psdr::bench

@@ -1,11 +1,11 @@
-#include "bench/scaling/svg_plot.h"
+#include "bench/svg_plot.h"
 
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <sstream>
 
-namespace psdr::scaling {
+namespace psdr::bench {
 namespace {
 
 constexpr double kWidth = 600, kHeight = 360, kLeft = 70, kRight = 150, kTop = 34, kBottom = 46;
@@ -100,4 +100,4 @@ std::string plotSvg(const PlotAxes& axes, const std::vector<Series>& series) {
     return svg.str();
 }
 
-}  // namespace psdr::scaling
+}  // namespace psdr::bench
