@@ -167,10 +167,16 @@ private:
         }
         if (s.has("emitter")) {
             const JsonReader e = s["emitter"];
-            e.allowOnly({"radiance", "exponent"});
+            e.allowOnly({"radiance", "exponent", "smooth"});
             AreaEmitter emitter;
             emitter.radiance = e["radiance"].color();
             emitter.exponent = e.has("exponent") ? float(e["exponent"].nonNegative()) : 0.0f;
+            if (e.has("smooth")) {
+                const double width = e["smooth"].positive();
+                if (width > 0.5) e["smooth"].fail("must be in (0, 0.5] (falloff width as a fraction of the side)");
+                if (s["type"].string() != "rectangle") e["smooth"].fail("only rectangle emitters can be smooth");
+                emitter.smoothWidth = float(width);
+            }
             emitter.mesh = int(scene_.shapes.size());
             shape.emitter = int(scene_.emitters.size());
             scene_.emitters.push_back(emitter);

@@ -1,6 +1,17 @@
 #include "integrators/forward/direct_lighting.h"
 
 namespace psdr {
+namespace {
+
+// A smooth emitter's rectangle coordinates of a point on it (corners 0, 1, 3 of makeRectangle); a
+// sharp emitter does not read them.
+Vec2 emitterCoordinates(const Scene& scene, const AreaEmitter& emitter, const Vec3& x) {
+    if (!emitter.smooth()) return Vec2(0.0f);
+    const std::vector<Vec3>& p = scene.shapes[size_t(emitter.mesh)].mesh.positions;
+    return parallelogramCoordinates(x, p[0], p[1] - p[0], p[3] - p[0]);
+}
+
+}  // namespace
 
 LightContribution unshadowedContribution(const SurfacePoint& x1, const Vec3& wo, const LightVertex& light,
                                          const RayTracer& tracer, const Scene& scene) {
@@ -23,7 +34,7 @@ LightContribution unshadowedContribution(const SurfacePoint& x1, const Vec3& wo,
     const Vec3 wi = d / std::sqrt(r2);
     if (glm::dot(x1.geometricNormal, wi) * cosView <= 0.0f) return c;
     const float cos0 = -glm::dot(light.normal, wi);
-    const Color emitted = light.emitter->emitted(cos0);
+    const Color emitted = light.emitter->emitted(cos0, emitterCoordinates(scene, *light.emitter, light.position));
     if (emitted == Color(0.0f)) return c;
     const float cos1 = std::abs(glm::dot(x1.shadingNormal, wi));
     c.value = emitted * x1.material->eval(x1.uv) * (cos0 * cos1 / r2);

@@ -34,7 +34,7 @@ PathSample PathSampler::sample(const Camera& camera, Vec2 film, LightStrategy st
     path.bary = hit->bary;
     const SurfacePoint x1 = resolveSurfacePoint(scene, hit->triangle, hit->bary);
     const Vec3 wo = -path.direction;
-    if (x1.emitter) path.emitted = x1.emitter->emitted(glm::dot(x1.geometricNormal, wo));
+    if (x1.emitter) path.emitted = x1.emitter->emitted(glm::dot(x1.geometricNormal, wo), x1.uv);
     if (!x1.material) return path;
 
     if (strategy == LightStrategy::PT) {

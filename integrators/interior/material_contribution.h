@@ -90,7 +90,8 @@ ad::Vec3<T> materialContribution(const ContributionContext& ctx, const PathSampl
         const T cosE = dot(x1.normal, toEye) / length(toEye);
         if (value(cosE) > 0.0f) {
             const T lobe = e.exponent == 0.0f ? T(1.0f) : pow(cosE, T(e.exponent));
-            f += ctx.radiance<T>(int(ref1.shape)) * (lobe * x1.areaJacobian * camera);
+            const psdr::Vec2 uv = shape1.mesh.uv(ref1.local, path.bary);  // fixed on a material point
+            f += ctx.radiance<T>(int(ref1.shape)) * (lobe * e.falloff(uv.x, uv.y) * x1.areaJacobian * camera);
         }
     }
     if (!path.lit || shape1.material < 0) return f;
@@ -113,7 +114,8 @@ ad::Vec3<T> materialContribution(const ContributionContext& ctx, const PathSampl
     const TriangleRef ref0 = scene.locate(path.y.triangle);
     const AreaEmitter& e = scene.emitters[size_t(scene.shapes[ref0.shape].emitter)];
     const T lobe = e.exponent == 0.0f ? T(1.0f) : pow(cos0, T(e.exponent));
-    const T scalar = lobe * cos0 * cos1 / r2 * x0.areaJacobian * x1.areaJacobian * camera * path.weight;
+    const psdr::Vec2 uv0 = scene.shapes[ref0.shape].mesh.uv(ref0.local, path.y.coords);
+    const T scalar = lobe * e.falloff(uv0.x, uv0.y) * cos0 * cos1 / r2 * x0.areaJacobian * x1.areaJacobian * camera * path.weight;
     return f + ctx.radiance<T>(int(ref0.shape)) * fs * scalar;
 }
 

@@ -69,6 +69,13 @@ ad::Vec2<Real> uvOnTape(const TriangleMesh& mesh, uint32_t local, const ad::Vec2
     return {b0 * c[0].x + b.x * c[1].x + b.y * c[2].x, b0 * c[0].y + b.x * c[1].y + b.y * c[2].y};
 }
 
+// A smooth emitter's falloff at the ray point's uv (§6); it moves with the point, so it is on the tape.
+Real falloffOnTape(const AreaEmitter& emitter, const TriangleMesh& mesh, uint32_t local, const ad::Vec2<Real>& bary) {
+    if (!emitter.smooth()) return Real(1.0f);
+    const ad::Vec2<Real> uv = uvOnTape(mesh, local, bary);
+    return emitter.falloff(uv.x, uv.y);
+}
+
 }  // namespace
 
 ReparamEstimator::ReparamEstimator(const DifferentiableScene& scene, const GradientOptions& options)
@@ -94,7 +101,8 @@ ReparamEstimator::ReparamEstimator(const DifferentiableScene& scene, const Gradi
     std::vector<float> lengths;
     outlineOfShape_.assign(s.shapes.size(), 0.0);
     for (const MeshEdge& e : buildEdges(s, emitters)) {
-        if (!e.isBoundary()) continue;
+        // A smooth emitter's outline is no discontinuity (§6): it has no flux term.
+        if (!e.isBoundary() || s.emitters[size_t(s.shapes[e.shape].emitter)].smooth()) continue;
         const TriangleMesh& mesh = s.shapes[e.shape].mesh;
         const Vec3 a = mesh.positions[e.v0], b = mesh.positions[e.v1], c = mesh.positions[e.opposite0];
         const Vec3 n = glm::cross(mesh.vertex(e.face0, 1) - mesh.vertex(e.face0, 0), mesh.vertex(e.face0, 2) - mesh.vertex(e.face0, 0));
@@ -179,13 +187,13 @@ ad::Vec3<Real> ReparamEstimator::emitterIntegrand(const Shading& x1, const Rotat
     // Eq. 15 for the emitter integral in solid angle at x1(θ): ω_i fixed, R ω_i met with the
     // emitter triangle; `weight` = 1/p(ω_i) at θ0 (detached). Visibility is constant.
     const Scene& scene = scene_.scene();
-    const uint32_t shape = scene.locate(triangle).shape;
+    const TriangleRef ref = scene.locate(triangle);
     const V3 w = rotation(constant(wi));
     const RayPoint x0 = intersectOnTape(scene_.geometry(), triangle, x1.position, w);
     const Real cos0 = -dot(x0.normal, w), cos1 = abs(dot(x1.normal, w));
-    const float exponent = scene.emitters[size_t(scene.shapes[shape].emitter)].exponent;
-    const Real lobe = exponent == 0.0f ? Real(1.0f) : pow(cos0, Real(exponent));
-    return ctx_.radiance<Real>(int(shape)) * x1.reflectance * (lobe * cos1 * weight);
+    const AreaEmitter& e = scene.emitters[size_t(scene.shapes[ref.shape].emitter)];
+    const Real lobe = (e.exponent == 0.0f ? Real(1.0f) : pow(cos0, Real(e.exponent))) * falloffOnTape(e, scene.shapes[ref.shape].mesh, ref.local, x0.bary);
+    return ctx_.radiance<Real>(int(ref.shape)) * x1.reflectance * (lobe * cos1 * weight);
 }
 
 ad::Vec3<Real> ReparamEstimator::outlineFlux(const Shading& x1, const std::optional<EmitterFrame>& light,
@@ -260,7 +268,9 @@ ad::Vec3<Real> ReparamEstimator::record(int x, int y, int s, const PathSample& p
         if (shape1.emitter >= 0) {
             const AreaEmitter& e = scene.emitters[size_t(shape1.emitter)];
             const Real cosE = -dot(x1.normal, d);
-            if (value(cosE) > 0.0f) f += ctx_.radiance<Real>(int(ref1.shape)) * (e.exponent == 0.0f ? Real(1.0f) : pow(cosE, Real(e.exponent)));
+            if (value(cosE) > 0.0f)
+                f += ctx_.radiance<Real>(int(ref1.shape)) * ((e.exponent == 0.0f ? Real(1.0f) : pow(cosE, Real(e.exponent))) *
+                                                             falloffOnTape(e, shape1.mesh, ref1.local, x1.bary));
         }
         if (shape1.material >= 0) {
             const SurfacePoint p = resolveSurfacePoint(scene, path.triangle, path.bary);

@@ -5,10 +5,12 @@
 // a false alarm has probability < 4e-5), plus mean z² in a band around 1 to catch variance bugs.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include "../support/analytic.h"
 #include "../support/scenes.h"
 #include "../support/test_scene.h"
+#include "core/error.h"
 
 namespace psdr::test {
 namespace {
@@ -95,6 +97,49 @@ TEST_P(LambertTest, SpotExponentFollowsCosinePower) {
     EXPECT_LT(z.meanZ2(), 2.0);
 }
 
+// Irradiance at p from the square of json floorAndLight (side 1 at z = 1, facing down) made
+// smooth with width δ: L·w(u, v), w the falloff of core/emitter.h, by midpoint quadrature.
+double smoothSquareIrradiance(const glm::dvec3& p, double L, double width, int k = 400) {
+    const auto s = [width](double t) {
+        const double x = std::clamp(t / width, 0.0, 1.0);
+        return x * x * (3.0 - 2.0 * x);
+    };
+    double sum = 0.0;
+    const double cell = 1.0 / k;
+    for (int i = 0; i < k; ++i)
+        for (int j = 0; j < k; ++j) {
+            const double u = (i + 0.5) * cell, v = (j + 0.5) * cell;
+            const glm::dvec3 d = glm::dvec3(u - 0.5, v - 0.5, 1.0) - p;
+            const double r2 = glm::dot(d, d), cosine = d.z / std::sqrt(r2);
+            sum += L * s(u) * s(1 - u) * s(v) * s(1 - v) * cosine * cosine / r2 * cell * cell;
+        }
+    return sum;
+}
+
+TEST_P(LambertTest, SmoothEmitterMatchesQuadrature) {
+    TempDir dir;
+    json scene = floorAndLight(0.0f, true);
+    scene["shapes"][1]["emitter"]["smooth"] = 0.3;
+    scene["camera"] = camera({0.3f, 0.2f, 0.8f}, {0.3f, 0.2f, 0.0f}, 70.0f, 8, 8);
+    const auto s = loadJsonScene(dir, scene);
+    RenderOptions options;
+    options.method = GetParam();
+    options.ris.candidates = 4;
+    ZTest z;
+    for (int y = 0; y < 8; y += 2)
+        for (int x = 0; x < 8; x += 2) {
+            const double reference =
+                pixelAverage(s->scene.cameras[0], x, y, [&](glm::dvec3 p) { return 0.5 / M_PI * smoothSquareIrradiance(p, 5.0, 0.3, 80); });
+            const PixelStatistics stats = pixelStatistics(*s, options, x, y, 3000);
+            z.add(stats.mean[0], stats.standardError[0], reference);
+        }
+    EXPECT_LT(z.maxAbsZ, 5.0);
+    EXPECT_LT(z.meanZ2(), 2.0);
+    // The falloff lowers the irradiance noticeably (a bug that ignored it would pass no z-test).
+    const glm::dvec3 below(0.3, 0.2, 0.0);
+    EXPECT_LT(smoothSquareIrradiance(below, 5.0, 0.3), 0.8 * quadratureIrradiance(below, {0, 0, 1}, 1.0, 5.0, 0.0));
+}
+
 INSTANTIATE_TEST_SUITE_P(Methods, LambertTest, ::testing::Values(Method::PT, Method::RIS),
                          [](const auto& info) { return methodName(info.param); });
 
@@ -121,6 +166,57 @@ TEST(Emitter, IsOneSided) {
     above["camera"] = camera({0.0f, 0.0f, 0.5f}, {0.0f, 0.0f, 1.0f}, 5.0f, 4, 4);
     const auto b = loadJsonScene(dir, above);
     EXPECT_EQ(b->renderer().render(options).image(2, 2), Color(0.0f));
+}
+
+TEST(Emitter, SmoothRadianceSeenByCameraIsFullInsideAndZeroAtTheBorder) {
+    TempDir dir;
+    json scene = floorAndLight(0.0f, false);
+    scene["shapes"][1]["emitter"]["smooth"] = 0.25;
+    // 4×4 pixels looking straight down at the whole unit square: pixel centres at u, v = 1/8, 3/8, ...
+    scene["camera"] = camera({0.0f, 0.0f, 3.0f}, {0.0f, 0.0f, 1.0f}, 2.0f * float(std::atan(0.5 / 2.0) * 180.0 / M_PI), 4, 4);
+    const auto s = loadJsonScene(dir, scene);
+    const AreaEmitter& e = s->scene.emitters[0];
+    EXPECT_EQ(e.falloff(0.5f, 0.5f), 1.0f);
+    EXPECT_EQ(e.falloff(0.0f, 0.5f), 0.0f);
+    EXPECT_EQ(e.falloff(0.5f, 1.0f), 0.0f);
+    EXPECT_NEAR(e.falloff(0.125f, 0.5f), 0.5f, 1e-6f);  // smoothstep(1/2)
+    EXPECT_EQ(e.emitted(1.0f, Vec2(0.3f, 0.7f)), Color(5.0f));
+    // The camera looks straight down (film ∥ emitter, so pixels map linearly onto it) at 4×4
+    // pixels of side 1/4. With width 1/4 the inner pixels see exactly L; a border pixel averages
+    // smoothstep over [0, 1], 1/2, on each border axis: 5/2 on the edges, 5/4 in the corners.
+    RenderOptions options;
+    options.spp = 4096;
+    options.showProgress = false;
+    const Image image = s->renderer().render(options).image;
+    EXPECT_NEAR(image(1, 1).x, 5.0f, 1e-4f);
+    EXPECT_NEAR(image(2, 2).x, 5.0f, 1e-4f);
+    EXPECT_NEAR(image(0, 0).x, 1.25f, 0.1f);  // standard error ≈ 0.02
+    EXPECT_NEAR(image(3, 3).x, 1.25f, 0.1f);
+    EXPECT_NEAR(image(0, 1).x, 2.5f, 0.1f);
+}
+
+TEST(Emitter, SmoothFieldErrorsNameTheFileAndField) {
+    TempDir dir;
+    const auto expectError = [&](json scene, const std::string& problem) {
+        scene["camera"] = camera({0.0f, 0.0f, 3.0f}, {0.0f, 0.0f, 1.0f}, 30.0f, 4, 4);
+        try {
+            loadJsonScene(dir, scene);
+            ADD_FAILURE() << "no error for " << problem;
+        } catch (const Error& e) {
+            const std::string what = e.what();
+            EXPECT_NE(what.find("shapes[1].emitter.smooth"), std::string::npos) << what;
+            EXPECT_NE(what.find(problem), std::string::npos) << what;
+            EXPECT_NE(what.find(".json"), std::string::npos) << what;
+        }
+    };
+    for (const json& bad : {json(0.0), json(-0.1), json(0.6), json("wide")}) {
+        json scene = floorAndLight(0.0f, true);
+        scene["shapes"][1]["emitter"]["smooth"] = bad;
+        expectError(scene, bad.is_string() ? "number" : bad.get<double>() > 0.5 ? "(0, 0.5]" : "must be positive");
+    }
+    json disk = floorAndLight(0.0f, true);
+    disk["shapes"][1] = {{"name", "light"}, {"type", "disk"}, {"radius", 0.5}, {"emitter", {{"radiance", {5, 5, 5}}, {"smooth", 0.2}}}};
+    expectError(disk, "only rectangle emitters can be smooth");
 }
 
 TEST(Emitter, SpotRadianceSeenByCameraFollowsCosinePower) {

@@ -182,6 +182,24 @@ TEST(ReparamVisibility, ShadowOfATranslatingOccluder) {
     expectWithin(measure(kShadow, o, 16, "shadow, translate.x, 16 rays"), 0.1, "shadow");
 }
 
+// The shadow scene with a smooth light (§6, falloff width 0.3 of the side): its outline is no
+// discontinuity, so the estimator has no outline flux term and only the occluder's silhouette is
+// followed. Moving the light itself checks that nothing was lost by dropping that term.
+json smoothShadowScene() {
+    json scene = shadowScene();
+    scene["shapes"][2]["emitter"]["smooth"] = 0.3;
+    return scene;
+}
+
+TEST(ReparamVisibility, ShadowUnderASmoothEmitter) {
+    GradientOptions o = reparamOptions(Method::PT, 8);
+    o.reparam.auxiliaryRays = 16;
+    const Case occluder{smoothShadowScene(), "occluder.translate", "occluder.translate.x", 0.01f};
+    expectWithin(measure(occluder, o, 16, "smooth light, occluder translate.x, 16 rays"), 0.1, "smooth, occluder");
+    const Case light{smoothShadowScene(), "light.translate", "light.translate.x", 0.01f};
+    expectWithin(measure(light, o, 16, "smooth light, light translate.x, 16 rays"), 0.1, "smooth, light");
+}
+
 // With the paper's 4 rays, floor points that see only a sliver of the occluder in front of the
 // light often get no ray on it (probability (1 − a)⁴ for a covered fraction a): their rotation
 // follows the light and the shadow's motion is missed, so the derivative is too small — the bias
