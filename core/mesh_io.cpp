@@ -231,7 +231,10 @@ void checkOffFaces(const std::filesystem::path& path) {
     if (vertices < 0 || faces < 0) bad("expected non-negative integer vertex and face counts");
     for (long long v = 0; v < vertices; ++v)
         if (!nextLine()) bad("the file ends before its " + std::to_string(vertices) + " vertices");
-    for (long long f = 0; f < faces && nextLine(); ++f) {
+    // OpenMesh keeps adding faces after the end of the file until it has the announced count (a
+    // header of 777777774 faces took minutes): the file must hold every face it announces.
+    for (long long f = 0; f < faces; ++f) {
+        if (!nextLine()) bad("the file ends before its " + std::to_string(faces) + " faces");
         std::istringstream words(line);
         long long corners = 0, index = 0;
         if (!(words >> corners) || corners < 3 || corners > vertices) bad("a face needs 3 to " + std::to_string(vertices) + " corners");
