@@ -1,45 +1,95 @@
 // The geometry term G = |cos θx| |cos θy| / r² between two surface points with unit normals,
-// written without a square root: |nx·d| |ny·d| / (d·d)², d = y - x.
+// written without a square root: |nx·d| |ny·d| / (d·d)², d = y - x. It is linear in the length
+// of each normal: given an area normal instead of a unit one it includes that area factor.
 #pragma once
 
+#include "ad/triangle.h"
 #include "ad/vector.h"
 
 namespace psdr::ad {
 
-// Coincident points (d·d = 0) give G = 0 with zero derivative rather than NaN.
-// Taped: one node with up to 12 edges (x, nx, y, ny), partials
+namespace detail {
+// G of primal values and its local Jacobian:
 //   ∂G/∂nx = gA d,  ∂G/∂ny = gB d,  ∂G/∂y = -∂G/∂x = gA nx + gB ny - 4 G d / r²,
 // with A = nx·d, B = ny·d, gA = sign(A) |B| / r⁴, gB = sign(B) |A| / r⁴ (sign(0) = 0, as abs).
-template <class T>
-PSDR_AD_INLINE T geometry_term(const Vec3<T>& x, const Vec3<T>& nx, const Vec3<T>& y, const Vec3<T>& ny) {
-    if constexpr (is_taped<T>) {
-        using V = value_t<T>;
-        const V dx = y.x.val - x.x.val, dy = y.y.val - x.y.val, dz = y.z.val - x.z.val;
-        const V r2 = fma(dx, dx, fma(dy, dy, dz * dz));
-        const V A = fma(nx.x.val, dx, fma(nx.y.val, dy, nx.z.val * dz));
-        const V B = fma(ny.x.val, dx, fma(ny.y.val, dy, ny.z.val * dz));
-        const V aA = abs(A), aB = abs(B);
-        const V num = aA * aB;
+// Coincident points (d·d = 0) give G = 0 with zero derivative rather than NaN.
+template <class V> struct GeometryTerm {
+    Vec3<V> d;
+    V r2, A, B, G;
+
+    PSDR_AD_INLINE GeometryTerm(const Vec3<V>& x, const Vec3<V>& nx, const Vec3<V>& y, const Vec3<V>& ny)
+        : d(y - x), r2(dot(d, d)), A(dot(nx, d)), B(dot(ny, d)) {
+        G = select(r2 > 0.f, abs(A) * abs(B) / (r2 * r2), V{});
+    }
+
+    struct Partials {
+        Vec3<V> dy;  // = -∂G/∂x
+        V gA, gB;
+    };
+    PSDR_AD_INLINE Partials partials(const Vec3<V>& nx, const Vec3<V>& ny) const {
         const auto ok = r2 > 0.f;
-        const V G = select(ok, num / (r2 * r2), V{});
-        if (!(x.x.node | x.y.node | x.z.node | nx.x.node | nx.y.node | nx.z.node | y.x.node | y.y.node |
-              y.z.node | ny.x.node | ny.y.node | ny.z.node))
-            return T(G, 0);
         const V inv4 = select(ok, 1.f / (r2 * r2), V{});
         const V one = splat<V>(1.f);
         const V sA = select(A > 0.f, one, select(A < 0.f, -one, V{}));
         const V sB = select(B > 0.f, one, select(B < 0.f, -one, V{}));
-        const V gA = sA * aB * inv4, gB = sB * aA * inv4;
+        const V gA = sA * abs(B) * inv4, gB = sB * abs(A) * inv4;
         const V k = select(ok, -4.f * G / r2, V{});
-        const V px = fma(gA, nx.x.val, fma(gB, ny.x.val, k * dx));
-        const V py = fma(gA, nx.y.val, fma(gB, ny.y.val, k * dy));
-        const V pz = fma(gA, nx.z.val, fma(gB, ny.z.val, k * dz));
-        return T::record_n(G, x.x.edge(-px), x.y.edge(-py), x.z.edge(-pz), y.x.edge(px), y.y.edge(py), y.z.edge(pz), nx.x.edge(gA * dx), nx.y.edge(gA * dy), nx.z.edge(gA * dz), ny.x.edge(gB * dx), ny.y.edge(gB * dy), ny.z.edge(gB * dz));
+        const Vec3<V> dy(fma(gA, nx.x, fma(gB, ny.x, k * d.x)), fma(gA, nx.y, fma(gB, ny.y, k * d.y)),
+                         fma(gA, nx.z, fma(gB, ny.z, k * d.z)));
+        return {dy, gA, gB};
+    }
+};
+
+template <class T> PSDR_AD_INLINE bool any_active(const Vec3<T>& v) { return (v.x.node | v.y.node | v.z.node) != 0; }
+}  // namespace detail
+
+// Taped: one node with up to 12 edges (x, nx, y, ny).
+template <class T>
+PSDR_AD_INLINE T geometry_term(const Vec3<T>& x, const Vec3<T>& nx, const Vec3<T>& y, const Vec3<T>& ny) {
+    if constexpr (is_taped<T>) {
+        using V = value_t<T>;
+        const Vec3<V> vnx = value(nx), vny = value(ny);
+        const detail::GeometryTerm<V> g(value(x), vnx, value(y), vny);
+        if (!(detail::any_active(x) || detail::any_active(nx) || detail::any_active(y) || detail::any_active(ny)))
+            return T(g.G, 0);
+        const auto p = g.partials(vnx, vny);
+        const Vec3<V>& d = g.d;
+        return T::record_n(g.G, x.x.edge(-p.dy.x), x.y.edge(-p.dy.y), x.z.edge(-p.dy.z), y.x.edge(p.dy.x),
+                           y.y.edge(p.dy.y), y.z.edge(p.dy.z), nx.x.edge(p.gA * d.x), nx.y.edge(p.gA * d.y),
+                           nx.z.edge(p.gA * d.z), ny.x.edge(p.gB * d.x), ny.y.edge(p.gB * d.y), ny.z.edge(p.gB * d.z));
     } else {
-        const Vec3<T> d = y - x;
-        const T r2 = dot(d, d);
-        const T num = abs(dot(nx, d)) * abs(dot(ny, d));
-        return select(r2 > 0.f, num / (r2 * r2), T(0.f));
+        return detail::GeometryTerm<T>(x, nx, y, ny).G;
+    }
+}
+
+// G(x ↔ y)·|ny| for the material point y = barycentric(v0, v1, v2, b1, b2) of a triangle with
+// its area normal ny = area_normal(v0, v1, v2): the geometry term times the triangle's area
+// Jacobian, as material-form estimators weight a light point. Values are rounded exactly like
+// that composition. Taped: one node with up to 15 edges (x, nx, v0, v1, v2) instead of 7 nodes
+// with 39; with q = gB d = ∂G/∂ny, e1 = v1 − v0, e2 = v2 − v0 and the weights w = (1 − b1 − b2,
+// b1, b2): ∂/∂v0 = w0 ∂G/∂y + (e1 − e2) × q, ∂/∂v1 = b1 ∂G/∂y + e2 × q, ∂/∂v2 = b2 ∂G/∂y + q × e1.
+template <class T>
+PSDR_AD_INLINE T geometry_term(const Vec3<T>& x, const Vec3<T>& nx, const Vec3<T>& v0, const Vec3<T>& v1,
+                               const Vec3<T>& v2, const value_t<T>& b1, const value_t<T>& b2) {
+    if constexpr (is_taped<T>) {
+        using V = value_t<T>;
+        const Vec3<V> p0 = value(v0), p1 = value(v1), p2 = value(v2), vnx = value(nx);
+        const Vec3<V> ny = area_normal(p0, p1, p2);
+        const detail::GeometryTerm<V> g(value(x), vnx, barycentric(p0, p1, p2, b1, b2), ny);
+        if (!(detail::any_active(x) || detail::any_active(nx) || detail::any_active(v0) || detail::any_active(v1) ||
+              detail::any_active(v2)))
+            return T(g.G, 0);
+        const auto p = g.partials(vnx, ny);
+        const Vec3<V> q = g.d * p.gB, e1 = p1 - p0, e2 = p2 - p0;
+        const V w0 = 1.f - b1 - b2;
+        const Vec3<V> d0 = fma(p.dy, w0, cross(e1 - e2, q)), d1 = fma(p.dy, b1, cross(e2, q)),
+                      d2 = fma(p.dy, b2, cross(q, e1));
+        return T::record_n(g.G, x.x.edge(-p.dy.x), x.y.edge(-p.dy.y), x.z.edge(-p.dy.z), nx.x.edge(p.gA * g.d.x),
+                           nx.y.edge(p.gA * g.d.y), nx.z.edge(p.gA * g.d.z), v0.x.edge(d0.x), v0.y.edge(d0.y),
+                           v0.z.edge(d0.z), v1.x.edge(d1.x), v1.y.edge(d1.y), v1.z.edge(d1.z), v2.x.edge(d2.x),
+                           v2.y.edge(d2.y), v2.z.edge(d2.z));
+    } else {
+        return geometry_term(x, nx, barycentric(v0, v1, v2, b1, b2), area_normal(v0, v1, v2));
     }
 }
 

@@ -33,7 +33,8 @@ template <class V> PSDR_AD_INLINE index_of<V> wrap_index(V s0, int n) {
 }  // namespace detail
 
 // Taped: one node per channel with edges to its four texel leaves (partials = the bilinear
-// weights) and, if uv is active, to uv (partials = the finite-difference slopes of the cell).
+// weights) and, only if uv is active, to uv (partials = the finite-difference slopes of the cell;
+// material-form estimators look textures up at fixed uv, so the slopes are usually not computed).
 template <class T>
 PSDR_AD_INLINE Vec3<T> bilinear(const TextureRef& tex, const Vec2<T>& uv,
                         mask_t<T> active = true_mask<mask_t<T>>()) {
@@ -61,6 +62,10 @@ PSDR_AD_INLINE Vec3<T> bilinear(const TextureRef& tex, const Vec2<T>& uv,
         const V v00 = value(t00), v10 = value(t10), v01 = value(t01), v11 = value(t11);
         const V rc = fma(v11, w11, fma(v01, w01, fma(v10, w10, v00 * w00)));
         if constexpr (is_taped<T>) {
+            if (!(uv.x.node | uv.y.node)) {
+                r[c] = T::record_n(rc, t00.edge(w00), t10.edge(w10), t01.edge(w01), t11.edge(w11));
+                continue;
+            }
             // d r / d fx and d fx / d u = width (the floor is piecewise constant).
             const V du = (gy * (v10 - v00) + fy * (v11 - v01)) * float(tex.width);
             const V dv = (gx * (v01 - v00) + fx * (v11 - v10)) * float(tex.height);

@@ -40,8 +40,11 @@ template <class V> struct Var {
         if (!x.node) return Var(r, 0);
         return Var(r, Tape<V>::local().push(x.edge(dx)));
     }
+    // A constant operand gets no edge: binary operations with a constant (scaling by a weight,
+    // 1/x) are frequent, and the branch is per call site, so it predicts.
     PSDR_AD_INLINE static Var record(V r, const Var& x, V dx, const Var& y, V dy) {
-        if (!(x.node | y.node)) return Var(r, 0);
+        if (!y.node) return record(r, x, dx);
+        if (!x.node) return Var(r, Tape<V>::local().push(y.edge(dy)));
         return Var(r, Tape<V>::local().push(x.edge(dx), y.edge(dy)));
     }
     // n-ary node (fused operations): record_n(r, a.edge(da), b.edge(db), ...).

@@ -71,6 +71,9 @@ template <class T> PSDR_AD_INLINE T dot(const Vec3<T>& a, const Vec3<T>& b) {
     if constexpr (is_taped<T>) {
         using V = value_t<T>;
         const V r = fma(a.x.val, b.x.val, fma(a.y.val, b.y.val, a.z.val * b.z.val));
+        // A constant side (channel weights, a fixed direction) gets no edges.
+        if (!(b.x.node | b.y.node | b.z.node)) return T::record_n(r, a.x.edge(b.x.val), a.y.edge(b.y.val), a.z.edge(b.z.val));
+        if (!(a.x.node | a.y.node | a.z.node)) return T::record_n(r, b.x.edge(a.x.val), b.y.edge(a.y.val), b.z.edge(a.z.val));
         return T::record_n(r, a.x.edge(b.x.val), a.y.edge(b.y.val), a.z.edge(b.z.val), b.x.edge(a.x.val), b.y.edge(a.y.val), b.z.edge(a.z.val));
     } else {
         return fma(a.x, b.x, fma(a.y, b.y, a.z * b.z));

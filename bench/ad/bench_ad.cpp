@@ -1,10 +1,10 @@
 // psdr-bench-ad: cost of one representative path contribution (textured diffuse receiver, area
 // emitter, geometry term, vertex/radiance/texel parameters) as float primal, taped scalar with
 // backward and scatter, and taped packet. BM_Ratios reports grad_over_primal and packet_speedup
-// measured side by side in one run.
+// measured side by side in one run, on thread CPU time.
 #include <benchmark/benchmark.h>
 
-#include <chrono>
+#include <ctime>
 #include <numbers>
 #include <random>
 #include <vector>
@@ -121,10 +121,6 @@ template <class T> T contribution(const Scene& s, const Samples& in, int i) {
     const Vec3<T> u0 = vertex<T>(s, s.emit_tris, s.emit_base, et, 0);
     const Vec3<T> u1 = vertex<T>(s, s.emit_tris, s.emit_base, et, 1);
     const Vec3<T> u2 = vertex<T>(s, s.emit_tris, s.emit_base, et, 2);
-    const Vec3<T> y = barycentric(u0, u1, u2, value(c1), value(c2));
-    const Vec3<T> cy = area_normal(u0, u1, u2);
-    const T area2 = length(cy);  // |dA/d(c1,c2)|: the material-form Jacobian
-    const Vec3<T> ny = cy * (1.f / area2);
 
     // uv at the shading point from constant vertex uvs.
     Vec2<T> uv;
@@ -138,9 +134,11 @@ template <class T> T contribution(const Scene& s, const Samples& in, int i) {
     const Vec3<T> Le(param<T>(s.params[s.radiance], s.radiance), param<T>(s.params[s.radiance + 1], s.radiance + 1),
                      param<T>(s.params[s.radiance + 2], s.radiance + 2));
 
-    // One-sided emitter: the test needs values only, so it records nothing.
-    const auto front = dot(value(ny), value(x) - value(y)) > 0.f;
-    const T G = select(front, geometry_term(x, nx, y, ny) * area2, T(0.f));
+    // One-sided emitter: the test needs values only, so it records nothing. G(x, y) times the
+    // material-form Jacobian |dA/d(c1,c2)| = |area normal| of the light point is one fused node.
+    const auto front = dot(area_normal(value(u0), value(u1), value(u2)),
+                           value(x) - barycentric(value(u0), value(u1), value(u2), value(c1), value(c2))) > 0.f;
+    const T G = select(front, geometry_term(x, nx, u0, u1, u2, value(c1), value(c2)), T(0.f));
     const T rgb = dot(albedo * Le, Vec3<T>(0.3f / std::numbers::pi, 0.5f / std::numbers::pi, 0.2f / std::numbers::pi));
     return rgb * G;
 }
@@ -201,26 +199,30 @@ void BM_Packet(benchmark::State& st) {
     st.counters["lanes"] = kWidth;
 }
 
+// This thread's CPU time in seconds: on a machine shared with other jobs, wall-clock intervals
+// include the time the thread waited for a core.
+double thread_seconds() {
+    timespec t;
+    clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+    return double(t.tv_sec) + 1e-9 * double(t.tv_nsec);
+}
+
 // The three variants interleaved in one loop, so the ratios come from the same process state.
 void BM_Ratios(benchmark::State& st) {
-    using Clock = std::chrono::steady_clock;
     Fixture& f = fixture();
     double t_primal = 0, t_grad = 0, t_packet = 0;
-    auto seconds = [](Clock::time_point a, Clock::time_point b) {
-        return std::chrono::duration<double>(b - a).count();
-    };
     for (auto _ : st) {
-        const auto t0 = Clock::now();
+        const double t0 = thread_seconds();
         benchmark::DoNotOptimize(run_primal(f));
-        const auto t1 = Clock::now();
+        const double t1 = thread_seconds();
         run_grad(f);
-        const auto t2 = Clock::now();
+        const double t2 = thread_seconds();
         run_packet(f);
-        const auto t3 = Clock::now();
+        const double t3 = thread_seconds();
         f.grad.clear();
-        t_primal += seconds(t0, t1);
-        t_grad += seconds(t1, t2);
-        t_packet += seconds(t2, t3);
+        t_primal += t1 - t0;
+        t_grad += t2 - t1;
+        t_packet += t3 - t2;
     }
     const double n = double(st.iterations()) * kPaths;
     st.counters["ns_primal_per_path"] = 1e9 * t_primal / n;

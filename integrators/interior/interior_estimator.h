@@ -23,7 +23,7 @@ bool accumulateInterior(const ContributionContext& ctx, const PathSample& path, 
     if (!interiorContributes(ctx, path)) return true;
     ad::begin_path<ad::Real>();
     const ad::Vec3<ad::Real> f = materialContribution<ad::Real>(ctx, path);
-    const ad::Real out = f.x * adjoint.x + f.y * adjoint.y + f.z * adjoint.z;
+    const ad::Real out = ad::dot(f, ad::Vec3<ad::Real>(adjoint));  // one fused node, edges to f only
     ad::backward(out, ad::Real(1.0f));
     const ad::Tape<float>& tape = ad::Tape<float>::local();
     bool finite = true;

@@ -4,6 +4,8 @@
 // with material points fixed, visibility constant (its jumps are the boundary terms), and the
 // camera factor divided by its detached value (1 at θ0; its derivative is the film-space motion).
 #pragma once
+#include <array>
+
 #include "core/light_sampler.h"
 #include "core/surface_point.h"
 #include "geometry/differentiable_geometry.h"
@@ -43,19 +45,32 @@ struct ContributionContext {
     }
 };
 
-// A material point resolved on the tape: position, unit geometric normal, area Jacobian.
+// A material point resolved on the tape: position and area normal (twice the triangle's area
+// times its unit geometric normal), one fused node per component each.
 template <class T>
 struct MaterialPoint {
-    ad::Vec3<T> position, normal;
-    T areaJacobian;  // A(θ)/A(θ0), 1 at θ0
+    ad::Vec3<T> position, areaNormal;
 
-    MaterialPoint(const ContributionContext& ctx, uint32_t triangle, psdr::Vec2 bary) {
+    MaterialPoint(const ContributionContext& ctx, uint32_t triangle, psdr::Vec2 bary)
+        : MaterialPoint(ctx.geometry.triangle<T>(triangle), bary) {}
+    MaterialPoint(const std::array<ad::Vec3<T>, 3>& v, psdr::Vec2 bary) {
         using namespace psdr::ad;
-        const auto v = ctx.geometry.triangle<T>(triangle);
-        position = barycentric(v[0], v[1], v[2], bary.x, bary.y);  // fused: one node per component
-        const ad::Vec3<T> areaNormal = area_normal(v[0], v[1], v[2]);
-        const T twiceArea = length(areaNormal);
-        normal = areaNormal / twiceArea;
+        position = barycentric(v[0], v[1], v[2], bary.x, bary.y);
+        areaNormal = area_normal(v[0], v[1], v[2]);
+    }
+};
+
+// The unit normal and area Jacobian A(θ)/A(θ0) (1 at θ0) of a material point: recorded only for
+// the points that need them; the light point's reach the geometry term through its area normal.
+template <class T>
+struct MaterialFrame {
+    ad::Vec3<T> normal;
+    T areaJacobian;
+
+    explicit MaterialFrame(const MaterialPoint<T>& x) {
+        using namespace psdr::ad;
+        const T twiceArea = length(x.areaNormal);
+        normal = x.areaNormal / twiceArea;
         areaJacobian = twiceArea * (1.0f / value(twiceArea));
     }
 };
@@ -63,11 +78,11 @@ struct MaterialPoint {
 // W_e·G(x1↔x2)/p(x1) of the note's §1 up to its constant (H/2t)²: |n1·(e − x1)| / (f·(x1 − e))³,
 // divided by its own detached value.
 template <class T>
-T cameraFactor(const Camera& camera, const MaterialPoint<T>& x1) {
+T cameraFactor(const Camera& camera, const ad::Vec3<T>& x1, const ad::Vec3<T>& n1) {
     using namespace psdr::ad;
-    const ad::Vec3<T> toEye = ad::Vec3<T>(camera.eye()) - x1.position;
+    const ad::Vec3<T> toEye = ad::Vec3<T>(camera.eye()) - x1;
     const T depth = -dot(ad::Vec3<T>(camera.forward()), toEye);
-    const T g = abs(dot(x1.normal, toEye)) / (depth * depth * depth);
+    const T g = abs(dot(n1, toEye)) / (depth * depth * depth);
     return g * (1.0f / value(g));
 }
 
@@ -79,7 +94,8 @@ ad::Vec3<T> materialContribution(const ContributionContext& ctx, const PathSampl
     using namespace psdr::ad;
     const Scene& scene = ctx.scene;
     const MaterialPoint<T> x1(ctx, path.triangle, path.bary);
-    const T camera = cameraFactor(ctx.camera, x1);
+    const MaterialFrame<T> frame1(x1);
+    const T camera = cameraFactor(ctx.camera, x1.position, frame1.normal);
     const TriangleRef ref1 = scene.locate(path.triangle);
     const Shape& shape1 = scene.shapes[ref1.shape];
     ad::Vec3<T> f(T(0.0f), T(0.0f), T(0.0f));
@@ -87,11 +103,11 @@ ad::Vec3<T> materialContribution(const ContributionContext& ctx, const PathSampl
     if (shape1.emitter >= 0) {
         const AreaEmitter& e = scene.emitters[size_t(shape1.emitter)];
         const ad::Vec3<T> toEye = ad::Vec3<T>(ctx.camera.eye()) - x1.position;
-        const T cosE = dot(x1.normal, toEye) / length(toEye);
+        const T cosE = dot(frame1.normal, toEye) / length(toEye);
         if (value(cosE) > 0.0f) {
             const T lobe = e.exponent == 0.0f ? T(1.0f) : pow(cosE, T(e.exponent));
             const psdr::Vec2 uv = shape1.mesh.uv(ref1.local, path.bary);  // fixed on a material point
-            f += ctx.radiance<T>(int(ref1.shape)) * (lobe * e.falloff(uv.x, uv.y) * x1.areaJacobian * camera);
+            f += ctx.radiance<T>(int(ref1.shape)) * (lobe * e.falloff(uv.x, uv.y) * frame1.areaJacobian * camera);
         }
     }
     if (!path.lit || shape1.material < 0) return f;
@@ -100,22 +116,28 @@ ad::Vec3<T> materialContribution(const ContributionContext& ctx, const PathSampl
     const ad::Vec3<T> fs = ctx.albedo<T>(material, shape1.material, shape1.mesh.uv(ref1.local, path.bary)) * kInvPi;
     const bool shadingNormals = shape1.mesh.useVertexNormals;  // fixed in derivatives (docs/gradients.md)
     const ad::Vec3<T> n1 = shadingNormals ? ad::Vec3<T>(resolveSurfacePoint(scene, path.triangle, path.bary).shadingNormal)
-                                          : x1.normal;
+                                          : frame1.normal;
     if (path.y.isEnvironment()) {
         const psdr::Vec3 w = scene.envmap->uvToDirection(path.y.coords);
         const T cos1 = abs(dot(n1, ad::Vec3<T>(w)));
-        return f + ad::Vec3<T>(scene.envmap->eval(w)) * fs * (cos1 * x1.areaJacobian * camera * path.weight);
+        return f + ad::Vec3<T>(scene.envmap->eval(w)) * fs * (cos1 * frame1.areaJacobian * camera * path.weight);
     }
-    const MaterialPoint<T> x0(ctx, path.y.triangle, path.y.coords);
-    const ad::Vec3<T> d = x1.position - x0.position;
-    const T r2 = dot(d, d);
-    const ad::Vec3<T> w = d / sqrt(r2);
-    const T cos0 = dot(x0.normal, w), cos1 = abs(dot(n1, w));
+    // cos0·cos1/r²·A0(θ)/A0(θ0) of the light point x0 in one fused node, straight from its
+    // triangle's vertices (cos0 > 0 on lit paths: emitters are one-sided).
+    const auto v0 = ctx.geometry.triangle<T>(path.y.triangle);
+    const psdr::Vec2 b0 = path.y.coords;
+    const T g = geometry_term(x1.position, n1, v0[0], v0[1], v0[2], b0.x, b0.y) *
+                (1.0f / length(area_normal(value(v0[0]), value(v0[1]), value(v0[2]))));
     const TriangleRef ref0 = scene.locate(path.y.triangle);
     const AreaEmitter& e = scene.emitters[size_t(scene.shapes[ref0.shape].emitter)];
-    const T lobe = e.exponent == 0.0f ? T(1.0f) : pow(cos0, T(e.exponent));
+    T lobe(1.0f);
+    if (e.exponent != 0.0f) {
+        const MaterialPoint<T> x0(v0, b0);
+        const ad::Vec3<T> d = x1.position - x0.position;
+        lobe = pow(dot(normalize(x0.areaNormal), d) / length(d), T(e.exponent));
+    }
     const psdr::Vec2 uv0 = scene.shapes[ref0.shape].mesh.uv(ref0.local, path.y.coords);
-    const T scalar = lobe * e.falloff(uv0.x, uv0.y) * cos0 * cos1 / r2 * x0.areaJacobian * x1.areaJacobian * camera * path.weight;
+    const T scalar = lobe * e.falloff(uv0.x, uv0.y) * g * frame1.areaJacobian * camera * path.weight;
     return f + ctx.radiance<T>(int(ref0.shape)) * fs * scalar;
 }
 

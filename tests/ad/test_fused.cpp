@@ -1,5 +1,6 @@
-// The fused (n-ary) taped operations: dot, cross, length, normalize, fma, geometry_term,
-// barycentric, area_normal and the bilinear channel nodes record one node per scalar result with edges carrying the exact local
+// The fused (n-ary) taped operations: dot, cross, length, normalize, fma, geometry_term (of two
+// points, and of a point and a triangle's material point), barycentric, area_normal and the
+// bilinear channel nodes record one node per scalar result with edges carrying the exact local
 // partials. Each is checked (1) against central differences of a double reference (h = 1e-6,
 // tolerance 2e-5 relative, as test_ops.cpp), (2) against the unfused composition of primitive
 // taped operations written out below (values bit-identical, gradients within 8 float ulp of the
@@ -145,15 +146,29 @@ TEST(AdFused, TapeSizes) {
     (void)area_normal(a, c, b);  // 3 nodes x 6 edges
     EXPECT_EQ(tape.node_count(), 15u);
     EXPECT_EQ(tape.edge_count(), 69u);
+    (void)geometry_term(a, c, b, c, a, 0.2f, 0.3f);  // one node x 15 edges (x, nx, v0, v1, v2)
+    EXPECT_EQ(tape.node_count(), 16u);
+    EXPECT_EQ(tape.edge_count(), 84u);
+    // A wholly constant operand gets no edges: dot with a constant vector, binary operations.
+    (void)dot(a, c);
+    (void)dot(c, b);
+    EXPECT_EQ(tape.node_count(), 18u);
+    EXPECT_EQ(tape.edge_count(), 90u);
+    (void)(a.x * 2.f);
+    (void)(3.f / a.y);
+    (void)(c.x - b.z);
+    EXPECT_EQ(tape.node_count(), 21u);
+    EXPECT_EQ(tape.edge_count(), 93u);
     // All-constant operands: nothing.
     (void)dot(c, c);
     (void)normalize(c);
     (void)geometry_term(c, c, Vec3<Real>(1.f, 2.f, 3.f), c);
     (void)barycentric(c, c, c, 0.2f, 0.3f);
     (void)area_normal(c, Vec3<Real>(1.f, 0.f, 0.f), Vec3<Real>(0.f, 1.f, 0.f));
-    EXPECT_EQ(tape.node_count(), 15u);
-    EXPECT_EQ(tape.edge_count(), 69u);
-    EXPECT_EQ(tape.size(), 20u);  // 15 nodes + 5 leaves
+    (void)geometry_term(c, c, c, Vec3<Real>(1.f, 0.f, 0.f), Vec3<Real>(0.f, 1.f, 0.f), 0.2f, 0.3f);
+    EXPECT_EQ(tape.node_count(), 21u);
+    EXPECT_EQ(tape.edge_count(), 93u);
+    EXPECT_EQ(tape.size(), 26u);  // 21 nodes + 5 leaves
 }
 
 TEST(AdFused, NormalizeEdgeCasesMatchUnfused) {
@@ -239,6 +254,52 @@ TEST(AdFused, TrianglePointAndAreaNormalMatchFiniteDifferencesAndUnfused) {
     }
 }
 
+// G(x, y)·|ny| of a triangle's material point y: central differences of a double reference, and
+// the composition geometry_term(x, nx, barycentric(...), area_normal(...)) of fused nodes (values
+// bit-identical, gradients within 8 ulp of the largest entry).
+TEST(AdFused, TriangleGeometryTermMatchesFiniteDifferencesAndComposition) {
+    const std::vector<std::vector<float>> inputs = {  // x, nx, v0, v1, v2
+        {0.1f, -0.2f, 0.f, 0.f, 0.28f, 0.96f, -0.25f, -0.25f, 2.f, -0.25f, 0.25f, 2.1f, 0.3f, -0.2f, 1.9f},
+        {0.4f, 0.1f, 0.2f, 0.6f, 0.f, -0.8f, 1.f, 2.f, -1.f, 1.5f, 2.f, -1.2f, 1.f, 2.5f, -0.8f},  // back side
+        {0.f, 0.f, 0.f, 0.f, 0.f, 1.f, 0.f, 0.f, 1.f, 1.f, 0.f, 1.f, 0.f, 1.f, 1.f},  // parallel planes
+    };
+    for (auto [b1, b2] : {std::pair{0.2f, 0.3f}, {0.f, 1.f}, {0.6f, 0.1f}}) {
+        const Fn f = [=](const std::vector<Real>& in) {
+            return std::vector{geometry_term(v3(in, 0), v3(in, 3), v3(in, 6), v3(in, 9), v3(in, 12), b1, b2)};
+        };
+        const Fn composed = [=](const std::vector<Real>& in) {
+            const Vec3<Real> v0 = v3(in, 6), v1 = v3(in, 9), v2 = v3(in, 12);
+            return std::vector{geometry_term(v3(in, 0), v3(in, 3), barycentric(v0, v1, v2, b1, b2), area_normal(v0, v1, v2))};
+        };
+        for (const auto& x : inputs) {
+            auto F = test::fd_jacobian([=](const std::vector<double>& in) {
+                double e1[3], e2[3], d[3], r2 = 0, A = 0;
+                for (int k = 0; k < 3; ++k) {
+                    e1[k] = in[9 + k] - in[6 + k];
+                    e2[k] = in[12 + k] - in[6 + k];
+                    d[k] = in[6 + k] * (1.0 - b1 - b2) + in[9 + k] * b1 + in[12 + k] * b2 - in[k];
+                    r2 += d[k] * d[k];
+                    A += in[3 + k] * d[k];
+                }
+                const double ny[3] = {e1[1] * e2[2] - e1[2] * e2[1], e1[2] * e2[0] - e1[0] * e2[2],
+                                      e1[0] * e2[1] - e1[1] * e2[0]};
+                const double B = ny[0] * d[0] + ny[1] * d[1] + ny[2] * d[2];
+                return std::vector<double>{std::abs(A) * std::abs(B) / (r2 * r2)};
+            }, x, kH);
+            EXPECT_LE(test::max_rel_error(test::ad_jacobian(f, x), F), kTol);
+            expect_same_as_unfused(f, composed, x);
+        }
+    }
+    // Coincident points: 0 with zero derivative.
+    const Fn f = [](const std::vector<Real>& in) {
+        return std::vector{geometry_term(v3(in, 0), v3(in, 3), v3(in, 6), v3(in, 9), v3(in, 12), 0.f, 0.f)};
+    };
+    std::vector<float> vals;
+    for (const auto& row : test::ad_jacobian(f, {1.f, 2.f, 3.f, 0.f, 0.f, 1.f, 1.f, 2.f, 3.f, 2.f, 2.f, 3.f, 1.f, 3.f, 3.f}, &vals))
+        for (double g : row) EXPECT_EQ(g, 0.0);
+    EXPECT_EQ(vals[0], 0.f);
+}
+
 TEST(AdFused, BilinearChannelsMatchUnfusedInTexelsAndUv) {
     const int W = 3, H = 5;
     std::vector<float> tex(3 * W * H);
@@ -264,6 +325,21 @@ TEST(AdFused, BilinearChannelsMatchUnfusedInTexelsAndUv) {
         EXPECT_EQ(Tape<float>::local().node_count(), 3u);
         EXPECT_EQ(Tape<float>::local().edge_count(), 3u * 6u);  // 4 texels + u + v per channel
         (void)c;
+        // At fixed uv (material-form lookups) the nodes have the 4 texel edges only, and the
+        // texel gradients are the same as with active uv.
+        const Fn fixed_uv = [&](const std::vector<Real>& in) {
+            const Vec3<Real> c = bilinear(ref, Vec2<Real>(detach(in[n]), detach(in[n + 1])));
+            EXPECT_EQ(Tape<float>::local().edge_count(), 3u * 4u);
+            return std::vector{c.x, c.y, c.z};
+        };
+        std::vector<float> vu, vf;
+        const test::Matrix Ju = test::ad_jacobian(f, x, &vu), Jf = test::ad_jacobian(fixed_uv, x, &vf);
+        EXPECT_EQ(vu, vf);
+        for (int j = 0; j < 3; ++j) {
+            for (std::size_t i = 0; i < n; ++i) EXPECT_EQ(Jf[j][i], Ju[j][i]);
+            EXPECT_EQ(Jf[j][n], 0.0);
+            EXPECT_EQ(Jf[j][n + 1], 0.0);
+        }
     }
 }
 
@@ -296,7 +372,9 @@ TEST(AdFused, PacketLanesEqualScalar) {
             }
         };
         const Vec3<T> p = barycentric(a, c, d, weight(1), weight(4)), m = area_normal(b, c, d);
-        return geometry_term(a, n, c, normalize(d)) * length(b) + dot(n, d) + dot(p, m);
+        const Vec3<T> k(T(0.3f), T(-0.5f), T(0.2f));  // a constant side: edges to the other only
+        return geometry_term(a, n, c, normalize(d)) * length(b) + dot(n, d) + dot(p, m) +
+               geometry_term(p, n, b, c, d, weight(2), weight(5)) * 0.5f + dot(k, m) * 2.f;
     };
     begin_path<RealP>();
     const RealP p = build(RealP{}, 0);
