@@ -81,6 +81,12 @@ const Parameter* ParameterSet::find(const std::string& name) const {
     return nullptr;
 }
 
+const Parameter& ParameterSet::owner(ad::ParamIndex index) const {
+    for (const Parameter& p : parameters_)
+        if (index >= p.base && index < p.base + p.count) return p;
+    throw std::out_of_range("ParameterSet::owner: index " + std::to_string(index) + " beyond " + std::to_string(size_));
+}
+
 ad::ParamIndex ParameterSet::base(ParameterKind kind, int target) const {
     for (const Parameter& p : parameters_)
         if (p.kind == kind && p.target == target) return p.base;

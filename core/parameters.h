@@ -42,6 +42,8 @@ public:
     bool empty() const { return parameters_.empty(); }
     bool movesGeometry() const;   // any parameter that moves vertices (needs boundary terms)
     const Parameter* find(const std::string& name) const;
+    // The block that holds global scalar `index` (which must be below size()).
+    const Parameter& owner(ad::ParamIndex index) const;
 
     std::vector<float> values(const Scene& scene) const;
     // Writes values into the scene; call Scene::updateGeometry() (and refit, rebuild light

@@ -31,7 +31,17 @@ struct ReuseCandidate {
     Sample y;
     float W, M;
     float targetAtCurrent = -1.0f;  // p̂(y; p0) when already known (the current reservoir), else < 0
+
+    // This input as a reservoir on its own: what a reuse without neighbours returns.
+    Reservoir<Sample> alone() const {
+        Reservoir<Sample> r;
+        r.y = y, r.W = W, r.M = M, r.targetY = targetAtCurrent;
+        return r;
+    }
 };
+
+// The confidence input i brings to a reuse: its M, capped for the reused inputs (i > 0).
+inline float reuseConfidence(float M, size_t i, float confidenceCap) { return i == 0 ? M : std::min(M, confidenceCap); }
 
 // target(y, i): p̂ of sample y at the shading point of input i (i = 0: the current one), visibility
 // included. uniforms(i) gives the selection uniform for input i. Returns s with s.W per line 13.
@@ -43,7 +53,7 @@ Reservoir<Sample> spatiotemporalReuse(std::span<const ReuseCandidate<Sample>> in
     size_t producer = 0;  // the input s.y came from
     for (size_t i = 0; i < inputs.size(); ++i) {
         const ReuseCandidate<Sample>& r = inputs[i];
-        const float M = i == 0 ? r.M : std::min(r.M, confidenceCap);
+        const float M = reuseConfidence(r.M, i, confidenceCap);
         totalM += M;
         const float targetAtCurrent = !(r.W > 0.0f) ? 0.0f : r.targetAtCurrent >= 0.0f ? r.targetAtCurrent : target(r.y, size_t(0));
         const float w = targetAtCurrent * r.W * M;
@@ -62,7 +72,7 @@ Reservoir<Sample> spatiotemporalReuse(std::span<const ReuseCandidate<Sample>> in
     // drops its M from Z but not its weight from w_sum, and makes fireflies of W).
     float Z = 0.0f;
     for (size_t i = 0; i < inputs.size(); ++i) {
-        const float M = i == 0 ? inputs[i].M : std::min(inputs[i].M, confidenceCap);
+        const float M = reuseConfidence(inputs[i].M, i, confidenceCap);
         if (i == 0 || i == producer || target(s.y, i) > 0.0f) Z += M;
     }
     // Z = 0 (no input with confidence could have produced s.y) leaves W at 0 rather than w/0.
@@ -88,15 +98,10 @@ Reservoir<Sample> pairwiseReuse(std::span<const ReuseCandidate<Sample>> inputs, 
     float c[kMaxInputs], ownTarget[kMaxInputs], currentAtNeighbour[kMaxInputs];
     float neighbourConfidence = 0.0f;
     for (size_t i = 0; i < n; ++i) {
-        c[i] = i == 0 ? inputs[i].M : std::min(inputs[i].M, confidenceCap);
+        c[i] = reuseConfidence(inputs[i].M, i, confidenceCap);
         if (i > 0) neighbourConfidence += c[i];
     }
-    if (!(neighbourConfidence > 0.0f)) {
-        Reservoir<Sample> current;
-        current.y = inputs[0].y, current.W = inputs[0].W, current.M = inputs[0].M;
-        current.targetY = inputs[0].targetAtCurrent;
-        return current;
-    }
+    if (!(neighbourConfidence > 0.0f)) return inputs[0].alone();
     const ReuseCandidate<Sample>& r0 = inputs[0];
     const float current = r0.W > 0.0f ? r0.targetAtCurrent : 0.0f;  // p̂_0(y_0)
     for (size_t i = 1; i < n; ++i) {

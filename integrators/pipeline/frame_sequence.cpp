@@ -37,9 +37,7 @@ SequenceResult runSequence(DifferentiableScene& scene, Options options, const Se
     std::optional<ad::ParamIndex> animated;
     if (sequence.animation) animated = scene.parameters().scalarIndex(sequence.animation->selector);
     if (options.method == Method::ReSTIR) scene.keepPreviousGeometry();
-    bool geometryMoves = false;
-    for (const Parameter& p : scene.parameters().parameters())
-        geometryMoves = geometryMoves || (animated && p.movesGeometry() && *animated >= p.base && *animated < p.base + p.count);
+    const bool geometryMoves = animated && scene.parameters().owner(*animated).movesGeometry();
     options.restir.weights = resolveReuseWeights(options.restir.weights, geometryMoves);
 
     SequenceResult result;
