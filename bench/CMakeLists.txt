@@ -8,6 +8,11 @@ function(psdr_add_bench name)
   target_compile_definitions(${name} PRIVATE PSDR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 endfunction()
 
+# What psdr-bench and psdr-bench-scaling share (the error measure, cached references, equal-time
+# interpolation, SVG plots); tested in tests/bench.
+add_library(psdr_bench_support STATIC bench_support.cpp equal_time.cpp svg_plot.cpp)
+target_link_libraries(psdr_bench_support PUBLIC psdr::psdr nlohmann_json::nlohmann_json)
+
 add_subdirectory(ad)
 add_subdirectory(scaling)
 add_subdirectory(reparam)
@@ -16,6 +21,6 @@ psdr_add_bench(psdr-bench-render render_bench.cpp LIBS psdr::psdr embree)
 psdr_add_bench(psdr-bench-gradient gradient_bench.cpp LIBS psdr::psdr)
 psdr_add_bench(psdr-bench-reservoir reservoir_bench.cpp LIBS psdr::psdr)
 find_package(CLI11 REQUIRED)
-add_executable(psdr-bench psdr_bench.cpp bench_support.cpp equal_time.cpp gradient_suites.cpp inverse_suite.cpp svg_plot.cpp)
-target_link_libraries(psdr-bench PRIVATE psdr::psdr CLI11::CLI11 nlohmann_json::nlohmann_json)
+add_executable(psdr-bench psdr_bench.cpp image_suites.cpp inverse_suite.cpp)
+target_link_libraries(psdr-bench PRIVATE psdr_bench_support CLI11::CLI11)
 target_compile_definitions(psdr-bench PRIVATE PSDR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

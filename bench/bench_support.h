@@ -34,12 +34,17 @@ struct Reference {
 // mean's error, in expectation).
 Reference cachedReference(const std::filesystem::path& file, const std::function<Image(uint64_t seed)>& half);
 
+// How many units of work (samples per pixel, spp multipliers) fit in `budget` seconds when one
+// unit takes `secondsPerUnit` (time linear in the units, as it is in spp); at least 1.
+int unitsFitting(double budget, double secondsPerUnit);
+
 // Whether the suite is to run: `only` lists the suites asked for, empty for all.
 bool selected(const std::vector<std::string>& only, const std::string& suite);
 
 struct Report {
     std::string jsonl;     // one JSON record per line
     std::string markdown;  // sections of report.md
+    std::string summary;   // rows of report.md's summary table: suite | anchor | error ratios to the anchor
     void record(const nlohmann::json& r) { jsonl += r.dump() + "\n"; }
 };
 

@@ -9,7 +9,7 @@
 namespace psdr::bench {
 
 struct LadderPoint {
-    double seconds;  // wall time per derivative frame
+    double seconds;  // wall time per frame
     double error;    // relative L2 error (mean over seeds)
 };
 

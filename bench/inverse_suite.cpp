@@ -52,30 +52,27 @@ void runComparison(const Comparison& c, const InverseSettings& s, const std::fil
                                                        c.scene / "optimize.json");
     config.resolution = glm::ivec2(s.resolution);
     const int iterations = std::max(1, int(std::lround(config.iterations * s.iterationScale)));
-    const int restirSpp = config.render.spp;
     // Targets depend on the seed; each seed's are rendered once and shared by the three methods.
     auto cache = [&](int seed) { return dir / ("inverse_" + c.scene + "_" + std::to_string(s.resolution)) / std::to_string(seed); };
 
     std::map<Method, std::vector<Run>> runs;
     std::map<Method, int> spp;
-    for (int seed = 1; seed <= s.seeds; ++seed) {
-        runs[Method::ReSTIR].push_back(optimize(config, Method::ReSTIR, restirSpp, iterations, uint64_t(seed), cache(seed)));
-        std::fprintf(stderr, "psdr-bench: %s seed %d restir %.1f s, error %.4f\n", c.suite.c_str(), seed,
-                     runs[Method::ReSTIR].back().seconds, runs[Method::ReSTIR].back().error);
-    }
+    auto runSeeds = [&](Method method, int samples) {
+        spp[method] = samples;
+        for (int seed = 1; seed <= s.seeds; ++seed) {
+            const Run& r = runs[method].emplace_back(optimize(config, method, samples, iterations, uint64_t(seed), cache(seed)));
+            std::fprintf(stderr, "psdr-bench: %s seed %d %s (%d spp) %.1f s, error %.4f\n", c.suite.c_str(), seed,
+                         methodName(method).c_str(), samples, r.seconds, r.error);
+        }
+    };
+    runSeeds(Method::ReSTIR, config.render.spp);
     double budget = 0.0;
     for (const Run& r : runs[Method::ReSTIR]) budget += r.seconds / s.seeds;
-    spp[Method::ReSTIR] = restirSpp;
     for (Method method : {Method::PT, Method::RIS}) {
         // Baselines scale (about) linearly in spp; calibrate from a short 1-spp run.
         const int probe = std::min(iterations, 5);
         const double perIteration = optimize(config, method, 1, probe, 1, cache(1)).seconds / probe;
-        spp[method] = std::max(1, int(std::lround(budget / iterations / perIteration)));
-        for (int seed = 1; seed <= s.seeds; ++seed) {
-            runs[method].push_back(optimize(config, method, spp[method], iterations, uint64_t(seed), cache(seed)));
-            std::fprintf(stderr, "psdr-bench: %s seed %d %s (%d spp) %.1f s, error %.4f\n", c.suite.c_str(), seed,
-                         methodName(method).c_str(), spp[method], runs[method].back().seconds, runs[method].back().error);
-        }
+        runSeeds(method, unitsFitting(budget / iterations, perIteration));
     }
 
     std::map<Method, double> meanError, meanSeconds;

@@ -20,6 +20,9 @@ endfunction()
 
 add_subdirectory(ad)
 add_subdirectory(loaders)
+if(PSDR_BUILD_BENCH)
+  add_subdirectory(bench)
+endif()
 
 add_library(psdr_test_support STATIC support/scenes.cpp support/test_scene.cpp)
 target_link_libraries(psdr_test_support PUBLIC psdr::psdr nlohmann_json::nlohmann_json GTest::gtest)

@@ -1,4 +1,4 @@
-#include "bench/gradient_suites.h"
+#include "bench/image_suites.h"
 
 #include <algorithm>
 #include <cmath>
@@ -27,12 +27,16 @@ struct Variant {
     std::vector<GradientOptions> parts;
 };
 
+// What a suite's variants estimate: the rendered image I, or the derivative image dI/dθ.
+enum class Quantity { Forward, Derivative };
+
 struct Suite {
     std::string name, figure, sceneDir;  // sceneDir under data/scenes/paper
     GradientTerms terms;                 // of the reference
-    int referenceSpp;                    // quick mode; times GradientSettings::referenceScale
+    int referenceSpp;                    // quick mode; times SuiteSettings::referenceScale
     std::vector<Variant> variants;
     std::string anchor;                  // the variant the others are compared with
+    Quantity quantity = Quantity::Derivative;
 };
 
 GradientOptions options(Method method, int spp, GradientTerms terms) {
@@ -113,36 +117,58 @@ std::vector<Suite> componentSuites() {
     return all;
 }
 
+GradientOptions withReuseWeights(GradientOptions o, ReuseWeights weights) {
+    o.restir.weights = weights;
+    return o;
+}
+
+// Issue 9's forward row: the rendered image of the Knot, Key, Tree and Oxalis, PT vs RIS vs ReSTIR
+// (the light-selection noise that ReSTIR's reuse targets, with no derivative on top), and ReSTIR
+// with pairwise MIS reuse weights instead of Algorithm 3's (docs/restir.md).
+std::vector<Suite> forwardSuites() {
+    const GradientOptions restir = options(Method::ReSTIR, 1, kInterior);
+    std::vector<Suite> all;
+    for (const char* scene : {"knot", "key", "tree", "oxalis"})
+        all.push_back({std::string("forward_") + scene, std::string("Forward image of the ") + scene, scene, kInterior, 4096,
+                       {{"pt", {options(Method::PT, 1, kInterior)}}, {"ris", {options(Method::RIS, 1, kInterior)}},
+                        {"restir", {restir}}, {"restir_pairwise", {withReuseWeights(restir, ReuseWeights::Pairwise)}}},
+                       "restir", Quantity::Forward});
+    return all;
+}
+
 struct Run {
     Image image;
-    double seconds;             // wall time per derivative frame
+    double seconds;             // wall time per frame
     double storeSeconds = 0.0;  // of which: reservoir store updates and k-d tree builds
-    double reuseSeconds = 0.0;  // thread time in neighbour search and merging, per derivative frame
+    double reuseSeconds = 0.0;  // thread time in neighbour search and merging, per frame
 };
 
 // A ReSTIR part runs as a frame sequence (burn-in, then frames reusing the interior and edge
-// reservoirs) and is charged the whole sequence's time, burn-in included, per derivative frame;
-// other parts need no history and are one timed frame.
-Run runPart(DifferentiableScene& scene, ad::ParamIndex k, const GradientOptions& o, const GradientSettings& s) {
+// reservoirs) and is charged the whole sequence's time, burn-in included, per frame; other parts
+// need no history and are one timed frame.
+Run runPart(DifferentiableScene& scene, ad::ParamIndex k, const GradientOptions& o, Quantity quantity,
+            const SuiteSettings& s) {
+    const bool forward = quantity == Quantity::Forward;
     if (o.method == Method::ReSTIR) {
         SequenceOptions sequence;
         sequence.frames = s.frames;
         sequence.burnIn = s.burnIn;
-        const SequenceResult r = derivativeSequence(scene, k, o, sequence);
+        const SequenceResult r = forward ? renderSequence(scene, o, sequence) : derivativeSequence(scene, k, o, sequence);
         return {r.last, r.seconds / s.frames, r.storeSeconds / s.frames, r.reuseSeconds / s.frames};
     }
     Timer timer;
-    Image image = GradientRenderer(scene).derivativeImage(k, o).image;
+    const GradientRenderer renderer(scene);
+    Image image = forward ? renderer.render(o).image : renderer.derivativeImage(k, o).image;
     return {std::move(image), timer.seconds()};
 }
 
-Run runVariant(DifferentiableScene& scene, ad::ParamIndex k, const Variant& v, int sppScale, uint64_t seed,
-               const GradientSettings& s) {
+Run runVariant(DifferentiableScene& scene, ad::ParamIndex k, const Variant& v, Quantity quantity, int sppScale,
+               uint64_t seed, const SuiteSettings& s) {
     Run total{Image(s.resolution, s.resolution), 0.0};
     for (GradientOptions o : v.parts) {
         o.spp *= sppScale;
         o.seed = seed;
-        const Run part = runPart(scene, k, o, s);
+        const Run part = runPart(scene, k, o, quantity, s);
         for (size_t i = 0; i < part.image.pixelCount(); ++i) total.image[i] += part.image[i];
         total.seconds += part.seconds;
         total.storeSeconds += part.storeSeconds;
@@ -151,8 +177,8 @@ Run runVariant(DifferentiableScene& scene, ad::ParamIndex k, const Variant& v, i
     return total;
 }
 
-// PT with many samples, all of the suite's terms, in two independent halves.
-Reference suiteReference(DifferentiableScene& scene, ad::ParamIndex k, const Suite& suite, const GradientSettings& s,
+// PT with many samples (all of the suite's terms), in two independent halves.
+Reference suiteReference(DifferentiableScene& scene, ad::ParamIndex k, const Suite& suite, const SuiteSettings& s,
                          const std::filesystem::path& dir) {
     const int spp = suite.referenceSpp * s.referenceScale;
     const std::filesystem::path file =
@@ -160,7 +186,7 @@ Reference suiteReference(DifferentiableScene& scene, ad::ParamIndex k, const Sui
     return cachedReference(file, [&](uint64_t seed) {
         GradientOptions o = options(Method::PT, spp / 2, suite.terms);
         o.seed = seed;
-        return GradientRenderer(scene).derivativeImage(k, o).image;
+        return runPart(scene, k, o, suite.quantity, s).image;
     });
 }
 
@@ -176,18 +202,18 @@ struct SuiteRun {
     const Suite& suite;
     const std::string& parameter;
     const Reference& reference;
-    const GradientSettings& settings;
+    const SuiteSettings& settings;
     Report& report;
 };
 
 // The variant at each spp multiplier of its base, over the seeds (one JSON record per run).
 VariantResult measureVariant(const SuiteRun& run, const Variant& v, const std::vector<int>& scales) {
-    const GradientSettings& s = run.settings;
+    const SuiteSettings& s = run.settings;
     VariantResult result;
     for (int scale : scales) {
         LadderPoint mean{0.0, 0.0};
         for (int seed = 1; seed <= s.seeds; ++seed) {
-            const Run r = runVariant(run.scene, run.k, v, scale, uint64_t(seed), s);
+            const Run r = runVariant(run.scene, run.k, v, run.suite.quantity, scale, uint64_t(seed), s);
             const double error = relativeError(r.image, run.reference.image);
             mean.seconds += r.seconds / s.seeds;
             mean.error += error / s.seeds;
@@ -206,10 +232,10 @@ VariantResult measureVariant(const SuiteRun& run, const Variant& v, const std::v
 // Spp multipliers whose predicted times (linear in spp from one pilot run at the base spp) are
 // the settings' fractions of `time`, so that the ladder brackets the common time; at least two.
 std::vector<int> matchedScales(const SuiteRun& run, const Variant& v, double time) {
-    const double pilot = runVariant(run.scene, run.k, v, 1, 99, run.settings).seconds;
+    const double pilot = runVariant(run.scene, run.k, v, run.suite.quantity, 1, 99, run.settings).seconds;
     std::vector<int> scales;
     for (double fraction : run.settings.matchedFractions) {
-        const int scale = std::max(1, int(std::lround(fraction * time / pilot)));
+        const int scale = unitsFitting(fraction * time, pilot);
         if (scales.empty() || scale > scales.back()) scales.push_back(scale);
     }
     if (scales.size() == 1) scales.push_back(2 * scales.back());
@@ -234,12 +260,14 @@ std::string number(const char* format, double value) {
 std::string equalTimeTable(const Suite& suite, const std::vector<VariantResult>& results, size_t anchor, double time,
                            Report& report) {
     const Interpolated anchorError = errorAtTime(results[anchor].ladder, time);
-    std::string table = "Common time " + number("%.4f", time) + " s per derivative frame.\n\n"
+    std::string table = "Common time " + number("%.4f", time) + " s per frame.\n\n"
                         "| variant | spp ladder | s/frame | rel. error | error at common time | error / " + suite.anchor +
                         " | time to " + suite.anchor + "'s error / common time |\n|---|---|---|---|---|---|---|\n";
+    std::string ratios;
     for (size_t i = 0; i < results.size(); ++i) {
         const std::vector<LadderPoint>& ladder = results[i].ladder;
         const Interpolated e = errorAtTime(ladder, time);
+        if (i != anchor) ratios += (ratios.empty() ? "" : ", ") + suite.variants[i].name + " " + number("%.2f", e.value / anchorError.value);
         const Interpolated t = timeForError(ladder, anchorError.value);
         const char* mark = e.extrapolated ? " (extrap.)" : "";
         table += "| " + suite.variants[i].name + " | " + joined(results[i].spp, [](int n) { return std::to_string(n); }) +
@@ -252,10 +280,11 @@ std::string equalTimeTable(const Suite& suite, const std::vector<VariantResult>&
                        {"error_ratio_to_anchor", e.value / anchorError.value}, {"anchor", suite.anchor},
                        {"time_to_anchor_error_s", t.value}});
     }
+    report.summary += "| " + suite.name + " | " + suite.anchor + " | " + ratios + " |\n";
     return table;
 }
 
-void runSuite(const Suite& suite, const GradientSettings& s, const std::filesystem::path& dir, Report& report) {
+void runSuite(const Suite& suite, const SuiteSettings& s, const std::filesystem::path& dir, Report& report) {
     const std::filesystem::path sceneDir = std::filesystem::path(PSDR_SOURCE_DIR) / "data/scenes/paper" / suite.sceneDir;
     if (!std::filesystem::exists(sceneDir / "bench.json")) {
         std::fprintf(stderr, "psdr-bench: %s skipped: %s missing\n", suite.name.c_str(), sceneDir.c_str());
@@ -289,8 +318,9 @@ void runSuite(const Suite& suite, const GradientSettings& s, const std::filesyst
         series.push_back(std::move(line));
     }
     writeTextFile(dir / (suite.name + ".svg"),
-                  plotSvg({suite.figure, "seconds per derivative frame", "relative error", true, true}, series));
-    report.markdown += "## " + suite.figure + "\n\nScene `" + suite.sceneDir + "`, dI/d`" + parameter + "`, " +
+                  plotSvg({suite.figure, "seconds per frame", "relative error", true, true}, series));
+    const std::string quantity = suite.quantity == Quantity::Forward ? "the image I" : "dI/d`" + parameter + "`";
+    report.markdown += "## " + suite.figure + "\n\nScene `" + suite.sceneDir + "`, " + quantity + ", " +
                        std::to_string(s.resolution) + "² pixels; reference PT at " + std::to_string(suite.referenceSpp * s.referenceScale) +
                        " spp (relative error " + number("%.4f", reference.relativeError) + "); errors are means over " +
                        std::to_string(s.seeds) + " seeds; suite time " + number("%.0f", timer.seconds()) + " s.\n\n" +
@@ -299,21 +329,29 @@ void runSuite(const Suite& suite, const GradientSettings& s, const std::filesyst
     std::fprintf(stderr, "psdr-bench: %s done in %.0f s\n", suite.name.c_str(), timer.seconds());
 }
 
-}  // namespace
-
-void runGradientSuites(const GradientSettings& settings, const std::filesystem::path& dir, Report& report,
-                       const std::vector<std::string>& only) {
-    for (const Suite& suite : suites())
-        if (selected(only, suite.name)) runSuite(suite, settings, dir, report);
-    for (const Suite& suite : componentSuites())
-        if (selected(only, "components") || selected(only, suite.name)) runSuite(suite, settings, dir, report);
+// The suites in run order, each with the group name that selects it with others ("" for none).
+std::vector<std::pair<std::string, Suite>> allSuites() {
+    std::vector<std::pair<std::string, Suite>> all;
+    for (Suite& suite : forwardSuites()) all.emplace_back("equal_time", std::move(suite));
+    for (Suite& suite : suites()) all.emplace_back("", std::move(suite));
+    for (Suite& suite : componentSuites()) all.emplace_back("components", std::move(suite));
+    return all;
 }
 
-std::vector<std::string> gradientSuiteNames() {
+}  // namespace
+
+void runImageSuites(const SuiteSettings& settings, const std::filesystem::path& dir, Report& report,
+                    const std::vector<std::string>& only) {
+    for (const auto& [group, suite] : allSuites())
+        if (selected(only, suite.name) || (!group.empty() && selected(only, group))) runSuite(suite, settings, dir, report);
+}
+
+std::vector<std::string> imageSuiteNames() {
     std::vector<std::string> names;
-    for (const Suite& suite : suites()) names.push_back(suite.name);
-    names.push_back("components");
-    for (const Suite& suite : componentSuites()) names.push_back(suite.name);
+    for (const auto& [group, suite] : allSuites()) {
+        if (!group.empty() && std::find(names.begin(), names.end(), group) == names.end()) names.push_back(group);
+        names.push_back(suite.name);
+    }
     return names;
 }
 

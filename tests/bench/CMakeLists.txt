@@ -1,0 +1,3 @@
+# The benchmark harness's own arithmetic: equal-time interpolation, the error measure, cached
+# references.
+psdr_add_test(test_bench_support test_bench_support.cpp LIBS psdr_bench_support)
