@@ -10,6 +10,7 @@
 #include "ad/leaf.h"
 #include "ad/packet.h"
 #include "ad/param.h"
+#include "ad/pinhole_term.h"
 #include "ad/tape.h"
 #include "ad/texture.h"
 #include "ad/traits.h"

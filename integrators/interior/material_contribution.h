@@ -80,9 +80,7 @@ struct MaterialFrame {
 template <class T>
 T cameraFactor(const Camera& camera, const ad::Vec3<T>& x1, const ad::Vec3<T>& n1) {
     using namespace psdr::ad;
-    const ad::Vec3<T> toEye = ad::Vec3<T>(camera.eye()) - x1;
-    const T depth = -dot(ad::Vec3<T>(camera.forward()), toEye);
-    const T g = abs(dot(n1, toEye)) / (depth * depth * depth);
+    const T g = pinhole_term(x1, n1, camera.eye(), camera.forward());  // one fused node
     return g * (1.0f / value(g));
 }
 

@@ -1,5 +1,5 @@
 // The fused (n-ary) taped operations: dot, cross, length, normalize, fma, geometry_term (of two
-// points, and of a point and a triangle's material point), barycentric, area_normal and the
+// points, and of a point and a triangle's material point), pinhole_term, barycentric, area_normal and the
 // bilinear channel nodes record one node per scalar result with edges carrying the exact local
 // partials. Each is checked (1) against central differences of a double reference (h = 1e-6,
 // tolerance 2e-5 relative, as test_ops.cpp), (2) against the unfused composition of primitive
@@ -300,6 +300,41 @@ TEST(AdFused, TriangleGeometryTermMatchesFiniteDifferencesAndComposition) {
     EXPECT_EQ(vals[0], 0.f);
 }
 
+// |n·(e − x)| / (f·(x − e))³: central differences of a double reference, the expression written
+// with primitive taped operations (values bit-identical, gradients within 8 ulp), tape size.
+TEST(AdFused, PinholeTermMatchesFiniteDifferencesAndUnfused) {
+    const glm::vec3 eye(0.3f, -0.2f, 4.f), forward(0.f, 0.28f, -0.96f);
+    const Fn f = [&](const std::vector<Real>& in) { return std::vector{pinhole_term(v3(in, 0), v3(in, 3), eye, forward)}; };
+    const Fn u = [&](const std::vector<Real>& in) {
+        const Vec3<Real> t = Vec3<Real>(eye) - v3(in, 0);
+        const Real depth = -dot_u(Vec3<Real>(forward), t);
+        return std::vector{abs(dot_u(v3(in, 3), t)) / (depth * depth * depth)};
+    };
+    const std::vector<std::vector<float>> inputs = {
+        {0.1f, 0.5f, 0.2f, 0.f, 0.6f, 0.8f},
+        {-0.7f, 0.4f, -1.f, 0.36f, -0.48f, -0.8f},  // facing away: |n·t|
+        {1.2f, -0.3f, 0.9f, 2.f, 0.5f, 1.f},         // an area normal (scales the factor)
+    };
+    for (const auto& x : inputs) {
+        auto F = test::fd_jacobian([&](const std::vector<double>& in) {
+            double t[3], A = 0, D = 0;
+            for (int k = 0; k < 3; ++k) {
+                t[k] = double(eye[k]) - in[k];
+                A += in[3 + k] * t[k];
+                D -= double(forward[k]) * t[k];
+            }
+            return std::vector<double>{std::abs(A) / (D * D * D)};
+        }, x, kH);
+        EXPECT_LE(test::max_rel_error(test::ad_jacobian(f, x), F), kTol);
+        expect_same_as_unfused(f, u, x);
+    }
+    expect_same_as_unfused(f, u, {0.f, 0.f, 0.f, 1.f, 0.f, 0.f});  // n ⊥ t: the abs subgradient 0
+    begin_path<Real>();
+    (void)pinhole_term(Vec3<Real>(param(0.1f, 0), param(0.5f, 1), param(0.2f, 2)), Vec3<Real>(0.f, 0.6f, 0.8f), eye, forward);
+    EXPECT_EQ(Tape<float>::local().node_count(), 1u);
+    EXPECT_EQ(Tape<float>::local().edge_count(), 6u);  // those to the constant normal in the sink
+}
+
 TEST(AdFused, BilinearChannelsMatchUnfusedInTexelsAndUv) {
     const int W = 3, H = 5;
     std::vector<float> tex(3 * W * H);
@@ -374,7 +409,8 @@ TEST(AdFused, PacketLanesEqualScalar) {
         const Vec3<T> p = barycentric(a, c, d, weight(1), weight(4)), m = area_normal(b, c, d);
         const Vec3<T> k(T(0.3f), T(-0.5f), T(0.2f));  // a constant side: edges to the other only
         return geometry_term(a, n, c, normalize(d)) * length(b) + dot(n, d) + dot(p, m) +
-               geometry_term(p, n, b, c, d, weight(2), weight(5)) * 0.5f + dot(k, m) * 2.f;
+               geometry_term(p, n, b, c, d, weight(2), weight(5)) * 0.5f + dot(k, m) * 2.f +
+               pinhole_term(p, m, glm::vec3(0.5f, -1.f, 6.f), glm::vec3(0.f, 0.f, -1.f));
     };
     begin_path<RealP>();
     const RealP p = build(RealP{}, 0);
