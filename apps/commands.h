@@ -32,6 +32,7 @@ struct GradArgs : CommonArgs {
     double fd = 0.0;  // > 0: central finite differences with this step instead of AD
     std::string boundary = "edge";             // edge | reparam (Loubet et al. 2019)
     int reparamRays = 4;                       // auxiliary rays per reparameterised integral
+    float reparamKappa = 1000.0f;              // vMF concentration of the convolution (§4.2)
 };
 
 // optimize CONFIG.json -o OUTDIR [--resume] (docs/optimize.md).

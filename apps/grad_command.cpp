@@ -10,6 +10,7 @@
 #include "core/error.h"
 #include "core/parallel.h"
 #include "core/resources.h"
+#include "integrators/pipeline/central_difference.h"
 #include "integrators/pipeline/frame_sequence.h"
 
 namespace psdr::cli {
@@ -52,6 +53,7 @@ int runGrad(const GradArgs& args) {
     options.edgeGuide = EdgeGuideOptions{!args.noEdgeGuide, float(args.edgeEpsilon)};
     options.visibility = args.boundary == "reparam" ? VisibilityMethod::Reparam : VisibilityMethod::Edge;
     options.reparam.auxiliaryRays = args.reparamRays;
+    options.reparam.kappa = args.reparamKappa;
     const SequenceOptions sequence = sequenceOptions(args);
     if (args.fd > 0.0 && (args.frames > 1 || args.burnIn > 0 || !args.animate.empty()))
         fail("", "--fd", "finite differences are of a single frame (drop --frames, --burn-in, --animate)");
@@ -66,24 +68,11 @@ int runGrad(const GradArgs& args) {
 
     SequenceResult frames;
     if (args.fd > 0.0) {
-        // Central differences with common random numbers: same seed, parameter at θ ± ε.
-        const std::vector<float> theta = scene.parameterValues();
-        auto renderAt = [&](double delta) {
-            std::vector<float> p = theta;
-            p[k] = float(double(theta[k]) + delta);
-            scene.setParameterValues(p);
-            return GradientRenderer(scene).render(options);
-        };
-        const RenderResult plus = renderAt(args.fd);
-        const RenderResult minus = renderAt(-args.fd);
-        scene.setParameterValues(theta);
-        frames.last = Image(plus.image.width(), plus.image.height());
-        const float inv = float(1.0 / (2.0 * args.fd));
-        for (size_t i = 0; i < frames.last.pixelCount(); ++i) frames.last[i] = (plus.image[i] - minus.image[i]) * inv;
-        frames.mean = frames.last;
-        frames.rays = plus.rays + minus.rays;
-        frames.nonFinite = plus.nonFinite + minus.nonFinite;
-        frames.seconds = plus.seconds + minus.seconds;
+        const RenderResult d = centralDifference(scene, k, options, args.fd);
+        frames.last = frames.mean = d.image;
+        frames.rays = d.rays;
+        frames.nonFinite = d.nonFinite;
+        frames.seconds = d.seconds;
         frames.frames = 1;
     } else {
         frames = derivativeSequence(scene, k, options, sequence);

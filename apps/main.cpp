@@ -2,7 +2,9 @@
 // library, write files. Every failure is one line on stderr and a non-zero exit.
 #include <CLI/CLI.hpp>
 
+#include <cmath>
 #include <cstdio>
+#include <cstdlib>
 
 #include "apps/commands.h"
 #include "core/error.h"
@@ -99,6 +101,15 @@ int main(int argc, char** argv) {
         ->capture_default_str();
     gradCmd->add_option("--reparam-rays", grad.reparamRays, "--boundary reparam: auxiliary rays per integral")
         ->check(CLI::Range(1, 16))
+        ->capture_default_str();
+    gradCmd->add_option("--reparam-kappa", grad.reparamKappa,
+                        "--boundary reparam: concentration of the vMF kernel that convolves large emitter integrals")
+        ->check(CLI::Validator(
+            [](std::string& text) {
+                const float kappa = std::strtof(text.c_str(), nullptr);
+                return kappa > 0.0f && std::isfinite(kappa) ? std::string() : "must be a positive finite number, not " + text;
+            },
+            "K > 0"))
         ->capture_default_str();
     gradCmd->add_option("--fd", grad.fd, "Central finite differences with step EPS (common random numbers) instead of AD")
         ->check(CLI::PositiveNumber);

@@ -1,8 +1,10 @@
 // Reparameterised visibility derivatives (--boundary reparam) against edge sampling at equal time:
 // dI/dθ of a floor's image for the translation of an occluder seen only through its shadow. The
 // simple scene's occluder is a square (4 edges); the complex one is a sphere of 327 680 triangles
-// (many shadow silhouettes). Each method runs independent seeds until its time budget is spent;
-// the reference is the edge-sampling estimate with many samples (its own noise is printed).
+// (many shadow silhouettes). Each method runs independent seeds until its time budget is spent.
+// The reference is central differences of forward renders with common random numbers (its own
+// noise is printed): unlike an edge-sampling reference it does not get noisier with the number of
+// silhouette edges, so reparam's bias can be measured on the sphere too.
 // Reported per method: seconds per run, the relative bias Σ|mean − ref| / Σ|ref| (with the part
 // noise alone explains) and the error of one budget's worth of runs, RMS over pixels relative to
 // the reference's RMS. Usage: psdr-bench-reparam OUTDIR [budget seconds = 20].
@@ -14,6 +16,7 @@
 #include "core/progress.h"
 #include "core/scene_loader.h"
 #include "integrators/pipeline/frame_sequence.h"
+#include "integrators/pipeline/central_difference.h"
 
 namespace {
 
@@ -36,17 +39,13 @@ struct Estimate {
     double seconds = 0.0;
 };
 
-// Runs seeds from seed0 until `budget` seconds (at least 2 runs).
-Estimate runFor(DifferentiableScene& scene, ad::ParamIndex k, const GradientOptions& options, double budget, uint64_t seed0) {
+// Runs `image(seed)` for seeds from seed0 until `budget` seconds (at least 2 runs).
+template <class ImageOfSeed>
+Estimate runFor(double budget, uint64_t seed0, ImageOfSeed&& imageOf) {
     Estimate e;
     const Timer timer;
     while (e.runs < 2 || timer.seconds() < budget) {
-        GradientOptions o = options;
-        o.seed = seed0 + uint64_t(e.runs);
-        o.showProgress = false;
-        const Image image = options.method == Method::ReSTIR
-                                ? derivativeSequence(scene, k, o, SequenceOptions{2, 2, std::nullopt}).mean
-                                : GradientRenderer(scene).derivativeImage(k, o).image;
+        const Image image = imageOf(seed0 + uint64_t(e.runs));
         if (e.sum.empty()) e.sum.assign(image.pixelCount(), 0.0), e.sum2.assign(image.pixelCount(), 0.0);
         for (size_t i = 0; i < image.pixelCount(); ++i) {
             const double v = image[i].x;
@@ -56,6 +55,13 @@ Estimate runFor(DifferentiableScene& scene, ad::ParamIndex k, const GradientOpti
     }
     e.seconds = timer.seconds();
     return e;
+}
+
+Image derivativeImage(DifferentiableScene& scene, ad::ParamIndex k, GradientOptions o, uint64_t seed) {
+    o.seed = seed;
+    o.showProgress = false;
+    return o.method == Method::ReSTIR ? derivativeSequence(scene, k, o, SequenceOptions{2, 2, std::nullopt}).mean
+                                      : GradientRenderer(scene).derivativeImage(k, o).image;
 }
 
 }  // namespace
@@ -79,11 +85,17 @@ int main(int argc, char** argv) {
         std::ofstream(file) << shadowScene(occluder).dump();
         DifferentiableScene scene(loadScene(file), {"occluder.translate"});
         const ad::ParamIndex k = scene.parameters().scalarIndex("occluder.translate.x");
-        GradientOptions reference;
-        reference.method = Method::PT;
-        reference.spp = 64;
-        reference.terms = GradientTerms{true, true, true, true};
-        const Estimate ref = runFor(scene, k, reference, 4.0 * budget, 1000);
+        // h = 0.01 moves the shadow's edge by ~0.01 on the floor, a third of a pixel: the central
+        // difference's own bias (∝ h² ∂³I) is below its noise.
+        constexpr int kReferenceSpp = 1024;
+        const Estimate ref = runFor(4.0 * budget, 1000, [&](uint64_t seed) {
+            RenderOptions o;
+            o.method = Method::PT;
+            o.spp = kReferenceSpp;
+            o.seed = seed;
+            o.showProgress = false;
+            return centralDifference(scene, k, o, 0.01).image;
+        });
         const size_t n = ref.sum.size();
         std::vector<double> refMean(n);
         double refAbs = 0.0, refSquares = 0.0, refNoise = 0.0;
@@ -93,7 +105,8 @@ int main(int argc, char** argv) {
             refSquares += refMean[i] * refMean[i];
             refNoise += std::sqrt(std::max(0.0, ref.sum2[i] / ref.runs - refMean[i] * refMean[i]) / ref.runs);
         }
-        std::printf("| %s | reference: edge PT 64 spp, %d runs | | | | noise %.3f | |\n", name, ref.runs, refNoise / refAbs);
+        std::printf("| %s | reference: central differences, PT %d spp, %d runs | | | | noise %.3f | |\n", name, kReferenceSpp,
+                    ref.runs, refNoise / refAbs);
         for (const Method method : {Method::PT, Method::ReSTIR})
             for (const VisibilityMethod visibility : {VisibilityMethod::Edge, VisibilityMethod::Reparam}) {
                 GradientOptions o;
@@ -102,7 +115,7 @@ int main(int argc, char** argv) {
                 o.ris.candidates = 4;
                 o.terms = GradientTerms{true, true, true, true};
                 o.visibility = visibility;
-                const Estimate e = runFor(scene, k, o, budget, 1);
+                const Estimate e = runFor(budget, 1, [&](uint64_t seed) { return derivativeImage(scene, k, o, seed); });
                 const double perRun = e.seconds / e.runs;
                 double bias = 0.0, noise = 0.0, variance = 0.0;
                 for (size_t i = 0; i < n; ++i) {

@@ -7,6 +7,7 @@
 #include "geometry/film_projection.h"
 #include "geometry/mesh_edges.h"
 #include "integrators/reparam/occluder_selection.h"
+#include "integrators/reparam/von_mises_fisher.h"
 
 namespace psdr {
 namespace {
@@ -19,6 +20,7 @@ constexpr uint64_t kPurposeReparam = 0x5245504152414dull;
 constexpr int kMaxAuxiliaryRays = 16;
 
 V3 constant(const Vec3& v) { return V3(v); }
+V3 detach(const V3& v) { return V3(Vec3(value(v.x), value(v.y), value(v.z))); }
 
 // The point where the ray (o, d) meets the plane of a triangle, on the tape: it slides over the
 // surface as the ray turns and as the triangle moves (not a material point).
@@ -27,8 +29,12 @@ struct RayPoint {
     ad::Vec2<Real> bary;  // (b1, b2), extended beyond the triangle
 };
 
-RayPoint intersectOnTape(const DifferentiableGeometry& geometry, uint32_t triangle, const V3& o, const V3& d) {
-    const auto v = geometry.triangle<Real>(triangle);
+// With `fixed`, the triangle is taken at θ0: the point then moves only with the ray.
+RayPoint intersectOnTape(const DifferentiableGeometry& geometry, uint32_t triangle, const V3& o, const V3& d,
+                         bool fixed = false) {
+    auto v = geometry.triangle<Real>(triangle);
+    if (fixed)
+        for (V3& corner : v) corner = detach(corner);
     const ad::TriangleHit<Real> h = intersect_triangle(o, d, v[0], v[1], v[2]);
     return {o + d * h.t, normalize(cross(v[1] - v[0], v[2] - v[0])), {h.b1, h.b2}};
 }
@@ -42,7 +48,13 @@ V3 materialPosition(const DifferentiableGeometry& geometry, uint32_t triangle, V
 // point (Appendix B's rotation from its detached value to itself).
 Rotation<Real> following(const V3& origin, const V3& point) {
     const V3 omega = normalize(point - origin);
-    return rotationBetween(V3(Vec3(value(omega.x), value(omega.y), value(omega.z))), omega);
+    return rotationBetween(detach(omega), omega);
+}
+
+// Point i of n in [0, 1)²: in cell i of a strata × strata grid, uniform once the grid is full.
+Vec2 stratified(int i, int strata, Sampler& rng) {
+    const Vec2 u(rng.next(), rng.next());
+    return i < strata * strata ? (Vec2(float(i % strata), float(i / strata)) + u) / float(strata) : u;
 }
 
 Rotation<Real> identity() { return rotationBetween(V3(Vec3(0, 0, 1)), V3(Vec3(0, 0, 1))); }
@@ -86,8 +98,11 @@ ReparamEstimator::ReparamEstimator(const DifferentiableScene& scene, const Gradi
       borderPaths_{scene.scene(), scene.tracer(), scene.lights(), nullptr, options.restir} {
     if (options.reparam.auxiliaryRays < 1 || options.reparam.auxiliaryRays > kMaxAuxiliaryRays)
         fail("", "--reparam-rays", "must be between 1 and " + std::to_string(kMaxAuxiliaryRays));
+    if (!(options.reparam.kappa > 0.0f) || !std::isfinite(options.reparam.kappa))
+        fail("", "--reparam-kappa", "must be a positive finite number, not " + std::to_string(options.reparam.kappa));
     const Scene& s = scene.scene();
     emitterArea_.resize(s.shapes.size());
+    bounds_.resize(s.shapes.size());
     std::vector<uint32_t> emitters;
     for (uint32_t i = 0; i < s.shapes.size(); ++i) {
         if (s.shapes[i].emitter < 0) continue;
@@ -97,6 +112,9 @@ ReparamEstimator::ReparamEstimator(const DifferentiableScene& scene, const Gradi
         for (size_t t = 0; t < areas.size(); ++t)
             areas[t] = glm::length(glm::cross(mesh.vertex(t, 1) - mesh.vertex(t, 0), mesh.vertex(t, 2) - mesh.vertex(t, 0)));
         emitterArea_[i] = Distribution1D(areas);
+        Vec3 lo(INFINITY), hi(-INFINITY);
+        for (const Vec3& p : mesh.positions) lo = glm::min(lo, p), hi = glm::max(hi, p);
+        bounds_[i] = {0.5f * (lo + hi), 0.5f * glm::length(hi - lo)};
     }
     std::vector<float> lengths;
     outlineOfShape_.assign(s.shapes.size(), 0.0);
@@ -123,8 +141,7 @@ Rotation<Real> ReparamEstimator::pixelRotation(int x, int y, Sampler& rng) const
     AuxiliaryHit hits[kMaxAuxiliaryRays];
     int count = 0;
     for (int i = 0; i < n; ++i) {
-        Vec2 u(rng.next(), rng.next());
-        if (i < strata * strata) u = (Vec2(float(i % strata), float(i / strata)) + u) / float(strata);
+        const Vec2 u = stratified(i, strata, rng);
         const Vec2 film = Vec2(float(x) + 0.5f, float(y) + 0.5f) + (u - 0.5f) * side;
         const std::optional<Hit> hit = scene_.tracer().intersect(Ray{camera_.eye(), camera_.direction(film.x, film.y)});
         if (hit) hits[count++] = auxiliaryHit(scene_.scene(), hit->triangle, hit->bary);
@@ -161,6 +178,13 @@ ad::Vec3<Real> ReparamEstimator::pixelBorderFlux(int x, int y, const Rotation<Re
     return flux;
 }
 
+bool ReparamEstimator::convolved(const Shading& x1, uint32_t shape) const {
+    const auto& [centre, radius] = bounds_[shape];
+    const float distance = glm::length(centre - x1.point.position);
+    const float angularRadius = distance > radius ? std::asin(radius / distance) : kPi;
+    return angularRadius > options_.reparam.convolutionAngle;
+}
+
 ReparamEstimator::EmitterFrame ReparamEstimator::emitterFrame(const Shading& x1, uint32_t shape, Sampler& rng) const {
     // Auxiliary rays towards points of the emitter (the support of its integral), stratified by
     // area. A ray that reaches its point contributes the emitter point itself.
@@ -179,21 +203,62 @@ ReparamEstimator::EmitterFrame ReparamEstimator::emitterFrame(const Shading& x1,
     }
     rays_.fetch_add(uint64_t(n), std::memory_order_relaxed);
     const AuxiliaryHit& chosen = hits[selectOccluder(x1.origin, std::span(hits, size_t(n)))];
-    return {following(x1.position, materialPosition(scene_.geometry(), chosen.triangle, chosen.bary)), float(reached) / float(n)};
+    return {following(x1.position, materialPosition(scene_.geometry(), chosen.triangle, chosen.bary)), float(reached) / float(n),
+            std::nullopt};
 }
 
-ad::Vec3<Real> ReparamEstimator::emitterIntegrand(const Shading& x1, const Rotation<Real>& rotation, const Vec3& wi,
-                                                  uint32_t triangle, float weight) const {
+ReparamEstimator::EmitterFrame ReparamEstimator::kernelFrame(const Shading& x1, uint32_t shape, const Vec3& wi,
+                                                             Sampler& rng) const {
+    // Eq. 16-18 with the two samples drawn in the other order: the integration direction ν = ω_i is
+    // the pipeline's sample (density p), and the kernel's mean ω ~ k(ν, ·) (k is symmetric). The
+    // pair has density p(ν) k(ν, ω), which covers the emitter in ν and the whole sphere in ω, so no
+    // support is lost and Appendix D's C(μ) is 1 here (it corrects an outer sample confined to the
+    // hemisphere, which ours is not); and the primal f(ν)/p(ν) is the pipeline's own. The
+    // auxiliary rays follow k(ω, ·), the support of the inner integral.
+    const float kappa = options_.reparam.kappa;
+    const Vec3 mean = sampleVonMisesFisher(wi, kappa, Vec2(rng.next(), rng.next()));
+    const int n = options_.reparam.auxiliaryRays, strata = int(std::sqrt(float(n)));
+    AuxiliaryHit hits[kMaxAuxiliaryRays];
+    int count = 0, reached = 0;
+    for (int i = 0; i < n; ++i) {
+        const std::optional<Hit> hit = scene_.tracer().intersect(Ray{x1.origin, sampleVonMisesFisher(mean, kappa, stratified(i, strata, rng))});
+        if (!hit) continue;
+        hits[count++] = auxiliaryHit(scene_.scene(), hit->triangle, hit->bary);
+        reached += hits[count - 1].object == shape;
+    }
+    rays_.fetch_add(uint64_t(n), std::memory_order_relaxed);
+    const int chosen = selectOccluder(x1.origin, std::span(hits, size_t(count)));
+    const Rotation<Real> rotation =
+        chosen < 0 ? identity() : following(x1.position, materialPosition(scene_.geometry(), hits[chosen].triangle, hits[chosen].bary));
+    return {rotation, float(reached) / float(n), mean};
+}
+
+ReparamEstimator::EmitterFrame ReparamEstimator::frameFor(const Shading& x1, uint32_t shape, const Vec3& wi,
+                                                          Sampler& rng) const {
+    return convolved(x1, shape) ? kernelFrame(x1, shape, wi, rng) : emitterFrame(x1, shape, rng);
+}
+
+ad::Vec3<Real> ReparamEstimator::emitterIntegrand(const Shading& x1, const EmitterFrame& frame, const Vec3& wi,
+                                                  uint32_t triangle, float weight, bool fixedScene) const {
     // Eq. 15 for the emitter integral in solid angle at x1(θ): ω_i fixed, R ω_i met with the
-    // emitter triangle; `weight` = 1/p(ω_i) at θ0 (detached). Visibility is constant.
+    // emitter triangle; `weight` = 1/p(ω_i) at θ0 (detached). Visibility is constant. Convolved,
+    // Eq. 18: times k(R ω_i, ω) / p_k, with p_k = k(ω_i, ω) the kernel at θ0 (detached).
+    // `fixedScene`: the scene at θ0, so that the integrand moves with R only.
     const Scene& scene = scene_.scene();
     const TriangleRef ref = scene.locate(triangle);
-    const V3 w = rotation(constant(wi));
-    const RayPoint x0 = intersectOnTape(scene_.geometry(), triangle, x1.position, w);
-    const Real cos0 = -dot(x0.normal, w), cos1 = abs(dot(x1.normal, w));
+    const V3 w = frame.rotation(constant(wi));
+    const V3 origin = fixedScene ? detach(x1.position) : x1.position, normal = fixedScene ? detach(x1.normal) : x1.normal;
+    const RayPoint x0 = intersectOnTape(scene_.geometry(), triangle, origin, w, fixedScene);
+    const Real cos0 = -dot(x0.normal, w), cos1 = abs(dot(normal, w));
     const AreaEmitter& e = scene.emitters[size_t(scene.shapes[ref.shape].emitter)];
     const Real lobe = (e.exponent == 0.0f ? Real(1.0f) : pow(cos0, Real(e.exponent))) * falloffOnTape(e, scene.shapes[ref.shape].mesh, ref.local, x0.bary);
-    return ctx_.radiance<Real>(int(ref.shape)) * x1.reflectance * (lobe * cos1 * weight);
+    Real kernel(1.0f);
+    if (frame.kernel) {
+        const Real k = vmfPdf<Real>(constant(*frame.kernel), w, options_.reparam.kappa);
+        kernel = k / value(k);  // R = I at θ0, so value(k) = k(ω_i, ω)
+    }
+    const V3 radiance = ctx_.radiance<Real>(int(ref.shape)) * x1.reflectance;
+    return (fixedScene ? detach(radiance) : radiance) * (lobe * cos1 * weight * kernel);
 }
 
 ad::Vec3<Real> ReparamEstimator::outlineFlux(const Shading& x1, const std::optional<EmitterFrame>& light,
@@ -214,19 +279,29 @@ ad::Vec3<Real> ReparamEstimator::outlineFlux(const Shading& x1, const std::optio
         rays_.fetch_add(1, std::memory_order_relaxed);
         visible = !scene_.tracer().occluded(c.shadowRay);
     }
-    const EmitterFrame frame = light && lightShape == e.shape ? *light : emitterFrame(x1, e.shape, rng);
+    const Vec3 towardsOutline = glm::normalize(xb - x1.point.position);
+    const bool shared = light && lightShape == e.shape && !light->kernel;
+    const EmitterFrame frame = shared ? *light : frameFor(x1, e.shape, towardsOutline, rng);
     // Eq. 25-26 with α = the frame's visible fraction (it depends on the auxiliary rays only): a
-    // rotation keeps solid angle, so the unshadowed flux ∮ f v·n equals ∫ ∂f(Rω) dω over the
-    // emitter and the two cancel in expectation; with α = 1 a fully lit emitter gives exactly 0.
-    const float alpha = options_.reparam.controlVariates ? frame.visible : 0.0f;
+    // rotation keeps solid angle, so for the unshadowed integrand f of the scene at θ0, turned by
+    // R(θ), the flux ∮ f v_R·n and ∫ ∂f(Rω) dω over the emitter cancel in expectation given R;
+    // when only R moves things, a fully lit emitter's flux terms cancel exactly. A convolved integral gets none: every sample has its own rotation R_ω, so the
+    // control variate's samples would not share the light sample's and would only add their own
+    // variance (4.5× more under the large light of test_reparam_convolution).
+    const float alpha = options_.reparam.controlVariates && !frame.kernel ? frame.visible : 0.0f;
     V3 out(Vec3(0.0f));
     if (c.value != Color(0.0f) && (visible || alpha > 0.0f)) {
-        const V3 q = intersectOnTape(scene_.geometry(), s.globalTriangle(e.shape, e.face), x1.position,
-                                     frame.rotation(constant(glm::normalize(xb - x1.point.position)))).position;
+        // The rotated ray's point q against the outline's point m: with the scene on the tape for
+        // the estimate, at θ0 for the control variate (which must move with R only, or it would
+        // subtract α times the unshadowed derivative of a moving light or shading point).
         const DifferentiableGeometry& g = scene_.geometry();
+        const V3 ray = frame.rotation(constant(towardsOutline));
+        const uint32_t face = s.globalTriangle(e.shape, e.face);
         const V3 va = g.vertex<Real>(e.shape, e.v0), vb = g.vertex<Real>(e.shape, e.v1);
-        const Real motion = dot(constant(e.outward), q - (va + (vb - va) * Real(u)));
-        out += constant(c.value) * ((motion - value(motion)) * float(-outlineTotal_ * ((visible ? 1.0 : 0.0) - alpha)));
+        const Real motion = dot(constant(e.outward), intersectOnTape(g, face, x1.position, ray).position - (va + (vb - va) * Real(u)));
+        const Real motionR = dot(constant(e.outward), intersectOnTape(g, face, detach(x1.position), ray, true).position - constant(xb));
+        out += constant(c.value) * (((motion - value(motion)) * (visible ? 1.0f : 0.0f) - (motionR - value(motionR)) * alpha) *
+                                    float(-outlineTotal_));
     }
     if (alpha > 0.0f) {
         // The unshadowed ∫ ∂f(Rω) dω over this emitter, one point uniform by area, divided by the
@@ -242,8 +317,8 @@ ad::Vec3<Real> ReparamEstimator::outlineFlux(const Shading& x1, const std::optio
         if (cv.value != Color(0.0f)) {
             const float weight = float(emitterArea_[e.shape].total() * 0.5 * outlineTotal_ / outlineOfShape_[e.shape]) *
                                  -glm::dot(y.geometricNormal, wi) / r2;
-            const V3 f = emitterIntegrand(x1, frame.rotation, wi, s.globalTriangle(e.shape, local), weight);
-            out += (f - V3(Vec3(value(f.x), value(f.y), value(f.z)))) * -alpha;
+            const V3 f = emitterIntegrand(x1, frame, wi, s.globalTriangle(e.shape, local), weight, true);
+            out += (f - detach(f)) * -alpha;
         }
     }
     return out;
@@ -291,9 +366,9 @@ ad::Vec3<Real> ReparamEstimator::record(int x, int y, int s, const PathSample& p
                 const float r2 = glm::dot(toLight, toLight);
                 const Vec3 wi = toLight / std::sqrt(r2);
                 lightShape = scene.locate(path.y.triangle).shape;
-                light = emitterFrame(x, lightShape, rng);
+                light = frameFor(x, lightShape, wi, rng);
                 // 1/p(ω_i) = weight · cos θ0 / r² (the path's weight is per unit area).
-                f += emitterIntegrand(x, light->rotation, wi, path.y.triangle, path.weight * -glm::dot(vertex.normal, wi) / r2);
+                f += emitterIntegrand(x, *light, wi, path.y.triangle, path.weight * -glm::dot(vertex.normal, wi) / r2);
             }
             out += outlineFlux(x, light, lightShape, rng);
         }

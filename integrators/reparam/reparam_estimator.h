@@ -3,7 +3,9 @@
 // at the shading point are each re-parameterised by a rotation R(θ) (Eq. 19) that follows the
 // occluder found by a few auxiliary rays (§4.3, Appendix C), so that their discontinuities do not
 // move with θ (Eq. 14-15) and the tape derivative of the estimate already holds the visibility
-// derivatives. The primary, pixel and secondary boundary terms are not sampled.
+// derivatives. The primary, pixel and secondary boundary terms are not sampled. An emitter
+// integral of large support is first convolved with a vMF kernel (§4.2, Eq. 16-18), so that each
+// light sample gets its own rotation, which follows the occluder inside the kernel's support.
 //
 // Two discontinuities of our scenes are not silhouettes and do not move with R: the box filter's
 // pixel border and the outline of a (sharp) area emitter. The reparameterised integral runs over
@@ -41,11 +43,13 @@ private:
         uint32_t shape, v0, v1, face;
         Vec3 outward;
     };
-    // The reparameterisation of one emitter's integral at a shading point: its rotation and the
-    // fraction of auxiliary rays that reached the emitter (the control variate's α, §5).
+    // The reparameterisation of one emitter's integral at a shading point: its rotation, the
+    // fraction of auxiliary rays that reached the emitter (the control variate's α, §5) and, when
+    // the integral is convolved (§4.2), the kernel's mean ω, whose auxiliary rays lie around it.
     struct EmitterFrame {
         Rotation<ad::Real> rotation;
         float visible;
+        std::optional<Vec3> kernel;
     };
     // What the emitter terms read of the shading point, on the tape.
     struct Shading {
@@ -56,9 +60,12 @@ private:
 
     Rotation<ad::Real> pixelRotation(int x, int y, Sampler& rng) const;
     ad::Vec3<ad::Real> pixelBorderFlux(int x, int y, const Rotation<ad::Real>& pixel, Sampler& rng) const;
+    bool convolved(const Shading& x1, uint32_t shape) const;
     EmitterFrame emitterFrame(const Shading& x1, uint32_t shape, Sampler& rng) const;
-    ad::Vec3<ad::Real> emitterIntegrand(const Shading& x1, const Rotation<ad::Real>& rotation, const Vec3& wi,
-                                        uint32_t triangle, float weight) const;
+    EmitterFrame kernelFrame(const Shading& x1, uint32_t shape, const Vec3& wi, Sampler& rng) const;
+    EmitterFrame frameFor(const Shading& x1, uint32_t shape, const Vec3& wi, Sampler& rng) const;
+    ad::Vec3<ad::Real> emitterIntegrand(const Shading& x1, const EmitterFrame& frame, const Vec3& wi, uint32_t triangle,
+                                        float weight, bool fixedScene = false) const;
     ad::Vec3<ad::Real> outlineFlux(const Shading& x1, const std::optional<EmitterFrame>& light, uint32_t lightShape,
                                    Sampler& rng) const;
 
@@ -69,6 +76,7 @@ private:
     PathSampler borderPaths_;                // the radiance at a pixel-border point (no reuse)
     std::vector<Distribution1D> emitterArea_;  // per shape: its triangles by area (emitters only)
     std::vector<double> outlineOfShape_;       // per shape: the length of its outline
+    std::vector<std::pair<Vec3, float>> bounds_;  // per shape: bounding sphere (centre, radius), emitters only
     std::vector<OutlineEdge> outline_;
     Distribution1D outlineLength_;
     double outlineTotal_ = 0.0;

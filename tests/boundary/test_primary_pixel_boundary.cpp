@@ -14,6 +14,7 @@
 #include "../support/analytic.h"
 #include "../support/test_scene.h"
 #include "core/transform.h"
+#include "integrators/pipeline/central_difference.h"
 #include "integrators/pipeline/frame_sequence.h"
 
 namespace psdr::test {
@@ -207,15 +208,7 @@ int expectPlaneMatchesCentralDifferences(const std::string& block, const std::st
     o.method = Method::PT;
     o.showProgress = false;
     o.spp = 4096;
-    const std::vector<float> theta = s->parameterValues();
-    auto renderAt = [&](float delta) {
-        std::vector<float> p = theta;
-        p[k] += delta;
-        s->setParameterValues(p);
-        return GradientRenderer(*s).render(o).image;
-    };
-    const Image plus = renderAt(h), minus = renderAt(-h);
-    s->setParameterValues(theta);
+    const Image fd = centralDifference(*s, k, o, h).image;
     const auto stats = statisticsOverRuns(16, 50, [&](uint64_t seed) {
         GradientOptions g;
         g.method = Method::PT;
@@ -226,14 +219,13 @@ int expectPlaneMatchesCentralDifferences(const std::string& block, const std::st
         return GradientRenderer(*s).derivativeImage(k, g).image;
     });
     int compared = 0;
-    for (size_t i = 0; i < plus.pixelCount(); ++i)
+    for (size_t i = 0; i < fd.pixelCount(); ++i)
         for (int c = 0; c < 3; ++c) {
-            const double fd = (double(plus[i][c]) - double(minus[i][c])) / (2.0 * h);
             // The FD estimate's own noise is bounded by the texture's change over 4096 samples
             // (its maximal slope times the footprint shift); 2% of |fd| + 4e-3 covers it.
-            const double tolerance = 5.0 * stats[i].standardError[c] + 0.02 * std::abs(fd) + 4e-3;
-            EXPECT_NEAR(stats[i].mean[c], fd, tolerance) << selector << " pixel " << i << " channel " << c;
-            compared += std::abs(fd) > 0.005;
+            const double tolerance = 5.0 * stats[i].standardError[c] + 0.02 * std::abs(fd[i][c]) + 4e-3;
+            EXPECT_NEAR(stats[i].mean[c], fd[i][c], tolerance) << selector << " pixel " << i << " channel " << c;
+            compared += std::abs(fd[i][c]) > 0.005;
         }
     return compared;
 }

@@ -10,92 +10,12 @@
 // Σ|mean − fd| / Σ|fd|, after subtracting the noise floor, and require the image sum to match;
 // each tolerance is stated with the bias it allows. A control run without visibility derivatives
 // (edge mode, interior term only) must fail the same bound, so the bound can fail.
-#include <gtest/gtest.h>
-
-#include "../support/test_scene.h"
-#include "integrators/reparam/reparam_estimator.h"
+#include "reparam_comparison.h"
 
 namespace psdr::test {
 namespace {
 
 using nlohmann::json;
-
-constexpr int kSize = 16;
-
-// The derivative image of a pipeline run against the reference, in a few numbers.
-struct Comparison {
-    double relativeL1 = 0.0;  // Σ|mean − fd| / Σ|fd| over pixels and channels
-    double noiseFloor = 0.0;  // the part of it expected from noise alone: Σ √(2/π)·σ / Σ|fd|
-    double sum = 0.0, sumError = 0.0, reference = 0.0, referenceError = 0.0;  // image sums (channel 0)
-};
-
-Comparison compare(const std::vector<PixelStatistics>& estimate, const std::vector<PixelStatistics>& fd) {
-    Comparison c;
-    double absolute = 0.0, variance = 0.0, fdVariance = 0.0;
-    for (size_t i = 0; i < fd.size(); ++i)
-        for (int ch = 0; ch < 3; ++ch) {
-            c.relativeL1 += std::abs(estimate[i].mean[ch] - fd[i].mean[ch]);
-            c.noiseFloor += std::sqrt(2.0 / M_PI) * std::hypot(estimate[i].standardError[ch], fd[i].standardError[ch]);
-            absolute += std::abs(fd[i].mean[ch]);
-            if (ch > 0) continue;
-            c.sum += estimate[i].mean[0];
-            c.reference += fd[i].mean[0];
-            variance += estimate[i].standardError[0] * estimate[i].standardError[0];
-            fdVariance += fd[i].standardError[0] * fd[i].standardError[0];
-        }
-    c.relativeL1 /= absolute;
-    c.noiseFloor /= absolute;
-    c.sumError = std::sqrt(variance);
-    c.referenceError = std::sqrt(fdVariance);
-    return c;
-}
-
-// Central differences (I(θ+h) − I(θ−h)) / 2h with common random numbers, over `runs` seeds.
-std::vector<PixelStatistics> finiteDifferences(DifferentiableScene& s, ad::ParamIndex k, Method method, int spp, float h,
-                                               int runs) {
-    const std::vector<float> theta = s.parameterValues();
-    const auto stats = statisticsOverRuns(runs, 9000, [&](uint64_t seed) {
-        RenderOptions o;
-        o.method = method;
-        o.spp = spp;
-        o.seed = seed;
-        o.showProgress = false;
-        auto at = [&](float delta) {
-            std::vector<float> p = theta;
-            p[k] += delta;
-            s.setParameterValues(p);
-            return GradientRenderer(s).render(o).image;
-        };
-        const Image plus = at(h), minus = at(-h);
-        Image d(plus.width(), plus.height());
-        for (size_t i = 0; i < d.pixelCount(); ++i) d[i] = (plus[i] - minus[i]) * (0.5f / h);
-        return d;
-    });
-    s.setParameterValues(theta);
-    return stats;
-}
-
-std::vector<PixelStatistics> pipeline(const DifferentiableScene& s, ad::ParamIndex k, GradientOptions o, int runs) {
-    return statisticsOverRuns(runs, 100, [&](uint64_t seed) {
-        o.seed = seed;
-        o.showProgress = false;
-        return GradientRenderer(s).derivativeImage(k, o).image;
-    });
-}
-
-GradientOptions reparamOptions(Method method, int spp) {
-    GradientOptions o;
-    o.method = method;
-    o.spp = spp;
-    o.ris.candidates = 4;
-    o.visibility = VisibilityMethod::Reparam;
-    return o;
-}
-
-void print(const char* label, const Comparison& c) {
-    std::printf("%s: relative L1 %.3f (noise floor %.3f), image sum %.4f ± %.4f, finite differences %.4f ± %.4f\n", label,
-                c.relativeL1, c.noiseFloor, c.sum, c.sumError, c.reference, c.referenceError);
-}
 
 // A 1×1 emissive square at depth 1 in front of a 6×6 emissive background (tests/boundary).
 json primaryScene() {
@@ -105,55 +25,6 @@ json primaryScene() {
               {{"name", "occluder"}, {"type", "rectangle"}, {"size", {1, 1}}, {"emitter", {{"radiance", {3.0, 2.0, 0.5}}}},
                {"transform", {{"translate", {0.13, -0.07, 1.0}}, {"rotate", {{"axis", {0, 0, 1}}, {"angle_deg", 20}}},
                               {"scale", {1.1, 0.9, 1.0}}}}}}}};
-}
-
-// A floor under a square light, a black occluder between them, and a camera under the occluder
-// that sees only the floor and the shadow (tests/boundary/test_secondary_boundary.cpp).
-json shadowScene() {
-    return {{"camera", {{"eye", {0.0, 0.0, 0.45}}, {"target", {0.0, 0.0, 0.0}}, {"up", {0, 1, 0}}, {"fov_y_deg", 90},
-                        {"width", kSize}, {"height", kSize}}},
-            {"materials", {{"floor", {{"type", "diffuse"}, {"albedo", 0.5}}}, {"black", {{"type", "diffuse"}, {"albedo", 0.0}}}}},
-            {"shapes",
-             {{{"name", "floor"}, {"type", "rectangle"}, {"size", {6, 6}}, {"material", "floor"}},
-              {{"name", "occluder"}, {"type", "rectangle"}, {"size", {0.4, 0.4}}, {"material", "black"},
-               {"transform", {{"translate", {0.05, -0.02, 0.6}}, {"rotate", {{"axis", {0, 0, 1}}, {"angle_deg", 20}}}}}},
-              {{"name", "light"}, {"type", "rectangle"}, {"size", {1.0, 1.0}}, {"emitter", {{"radiance", {4.0, 4.0, 4.0}}}},
-               {"transform", {{"translate", {0.0, 0.0, 1.5}}, {"rotate", {{"axis", {1, 0, 0}}, {"angle_deg", 180}}}}}}}}};
-}
-
-struct Case {
-    json scene;
-    std::string block, selector;
-    float h;  // finite-difference step
-};
-
-// The reparameterised derivative image (`runs` seeds) and its control (interior term only)
-// against finite differences (4 seeds × 4096 spp).
-struct Measured {
-    Comparison reparam, control;
-};
-
-Measured measure(const Case& c, const GradientOptions& options, int runs, const char* label) {
-    TempDir dir;
-    auto s = differentiableScene(dir, c.scene, {c.block});
-    const ad::ParamIndex k = s->parameters().scalarIndex(c.selector);
-    const auto fd = finiteDifferences(*s, k, Method::PT, 4096, c.h, 4);
-    GradientOptions interiorOnly = options;
-    interiorOnly.visibility = VisibilityMethod::Edge;
-    interiorOnly.terms = GradientTerms{true, false, false, false};
-    const Measured m{compare(pipeline(*s, k, options, runs), fd), compare(pipeline(*s, k, interiorOnly, runs), fd)};
-    print(label, m.reparam);
-    print("  control (interior only)", m.control);
-    return m;
-}
-
-// Relative L1 error above the noise floor below `tolerance` (the control must exceed it), and the
-// image sum within 5σ plus `tolerance` of the reference.
-void expectWithin(const Measured& m, double tolerance, const char* label) {
-    const Comparison& r = m.reparam;
-    EXPECT_LT(r.relativeL1 - r.noiseFloor, tolerance) << label;
-    EXPECT_GT(m.control.relativeL1 - m.control.noiseFloor, tolerance) << label << ": the bound must be able to fail";
-    EXPECT_NEAR(r.sum, r.reference, 5.0 * std::hypot(r.sumError, r.referenceError) + tolerance * std::abs(r.reference)) << label;
 }
 
 const Case kPrimaryTranslation{primaryScene(), "occluder.translate", "occluder.translate.x", 0.02f};
@@ -215,16 +86,6 @@ TEST(ReparamVisibility, ShadowWithFourRaysMissesPartOfTheDerivative) {
 // light's outline where the outline is lit; the antithetic pairs of pixel-border points remove the
 // flux of radiance through a pixel's border where it is the same on both sides. Mean per-pixel
 // variance of the derivative image over 12 seeds, with and without each.
-double meanVariance(const Case& c, const GradientOptions& o, int runs) {
-    TempDir dir;
-    auto s = differentiableScene(dir, c.scene, {c.block});
-    const auto stats = pipeline(*s, s->parameters().scalarIndex(c.selector), o, runs);
-    double sum = 0.0;
-    for (const PixelStatistics& p : stats)
-        for (int ch = 0; ch < 3; ++ch) sum += p.standardError[ch] * p.standardError[ch] * runs;
-    return sum / double(3 * stats.size());
-}
-
 void expectLowerVariance(const Case& c, GradientOptions on, bool ReparamOptions::*flag, const char* label) {
     GradientOptions off = on;
     off.reparam.*flag = false;

@@ -1,0 +1,19 @@
+// The convolved estimator under the large light of test_reparam_convolution.cpp against finite
+// differences, with enough seeds (4096 × 8 spp) for its variance; label `slow`.
+#include "large_light.h"
+
+namespace psdr::test {
+namespace {
+
+// Convolved, the image sum matches: measured 8.49 ± 4.24 at 1024 seeds (8 spp); 4096 seeds bring
+// the standard error to ~2, so the 3σ bound excludes the single rotation's 0.36 (checked, so the
+// bound can fail).
+TEST(ReparamConvolution, ConvolvedMatchesFiniteDifferencesUnderALargeLight) {
+    const Sums sums = measureSums(4096);
+    const Comparison& c = sums.convolved;
+    EXPECT_NEAR(c.sum, c.reference, 3.0 * combinedError(c));
+    EXPECT_GT(std::abs(sums.single.sum - c.reference), 3.0 * combinedError(c)) << "the bound must be able to fail";
+}
+
+}  // namespace
+}  // namespace psdr::test
