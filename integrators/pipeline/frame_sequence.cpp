@@ -29,6 +29,7 @@ struct Reservoirs {
 
 // Runs burn-in and frames; `frame(options, previous, next, burnIn)` renders one frame, reusing
 // `previous` and filling `next`, and returns its image (burn-in frames need only sampling).
+// `next` is null when nothing will reuse it (PT, RIS, the last frame): no store, no k-d tree.
 template <class Options, class Frame>
 SequenceResult runSequence(DifferentiableScene& scene, Options options, const SequenceOptions& sequence,
                            const Frame& frame) {
@@ -37,6 +38,7 @@ SequenceResult runSequence(DifferentiableScene& scene, Options options, const Se
     std::optional<ad::ParamIndex> animated;
     if (sequence.animation) animated = scene.parameters().scalarIndex(sequence.animation->selector);
     if (options.method == Method::ReSTIR) scene.keepPreviousGeometry();
+    const bool reuse = options.method == Method::ReSTIR;
     const bool geometryMoves = animated && scene.parameters().owner(*animated).movesGeometry();
     options.restir.weights = resolveReuseWeights(options.restir.weights, geometryMoves);
 
@@ -44,9 +46,11 @@ SequenceResult runSequence(DifferentiableScene& scene, Options options, const Se
     Reservoirs previous, next;
     std::vector<glm::dvec3> sum;
     Timer timer;
-    for (int f = 0; f < sequence.burnIn + sequence.frames; ++f) {
+    const int total = sequence.burnIn + sequence.frames;
+    for (int f = 0; f < total; ++f) {
         options.frame = uint64_t(f);
-        const RenderResult r = frame(options, previous, next, f < sequence.burnIn);
+        const bool carried = reuse && f + 1 < total;
+        const RenderResult r = frame(options, previous, carried ? &next : nullptr, f < sequence.burnIn);
         result.rays += r.rays;
         result.reuseSeconds += r.reuseSeconds;
         result.nonFinite += r.nonFinite;
@@ -56,19 +60,20 @@ SequenceResult runSequence(DifferentiableScene& scene, Options options, const Se
             result.last = r.image;
             ++result.frames;
         }
-        const bool moved = animated && f >= sequence.burnIn && f + 1 < sequence.burnIn + sequence.frames;
+        const bool moved = animated && f >= sequence.burnIn && f + 1 < total;
         if (moved) {
             std::vector<float> theta = scene.parameterValues();
             theta[*animated] += sequence.animation->delta;
             scene.setParameterValues(theta);
         }
-        Timer reuse;
+        if (!carried) continue;
+        Timer storeTimer;
         std::swap(previous, next);
         // updateInteriorReservoirs (Algorithm 4, line 3); their targets stay on the geometry they
         // were made on, which is the previous one only when this frame moved it.
         previous.interior.update(scene.scene(), moved ? &scene.previousTracer() : nullptr);
         previous.edges.update(scene.scene());  // updateEdgeReservoirs (Algorithm 6, line 5)
-        result.storeSeconds += reuse.seconds();
+        result.storeSeconds += storeTimer.seconds();
     }
     result.seconds = timer.seconds();
     result.mean = Image(result.last.width(), result.last.height());
@@ -80,26 +85,28 @@ SequenceResult runSequence(DifferentiableScene& scene, Options options, const Se
 
 SequenceResult renderSequence(DifferentiableScene& scene, const RenderOptions& options, const SequenceOptions& sequence) {
     return runSequence(scene, options, sequence,
-                       [&](const RenderOptions& o, const Reservoirs& previous, Reservoirs& next, bool) {
-                           return GradientRenderer(scene).render(o, &previous.interior, &next.interior);
+                       [&](const RenderOptions& o, const Reservoirs& previous, Reservoirs* next, bool) {
+                           return GradientRenderer(scene).render(o, &previous.interior, next ? &next->interior : nullptr);
                        });
 }
 
 SequenceResult derivativeSequence(DifferentiableScene& scene, ad::ParamIndex k, const GradientOptions& options,
                                   const SequenceOptions& sequence) {
     return runSequence(scene, options, sequence,
-                       [&](const GradientOptions& o, const Reservoirs& previous, Reservoirs& next, bool burnIn) {
+                       [&](const GradientOptions& o, const Reservoirs& previous, Reservoirs* next, bool burnIn) {
                            const GradientRenderer renderer(scene);
+                           ReservoirStore* nextInterior = next ? &next->interior : nullptr;
+                           EdgeReservoirStore* nextEdges = next ? &next->edges : nullptr;
                            if (!burnIn)
-                               return renderer.derivativeImage(k, o, &previous.interior, &next.interior, &previous.edges,
-                                                               &next.edges);
+                               return renderer.derivativeImage(k, o, &previous.interior, nextInterior, &previous.edges,
+                                                               nextEdges);
                            // Burn-in fills both stores: the camera paths' reservoirs, and the edge
                            // reservoirs of a secondary-only pass (its derivative is discarded).
-                           RenderResult r = renderer.render(o, &previous.interior, &next.interior);
+                           RenderResult r = renderer.render(o, &previous.interior, nextInterior);
                            if (o.terms.secondary) {
                                GradientOptions edgesOnly = o;
                                edgesOnly.terms = GradientTerms{false, false, false, true};
-                               r.rays += renderer.derivativeImage(k, edgesOnly, nullptr, nullptr, &previous.edges, &next.edges).rays;
+                               r.rays += renderer.derivativeImage(k, edgesOnly, nullptr, nullptr, &previous.edges, nextEdges).rays;
                            }
                            return r;
                        });

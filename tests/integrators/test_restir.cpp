@@ -186,6 +186,23 @@ TEST(Restir, EmptyStoreIsStreamingRISExactly) {
     }
 }
 
+// A store is built (re-evaluated, k-d tree) only for a frame that another ReSTIR frame reuses:
+// never for PT or RIS, nor after the last frame (on a 128², 512-spp RIS render it was 40 % of the
+// time). The store timer is not started otherwise, so its total is exactly 0.
+TEST(Restir, StoresOnlyWhatAFollowingFrameReuses) {
+    TempDir dir;
+    const auto s = differentiableScene(dir, floorUnderLight(), {});
+    SequenceOptions sequence;
+    sequence.frames = 3;
+    RenderOptions o = restirOptions();
+    o.method = Method::RIS;
+    EXPECT_EQ(renderSequence(*s, o, sequence).storeSeconds, 0.0);
+    o.method = Method::ReSTIR;
+    EXPECT_GT(renderSequence(*s, o, sequence).storeSeconds, 0.0);
+    sequence.frames = 1;
+    EXPECT_EQ(renderSequence(*s, o, sequence).storeSeconds, 0.0);
+}
+
 TEST(Restir, FramesAreUnbiasedUnderARectangularEmitter) {
     TempDir dir;
     const auto s = differentiableScene(dir, floorUnderLight(), {});
