@@ -29,6 +29,12 @@ class EdgeReservoirStore {
 public:
     EdgeReservoirStore() = default;
     explicit EdgeReservoirStore(size_t slots) : reservoirs_(slots) {}
+    // Empties the store to `slots` empty reservoirs, keeping its memory (as ReservoirStore::reset).
+    void reset(size_t slots) {
+        reservoirs_.assign(slots, EdgeReservoir{});
+        indexOfPoint_.clear();
+        index_ = PointIndex();
+    }
 
     size_t size() const { return reservoirs_.size(); }
     size_t validCount() const { return indexOfPoint_.size(); }

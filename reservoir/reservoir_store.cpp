@@ -10,6 +10,13 @@ ReservoirStore::ReservoirStore(ReservoirStore&&) noexcept = default;
 ReservoirStore& ReservoirStore::operator=(ReservoirStore&&) noexcept = default;
 ReservoirStore::ReservoirStore(size_t slots) : reservoirs_(slots) {}
 
+void ReservoirStore::reset(size_t slots) {
+    reservoirs_.assign(slots, StoredReservoir{});
+    indexOfPoint_.clear();
+    index_ = PointIndex();
+    domain_ = nullptr;
+}
+
 void ReservoirStore::update(const Scene& scene, const RayTracer* domain) {
     domain_ = domain;
     indexOfPoint_.clear();

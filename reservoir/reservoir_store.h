@@ -45,6 +45,9 @@ public:
 
     // A store of `slots` empty reservoirs (one per pixel sample of a pass).
     explicit ReservoirStore(size_t slots);
+    // Empties the store to `slots` empty reservoirs, keeping its memory: a frame sequence refills
+    // the same two stores, and a fresh allocation per frame cost its page faults.
+    void reset(size_t slots);
 
     size_t size() const { return reservoirs_.size(); }
     size_t validCount() const { return indexOfPoint_.size(); }

@@ -62,7 +62,7 @@ RenderResult ForwardRenderer::render(const RenderOptions& options, const Reservo
     const size_t pixels = size_t(camera.width()) * size_t(camera.height());
     requireMemory(filmBytes(camera, options.spp, next != nullptr), scene_.source, "camera", filmDescription(camera, options.spp));
     std::vector<glm::dvec3> sums(pixels, glm::dvec3(0.0));
-    if (next) *next = ReservoirStore(pixels * size_t(options.spp));
+    if (next) next->reset(pixels * size_t(options.spp));
     Timer timer;
     RenderResult result;
     const PathSampler sampler{scene_, tracer_, lights_, previous, options.restir};

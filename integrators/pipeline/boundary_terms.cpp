@@ -58,7 +58,7 @@ PassStatistics forEachBoundarySample(const DifferentiableScene& scene, const Gra
     const SecondaryBoundarySampler secondary(paths, camera, shadowEdges, reuseEdges ? edges.previous : nullptr,
                                              adjoint, options.camera, int(counts.secondary));
     const bool storeEdges = edges.next && strategy != LightStrategy::PT;
-    if (edges.next) *edges.next = EdgeReservoirStore(storeEdges ? counts.secondary : 0);
+    if (edges.next) edges.next->reset(storeEdges ? counts.secondary : 0);
     std::mutex mutex;
     const size_t first = counts.primary, second = first + counts.pixel, samples = counts.total();
     parallelFor(counts.chunks(), [&](size_t begin, size_t end) {

@@ -91,7 +91,7 @@ RenderResult GradientRenderer::derivativeImage(ad::ParamIndex k, const GradientO
     const size_t pixels = size_t(camera.width()) * size_t(camera.height());
     requireMemory(filmBytes(camera, options.spp, next != nullptr), scene.source, "camera", filmDescription(camera, options.spp));
     std::vector<glm::dvec3> sums(pixels, glm::dvec3(0.0));
-    if (next) *next = ReservoirStore(pixels * size_t(options.spp));
+    if (next) next->reset(pixels * size_t(options.spp));
     std::atomic<uint64_t> nonFinite{0};
     Timer timer;
     RenderResult result;
