@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <sstream>
 #include "core/atomic_file.h"
+#include "core/svg_plot.h"
 
 namespace psdr::cli {
 namespace {
@@ -138,51 +139,13 @@ void OptimizationReport::writeIndex(bool running) const {
 }
 
 std::string lossPlotSvg(const std::vector<IterationRecord>& history) {
-    constexpr double width = 640, height = 360, left = 60, right = 20, top = 30, bottom = 45;
-    // Each curve is log10 of a positive quantity per iteration.
-    std::vector<std::pair<int, double>> loss, error;
+    // Loss and parameter RMSE against iteration, each where it is positive (logarithmic axis).
+    Series loss{"loss", "#1f5fbf", {}, {}, false, false}, error{"parameter RMSE", "#d9730d", {}, {}, false, false};
     for (const IterationRecord& r : history) {
-        if (r.loss > 0.0 && std::isfinite(r.loss)) loss.emplace_back(r.iteration, std::log10(r.loss));
-        if (r.paramError && *r.paramError > 0.0) error.emplace_back(r.iteration, std::log10(*r.paramError));
+        if (r.loss > 0.0 && std::isfinite(r.loss)) loss.x.push_back(r.iteration), loss.y.push_back(r.loss);
+        if (r.paramError && *r.paramError > 0.0) error.x.push_back(r.iteration), error.y.push_back(*r.paramError);
     }
-    double lo = 0.0, hi = 1.0;
-    if (!loss.empty() || !error.empty()) {
-        lo = 1e300;
-        hi = -1e300;
-        for (const auto* curve : {&loss, &error})
-            for (const auto& [i, v] : *curve) lo = std::min(lo, v), hi = std::max(hi, v);
-        lo = std::floor(lo);
-        hi = std::max(std::ceil(hi), lo + 1.0);
-    }
-    const int last = std::max(1, history.empty() ? 1 : history.back().iteration);
-    auto px = [&](double i) { return left + (width - left - right) * i / double(last); };
-    auto py = [&](double v) { return top + (height - top - bottom) * (hi - v) / (hi - lo); };
-
-    std::ostringstream svg;
-    svg << "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" << width << "\" height=\"" << height
-        << "\" font-family=\"sans-serif\" font-size=\"12\">\n<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n";
-    svg << "<line x1=\"" << left << "\" y1=\"" << py(lo) << "\" x2=\"" << px(last) << "\" y2=\"" << py(lo) << "\" stroke=\"black\"/>\n";
-    svg << "<line x1=\"" << left << "\" y1=\"" << py(lo) << "\" x2=\"" << left << "\" y2=\"" << py(hi) << "\" stroke=\"black\"/>\n";
-    for (double d = lo; d <= hi + 0.5; d += 1.0)
-        svg << "<line x1=\"" << left - 4 << "\" y1=\"" << py(d) << "\" x2=\"" << px(last) << "\" y2=\"" << py(d)
-            << "\" stroke=\"#ddd\"/><text x=\"" << left - 8 << "\" y=\"" << py(d) + 4 << "\" text-anchor=\"end\">" << d << "</text>\n";
-    for (int k = 0; k <= 4; ++k) {
-        const int i = int(std::lround(double(last) * k / 4.0));
-        svg << "<text x=\"" << px(i) << "\" y=\"" << py(lo) + 18 << "\" text-anchor=\"middle\">" << i << "</text>\n";
-    }
-    svg << "<text x=\"" << (left + px(last)) / 2 << "\" y=\"" << height - 8 << "\" text-anchor=\"middle\">iteration</text>\n";
-    svg << "<text x=\"16\" y=\"" << (top + py(lo)) / 2 << "\" text-anchor=\"middle\" transform=\"rotate(-90 16 "
-        << (top + py(lo)) / 2 << ")\">log10</text>\n";
-    auto polyline = [&](const std::vector<std::pair<int, double>>& curve, const char* colour, const char* label, double x) {
-        if (curve.empty()) return;
-        svg << "<polyline fill=\"none\" stroke=\"" << colour << "\" stroke-width=\"1.5\" points=\"";
-        for (const auto& [i, v] : curve) svg << px(i) << "," << py(v) << " ";
-        svg << "\"/>\n<text x=\"" << x << "\" y=\"18\" fill=\"" << colour << "\">" << label << "</text>\n";
-    };
-    polyline(loss, "#1f5fbf", "loss", left);
-    polyline(error, "#d9730d", "parameter RMSE", left + 50);
-    svg << "</svg>\n";
-    return svg.str();
+    return plotSvg({"", "iteration", "loss, parameter RMSE", false, true}, {loss, error});
 }
 
 }  // namespace psdr::cli

@@ -10,7 +10,7 @@ endfunction()
 
 # What psdr-bench and psdr-bench-scaling share (the error measure, cached references, equal-time
 # interpolation, SVG plots); tested in tests/bench.
-add_library(psdr_bench_support STATIC bench_support.cpp equal_time.cpp svg_plot.cpp)
+add_library(psdr_bench_support STATIC bench_support.cpp equal_time.cpp)
 target_link_libraries(psdr_bench_support PUBLIC psdr::psdr nlohmann_json::nlohmann_json)
 
 add_subdirectory(ad)

@@ -5,9 +5,9 @@
 #include <cstdio>
 
 #include "bench/equal_time.h"
-#include "bench/svg_plot.h"
 #include "core/atomic_file.h"
 #include "core/resources.h"
+#include "core/svg_plot.h"
 #include "integrators/pipeline/frame_sequence.h"
 
 namespace psdr::bench {

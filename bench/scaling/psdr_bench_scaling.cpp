@@ -17,17 +17,14 @@
 #include "bench/scaling/fit.h"
 #include "bench/scaling/gradient_iteration.h"
 #include "bench/scaling/scaling_scene.h"
-#include "bench/svg_plot.h"
 #include "core/atomic_file.h"
 #include "core/parallel.h"
 #include "core/resources.h"
+#include "core/svg_plot.h"
 
 namespace psdr::scaling {
 namespace {
 
-using bench::PlotAxes;
-using bench::plotSvg;
-using bench::Series;
 using nlohmann::json;
 
 const Method kMethods[] = {Method::PT, Method::RIS, Method::ReSTIR};

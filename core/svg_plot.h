@@ -1,15 +1,16 @@
-// A small SVG line plot with several series and linear or logarithmic axes, for the scaling
-// report and psdr-bench's error-against-time plots. (apps/optimize_report's lossPlotSvg draws only loss against iteration.)
+// A small SVG line plot with several series and linear or logarithmic axes: the optimizer's loss
+// plot, the scaling report and psdr-bench's error-against-time plots.
 #pragma once
 #include <string>
 #include <vector>
 
-namespace psdr::bench {
+namespace psdr {
 
 struct Series {
     std::string label, colour;
     std::vector<double> x, y;  // positive where the axis is logarithmic
     bool dashed = false;
+    bool markers = true;  // a dot at every point (off for long curves)
 };
 
 struct PlotAxes {
@@ -19,4 +20,4 @@ struct PlotAxes {
 
 std::string plotSvg(const PlotAxes& axes, const std::vector<Series>& series);
 
-}  // namespace psdr::bench
+}  // namespace psdr

@@ -1,11 +1,11 @@
-#include "bench/svg_plot.h"
+#include "core/svg_plot.h"
 
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <sstream>
 
-namespace psdr::bench {
+namespace psdr {
 namespace {
 
 constexpr double kWidth = 600, kHeight = 360, kLeft = 70, kRight = 150, kTop = 34, kBottom = 46;
@@ -89,7 +89,7 @@ std::string plotSvg(const PlotAxes& axes, const std::vector<Series>& series) {
         svg << "<polyline fill=\"none\" stroke=\"" << s.colour << dash << "\" stroke-width=\"1.5\" points=\"";
         for (size_t k = 0; k < s.x.size(); ++k) svg << px(s.x[k]) << "," << py(s.y[k]) << " ";
         svg << "\"/>\n";
-        for (size_t k = 0; k < s.x.size(); ++k)
+        for (size_t k = 0; s.markers && k < s.x.size(); ++k)
             svg << "<circle cx=\"" << px(s.x[k]) << "\" cy=\"" << py(s.y[k]) << "\" r=\"3\" fill=\"" << s.colour << "\"/>\n";
         const double legendY = kTop + 14 + 18 * double(i);
         svg << "<line x1=\"" << plotRight + 10 << "\" y1=\"" << legendY - 4 << "\" x2=\"" << plotRight + 30 << "\" y2=\""
@@ -100,4 +100,4 @@ std::string plotSvg(const PlotAxes& axes, const std::vector<Series>& series) {
     return svg.str();
 }
 
-}  // namespace psdr::bench
+}  // namespace psdr
