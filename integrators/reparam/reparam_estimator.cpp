@@ -207,16 +207,10 @@ ReparamEstimator::EmitterFrame ReparamEstimator::emitterFrame(const Shading& x1,
             std::nullopt};
 }
 
-ReparamEstimator::EmitterFrame ReparamEstimator::kernelFrame(const Shading& x1, uint32_t shape, const Vec3& wi,
+ReparamEstimator::EmitterFrame ReparamEstimator::kernelFrame(const Shading& x1, uint32_t shape, const Vec3& mean,
                                                              Sampler& rng) const {
-    // Eq. 16-18 with the two samples drawn in the other order: the integration direction ν = ω_i is
-    // the pipeline's sample (density p), and the kernel's mean ω ~ k(ν, ·) (k is symmetric). The
-    // pair has density p(ν) k(ν, ω), which covers the emitter in ν and the whole sphere in ω, so no
-    // support is lost and Appendix D's C(μ) is 1 here (it corrects an outer sample confined to the
-    // hemisphere, which ours is not); and the primal f(ν)/p(ν) is the pipeline's own. The
-    // auxiliary rays follow k(ω, ·), the support of the inner integral.
+    // The auxiliary rays follow k(ω, ·), the support of the inner integral around the mean ω.
     const float kappa = options_.reparam.kappa;
-    const Vec3 mean = sampleVonMisesFisher(wi, kappa, Vec2(rng.next(), rng.next()));
     const int n = options_.reparam.auxiliaryRays, strata = int(std::sqrt(float(n)));
     AuxiliaryHit hits[kMaxAuxiliaryRays];
     int count = 0, reached = 0;
@@ -233,9 +227,31 @@ ReparamEstimator::EmitterFrame ReparamEstimator::kernelFrame(const Shading& x1, 
     return {rotation, float(reached) / float(n), mean};
 }
 
-ReparamEstimator::EmitterFrame ReparamEstimator::frameFor(const Shading& x1, uint32_t shape, const Vec3& wi,
-                                                          Sampler& rng) const {
-    return convolved(x1, shape) ? kernelFrame(x1, shape, wi, rng) : emitterFrame(x1, shape, rng);
+ReparamEstimator::EmitterFrames ReparamEstimator::kernelFrames(const Shading& x1, uint32_t shape, const Vec3& wi,
+                                                               Sampler& rng) const {
+    // Eq. 16-18 with the two samples drawn in the other order: the integration direction ν = ω_i is
+    // the pipeline's sample (density p), and the kernel's mean ω ~ k(ν, ·) (k is symmetric). The
+    // pair has density p(ν) k(ν, ω), which covers the emitter in ν and the whole sphere in ω, so no
+    // support is lost and Appendix D's C(μ) is 1 here (it corrects an outer sample confined to the
+    // hemisphere, which ours is not); and the primal f(ν)/p(ν) is the pipeline's own.
+    EmitterFrames frames;
+    const Vec3 mean = sampleVonMisesFisher(wi, options_.reparam.kappa, Vec2(rng.next(), rng.next()));
+    frames.frame[0] = kernelFrame(x1, shape, mean, rng);
+    if (options_.reparam.antitheticKernels) {
+        // §5.4 in our order: the partner shares ν (and its shadow ray) and differs only in the
+        // reparameterisation's random numbers. Its mean is ω turned by π about ν, which has the same
+        // density k(ν, ·) (k depends on ν·ω only), so each half is unbiased. The kernel weight's
+        // derivative κ Ω·(ν × ω) changes sign with ν × ω, so the pair's cancel to first order where
+        // the two rotations have the same angular velocity Ω.
+        frames.frame[1] = kernelFrame(x1, shape, glm::normalize(2.0f * glm::dot(wi, mean) * wi - mean), rng);
+        frames.count = 2;
+    }
+    return frames;
+}
+
+ReparamEstimator::EmitterFrames ReparamEstimator::framesFor(const Shading& x1, uint32_t shape, const Vec3& wi,
+                                                            Sampler& rng) const {
+    return convolved(x1, shape) ? kernelFrames(x1, shape, wi, rng) : EmitterFrames{{emitterFrame(x1, shape, rng)}};
 }
 
 ad::Vec3<Real> ReparamEstimator::emitterIntegrand(const Shading& x1, const EmitterFrame& frame, const Vec3& wi,
@@ -261,7 +277,7 @@ ad::Vec3<Real> ReparamEstimator::emitterIntegrand(const Shading& x1, const Emitt
     return (fixedScene ? detach(radiance) : radiance) * (lobe * cos1 * weight * kernel);
 }
 
-ad::Vec3<Real> ReparamEstimator::outlineFlux(const Shading& x1, const std::optional<EmitterFrame>& light,
+ad::Vec3<Real> ReparamEstimator::outlineFlux(const Shading& x1, const std::optional<EmitterFrames>& light,
                                              uint32_t lightShape, Sampler& rng) const {
     if (outline_.empty()) return V3(Vec3(0.0f));
     // A point uniform by length on the emitters' outlines: −∮ f_A V (v·n) dl, v the motion of the
@@ -280,28 +296,31 @@ ad::Vec3<Real> ReparamEstimator::outlineFlux(const Shading& x1, const std::optio
         visible = !scene_.tracer().occluded(c.shadowRay);
     }
     const Vec3 towardsOutline = glm::normalize(xb - x1.point.position);
-    const bool shared = light && lightShape == e.shape && !light->kernel;
-    const EmitterFrame frame = shared ? *light : frameFor(x1, e.shape, towardsOutline, rng);
+    const bool shared = light && lightShape == e.shape && !light->convolved();
+    const EmitterFrames frames = shared ? *light : framesFor(x1, e.shape, towardsOutline, rng);
     // Eq. 25-26 with α = the frame's visible fraction (it depends on the auxiliary rays only): a
     // rotation keeps solid angle, so for the unshadowed integrand f of the scene at θ0, turned by
     // R(θ), the flux ∮ f v_R·n and ∫ ∂f(Rω) dω over the emitter cancel in expectation given R;
     // when only R moves things, a fully lit emitter's flux terms cancel exactly. A convolved integral gets none: every sample has its own rotation R_ω, so the
     // control variate's samples would not share the light sample's and would only add their own
     // variance (4.5× more under the large light of test_reparam_convolution).
-    const float alpha = options_.reparam.controlVariates && !frame.kernel ? frame.visible : 0.0f;
+    const float alpha = options_.reparam.controlVariates && !frames.convolved() ? frames.frame[0].visible : 0.0f;
     V3 out(Vec3(0.0f));
     if (c.value != Color(0.0f) && (visible || alpha > 0.0f)) {
         // The rotated ray's point q against the outline's point m: with the scene on the tape for
         // the estimate, at θ0 for the control variate (which must move with R only, or it would
-        // subtract α times the unshadowed derivative of a moving light or shading point).
+        // subtract α times the unshadowed derivative of a moving light or shading point). Convolved,
+        // the flux is averaged over the kernel frames.
         const DifferentiableGeometry& g = scene_.geometry();
-        const V3 ray = frame.rotation(constant(towardsOutline));
         const uint32_t face = s.globalTriangle(e.shape, e.face);
         const V3 va = g.vertex<Real>(e.shape, e.v0), vb = g.vertex<Real>(e.shape, e.v1);
-        const Real motion = dot(constant(e.outward), intersectOnTape(g, face, x1.position, ray).position - (va + (vb - va) * Real(u)));
-        const Real motionR = dot(constant(e.outward), intersectOnTape(g, face, detach(x1.position), ray, true).position - constant(xb));
-        out += constant(c.value) * (((motion - value(motion)) * (visible ? 1.0f : 0.0f) - (motionR - value(motionR)) * alpha) *
-                                    float(-outlineTotal_));
+        for (const EmitterFrame& frame : frames.all()) {
+            const V3 ray = frame.rotation(constant(towardsOutline));
+            const Real motion = dot(constant(e.outward), intersectOnTape(g, face, x1.position, ray).position - (va + (vb - va) * Real(u)));
+            const Real motionR = dot(constant(e.outward), intersectOnTape(g, face, detach(x1.position), ray, true).position - constant(xb));
+            out += constant(c.value) * (((motion - value(motion)) * (visible ? 1.0f : 0.0f) - (motionR - value(motionR)) * alpha) *
+                                        float(-outlineTotal_ / frames.count));
+        }
     }
     if (alpha > 0.0f) {
         // The unshadowed ∫ ∂f(Rω) dω over this emitter, one point uniform by area, divided by the
@@ -317,7 +336,7 @@ ad::Vec3<Real> ReparamEstimator::outlineFlux(const Shading& x1, const std::optio
         if (cv.value != Color(0.0f)) {
             const float weight = float(emitterArea_[e.shape].total() * 0.5 * outlineTotal_ / outlineOfShape_[e.shape]) *
                                  -glm::dot(y.geometricNormal, wi) / r2;
-            const V3 f = emitterIntegrand(x1, frame, wi, s.globalTriangle(e.shape, local), weight, true);
+            const V3 f = emitterIntegrand(x1, frames.frame[0], wi, s.globalTriangle(e.shape, local), weight, true);
             out += (f - detach(f)) * -alpha;
         }
     }
@@ -354,7 +373,7 @@ ad::Vec3<Real> ReparamEstimator::record(int x, int y, int s, const PathSample& p
             const Shading x{p, wo, origin, x1.position,
                             shape1.mesh.useVertexNormals ? constant(p.shadingNormal) : x1.normal,  // fixed (docs/gradients.md)
                             albedoAt(ctx_, shape1.material, uvOnTape(shape1.mesh, ref1.local, x1.bary)) * kInvPi};
-            std::optional<EmitterFrame> light;
+            std::optional<EmitterFrames> light;
             uint32_t lightShape = 0;
             if (path.lit && path.y.isEnvironment()) {
                 // Environment light: the direction is not reparameterised (its occluders are missed).
@@ -366,9 +385,10 @@ ad::Vec3<Real> ReparamEstimator::record(int x, int y, int s, const PathSample& p
                 const float r2 = glm::dot(toLight, toLight);
                 const Vec3 wi = toLight / std::sqrt(r2);
                 lightShape = scene.locate(path.y.triangle).shape;
-                light = frameFor(x, lightShape, wi, rng);
+                light = framesFor(x, lightShape, wi, rng);
                 // 1/p(ω_i) = weight · cos θ0 / r² (the path's weight is per unit area).
-                f += emitterIntegrand(x, *light, wi, path.y.triangle, path.weight * -glm::dot(vertex.normal, wi) / r2);
+                const float weight = path.weight * -glm::dot(vertex.normal, wi) / r2 / float(light->count);
+                for (const EmitterFrame& frame : light->all()) f += emitterIntegrand(x, frame, wi, path.y.triangle, weight);
             }
             out += outlineFlux(x, light, lightShape, rng);
         }

@@ -15,6 +15,7 @@
 #pragma once
 #include <atomic>
 #include <optional>
+#include <span>
 #include <vector>
 
 #include "core/distribution.h"
@@ -51,6 +52,14 @@ private:
         float visible;
         std::optional<Vec3> kernel;
     };
+    // The frames of one emitter integral: one rotation for the whole emitter or, convolved, one
+    // kernel frame per mean (two with ReparamOptions::antitheticKernels), whose estimates are averaged.
+    struct EmitterFrames {
+        EmitterFrame frame[2];
+        int count = 1;
+        std::span<const EmitterFrame> all() const { return {frame, size_t(count)}; }
+        bool convolved() const { return frame[0].kernel.has_value(); }
+    };
     // What the emitter terms read of the shading point, on the tape.
     struct Shading {
         const SurfacePoint& point;
@@ -62,11 +71,12 @@ private:
     ad::Vec3<ad::Real> pixelBorderFlux(int x, int y, const Rotation<ad::Real>& pixel, Sampler& rng) const;
     bool convolved(const Shading& x1, uint32_t shape) const;
     EmitterFrame emitterFrame(const Shading& x1, uint32_t shape, Sampler& rng) const;
-    EmitterFrame kernelFrame(const Shading& x1, uint32_t shape, const Vec3& wi, Sampler& rng) const;
-    EmitterFrame frameFor(const Shading& x1, uint32_t shape, const Vec3& wi, Sampler& rng) const;
+    EmitterFrame kernelFrame(const Shading& x1, uint32_t shape, const Vec3& mean, Sampler& rng) const;
+    EmitterFrames kernelFrames(const Shading& x1, uint32_t shape, const Vec3& wi, Sampler& rng) const;
+    EmitterFrames framesFor(const Shading& x1, uint32_t shape, const Vec3& wi, Sampler& rng) const;
     ad::Vec3<ad::Real> emitterIntegrand(const Shading& x1, const EmitterFrame& frame, const Vec3& wi, uint32_t triangle,
                                         float weight, bool fixedScene = false) const;
-    ad::Vec3<ad::Real> outlineFlux(const Shading& x1, const std::optional<EmitterFrame>& light, uint32_t lightShape,
+    ad::Vec3<ad::Real> outlineFlux(const Shading& x1, const std::optional<EmitterFrames>& light, uint32_t lightShape,
                                    Sampler& rng) const;
 
     const DifferentiableScene& scene_;

@@ -15,6 +15,11 @@ struct ReparamOptions {
     // the vMF kernel (Eq. 16-18); π or more turns the convolution off.
     float convolutionAngle = 0.78539816f;
     float kappa = 1000.0f;  // the kernel's concentration (§6 (3))
+    // Convolved integrals draw, for each light sample ν, the kernel mean ω ~ k(ν, ·) and its mirror
+    // about ν, each with its own rotation, and average the two (§5.4's correlated pairs in our
+    // sampling order): their weight derivatives κΩ·(ν × ω) have opposite signs and cancel where
+    // the two rotations agree.
+    bool antitheticKernels = true;
 };
 
 }  // namespace psdr

@@ -18,6 +18,13 @@ inline nlohmann::json largeLightScene() {
 // PT, 8 spp, 4 rays: the default convolves every emitter integral here (κ = 1000).
 inline GradientOptions convolvedOptions() { return reparamOptions(Method::PT, 8); }
 
+// Convolved with one kernel mean per light sample, not an antithetic pair.
+inline GradientOptions unpairedOptions() {
+    GradientOptions o = convolvedOptions();
+    o.reparam.antitheticKernels = false;
+    return o;
+}
+
 // The same without the convolution: one rotation per emitter integral.
 inline GradientOptions singleRotationOptions() {
     GradientOptions o = convolvedOptions();

@@ -10,6 +10,8 @@
 // a derivative, κ·(ω·∂Rν) ~ √κ times the integrand, with a probability ~ 1/√κ, so the variance
 // grows like √κ. Measured (mean per-pixel variance, 8 spp, 12 seeds): 0.051 with one rotation,
 // 2.9, 20, 79 and 217 convolved at κ = 10, 100, 1000 and 10⁴.
+#include <chrono>
+
 #include "large_light.h"
 
 namespace psdr::test {
@@ -23,12 +25,38 @@ TEST(ReparamConvolution, OneRotationMissesTheShadowOfALargeLight) {
     EXPECT_LT(sums.single.sum, sums.single.reference - 3.0 * combinedError(sums.single));
 }
 
-// What it costs: the convolved variance is far above the single rotation's (measured 79 vs 0.051).
+const Case kLargeLight{largeLightScene(), "occluder.translate", "occluder.translate.x", 0.05f};
+
+// The mean per-pixel variance over 12 seeds and the seconds per seed.
+struct Cost {
+    double variance, seconds;
+};
+
+Cost measureCost(const GradientOptions& o, const char* label) {
+    const auto start = std::chrono::steady_clock::now();
+    const double variance = meanVariance(kLargeLight, o, 12);
+    const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count() / 12.0;
+    std::printf("large light, %s: mean per-pixel variance %.4g, %.3f s per seed\n", label, variance, seconds);
+    return {variance, seconds};
+}
+
+// What it costs: even with antithetic means, the convolved variance is far above the single
+// rotation's (measured 30.9 vs 0.051).
 TEST(ReparamConvolution, ConvolutionTradesBiasForVariance) {
-    const Case large{largeLightScene(), "occluder.translate", "occluder.translate.x", 0.05f};
-    const double with = meanVariance(large, convolvedOptions(), 12), without = meanVariance(large, singleRotationOptions(), 12);
-    std::printf("large light: mean per-pixel variance %.4g convolved, %.4g with one rotation\n", with, without);
-    EXPECT_GT(with, 100.0 * without);
+    const Cost convolved = measureCost(convolvedOptions(), "convolved"), single = measureCost(singleRotationOptions(), "one rotation");
+    EXPECT_GT(convolved.variance, 100.0 * single.variance);
+}
+
+// The antithetic kernel means (ReparamOptions::antitheticKernels) against one mean per light
+// sample: measured 2.6× lower variance (79.1 → 30.9). A pair costs 1.3× (4 more auxiliary rays per
+// integral), so at equal time it gains 2.0× (256 seeds: variance of the image sum 1.84e4 → 7.0e3,
+// 0.0125 → 0.0161 s per seed); the timing is printed, not asserted.
+TEST(ReparamConvolution, AntitheticKernelsLowerTheVariance) {
+    const Cost paired = measureCost(convolvedOptions(), "convolved, antithetic means"),
+               unpaired = measureCost(unpairedOptions(), "convolved, one mean");
+    std::printf("antithetic means: %.1fx lower variance, %.1fx at equal time\n", unpaired.variance / paired.variance,
+                unpaired.variance * unpaired.seconds / (paired.variance * paired.seconds));
+    EXPECT_GT(unpaired.variance, 1.8 * paired.variance);
 }
 
 }  // namespace
