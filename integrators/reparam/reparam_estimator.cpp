@@ -277,6 +277,31 @@ ad::Vec3<Real> ReparamEstimator::emitterIntegrand(const Shading& x1, const Emitt
     return (fixedScene ? detach(radiance) : radiance) * (lobe * cos1 * weight * kernel);
 }
 
+ad::Vec3<Real> ReparamEstimator::lightSampleIntegrand(const Shading& x1, const EmitterFrame& frame, const Vec3& wi,
+                                                      uint32_t triangle, float weight) const {
+    const V3 f = emitterIntegrand(x1, frame, wi, triangle, weight);
+    if (!frame.kernel || !options_.reparam.mirroredDirections) return f;
+    // §5.4's pair with a shared kernel (Eq. 27-28 share ω and R_ω, not the direction): the partner
+    // of the lit light sample ν is ν' = ν turned by π about the kernel's mean ω. It makes the same
+    // angle with ω, so k(ν', ω) = k(ν, ω), and the map (ν, ω) ↦ (ν', ω) keeps measure: (ν', ω) has
+    // density p(ν) k(ν', ω), and f(R_ω ν') k(R_ω ν', ω) / (p(ν) k(ν', ω)) is unbiased wherever ν'
+    // can be reached this way, i.e. where ν' is lit. Both samples cover a lit direction x there
+    // (weights ½, ½) and only the light sample where x's mirror is not lit (weight 1, the
+    // partner's weight 0): the weights sum to 1 at every lit x, and are fixed at θ0, so they add
+    // no border that moves with R. With R shared, the kernel weights' derivatives κ ω·∂(R ν) and
+    // κ ω·∂(R ν') have opposite signs (ν' − ω ≈ ω − ν) and cancel where both are lit; where ν' is
+    // shadowed, the light sample keeps its full weight, which carries the shadow's derivative.
+    const Vec3 mirrored = glm::normalize(2.0f * glm::dot(*frame.kernel, wi) * *frame.kernel - wi);
+    rays_.fetch_add(1, std::memory_order_relaxed);
+    const std::optional<Hit> hit = scene_.tracer().intersect(Ray{x1.origin, mirrored});
+    if (!hit) return f;
+    const SurfacePoint y = resolveSurfacePoint(scene_.scene(), hit->triangle, hit->bary);
+    if (!y.emitter || y.emitter->emitted(-glm::dot(y.geometricNormal, mirrored), y.uv) == Color(0.0f)) return f;
+    const V3 partner = emitterIntegrand(x1, frame, mirrored, hit->triangle, weight);
+    if (value(partner.x) == 0.0f && value(partner.y) == 0.0f && value(partner.z) == 0.0f) return f;
+    return (f + partner) * 0.5f;
+}
+
 ad::Vec3<Real> ReparamEstimator::outlineFlux(const Shading& x1, const std::optional<EmitterFrames>& light,
                                              uint32_t lightShape, Sampler& rng) const {
     if (outline_.empty()) return V3(Vec3(0.0f));
@@ -388,7 +413,7 @@ ad::Vec3<Real> ReparamEstimator::record(int x, int y, int s, const PathSample& p
                 light = framesFor(x, lightShape, wi, rng);
                 // 1/p(ω_i) = weight · cos θ0 / r² (the path's weight is per unit area).
                 const float weight = path.weight * -glm::dot(vertex.normal, wi) / r2 / float(light->count);
-                for (const EmitterFrame& frame : light->all()) f += emitterIntegrand(x, frame, wi, path.y.triangle, weight);
+                for (const EmitterFrame& frame : light->all()) f += lightSampleIntegrand(x, frame, wi, path.y.triangle, weight);
             }
             out += outlineFlux(x, light, lightShape, rng);
         }

@@ -5,7 +5,8 @@
 // move with θ (Eq. 14-15) and the tape derivative of the estimate already holds the visibility
 // derivatives. The primary, pixel and secondary boundary terms are not sampled. An emitter
 // integral of large support is first convolved with a vMF kernel (§4.2, Eq. 16-18), so that each
-// light sample gets its own rotation, which follows the occluder inside the kernel's support.
+// light sample gets its own rotation, which follows the occluder inside the kernel's support;
+// antithetic pairs of kernel means and of light directions (§5.4) lower its variance.
 //
 // Two discontinuities of our scenes are not silhouettes and do not move with R: the box filter's
 // pixel border and the outline of a (sharp) area emitter. The reparameterised integral runs over
@@ -76,6 +77,9 @@ private:
     EmitterFrames framesFor(const Shading& x1, uint32_t shape, const Vec3& wi, Sampler& rng) const;
     ad::Vec3<ad::Real> emitterIntegrand(const Shading& x1, const EmitterFrame& frame, const Vec3& wi, uint32_t triangle,
                                         float weight, bool fixedScene = false) const;
+    // emitterIntegrand of the light sample and, convolved, of its mirrored partner (averaged).
+    ad::Vec3<ad::Real> lightSampleIntegrand(const Shading& x1, const EmitterFrame& frame, const Vec3& wi, uint32_t triangle,
+                                            float weight) const;
     ad::Vec3<ad::Real> outlineFlux(const Shading& x1, const std::optional<EmitterFrames>& light, uint32_t lightShape,
                                    Sampler& rng) const;
 

@@ -15,11 +15,14 @@ struct ReparamOptions {
     // the vMF kernel (Eq. 16-18); π or more turns the convolution off.
     float convolutionAngle = 0.78539816f;
     float kappa = 1000.0f;  // the kernel's concentration (§6 (3))
-    // Convolved integrals draw, for each light sample ν, the kernel mean ω ~ k(ν, ·) and its mirror
-    // about ν, each with its own rotation, and average the two (§5.4's correlated pairs in our
-    // sampling order): their weight derivatives κΩ·(ν × ω) have opposite signs and cancel where
-    // the two rotations agree.
+    // Antithetic pairs for convolved integrals (§5.4's correlated pairs in our sampling order); the
+    // kernel weight's derivative κ ω·∂(R ν) changes sign between the two halves of each pair.
+    // Means: for each light sample ν, the kernel mean ω ~ k(ν, ·) and its mirror about ν, each with
+    // its own auxiliary rays and rotation; they cancel where the two rotations agree.
     bool antitheticKernels = true;
+    // Directions: per kernel, the light sample ν and its mirror about the mean ω (one more ray),
+    // which share ω's rotation; they cancel where both are lit.
+    bool mirroredDirections = true;
 };
 
 }  // namespace psdr

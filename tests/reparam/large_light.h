@@ -18,10 +18,11 @@ inline nlohmann::json largeLightScene() {
 // PT, 8 spp, 4 rays: the default convolves every emitter integral here (κ = 1000).
 inline GradientOptions convolvedOptions() { return reparamOptions(Method::PT, 8); }
 
-// Convolved with one kernel mean per light sample, not an antithetic pair.
-inline GradientOptions unpairedOptions() {
+// Convolved with or without each of the antithetic pairs (ReparamOptions; both on by default).
+inline GradientOptions pairedOptions(bool means, bool directions) {
     GradientOptions o = convolvedOptions();
-    o.reparam.antitheticKernels = false;
+    o.reparam.antitheticKernels = means;
+    o.reparam.mirroredDirections = directions;
     return o;
 }
 

@@ -9,7 +9,7 @@
 // What the convolution changes: bias for variance. Only kernels that straddle the silhouette carry
 // a derivative, κ·(ω·∂Rν) ~ √κ times the integrand, with a probability ~ 1/√κ, so the variance
 // grows like √κ. Measured (mean per-pixel variance, 8 spp, 12 seeds): 0.051 with one rotation,
-// 2.9, 20, 79 and 217 convolved at κ = 10, 100, 1000 and 10⁴.
+// 2.9, 20, 79 and 217 convolved at κ = 10, 100, 1000 and 10⁴ without the antithetic pairs.
 #include <chrono>
 
 #include "large_light.h"
@@ -19,7 +19,7 @@ namespace {
 
 // One rotation misses the shadow's motion: measured image sum 0.36 ± 0.90 against 8.53 ± 0.95
 // (−96 %); it must be more than 3σ below. The convolved sum (16 seeds) is only printed: its
-// standard error, ~36, is four times the derivative; test_reparam_convolution_slow checks it.
+// standard error, ~19, is twice the derivative; test_reparam_convolution_slow checks it.
 TEST(ReparamConvolution, OneRotationMissesTheShadowOfALargeLight) {
     const Sums sums = measureSums(16);
     EXPECT_LT(sums.single.sum, sums.single.reference - 3.0 * combinedError(sums.single));
@@ -40,23 +40,30 @@ Cost measureCost(const GradientOptions& o, const char* label) {
     return {variance, seconds};
 }
 
-// What it costs: even with antithetic means, the convolved variance is far above the single
-// rotation's (measured 30.9 vs 0.051).
+// What it costs: even with both antithetic pairs, the convolved variance is far above the single
+// rotation's (measured 23.4 vs 0.051).
 TEST(ReparamConvolution, ConvolutionTradesBiasForVariance) {
     const Cost convolved = measureCost(convolvedOptions(), "convolved"), single = measureCost(singleRotationOptions(), "one rotation");
     EXPECT_GT(convolved.variance, 100.0 * single.variance);
 }
 
-// The antithetic kernel means (ReparamOptions::antitheticKernels) against one mean per light
-// sample: measured 2.6× lower variance (79.1 → 30.9). A pair costs 1.3× (4 more auxiliary rays per
-// integral), so at equal time it gains 2.0× (256 seeds: variance of the image sum 1.84e4 → 7.0e3,
-// 0.0125 → 0.0161 s per seed); the timing is printed, not asserted.
-TEST(ReparamConvolution, AntitheticKernelsLowerTheVariance) {
-    const Cost paired = measureCost(convolvedOptions(), "convolved, antithetic means"),
-               unpaired = measureCost(unpairedOptions(), "convolved, one mean");
-    std::printf("antithetic means: %.1fx lower variance, %.1fx at equal time\n", unpaired.variance / paired.variance,
-                unpaired.variance * unpaired.seconds / (paired.variance * paired.seconds));
-    EXPECT_GT(unpaired.variance, 1.8 * paired.variance);
+// The antithetic pairs (ReparamOptions::antitheticKernels, mirroredDirections) against none, each
+// alone and both (the default). Measured mean per-pixel variance: 79.1 without pairs, 30.9 with the
+// means (2.56×), 52.0 with the directions (1.52×), 23.4 with both (3.38×). At equal time the gain is
+// smaller, since the means cost 4 auxiliary rays more per integral and the directions one ray: over
+// 256 seeds, 0.0115, 0.0161, 0.0122 and 0.0168 s per seed (1024 seeds: image-sum variance 1.85e4,
+// 7.18e3, 1.24e4, 6.21e3), i.e. 1.8×, 1.4× and 2.0×. The timing is printed, not asserted.
+TEST(ReparamConvolution, AntitheticPairsLowerTheVariance) {
+    const Cost none = measureCost(pairedOptions(false, false), "convolved, no pairs"),
+               means = measureCost(pairedOptions(true, false), "convolved, antithetic means"),
+               directions = measureCost(pairedOptions(false, true), "convolved, mirrored directions"),
+               both = measureCost(pairedOptions(true, true), "convolved, both pairs");
+    for (const auto& [label, c] : {std::pair{"means", means}, {"directions", directions}, {"both", both}})
+        std::printf("%s: %.2fx lower variance, %.2fx at equal time\n", label, none.variance / c.variance,
+                    none.variance * none.seconds / (c.variance * c.seconds));
+    EXPECT_GT(none.variance, 1.8 * means.variance);
+    EXPECT_GT(none.variance, 1.2 * directions.variance);
+    EXPECT_GT(means.variance, 1.1 * both.variance) << "the directions must add to the means";
 }
 
 }  // namespace

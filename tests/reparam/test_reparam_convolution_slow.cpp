@@ -5,9 +5,9 @@
 namespace psdr::test {
 namespace {
 
-// Convolved, the image sum matches: measured 8.49 ± 4.24 at 1024 seeds (8 spp); 4096 seeds bring
-// the standard error to ~2, so the 3σ bound excludes the single rotation's 0.36 (checked, so the
-// bound can fail).
+// Convolved (both antithetic pairs), the image sum matches: measured 7.44 ± 1.23 at 4096 seeds
+// (8 spp) against 8.53 ± 0.95, so the 3σ bound (4.65) excludes the single rotation's 0.36
+// (checked, so the bound can fail). Without the pairs it was 3.83 ± 2.12.
 TEST(ReparamConvolution, ConvolvedMatchesFiniteDifferencesUnderALargeLight) {
     const Sums sums = measureSums(4096);
     const Comparison& c = sums.convolved;
