@@ -32,8 +32,7 @@ target_compile_options(psdr_ad PUBLIC -ffp-contract=off)
 target_compile_features(psdr_ad PUBLIC cxx_std_20)
 target_link_libraries(psdr_ad PUBLIC glm::glm)
 
-set(PSDR_AD_HEADERS
-  ad.h backward.h float_math.h geometry_term.h gradient.h intersect.h leaf.h packet.h param.h
-  tape.h texture.h traits.h triangle.h var.h vector.h)
+# Every header is public (the installed-package test builds against them).
+file(GLOB PSDR_AD_HEADERS ${CMAKE_CURRENT_SOURCE_DIR}/*.h)
 install(FILES ${PSDR_AD_HEADERS} DESTINATION include/psdr/ad)
 install(TARGETS psdr_ad EXPORT psdr_restirTargets ARCHIVE DESTINATION lib)
