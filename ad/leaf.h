@@ -6,6 +6,7 @@
 #include "ad/param.h"
 #include "ad/traits.h"
 #include "ad/var.h"
+#include "ad/vector.h"
 
 namespace psdr::ad {
 
@@ -53,6 +54,31 @@ PSDR_AD_INLINE T gather_param(const float* values, index_t<T> offset, ParamIndex
         } else {
             return v;
         }
+    }
+}
+
+// values[offset + 0, 1, 2] as a Vec3<T> (a vertex position, a texel's RGB): with base !=
+// kNoParam the parameters base + offset + 0, 1, 2, recorded as three leaves with one tape check
+// instead of three. Lanes with active = false read nothing and yield constant zeros.
+template <class T>
+PSDR_AD_INLINE Vec3<T> gather_param_vec3(const float* values, index_t<T> offset, ParamIndex base,
+                                         mask_t<T> active = true_mask<mask_t<T>>()) {
+    using V = value_t<T>;
+    Vec3<V> v;
+    index_t<T> idx;
+    if constexpr (!Pack<V>) {
+        if (active) v = {values[offset], values[offset + 1], values[offset + 2]};
+        idx = active && base != kNoParam ? std::int32_t(base) + offset : -1;
+    } else {
+        gather3<V>(values, offset, active, v.x, v.y, v.z);
+        idx = select(active, offset + std::int32_t(base), index_of<V>{} - 1);
+    }
+    if constexpr (!is_taped<T>) {
+        return v;
+    } else {
+        if (base == kNoParam || all(idx == -1)) return Vec3<T>(v);
+        const std::uint32_t id = Tape<V>::local().template leaves<3>(idx);
+        return {T(v.x, id), T(v.y, id - 1), T(v.z, id - 2)};
     }
 }
 

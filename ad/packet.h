@@ -125,6 +125,33 @@ template <Pack V> PSDR_AD_INLINE V gather(const float* values, index_of<V> offse
     return v;
 }
 
+// values[offset[l] + 0, 1, 2] of each active lane as three packets (a vertex position), 0 in
+// inactive lanes, which read nothing. Eight lanes, all active (the common case), load three
+// floats per lane and transpose: cheaper than three hardware gathers.
+template <Pack V>
+PSDR_AD_INLINE void gather3(const float* values, index_of<V> offset, mask_of<V> active, V& x, V& y, V& z) {
+#if defined(__AVX2__)
+    if constexpr (lanes_v<V> == 8) {
+        if (lane_bits<8>(active) == 0xff) {
+            const __m128i xyz = _mm_setr_epi32(-1, -1, -1, 0);  // a masked load never reads lane 3
+            __m256 t[4];  // lane l in the low half, lane l + 4 in the high half: (x, y, z, 0)
+            for (int l = 0; l < 4; ++l)
+                t[l] = _mm256_insertf128_ps(_mm256_castps128_ps256(_mm_maskload_ps(values + offset[l], xyz)),
+                                            _mm_maskload_ps(values + offset[l + 4], xyz), 1);
+            const __m256 lo01 = _mm256_unpacklo_ps(t[0], t[1]), lo23 = _mm256_unpacklo_ps(t[2], t[3]);
+            const __m256 hi01 = _mm256_unpackhi_ps(t[0], t[1]), hi23 = _mm256_unpackhi_ps(t[2], t[3]);
+            x = V(_mm256_shuffle_ps(lo01, lo23, 0x44));
+            y = V(_mm256_shuffle_ps(lo01, lo23, 0xee));
+            z = V(_mm256_shuffle_ps(hi01, hi23, 0x44));
+            return;
+        }
+    }
+#endif
+    x = gather<V>(values, offset, active);
+    y = gather<V>(values, offset + 1, active);
+    z = gather<V>(values, offset + 2, active);
+}
+
 // Lane-wise application of a float function. Used for transcendentals so that every lane is
 // bit-identical to the float code path (the vector loops of libm would differ by an ulp or two).
 template <Pack V, class F> PSDR_AD_INLINE V map(V x, F f) {

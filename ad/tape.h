@@ -73,11 +73,16 @@ template <class V> class Tape {
     }
 
     // A leaf whose adjoint goes to the given parameter of each lane (kNoParam / -1: none).
-    PSDR_AD_INLINE std::uint32_t leaf(Index param) {
+    PSDR_AD_INLINE std::uint32_t leaf(Index param) { return leaves<1>(param); }
+
+    // N leaves for the consecutive parameters first, first + 1, ... of each lane (-1 lanes stay
+    // -1), e.g. a vertex position: one capacity check and one count update for all N. Returns the
+    // id of the first; leaf i has id first − i.
+    template <int N> PSDR_AD_INLINE std::uint32_t leaves(Index first) {
         const std::size_t k = n_leaves_;
-        if (k == leaf_cap_) [[unlikely]] grow_leaves();
-        leaf_[k] = param;
-        n_leaves_ = k + 1;
+        if (k + N > leaf_cap_) [[unlikely]] grow_leaves(N);
+        for (int i = 0; i < N; ++i) leaf_[k + std::size_t(i)] = first != -1 ? first + i : first;
+        n_leaves_ = k + N;
         return std::uint32_t(-std::int32_t(k + 1));
     }
 
@@ -200,9 +205,9 @@ template <class V> class Tape {
         link_ = regrow(link_, n_edges_, c);
         edge_cap_ = c;
     }
-    [[gnu::noinline, gnu::cold]] void grow_leaves() {
+    [[gnu::noinline, gnu::cold]] void grow_leaves(std::size_t extra) {
         own();
-        const std::size_t c = next_capacity(leaf_cap_, n_leaves_ + 1, 256);
+        const std::size_t c = next_capacity(leaf_cap_, n_leaves_ + extra, 256);
         leaf_ = regrow(leaf_, n_leaves_, c);
         leaf_cap_ = c;
     }

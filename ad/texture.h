@@ -53,12 +53,14 @@ PSDR_AD_INLINE Vec3<T> bilinear(const TextureRef& tex, const Vec2<T>& uv,
 
     const V gx = 1.f - fx, gy = 1.f - fy;
     const V w00 = gx * gy, w10 = fx * gy, w01 = gx * fy, w11 = fx * fy;
+    // Each texel's RGB as one record of three leaves (packets: one transposing load).
+    const Vec3<T> c00 = gather_param_vec3<T>(tex.texels, k00, tex.base, active);
+    const Vec3<T> c10 = gather_param_vec3<T>(tex.texels, k10, tex.base, active);
+    const Vec3<T> c01 = gather_param_vec3<T>(tex.texels, k01, tex.base, active);
+    const Vec3<T> c11 = gather_param_vec3<T>(tex.texels, k11, tex.base, active);
     Vec3<T> r;
     for (int c = 0; c < 3; ++c) {
-        const T t00 = gather_param<T>(tex.texels, k00 + c, tex.base, active);
-        const T t10 = gather_param<T>(tex.texels, k10 + c, tex.base, active);
-        const T t01 = gather_param<T>(tex.texels, k01 + c, tex.base, active);
-        const T t11 = gather_param<T>(tex.texels, k11 + c, tex.base, active);
+        const T &t00 = c00[c], &t10 = c10[c], &t01 = c01[c], &t11 = c11[c];
         const V v00 = value(t00), v10 = value(t10), v01 = value(t01), v11 = value(t11);
         const V rc = fma(v11, w11, fma(v01, w01, fma(v10, w10, v00 * w00)));
         if constexpr (is_taped<T>) {

@@ -4,6 +4,8 @@
 // measured side by side in one run, on thread CPU time.
 #include <benchmark/benchmark.h>
 
+#include <array>
+#include <bit>
 #include <ctime>
 #include <numbers>
 #include <random>
@@ -87,22 +89,20 @@ template <class T> index_t<T> index_lanes(const std::int32_t* a) {
         return v;
     }
 }
+// table[i] per lane: one hardware gather of 32-bit words (as floats, bit for bit).
 template <class I> I gather_index(const std::int32_t* table, I i) {
     if constexpr (std::is_integral_v<I>) return table[i];
-    else {
-        I r;
-        for (std::size_t l = 0; l < sizeof(I) / 4; ++l) r[l] = table[i[l]];
-        return r;
-    }
+    else return std::bit_cast<I>(gather<PackF<int(sizeof(I) / 4)>>(reinterpret_cast<const float*>(table), i, true_mask<I>()));
 }
 
-// Vertex k of triangle `tri` (vertex ids in `tris`, positions are parameters from `base`).
-template <class T>
-Vec3<T> vertex(const Scene& s, const std::vector<std::int32_t>& tris, ParamIndex base,
-               index_t<T> tri, int k) {
-    const index_t<T> v = gather_index(tris.data(), tri * 3 + k) * 3;
-    const float* p = s.params.data() + base;
-    return {gather_param<T>(p, v, base), gather_param<T>(p, v + 1, base), gather_param<T>(p, v + 2, base)};
+// The three vertex ids of triangle `tri`, read once per triangle (positions and uvs use them).
+template <class T> std::array<index_t<T>, 3> triangle_vertices(const std::vector<std::int32_t>& tris, index_t<T> tri) {
+    return {gather_index(tris.data(), tri * 3), gather_index(tris.data(), tri * 3 + 1),
+            gather_index(tris.data(), tri * 3 + 2)};
+}
+// The position of vertex v (positions are parameters from `base`).
+template <class T> Vec3<T> vertex(const Scene& s, ParamIndex base, index_t<T> v) {
+    return gather_param_vec3<T>(s.params.data() + base, v * 3, base);
 }
 
 // The path contribution, written once: L_e(y) * albedo(uv)/pi * G(x, y) * |J_y| per unit
@@ -112,20 +112,19 @@ template <class T> T contribution(const Scene& s, const Samples& in, int i) {
     const T b1 = lanes<T>(&in.b1[i]), b2 = lanes<T>(&in.b2[i]);
     const T c1 = lanes<T>(&in.c1[i]), c2 = lanes<T>(&in.c2[i]);
 
-    const Vec3<T> v0 = vertex<T>(s, s.recv_tris, s.recv_base, rt, 0);
-    const Vec3<T> v1 = vertex<T>(s, s.recv_tris, s.recv_base, rt, 1);
-    const Vec3<T> v2 = vertex<T>(s, s.recv_tris, s.recv_base, rt, 2);
+    const auto rv = triangle_vertices<T>(s.recv_tris, rt), ev = triangle_vertices<T>(s.emit_tris, et);
+    const Vec3<T> v0 = vertex<T>(s, s.recv_base, rv[0]), v1 = vertex<T>(s, s.recv_base, rv[1]),
+                  v2 = vertex<T>(s, s.recv_base, rv[2]);
     const Vec3<T> x = barycentric(v0, v1, v2, value(b1), value(b2));
     const Vec3<T> nx = normalize(area_normal(v0, v1, v2));
 
-    const Vec3<T> u0 = vertex<T>(s, s.emit_tris, s.emit_base, et, 0);
-    const Vec3<T> u1 = vertex<T>(s, s.emit_tris, s.emit_base, et, 1);
-    const Vec3<T> u2 = vertex<T>(s, s.emit_tris, s.emit_base, et, 2);
+    const Vec3<T> u0 = vertex<T>(s, s.emit_base, ev[0]), u1 = vertex<T>(s, s.emit_base, ev[1]),
+                  u2 = vertex<T>(s, s.emit_base, ev[2]);
 
     // uv at the shading point from constant vertex uvs.
     Vec2<T> uv;
     for (int k = 0; k < 3; ++k) {
-        const index_t<T> v = gather_index(s.recv_tris.data(), rt * 3 + k) * 2;
+        const index_t<T> v = rv[k] * 2;
         const T w = k == 0 ? 1.f - b1 - b2 : k == 1 ? b1 : b2;
         uv.x = uv.x + gather_param<T>(s.recv_uv.data(), v, kNoParam) * w;
         uv.y = uv.y + gather_param<T>(s.recv_uv.data(), v + 1, kNoParam) * w;

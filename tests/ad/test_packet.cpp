@@ -63,11 +63,7 @@ template <class T>
 T contribution(const std::vector<float>& params, const Lanes& in, int lane0) {
     const mask_t<T> active = mask_from_lanes<T>(in.active + lane0);
     const index_t<T> tri = index_from_lanes<T>(in.tri + lane0) * 9;
-    auto vertex = [&](int k) {
-        return Vec3<T>(gather_param<T>(params.data(), tri + 3 * k, 0, active),
-                       gather_param<T>(params.data(), tri + 3 * k + 1, 0, active),
-                       gather_param<T>(params.data(), tri + 3 * k + 2, 0, active));
-    };
+    auto vertex = [&](int k) { return gather_param_vec3<T>(params.data(), tri + 3 * k, 0, active); };
     const Vec3<T> v0 = vertex(0), v1 = vertex(1), v2 = vertex(2);
     const T b1 = from_lanes<T>(in.b1 + lane0), b2 = from_lanes<T>(in.b2 + lane0);
     const Vec3<T> e1 = v1 - v0, e2 = v2 - v0;
@@ -287,6 +283,63 @@ TYPED_TEST(AdPacket, MaskedGatherReadsActiveLanesOnly) {
     EXPECT_EQ(lane_bits<W>(active), expect_bits);
     const V v = gather<V>(values.data(), offset, active);
     for (int l = 0; l < W; ++l) EXPECT_EQ(v[l], active[l] ? values[std::size_t(offset[l])] : 0.f) << l;
+}
+
+// gather3 (the vertex read of gather_param_vec3) equals three masked gathers, with every lane
+// active (the transposing load) and with some inactive (their offsets point far outside).
+TYPED_TEST(AdPacket, Gather3EqualsThreeGathers) {
+    using V = TypeParam;
+    constexpr int W = lanes_v<V>;
+    std::vector<float> values(3 * 20);
+    for (std::size_t i = 0; i < values.size(); ++i) values[i] = 0.5f * float(i) - 7.f;
+    for (const bool all_on : {true, false}) {
+        index_of<V> offset{};
+        mask_of<V> active{};
+        for (int l = 0; l < W; ++l) {
+            const bool on = all_on || l % 3 != 1;
+            offset[l] = on ? 3 * ((7 * l + 5) % 20) : 1 << 30;
+            active[l] = on ? -1 : 0;
+        }
+        V x, y, z;
+        gather3<V>(values.data(), offset, active, x, y, z);
+        for (int l = 0; l < W; ++l) {
+            const std::size_t o = std::size_t(offset[l]);
+            EXPECT_EQ(x[l], active[l] ? values[o] : 0.f) << l;
+            EXPECT_EQ(y[l], active[l] ? values[o + 1] : 0.f) << l;
+            EXPECT_EQ(z[l], active[l] ? values[o + 2] : 0.f) << l;
+        }
+    }
+}
+
+// Packet gather_param_vec3: lane l is the scalar read of lane l (values, leaf parameters,
+// derivatives), with every lane active and with some inactive (constant zeros, no parameter).
+TYPED_TEST(AdPacket, GatherParamVec3LanesEqualScalar) {
+    using V = TypeParam;
+    using T = Var<V>;
+    constexpr int W = lanes_v<V>;
+    const std::vector<float> params = make_params();
+    for (const bool all_on : {true, false}) {
+        index_of<V> offset{};
+        mask_of<V> active{};
+        for (int l = 0; l < W; ++l) {
+            offset[l] = 3 * ((5 * l + 2) % 30);
+            active[l] = all_on || l % 4 != 3 ? -1 : 0;
+        }
+        begin_path<T>();
+        const Vec3<T> v = gather_param_vec3<T>(params.data(), offset, 0, active);
+        EXPECT_EQ(Tape<V>::local().leaf_count(), 3u);
+        backward(v.x * v.y + v.z * v.z * 3.f, T(1.f));
+        for (int l = 0; l < W; ++l) {
+            begin_path<Real>();
+            const Vec3<Real> s = gather_param_vec3<Real>(params.data(), offset[l], 0, active[l] != 0);
+            backward(s.x * s.y + s.z * s.z * 3.f, 1.f);
+            for (int k = 0; k < 3; ++k) {
+                EXPECT_EQ(v[k].val[l], s[k].val) << l << " " << k;
+                const ParamIndex p = ParamIndex(offset[l] + k);
+                EXPECT_EQ(derivative<V>(p)[l], active[l] ? derivative<float>(p) : 0.f) << l << " " << k;
+            }
+        }
+    }
 }
 
 }  // namespace

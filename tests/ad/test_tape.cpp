@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <numeric>
+#include <vector>
 
 #include <tbb/enumerable_thread_specific.h>
 #include <tbb/parallel_for.h>
@@ -72,6 +73,37 @@ TEST(AdTape, RepeatedReadsOfOneParameterSum) {
     EXPECT_EQ(g[0], 0.0);
     ASSERT_EQ(g.count_nonzero(), 2u);
     EXPECT_EQ(derivative<float>(4), 0.f);
+}
+
+// A vertex read as one record of three leaves equals three gather_param reads: values, leaf
+// parameters, derivatives; constants (kNoParam, inactive) record nothing.
+TEST(AdTape, GatherParamVec3IsThreeLeaves) {
+    auto& tape = Tape<float>::local();
+    const std::vector<float> values = {0.f, 1.5f, -2.f, 0.25f, 3.f, -1.f, 7.f};
+    auto f = [](const Vec3<Real>& v) { return dot(v, v) * v.y + v.z; };
+    float expect[3];
+    tape.clear();
+    const Vec3<Real> a(gather_param<Real>(values.data(), 2, 10), gather_param<Real>(values.data(), 3, 10),
+                       gather_param<Real>(values.data(), 4, 10));
+    backward(f(a), 1.f);
+    for (int k = 0; k < 3; ++k) expect[k] = derivative<float>(ParamIndex(12 + k));
+
+    tape.clear();
+    const Vec3<Real> b = gather_param_vec3<Real>(values.data(), 2, 10);
+    EXPECT_EQ(tape.leaf_count(), 3u);
+    for (int k = 0; k < 3; ++k) EXPECT_EQ(b[k].val, values[std::size_t(2 + k)]);
+    backward(f(b), 1.f);
+    for (int k = 0; k < 3; ++k) EXPECT_EQ(derivative<float>(ParamIndex(12 + k)), expect[k]) << k;
+    EXPECT_EQ(derivative<float>(11), 0.f);
+    EXPECT_EQ(derivative<float>(15), 0.f);
+
+    tape.clear();
+    const Vec3<Real> c = gather_param_vec3<Real>(values.data(), 4, kNoParam);
+    const Vec3<Real> d = gather_param_vec3<Real>(values.data(), 1 << 30, 10, false);  // reads nothing
+    EXPECT_EQ(tape.size(), 0u);
+    EXPECT_EQ(c.z.val, 7.f);
+    EXPECT_FALSE(c.x.active() || d.x.active() || d.y.active() || d.z.active());
+    EXPECT_EQ(d.x.val + d.y.val + d.z.val, 0.f);
 }
 
 TEST(AdTape, SeedScalesAndAccumulatesAcrossPaths) {
