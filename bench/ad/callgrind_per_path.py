@@ -1,0 +1,23 @@
+#!/usr/bin/env python3
+# Instructions per path of psdr-bench-ad binaries (callgrind, load-independent): one 4096-path
+# iteration of BM_Primal, BM_Gradient and BM_Packet each; inclusive Ir of run_grad / run_packet,
+# and of BM_Primal minus the fixture's construction. Usage: callgrind_per_path.py bin...
+import sys, subprocess, tempfile, os
+def inclusive(binary, bench):
+    with tempfile.TemporaryDirectory() as d:
+        out = os.path.join(d, 'callgrind.out')
+        subprocess.run(['valgrind', '--tool=callgrind', f'--callgrind-out-file={out}', binary,
+                        f'--benchmark_filter={bench}$', '--benchmark_min_time=0.001'], capture_output=True)
+        ann = subprocess.run(['callgrind_annotate', '--inclusive=yes', out], capture_output=True, text=True).stdout
+    ir = {}
+    for line in ann.splitlines():
+        for fn in ('run_grad(', 'run_packet(', 'BM_Primal(', 'fixture()'):
+            if fn in line and 'clone' not in line and fn not in ir: ir[fn] = int(line.split()[0].replace(',', ''))
+    return ir
+for b in sys.argv[1:]:
+    p = inclusive(b, 'BM_Primal')
+    primal = (p['BM_Primal('] - p['fixture()']) / 4096
+    grad = inclusive(b, 'BM_Gradient')['run_grad('] / 4096
+    packet = inclusive(b, 'BM_Packet')['run_packet('] / 4096
+    print(f"{b}: Ir/path primal {primal:.0f} grad {grad:.0f} packet {packet:.0f}  "
+          f"grad/primal {grad/primal:.2f} scalar/packet {grad/packet:.2f}")
