@@ -60,9 +60,7 @@ private:
             return ad::Vec3<T>(d.base[v]) + ad::Vec3<T>(d.directions[v]) * h;
         }
         const float* object = reinterpret_cast<const float*>(mesh.objectPositions.data());
-        return ad::Vec3<T>(ad::gather_param<T>(object, ad::index_t<T>(3 * v), b.vertices),
-                           ad::gather_param<T>(object, ad::index_t<T>(3 * v + 1), b.vertices),
-                           ad::gather_param<T>(object, ad::index_t<T>(3 * v + 2), b.vertices));
+        return ad::gather_param_vec3<T>(object, ad::index_t<T>(3 * v), b.vertices);  // one leaf record
     }
 
     template <class T>
