@@ -20,7 +20,6 @@ constexpr uint64_t kPurposeReparam = 0x5245504152414dull;
 constexpr int kMaxAuxiliaryRays = 16;
 
 V3 constant(const Vec3& v) { return V3(v); }
-V3 detach(const V3& v) { return V3(Vec3(value(v.x), value(v.y), value(v.z))); }
 
 // The point where the ray (o, d) meets the plane of a triangle, on the tape: it slides over the
 // surface as the ray turns and as the triangle moves (not a material point).
