@@ -22,14 +22,15 @@ namespace psdr::ad {
 // Ids: an operation node is a positive id 1, 2, ... in recording order, a parameter leaf a
 // negative id -1, -2, ... (stored in the uint32 `Var::node`, read as int32); 0 is "constant".
 // Nodes have any number of parents (n-ary, fused operations); the tape stores only their edges,
-// in recording order: partial[e] (∂node/∂parent) and link[e] = 2·parent + last, where `last`
-// marks the last edge of its node. A node is recorded only if an operand is active; its edges to
-// constant operands are kept, at fixed positions, and point at the constant's slot 0, a sink that
-// is never read (storing them costs less than compacting them away). The sweep walks the edges
-// backwards and counts the node ids down at the marks: no node table, no per-node loop, no arity
-// branch. Leaves have no edges at all: a leaf is an adjoint slot and a parameter index. Adjoints
-// live in one array indexed by id, leaves below `base`, nodes above, so clearing them costs one
-// slot per node, not per edge (a packet slot is W floats).
+// in recording order: partial[e] (∂node/∂parent) and link[e] = parent·32 + arity, where arity
+// (the node's edge count, at most 31) is set on the node's last edge and 0 on the others. A node
+// is recorded only if an operand is active; its edges to constant operands are kept, at fixed
+// positions, and point at the constant's slot 0, a sink that is never read (storing them costs
+// less than compacting them away). The sweep visits the nodes last to first: it reads a node's
+// arity from its last edge, loads and tests the node's adjoint once and adds partial · adjoint to
+// each parent, no node table needed. Leaves have no edges at all: a leaf is an adjoint slot and a
+// parameter index. Adjoints live in one array indexed by id, leaves below `base`, nodes above, so
+// clearing them costs one slot per node, not per edge (a packet slot is W floats).
 template <class V> class Tape {
   public:
     static constexpr int W = lanes_v<V>;
@@ -67,7 +68,9 @@ template <class V> class Tape {
         V* const p = partial_ + n;
         std::int32_t* const l = link_ + n;
         std::size_t k = 0;
-        ((p[k] = e.d, l[k] = std::int32_t((e.id << 1) | (k + 1 == N)), ++k), ...);
+        static_assert(N <= kMaxArity, "psdr::ad::Tape: too many edges in one node");
+        // The node's last edge carries its arity: the sweep reads it first.
+        ((p[k] = e.d, l[k] = std::int32_t((e.id << kArityBits) | (k + 1 == N ? N : 0)), ++k), ...);
         n_edges_ = n + N;
         return std::uint32_t(++n_nodes_);
     }
@@ -81,7 +84,8 @@ template <class V> class Tape {
     template <int N> PSDR_AD_INLINE std::uint32_t leaves(Index first) {
         const std::size_t k = n_leaves_;
         if (k + N > leaf_cap_) [[unlikely]] grow_leaves(N);
-        for (int i = 0; i < N; ++i) leaf_[k + std::size_t(i)] = first != -1 ? first + i : first;
+        const Index step = select(first != -1, Index{} + 1, Index{});  // -1 lanes stay -1
+        for (int i = 0; i < N; ++i) leaf_[k + std::size_t(i)] = first + i * step;
         n_leaves_ = k + N;
         return std::uint32_t(-std::int32_t(k + 1));
     }
@@ -100,25 +104,23 @@ template <class V> class Tape {
         base[std::int32_t(out)] = seed;
         const V* const partial = partial_;
         const std::int32_t* const link = link_;
-        std::size_t src = n_nodes_ + 1;
-        for (std::size_t e = n_edges_; e-- > 0;) {
-            const std::int32_t l = link[e];
-            src -= std::size_t(l & 1);  // the last edge of a node starts the previous node's edges
-            V* const t = base + (l >> 1);
-            // Explicit fma in both variants: lane l of a packet rounds exactly like the scalar.
+        std::size_t e = n_edges_;
+        // Node by node, last to first: its adjoint is loaded and tested once, then each edge adds
+        // partial · adjoint to its parent. A zero adjoint (lane) adds exactly nothing, never 0 · inf.
+        for (std::size_t node = n_nodes_; node > 0; --node) {
+            const std::size_t arity = std::size_t(link[e - 1] & kArityMask);
+            const V a = base[node];
             if constexpr (W == 1) {
-#if defined(__FMA__)
-                // Branch-free: a compare mask ANDed into the partial (NaN adjoints propagate).
-                const __m128 a = _mm_load_ss(base + src);
-                const __m128 d = _mm_and_ps(_mm_cmpneq_ss(a, _mm_setzero_ps()), _mm_load_ss(partial + e));
-                _mm_store_ss(t, _mm_fmadd_ss(d, a, _mm_load_ss(t)));
-#else
-                const V a = base[src];
-                *t = fma(a != 0.f ? partial[e] : 0.f, a, *t);
-#endif
+                if (a == 0.f) e -= arity;
+                else spread<false>(base, partial, link, e, arity, a, true);
             } else {
-                const V a = base[src];
-                *t = fma(select(a != 0.f, partial[e], V{}), a, *t);
+                // Usually every lane or none is live: a predicted branch then keeps the mask off
+                // the chain of dependent adjoint updates.
+                const auto live = a != 0.f;
+                const unsigned bits = lane_bits<W>(live);
+                if (bits == (1u << W) - 1) spread<false>(base, partial, link, e, arity, a, live);
+                else if (bits == 0) e -= arity;
+                else spread<true>(base, partial, link, e, arity, a, live);
             }
         }
     }
@@ -175,8 +177,34 @@ template <class V> class Tape {
   private:
     static thread_local Tape tls_;
 
-    // Ids are 31-bit signed and shifted left once in the links: both counts stay below 2^29.
-    static constexpr std::size_t kMaxIds = std::size_t(1) << 29;
+    // The adjoint slot of an edge's parent. link & ~kArityMask is the parent id times 32, i.e.
+    // already the byte offset for 32-byte packets: one AND instead of shifting down and up.
+    PSDR_AD_INLINE static V* parent_slot(V* base, std::int32_t link) {
+        if constexpr (sizeof(V) % 32 == 0) {
+            const std::ptrdiff_t bytes = std::ptrdiff_t(link & ~kArityMask) * std::ptrdiff_t(sizeof(V) / 32);
+            return reinterpret_cast<V*>(reinterpret_cast<char*>(base) + bytes);
+        } else {
+            return base + (link >> kArityBits);
+        }
+    }
+    // The `arity` edges below e (one node's): parent += partial · a, with the partials of
+    // inactive lanes zeroed when Masked. Leaves e at the node's first edge.
+    template <bool Masked>
+    PSDR_AD_INLINE static void spread(V* base, const V* partial, const std::int32_t* link, std::size_t& e,
+                                      std::size_t arity, V a, mask_of<V> live) {
+        for (const std::size_t end = e - arity; e > end;) {
+            --e;
+            V* const t = parent_slot(base, link[e]);
+            if constexpr (Masked) *t = fma(select(live, partial[e], V{}), a, *t);
+            else *t = fma(partial[e], a, *t);
+        }
+    }
+
+    // Ids are signed and shifted left by kArityBits in the links: both counts stay below 2^26.
+    static constexpr int kArityBits = 5;
+    static constexpr std::int32_t kArityMask = (1 << kArityBits) - 1;
+    static constexpr std::size_t kMaxArity = std::size_t(kArityMask);
+    static constexpr std::size_t kMaxIds = std::size_t(1) << (31 - kArityBits);
 
     struct Owner {
         ~Owner() { tls_.release(); }

@@ -59,6 +59,7 @@ PSDR_AD_INLINE Vec3<T> bilinear(const TextureRef& tex, const Vec2<T>& uv,
     const Vec3<T> c01 = gather_param_vec3<T>(tex.texels, k01, tex.base, active);
     const Vec3<T> c11 = gather_param_vec3<T>(tex.texels, k11, tex.base, active);
     Vec3<T> r;
+#pragma GCC unroll 3
     for (int c = 0; c < 3; ++c) {
         const T &t00 = c00[c], &t10 = c10[c], &t01 = c01[c], &t11 = c11[c];
         const V v00 = value(t00), v10 = value(t10), v01 = value(t01), v11 = value(t11);

@@ -17,6 +17,7 @@ PSDR_AD_INLINE Vec3<T> barycentric(const Vec3<T>& v0, const Vec3<T>& v1, const V
     const V w0 = 1.f - b1 - b2;
     if constexpr (is_taped<T>) {
         Vec3<T> r;
+#pragma GCC unroll 3
         for (int i = 0; i < 3; ++i) {
             const V p = v0[i].val * w0 + v1[i].val * b1 + v2[i].val * b2;
             r[i] = T::record_n(p, v0[i].edge(w0), v1[i].edge(b1), v2[i].edge(b2));
@@ -38,6 +39,7 @@ PSDR_AD_INLINE Vec3<T> area_normal(const Vec3<T>& v0, const Vec3<T>& v1, const V
         const Vec3<V> p0 = value(v0), p1 = value(v1), p2 = value(v2);
         const Vec3<V> e1 = p1 - p0, e2 = p2 - p0;
         Vec3<T> n;
+#pragma GCC unroll 3
         for (int i = 0; i < 3; ++i) {
             const int j = (i + 1) % 3, k = (i + 2) % 3;
             n[i] = T::record_n(e1[j] * e2[k] - e1[k] * e2[j], v1[j].edge(e2[k]), v1[k].edge(-e2[j]),

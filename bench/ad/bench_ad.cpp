@@ -96,12 +96,12 @@ template <class I> I gather_index(const std::int32_t* table, I i) {
 }
 
 // The three vertex ids of triangle `tri`, read once per triangle (positions and uvs use them).
-template <class T> std::array<index_t<T>, 3> triangle_vertices(const std::vector<std::int32_t>& tris, index_t<T> tri) {
+template <class T> PSDR_AD_INLINE std::array<index_t<T>, 3> triangle_vertices(const std::vector<std::int32_t>& tris, index_t<T> tri) {
     return {gather_index(tris.data(), tri * 3), gather_index(tris.data(), tri * 3 + 1),
             gather_index(tris.data(), tri * 3 + 2)};
 }
 // The position of vertex v (positions are parameters from `base`).
-template <class T> Vec3<T> vertex(const Scene& s, ParamIndex base, index_t<T> v) {
+template <class T> PSDR_AD_INLINE Vec3<T> vertex(const Scene& s, ParamIndex base, index_t<T> v) {
     return gather_param_vec3<T>(s.params.data() + base, v * 3, base);
 }
 
