@@ -3,6 +3,8 @@
 #pragma once
 
 #include <algorithm>
+#include <cfloat>
+#include <cmath>
 #include <cstddef>
 #include <cstdint>
 #include <cstring>
@@ -167,6 +169,19 @@ template <class V> class Tape {
                 }
             }
         }
+    }
+
+    // After backward: whether every leaf adjoint bound to a parameter is finite (all lanes), so
+    // that an estimator can drop a path whose gradient overflowed before adding any of it. Scalar
+    // leaves always name a parameter and sit in contiguous slots: one branch-free pass.
+    bool adjoints_finite() const {
+        bool finite = true;
+        if constexpr (W == 1) {
+            for (std::size_t k = 0; k < swept_leaves_; ++k) finite &= std::abs(adj_[k]) <= FLT_MAX;
+        } else {
+            for_each_adjoint([&finite](ParamIndex, float a) { finite &= std::abs(a) <= FLT_MAX; });
+        }
+        return finite;
     }
 
     // After backward: add every leaf adjoint to its parameter.

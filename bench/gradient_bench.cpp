@@ -1,12 +1,16 @@
 // The cost of differentiation against sampling: the differentiable pass (replay + tape + sweep +
 // scatter) over the sampling pass (render) for a texture parameter and for vertex parameters, and
-// peak memory as spp grows (per-path tapes: memory must not grow with spp); 1 → 2 thread scaling.
+// peak memory as spp grows (per-path tapes: memory must not grow with spp); 1 → 2 thread scaling;
+// the tape's cost on the renderer's own path contribution (taped + swept over primal).
 #include <benchmark/benchmark.h>
+
 
 #include "core/loss.h"
 #include "core/parallel.h"
 #include "core/resources.h"
 #include "core/scene_loader.h"
+#include "integrators/forward/forward_renderer.h"
+#include "integrators/interior/interior_estimator.h"
 #include "integrators/pipeline/gradient_renderer.h"
 
 namespace psdr {
@@ -64,6 +68,50 @@ void BM_DerivativeThreads(benchmark::State& state) {
     for (auto _ : state) benchmark::DoNotOptimize(renderer.derivativeImage(k, options).image.pixels().data());
 }
 
+// psdr-bench-ad's ratio on the renderer's contribution: materialContribution<float> against
+// accumulateInterior (the same contribution taped, seeded, swept, checked finite and visited),
+// per path, over the contributing camera paths of one RIS pass (1 spp, sampled once, untimed).
+void BM_ContributionRatios(benchmark::State& state) {
+    const DifferentiableScene& scene = sceneFor(int(state.range(0)));
+    const Camera& camera = scene.scene().cameras[0];
+    const PathSampler sampler{scene.scene(), scene.tracer(), scene.lights()};
+    const ContributionContext ctx{scene.scene(), scene.geometry(), scene.parameters(), camera};
+    std::vector<PathSample> paths;
+    PassStatistics count;
+    for (int y = 0; y < camera.height(); ++y)
+        for (int x = 0; x < camera.width(); ++x) {
+            const uint64_t pixel = uint64_t(y) * uint64_t(camera.width()) + uint64_t(x);
+            Sampler cameraRng(1, kPurposeCamera, 0, pixel, 0), lightRng(1, kPurposeLight, 0, pixel, 0);
+            const Vec2 film(float(x) + cameraRng.next(), float(y) + cameraRng.next());
+            PathSample path = sampler.sample(camera, film, ForwardRenderer::strategy(Method::RIS), RisOptions{}, lightRng, count);
+            if (interiorContributes(ctx, path)) paths.push_back(path);
+        }
+    ad::GradientBuffer gradient(scene.parameters().size());
+    const Color adjoint(0.3f, 0.5f, 0.2f);
+    double primal = 0.0, taped = 0.0;
+    for (auto _ : state) {
+        const double t0 = threadCpuSeconds();
+        Color sum(0.0f);
+        for (const PathSample& path : paths) {
+            const ad::Vec3<float> f = materialContribution<float>(ctx, path);
+            sum += Color(f.x, f.y, f.z);
+        }
+        benchmark::DoNotOptimize(sum);
+        const double t1 = threadCpuSeconds();
+        for (const PathSample& path : paths)
+            accumulateInterior(ctx, path, adjoint, [&](ad::ParamIndex i, float g) { gradient.add(i, double(g)); });
+        const double t2 = threadCpuSeconds();
+        primal += t1 - t0;
+        taped += t2 - t1;
+    }
+    const double n = double(state.iterations()) * double(paths.size());
+    state.counters["paths"] = double(paths.size());
+    state.counters["ns_primal_per_path"] = 1e9 * primal / n;
+    state.counters["ns_grad_per_path"] = 1e9 * taped / n;
+    state.counters["grad_over_primal"] = taped / primal;
+    state.SetLabel(kCases[state.range(0)].parameter);
+}
+
 }  // namespace
 }  // namespace psdr
 
@@ -75,4 +123,5 @@ BENCHMARK(psdr::BM_DifferentiableOverSampling)
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
 BENCHMARK(psdr::BM_DerivativeThreads)->DenseRange(1, 2)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(psdr::BM_ContributionRatios)->DenseRange(0, 1)->Unit(benchmark::kMillisecond)->MinTime(1.0);
 BENCHMARK_MAIN();

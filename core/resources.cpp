@@ -3,11 +3,18 @@
 #include <sys/resource.h>
 
 #include <cstdio>
+#include <ctime>
 #include <fstream>
 #include <limits>
 #include "core/error.h"
 
 namespace psdr {
+
+double threadCpuSeconds() {
+    timespec t;
+    clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+    return double(t.tv_sec) + 1e-9 * double(t.tv_nsec);
+}
 
 double peakRssMegabytes() {
     rusage usage{};

@@ -1,4 +1,4 @@
-// Wall-clock timing and process memory, for --stats and benchmarks.
+// Wall-clock and thread CPU timing and process memory, for --stats and benchmarks.
 #pragma once
 #include <chrono>
 #include <string>
@@ -14,6 +14,10 @@ public:
 private:
     std::chrono::steady_clock::time_point start_;
 };
+
+// CPU time of the calling thread in seconds: on a machine shared with other jobs, wall-clock
+// intervals include the time the thread waited for a core; this does not.
+double threadCpuSeconds();
 
 // Peak resident set size of this process so far, in MiB.
 double peakRssMegabytes();

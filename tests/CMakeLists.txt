@@ -32,6 +32,7 @@ target_compile_definitions(psdr_test_support PRIVATE
 psdr_add_test(test_camera core/test_camera.cpp LIBS psdr_core)
 psdr_add_test(test_distribution core/test_distribution.cpp LIBS psdr_core)
 psdr_add_test(test_svg_plot core/test_svg_plot.cpp LIBS psdr_core)
+psdr_add_test(test_resources core/test_resources.cpp LIBS psdr_core)
 psdr_add_test(test_direct_lighting integrators/test_direct_lighting.cpp LIBS psdr_test_support)
 psdr_add_test(test_envmap_texture integrators/test_envmap_texture.cpp LIBS psdr_test_support)
 psdr_add_test(test_cli apps/test_cli.cpp LIBS psdr_test_support)

@@ -6,12 +6,12 @@
 
 #include <array>
 #include <bit>
-#include <ctime>
 #include <numbers>
 #include <random>
 #include <vector>
 
 #include "ad/ad.h"
+#include "core/resources.h"
 
 namespace psdr::ad {
 namespace {
@@ -198,26 +198,18 @@ void BM_Packet(benchmark::State& st) {
     st.counters["lanes"] = kWidth;
 }
 
-// This thread's CPU time in seconds: on a machine shared with other jobs, wall-clock intervals
-// include the time the thread waited for a core.
-double thread_seconds() {
-    timespec t;
-    clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
-    return double(t.tv_sec) + 1e-9 * double(t.tv_nsec);
-}
-
 // The three variants interleaved in one loop, so the ratios come from the same process state.
 void BM_Ratios(benchmark::State& st) {
     Fixture& f = fixture();
     double t_primal = 0, t_grad = 0, t_packet = 0;
     for (auto _ : st) {
-        const double t0 = thread_seconds();
+        const double t0 = threadCpuSeconds();
         benchmark::DoNotOptimize(run_primal(f));
-        const double t1 = thread_seconds();
+        const double t1 = threadCpuSeconds();
         run_grad(f);
-        const double t2 = thread_seconds();
+        const double t2 = threadCpuSeconds();
         run_packet(f);
-        const double t3 = thread_seconds();
+        const double t3 = threadCpuSeconds();
         f.grad.clear();
         t_primal += t1 - t0;
         t_grad += t2 - t1;

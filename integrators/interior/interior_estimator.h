@@ -2,7 +2,6 @@
 // record f̂(p̄) on the tape, seed it with detach(∂L/∂I[q] · weight / spp), sweep, scatter.
 // PT and RIS paths differ only in their weight (1/p_c or r.W, Eq. 15).
 #pragma once
-#include <cmath>
 
 #include "integrators/interior/material_contribution.h"
 
@@ -26,10 +25,9 @@ bool accumulateInterior(const ContributionContext& ctx, const PathSample& path, 
     const ad::Real out = ad::dot(f, ad::Vec3<ad::Real>(adjoint));  // one fused node, edges to f only
     ad::backward(out, ad::Real(1.0f));
     const ad::Tape<float>& tape = ad::Tape<float>::local();
-    bool finite = true;
-    tape.for_each_adjoint([&](ad::ParamIndex, float g) { finite = finite && std::isfinite(g); });
-    if (finite) tape.for_each_adjoint(sink);
-    return finite;
+    if (!tape.adjoints_finite()) return false;
+    tape.for_each_adjoint(sink);
+    return true;
 }
 
 // The path's contribution to dI/dθ_k at its pixel (RGB, before division by the sample count).

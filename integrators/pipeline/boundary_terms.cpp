@@ -102,9 +102,7 @@ PassStatistics accumulateBoundaryGradient(const DifferentiableScene& scene, cons
         ad::backward(motion, ad::Real(seed));
         // A sample with a non-finite adjoint is dropped whole and counted, like interior paths.
         const ad::Tape<float>& tape = ad::Tape<float>::local();
-        bool finite = true;
-        tape.for_each_adjoint([&](ad::ParamIndex, float g) { finite = finite && std::isfinite(g); });
-        if (!finite) {
+        if (!tape.adjoints_finite()) {
             nonFinite.fetch_add(1, std::memory_order_relaxed);
             return;
         }

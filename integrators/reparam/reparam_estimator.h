@@ -110,10 +110,9 @@ bool accumulateReparam(const ReparamEstimator& estimator, int x, int y, int s, c
     const ad::Vec3<ad::Real> f = estimator.record(x, y, s, path);
     ad::backward(f.x * adjoint.x + f.y * adjoint.y + f.z * adjoint.z, ad::Real(1.0f));
     const ad::Tape<float>& tape = ad::Tape<float>::local();
-    bool finite = true;
-    tape.for_each_adjoint([&](ad::ParamIndex, float g) { finite = finite && std::isfinite(g); });
-    if (finite) tape.for_each_adjoint(sink);
-    return finite;
+    if (!tape.adjoints_finite()) return false;
+    tape.for_each_adjoint(sink);
+    return true;
 }
 
 }  // namespace psdr

@@ -150,6 +150,31 @@ TEST(AdTape, AdjointOfIntermediate) {
 }
 
 // Many paths in parallel, one buffer per worker, one reduction: equals the serial sum.
+// adjoints_finite: false exactly when some parameter's adjoint overflowed or is NaN; masked packet
+// lanes (zero seed) and kNoParam lanes do not count.
+TEST(AdTape, AdjointsFiniteFlagsOverflowAndNaN) {
+    const auto finiteAt = [](float x) {
+        begin_path<Real>();
+        const Real p = param(x, 0), q = param(2.f, 1);
+        backward(q / p + q, Real(1.f));  // ∂/∂p = −q/p²: inf at p = 0
+        return Tape<float>::local().adjoints_finite();
+    };
+    EXPECT_TRUE(finiteAt(0.5f));
+    EXPECT_FALSE(finiteAt(0.f));
+    EXPECT_FALSE(finiteAt(1e-30f));  // −2e60 overflows float
+    EXPECT_FALSE(finiteAt(std::nanf("")));
+
+    using V = PackF<4>;
+    begin_path<Var<V>>();
+    const Var<V> p = param(V{0.5f, 0.f, 1.f, 0.f}, PackI<4>{0, 0, 0, -1});
+    const Var<V> y = 1.f / p;
+    GradientBuffer g(1);
+    backward(y, Var<V>(1.f), PackI<4>{-1, 0, -1, -1} != 0, g);
+    EXPECT_TRUE(Tape<V>::local().adjoints_finite());  // lane 1 (p = 0) masked, lane 3 kNoParam
+    backward(y, Var<V>(1.f));
+    EXPECT_FALSE(Tape<V>::local().adjoints_finite());  // lane 1 live
+}
+
 TEST(AdTape, ThreadGradientsReduceMatchesSerial) {
     constexpr int kParams = 64, kPaths = 20000;
     auto path = [](int i, GradientBuffer& g) {
