@@ -268,6 +268,13 @@ void checkPly(const std::filesystem::path& path) {
     std::vector<int> xyz;  // positions of x, y, z among the vertex properties
     std::string element, firstElement;
     int property = 0;
+    // Elements in order: name, line count, and whether a list is their only property (faces).
+    struct Element {
+        std::string name;
+        size_t count;
+        bool listOnly;
+    };
+    std::vector<Element> elements;
     while (!headerEnded && nextLine()) {
         std::istringstream words(line);
         std::string keyword, a, b, c;
@@ -287,6 +294,7 @@ void checkPly(const std::filesystem::path& path) {
             if (firstElement.empty()) firstElement = a;
             property = 0;
             const size_t count = std::strtoull(b.c_str(), nullptr, 10);
+            elements.push_back({a, count, false});
             bodyLines += count;
             if (element == "vertex") vertices = count;
         }
@@ -301,6 +309,7 @@ void checkPly(const std::filesystem::path& path) {
                        : types.count(a) && !b.empty() && c.empty()))
                 fail(file, "header line '" + line + "'", "expected 'property TYPE NAME' or 'property list TYPE TYPE NAME'");
             if (element == "vertex" && (b == "x" || b == "y" || b == "z")) xyz.push_back(property);
+            elements.back().listOnly = list && property == 0;
             ++property;
         }
         headerEnded = keyword == "end_header";
@@ -311,17 +320,30 @@ void checkPly(const std::filesystem::path& path) {
     if (!headerEnded) fail(file, "", "PLY header has no end_header line");
     // Binary bodies: OpenMesh reports a short file, and NaN/inf reach the check after reading.
     if (!ascii) return;
-    // ASCII: one element per line; coordinates are checked when the vertices come first (as usual).
+    // ASCII: one element per line; coordinates are checked when the vertices come first (as usual),
+    // and the lines of a list-only element (faces) must be a count n and n integers: OpenMesh's
+    // reader runs out of memory on a list line it cannot parse.
     if (firstElement != "vertex") vertices = 0;
-    size_t lines = 0;
+    size_t lines = 0, current = 0, firstLineOfCurrent = 0;
     while (nextLine()) {
         if (line.find_first_not_of(" \t") == std::string::npos) continue;
+        while (current < elements.size() && lines >= firstLineOfCurrent + elements[current].count)
+            firstLineOfCurrent += elements[current++].count;
+        std::istringstream words(line);
+        const std::vector<std::string> tokens{std::istream_iterator<std::string>(words), std::istream_iterator<std::string>()};
         if (lines < vertices) {
-            std::istringstream words(line);
-            std::vector<std::string> tokens{std::istream_iterator<std::string>(words), std::istream_iterator<std::string>()};
             for (int k : xyz)
                 if (size_t(k) >= tokens.size() || !isFiniteNumber(tokens[k]))
                     fail(file, "vertex " + std::to_string(lines), "coordinate missing, not a number or not finite");
+        }
+        if (current < elements.size() && elements[current].listOnly) {
+            const auto isCount = [](const std::string& t) { return !t.empty() && t.size() < 10 && t.find_first_not_of("0123456789") == std::string::npos; };
+            const auto isIndex = [&](const std::string& t) { return isCount(t) || (t.size() > 1 && t[0] == '-' && isCount(t.substr(1))); };
+            const bool ok = !tokens.empty() && isCount(tokens[0]) && tokens.size() == std::stoul(tokens[0]) + 1 &&
+                            std::all_of(tokens.begin() + 1, tokens.end(), isIndex);
+            if (!ok)
+                fail(file, elements[current].name + " " + std::to_string(lines - firstLineOfCurrent),
+                     "expected a count n and n integers");
         }
         ++lines;
     }

@@ -219,6 +219,8 @@ TEST_F(MeshIO, BadInputNamesTheFile) {
     expectError(write("cut.ply", plyHeader + plyVertices + "3 0 1 2\n"), "ends early");
     expectError(write("nan.ply", plyHeader + "0 0 0\n1 nan 0\n0 1 0\n3 0 1 2\n3 0 2 1\n"), "not finite");
     expectError(write("index.ply", plyHeader + plyVertices + "3 0 1 2\n3 0 1 7\n"), "out of range");
+    expectError(write("face.ply", plyHeader + plyVertices + "3 0 1 2\nv 0 1 2\n"), "face 1: expected a count n and n integers");
+    expectError(write("short_face.ply", plyHeader + plyVertices + "3 0 1 2\n3 0 1\n"), "face 1: expected a count n");
 
     // Cut the bunny inside its vertex block: no face survives.
     std::ifstream in(kMeshes / "bunny/bunny.obj", std::ios::binary);
