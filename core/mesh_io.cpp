@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <regex>
 #include <charconv>
+#include <cstdint>
 #include <cctype>
 #include <cmath>
 #include <cstdlib>
@@ -192,6 +193,14 @@ void checkObjFaces(const std::filesystem::path& path) {
     }
 }
 
+// The whole token as a base-10 integer (optional '-'), or nothing.
+std::optional<long long> parseInteger(const std::string& token) {
+    long long value = 0;
+    const auto [end, error] = std::from_chars(token.data(), token.data() + token.size(), value);
+    if (error != std::errc() || end != token.data() + token.size()) return std::nullopt;
+    return value;
+}
+
 // OpenMesh's OFF reader trusts a face's corner count: a garbled one makes it allocate gigabytes.
 // Each face line must start with a count in [3, vertex count] followed by that many indices.
 void checkOffFaces(const std::filesystem::path& path) {
@@ -222,12 +231,8 @@ void checkOffFaces(const std::filesystem::path& path) {
         counts.assign(std::istream_iterator<std::string>(next), std::istream_iterator<std::string>());
     }
     if (!counts.empty() && counts[0] == "BINARY") bad("binary OFF files are not supported");
-    auto integer = [](const std::string& token) {
-        long long value = -1;
-        const auto [end, error] = std::from_chars(token.data(), token.data() + token.size(), value);
-        return error == std::errc() && end == token.data() + token.size() ? value : -1;
-    };
-    const long long vertices = counts.size() >= 2 ? integer(counts[0]) : -1, faces = counts.size() >= 2 ? integer(counts[1]) : -1;
+    auto count = [&](size_t k) { return counts.size() >= 2 ? parseInteger(counts[k]).value_or(-1) : -1; };
+    const long long vertices = count(0), faces = count(1);
     if (vertices < 0 || faces < 0) bad("expected non-negative integer vertex and face counts");
     for (long long v = 0; v < vertices; ++v)
         if (!nextLine()) bad("the file ends before its " + std::to_string(vertices) + " vertices");
@@ -337,10 +342,13 @@ void checkPly(const std::filesystem::path& path) {
                     fail(file, "vertex " + std::to_string(lines), "coordinate missing, not a number or not finite");
         }
         if (current < elements.size() && elements[current].listOnly) {
-            const auto isCount = [](const std::string& t) { return !t.empty() && t.size() < 10 && t.find_first_not_of("0123456789") == std::string::npos; };
-            const auto isIndex = [&](const std::string& t) { return isCount(t) || (t.size() > 1 && t[0] == '-' && isCount(t.substr(1))); };
-            const bool ok = !tokens.empty() && isCount(tokens[0]) && tokens.size() == std::stoul(tokens[0]) + 1 &&
-                            std::all_of(tokens.begin() + 1, tokens.end(), isIndex);
+            // Every token an int (what OpenMesh reads), the first a count n ≥ 0 of the others.
+            const auto isInt = [](const std::string& t) {
+                const std::optional<long long> v = parseInteger(t);
+                return v && *v >= INT32_MIN && *v <= INT32_MAX;
+            };
+            const bool ok = !tokens.empty() && std::all_of(tokens.begin(), tokens.end(), isInt) &&
+                            *parseInteger(tokens[0]) >= 0 && tokens.size() == size_t(*parseInteger(tokens[0])) + 1;
             if (!ok)
                 fail(file, elements[current].name + " " + std::to_string(lines - firstLineOfCurrent),
                      "expected a count n and n integers");
