@@ -20,11 +20,16 @@ namespace psdr::fuzz {
 namespace {
 
 // One directory per process, removed at exit; inputs reference nothing inside it, so every
-// relative file they name is missing (absolute names are tried as given).
+// relative file they name is missing (absolute names are tried as given). The process id is
+// padded to a fixed width: paths of one length keep a seeded run's coverage, and so its
+// exploration, the same from run to run (fuzz/run.sh).
 const std::filesystem::path& scratchDirectory() {
     struct Scratch {
-        std::filesystem::path path =
-            std::filesystem::temp_directory_path() / ("psdr-fuzz-" + std::to_string(::getpid()));
+        std::filesystem::path path = std::filesystem::temp_directory_path() / paddedName(::getpid());
+        static std::string paddedName(long pid) {
+            const std::string digits = std::to_string(pid);
+            return "psdr-fuzz-" + std::string(12 - std::min<size_t>(12, digits.size()), '0') + digits;
+        }
         Scratch() { std::filesystem::create_directories(path); }
         ~Scratch() {
             std::error_code ignored;

@@ -1,17 +1,25 @@
 #!/usr/bin/env bash
 # Builds the libFuzzer targets (Clang, ASan+UBSan, build-fuzz/) and runs them on their seed corpora
-# fuzz/corpus/<loader> in two lanes (one per core), each lane 2 × PSDR_FUZZ_SECONDS (default 60)
-# long and shared evenly by its targets: mesh and gltf get S each, scene_json, mitsuba_xml and
-# optimize_config 2S/3 each, so the stage takes 2S whatever the number of targets. Runs use
-# -seed=1, so a longer local run with the same seed explores what CI explores first. A crash,
-# sanitizer report, leak or timeout fails the run and leaves the input in build-fuzz/artifacts/:
-# fix the bug, then move the input to fuzz/regressions/<loader>/ (replayed by ctest).
+# fuzz/corpus/<loader> in two lanes (one per core): mesh and gltf in one, scene_json, mitsuba_xml
+# and optimize_config in the other, about 100 s per lane on the CI machine.
+# A run is a fixed number of executions from a fixed seed (PSDR_FUZZ_SEED, default 1), not a
+# time: the same commit explores the same inputs on every machine, so a CI failure reproduces with
+# this script, and a commit that passes here passes in CI. PSDR_FUZZ_FACTOR (default 1) multiplies
+# the executions for a longer hunt; with another seed it explores elsewhere. A time cap of 5 × the
+# nominal time stops a run that slows down; it is reported, as it makes the run machine-dependent.
+# A crash, sanitizer report, leak or timeout fails the run and leaves the input in
+# build-fuzz/artifacts/: fix the bug, then move the input to fuzz/regressions/<loader>/ (replayed by
+# ctest).
 set -euo pipefail
 here=$(cd "$(dirname "$0")/.." && pwd)
 build=${PSDR_FUZZ_BUILD_DIR:-$here/build-fuzz}
-seconds=${PSDR_FUZZ_SECONDS:-60}
+seed=${PSDR_FUZZ_SEED:-1}
+factor=${PSDR_FUZZ_FACTOR:-1}
 lanes=("mesh gltf" "scene_json mitsuba_xml optimize_config")
 loaders=(${lanes[@]})
+# Executions per target (about 50, 50, 30, 35 and 35 s in CI).
+declare -A runs=([mesh]=60000 [gltf]=30000 [scene_json]=20000 [mitsuba_xml]=50000 [optimize_config]=50000)
+declare -A seconds=([mesh]=50 [gltf]=50 [scene_json]=30 [mitsuba_xml]=35 [optimize_config]=35)
 
 CXX=${PSDR_FUZZ_CXX:-clang++} cmake -S "$here" -B "$build" -DCMAKE_BUILD_TYPE=Debug -DPSDR_FUZZ=ON \
   -DPSDR_BUILD_TESTS=OFF -DPSDR_BUILD_BENCH=OFF -DPSDR_BUILD_APPS=OFF >/dev/null
@@ -22,22 +30,30 @@ export UBSAN_OPTIONS="halt_on_error=1:print_stacktrace=1:suppressions=$here/cmak
 export LSAN_OPTIONS="suppressions=$here/cmake/lsan.supp"
 mkdir -p "$build/artifacts"
 fuzz() {
-  local loader=$1 time=$2 corpus="$build/corpus/$1"
+  local loader=$1 corpus="$build/corpus/$1" log="$build/fuzz_$1.log"
+  local n=$((runs[$1] * factor)) cap=$((5 * seconds[$1] * factor))
   rm -rf "$corpus" && mkdir -p "$corpus"  # new inputs of this run only; the seeds stay untouched
-  if "$build/fuzz/fuzz_$loader" -seed=1 -max_total_time="$time" -timeout=20 -rss_limit_mb=2048 -max_len=65536 \
-    -print_final_stats=1 -artifact_prefix="$build/artifacts/$loader-" "$corpus" "$here/fuzz/corpus/$loader" \
-    >"$build/fuzz_$loader.log" 2>&1; then
-    echo "fuzz_$loader: $(grep -a -o 'stat::number_of_executed_units: [0-9]*' "$build/fuzz_$loader.log" | grep -o '[0-9]*$') executions in $time s, no failure"
+  if "$build/fuzz/fuzz_$loader" -seed="$seed" -runs="$n" -max_total_time="$cap" -reload=0 -timeout=20 -rss_limit_mb=2048 \
+    -max_len=65536 -print_final_stats=1 -artifact_prefix="$build/artifacts/$loader-" "$corpus" "$here/fuzz/corpus/$loader" \
+    >"$log" 2>&1; then
+    local done_runs elapsed
+    done_runs=$(grep -a -o 'stat::number_of_executed_units: [0-9]*' "$log" | grep -o '[0-9]*$')
+    elapsed=$(grep -a -o 'Done [0-9]* runs in [0-9]* second' "$log" | grep -o 'in [0-9]*' | grep -o '[0-9]*')
+    if [ "$done_runs" -lt "$n" ]; then
+      echo "fuzz_$loader: stopped by the ${cap} s cap after $done_runs of $n executions (seed $seed), no failure"
+    else
+      echo "fuzz_$loader: $done_runs executions (seed $seed) in ${elapsed:-?} s, no failure"
+    fi
   else
-    echo "fuzz_$loader: FAILED; inputs in $build/artifacts/" >&2
-    tail -n 60 "$build/fuzz_$loader.log" >&2
+    echo "fuzz_$loader: FAILED (seed $seed, $n executions); inputs in $build/artifacts/" >&2
+    tail -n 60 "$log" >&2
     return 1
   fi
 }
 # A lane runs its targets one after another; it fails when one of them does (and carries on).
 lane() {
   local targets=($1) failed=0
-  for loader in "${targets[@]}"; do fuzz "$loader" $((2 * seconds / ${#targets[@]})) || failed=1; done
+  for loader in "${targets[@]}"; do fuzz "$loader" || failed=1; done
   return $failed
 }
 pids=()

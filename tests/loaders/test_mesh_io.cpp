@@ -219,8 +219,65 @@ TEST_F(MeshIO, BadInputNamesTheFile) {
     expectError(write("cut.ply", plyHeader + plyVertices + "3 0 1 2\n"), "ends early");
     expectError(write("nan.ply", plyHeader + "0 0 0\n1 nan 0\n0 1 0\n3 0 1 2\n3 0 2 1\n"), "not finite");
     expectError(write("index.ply", plyHeader + plyVertices + "3 0 1 2\n3 0 1 7\n"), "out of range");
-    expectError(write("face.ply", plyHeader + plyVertices + "3 0 1 2\nv 0 1 2\n"), "face 1: expected a count n and n integers");
-    expectError(write("short_face.ply", plyHeader + plyVertices + "3 0 1 2\n3 0 1\n"), "face 1: expected a count n");
+    expectError(write("face.ply", plyHeader + plyVertices + "3 0 1 2\nv 0 1 2\n"), "face 1: property 'vertex_indices': expected a count n and n integers");
+    expectError(write("short_face.ply", plyHeader + plyVertices + "3 0 1 2\n3 0 1\n"), "face 1: property 'vertex_indices': expected a count n");
+    // Headers whose words OpenMesh reads differently from their lines (it then loops until memory
+    // runs out): a count beyond unsigned int, keywords inside obj_info, a misplaced format line.
+    const auto withHeaderLine = [&](const std::string& from, const std::string& to) {
+        std::string header = plyHeader;
+        return header.replace(header.find(from), from.size(), to) + plyVertices + "3 0 1 2\n3 0 2 1\n";
+    };
+    expectError(write("huge_count.ply", withHeaderLine("vertex 3", "vertex 4294967296")), "element count beyond 4294967295");
+    expectError(write("signed_count.ply", withHeaderLine("vertex 3", "vertex -0")), "expected 'element NAME COUNT'");
+    expectError(write("obj_info.ply", withHeaderLine("element vertex", "obj_info element x\nelement vertex")),
+                "keyword 'element' inside an obj_info line");
+    expectError(write("late_format.ply", withHeaderLine("format ascii 1.0\n", "comment first\nformat ascii 1.0\n")),
+                "format line must be the second line");
+    expectError(write("end_header_words.ply", withHeaderLine("end_header", "end_header 0 0 0")), "'end_header' alone");
+    expectError(write("comment_second.ply", withHeaderLine("format ascii 1.0\n", "comment x\nformat ascii 1.0\n")),
+                "format line must be the second line");
+    expectError(write("vertex_list.ply", withHeaderLine("property float z\n", "property float z\nproperty list uchar float w\n")),
+                "no list but a face's vertex_indices and texcoord");
+    expectError(write("extra_value.ply", plyHeader + "0 0 0 5\n1 0 0\n0 1 0\n3 0 1 2\n3 0 2 1\n"),
+                "vertex 0: more values than the element has properties");
+    expectError(write("uchar_count.ply", plyHeader + plyVertices + "3 0 1 2\n256 0 2 1\n"), "face 1: property 'vertex_indices'");
+    expectError(write("two_vertex_face.ply", plyHeader + plyVertices + "3 0 1 2\n2 0 1\n"), "face 1: a face needs at least 3 vertices");
+    expectError(write("colour_before_indices.ply", withHeaderLine("property list", "property uchar red\nproperty list")),
+                "a face's first property must be its vertex_indices");
+    expectError(write("double_colour.ply", withHeaderLine("property float z\n", "property float z\nproperty double red\n")),
+                "colours must not be double");
+    expectError(write("empty_element.ply", withHeaderLine("end_header", "element edge 5\nend_header")),
+                "element 'edge': 5 items but no properties");
+    // Harmless obj_info lines still load.
+    EXPECT_EQ(readMeshFile(write("obj_info_ok.ply", withHeaderLine("element vertex", "obj_info num_cols 640\nelement vertex")))
+                  .triangles.size(),
+              2u);
+
+    // Binary bodies: list counts must be non-negative and inside the file, the body must start
+    // where OpenMesh starts reading it (12 bytes after the last word before end_header).
+    const auto binaryPly = [&](const std::string& name, const std::string& faceList, const std::string& beforeEnd,
+                               int32_t count) {
+        std::string ply = "ply\nformat binary_little_endian 1.0\nelement vertex 3\nproperty float x\nproperty float y\n"
+                          "property float z\nelement face 1\nproperty list " + faceList + " int vertex_indices\n" +
+                          beforeEnd + "end_header\n";
+        const float positions[9] = {0, 0, 0, 1, 0, 0, 0, 1, 0};
+        ply.append(reinterpret_cast<const char*>(positions), sizeof(positions));
+        if (faceList == "uchar") ply.push_back(char(count));
+        else ply.append(reinterpret_cast<const char*>(&count), 4);
+        const int32_t indices[3] = {0, 1, 2};
+        ply.append(reinterpret_cast<const char*>(indices), sizeof(indices));
+        return write(name, ply);
+    };
+    EXPECT_EQ(readMeshFile(binaryPly("binary.ply", "uchar", "", 3)).triangles.size(), 1u);
+    EXPECT_EQ(readMeshFile(binaryPly("binary_int_count.ply", "int", "", 3)).triangles.size(), 1u);
+    expectError(binaryPly("binary_huge_list.ply", "int", "", 0x7fffffff), "face 0, property 'vertex_indices': the file ends early");
+    expectError(binaryPly("binary_negative_list.ply", "int", "", -1), "face 0: property 'vertex_indices': negative list count");
+    expectError(write("binary_int_x.ply", "ply\nformat binary_little_endian 1.0\nelement vertex 3\nproperty int x\nend_header\n"),
+                "binary vertex coordinates, normals and texture coordinates must have a float type");
+    expectError(binaryPly("binary_two_vertex_face.ply", "uchar", "", 2), "face 0: a face needs at least 3 vertices");
+    expectError(binaryPly("binary_comment_last.ply", "uchar", "comment made by a test\n", 3), "OpenMesh starts a binary body 12 bytes after the last header word");
+    expectError(binaryPly("binary_trailing_space.ply", "uchar", "comment x\nobj_info a  \n", 3), "OpenMesh starts a binary body 12 bytes after the last header word");
+    EXPECT_EQ(readMeshFile(binaryPly("binary_obj_info_last.ply", "uchar", "comment x\nobj_info a\n", 3)).triangles.size(), 1u);
 
     // Cut the bunny inside its vertex block: no face survives.
     std::ifstream in(kMeshes / "bunny/bunny.obj", std::ios::binary);

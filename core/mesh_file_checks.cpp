@@ -1,0 +1,419 @@
+// What OpenMesh's mesh readers get wrong: each check runs before OpenMesh sees the file and
+// turns an input it would crash, hang, run out of memory or quietly misread on into one clear error.
+#include "core/mesh_file_checks.h"
+
+#include <algorithm>
+#include <charconv>
+#include <cctype>
+#include <cmath>
+#include <cstdint>
+#include <cstdlib>
+#include <cstring>
+#include <fstream>
+#include <iterator>
+#include <limits>
+#include <map>
+#include <optional>
+#include <regex>
+#include <set>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "core/error.h"
+
+namespace psdr {
+namespace {
+
+// The whole token as a base-10 integer (optional '-'), or nothing.
+std::optional<long long> parseInteger(const std::string& token) {
+    long long value = 0;
+    const auto [end, error] = std::from_chars(token.data(), token.data() + token.size(), value);
+    if (error != std::errc() || end != token.data() + token.size()) return std::nullopt;
+    return value;
+}
+
+bool isFiniteNumber(const std::string& token) {
+    char* end = nullptr;
+    const float value = std::strtof(token.c_str(), &end);
+    return end != token.c_str() && *end == '\0' && std::isfinite(value);
+}
+
+}  // namespace
+
+// OpenMesh's OBJ reader silently skips a `v` line whose coordinates do not parse (which includes
+// nan and inf), shifting every later index. Counting the `v` lines exposes that.
+size_t countObjVertexLines(const std::filesystem::path& path) {
+    std::ifstream in(path);
+    size_t count = 0;
+    std::string line;
+    while (std::getline(in, line)) {
+        const size_t start = line.find_first_not_of(" \t");
+        if (start != std::string::npos && line.compare(start, 1, "v") == 0 && start + 1 < line.size() &&
+            std::isspace(static_cast<unsigned char>(line[start + 1])))
+            ++count;
+    }
+    return count;
+}
+
+// OpenMesh's OBJ reader asserts (aborts the process) on a face line none of whose corners
+// parses, e.g. "f /5/2". Every corner must be v, v/vt, v//vn or v/vt/vn with integer indices.
+void checkObjFile(const std::filesystem::path& path) {
+    std::ifstream in(path);
+    std::string line;
+    for (size_t number = 1; std::getline(in, line); ++number) {
+        std::istringstream words(line);
+        std::string keyword, corner;
+        if (!(words >> keyword) || keyword != "f") continue;
+        int corners = 0;
+        for (; words >> corner; ++corners) {
+            size_t slash = 0;
+            for (int part = 0; part < 3 && slash != std::string::npos; ++part) {
+                const size_t end = corner.find('/', slash);
+                const std::string index = corner.substr(slash, end == std::string::npos ? std::string::npos : end - slash);
+                const size_t sign = !index.empty() && index[0] == '-' ? 1 : 0;
+                const bool integer = index.size() > sign && index.find_first_not_of("0123456789", sign) == std::string::npos;
+                if (!integer && !(part > 0 && index.empty()))  // an empty vt as in v//vn is fine
+                    fail(path.string(), "line " + std::to_string(number), "face corner '" + corner + "' is not v, v/vt, v//vn or v/vt/vn");
+                slash = end == std::string::npos ? end : end + 1;
+            }
+        }
+        if (corners < 3) fail(path.string(), "line " + std::to_string(number), "a face needs at least 3 corners");
+    }
+}
+
+// OpenMesh's OFF reader trusts a face's corner count: a garbled one makes it allocate gigabytes.
+// Each face line must start with a count in [3, vertex count] followed by that many indices.
+void checkOffFile(const std::filesystem::path& path) {
+    std::ifstream in(path);
+    std::string line;
+    size_t number = 0;
+    auto nextLine = [&] {  // the next line with content, comments stripped
+        while (std::getline(in, line)) {
+            ++number;
+            line = line.substr(0, line.find('#'));
+            if (line.find_first_not_of(" \t\r") != std::string::npos) return true;
+        }
+        return false;
+    };
+    auto bad = [&](const std::string& problem) { fail(path.string(), "line " + std::to_string(number), problem); };
+    if (!nextLine()) return;  // OpenMesh rejects files without a header itself
+    std::istringstream header(line);
+    std::string magic;
+    header >> magic;
+    if (magic.find("OFF") == std::string::npos) return;
+    // OpenMesh reads a garbled header such as "OFF5 1 -" as counts of its own and then adds faces
+    // until memory runs out: accept only the 3D ASCII headers and counts that parse as integers.
+    static const std::regex kHeader("(ST)?C?N?OFF");
+    if (!std::regex_match(magic, kHeader)) bad("unsupported OFF header '" + magic + "' (OFF, COFF, NOFF, CNOFF, STOFF, ...)");
+    std::vector<std::string> counts{std::istream_iterator<std::string>(header), std::istream_iterator<std::string>()};
+    if (counts.empty() && nextLine()) {
+        std::istringstream next(line);
+        counts.assign(std::istream_iterator<std::string>(next), std::istream_iterator<std::string>());
+    }
+    if (!counts.empty() && counts[0] == "BINARY") bad("binary OFF files are not supported");
+    auto count = [&](size_t k) { return counts.size() >= 2 ? parseInteger(counts[k]).value_or(-1) : -1; };
+    const long long vertices = count(0), faces = count(1);
+    if (vertices < 0 || faces < 0) bad("expected non-negative integer vertex and face counts");
+    for (long long v = 0; v < vertices; ++v)
+        if (!nextLine()) bad("the file ends before its " + std::to_string(vertices) + " vertices");
+    // OpenMesh keeps adding faces after the end of the file until it has the announced count (a
+    // header of 777777774 faces took minutes): the file must hold every face it announces.
+    for (long long f = 0; f < faces; ++f) {
+        if (!nextLine()) bad("the file ends before its " + std::to_string(faces) + " faces");
+        std::istringstream words(line);
+        long long corners = 0, index = 0;
+        if (!(words >> corners) || corners < 3 || corners > vertices) bad("a face needs 3 to " + std::to_string(vertices) + " corners");
+        for (long long c = 0; c < corners; ++c)
+            if (!(words >> index)) bad("a face lists fewer indices than its corner count");
+    }
+}
+
+
+// PLY, as Debian's OpenMesh 9.0 reads it. It never returns from a header without end_header; it
+// reads the header as a stream of words, not lines, and once a read fails it repeats the last
+// keyword forever (adding an element each time, until memory runs out); it trusts every list
+// count; it reads a list property other than a face's vertex_indices or texcoord as one scalar;
+// it places a binary body 12 bytes (14 with CRLF) after the last header word before end_header;
+// and it turns unparsable or non-finite ASCII numbers into arbitrary finite ones. So the header
+// must read the same as words and as lines, and the body must hold what the header announces.
+namespace {
+
+struct PlyType {
+    int size;
+    bool integer, isSigned;
+};
+const std::map<std::string, PlyType>& plyTypes() {
+    static const std::map<std::string, PlyType> types = {
+        {"char", {1, true, true}}, {"int8", {1, true, true}}, {"uchar", {1, true, false}}, {"uint8", {1, true, false}},
+        {"short", {2, true, true}}, {"int16", {2, true, true}}, {"ushort", {2, true, false}}, {"uint16", {2, true, false}},
+        {"int", {4, true, true}}, {"int32", {4, true, true}}, {"uint", {4, true, false}}, {"uint32", {4, true, false}},
+        {"float", {4, false, true}}, {"float32", {4, false, true}}, {"double", {8, false, true}}, {"float64", {8, false, true}}};
+    return types;
+}
+
+struct PlyProperty {
+    std::string name;
+    PlyType type;                    // of the items, for a list
+    std::optional<PlyType> countType;  // set for a list
+};
+
+struct PlyElement {
+    std::string name;
+    size_t count;
+    std::vector<PlyProperty> properties;
+};
+
+struct PlyHeader {
+    bool ascii = true, bigEndian = false;
+    std::vector<PlyElement> elements;
+    std::streamoff bodyStart = 0;
+};
+
+bool isIndexList(const std::string& name) { return name == "vertex_indices" || name == "vertex_index"; }
+
+// What OpenMesh would misread in this property, or nothing. Its readers convert by the property's
+// role, not its type: a binary value of a type the role does not expect is not read at all (the
+// rest of the body shifts), and ASCII colours, texture numbers and indices are read as integers.
+std::string plyPropertyProblem(const PlyElement& element, const PlyProperty& property, bool ascii) {
+    static const std::set<std::string> vertexFloats = {"x", "y", "z", "nx", "ny", "nz", "u", "v", "s", "t"};
+    static const std::set<std::string> colours = {"red", "green", "blue", "alpha", "diffuse_red", "diffuse_green", "diffuse_blue"};
+    const bool face = element.name == "face", vertex = element.name == "vertex";
+    if (property.countType) {
+        if (!property.countType->integer) return "the count type of a list must be an integer type";
+        if (!face || (!isIndexList(property.name) && property.name != "texcoord"))
+            return "OpenMesh reads no list but a face's vertex_indices and texcoord";
+        if (isIndexList(property.name) && !property.type.integer) return "vertex indices must have an integer type";
+        if (property.name == "texcoord" && !ascii && property.type.integer) return "binary texcoord values must have a float type";
+    }
+    // OpenMesh drops every face property declared before the vertex indices.
+    if (face && element.properties.empty() && !isIndexList(property.name)) return "a face's first property must be its vertex_indices";
+    if (vertex && !ascii && vertexFloats.count(property.name) && property.type.integer)
+        return "binary vertex coordinates, normals and texture coordinates must have a float type";
+    if ((vertex || face) && colours.count(property.name) && property.type.size == 8) return "colours must not be double";
+    if (face && property.name == "texnumber" && !property.type.integer) return "texnumber must have an integer type";
+    return "";
+}
+
+bool isPlyKeyword(const std::string& word) {
+    return word == "element" || word == "property" || word == "comment" || word == "end_header";
+}
+
+PlyHeader readPlyHeader(const std::string& file, std::istream& in) {
+    std::string raw, line;
+    std::streamoff lineStart = 0;
+    auto nextLine = [&] {
+        lineStart = in.tellg();
+        if (!std::getline(in, raw)) return false;
+        line = raw;
+        if (!line.empty() && line.back() == '\r') line.pop_back();
+        return true;
+    };
+    if (!nextLine() || line != "ply") fail(file, "", "not a PLY file (the first line is not 'ply')");
+    auto bad = [&](const std::string& problem) { fail(file, "header line '" + line + "'", problem); };
+    PlyHeader header;
+    std::set<std::string> names;
+    std::streamoff lastWordEnd = 3;  // where OpenMesh's stream stands after the header's last word so far
+    bool second = true;  // the line after 'ply' (blank lines are no words to OpenMesh)
+    while (true) {
+        if (!nextLine()) fail(file, "", "PLY header has no end_header line");
+        std::istringstream stream(line);
+        const std::vector<std::string> words{std::istream_iterator<std::string>(stream), std::istream_iterator<std::string>()};
+        if (words.empty()) continue;
+        const std::string& keyword = words[0];
+        const size_t n = words.size();
+        // OpenMesh takes the second line's first three words as the format, whatever they are.
+        if (second != (keyword == "format")) bad("the format line must be the second line, and the only one");
+        if (keyword == "format") {
+            if (n != 3 || words[2] != "1.0" ||
+                (words[1] != "ascii" && words[1] != "binary_little_endian" && words[1] != "binary_big_endian"))
+                bad("expected 'format ascii|binary_little_endian|binary_big_endian 1.0'");
+            header.ascii = words[1] == "ascii";
+            header.bigEndian = words[1] == "binary_big_endian";
+        } else if (keyword == "element") {
+            // OpenMesh reads the count as an unsigned int.
+            const std::optional<long long> count = n == 3 && words[2][0] != '-' ? parseInteger(words[2]) : std::nullopt;
+            if (!count) bad("expected 'element NAME COUNT'");
+            if (*count > std::numeric_limits<unsigned>::max())
+                bad("element count beyond " + std::to_string(std::numeric_limits<unsigned>::max()));
+            if (!names.insert(words[1]).second) bad("a second element '" + words[1] + "'");
+            header.elements.push_back({words[1], size_t(*count), {}});
+        } else if (keyword == "property") {
+            if (header.elements.empty()) bad("property before any element");  // OpenMesh crashes on it
+            const auto& types = plyTypes();
+            const bool list = n > 1 && words[1] == "list";
+            if (!(list ? n == 5 && types.count(words[2]) && types.count(words[3]) : n == 3 && types.count(words[1])))
+                bad("expected 'property TYPE NAME' or 'property list TYPE TYPE NAME'");
+            PlyElement& element = header.elements.back();
+            const PlyProperty property = list ? PlyProperty{words[4], types.at(words[3]), types.at(words[2])}
+                                              : PlyProperty{words[2], types.at(words[1]), std::nullopt};
+            const std::string problem = plyPropertyProblem(element, property, header.ascii);
+            if (!problem.empty()) bad(problem);
+            element.properties.push_back(property);
+        } else if (keyword == "obj_info") {
+            // Its words are keywords to OpenMesh: 'obj_info element x' starts an element.
+            for (size_t k = 1; k < n; ++k)
+                if (isPlyKeyword(words[k])) bad("PLY keyword '" + words[k] + "' inside an obj_info line");
+        } else if (keyword == "end_header") {
+            if (n != 1) bad("expected 'end_header' alone on its line");
+            // OpenMesh loops over the items of an element even when they hold nothing.
+            for (const PlyElement& element : header.elements)
+                if (element.count > 0 && element.properties.empty())
+                    fail(file, "element '" + element.name + "'", std::to_string(element.count) + " items but no properties");
+            header.bodyStart = lineStart + std::streamoff(raw.size()) + (in.eof() ? 0 : 1);
+            if (!header.ascii) {
+                const std::streamoff gap = header.bodyStart - lastWordEnd;
+                std::string between(size_t(std::clamp<std::streamoff>(gap, 0, 14)), '\0');
+                in.clear();
+                in.seekg(lastWordEnd);
+                in.read(between.data(), std::streamsize(between.size()));
+                if (gap > 14 || (between != "\nend_header\n" && between != "\r\nend_header\r\n"))
+                    bad("OpenMesh starts a binary body 12 bytes after the last header word: 'end_header' must be "
+                        "the next line, with no comment, blank line or trailing space before it");
+                in.seekg(header.bodyStart);
+            }
+            return header;
+        } else if (keyword != "comment") {
+            bad("unknown PLY header keyword '" + keyword + "'");
+        }
+        // OpenMesh reads the rest of a comment line with the line's newline; other lines word by word.
+        lastWordEnd = lineStart + std::streamoff(keyword == "comment" ? raw.size() + 1 : raw.find_last_not_of(" \t\r\v\f") + 1);
+        second = false;
+    }
+}
+
+bool fitsPlyInteger(long long value, const PlyType& type) {
+    const int bits = 8 * type.size;
+    return type.isSigned ? value >= -(1LL << (bits - 1)) && value < (1LL << (bits - 1)) : value >= 0 && value < (1LL << bits);
+}
+
+// One element per line, each property's values in order: a list as a count n and n values.
+void checkPlyAsciiBody(const std::string& file, std::istream& in, const PlyHeader& header) {
+    size_t e = 0, record = 0;
+    auto skipFinished = [&] {
+        while (e < header.elements.size() && record == header.elements[e].count) ++e, record = 0;
+    };
+    std::string line;
+    for (skipFinished(); e < header.elements.size() && std::getline(in, line); skipFinished()) {
+        std::istringstream stream(line);
+        const std::vector<std::string> tokens{std::istream_iterator<std::string>(stream), std::istream_iterator<std::string>()};
+        if (tokens.empty()) continue;
+        const PlyElement& element = header.elements[e];
+        const std::string where = element.name + " " + std::to_string(record);
+        size_t t = 0;
+        auto value = [&](const PlyType& type) {
+            if (t == tokens.size()) return false;
+            const std::string& token = tokens[t++];
+            if (!type.integer) return isFiniteNumber(token);
+            const std::optional<long long> v = parseInteger(token);
+            return v && fitsPlyInteger(*v, type);
+        };
+        for (const PlyProperty& property : element.properties) {
+            const std::string what = "property '" + property.name + "': ";
+            if (!property.countType) {
+                if (!value(property.type))
+                    fail(file, where, what + (property.type.integer ? "missing or not an integer of its type"
+                                                                    : "missing, not a number or not finite"));
+                continue;
+            }
+            const std::optional<long long> count = t < tokens.size() ? parseInteger(tokens[t++]) : std::nullopt;
+            // Fewer than 3 is no face, and none makes OpenMesh assert on a texcoord that follows.
+            if (count && isIndexList(property.name) && *count < 3) fail(file, where, "a face needs at least 3 vertices");
+            bool ok = count && fitsPlyInteger(*count, *property.countType) && *count <= (long long)(tokens.size() - t);
+            for (long long k = 0; ok && k < *count; ++k) ok = value(property.type);
+            if (!ok) fail(file, where, what + "expected a count n and n " + (property.type.integer ? "integers" : "finite numbers"));
+        }
+        if (t != tokens.size()) fail(file, where, "more values than the element has properties");
+        ++record;
+    }
+    if (e < header.elements.size())
+        fail(file, "", "file ends early: element '" + header.elements[e].name + "' has " + std::to_string(record) + " of " +
+                           std::to_string(header.elements[e].count) + " lines");
+}
+
+// Every list count non-negative and every value inside the file.
+void checkPlyBinaryBody(const std::string& file, std::istream& in, const PlyHeader& header) {
+    in.seekg(0, std::ios::end);
+    uint64_t left = uint64_t(in.tellg() - header.bodyStart);
+    in.seekg(header.bodyStart);
+    auto consume = [&](uint64_t bytes, const std::string& where) {
+        if (bytes > left) fail(file, where, "the file ends early (" + std::to_string(left) + " bytes left, " + std::to_string(bytes) + " needed)");
+        left -= bytes;
+        in.ignore(std::streamsize(bytes));
+    };
+    for (const PlyElement& element : header.elements) {
+        const bool anyList = std::any_of(element.properties.begin(), element.properties.end(),
+                                         [](const PlyProperty& p) { return p.countType.has_value(); });
+        if (!anyList) {
+            uint64_t recordSize = 0;
+            for (const PlyProperty& property : element.properties) recordSize += property.type.size;
+            consume(recordSize * element.count, "element '" + element.name + "'");
+            continue;
+        }
+        for (size_t record = 0; record < element.count; ++record)
+            for (const PlyProperty& property : element.properties) {
+                const std::string where = element.name + " " + std::to_string(record);
+                if (!property.countType) {
+                    consume(property.type.size, where);
+                    continue;
+                }
+                const PlyType& countType = *property.countType;
+                if (uint64_t(countType.size) > left) consume(countType.size, where);
+                unsigned char bytes[4] = {};
+                in.read(reinterpret_cast<char*>(bytes), countType.size);
+                left -= countType.size;
+                uint64_t u = 0;
+                for (int k = 0; k < countType.size; ++k) u |= uint64_t(bytes[header.bigEndian ? countType.size - 1 - k : k]) << (8 * k);
+                const int bits = 8 * countType.size;
+                const bool negative = countType.isSigned && (u >> (bits - 1)) != 0;
+                if (negative) fail(file, where, "property '" + property.name + "': negative list count");
+                if (isIndexList(property.name) && u < 3) fail(file, where, "a face needs at least 3 vertices");
+                consume(u * uint64_t(property.type.size), where + ", property '" + property.name + "'");
+            }
+    }
+}
+
+}  // namespace
+
+void checkPlyFile(const std::filesystem::path& path) {
+    const std::string file = path.string();
+    std::ifstream in(path, std::ios::binary);
+    const PlyHeader header = readPlyHeader(file, in);
+    if (header.ascii)
+        checkPlyAsciiBody(file, in, header);
+    else
+        checkPlyBinaryBody(file, in, header);
+}
+
+// STL: OpenMesh's reader turns unparsable or non-finite ASCII numbers into arbitrary finite ones,
+// and merges NaN vertices into others. Binary or ASCII is told apart by the size, as OpenMesh does.
+void checkStlFile(const std::filesystem::path& path) {
+    const std::string file = path.string();
+    std::error_code ec;
+    const uintmax_t size = std::filesystem::file_size(path, ec);
+    std::ifstream in(path, std::ios::binary);
+    char header[84];
+    if (size >= 84 && in.read(header, 84)) {
+        uint32_t facets;
+        std::memcpy(&facets, header + 80, 4);
+        if (size == 84 + 50 * uintmax_t(facets)) {  // binary: how OpenMesh tells the two apart
+            float facet[12];
+            for (uint32_t f = 0; f < facets && in.read(reinterpret_cast<char*>(facet), 48) && in.ignore(2); ++f)
+                for (int k = 3; k < 12; ++k)  // the three vertices after the facet normal
+                    if (!std::isfinite(facet[k])) fail(file, "facet " + std::to_string(f), "vertex coordinate is not finite");
+            return;
+        }
+    }
+    in.clear();
+    in.seekg(0);
+    std::string word, x, y, z;
+    for (size_t vertex = 0; in >> word;)
+        if (word == "vertex") {
+            in >> x >> y >> z;
+            if (!isFiniteNumber(x) || !isFiniteNumber(y) || !isFiniteNumber(z))
+                fail(file, "vertex " + std::to_string(vertex), "coordinate missing, not a number or not finite");
+            ++vertex;
+        }
+}
+
+}  // namespace psdr
