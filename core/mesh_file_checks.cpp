@@ -56,30 +56,78 @@ size_t countObjVertexLines(const std::filesystem::path& path) {
     return count;
 }
 
-// OpenMesh's OBJ reader asserts (aborts the process) on a face line none of whose corners
-// parses, e.g. "f /5/2". Every corner must be v, v/vt, v//vn or v/vt/vn with integer indices.
+// OBJ: OpenMesh's reader asserts (aborts the process) on a face line none of whose corners
+// parses, e.g. "f /5/2"; silently skips a `vn` line whose numbers do not parse, shifting every
+// later normal index; gives a face no texture coordinates when one of its vt indices is out of
+// range or missing; and reads any file an `mtllib` line names, /dev/zero included, to its end.
+// So every corner is v, v/vt, v//vn or v/vt/vn with int indices inside the file, a face has vt
+// (vn) on all corners or none, v/vt/vn lines hold finite numbers, and mtllib names no device.
 void checkObjFile(const std::filesystem::path& path) {
+    const std::string file = path.string();
     std::ifstream in(path);
     std::string line;
+    // Per kind (v, vt, vn): lines so far, and the largest positive index a face uses.
+    long long count[3] = {0, 0, 0}, largest[3] = {0, 0, 0};
+    size_t largestLine[3] = {0, 0, 0};
+    static const char* const kKinds[3] = {"vertex", "texture coordinate", "normal"};
     for (size_t number = 1; std::getline(in, line); ++number) {
+        const std::string where = "line " + std::to_string(number);
         std::istringstream words(line);
-        std::string keyword, corner;
-        if (!(words >> keyword) || keyword != "f") continue;
-        int corners = 0;
-        for (; words >> corner; ++corners) {
-            size_t slash = 0;
-            for (int part = 0; part < 3 && slash != std::string::npos; ++part) {
-                const size_t end = corner.find('/', slash);
-                const std::string index = corner.substr(slash, end == std::string::npos ? std::string::npos : end - slash);
-                const size_t sign = !index.empty() && index[0] == '-' ? 1 : 0;
-                const bool integer = index.size() > sign && index.find_first_not_of("0123456789", sign) == std::string::npos;
-                if (!integer && !(part > 0 && index.empty()))  // an empty vt as in v//vn is fine
-                    fail(path.string(), "line " + std::to_string(number), "face corner '" + corner + "' is not v, v/vt, v//vn or v/vt/vn");
-                slash = end == std::string::npos ? end : end + 1;
+        std::string keyword;
+        if (!(words >> keyword)) continue;
+        const std::vector<std::string> rest{std::istream_iterator<std::string>(words), std::istream_iterator<std::string>()};
+        auto numbers = [&](size_t n) {
+            return rest.size() >= n && std::all_of(rest.begin(), rest.begin() + std::ptrdiff_t(n), isFiniteNumber);
+        };
+        if (keyword == "v" || keyword == "vt" || keyword == "vn") {
+            const int kind = keyword == "v" ? 0 : keyword == "vt" ? 1 : 2;
+            if (!numbers(kind == 1 ? 2 : 3))
+                fail(file, where, std::string("a ") + kKinds[kind] + " needs " + (kind == 1 ? "2" : "3") + " finite numbers");
+            ++count[kind];
+        } else if (keyword == "mtllib") {
+            // The rest of the line, trimmed, after the OBJ's directory, as OpenMesh joins them.
+            const size_t first = line.find_first_not_of(" \t\r", line.find("mtllib") + 6);
+            const size_t last = line.find_last_not_of(" \t\r");
+            const std::string directory = path.has_parent_path() ? path.parent_path().string() + "/" : "./";
+            // A device or pipe never ends (a directory reads as empty).
+            if (first != std::string::npos) {
+                const std::filesystem::path library = directory + line.substr(first, last + 1 - first);
+                std::error_code ec;
+                const auto status = std::filesystem::status(library, ec);
+                if (std::filesystem::exists(status) && !std::filesystem::is_regular_file(status) && !std::filesystem::is_directory(status))
+                    fail(file, where, "mtllib names '" + library.string() + "', which is not a regular file");
+            }
+        } else if (keyword == "f") {
+            if (rest.size() < 3) fail(file, where, "a face needs at least 3 corners");
+            int firstPattern = 0;  // which of vt, vn the first corner has (bits 1, 2)
+            for (size_t c = 0; c < rest.size(); ++c) {
+                const std::string& corner = rest[c];
+                const auto bad = [&](const std::string& problem) { fail(file, where, "face corner '" + corner + "': " + problem); };
+                int pattern = 0;
+                size_t start = 0;
+                for (int part = 0; part < 3 && start != std::string::npos; ++part) {  // OpenMesh ignores a 4th
+                    const size_t end = corner.find('/', start);
+                    const std::string index = corner.substr(start, end == std::string::npos ? std::string::npos : end - start);
+                    start = end == std::string::npos ? end : end + 1;
+                    if (index.empty() && part > 0) continue;  // v//vn, v/
+                    const std::optional<long long> i = parseInteger(index);
+                    if (!i || *i == 0 || *i < INT32_MIN || *i > INT32_MAX)
+                        bad("expected v, v/vt, v//vn or v/vt/vn with non-zero integer indices");
+                    if (*i < 0 && -*i > count[part])
+                        bad("refers to " + std::string(kKinds[part]) + " " + std::to_string(*i) + " with " +
+                            std::to_string(count[part]) + " before it");
+                    if (*i > largest[part]) largest[part] = *i, largestLine[part] = number;
+                    pattern |= 1 << part;
+                }
+                if (c == 0) firstPattern = pattern;
+                else if (pattern != firstPattern) bad("texture coordinates or normals on some corners of the face only");
             }
         }
-        if (corners < 3) fail(path.string(), "line " + std::to_string(number), "a face needs at least 3 corners");
     }
+    for (int kind = 0; kind < 3; ++kind)
+        if (largest[kind] > count[kind])
+            fail(file, "line " + std::to_string(largestLine[kind]),
+                 "a face refers to " + std::string(kKinds[kind]) + " " + std::to_string(largest[kind]) + " of " + std::to_string(count[kind]));
 }
 
 // OpenMesh's OFF reader trusts a face's corner count: a garbled one makes it allocate gigabytes.

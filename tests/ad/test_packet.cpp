@@ -342,5 +342,43 @@ TYPED_TEST(AdPacket, GatherParamVec3LanesEqualScalar) {
     }
 }
 
+// param_vec3: one record of three leaves that gives, lane by lane, the values and derivatives
+// of three param() calls; kNoParam gives constants and records nothing.
+TYPED_TEST(AdPacket, ParamVec3EqualsThreeParams) {
+    using V = TypeParam;
+    using T = Var<V>;
+    constexpr int W = lanes_v<V>;
+    const float rgb[3] = {10.f, 9.f, 8.f};
+    const ParamIndex base = 40;
+    auto f = [](const auto& c) { return c.x * c.y + c.z * c.z * 3.f; };
+    begin_path<T>();
+    const Vec3<T> v = param_vec3<T>(rgb, base);
+    EXPECT_EQ(Tape<V>::local().leaf_count(), 3u);
+    backward(f(v), T(1.f));
+    V dv[3];
+    for (int k = 0; k < 3; ++k) dv[k] = derivative<V>(base + ParamIndex(k));
+    begin_path<Real>();
+    const Vec3<Real> s(param(rgb[0], base), param(rgb[1], base + 1), param(rgb[2], base + 2));
+    backward(f(s), 1.f);
+    float ds[3];
+    for (int k = 0; k < 3; ++k) ds[k] = derivative<float>(base + ParamIndex(k));
+    EXPECT_EQ(ds[2], 48.f);  // d/dz of 3z² at z = 8
+    begin_path<Real>();
+    const Vec3<Real> scalar = param_vec3<Real>(rgb, base);
+    backward(f(scalar), 1.f);
+    for (int k = 0; k < 3; ++k) {
+        EXPECT_EQ(derivative<float>(base + ParamIndex(k)), ds[k]) << k;
+        for (int l = 0; l < W; ++l) {
+            EXPECT_EQ(v[k].val[l], rgb[k]);
+            EXPECT_EQ(dv[k][l], ds[k]) << k << " " << l;
+        }
+    }
+    begin_path<T>();
+    const Vec3<T> constant = param_vec3<T>(rgb, kNoParam);
+    EXPECT_EQ(Tape<V>::local().size(), 0u);
+    EXPECT_FALSE(constant.x.active() || constant.y.active() || constant.z.active());
+    EXPECT_EQ(param_vec3<float>(rgb, base).z, 8.f);
+}
+
 }  // namespace
 }  // namespace psdr::ad

@@ -207,9 +207,24 @@ TEST_F(MeshIO, BadInputNamesTheFile) {
     expectError(write("mesh.xyz", "1 2 3\n"), "unsupported mesh format");
     expectError(write("points.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\n"), "no faces");
     expectError(write("degenerate.off", "OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 1\n"), "no triangles");
-    expectError(write("index.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 4\n"), "out of range");
-    expectError(write("nan.obj", "v 0 0 0\nv nan 0 0\nv 0 1 0\nv 1 1 0\nf 1 2 3\n"), "could not be read");
-    expectError(write("inf.obj", "v 0 0 0\nv 1 0 0\nv 0 inf 0\nf 1 2 3\n"), "could not be read");
+    const std::string triangle = "v 0 0 0\nv 1 0 0\nv 0 1 0\n";
+    expectError(write("index.obj", triangle + "f 1 2 4\n"), "line 4: a face refers to vertex 4 of 3");
+    expectError(write("negative_index.obj", triangle + "f -1 -2 -4\n"), "face corner '-4': refers to vertex -4 with 3 before it");
+    expectError(write("zero_index.obj", triangle + "f 0 1 2\n"), "face corner '0': expected v, v/vt, v//vn or v/vt/vn");
+    expectError(write("huge_index.obj", triangle + "f 1 2 3000000000\n"), "face corner '3000000000'");
+    expectError(write("nan.obj", "v 0 0 0\nv nan 0 0\nv 0 1 0\nv 1 1 0\nf 1 2 3\n"), "line 2: a vertex needs 3 finite numbers");
+    expectError(write("inf.obj", triangle + "v 0 inf 0\nf 1 2 3\n"), "line 4: a vertex needs 3 finite numbers");
+    // OpenMesh would skip the vn line and give corner 2 the normal meant for corner 3.
+    expectError(write("nan_normal.obj", triangle + "vn 0 0 1\nvn nan 0 1\nvn 0 0 1\nf 1//1 2//2 3//3\n"),
+                "line 5: a normal needs 3 finite numbers");
+    expectError(write("short_uv.obj", triangle + "vt 0.5\nf 1/1 2/1 3/1\n"), "line 4: a texture coordinate needs 2 finite numbers");
+    // OpenMesh would give the face no texture coordinates at all.
+    expectError(write("uv_index.obj", triangle + "vt 0 0\nvt 1 0\nf 1/1 2/2 3/3\n"), "a face refers to texture coordinate 3 of 2");
+    expectError(write("some_uvs.obj", triangle + "vt 0 0\nf 1/1 2/1 3\n"), "face corner '3': texture coordinates or normals on some corners");
+    expectError(write("device_mtllib.obj", "mtllib ../../../../../../../../dev/zero\n" + triangle + "f 1 2 3\n"),
+                "line 1: mtllib names");
+    EXPECT_EQ(readMeshFile(write("missing_mtllib.obj", "mtllib none.mtl\n" + triangle + "vt 0 0\nf 1/1 2/1 3/1\n")).triangles.size(), 1u);
+    EXPECT_EQ(readMeshFile(write("normals_only.obj", triangle + "vn 0 0 1\nf 1//1 2//1 -1//-1\n")).triangles.size(), 1u);
     expectError(write("garbage.off", "garbage"), "could not read");
     expectError(write("no_end.ply", "ply\nformat ascii 1.0\nelement vertex 3\n"), "end_header");
     const std::string plyHeader =
@@ -282,7 +297,8 @@ TEST_F(MeshIO, BadInputNamesTheFile) {
     // Cut the bunny inside its vertex block: no face survives.
     std::ifstream in(kMeshes / "bunny/bunny.obj", std::ios::binary);
     const std::string bunny((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-    expectError(write("truncated.obj", bunny.substr(0, bunny.size() / 5)), "no faces");
+    expectError(write("truncated.obj", bunny.substr(0, bunny.rfind('\n', bunny.size() / 5) + 1)), "no faces");
+    expectError(write("cut_line.obj", bunny.substr(0, bunny.size() / 5)), "finite numbers");  // the last line cut short
 
     std::string stl(80, ' ');
     const uint32_t count = 1;
