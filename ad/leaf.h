@@ -32,6 +32,21 @@ template <class T> PSDR_AD_INLINE T param(float value, ParamIndex i) {
     else return param(splat<value_t<T>>(value), i);
 }
 
+// Three consecutive parameters base, base + 1, base + 2 with the values v[0], v[1], v[2] (an RGB
+// radiance, a translation) as one leaf record for all three; kNoParam gives constants.
+template <class T> PSDR_AD_INLINE Vec3<T> param_vec3(const float* v, ParamIndex base) {
+    using V = value_t<T>;
+    const Vec3<V> c(splat<V>(v[0]), splat<V>(v[1]), splat<V>(v[2]));
+    if constexpr (!is_taped<T>) {
+        return c;
+    } else {
+        if (base == kNoParam) return Vec3<T>(c);
+        using Tp = Tape<V>;
+        const std::uint32_t id = Tp::local().template leaves<3>(index_of<V>{} + std::int32_t(base));
+        return {T(c.x, id), T(c.y, Tp::leaf_handle(id, 1)), T(c.z, Tp::leaf_handle(id, 2))};
+    }
+}
+
 // values[offset] as T; with base != kNoParam it is the parameter base + offset. Lanes with
 // active = false read nothing and yield a constant 0.
 template <class T>
@@ -78,7 +93,7 @@ PSDR_AD_INLINE Vec3<T> gather_param_vec3(const float* values, index_t<T> offset,
     } else {
         if (base == kNoParam || all(idx == -1)) return Vec3<T>(v);
         const std::uint32_t id = Tape<V>::local().template leaves<3>(idx);
-        return {T(v.x, id), T(v.y, id - 1), T(v.z, id - 2)};
+        return {T(v.x, id), T(v.y, Tape<V>::leaf_handle(id, 1)), T(v.z, Tape<V>::leaf_handle(id, 2))};
     }
 }
 

@@ -72,20 +72,15 @@ private:
                             dot(ad::Vec3<T>(glm::row(b.linear, 2)), p));
         } else {
             const Transform& tr = mesh.transform;
-            const float* scale = &tr.scale.x;
-            p = ad::Vec3<T>(p.x * ad::param<T>(scale[0], b.scale == ad::kNoParam ? ad::kNoParam : b.scale),
-                            p.y * ad::param<T>(scale[1], b.scale == ad::kNoParam ? ad::kNoParam : b.scale + 1),
-                            p.z * ad::param<T>(scale[2], b.scale == ad::kNoParam ? ad::kNoParam : b.scale + 2));
+            p = p * ad::param_vec3<T>(&tr.scale.x, b.scale);
             // Rodrigues: R·p = p cosθ + (a × p) sinθ + a (a·p)(1 − cosθ), θ in degrees on the tape.
             const T theta = ad::param<T>(tr.angleDegrees, b.rotate) * (kPi / 180.0f);
             const T c = cos(theta), s = sin(theta);
             const ad::Vec3<T> a(glm::normalize(tr.axis));
             p = p * c + cross(a, p) * s + a * (dot(a, p) * (1.0f - c));
         }
-        const float* translate = &mesh.transform.translate.x;
         if (b.translate == ad::kNoParam) return p + ad::Vec3<T>(b.offset);
-        return p + ad::Vec3<T>(ad::param<T>(translate[0], b.translate), ad::param<T>(translate[1], b.translate + 1),
-                               ad::param<T>(translate[2], b.translate + 2));
+        return p + ad::param_vec3<T>(&mesh.transform.translate.x, b.translate);
     }
 
     const Scene* scene_;

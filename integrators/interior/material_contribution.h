@@ -26,11 +26,7 @@ struct ContributionContext {
         using namespace psdr::ad;
         const ad::ParamIndex base = parameters.base(ParameterKind::Albedo, materialIndex);
         const Texture& texture = material.albedo;
-        if (texture.isConstant()) {
-            const float* c = &texture.constant().x;
-            return ad::Vec3<T>(ad::param<T>(c[0], base), ad::param<T>(c[1], base == ad::kNoParam ? ad::kNoParam : base + 1),
-                               ad::param<T>(c[2], base == ad::kNoParam ? ad::kNoParam : base + 2));
-        }
+        if (texture.isConstant()) return ad::param_vec3<T>(&texture.constant().x, base);
         const Image& image = *texture.image();
         const ad::TextureRef ref{reinterpret_cast<const float*>(image.pixels().data()), image.width(), image.height(), base};
         return bilinear(ref, ad::Vec2<T>(T(uv.x), T(uv.y)));
@@ -39,9 +35,7 @@ struct ContributionContext {
     template <class T>
     ad::Vec3<T> radiance(int shape) const {
         const ad::ParamIndex base = parameters.base(ParameterKind::Radiance, shape);
-        const float* L = &scene.emitters[size_t(scene.shapes[size_t(shape)].emitter)].radiance.x;
-        return ad::Vec3<T>(ad::param<T>(L[0], base), ad::param<T>(L[1], base == ad::kNoParam ? ad::kNoParam : base + 1),
-                           ad::param<T>(L[2], base == ad::kNoParam ? ad::kNoParam : base + 2));
+        return ad::param_vec3<T>(&scene.emitters[size_t(scene.shapes[size_t(shape)].emitter)].radiance.x, base);
     }
 };
 
