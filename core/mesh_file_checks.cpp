@@ -4,7 +4,6 @@
 
 #include <algorithm>
 #include <charconv>
-#include <cctype>
 #include <cmath>
 #include <cstdint>
 #include <cstdlib>
@@ -33,7 +32,10 @@ std::optional<long long> parseInteger(const std::string& token) {
     return value;
 }
 
+// A decimal number, as OpenMesh's readers (std::istream >>) parse one, whose float is finite:
+// strtof alone would also take hex floats, which the stream reads as 0 followed by garbage.
 bool isFiniteNumber(const std::string& token) {
+    if (token.find_first_not_of("0123456789+-.eE") != std::string::npos) return false;
     char* end = nullptr;
     const float value = std::strtof(token.c_str(), &end);
     return end != token.c_str() && *end == '\0' && std::isfinite(value);
@@ -41,24 +43,9 @@ bool isFiniteNumber(const std::string& token) {
 
 }  // namespace
 
-// OpenMesh's OBJ reader silently skips a `v` line whose coordinates do not parse (which includes
-// nan and inf), shifting every later index. Counting the `v` lines exposes that.
-size_t countObjVertexLines(const std::filesystem::path& path) {
-    std::ifstream in(path);
-    size_t count = 0;
-    std::string line;
-    while (std::getline(in, line)) {
-        const size_t start = line.find_first_not_of(" \t");
-        if (start != std::string::npos && line.compare(start, 1, "v") == 0 && start + 1 < line.size() &&
-            std::isspace(static_cast<unsigned char>(line[start + 1])))
-            ++count;
-    }
-    return count;
-}
-
 // OBJ: OpenMesh's reader asserts (aborts the process) on a face line none of whose corners
-// parses, e.g. "f /5/2"; silently skips a `vn` line whose numbers do not parse, shifting every
-// later normal index; gives a face no texture coordinates when one of its vt indices is out of
+// parses, e.g. "f /5/2"; silently skips a `v` or `vn` line whose numbers do not parse (nan and inf
+// included), shifting every later vertex or normal index; gives a face no texture coordinates when one of its vt indices is out of
 // range or missing; and reads any file an `mtllib` line names, /dev/zero included, to its end.
 // So every corner is v, v/vt, v//vn or v/vt/vn with int indices inside the file, a face has vt
 // (vn) on all corners or none, v/vt/vn lines hold finite numbers, and mtllib names no device.
@@ -88,9 +75,9 @@ void checkObjFile(const std::filesystem::path& path) {
             // The rest of the line, trimmed, after the OBJ's directory, as OpenMesh joins them.
             const size_t first = line.find_first_not_of(" \t\r", line.find("mtllib") + 6);
             const size_t last = line.find_last_not_of(" \t\r");
-            const std::string directory = path.has_parent_path() ? path.parent_path().string() + "/" : "./";
             // A device or pipe never ends (a directory reads as empty).
             if (first != std::string::npos) {
+                const std::string directory = path.has_parent_path() ? path.parent_path().string() + "/" : "./";
                 const std::filesystem::path library = directory + line.substr(first, last + 1 - first);
                 std::error_code ec;
                 const auto status = std::filesystem::status(library, ec);
@@ -176,7 +163,6 @@ void checkOffFile(const std::filesystem::path& path) {
             if (!(words >> index)) bad("a face lists fewer indices than its corner count");
     }
 }
-
 
 // PLY, as Debian's OpenMesh 9.0 reads it. It never returns from a header without end_header; it
 // reads the header as a stream of words, not lines, and once a read fails it repeats the last
@@ -384,10 +370,12 @@ void checkPlyBinaryBody(const std::string& file, std::istream& in, const PlyHead
     in.seekg(0, std::ios::end);
     uint64_t left = uint64_t(in.tellg() - header.bodyStart);
     in.seekg(header.bodyStart);
-    auto consume = [&](uint64_t bytes, const std::string& where) {
+    // Skips the next bytes, or reads them into `into`.
+    auto consume = [&](uint64_t bytes, const std::string& where, char* into = nullptr) {
         if (bytes > left) fail(file, where, "the file ends early (" + std::to_string(left) + " bytes left, " + std::to_string(bytes) + " needed)");
         left -= bytes;
-        in.ignore(std::streamsize(bytes));
+        if (into) in.read(into, std::streamsize(bytes));
+        else in.ignore(std::streamsize(bytes));
     };
     for (const PlyElement& element : header.elements) {
         const bool anyList = std::any_of(element.properties.begin(), element.properties.end(),
@@ -406,10 +394,8 @@ void checkPlyBinaryBody(const std::string& file, std::istream& in, const PlyHead
                     continue;
                 }
                 const PlyType& countType = *property.countType;
-                if (uint64_t(countType.size) > left) consume(countType.size, where);
                 unsigned char bytes[4] = {};
-                in.read(reinterpret_cast<char*>(bytes), countType.size);
-                left -= countType.size;
+                consume(countType.size, where, reinterpret_cast<char*>(bytes));
                 uint64_t u = 0;
                 for (int k = 0; k < countType.size; ++k) u |= uint64_t(bytes[header.bigEndian ? countType.size - 1 - k : k]) << (8 * k);
                 const int bits = 8 * countType.size;

@@ -2,7 +2,6 @@
 // endless loops, runaway allocations, quietly misread values). Each throws psdr::Error naming
 // the file and the line or element. Used by readMeshFile (core/mesh_io.h).
 #pragma once
-#include <cstddef>
 #include <filesystem>
 
 namespace psdr {
@@ -11,9 +10,5 @@ void checkObjFile(const std::filesystem::path& path);
 void checkOffFile(const std::filesystem::path& path);
 void checkPlyFile(const std::filesystem::path& path);
 void checkStlFile(const std::filesystem::path& path);
-
-// The number of `v` lines: OpenMesh's OBJ reader silently skips one whose coordinates do not
-// parse (nan and inf included), so fewer vertices than lines means a bad coordinate.
-size_t countObjVertexLines(const std::filesystem::path& path);
 
 }  // namespace psdr

@@ -162,12 +162,6 @@ TriangleMesh readWithOpenMesh(const std::filesystem::path& path, const std::stri
     omio::Options options = omio::Options::VertexNormal | omio::Options::VertexTexCoord | omio::Options::FaceTexCoord;
     if (!omio::IOManager().read(file, importer, options))
         fail(file, "", "OpenMesh could not read the mesh (malformed or unsupported " + ext + " file)");
-    if (ext == ".obj") {
-        const size_t lines = countObjVertexLines(path);
-        if (lines != importer.positions.size())
-            fail(file, "", std::to_string(lines - importer.positions.size()) + " of " + std::to_string(lines) +
-                               " vertex lines could not be read (missing, non-numeric or non-finite coordinates)");
-    }
     if (importer.facesWithBadIndex > 0)
         fail(file, "", std::to_string(importer.facesWithBadIndex) + " face(s) refer to a vertex index out of range, e.g. " +
                            importer.firstBadIndex);

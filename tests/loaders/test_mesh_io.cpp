@@ -214,6 +214,8 @@ TEST_F(MeshIO, BadInputNamesTheFile) {
     expectError(write("huge_index.obj", triangle + "f 1 2 3000000000\n"), "face corner '3000000000'");
     expectError(write("nan.obj", "v 0 0 0\nv nan 0 0\nv 0 1 0\nv 1 1 0\nf 1 2 3\n"), "line 2: a vertex needs 3 finite numbers");
     expectError(write("inf.obj", triangle + "v 0 inf 0\nf 1 2 3\n"), "line 4: a vertex needs 3 finite numbers");
+    // A hex float, which OpenMesh's stream reads as 0 followed by garbage.
+    expectError(write("hex.obj", triangle + "v 0x1p0 0 0\nf 1 2 3\n"), "line 4: a vertex needs 3 finite numbers");
     // OpenMesh would skip the vn line and give corner 2 the normal meant for corner 3.
     expectError(write("nan_normal.obj", triangle + "vn 0 0 1\nvn nan 0 1\nvn 0 0 1\nf 1//1 2//2 3//3\n"),
                 "line 5: a normal needs 3 finite numbers");
@@ -232,6 +234,8 @@ TEST_F(MeshIO, BadInputNamesTheFile) {
         "element face 2\nproperty list uchar int vertex_indices\nend_header\n";
     const std::string plyVertices = "0 0 0\n1 0 0\n0 1 0\n";
     expectError(write("cut.ply", plyHeader + plyVertices + "3 0 1 2\n"), "ends early");
+    expectError(write("hex.ply", plyHeader + "0 0 0\n0x1p0 0 0\n0 1 0\n3 0 1 2\n3 0 2 1\n"),
+                "vertex 1: property 'x': missing, not a number or not finite");
     expectError(write("nan.ply", plyHeader + "0 0 0\n1 nan 0\n0 1 0\n3 0 1 2\n3 0 2 1\n"), "not finite");
     expectError(write("index.ply", plyHeader + plyVertices + "3 0 1 2\n3 0 1 7\n"), "out of range");
     expectError(write("face.ply", plyHeader + plyVertices + "3 0 1 2\nv 0 1 2\n"), "face 1: property 'vertex_indices': expected a count n and n integers");
