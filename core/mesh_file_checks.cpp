@@ -147,9 +147,12 @@ void checkOffFile(const std::filesystem::path& path) {
         counts.assign(std::istream_iterator<std::string>(next), std::istream_iterator<std::string>());
     }
     if (!counts.empty() && counts[0] == "BINARY") bad("binary OFF files are not supported");
-    auto count = [&](size_t k) { return counts.size() >= 2 ? parseInteger(counts[k]).value_or(-1) : -1; };
+    // All three counts (OpenMesh reads garbage indices without the edge count), and at least one
+    // face: on "OFF 0 0 0" OpenMesh's reader allocates 2 GiB (fuzz_mesh).
+    auto count = [&](size_t k) { return counts.size() >= 3 ? parseInteger(counts[k]).value_or(-1) : -1; };
     const long long vertices = count(0), faces = count(1);
-    if (vertices < 0 || faces < 0) bad("expected non-negative integer vertex and face counts");
+    if (vertices < 0 || faces < 0 || count(2) < 0) bad("expected non-negative integer vertex, face and edge counts");
+    if (faces == 0) bad("the mesh has no faces");
     for (long long v = 0; v < vertices; ++v)
         if (!nextLine()) bad("the file ends before its " + std::to_string(vertices) + " vertices");
     // OpenMesh keeps adding faces after the end of the file until it has the announced count (a

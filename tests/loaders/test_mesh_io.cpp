@@ -228,6 +228,9 @@ TEST_F(MeshIO, BadInputNamesTheFile) {
     EXPECT_EQ(readMeshFile(write("missing_mtllib.obj", "mtllib none.mtl\n" + triangle + "vt 0 0\nf 1/1 2/1 3/1\n")).triangles.size(), 1u);
     EXPECT_EQ(readMeshFile(write("normals_only.obj", triangle + "vn 0 0 1\nf 1//1 2//1 -1//-1\n")).triangles.size(), 1u);
     expectError(write("garbage.off", "garbage"), "could not read");
+    expectError(write("empty.off", "OFF 0 0 0"), "line 1: the mesh has no faces");
+    expectError(write("no_edge_count.off", "OFF\n3 1\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n"),
+                "line 2: expected non-negative integer vertex, face and edge counts");
     expectError(write("no_end.ply", "ply\nformat ascii 1.0\nelement vertex 3\n"), "end_header");
     const std::string plyHeader =
         "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty float z\n"
