@@ -117,53 +117,74 @@ void checkObjFile(const std::filesystem::path& path) {
                  "a face refers to " + std::string(kKinds[kind]) + " " + std::to_string(largest[kind]) + " of " + std::to_string(count[kind]));
 }
 
-// OpenMesh's OFF reader trusts a face's corner count: a garbled one makes it allocate gigabytes.
-// Each face line must start with a count in [3, vertex count] followed by that many indices.
+// OFF, as Debian's OpenMesh 9.0 reads it: the whole first line is the header and only its magic
+// is used (counts after it are ignored and read from what follows); the rest is a stream of words
+// with no comments, numbers going into uninitialised unsigned ints (a count it fails to read is
+// garbage: "OFF 0 0" allocated 2 GiB); a vertex is its 3 coordinates (6 with N) followed by the
+// rest of its line, a face its corner count and that many indices, followed by the rest of its line
+// only with C (without, anything after the indices is the next face's count). So a file must read
+// the same as words and as lines: the counts alone on the second line, one vertex and one face per
+// line, every vertex and face announced present, and every number what OpenMesh will read.
 void checkOffFile(const std::filesystem::path& path) {
     std::ifstream in(path);
     std::string line;
     size_t number = 0;
-    auto nextLine = [&] {  // the next line with content, comments stripped
+    std::vector<std::string> words;
+    auto bad = [&](const std::string& problem) { fail(path.string(), "line " + std::to_string(number), problem); };
+    auto nextLine = [&] {  // the next line that holds words (OpenMesh's stream skips blank ones)
         while (std::getline(in, line)) {
             ++number;
-            line = line.substr(0, line.find('#'));
-            if (line.find_first_not_of(" \t\r") != std::string::npos) return true;
+            std::istringstream split(line);
+            words.assign(std::istream_iterator<std::string>(split), std::istream_iterator<std::string>());
+            if (!words.empty()) return true;
         }
         return false;
     };
-    auto bad = [&](const std::string& problem) { fail(path.string(), "line " + std::to_string(number), problem); };
-    if (!nextLine()) return;  // OpenMesh rejects files without a header itself
-    std::istringstream header(line);
-    std::string magic;
-    header >> magic;
-    if (magic.find("OFF") == std::string::npos) return;
-    // OpenMesh reads a garbled header such as "OFF5 1 -" as counts of its own and then adds faces
-    // until memory runs out: accept only the 3D ASCII headers and counts that parse as integers.
+    auto isIndex = [](const std::string& word, long long below) {  // digits only, as an unsigned int reads them
+        const std::optional<long long> value = word.find_first_not_of("0123456789") == std::string::npos ? parseInteger(word) : std::nullopt;
+        return value && *value < below;
+    };
+    if (!std::getline(in, line)) return;  // OpenMesh rejects an empty file itself
+    number = 1;
+    std::istringstream headerWords(line);
+    std::string magic, extra;
+    headerWords >> magic;
+    if (magic.find("OFF") == std::string::npos) return;  // not OFF: OpenMesh rejects it itself
     static const std::regex kHeader("(ST)?C?N?OFF");
     if (!std::regex_match(magic, kHeader)) bad("unsupported OFF header '" + magic + "' (OFF, COFF, NOFF, CNOFF, STOFF, ...)");
-    std::vector<std::string> counts{std::istream_iterator<std::string>(header), std::istream_iterator<std::string>()};
-    if (counts.empty() && nextLine()) {
-        std::istringstream next(line);
-        counts.assign(std::istream_iterator<std::string>(next), std::istream_iterator<std::string>());
+    if (headerWords >> extra) {
+        if (extra == "BINARY") bad("binary OFF files are not supported");
+        bad("the counts go on the line after '" + magic + "' (OpenMesh ignores the rest of the header line)");
     }
-    if (!counts.empty() && counts[0] == "BINARY") bad("binary OFF files are not supported");
-    // All three counts (OpenMesh reads garbage indices without the edge count), and at least one
-    // face: on "OFF 0 0 0" OpenMesh's reader allocates 2 GiB (fuzz_mesh).
-    auto count = [&](size_t k) { return counts.size() >= 3 ? parseInteger(counts[k]).value_or(-1) : -1; };
-    const long long vertices = count(0), faces = count(1);
-    if (vertices < 0 || faces < 0 || count(2) < 0) bad("expected non-negative integer vertex, face and edge counts");
+    const bool normals = magic.find('N') != std::string::npos, uvs = magic.starts_with("ST");
+    const bool colours = magic.find('C') != std::string::npos;
+    // OpenMesh reads a vertex's uvs after its colour, as far as it can tell the colour's items apart.
+    if (uvs && colours) bad("texture coordinates with colours ('" + magic + "') are not supported");
+    if (!nextLine() || words.size() != 3 || !std::all_of(words.begin(), words.end(), [&](const std::string& w) { return isIndex(w, 1ll << 32); }))
+        bad("expected a line of three non-negative integers: the vertex, face and edge counts");
+    const long long vertices = *parseInteger(words[0]), faces = *parseInteger(words[1]);
     if (faces == 0) bad("the mesh has no faces");
-    for (long long v = 0; v < vertices; ++v)
+    if (vertices < 3) bad("a mesh with faces needs at least 3 vertices");
+    const size_t coordinates = normals ? 6 : 3;
+    for (long long v = 0; v < vertices; ++v) {
         if (!nextLine()) bad("the file ends before its " + std::to_string(vertices) + " vertices");
+        const size_t needed = coordinates + (uvs ? 2 : 0);
+        if (words.size() < needed || !std::all_of(words.begin(), words.begin() + std::ptrdiff_t(needed), isFiniteNumber))
+            bad("a vertex needs " + std::to_string(needed) + " finite numbers (" + (normals ? "position, normal" : "position") +
+                (uvs ? ", texture coordinates" : "") + ")");
+    }
     // OpenMesh keeps adding faces after the end of the file until it has the announced count (a
     // header of 777777774 faces took minutes): the file must hold every face it announces.
     for (long long f = 0; f < faces; ++f) {
         if (!nextLine()) bad("the file ends before its " + std::to_string(faces) + " faces");
-        std::istringstream words(line);
-        long long corners = 0, index = 0;
-        if (!(words >> corners) || corners < 3 || corners > vertices) bad("a face needs 3 to " + std::to_string(vertices) + " corners");
-        for (long long c = 0; c < corners; ++c)
-            if (!(words >> index)) bad("a face lists fewer indices than its corner count");
+        if (!isIndex(words[0], vertices + 1) || *parseInteger(words[0]) < 3)
+            bad("a face needs 3 to " + std::to_string(vertices) + " corners");
+        const size_t corners = size_t(*parseInteger(words[0]));
+        if (words.size() < corners + 1) bad("a face lists fewer indices than its corner count");
+        if (words.size() > corners + 1 && !colours)
+            bad("values after a face's " + std::to_string(corners) + " indices (a face colour needs a COFF header)");
+        for (size_t c = 1; c <= corners; ++c)
+            if (!isIndex(words[c], vertices)) bad("face index '" + words[c] + "' is not a vertex (0 to " + std::to_string(vertices - 1) + ")");
     }
 }
 
@@ -422,8 +443,11 @@ void checkPlyFile(const std::filesystem::path& path) {
         checkPlyBinaryBody(file, in, header);
 }
 
-// STL: OpenMesh's reader turns unparsable or non-finite ASCII numbers into arbitrary finite ones,
-// and merges NaN vertices into others. Binary or ASCII is told apart by the size, as OpenMesh does.
+// STL: OpenMesh's reader turns unparsable or non-finite numbers into arbitrary finite ones, and
+// merges NaN vertices into others. Binary or ASCII is told apart by the size, as OpenMesh does. An
+// ASCII file it reads by lines: any line containing "outer" (or "OUTER") starts a facet, "solid
+// outerwall" included, and the next three lines are its vertices whatever their first word; other
+// lines are skipped. So those three lines must each be a word and three finite numbers.
 void checkStlFile(const std::filesystem::path& path) {
     const std::string file = path.string();
     std::error_code ec;
@@ -433,7 +457,7 @@ void checkStlFile(const std::filesystem::path& path) {
     if (size >= 84 && in.read(header, 84)) {
         uint32_t facets;
         std::memcpy(&facets, header + 80, 4);
-        if (size == 84 + 50 * uintmax_t(facets)) {  // binary: how OpenMesh tells the two apart
+        if (size == 84 + 50 * uintmax_t(facets)) {
             float facet[12];
             for (uint32_t f = 0; f < facets && in.read(reinterpret_cast<char*>(facet), 48) && in.ignore(2); ++f)
                 for (int k = 3; k < 12; ++k)  // the three vertices after the facet normal
@@ -443,14 +467,21 @@ void checkStlFile(const std::filesystem::path& path) {
     }
     in.clear();
     in.seekg(0);
-    std::string word, x, y, z;
-    for (size_t vertex = 0; in >> word;)
-        if (word == "vertex") {
-            in >> x >> y >> z;
-            if (!isFiniteNumber(x) || !isFiniteNumber(y) || !isFiniteNumber(z))
-                fail(file, "vertex " + std::to_string(vertex), "coordinate missing, not a number or not finite");
-            ++vertex;
+    std::string line;
+    for (size_t number = 1; std::getline(in, line); ++number) {
+        if (line.find("outer") == std::string::npos && line.find("OUTER") == std::string::npos) continue;
+        const size_t start = number;
+        for (int corner = 0; corner < 3; ++corner) {
+            const bool read = bool(std::getline(in, line));
+            ++number;
+            std::istringstream words(line);
+            std::string word, x, y, z;
+            if (!read || !(words >> word >> x >> y >> z) || !isFiniteNumber(x) || !isFiniteNumber(y) || !isFiniteNumber(z))
+                fail(file, "line " + std::to_string(number),
+                     "expected 'vertex x y z' with finite numbers: the facet begun on line " + std::to_string(start) +
+                         " (a line containing 'outer') needs three vertex lines after it");
         }
+    }
 }
 
 }  // namespace psdr

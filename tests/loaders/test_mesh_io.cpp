@@ -171,6 +171,24 @@ TEST_F(MeshIO, OffQuadIsTriangulated) {
     EXPECT_TRUE(mesh.cornerNormals.empty());
 }
 
+// The OFF variants the check lets through read as written: normals (N), texture coordinates (ST),
+// vertex and face colours (C), blank lines and CRLF line ends.
+TEST_F(MeshIO, OffVariantsReadAsWritten) {
+    const TriangleMesh normals = readMeshFile(write("n.off", "NOFF\r\n3 1 0\r\n0 0 0 0 0 1\r\n1 0 0 0 0 1\r\n\r\n0 1 0 0 0 1\r\n3 0 1 2\r\n"));
+    ASSERT_EQ(normals.triangleCount(), 1u);
+    expectNear(normals.objectPositions[2], Vec3(0, 1, 0));
+    ASSERT_EQ(normals.cornerNormals.size(), 3u);
+    expectNear(normals.cornerNormals[1], Vec3(0, 0, 1));
+    const TriangleMesh uvs = readMeshFile(write("st.off", "STOFF\n3 1 0\n0 0 0 0.25 0.5\n1 0 0 1 0.5\n0 1 0 0.25 1\n3 0 1 2\n"));
+    ASSERT_EQ(uvs.cornerUVs.size(), 3u);
+    expectNear(uvs.cornerUVs[1], Vec2(1, 0.5f));  // v flipped: OFF has v = 0 at the bottom
+    const TriangleMesh colours = readMeshFile(write("c.off", "COFF\n4 2 0\n0 0 0 255 0 0\n1 0 0 0 255 0\n1 1 0 0 0 255\n"
+                                                              "0 1 0 9 9 9\n3 0 1 2 255 0 0\n3 0 2 3 0.5 0.5 0.5 1\n"));
+    ASSERT_EQ(colours.triangleCount(), 2u);
+    EXPECT_EQ(colours.triangles[1], glm::uvec3(0, 2, 3));
+    expectNear(colours.objectPositions[3], Vec3(0, 1, 0));
+}
+
 TEST_F(MeshIO, StlTriangleSoupIsWelded) {
     const char* ascii =
         "solid quad\n"
@@ -228,9 +246,26 @@ TEST_F(MeshIO, BadInputNamesTheFile) {
     EXPECT_EQ(readMeshFile(write("missing_mtllib.obj", "mtllib none.mtl\n" + triangle + "vt 0 0\nf 1/1 2/1 3/1\n")).triangles.size(), 1u);
     EXPECT_EQ(readMeshFile(write("normals_only.obj", triangle + "vn 0 0 1\nf 1//1 2//1 -1//-1\n")).triangles.size(), 1u);
     expectError(write("garbage.off", "garbage"), "could not read");
-    expectError(write("empty.off", "OFF 0 0 0"), "line 1: the mesh has no faces");
-    expectError(write("no_edge_count.off", "OFF\n3 1\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n"),
-                "line 2: expected non-negative integer vertex, face and edge counts");
+    // OpenMesh ignores the rest of the header line and reads its counts from the next one.
+    const std::string offVertices = "0 0 0\n1 0 0\n0 1 0\n";
+    expectError(write("counts_on_header.off", "OFF 3 1 0\n" + offVertices + "3 0 1 2\n"), "line 1: the counts go on the line after 'OFF'");
+    expectError(write("empty.off", "OFF 0 0 0"), "line 1: the counts go on the line after 'OFF'");
+    expectError(write("no_faces.off", "OFF\n0 0 0\n"), "line 2: the mesh has no faces");
+    expectError(write("no_edge_count.off", "OFF\n3 1\n" + offVertices + "3 0 1 2\n"),
+                "line 2: expected a line of three non-negative integers");
+    expectError(write("signed_count.off", "OFF\n+3 1 0\n" + offVertices + "3 0 1 2\n"), "line 2: expected a line of three");
+    expectError(write("comment.off", "OFF\n# a comment\n3 1 0\n" + offVertices + "3 0 1 2\n"), "line 2: expected a line of three");
+    expectError(write("short_vertex.off", "OFF\n3 1 0\n0 0\n1 0 0\n0 1 0\n3 0 1 2\n"), "line 3: a vertex needs 3 finite numbers");
+    expectError(write("nan_vertex.off", "OFF\n3 1 0\n0 0 0\n1 nan 0\n0 1 0\n3 0 1 2\n"), "line 4: a vertex needs 3 finite numbers");
+    expectError(write("short_uv.off", "STOFF\n3 1 0\n0 0 0 0 0\n1 0 0 1\n0 1 0 0 1\n3 0 1 2\n"),
+                "line 4: a vertex needs 5 finite numbers (position, texture coordinates)");
+    expectError(write("uv_colour.off", "STCOFF\n3 1 0\n"), "line 1: texture coordinates with colours");
+    // Without C, OpenMesh reads a face's colour as the next face's corner count.
+    expectError(write("face_colour.off", "OFF\n3 2 0\n" + offVertices + "3 0 1 2 255 0 0\n3 0 2 1\n"),
+                "line 6: values after a face's 3 indices (a face colour needs a COFF header)");
+    expectError(write("face_index.off", "OFF\n3 1 0\n" + offVertices + "3 0 1 3\n"), "line 6: face index '3' is not a vertex (0 to 2)");
+    expectError(write("negative_index.off", "OFF\n3 1 0\n" + offVertices + "3 0 1 -1\n"), "face index '-1'");
+    expectError(write("split_face.off", "OFF\n3 1 0\n" + offVertices + "3 0 1\n2\n"), "line 6: a face lists fewer indices");
     expectError(write("no_end.ply", "ply\nformat ascii 1.0\nelement vertex 3\n"), "end_header");
     const std::string plyHeader =
         "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty float z\n"
@@ -314,7 +349,17 @@ TEST_F(MeshIO, BadInputNamesTheFile) {
     stl.append(reinterpret_cast<const char*>(facet), sizeof(facet));
     stl.append(2, '\0');
     expectError(write("nan.stl", stl), "not finite");
-    expectError(write("nan_ascii.stl", "solid t\nfacet normal 0 0 1\nouter loop\nvertex 0 0 0\nvertex 1 nan 0\n"
-                                       "vertex 0 1 0\nendloop\nendfacet\nendsolid t\n"),
-                "not finite");
+    const auto asciiStl = [](const std::string& solid, const std::string& loop) {
+        return "solid " + solid + "\nfacet normal 0 0 1\n" + loop + "\nendloop\nendfacet\nendsolid\n";
+    };
+    expectError(write("nan_ascii.stl", asciiStl("t", "outer loop\nvertex 0 0 0\nvertex 1 nan 0\nvertex 0 1 0")),
+                "line 5: expected 'vertex x y z' with finite numbers: the facet begun on line 3");
+    // OpenMesh takes any line containing "outer" for the start of a facet, and the next three lines
+    // for its vertices: here "facet normal 0 0 1", "outer loop" and the first vertex.
+    expectError(write("outer_solid.stl", asciiStl("outerwall", "outer loop\nvertex 0 0 0\nvertex 1 0 0\nvertex 0 1 0")),
+                "line 2: expected 'vertex x y z' with finite numbers: the facet begun on line 1");
+    expectError(write("short_loop.stl", asciiStl("t", "outer loop\nvertex 0 0 0\nvertex 1 0 0")), "line 6: expected 'vertex x y z'");
+    EXPECT_EQ(readMeshFile(write("outer_name_ok.stl", asciiStl("wall", "OUTER LOOP\nVERTEX 0 0 0\nVERTEX 1 0 0\nVERTEX 0 1 0")))
+                  .triangles.size(),
+              1u);
 }
