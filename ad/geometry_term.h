@@ -65,29 +65,46 @@ PSDR_AD_INLINE T geometry_term(const Vec3<T>& x, const Vec3<T>& nx, const Vec3<T
 // G(x ↔ y)·|ny| for the material point y = barycentric(v0, v1, v2, b1, b2) of a triangle with
 // its area normal ny = area_normal(v0, v1, v2): the geometry term times the triangle's area
 // Jacobian, as material-form estimators weight a light point. Values are rounded exactly like
-// that composition. Taped: one node with up to 15 edges (x, nx, v0, v1, v2) instead of 7 nodes
-// with 39; with q = gB d = ∂G/∂ny, e1 = v1 − v0, e2 = v2 − v0 and the weights w = (1 − b1 − b2,
-// b1, b2): ∂/∂v0 = w0 ∂G/∂y + (e1 − e2) × q, ∂/∂v1 = b1 ∂G/∂y + e2 × q, ∂/∂v2 = b2 ∂G/∂y + q × e1.
+// that composition. With q = gB d = ∂G/∂ny, e1 = v1 − v0, e2 = v2 − v0 and the weights
+// w = (1 − b1 − b2, b1, b2): ∂/∂v0 = w0 ∂G/∂y + (e1 − e2) × q, ∂/∂v1 = b1 ∂G/∂y + e2 × q,
+// ∂/∂v2 = b2 ∂G/∂y + q × e1, and ∂/∂x = −∂G/∂y, ∂/∂nx = gA d.
+template <class V> struct TriangleGeometryTerm {
+    V G;
+    Vec3<V> dx, dnx, dv0, dv1, dv2;  // ∂G/∂x, ∂G/∂nx, ∂G/∂v0, ∂G/∂v1, ∂G/∂v2
+
+    PSDR_AD_INLINE TriangleGeometryTerm(const Vec3<V>& x, const Vec3<V>& nx, const Vec3<V>& v0, const Vec3<V>& v1,
+                                        const Vec3<V>& v2, const V& b1, const V& b2) {
+        const Vec3<V> ny = area_normal(v0, v1, v2);
+        const detail::GeometryTerm<V> g(x, nx, barycentric(v0, v1, v2, b1, b2), ny);
+        const auto p = g.partials(nx, ny);
+        const Vec3<V> q = g.d * p.gB, e1 = v1 - v0, e2 = v2 - v0;
+        const V w0 = 1.f - b1 - b2;
+        G = g.G;
+        dx = -p.dy;
+        dnx = g.d * p.gA;
+        dv0 = fma(p.dy, w0, cross(e1 - e2, q));
+        dv1 = fma(p.dy, b1, cross(e2, q));
+        dv2 = fma(p.dy, b2, cross(q, e1));
+    }
+};
+
+// Taped: one node with up to 15 edges (x, nx, v0, v1, v2) instead of 7 nodes with 39.
 template <class T>
 PSDR_AD_INLINE T geometry_term(const Vec3<T>& x, const Vec3<T>& nx, const Vec3<T>& v0, const Vec3<T>& v1,
                                const Vec3<T>& v2, const value_t<T>& b1, const value_t<T>& b2) {
     if constexpr (is_taped<T>) {
-        using V = value_t<T>;
-        const Vec3<V> p0 = value(v0), p1 = value(v1), p2 = value(v2), vnx = value(nx);
-        const Vec3<V> ny = area_normal(p0, p1, p2);
-        const detail::GeometryTerm<V> g(value(x), vnx, barycentric(p0, p1, p2, b1, b2), ny);
         if (!(detail::any_active(x) || detail::any_active(nx) || detail::any_active(v0) || detail::any_active(v1) ||
-              detail::any_active(v2)))
-            return T(g.G, 0);
-        const auto p = g.partials(vnx, ny);
-        const Vec3<V> q = g.d * p.gB, e1 = p1 - p0, e2 = p2 - p0;
-        const V w0 = 1.f - b1 - b2;
-        const Vec3<V> d0 = fma(p.dy, w0, cross(e1 - e2, q)), d1 = fma(p.dy, b1, cross(e2, q)),
-                      d2 = fma(p.dy, b2, cross(q, e1));
-        return T::record_n(g.G, x.x.edge(-p.dy.x), x.y.edge(-p.dy.y), x.z.edge(-p.dy.z), nx.x.edge(p.gA * g.d.x),
-                           nx.y.edge(p.gA * g.d.y), nx.z.edge(p.gA * g.d.z), v0.x.edge(d0.x), v0.y.edge(d0.y),
-                           v0.z.edge(d0.z), v1.x.edge(d1.x), v1.y.edge(d1.y), v1.z.edge(d1.z), v2.x.edge(d2.x),
-                           v2.y.edge(d2.y), v2.z.edge(d2.z));
+              detail::any_active(v2))) {
+            return T(detail::GeometryTerm<value_t<T>>(value(x), value(nx), barycentric(value(v0), value(v1), value(v2), b1, b2),
+                                                       area_normal(value(v0), value(v1), value(v2)))
+                         .G,
+                     0);
+        }
+        const TriangleGeometryTerm<value_t<T>> g(value(x), value(nx), value(v0), value(v1), value(v2), b1, b2);
+        return T::record_n(g.G, x.x.edge(g.dx.x), x.y.edge(g.dx.y), x.z.edge(g.dx.z), nx.x.edge(g.dnx.x),
+                           nx.y.edge(g.dnx.y), nx.z.edge(g.dnx.z), v0.x.edge(g.dv0.x), v0.y.edge(g.dv0.y),
+                           v0.z.edge(g.dv0.z), v1.x.edge(g.dv1.x), v1.y.edge(g.dv1.y), v1.z.edge(g.dv1.z),
+                           v2.x.edge(g.dv2.x), v2.y.edge(g.dv2.y), v2.z.edge(g.dv2.z));
     } else {
         return geometry_term(x, nx, barycentric(v0, v1, v2, b1, b2), area_normal(v0, v1, v2));
     }

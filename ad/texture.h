@@ -32,6 +32,30 @@ template <class V> PSDR_AD_INLINE index_of<V> wrap_index(V s0, int n) {
 }
 }  // namespace detail
 
+// The four texels a bilinear lookup at uv reads (offsets of their red channel) and their
+// weights: the lookup is w00·t00 + w10·t10 + w01·t01 + w11·t11, with the cell fractions fx, fy.
+template <class V> struct BilinearFootprint {
+    index_of<V> k00, k10, k01, k11;
+    V fx, fy, w00, w10, w01, w11;
+};
+template <class V> PSDR_AD_INLINE BilinearFootprint<V> bilinear_footprint(const TextureRef& tex, V u, V v) {
+    using I = index_of<V>;
+    const V s = u * float(tex.width) - 0.5f;
+    const V t = v * float(tex.height) - 0.5f;
+    const V s0 = floor(s), t0 = floor(t);
+    BilinearFootprint<V> f;
+    f.fx = s - s0;
+    f.fy = t - t0;
+    const I x0 = detail::wrap_index(s0, tex.width), y0 = detail::wrap_index(t0, tex.height);
+    const I x1 = select(x0 + 1 == tex.width, I{}, x0 + 1);
+    const I y1 = select(y0 + 1 == tex.height, I{}, y0 + 1);
+    f.k00 = 3 * (y0 * tex.width + x0), f.k10 = 3 * (y0 * tex.width + x1);
+    f.k01 = 3 * (y1 * tex.width + x0), f.k11 = 3 * (y1 * tex.width + x1);
+    const V gx = 1.f - f.fx, gy = 1.f - f.fy;
+    f.w00 = gx * gy, f.w10 = f.fx * gy, f.w01 = gx * f.fy, f.w11 = f.fx * f.fy;
+    return f;
+}
+
 // Taped: one node per channel with edges to its four texel leaves (partials = the bilinear
 // weights) and, only if uv is active, to uv (partials = the finite-difference slopes of the cell;
 // material-form estimators look textures up at fixed uv, so the slopes are usually not computed).
@@ -39,25 +63,14 @@ template <class T>
 PSDR_AD_INLINE Vec3<T> bilinear(const TextureRef& tex, const Vec2<T>& uv,
                         mask_t<T> active = true_mask<mask_t<T>>()) {
     using V = value_t<T>;
-    using I = index_t<T>;
-    const V s = value(uv.x) * float(tex.width) - 0.5f;
-    const V t = value(uv.y) * float(tex.height) - 0.5f;
-    const V s0 = floor(s), t0 = floor(t);
-    const V fx = s - s0, fy = t - t0;
-
-    const I x0 = detail::wrap_index(s0, tex.width), y0 = detail::wrap_index(t0, tex.height);
-    const I x1 = select(x0 + 1 == tex.width, I{}, x0 + 1);
-    const I y1 = select(y0 + 1 == tex.height, I{}, y0 + 1);
-    const I k00 = 3 * (y0 * tex.width + x0), k10 = 3 * (y0 * tex.width + x1);
-    const I k01 = 3 * (y1 * tex.width + x0), k11 = 3 * (y1 * tex.width + x1);
-
+    const BilinearFootprint<V> f = bilinear_footprint(tex, value(uv.x), value(uv.y));
+    const V &fx = f.fx, &fy = f.fy, &w00 = f.w00, &w10 = f.w10, &w01 = f.w01, &w11 = f.w11;
     const V gx = 1.f - fx, gy = 1.f - fy;
-    const V w00 = gx * gy, w10 = fx * gy, w01 = gx * fy, w11 = fx * fy;
     // Each texel's RGB as one record of three leaves (packets: one transposing load).
-    const Vec3<T> c00 = gather_param_vec3<T>(tex.texels, k00, tex.base, active);
-    const Vec3<T> c10 = gather_param_vec3<T>(tex.texels, k10, tex.base, active);
-    const Vec3<T> c01 = gather_param_vec3<T>(tex.texels, k01, tex.base, active);
-    const Vec3<T> c11 = gather_param_vec3<T>(tex.texels, k11, tex.base, active);
+    const Vec3<T> c00 = gather_param_vec3<T>(tex.texels, f.k00, tex.base, active);
+    const Vec3<T> c10 = gather_param_vec3<T>(tex.texels, f.k10, tex.base, active);
+    const Vec3<T> c01 = gather_param_vec3<T>(tex.texels, f.k01, tex.base, active);
+    const Vec3<T> c11 = gather_param_vec3<T>(tex.texels, f.k11, tex.base, active);
     Vec3<T> r;
 #pragma GCC unroll 3
     for (int c = 0; c < 3; ++c) {

@@ -4,8 +4,13 @@
 // measured side by side in one run, on thread CPU time.
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
 #include <array>
 #include <bit>
+#include <cfloat>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
 #include <numbers>
 #include <random>
 #include <vector>
@@ -40,7 +45,7 @@ struct Scene {
         emit_base = ParamIndex(params.size());
         params.insert(params.end(), {-0.25f, -0.25f, 2.f, -0.25f, 0.25f, 2.f, 0.25f, -0.25f, 2.f,
                                      0.25f, 0.25f, 2.f});
-        emit_tris = {0, 2, 1, 1, 2, 3};  // normals face -z, towards the receiver
+        emit_tris = {0, 1, 2, 1, 3, 2};  // area normals (0, 0, -0.25): towards the receiver
         radiance = ParamIndex(params.size());
         params.insert(params.end(), {10.f, 9.f, 8.f});
         texels = ParamIndex(params.size());
@@ -142,12 +147,93 @@ template <class T> T contribution(const Scene& s, const Samples& in, int i) {
     return rgb * G;
 }
 
+// The same contribution's gradient written out by hand (reverse mode with every partial derived
+// on paper, no tape): what an ideal source-transforming AD would run, the floor against which the
+// tape's cost is read. Scatters exactly what backward(contribution<Real>) scatters.
+void hand_gradient(const Scene& s, const Samples& in, int i, float seed, GradientBuffer& g) {
+    const float b1 = in.b1[i], b2 = in.b2[i], c1 = in.c1[i], c2 = in.c2[i];
+    const auto rv = triangle_vertices<float>(s.recv_tris, in.recv_tri[i]);
+    const auto ev = triangle_vertices<float>(s.emit_tris, in.emit_tri[i]);
+    const Vec3<float> v0 = vertex<float>(s, s.recv_base, rv[0]), v1 = vertex<float>(s, s.recv_base, rv[1]),
+                      v2 = vertex<float>(s, s.recv_base, rv[2]);
+    const Vec3<float> u0 = vertex<float>(s, s.emit_base, ev[0]), u1 = vertex<float>(s, s.emit_base, ev[1]),
+                      u2 = vertex<float>(s, s.emit_base, ev[2]);
+    const Vec3<float> x = barycentric(v0, v1, v2, b1, b2), n = area_normal(v0, v1, v2);
+    const float l2 = dot(n, n), inv = l2 > FLT_MIN ? 1.f / std::sqrt(l2) : 0.f;
+    const Vec3<float> nx = n * inv;
+    if (!(dot(area_normal(u0, u1, u2), x - barycentric(u0, u1, u2, c1, c2)) > 0.f)) return;  // G = 0
+
+    float u = 0.f, v = 0.f;
+    const float w[3] = {1.f - b1 - b2, b1, b2};
+    for (int k = 0; k < 3; ++k) {
+        u = u + s.recv_uv[size_t(rv[k] * 2)] * w[k];
+        v = v + s.recv_uv[size_t(rv[k] * 2 + 1)] * w[k];
+    }
+    const BilinearFootprint<float> f = bilinear_footprint(s.texture(), u, v);
+    const std::int32_t corner[4] = {f.k00, f.k10, f.k01, f.k11};
+    const float weight[4] = {f.w00, f.w10, f.w01, f.w11};
+    const float* texel = s.params.data() + s.texels;
+    const float* Le = s.params.data() + s.radiance;
+    const float channel[3] = {0.3f / std::numbers::pi_v<float>, 0.5f / std::numbers::pi_v<float>, 0.2f / std::numbers::pi_v<float>};
+    float albedo[3], rgb = 0.f;
+    for (int c = 0; c < 3; ++c) {
+        albedo[c] = 0.f;
+        for (int k = 0; k < 4; ++k) albedo[c] += texel[corner[k] + c] * weight[k];
+        rgb += albedo[c] * Le[c] * channel[c];
+    }
+    const TriangleGeometryTerm<float> G(x, nx, u0, u1, u2, c1, c2);
+
+    // out = rgb · G
+    const float dRgb = seed * G.G, dG = seed * rgb;
+    for (int c = 0; c < 3; ++c) {
+        const float dProduct = dRgb * channel[c];
+        g.add(s.radiance + ParamIndex(c), double(dProduct * albedo[c]));
+        for (int k = 0; k < 4; ++k) g.add(s.texels + ParamIndex(corner[k] + c), double(dProduct * Le[c] * weight[k]));
+    }
+    // The light triangle's vertices through G; the receiver's through x and nx = n/|n|, n = e1 × e2.
+    const Vec3<float> dU[3] = {G.dv0 * dG, G.dv1 * dG, G.dv2 * dG};
+    const Vec3<float> dx = G.dx * dG, dnx = G.dnx * dG;
+    const Vec3<float> dn = (dnx - nx * dot(nx, dnx)) * inv;
+    const Vec3<float> e1 = v1 - v0, e2 = v2 - v0;
+    const Vec3<float> de1 = cross(e2, dn), de2 = cross(dn, e1);
+    const Vec3<float> dV[3] = {dx * w[0] - de1 - de2, dx * b1 + de1, dx * b2 + de2};
+    for (int k = 0; k < 3; ++k)
+        for (int c = 0; c < 3; ++c) {
+            g.add(s.recv_base + ParamIndex(rv[k] * 3 + c), double(dV[k][c]));
+            g.add(s.emit_base + ParamIndex(ev[k] * 3 + c), double(dU[k][c]));
+        }
+}
+
 constexpr int kPaths = 4096;
 
+struct Fixture;
+void run_grad(Fixture& f);
+void run_hand(Fixture& f);
+
+// The hand-written gradient must equal the tape's, or its time means nothing: both are summed
+// over all paths and compared entry by entry (float partials in a different order: 1e-5 of the
+// largest entry covers their rounding, a wrong partial is off by far more).
 struct Fixture {
     Scene scene;
     Samples samples{scene, kPaths};
     GradientBuffer grad{scene.params.size()};
+
+    Fixture() {
+        GradientBuffer tape(scene.params.size());
+        std::swap(tape, grad);
+        run_grad(*this);
+        std::swap(tape, grad);
+        run_hand(*this);
+        double largest = 0, worst = 0;
+        for (std::size_t k = 0; k < grad.size(); ++k) largest = std::max(largest, std::abs(tape[ParamIndex(k)]));
+        for (std::size_t k = 0; k < grad.size(); ++k) worst = std::max(worst, std::abs(grad[ParamIndex(k)] - tape[ParamIndex(k)]));
+        if (!(worst <= 1e-5 * largest) || largest == 0) {
+            std::fprintf(stderr, "psdr-bench-ad: the hand-written gradient differs from the tape's by %g (largest entry %g)\n",
+                         worst, largest);
+            std::exit(1);
+        }
+        grad.clear();
+    }
 };
 Fixture& fixture() {
     static Fixture f;
@@ -165,6 +251,9 @@ void run_grad(Fixture& f) {
         const Real out = contribution<Real>(f.scene, f.samples, i);
         backward(out, f.samples.seed[i], f.grad);
     }
+}
+void run_hand(Fixture& f) {
+    for (int i = 0; i < kPaths; ++i) hand_gradient(f.scene, f.samples, i, f.samples.seed[i], f.grad);
 }
 void run_packet(Fixture& f) {
     for (int i = 0; i < kPaths; i += kWidth) {
@@ -201,7 +290,7 @@ void BM_Packet(benchmark::State& st) {
 // The three variants interleaved in one loop, so the ratios come from the same process state.
 void BM_Ratios(benchmark::State& st) {
     Fixture& f = fixture();
-    double t_primal = 0, t_grad = 0, t_packet = 0;
+    double t_primal = 0, t_grad = 0, t_packet = 0, t_hand = 0;
     for (auto _ : st) {
         const double t0 = threadCpuSeconds();
         benchmark::DoNotOptimize(run_primal(f));
@@ -210,17 +299,22 @@ void BM_Ratios(benchmark::State& st) {
         const double t2 = threadCpuSeconds();
         run_packet(f);
         const double t3 = threadCpuSeconds();
+        run_hand(f);
+        const double t4 = threadCpuSeconds();
         f.grad.clear();
         t_primal += t1 - t0;
         t_grad += t2 - t1;
         t_packet += t3 - t2;
+        t_hand += t4 - t3;
     }
     const double n = double(st.iterations()) * kPaths;
     st.counters["ns_primal_per_path"] = 1e9 * t_primal / n;
     st.counters["ns_grad_per_path"] = 1e9 * t_grad / n;
     st.counters["ns_packet_per_path"] = 1e9 * t_packet / n;
+    st.counters["ns_hand_per_path"] = 1e9 * t_hand / n;
     st.counters["grad_over_primal"] = t_grad / t_primal;
     st.counters["packet_speedup"] = t_grad / t_packet;
+    st.counters["hand_over_primal"] = t_hand / t_primal;  // the floor: no tape at all
     st.counters["lanes"] = kWidth;
     st.counters["tape_nodes"] = double(Tape<float>::local().size());  // nodes + leaves
     st.counters["tape_edges"] = double(Tape<float>::local().edge_count());
