@@ -106,6 +106,7 @@ void BM_ContributionRatios(benchmark::State& state) {
     }
     const double n = double(state.iterations()) * double(paths.size());
     state.counters["paths"] = double(paths.size());
+    state.counters["nonzero_gradient_entries"] = double(gradient.count_nonzero());  // 0: nothing was swept
     state.counters["ns_primal_per_path"] = 1e9 * primal / n;
     state.counters["ns_grad_per_path"] = 1e9 * taped / n;
     state.counters["grad_over_primal"] = taped / primal;
