@@ -252,7 +252,8 @@ void run_grad(Fixture& f) {
         backward(out, f.samples.seed[i], f.grad);
     }
 }
-void run_hand(Fixture& f) {
+// Not inlined: callgrind_per_path.py reads its inclusive cost.
+[[gnu::noinline]] void run_hand(Fixture& f) {
     for (int i = 0; i < kPaths; ++i) hand_gradient(f.scene, f.samples, i, f.samples.seed[i], f.grad);
 }
 void run_packet(Fixture& f) {
@@ -287,7 +288,16 @@ void BM_Packet(benchmark::State& st) {
     st.counters["lanes"] = kWidth;
 }
 
-// The three variants interleaved in one loop, so the ratios come from the same process state.
+void BM_Hand(benchmark::State& st) {
+    Fixture& f = fixture();
+    for (auto _ : st) {
+        run_hand(f);
+        f.grad.clear();
+    }
+    st.SetItemsProcessed(st.iterations() * kPaths);
+}
+
+// The four variants interleaved in one loop, so the ratios come from the same process state.
 void BM_Ratios(benchmark::State& st) {
     Fixture& f = fixture();
     double t_primal = 0, t_grad = 0, t_packet = 0, t_hand = 0;
@@ -323,6 +333,7 @@ void BM_Ratios(benchmark::State& st) {
 BENCHMARK(BM_Primal)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_Gradient)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_Packet)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_Hand)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_Ratios)->Unit(benchmark::kMicrosecond)->MinTime(1.0);
 
 }  // namespace

@@ -1,7 +1,8 @@
 #!/usr/bin/env python3
 # Instructions per path of psdr-bench-ad binaries (callgrind, load-independent): one 4096-path
-# iteration of BM_Primal, BM_Gradient and BM_Packet each; inclusive Ir of run_grad / run_packet,
-# and of BM_Primal minus the fixture's construction. Usage: callgrind_per_path.py bin...
+# iteration of BM_Primal, BM_Gradient, BM_Packet and BM_Hand each; inclusive Ir of run_grad /
+# run_packet / run_hand, less what the fixture's check ran of them, and of BM_Primal less the
+# fixture's construction. Usage: callgrind_per_path.py bin...
 import sys, subprocess, tempfile, os
 def inclusive(binary, bench):
     with tempfile.TemporaryDirectory() as d:
@@ -11,13 +12,14 @@ def inclusive(binary, bench):
         ann = subprocess.run(['callgrind_annotate', '--inclusive=yes', out], capture_output=True, text=True).stdout
     ir = {}
     for line in ann.splitlines():
-        for fn in ('run_grad(', 'run_packet(', 'BM_Primal(', 'fixture()'):
+        for fn in ('run_grad(', 'run_packet(', 'run_hand(', 'BM_Primal(', 'fixture()'):
             if fn in line and 'clone' not in line and fn not in ir: ir[fn] = int(line.split()[0].replace(',', ''))
     return ir
 for b in sys.argv[1:]:
-    p = inclusive(b, 'BM_Primal')
+    p = inclusive(b, 'BM_Primal')  # the fixture's check runs run_grad and run_hand once each
     primal = (p['BM_Primal('] - p['fixture()']) / 4096
-    grad = inclusive(b, 'BM_Gradient')['run_grad('] / 4096
+    grad = (inclusive(b, 'BM_Gradient')['run_grad('] - p['run_grad(']) / 4096
     packet = inclusive(b, 'BM_Packet')['run_packet('] / 4096
-    print(f"{b}: Ir/path primal {primal:.0f} grad {grad:.0f} packet {packet:.0f}  "
-          f"grad/primal {grad/primal:.2f} scalar/packet {grad/packet:.2f}")
+    hand = (inclusive(b, 'BM_Hand')['run_hand('] - p['run_hand(']) / 4096
+    print(f"{b}: Ir/path primal {primal:.0f} grad {grad:.0f} packet {packet:.0f} hand {hand:.0f}  "
+          f"grad/primal {grad/primal:.2f} scalar/packet {grad/packet:.2f} hand/primal {hand/primal:.2f}")
