@@ -21,6 +21,7 @@ class alignas(64) GradientBuffer {
     std::size_t size() const { return data_.size(); }
 
     void add(ParamIndex i, double g) { data_[i] += g; }
+    double* data() { return data_.data(); }
     double operator[](ParamIndex i) const { return data_[i]; }
     std::span<const double> values() const { return data_; }
     std::size_t count_nonzero() const;

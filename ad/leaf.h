@@ -41,8 +41,9 @@ template <class T> PSDR_AD_INLINE Vec3<T> param_vec3(const float* v, ParamIndex 
         return c;
     } else {
         if (base == kNoParam) return Vec3<T>(c);
-        const std::uint32_t id = Tape<V>::local().template leaves<3>(index_of<V>{} + std::int32_t(base));
-        return {T(c.x, id), T(c.y, id - 1), T(c.z, id - 2)};
+        using Tp = Tape<V>;
+        const std::uint32_t id = Tp::local().template leaves<3>(index_of<V>{} + std::int32_t(base));
+        return {T(c.x, id), T(c.y, Tp::leaf_handle(id, 1)), T(c.z, Tp::leaf_handle(id, 2))};
     }
 }
 
@@ -92,7 +93,7 @@ PSDR_AD_INLINE Vec3<T> gather_param_vec3(const float* values, index_t<T> offset,
     } else {
         if (base == kNoParam || all(idx == -1)) return Vec3<T>(v);
         const std::uint32_t id = Tape<V>::local().template leaves<3>(idx);
-        return {T(v.x, id), T(v.y, id - 1), T(v.z, id - 2)};
+        return {T(v.x, id), T(v.y, Tape<V>::leaf_handle(id, 1)), T(v.z, Tape<V>::leaf_handle(id, 2))};
     }
 }
 

@@ -22,7 +22,8 @@ namespace psdr::ad {
 // V is the primal value type: float (scalar tape) or a float packet (one edge holds W lanes).
 //
 // Ids: an operation node is a positive id 1, 2, ... in recording order, a parameter leaf a
-// negative id -1, -2, ... (stored in the uint32 `Var::node`, read as int32); 0 is "constant".
+// negative id -1, -2, ...; 0 is "constant". A Var's `node` holds its id as a handle, shifted
+// into link position (see handle()).
 // Nodes have any number of parents (n-ary, fused operations); the tape stores only their edges,
 // in recording order: partial[e] (∂node/∂parent) and link[e] = parent·32 + arity, where arity
 // (the node's edge count, at most 31) is set on the node's last edge and 0 on the others. A node
@@ -72,12 +73,13 @@ template <class V> class Tape {
         std::size_t k = 0;
         static_assert(N <= kMaxArity, "psdr::ad::Tape: too many edges in one node");
         // The node's last edge carries its arity: the sweep reads it first.
-        ((p[k] = e.d, l[k] = std::int32_t((e.id << kArityBits) | (k + 1 == N ? N : 0)), ++k), ...);
+        ((p[k] = e.d, l[k] = std::int32_t(e.id | (k + 1 == N ? N : 0)), ++k), ...);
         n_edges_ = n + N;
-        return std::uint32_t(++n_nodes_);
+        return handle(std::int32_t(++n_nodes_));
     }
 
-    // A leaf whose adjoint goes to the given parameter of each lane (kNoParam / -1: none).
+    // A leaf whose adjoint goes to the given parameter of each lane. A packet lane may name none
+    // (kNoParam / -1); a scalar leaf always names one (param() records no leaf for kNoParam).
     PSDR_AD_INLINE std::uint32_t leaf(Index param) { return leaves<1>(param); }
 
     // N leaves for the consecutive parameters first, first + 1, ... of each lane (-1 lanes stay
@@ -86,11 +88,14 @@ template <class V> class Tape {
     template <int N> PSDR_AD_INLINE std::uint32_t leaves(Index first) {
         const std::size_t k = n_leaves_;
         if (k + N > leaf_cap_) [[unlikely]] grow_leaves(N);
-        const Index step = select(first != -1, Index{} + 1, Index{});  // -1 lanes stay -1
+        Index step = Index{} + 1;
+        if constexpr (W > 1) step = select(first != -1, Index{} + 1, Index{});  // -1 lanes stay -1
         for (int i = 0; i < N; ++i) leaf_[k + std::size_t(i)] = first + i * step;
         n_leaves_ = k + N;
-        return std::uint32_t(-std::int32_t(k + 1));
+        return handle(-std::int32_t(k + 1));
     }
+    // The handle of leaf i of a leaves<N> record whose first handle is `first`.
+    static constexpr std::uint32_t leaf_handle(std::uint32_t first, int i) { return first - std::uint32_t(i) * kIdStep; }
 
     // Reverse sweep from node `out` seeded with `seed`. A zero adjoint lane contributes exactly
     // zero (never 0 * inf), so untaken branches and masked-off lanes cannot poison the result.
@@ -103,7 +108,7 @@ template <class V> class Tape {
         swept_nodes_ = n_nodes_;
         V* const base = adj_ + n_leaves_;
         if (out == 0) return;
-        base[std::int32_t(out)] = seed;
+        base[slot(out)] = seed;
         const V* const partial = partial_;
         const std::int32_t* const link = link_;
         std::size_t e = n_edges_;
@@ -129,7 +134,7 @@ template <class V> class Tape {
 
     // After backward: adjoint of a node or leaf id (zero for 0, i.e. constants).
     V adjoint(std::uint32_t id) const {
-        const std::int32_t i = std::int32_t(id);
+        const std::int32_t i = slot(id);
         if (i == 0 || i > std::int32_t(swept_nodes_) || -i > std::int32_t(swept_leaves_)) return V{};
         return adj_[std::ptrdiff_t(swept_leaves_) + i];
     }
@@ -184,9 +189,17 @@ template <class V> class Tape {
         return finite;
     }
 
-    // After backward: add every leaf adjoint to its parameter.
+    // After backward: add every leaf adjoint to its parameter. Scalar leaves all name a parameter
+    // and a zero adjoint adds exactly zero, so the scalar loop tests nothing (on a contributing
+    // path the tests only cost: almost no adjoint is zero).
     void scatter(GradientBuffer& g) const {
-        for_each_adjoint([&g](ParamIndex i, float a) { g.add(i, double(a)); });
+        if constexpr (W == 1) {
+            double* const sum = g.data();
+            const V* const base = adj_ + swept_leaves_;
+            for (std::size_t k = 0; k < swept_leaves_; ++k) sum[leaf_[k]] += double(base[-1 - std::ptrdiff_t(k)]);
+        } else {
+            for_each_adjoint([&g](ParamIndex i, float a) { g.add(i, double(a)); });
+        }
     }
 
   private:
@@ -218,6 +231,11 @@ template <class V> class Tape {
     // Ids are signed and shifted left by kArityBits in the links: both counts stay below 2^26.
     static constexpr int kArityBits = 5;
     static constexpr std::int32_t kArityMask = (1 << kArityBits) - 1;
+    static constexpr std::uint32_t kIdStep = 1u << kArityBits;
+    // A Var's `node` is its id already shifted into link position (a handle): recording an edge
+    // is then one OR with the arity, no shift. slot() is the id back, the adjoint's index.
+    static constexpr std::uint32_t handle(std::int32_t id) { return std::uint32_t(id) << kArityBits; }
+    static constexpr std::int32_t slot(std::uint32_t handle) { return std::int32_t(handle) >> kArityBits; }
     static constexpr std::size_t kMaxArity = std::size_t(kArityMask);
     static constexpr std::size_t kMaxIds = std::size_t(1) << (31 - kArityBits);
 
@@ -238,7 +256,7 @@ template <class V> class Tape {
     static std::size_t next_capacity(std::size_t cap, std::size_t need, std::size_t min) {
         std::size_t c = std::max(cap * 2, min);
         while (c < need) c *= 2;
-        if (c > kMaxIds) throw std::length_error("psdr::ad::Tape: too many nodes");
+        if (c > kMaxIds) throw std::length_error("psdr::ad::Tape: too many edges or leaves in one path");
         return c;
     }
     [[gnu::noinline, gnu::cold]] void grow_edges(std::size_t extra) {

@@ -135,8 +135,7 @@ template <class T> T contribution(const Scene& s, const Samples& in, int i) {
         uv.y = uv.y + gather_param<T>(s.recv_uv.data(), v + 1, kNoParam) * w;
     }
     const Vec3<T> albedo = bilinear(s.texture(), uv);
-    const Vec3<T> Le(param<T>(s.params[s.radiance], s.radiance), param<T>(s.params[s.radiance + 1], s.radiance + 1),
-                     param<T>(s.params[s.radiance + 2], s.radiance + 2));
+    const Vec3<T> Le = param_vec3<T>(&s.params[s.radiance], s.radiance);
 
     // One-sided emitter: the test needs values only, so it records nothing. G(x, y) times the
     // material-form Jacobian |dA/d(c1,c2)| = |area normal| of the light point is one fused node.
