@@ -94,12 +94,8 @@ PSDR_AD_INLINE T geometry_term(const Vec3<T>& x, const Vec3<T>& nx, const Vec3<T
                                const Vec3<T>& v2, const value_t<T>& b1, const value_t<T>& b2) {
     if constexpr (is_taped<T>) {
         if (!(detail::any_active(x) || detail::any_active(nx) || detail::any_active(v0) || detail::any_active(v1) ||
-              detail::any_active(v2))) {
-            return T(detail::GeometryTerm<value_t<T>>(value(x), value(nx), barycentric(value(v0), value(v1), value(v2), b1, b2),
-                                                       area_normal(value(v0), value(v1), value(v2)))
-                         .G,
-                     0);
-        }
+              detail::any_active(v2)))
+            return T(geometry_term(value(x), value(nx), value(v0), value(v1), value(v2), b1, b2), 0);
         const TriangleGeometryTerm<value_t<T>> g(value(x), value(nx), value(v0), value(v1), value(v2), b1, b2);
         return T::record_n(g.G, x.x.edge(g.dx.x), x.y.edge(g.dx.y), x.z.edge(g.dx.z), nx.x.edge(g.dnx.x),
                            nx.y.edge(g.dnx.y), nx.z.edge(g.dnx.z), v0.x.edge(g.dv0.x), v0.y.edge(g.dv0.y),

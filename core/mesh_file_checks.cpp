@@ -140,9 +140,10 @@ void checkOffFile(const std::filesystem::path& path) {
         }
         return false;
     };
-    auto isIndex = [](const std::string& word, long long below) {  // digits only, as an unsigned int reads them
+    // The word as a count or index below `below`: digits only, as an unsigned int reads them.
+    auto unsignedBelow = [](const std::string& word, long long below) -> std::optional<long long> {
         const std::optional<long long> value = word.find_first_not_of("0123456789") == std::string::npos ? parseInteger(word) : std::nullopt;
-        return value && *value < below;
+        return value && *value < below ? value : std::nullopt;
     };
     if (!std::getline(in, line)) return;  // OpenMesh rejects an empty file itself
     number = 1;
@@ -160,15 +161,14 @@ void checkOffFile(const std::filesystem::path& path) {
     const bool colours = magic.find('C') != std::string::npos;
     // OpenMesh reads a vertex's uvs after its colour, as far as it can tell the colour's items apart.
     if (uvs && colours) bad("texture coordinates with colours ('" + magic + "') are not supported");
-    if (!nextLine() || words.size() != 3 || !std::all_of(words.begin(), words.end(), [&](const std::string& w) { return isIndex(w, 1ll << 32); }))
+    if (!nextLine() || words.size() != 3 || !std::all_of(words.begin(), words.end(), [&](const std::string& w) { return unsignedBelow(w, 1ll << 32).has_value(); }))
         bad("expected a line of three non-negative integers: the vertex, face and edge counts");
     const long long vertices = *parseInteger(words[0]), faces = *parseInteger(words[1]);
     if (faces == 0) bad("the mesh has no faces");
     if (vertices < 3) bad("a mesh with faces needs at least 3 vertices");
-    const size_t coordinates = normals ? 6 : 3;
+    const size_t needed = (normals ? 6 : 3) + (uvs ? 2 : 0);
     for (long long v = 0; v < vertices; ++v) {
         if (!nextLine()) bad("the file ends before its " + std::to_string(vertices) + " vertices");
-        const size_t needed = coordinates + (uvs ? 2 : 0);
         if (words.size() < needed || !std::all_of(words.begin(), words.begin() + std::ptrdiff_t(needed), isFiniteNumber))
             bad("a vertex needs " + std::to_string(needed) + " finite numbers (" + (normals ? "position, normal" : "position") +
                 (uvs ? ", texture coordinates" : "") + ")");
@@ -177,14 +177,14 @@ void checkOffFile(const std::filesystem::path& path) {
     // header of 777777774 faces took minutes): the file must hold every face it announces.
     for (long long f = 0; f < faces; ++f) {
         if (!nextLine()) bad("the file ends before its " + std::to_string(faces) + " faces");
-        if (!isIndex(words[0], vertices + 1) || *parseInteger(words[0]) < 3)
-            bad("a face needs 3 to " + std::to_string(vertices) + " corners");
-        const size_t corners = size_t(*parseInteger(words[0]));
+        const std::optional<long long> count = unsignedBelow(words[0], vertices + 1);
+        if (!count || *count < 3) bad("a face needs 3 to " + std::to_string(vertices) + " corners");
+        const size_t corners = size_t(*count);
         if (words.size() < corners + 1) bad("a face lists fewer indices than its corner count");
         if (words.size() > corners + 1 && !colours)
             bad("values after a face's " + std::to_string(corners) + " indices (a face colour needs a COFF header)");
         for (size_t c = 1; c <= corners; ++c)
-            if (!isIndex(words[c], vertices)) bad("face index '" + words[c] + "' is not a vertex (0 to " + std::to_string(vertices - 1) + ")");
+            if (!unsignedBelow(words[c], vertices)) bad("face index '" + words[c] + "' is not a vertex (0 to " + std::to_string(vertices - 1) + ")");
     }
 }
 

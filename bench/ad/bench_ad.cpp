@@ -218,14 +218,15 @@ struct Fixture {
     GradientBuffer grad{scene.params.size()};
 
     Fixture() {
-        GradientBuffer tape(scene.params.size());
-        std::swap(tape, grad);
         run_grad(*this);
-        std::swap(tape, grad);
+        const GradientBuffer tape = grad;
+        grad.clear();
         run_hand(*this);
         double largest = 0, worst = 0;
-        for (std::size_t k = 0; k < grad.size(); ++k) largest = std::max(largest, std::abs(tape[ParamIndex(k)]));
-        for (std::size_t k = 0; k < grad.size(); ++k) worst = std::max(worst, std::abs(grad[ParamIndex(k)] - tape[ParamIndex(k)]));
+        for (std::size_t k = 0; k < grad.size(); ++k) {
+            largest = std::max(largest, std::abs(tape[ParamIndex(k)]));
+            worst = std::max(worst, std::abs(grad[ParamIndex(k)] - tape[ParamIndex(k)]));
+        }
         if (!(worst <= 1e-5 * largest) || largest == 0) {
             std::fprintf(stderr, "psdr-bench-ad: the hand-written gradient differs from the tape's by %g (largest entry %g)\n",
                          worst, largest);
@@ -268,33 +269,24 @@ void BM_Primal(benchmark::State& st) {
     for (auto _ : st) benchmark::DoNotOptimize(run_primal(f));
     st.SetItemsProcessed(st.iterations() * kPaths);
 }
-void BM_Gradient(benchmark::State& st) {
+// One gradient pass over all paths per iteration, the buffer cleared in between.
+void time_gradient(benchmark::State& st, void (*run)(Fixture&)) {
     Fixture& f = fixture();
     for (auto _ : st) {
-        run_grad(f);
+        run(f);
         f.grad.clear();
     }
     st.SetItemsProcessed(st.iterations() * kPaths);
+}
+void BM_Gradient(benchmark::State& st) {
+    time_gradient(st, run_grad);
     st.counters["tape_nodes"] = double(Tape<float>::local().size());
 }
 void BM_Packet(benchmark::State& st) {
-    Fixture& f = fixture();
-    for (auto _ : st) {
-        run_packet(f);
-        f.grad.clear();
-    }
-    st.SetItemsProcessed(st.iterations() * kPaths);
+    time_gradient(st, run_packet);
     st.counters["lanes"] = kWidth;
 }
-
-void BM_Hand(benchmark::State& st) {
-    Fixture& f = fixture();
-    for (auto _ : st) {
-        run_hand(f);
-        f.grad.clear();
-    }
-    st.SetItemsProcessed(st.iterations() * kPaths);
-}
+void BM_Hand(benchmark::State& st) { time_gradient(st, run_hand); }
 
 // The four variants interleaved in one loop, so the ratios come from the same process state.
 void BM_Ratios(benchmark::State& st) {
