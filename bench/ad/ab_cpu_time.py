@@ -3,17 +3,21 @@
 # to core 1, 5 repetitions each. Default: BM_Primal, BM_Gradient and BM_Packet, printing the CPU
 # time per path (minimum and median over all repetitions) and the ratios. --ratios: BM_Ratios,
 # printing the median of each counter. Alternating the binaries spreads the other jobs' load
-# over both. Usage: ab_cpu_time.py [--ratios] rounds old/psdr-bench-ad new/psdr-bench-ad
+# over both. --random: BM_Ratios/random_order instead of BM_Ratios/pixel_order (binaries before
+# the two orders have one BM_Ratios, on random paths; it is matched either way).
+# Usage: ab_cpu_time.py [--ratios [--random]] rounds old/psdr-bench-ad new/psdr-bench-ad
 import sys, json, subprocess, statistics, collections
 args = sys.argv[1:]
 ratios = args[0] == '--ratios'
 if ratios: args = args[1:]
+order = 'pixel'
+if args[0] == '--random': order, args = 'random', args[1:]
 rounds = int(args[0]); bins = args[1:]
-counters = ('ns_primal_per_path', 'ns_grad_per_path', 'ns_packet_per_path', 'grad_over_primal', 'packet_speedup')
+counters = ('ns_primal_per_path', 'ns_grad_per_path', 'ns_packet_per_path', 'ns_hand_per_path', 'grad_over_primal', 'packet_speedup', 'hand_over_primal')
 res = collections.defaultdict(list)
 for r in range(rounds):
     for b in bins:
-        flags = ['--benchmark_filter=Ratios'] if ratios else \
+        flags = [f'--benchmark_filter=BM_Ratios/({order}_order|min_time)'] if ratios else \
                 ['--benchmark_filter=BM_(Primal|Gradient|Packet)$', '--benchmark_min_time=0.2']
         out = subprocess.run(['taskset', '-c', '1', b, *flags, '--benchmark_repetitions=5', '--benchmark_format=json'],
                              capture_output=True, text=True).stdout

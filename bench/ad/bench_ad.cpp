@@ -1,7 +1,8 @@
 // psdr-bench-ad: cost of one representative path contribution (textured diffuse receiver, area
 // emitter, geometry term, vertex/radiance/texel parameters) as float primal, taped scalar with
 // backward and scatter, and taped packet. BM_Ratios reports grad_over_primal and packet_speedup
-// measured side by side in one run, on thread CPU time.
+// measured side by side in one run, on thread CPU time, for paths in pixel order and in random
+// order.
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
@@ -55,21 +56,40 @@ struct Scene {
     TextureRef texture() const { return {params.data() + texels, kTex, kTex, texels}; }
 };
 
-// Sampled path inputs (non-differentiable), SoA so that a packet loads consecutive paths.
+// Sampled path inputs (non-differentiable), SoA so that a packet loads consecutive paths. Two
+// orders: uniformly random receiver points (consecutive paths share no texels or vertices: the
+// worst case for caches) and pixel order, as the renderer traces them: one path per pixel of a
+// 64 x 64 image of the receiver seen from above, in scanlines, each with a random point in its
+// pixel (neighbouring paths read neighbouring texels and the same vertices).
+enum class Order { Random, Pixels };
 struct Samples {
     std::vector<std::int32_t> recv_tri, emit_tri;
     std::vector<float> b1, b2, c1, c2, seed;
-    explicit Samples(const Scene& s, int n) {
+    Samples(const Scene& s, int n, Order order) {
         std::mt19937 rng(1);
         std::uniform_real_distribution<float> U(0.f, 1.f);
+        const int side = int(std::lround(std::sqrt(double(n))));
         for (int i = 0; i < n; ++i) {
-            recv_tri.push_back(std::int32_t(U(rng) * float(s.recv_tris.size() / 3 - 1)));
-            emit_tri.push_back(std::int32_t(U(rng) * 1.99f));
+            if (order == Order::Random) {
+                recv_tri.push_back(std::int32_t(U(rng) * float(s.recv_tris.size() / 3 - 1)));
+                emit_tri.push_back(std::int32_t(U(rng) * 1.99f));
+                float a = U(rng), b = U(rng);
+                if (a + b > 1) a = 1 - a, b = 1 - b;
+                b1.push_back(a);
+                b2.push_back(b);
+            } else {
+                // The grid cell and its triangle (a, c, b) or (b, c, d) under the pixel's point.
+                const float u = (float(i % side) + U(rng)) / float(side), v = (float(i / side) + U(rng)) / float(side);
+                const float gu = u * Scene::kGrid, gv = v * Scene::kGrid;
+                const int ci = std::min(int(gu), Scene::kGrid - 1), cj = std::min(int(gv), Scene::kGrid - 1);
+                const float fu = gu - float(ci), fv = gv - float(cj);
+                const bool lower = fu + fv <= 1.f;
+                recv_tri.push_back(std::int32_t(2 * (cj * Scene::kGrid + ci) + (lower ? 0 : 1)));
+                b1.push_back(lower ? fv : 1.f - fu);
+                b2.push_back(lower ? fu : fu + fv - 1.f);
+                emit_tri.push_back(std::int32_t(U(rng) * 1.99f));
+            }
             float a = U(rng), b = U(rng);
-            if (a + b > 1) a = 1 - a, b = 1 - b;
-            b1.push_back(a);
-            b2.push_back(b);
-            a = U(rng), b = U(rng);
             if (a + b > 1) a = 1 - a, b = 1 - b;
             c1.push_back(a);
             c2.push_back(b);
@@ -206,74 +226,77 @@ void hand_gradient(const Scene& s, const Samples& in, int i, float seed, Gradien
 constexpr int kPaths = 4096;
 
 struct Fixture;
-void run_grad(Fixture& f);
-void run_hand(Fixture& f);
+void run_grad(Fixture& f, const Samples& in);
+void run_hand(Fixture& f, const Samples& in);
 
 // The hand-written gradient must equal the tape's, or its time means nothing: both are summed
-// over all paths and compared entry by entry (float partials in a different order: 1e-5 of the
-// largest entry covers their rounding, a wrong partial is off by far more).
+// over all paths of each order and compared entry by entry (float partials in a different order:
+// 1e-5 of the largest entry covers their rounding, a wrong partial is off by far more).
 struct Fixture {
     Scene scene;
-    Samples samples{scene, kPaths};
+    Samples random{scene, kPaths, Order::Random}, pixels{scene, kPaths, Order::Pixels};
     GradientBuffer grad{scene.params.size()};
 
     Fixture() {
-        run_grad(*this);
-        const GradientBuffer tape = grad;
-        grad.clear();
-        run_hand(*this);
-        double largest = 0, worst = 0;
-        for (std::size_t k = 0; k < grad.size(); ++k) {
-            largest = std::max(largest, std::abs(tape[ParamIndex(k)]));
-            worst = std::max(worst, std::abs(grad[ParamIndex(k)] - tape[ParamIndex(k)]));
+        for (const Samples* in : {&random, &pixels}) {
+            run_grad(*this, *in);
+            const GradientBuffer tape = grad;
+            grad.clear();
+            run_hand(*this, *in);
+            double largest = 0, worst = 0;
+            for (std::size_t k = 0; k < grad.size(); ++k) {
+                largest = std::max(largest, std::abs(tape[ParamIndex(k)]));
+                worst = std::max(worst, std::abs(grad[ParamIndex(k)] - tape[ParamIndex(k)]));
+            }
+            if (!(worst <= 1e-5 * largest) || largest == 0) {
+                std::fprintf(stderr, "psdr-bench-ad: the hand-written gradient differs from the tape's by %g (largest entry %g, %s order)\n",
+                             worst, largest, in == &random ? "random" : "pixel");
+                std::exit(1);
+            }
+            grad.clear();
         }
-        if (!(worst <= 1e-5 * largest) || largest == 0) {
-            std::fprintf(stderr, "psdr-bench-ad: the hand-written gradient differs from the tape's by %g (largest entry %g)\n",
-                         worst, largest);
-            std::exit(1);
-        }
-        grad.clear();
     }
 };
-Fixture& fixture() {
+[[gnu::noinline]] Fixture& fixture() {
     static Fixture f;
     return f;
 }
 
-float run_primal(Fixture& f) {
+// Not inlined: callgrind_per_path.py reads their inclusive costs.
+[[gnu::noinline]] float run_primal(Fixture& f, const Samples& in) {
     float sum = 0;
-    for (int i = 0; i < kPaths; ++i) sum += contribution<float>(f.scene, f.samples, i);
+    for (int i = 0; i < kPaths; ++i) sum += contribution<float>(f.scene, in, i);
     return sum;
 }
-void run_grad(Fixture& f) {
+[[gnu::noinline]] void run_grad(Fixture& f, const Samples& in) {
     for (int i = 0; i < kPaths; ++i) {
         begin_path<Real>();
-        const Real out = contribution<Real>(f.scene, f.samples, i);
-        backward(out, f.samples.seed[i], f.grad);
+        const Real out = contribution<Real>(f.scene, in, i);
+        backward(out, in.seed[i], f.grad);
     }
 }
-// Not inlined: callgrind_per_path.py reads its inclusive cost.
-[[gnu::noinline]] void run_hand(Fixture& f) {
-    for (int i = 0; i < kPaths; ++i) hand_gradient(f.scene, f.samples, i, f.samples.seed[i], f.grad);
+[[gnu::noinline]] void run_hand(Fixture& f, const Samples& in) {
+    for (int i = 0; i < kPaths; ++i) hand_gradient(f.scene, in, i, in.seed[i], f.grad);
 }
-void run_packet(Fixture& f) {
+[[gnu::noinline]] void run_packet(Fixture& f, const Samples& in) {
     for (int i = 0; i < kPaths; i += kWidth) {
         begin_path<RealP>();
-        const RealP out = contribution<RealP>(f.scene, f.samples, i);
-        backward(out, lanes<RealP>(&f.samples.seed[i]), f.grad);
+        const RealP out = contribution<RealP>(f.scene, in, i);
+        backward(out, lanes<RealP>(&in.seed[i]), f.grad);
     }
 }
 
+// BM_Primal, BM_Gradient, BM_Packet, BM_Hand: one variant alone, on the pixel-ordered paths.
 void BM_Primal(benchmark::State& st) {
     Fixture& f = fixture();
-    for (auto _ : st) benchmark::DoNotOptimize(run_primal(f));
+    for (auto _ : st) benchmark::DoNotOptimize(run_primal(f, f.pixels));
     st.SetItemsProcessed(st.iterations() * kPaths);
 }
 // One gradient pass over all paths per iteration, the buffer cleared in between.
-void time_gradient(benchmark::State& st, void (*run)(Fixture&)) {
+void time_gradient(benchmark::State& st, void (*run)(Fixture&, const Samples&)) {
     Fixture& f = fixture();
     for (auto _ : st) {
-        run(f);
+        run(f, f.pixels);
         f.grad.clear();
     }
     st.SetItemsProcessed(st.iterations() * kPaths);
@@ -288,19 +311,21 @@ void BM_Packet(benchmark::State& st) {
 }
 void BM_Hand(benchmark::State& st) { time_gradient(st, run_hand); }
 
-// The four variants interleaved in one loop, so the ratios come from the same process state.
-void BM_Ratios(benchmark::State& st) {
+// The four variants interleaved in one loop, so the ratios come from the same process state;
+// BM_Ratios/pixel_order is the representative case, BM_Ratios/random_order the worst locality.
+void BM_Ratios(benchmark::State& st, Order order) {
     Fixture& f = fixture();
+    const Samples& in = order == Order::Pixels ? f.pixels : f.random;
     double t_primal = 0, t_grad = 0, t_packet = 0, t_hand = 0;
     for (auto _ : st) {
         const double t0 = threadCpuSeconds();
-        benchmark::DoNotOptimize(run_primal(f));
+        benchmark::DoNotOptimize(run_primal(f, in));
         const double t1 = threadCpuSeconds();
-        run_grad(f);
+        run_grad(f, in);
         const double t2 = threadCpuSeconds();
-        run_packet(f);
+        run_packet(f, in);
         const double t3 = threadCpuSeconds();
-        run_hand(f);
+        run_hand(f, in);
         const double t4 = threadCpuSeconds();
         f.grad.clear();
         t_primal += t1 - t0;
@@ -325,7 +350,8 @@ BENCHMARK(BM_Primal)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_Gradient)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_Packet)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_Hand)->Unit(benchmark::kMicrosecond);
-BENCHMARK(BM_Ratios)->Unit(benchmark::kMicrosecond)->MinTime(1.0);
+BENCHMARK_CAPTURE(BM_Ratios, pixel_order, Order::Pixels)->Unit(benchmark::kMicrosecond)->MinTime(1.0);
+BENCHMARK_CAPTURE(BM_Ratios, random_order, Order::Random)->Unit(benchmark::kMicrosecond)->MinTime(1.0);
 
 }  // namespace
 }  // namespace psdr::ad

@@ -13,7 +13,9 @@ def inclusive(binary, bench):
     ir = {}
     for line in ann.splitlines():
         for fn in ('run_grad(', 'run_packet(', 'run_hand(', 'BM_Primal(', 'fixture()'):
-            if fn in line and 'clone' not in line and fn not in ir: ir[fn] = int(line.split()[0].replace(',', ''))
+            # All clones (constprop: the fixture's calls) but the cold parts (entered from the hot
+            # part, their inclusive cost counts the hot part's again).
+            if fn in line and '.cold' not in line: ir[fn] = ir.get(fn, 0) + int(line.split()[0].replace(',', ''))
     return ir
 for b in sys.argv[1:]:
     p = inclusive(b, 'BM_Primal')  # the fixture's check runs run_grad and run_hand once each
