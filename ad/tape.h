@@ -25,8 +25,9 @@ namespace psdr::ad {
 // negative id -1, -2, ...; 0 is "constant". A Var's `node` holds its id as a handle, shifted
 // into link position (see handle()).
 // Nodes have any number of parents (n-ary, fused operations); the tape stores only their edges,
-// in recording order: partial[e] (∂node/∂parent) and link[e] = parent·32 + arity, where arity
-// (the node's edge count, at most 31) is set on the node's last edge and 0 on the others. A node
+// in recording order: partial[e] (∂node/∂parent) and link[e] = parent·64 + tag, where the tag is
+// set on the node's last edge and 0 on the others: for a scalar node its arity (its edge count,
+// 1 to 31), for a vector record (below) its kind (32 and up). A node
 // is recorded only if an operand is active; its edges to constant operands are kept, at fixed
 // positions, and point at the constant's slot 0, a sink that is never read (storing them costs
 // less than compacting them away). The sweep visits the nodes last to first: it reads a node's
@@ -34,10 +35,38 @@ namespace psdr::ad {
 // each parent, no node table needed. Leaves have no edges at all: a leaf is an adjoint slot and a
 // parameter index. Adjoints live in one array indexed by id, leaves below `base`, nodes above, so
 // clearing them costs one slot per node, not per edge (a packet slot is W floats).
+//
+// Vector records: a Vec3 operation whose Jacobian shares its partials between components (a
+// weighted sum of vectors, w·I per parent; a cross product; the area normal; a normalisation,
+// (I − n̂n̂ᵀ)/|v|) is one record with three output slots, one link per parent component (to the
+// sink for constant ones) and only its distinct partials. It takes max(partials, links) entries:
+// partials and links each from the record's first entry, the kind on the last link. The sweep
+// applies the record's three adjoints to each parent through that Jacobian.
 template <class V> class Tape {
   public:
     static constexpr int W = lanes_v<V>;
     using Index = index_of<V>;
+
+    // Vector record kinds (the tag on the record's last link) with their partials; a, b, v0..v2
+    // are parent vectors (three links each, in component order).
+    enum Kind : std::int32_t {
+        kWeighted3 = 32,  // r = w0 v0 + w1 v1 + w2 v2    partials w0, w1, w2
+        kWeighted4,       // r = Σ w_j v_j, j < 4         partials w0..w3
+        kCross,           // r = a × b                    partials a, b
+        kAreaNormal,      // r = (v1 − v0) × (v2 − v0)    partials e1 = v1 − v0, e2 = v2 − v0
+        kNormalize,       // r = v/|v|                    partials n̂, 1/|v| (0 for tiny v)
+    };
+    static constexpr std::size_t partials_of(std::int32_t kind) {
+        return kind == kWeighted3 ? 3 : kind == kWeighted4 || kind == kNormalize ? 4 : 6;
+    }
+    // Entries of each kind: max(partials, links).
+    static constexpr std::size_t entries_of(std::int32_t kind) {
+        return kind == kWeighted3 ? 9 : kind == kWeighted4 ? 12 : kind == kAreaNormal ? 9 : kind == kCross ? 6 : 4;
+    }
+
+    // A Var's node holds its id shifted left by kTagBits (a handle; 0: constant).
+    static constexpr int kTagBits = 6;
+    static constexpr std::uint32_t kIdStep = 1u << kTagBits;
 
     // A constant-initialised thread_local with a trivial destructor: no guard, no TLS wrapper
     // call, no null test on the hot path. Storage is allocated by the first push (cold path) and
@@ -78,6 +107,28 @@ template <class V> class Tape {
         return handle(std::int32_t(++n_nodes_));
     }
 
+    // A vector record of kind K, written in place: the caller stores its partials at p and its
+    // links (handles) at l, then commit() sets the kind and allocates the three output slots.
+    template <std::int32_t K> struct Record {
+        V* p;
+        std::int32_t* l;
+        Tape& tape;
+        static constexpr std::size_t kEntries = entries_of(K);
+        // The handle of the first output; the others follow at kIdStep.
+        PSDR_AD_INLINE std::uint32_t commit() const {
+            l[kEntries - 1] |= K;
+            tape.n_edges_ += kEntries;
+            const std::size_t first = tape.n_nodes_ + 1;
+            tape.n_nodes_ += 3;
+            return handle(std::int32_t(first));
+        }
+    };
+    template <std::int32_t K> PSDR_AD_INLINE Record<K> record() {
+        const std::size_t n = n_edges_;
+        if (n + Record<K>::kEntries > edge_cap_) [[unlikely]] grow_edges(Record<K>::kEntries);
+        return {partial_ + n, link_ + n, *this};
+    }
+
     // A leaf whose adjoint goes to the given parameter of each lane. A packet lane may name none
     // (kNoParam / -1); a scalar leaf always names one (param() records no leaf for kNoParam).
     PSDR_AD_INLINE std::uint32_t leaf(Index param) { return leaves<1>(param); }
@@ -115,7 +166,13 @@ template <class V> class Tape {
         // Node by node, last to first: its adjoint is loaded and tested once, then each edge adds
         // partial · adjoint to its parent. A zero adjoint (lane) adds exactly nothing, never 0 · inf.
         for (std::size_t node = n_nodes_; node > 0; --node) {
-            const std::size_t arity = std::size_t(link[e - 1] & kArityMask);
+            const std::int32_t tag = link[e - 1] & kTagMask;
+            if (tag >= kWeighted3) {
+                sweep_record(tag, base, partial, link, e, node);
+                node -= 2;
+                continue;
+            }
+            const std::size_t arity = std::size_t(tag);
             const V a = base[node];
             if constexpr (W == 1) {
                 if (a == 0.f) e -= arity;
@@ -205,14 +262,67 @@ template <class V> class Tape {
   private:
     static thread_local Tape tls_;
 
-    // The adjoint slot of an edge's parent. link & ~kArityMask is the parent id times 32, i.e.
-    // already the byte offset for 32-byte packets: one AND instead of shifting down and up.
+    // The adjoint slot of an edge's parent. link & ~kTagMask is the parent id times 64, i.e.
+    // already the byte offset for 64-byte packets: one AND instead of shifting down and up.
     PSDR_AD_INLINE static V* parent_slot(V* base, std::int32_t link) {
-        if constexpr (sizeof(V) % 32 == 0) {
-            const std::ptrdiff_t bytes = std::ptrdiff_t(link & ~kArityMask) * std::ptrdiff_t(sizeof(V) / 32);
+        if constexpr (sizeof(V) % 64 == 0) {
+            const std::ptrdiff_t bytes = std::ptrdiff_t(link & ~kTagMask) * std::ptrdiff_t(sizeof(V) / 64);
             return reinterpret_cast<V*>(reinterpret_cast<char*>(base) + bytes);
         } else {
-            return base + (link >> kArityBits);
+            return base + (link >> kTagBits);
+        }
+    }
+    PSDR_AD_INLINE static void add(V* base, std::int32_t link, V x) {
+        V* const t = parent_slot(base, link);
+        *t += x;
+    }
+    PSDR_AD_INLINE static void madd(V* base, std::int32_t link, V p, V a) {
+        V* const t = parent_slot(base, link);
+        *t = fma(p, a, *t);
+    }
+    // The sweep of the vector record of kind `kind` that ends at entry e and output slot `node`:
+    // its three adjoints applied to its parents; leaves e at its first entry. A record whose
+    // adjoints are zero (in every lane) is skipped; in a packet with some live lanes the partials
+    // of the others are zeroed first, so they add exactly nothing.
+    PSDR_AD_INLINE static void sweep_record(std::int32_t kind, V* base, const V* partial, const std::int32_t* link,
+                                            std::size_t& e, std::size_t node) {
+        e -= entries_of(kind);
+        const V ax = base[node - 2], ay = base[node - 1], az = base[node];
+        const std::int32_t* const l = link + e;
+        const V* p = partial + e;
+        V masked[6];
+        if constexpr (W == 1) {
+            if (ax == 0.f && ay == 0.f && az == 0.f) return;
+        } else {
+            const auto live = (ax != 0.f) | (ay != 0.f) | (az != 0.f);
+            const unsigned bits = lane_bits<W>(live);
+            if (bits == 0) return;
+            if (bits != (1u << W) - 1) {
+                for (std::size_t i = 0; i < partials_of(kind); ++i) masked[i] = select(live, p[i], V{});
+                p = masked;
+            }
+        }
+        switch (kind) {
+            case kWeighted4: madd(base, l[9], p[3], ax), madd(base, l[10], p[3], ay), madd(base, l[11], p[3], az); [[fallthrough]];
+            case kWeighted3:
+                for (int j = 0; j < 3; ++j) madd(base, l[3 * j], p[j], ax), madd(base, l[3 * j + 1], p[j], ay), madd(base, l[3 * j + 2], p[j], az);
+                break;
+            case kCross:  // ∂(r·a)/∂A = B × a, ∂/∂B = a × A
+                add(base, l[0], p[4] * az - p[5] * ay), add(base, l[1], p[5] * ax - p[3] * az), add(base, l[2], p[3] * ay - p[4] * ax);
+                add(base, l[3], ay * p[2] - az * p[1]), add(base, l[4], az * p[0] - ax * p[2]), add(base, l[5], ax * p[1] - ay * p[0]);
+                break;
+            case kAreaNormal: {  // ∂/∂v1 = e2 × a, ∂/∂v2 = a × e1, ∂/∂v0 = −(both)
+                const V gx = p[4] * az - p[5] * ay, gy = p[5] * ax - p[3] * az, gz = p[3] * ay - p[4] * ax;
+                const V hx = ay * p[2] - az * p[1], hy = az * p[0] - ax * p[2], hz = ax * p[1] - ay * p[0];
+                add(base, l[3], gx), add(base, l[4], gy), add(base, l[5], gz);
+                add(base, l[6], hx), add(base, l[7], hy), add(base, l[8], hz);
+                add(base, l[0], -(gx + hx)), add(base, l[1], -(gy + hy)), add(base, l[2], -(gz + hz));
+                break;
+            }
+            default: {  // kNormalize: ∂/∂v = (a − n̂ (n̂·a)) / |v|
+                const V s = fma(p[0], ax, fma(p[1], ay, p[2] * az));
+                add(base, l[0], (ax - p[0] * s) * p[3]), add(base, l[1], (ay - p[1] * s) * p[3]), add(base, l[2], (az - p[2] * s) * p[3]);
+            }
         }
     }
     // The `arity` edges below e (one node's): parent += partial · a, with the partials of
@@ -228,16 +338,16 @@ template <class V> class Tape {
         }
     }
 
-    // Ids are signed and shifted left by kArityBits in the links: both counts stay below 2^26.
-    static constexpr int kArityBits = 5;
-    static constexpr std::int32_t kArityMask = (1 << kArityBits) - 1;
-    static constexpr std::uint32_t kIdStep = 1u << kArityBits;
+    // Ids are signed and shifted left by kTagBits in the links: both counts stay below 2^25 (a
+    // record has at least as many entries as outputs, so ids never outnumber entries).
+    static constexpr std::int32_t kTagMask = (1 << kTagBits) - 1;
     // A Var's `node` is its id already shifted into link position (a handle): recording an edge
-    // is then one OR with the arity, no shift. slot() is the id back, the adjoint's index.
-    static constexpr std::uint32_t handle(std::int32_t id) { return std::uint32_t(id) << kArityBits; }
-    static constexpr std::int32_t slot(std::uint32_t handle) { return std::int32_t(handle) >> kArityBits; }
-    static constexpr std::size_t kMaxArity = std::size_t(kArityMask);
-    static constexpr std::size_t kMaxIds = std::size_t(1) << (31 - kArityBits);
+    // is then one OR with the tag, no shift. slot() is the id back, the adjoint's index.
+    static constexpr std::uint32_t handle(std::int32_t id) { return std::uint32_t(id) << kTagBits; }
+    static constexpr std::int32_t slot(std::uint32_t handle) { return std::int32_t(handle) >> kTagBits; }
+    static constexpr std::size_t kMaxArity = 31;
+    static_assert(kMaxArity < std::size_t(kWeighted3), "psdr::ad::Tape: arities and record kinds share the tag");
+    static constexpr std::size_t kMaxIds = std::size_t(1) << (31 - kTagBits);
 
     struct Owner {
         ~Owner() { tls_.release(); }

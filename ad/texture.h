@@ -56,8 +56,8 @@ template <class V> PSDR_AD_INLINE BilinearFootprint<V> bilinear_footprint(const 
     return f;
 }
 
-// Taped: one node per channel with edges to its four texel leaves (partials = the bilinear
-// weights) and, only if uv is active, to uv (partials = the finite-difference slopes of the cell;
+// Taped: at fixed uv one weighted record of the four texels (partials = the bilinear weights,
+// shared by the channels); with uv active one node per channel with edges to its texels and uv (partials = the finite-difference slopes of the cell;
 // material-form estimators look textures up at fixed uv, so the slopes are usually not computed).
 template <class T>
 PSDR_AD_INLINE Vec3<T> bilinear(const TextureRef& tex, const Vec2<T>& uv,
@@ -71,6 +71,19 @@ PSDR_AD_INLINE Vec3<T> bilinear(const TextureRef& tex, const Vec2<T>& uv,
     const Vec3<T> c10 = gather_param_vec3<T>(tex.texels, f.k10, tex.base, active);
     const Vec3<T> c01 = gather_param_vec3<T>(tex.texels, f.k01, tex.base, active);
     const Vec3<T> c11 = gather_param_vec3<T>(tex.texels, f.k11, tex.base, active);
+    if constexpr (is_taped<T>) {
+        if (!(uv.x.node | uv.y.node)) {  // the four texels' weights, shared by the channels
+            Vec3<V> r;
+#pragma GCC unroll 3
+            for (int c = 0; c < 3; ++c) r[c] = fma(c11[c].val, w11, fma(c01[c].val, w01, fma(c10[c].val, w10, c00[c].val * w00)));
+            if (!(detail::ids(c00) | detail::ids(c10) | detail::ids(c01) | detail::ids(c11))) return Vec3<T>(r);
+            auto rec = Tape<V>::local().template record<Tape<V>::kWeighted4>();
+            rec.p[0] = w00, rec.p[1] = w10, rec.p[2] = w01, rec.p[3] = w11;
+            detail::put_links(rec.l, c00), detail::put_links(rec.l + 3, c10), detail::put_links(rec.l + 6, c01),
+                detail::put_links(rec.l + 9, c11);
+            return detail::record_outputs<T>(r, rec.commit());
+        }
+    }
     Vec3<T> r;
 #pragma GCC unroll 3
     for (int c = 0; c < 3; ++c) {

@@ -59,12 +59,26 @@ template <class T> struct Vec3 {
     Vec3& operator*=(const T& s) { return *this = *this * s; }
 };
 
+namespace detail {
+// The three output slots of a vector record as a Vec3.
+template <class T> PSDR_AD_INLINE Vec3<T> record_outputs(const Vec3<value_t<T>>& r, std::uint32_t first) {
+    constexpr std::uint32_t step = Tape<value_t<T>>::kIdStep;
+    return {T(r.x, first), T(r.y, first + step), T(r.z, first + 2 * step)};
+}
+// The links of a vector parent: one per component (0, the sink, for constant ones).
+template <class T> PSDR_AD_INLINE void put_links(std::int32_t* l, const Vec3<T>& v) {
+    l[0] = std::int32_t(v.x.node), l[1] = std::int32_t(v.y.node), l[2] = std::int32_t(v.z.node);
+}
+template <class T> PSDR_AD_INLINE std::uint32_t ids(const Vec3<T>& v) { return v.x.node | v.y.node | v.z.node; }
+}  // namespace detail
+
 // a * s + b, component-wise.
 template <class T> PSDR_AD_INLINE Vec3<T> fma(const Vec3<T>& a, const T& s, const Vec3<T>& b) {
     return {fma(a.x, s, b.x), fma(a.y, s, b.y), fma(a.z, s, b.z)};
 }
-// dot, cross, length and normalize are fused on taped types: one node per scalar result whose
-// edges carry the exact local partials (dot: one node with up to 6 edges instead of 5 nodes).
+// dot and length are fused on taped types: one node whose edges carry the exact local partials
+// (dot: one node with up to 6 edges instead of 5 nodes); cross and normalize are vector records
+// (ad/tape.h), whose three results share their partials.
 // The primal values are computed with the same float operations as the untaped code, so float,
 // Real and RealP agree bit for bit.
 template <class T> PSDR_AD_INLINE T dot(const Vec3<T>& a, const Vec3<T>& b) {
@@ -81,10 +95,14 @@ template <class T> PSDR_AD_INLINE T dot(const Vec3<T>& a, const Vec3<T>& b) {
 }
 template <class T> PSDR_AD_INLINE Vec3<T> cross(const Vec3<T>& a, const Vec3<T>& b) {
     if constexpr (is_taped<T>) {
-        const auto &ax = a.x.val, &ay = a.y.val, &az = a.z.val, &bx = b.x.val, &by = b.y.val, &bz = b.z.val;
-        return {T::record_n(ay * bz - az * by, a.y.edge(bz), b.z.edge(ay), a.z.edge(-by), b.y.edge(-az)),
-                T::record_n(az * bx - ax * bz, a.z.edge(bx), b.x.edge(az), a.x.edge(-bz), b.z.edge(-ax)),
-                T::record_n(ax * by - ay * bx, a.x.edge(by), b.y.edge(ax), a.y.edge(-bx), b.x.edge(-ay))};
+        using V = value_t<T>;
+        const Vec3<V> va = value(a), vb = value(b);
+        const Vec3<V> r = cross(va, vb);
+        if (!(detail::ids(a) | detail::ids(b))) return Vec3<T>(r);
+        auto rec = Tape<V>::local().template record<Tape<V>::kCross>();
+        rec.p[0] = va.x, rec.p[1] = va.y, rec.p[2] = va.z, rec.p[3] = vb.x, rec.p[4] = vb.y, rec.p[5] = vb.z;
+        detail::put_links(rec.l, a), detail::put_links(rec.l + 3, b);
+        return detail::record_outputs<T>(r, rec.commit());
     } else {
         return {a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x};
     }
@@ -108,7 +126,7 @@ template <class T> PSDR_AD_INLINE T length(const Vec3<T>& v) {
 // Vectors with |v|^2 below FLT_MIN (|v| < ~1.1e-19) normalise to the zero vector with zero
 // derivative instead of inf/NaN. 1/sqrt rather than rsqrt: the rsqrt partial -|v|^-3/2 would
 // overflow float for |v| < ~1e-13, while the exact Jacobian (I - n n^T)/|v| is at most |v|^-1.
-// Taped: three nodes of three edges each, carrying that Jacobian.
+// Taped: one normalize record (partials n̂ and 1/|v|, from which the sweep applies that Jacobian).
 template <class T> PSDR_AD_INLINE Vec3<T> normalize(const Vec3<T>& v) {
     if constexpr (is_taped<T>) {
         using V = value_t<T>;
@@ -118,10 +136,10 @@ template <class T> PSDR_AD_INLINE Vec3<T> normalize(const Vec3<T>& v) {
         const V inv = select(ok, 1.f / sqrt(l2), V{});
         const V nx = x * inv, ny = y * inv, nz = z * inv;
         if (!(v.x.node | v.y.node | v.z.node)) return {T(nx, 0), T(ny, 0), T(nz, 0)};
-        const V mx = inv * nx, my = inv * ny, mz = inv * nz;  // partials inv (δij - n_i n_j)
-        return {T::record_n(nx, v.x.edge(inv - mx * nx), v.y.edge(-(mx * ny)), v.z.edge(-(mx * nz))),
-                T::record_n(ny, v.x.edge(-(my * nx)), v.y.edge(inv - my * ny), v.z.edge(-(my * nz))),
-                T::record_n(nz, v.x.edge(-(mz * nx)), v.y.edge(-(mz * ny)), v.z.edge(inv - mz * nz))};
+        auto rec = Tape<V>::local().template record<Tape<V>::kNormalize>();
+        rec.p[0] = nx, rec.p[1] = ny, rec.p[2] = nz, rec.p[3] = inv;
+        detail::put_links(rec.l, v), rec.l[3] = 0;
+        return detail::record_outputs<T>(Vec3<V>(nx, ny, nz), rec.commit());
     } else {
         const T l2 = dot(v, v);
         const T inv = select(l2 > T(FLT_MIN), T(1.f) / sqrt(l2), T(0.f));

@@ -1,7 +1,8 @@
-// The fused (n-ary) taped operations: dot, cross, length, normalize, fma, geometry_term (of two
-// points, and of a point and a triangle's material point), pinhole_term, barycentric, area_normal and the
-// bilinear channel nodes record one node per scalar result with edges carrying the exact local
-// partials. Each is checked (1) against central differences of a double reference (h = 1e-6,
+// The fused taped operations: dot, length, fma, geometry_term (of two points, and of a point and a
+// triangle's material point), pinhole_term and bilinear with active uv record one node per
+// scalar result with edges carrying the exact local partials; cross, normalize, barycentric,
+// area_normal and bilinear at fixed uv one vector record with the partials its three results
+// share. Each is checked (1) against central differences of a double reference (h = 1e-6,
 // tolerance 2e-5 relative, as test_ops.cpp), (2) against the unfused composition of primitive
 // taped operations written out below (values bit-identical, gradients within 8 float ulp of the
 // largest gradient component: only the rounding of the partials differs), and (3) for its tape
@@ -127,47 +128,49 @@ TEST(AdFused, TapeSizes) {
     (void)dot(a, b);  // one node, 6 edges
     EXPECT_EQ(tape.node_count(), 1u);
     EXPECT_EQ(tape.edge_count(), 6u);
-    (void)cross(a, b);  // three nodes x 4 edges
+    // Vector records: three output slots, one entry per parent component (or per partial).
+    (void)cross(a, b);  // 6 links, partials a and b
     EXPECT_EQ(tape.node_count(), 4u);
-    EXPECT_EQ(tape.edge_count(), 18u);
-    (void)normalize(a);  // 3 nodes x 3 edges
+    EXPECT_EQ(tape.edge_count(), 12u);
+    (void)normalize(a);  // 3 links, partials n and 1/|a|
     EXPECT_EQ(tape.node_count(), 7u);
-    EXPECT_EQ(tape.edge_count(), 27u);
+    EXPECT_EQ(tape.edge_count(), 16u);
     (void)length(a);
     EXPECT_EQ(tape.node_count(), 8u);
-    EXPECT_EQ(tape.edge_count(), 30u);
+    EXPECT_EQ(tape.edge_count(), 19u);
     const Vec3<Real> c(0.f, 0.f, 1.f);
     (void)geometry_term(a, c, b, c);  // one node x 12 edges, those to the normals in the sink
     EXPECT_EQ(tape.node_count(), 9u);
-    EXPECT_EQ(tape.edge_count(), 42u);
-    (void)barycentric(a, c, b, 0.2f, 0.3f);  // 3 nodes x 3 edges (v0, v1, v2)
+    EXPECT_EQ(tape.edge_count(), 31u);
+    (void)barycentric(a, c, b, 0.2f, 0.3f);  // 9 links (those of c in the sink), 3 weights
     EXPECT_EQ(tape.node_count(), 12u);
-    EXPECT_EQ(tape.edge_count(), 51u);
-    (void)area_normal(a, c, b);  // 3 nodes x 6 edges
+    EXPECT_EQ(tape.edge_count(), 40u);
+    (void)area_normal(a, c, b);  // 9 links, partials e1 and e2
     EXPECT_EQ(tape.node_count(), 15u);
-    EXPECT_EQ(tape.edge_count(), 69u);
+    EXPECT_EQ(tape.edge_count(), 49u);
     (void)geometry_term(a, c, b, c, a, 0.2f, 0.3f);  // one node x 15 edges (x, nx, v0, v1, v2)
     EXPECT_EQ(tape.node_count(), 16u);
-    EXPECT_EQ(tape.edge_count(), 84u);
+    EXPECT_EQ(tape.edge_count(), 64u);
     // A wholly constant operand gets no edges: dot with a constant vector, binary operations.
     (void)dot(a, c);
     (void)dot(c, b);
     EXPECT_EQ(tape.node_count(), 18u);
-    EXPECT_EQ(tape.edge_count(), 90u);
+    EXPECT_EQ(tape.edge_count(), 70u);
     (void)(a.x * 2.f);
     (void)(3.f / a.y);
     (void)(c.x - b.z);
     EXPECT_EQ(tape.node_count(), 21u);
-    EXPECT_EQ(tape.edge_count(), 93u);
+    EXPECT_EQ(tape.edge_count(), 73u);
     // All-constant operands: nothing.
     (void)dot(c, c);
+    (void)cross(c, c);
     (void)normalize(c);
     (void)geometry_term(c, c, Vec3<Real>(1.f, 2.f, 3.f), c);
     (void)barycentric(c, c, c, 0.2f, 0.3f);
     (void)area_normal(c, Vec3<Real>(1.f, 0.f, 0.f), Vec3<Real>(0.f, 1.f, 0.f));
     (void)geometry_term(c, c, c, Vec3<Real>(1.f, 0.f, 0.f), Vec3<Real>(0.f, 1.f, 0.f), 0.2f, 0.3f);
     EXPECT_EQ(tape.node_count(), 21u);
-    EXPECT_EQ(tape.edge_count(), 93u);
+    EXPECT_EQ(tape.edge_count(), 73u);
     EXPECT_EQ(tape.size(), 26u);  // 21 nodes + 5 leaves
 }
 
@@ -360,11 +363,11 @@ TEST(AdFused, BilinearChannelsMatchUnfusedInTexelsAndUv) {
         EXPECT_EQ(Tape<float>::local().node_count(), 3u);
         EXPECT_EQ(Tape<float>::local().edge_count(), 3u * 6u);  // 4 texels + u + v per channel
         (void)c;
-        // At fixed uv (material-form lookups) the nodes have the 4 texel edges only, and the
+        // At fixed uv (material-form lookups) one weighted record of the 4 texels, and the
         // texel gradients are the same as with active uv.
         const Fn fixed_uv = [&](const std::vector<Real>& in) {
             const Vec3<Real> c = bilinear(ref, Vec2<Real>(detach(in[n]), detach(in[n + 1])));
-            EXPECT_EQ(Tape<float>::local().edge_count(), 3u * 4u);
+            EXPECT_EQ(Tape<float>::local().edge_count(), 12u);  // one weighted record: 12 texel links
             return std::vector{c.x, c.y, c.z};
         };
         std::vector<float> vu, vf;

@@ -234,6 +234,14 @@ TYPED_TEST(AdPacket, ManyLanesScatterToOneTexelSum) {
     for (int l = 0; l < W; ++l) EXPECT_EQ(d[l], 0.5625f * seeds[l]);
 }
 
+// Even lanes on, odd lanes off: x[l] = on_x(l) or off_x.
+template <class F> void alternate_lanes(int W, bool* on, float* x, F on_x, float off_x) {
+    for (int l = 0; l < W; ++l) {
+        on[l] = l % 2 == 0;
+        x[l] = on[l] ? on_x(l) : off_x;
+    }
+}
+
 // Lanes with NaN/inf values and a zero (masked) seed contribute exactly nothing.
 TYPED_TEST(AdPacket, MaskedNanLanesScatterNothing) {
     using V = TypeParam;
@@ -241,10 +249,7 @@ TYPED_TEST(AdPacket, MaskedNanLanesScatterNothing) {
     constexpr int W = lanes_v<V>;
     float xs[16];
     bool on[16];
-    for (int l = 0; l < W; ++l) {
-        on[l] = l % 2 == 0;
-        xs[l] = on[l] ? float(l + 1) : 0.f;  // off lanes: 1/x = inf, sqrt'(0) guarded
-    }
+    alternate_lanes(W, on, xs, [](int l) { return float(l + 1); }, 0.f);  // off lanes: 1/x = inf, sqrt'(0) guarded
     begin_path<T>();
     const T x = param(from_lanes<T>(xs).val, ParamIndex(0));
     const T inv = 1.f / x;
@@ -263,6 +268,38 @@ TYPED_TEST(AdPacket, MaskedNanLanesScatterNothing) {
         }
     }
     EXPECT_TRUE(std::isfinite(g[0]));
+}
+
+// Vector records (normalize, cross, barycentric) whose off lanes have NaN partials (from an
+// infinite input) add exactly nothing there: the live lanes get the scalar tape's gradient.
+TYPED_TEST(AdPacket, MaskedNanLanesOfVectorRecordsScatterNothing) {
+    using V = TypeParam;
+    using T = Var<V>;
+    constexpr int W = lanes_v<V>;
+    float xs[16];
+    bool on[16];
+    alternate_lanes(W, on, xs, [](int l) { return 0.5f * float(l + 1); }, INFINITY);
+    auto f = [](const auto& x) {
+        using S = std::decay_t<decltype(x)>;
+        const Vec3<S> v(x, S(1.f), S(2.f));
+        const Vec3<S> n = normalize(v), c = cross(n, Vec3<S>(0.2f, 0.f, 1.f));
+        const Vec3<S> p = barycentric(v, n, c, splat<value_t<S>>(0.25f), splat<value_t<S>>(0.5f));
+        return n.x + c.y * 2.f + p.z * 3.f;
+    };
+    begin_path<T>();
+    const T y = f(param(from_lanes<T>(xs).val, ParamIndex(0)));
+    GradientBuffer g(1);
+    backward(y, T(1.f), mask_from_lanes<T>(on), g);
+    double expect = 0;
+    for (int l = 0; l < W; ++l) {
+        if (!on[l]) continue;
+        begin_path<Real>();
+        backward(f(param(xs[l], ParamIndex(0))), 1.f);
+        expect += double(derivative<float>(0));
+    }
+    EXPECT_TRUE(std::isfinite(g[0]));
+    EXPECT_NEAR(g[0], expect, 1e-6 * std::abs(expect));
+    EXPECT_NE(expect, 0.0);
 }
 
 // The masked hardware gather of gather_param equals the per-lane loads and reads nothing in
