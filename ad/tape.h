@@ -272,13 +272,17 @@ template <class V> class Tape {
             return base + (link >> kTagBits);
         }
     }
-    PSDR_AD_INLINE static void add(V* base, std::int32_t link, V x) {
-        V* const t = parent_slot(base, link);
-        *t += x;
+    // A vector parent's three component links l[0..2]: adjoints += (x, y, z), or += w·(x, y, z).
+    PSDR_AD_INLINE static void add3(V* base, const std::int32_t* l, V x, V y, V z) {
+        *parent_slot(base, l[0]) += x;
+        *parent_slot(base, l[1]) += y;
+        *parent_slot(base, l[2]) += z;
     }
-    PSDR_AD_INLINE static void madd(V* base, std::int32_t link, V p, V a) {
-        V* const t = parent_slot(base, link);
-        *t = fma(p, a, *t);
+    PSDR_AD_INLINE static void madd3(V* base, const std::int32_t* l, V w, V x, V y, V z) {
+        V *const tx = parent_slot(base, l[0]), *const ty = parent_slot(base, l[1]), *const tz = parent_slot(base, l[2]);
+        *tx = fma(w, x, *tx);
+        *ty = fma(w, y, *ty);
+        *tz = fma(w, z, *tz);
     }
     // The sweep of the vector record of kind `kind` that ends at entry e and output slot `node`:
     // its three adjoints applied to its parents; leaves e at its first entry. A record whose
@@ -303,25 +307,25 @@ template <class V> class Tape {
             }
         }
         switch (kind) {
-            case kWeighted4: madd(base, l[9], p[3], ax), madd(base, l[10], p[3], ay), madd(base, l[11], p[3], az); [[fallthrough]];
+            case kWeighted4: madd3(base, l + 9, p[3], ax, ay, az); [[fallthrough]];
             case kWeighted3:
-                for (int j = 0; j < 3; ++j) madd(base, l[3 * j], p[j], ax), madd(base, l[3 * j + 1], p[j], ay), madd(base, l[3 * j + 2], p[j], az);
+                for (int j = 0; j < 3; ++j) madd3(base, l + 3 * j, p[j], ax, ay, az);
                 break;
             case kCross:  // ∂(r·a)/∂A = B × a, ∂/∂B = a × A
-                add(base, l[0], p[4] * az - p[5] * ay), add(base, l[1], p[5] * ax - p[3] * az), add(base, l[2], p[3] * ay - p[4] * ax);
-                add(base, l[3], ay * p[2] - az * p[1]), add(base, l[4], az * p[0] - ax * p[2]), add(base, l[5], ax * p[1] - ay * p[0]);
+                add3(base, l, p[4] * az - p[5] * ay, p[5] * ax - p[3] * az, p[3] * ay - p[4] * ax);
+                add3(base, l + 3, ay * p[2] - az * p[1], az * p[0] - ax * p[2], ax * p[1] - ay * p[0]);
                 break;
             case kAreaNormal: {  // ∂/∂v1 = e2 × a, ∂/∂v2 = a × e1, ∂/∂v0 = −(both)
                 const V gx = p[4] * az - p[5] * ay, gy = p[5] * ax - p[3] * az, gz = p[3] * ay - p[4] * ax;
                 const V hx = ay * p[2] - az * p[1], hy = az * p[0] - ax * p[2], hz = ax * p[1] - ay * p[0];
-                add(base, l[3], gx), add(base, l[4], gy), add(base, l[5], gz);
-                add(base, l[6], hx), add(base, l[7], hy), add(base, l[8], hz);
-                add(base, l[0], -(gx + hx)), add(base, l[1], -(gy + hy)), add(base, l[2], -(gz + hz));
+                add3(base, l + 3, gx, gy, gz);
+                add3(base, l + 6, hx, hy, hz);
+                add3(base, l, -(gx + hx), -(gy + hy), -(gz + hz));
                 break;
             }
             default: {  // kNormalize: ∂/∂v = (a − n̂ (n̂·a)) / |v|
                 const V s = fma(p[0], ax, fma(p[1], ay, p[2] * az));
-                add(base, l[0], (ax - p[0] * s) * p[3]), add(base, l[1], (ay - p[1] * s) * p[3]), add(base, l[2], (az - p[2] * s) * p[3]);
+                add3(base, l, (ax - p[0] * s) * p[3], (ay - p[1] * s) * p[3], (az - p[2] * s) * p[3]);
             }
         }
     }

@@ -57,8 +57,9 @@ template <class V> PSDR_AD_INLINE BilinearFootprint<V> bilinear_footprint(const 
 }
 
 // Taped: at fixed uv one weighted record of the four texels (partials = the bilinear weights,
-// shared by the channels); with uv active one node per channel with edges to its texels and uv (partials = the finite-difference slopes of the cell;
-// material-form estimators look textures up at fixed uv, so the slopes are usually not computed).
+// shared by the channels; material-form estimators look textures up at fixed uv); with uv active
+// one node per channel with edges to its four texels and to uv (partials = the finite-difference
+// slopes of the cell).
 template <class T>
 PSDR_AD_INLINE Vec3<T> bilinear(const TextureRef& tex, const Vec2<T>& uv,
                         mask_t<T> active = true_mask<mask_t<T>>()) {
@@ -71,11 +72,14 @@ PSDR_AD_INLINE Vec3<T> bilinear(const TextureRef& tex, const Vec2<T>& uv,
     const Vec3<T> c10 = gather_param_vec3<T>(tex.texels, f.k10, tex.base, active);
     const Vec3<T> c01 = gather_param_vec3<T>(tex.texels, f.k01, tex.base, active);
     const Vec3<T> c11 = gather_param_vec3<T>(tex.texels, f.k11, tex.base, active);
-    if constexpr (is_taped<T>) {
-        if (!(uv.x.node | uv.y.node)) {  // the four texels' weights, shared by the channels
-            Vec3<V> r;
+    const Vec3<V> v00 = value(c00), v10 = value(c10), v01 = value(c01), v11 = value(c11);
+    Vec3<V> r;
 #pragma GCC unroll 3
-            for (int c = 0; c < 3; ++c) r[c] = fma(c11[c].val, w11, fma(c01[c].val, w01, fma(c10[c].val, w10, c00[c].val * w00)));
+    for (int c = 0; c < 3; ++c) r[c] = fma(v11[c], w11, fma(v01[c], w01, fma(v10[c], w10, v00[c] * w00)));
+    if constexpr (!is_taped<T>) {
+        return r;
+    } else {
+        if (!(uv.x.node | uv.y.node)) {
             if (!(detail::ids(c00) | detail::ids(c10) | detail::ids(c01) | detail::ids(c11))) return Vec3<T>(r);
             auto rec = Tape<V>::local().template record<Tape<V>::kWeighted4>();
             rec.p[0] = w00, rec.p[1] = w10, rec.p[2] = w01, rec.p[3] = w11;
@@ -83,27 +87,17 @@ PSDR_AD_INLINE Vec3<T> bilinear(const TextureRef& tex, const Vec2<T>& uv,
                 detail::put_links(rec.l + 9, c11);
             return detail::record_outputs<T>(r, rec.commit());
         }
-    }
-    Vec3<T> r;
+        Vec3<T> t;
 #pragma GCC unroll 3
-    for (int c = 0; c < 3; ++c) {
-        const T &t00 = c00[c], &t10 = c10[c], &t01 = c01[c], &t11 = c11[c];
-        const V v00 = value(t00), v10 = value(t10), v01 = value(t01), v11 = value(t11);
-        const V rc = fma(v11, w11, fma(v01, w01, fma(v10, w10, v00 * w00)));
-        if constexpr (is_taped<T>) {
-            if (!(uv.x.node | uv.y.node)) {
-                r[c] = T::record_n(rc, t00.edge(w00), t10.edge(w10), t01.edge(w01), t11.edge(w11));
-                continue;
-            }
+        for (int c = 0; c < 3; ++c) {
             // d r / d fx and d fx / d u = width (the floor is piecewise constant).
-            const V du = (gy * (v10 - v00) + fy * (v11 - v01)) * float(tex.width);
-            const V dv = (gx * (v01 - v00) + fx * (v11 - v10)) * float(tex.height);
-            r[c] = T::record_n(rc, t00.edge(w00), t10.edge(w10), t01.edge(w01), t11.edge(w11), uv.x.edge(du), uv.y.edge(dv));
-        } else {
-            r[c] = rc;
+            const V du = (gy * (v10[c] - v00[c]) + fy * (v11[c] - v01[c])) * float(tex.width);
+            const V dv = (gx * (v01[c] - v00[c]) + fx * (v11[c] - v10[c])) * float(tex.height);
+            t[c] = T::record_n(r[c], c00[c].edge(w00), c10[c].edge(w10), c01[c].edge(w01), c11[c].edge(w11),
+                               uv.x.edge(du), uv.y.edge(dv));
         }
+        return t;
     }
-    return r;
 }
 
 }  // namespace psdr::ad
