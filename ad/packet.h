@@ -107,6 +107,28 @@ template <int W> PSDR_AD_INLINE unsigned lane_bits(PackI<W> m) {
     return bits;
 }
 
+// The sum of the lanes in double precision (each lane converted exactly, then added pairwise).
+template <Pack V> PSDR_AD_INLINE double sum_lanes(V a) {
+#if defined(__AVX512F__)
+    if constexpr (lanes_v<V> == 16) {
+        const __m512 v = __m512(a);
+        const __m256 hi = _mm256_castpd_ps(_mm512_extractf64x4_pd(_mm512_castps_pd(v), 1));
+        return _mm512_reduce_add_pd(_mm512_add_pd(_mm512_cvtps_pd(_mm512_castps512_ps256(v)), _mm512_cvtps_pd(hi)));
+    }
+#endif
+#if defined(__AVX__)
+    if constexpr (lanes_v<V> == 8) {
+        const __m256 v = __m256(a);
+        const __m256d s = _mm256_add_pd(_mm256_cvtps_pd(_mm256_castps256_ps128(v)), _mm256_cvtps_pd(_mm256_extractf128_ps(v, 1)));
+        const __m128d t = _mm_add_pd(_mm256_castpd256_pd128(s), _mm256_extractf128_pd(s, 1));
+        return _mm_cvtsd_f64(_mm_add_sd(t, _mm_unpackhi_pd(t, t)));
+    }
+#endif
+    double s = 0;
+    for (int l = 0; l < lanes_v<V>; ++l) s += double(a[l]);
+    return s;
+}
+
 // values[offset[l]] in the active lanes, 0 elsewhere (inactive offsets are not read): one
 // hardware gather where the ISA has it.
 template <Pack V> PSDR_AD_INLINE V gather(const float* values, index_of<V> offset, mask_of<V> active) {

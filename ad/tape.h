@@ -255,7 +255,27 @@ template <class V> class Tape {
             const V* const base = adj_ + swept_leaves_;
             for (std::size_t k = 0; k < swept_leaves_; ++k) sum[leaf_[k]] += double(base[-1 - std::ptrdiff_t(k)]);
         } else {
-            for_each_adjoint([&g](ParamIndex i, float a) { g.add(i, double(a)); });
+            double* const sum = g.data();
+            const V* const base = adj_ + swept_leaves_;
+            for (std::size_t k = 0; k < swept_leaves_; ++k) {
+                const V a = base[-1 - std::ptrdiff_t(k)];
+                const Index idx = leaf_[k];
+                const unsigned live = lane_bits<W>((a != 0.f) & (idx != -1));
+                if (live == 0) continue;
+                // Lanes that share one parameter (the vertices of a triangle that every lane hit,
+                // the radiance) are summed in registers and added once: an add per lane would
+                // chain its read-modify-writes of one entry through store forwarding.
+                if (lane_bits<W>(idx == idx[0]) == (1u << W) - 1) {
+                    sum[idx[0]] += sum_lanes(a);
+                } else if (lane_bits<W>(idx != -1) == (1u << W) - 1) {
+                    for (int j = 0; j < W; ++j) sum[idx[j]] += double(a[j]);
+                } else {
+                    for (unsigned bits = live; bits; bits &= bits - 1) {
+                        const int j = __builtin_ctz(bits);
+                        sum[idx[j]] += double(a[j]);
+                    }
+                }
+            }
         }
     }
 
@@ -311,16 +331,14 @@ template <class V> class Tape {
             case kWeighted3:
                 for (int j = 0; j < 3; ++j) madd3(base, l + 3 * j, p[j], ax, ay, az);
                 break;
-            case kCross:  // ∂(r·a)/∂A = B × a, ∂/∂B = a × A
-                add3(base, l, p[4] * az - p[5] * ay, p[5] * ax - p[3] * az, p[3] * ay - p[4] * ax);
-                add3(base, l + 3, ay * p[2] - az * p[1], az * p[0] - ax * p[2], ax * p[1] - ay * p[0]);
-                break;
-            case kAreaNormal: {  // ∂/∂v1 = e2 × a, ∂/∂v2 = a × e1, ∂/∂v0 = −(both)
+            case kCross:  // r = A × B: ∂(r·a)/∂A = B × a, ∂/∂B = a × A
+            case kAreaNormal: {  // n = e1 × e2 with e1 = v1 − v0, e2 = v2 − v0: ∂/∂v0 = −(both)
                 const V gx = p[4] * az - p[5] * ay, gy = p[5] * ax - p[3] * az, gz = p[3] * ay - p[4] * ax;
                 const V hx = ay * p[2] - az * p[1], hy = az * p[0] - ax * p[2], hz = ax * p[1] - ay * p[0];
-                add3(base, l + 3, gx, gy, gz);
-                add3(base, l + 6, hx, hy, hz);
-                add3(base, l, -(gx + hx), -(gy + hy), -(gz + hz));
+                const std::int32_t* const lv = kind == kCross ? l : l + 3;
+                add3(base, lv, gx, gy, gz);
+                add3(base, lv + 3, hx, hy, hz);
+                if (kind == kAreaNormal) add3(base, l, -(gx + hx), -(gy + hy), -(gz + hz));
                 break;
             }
             default: {  // kNormalize: ∂/∂v = (a − n̂ (n̂·a)) / |v|
