@@ -129,6 +129,40 @@ template <Pack V> PSDR_AD_INLINE double sum_lanes(V a) {
     return s;
 }
 
+// sum[index[l]] += a[l] for every lane (in lane order, so lanes may name the same entry), in
+// double precision; every index must be valid.
+template <Pack V> PSDR_AD_INLINE void add_lanes(double* sum, index_of<V> index, V a) {
+    for (int l = 0; l < lanes_v<V>; ++l) sum[index[l]] += double(a[l]);
+}
+
+// sum[index[l] + c] += a_c[l] for c < 3 and every lane (three consecutive entries per lane: a
+// vertex, an RGB texel), in lane order, in double precision; every index must be valid.
+template <Pack V> PSDR_AD_INLINE void add_lanes3(double* sum, index_of<V> index, V a0, V a1, V a2) {
+#if defined(__AVX__)
+    if constexpr (lanes_v<V> == 8) {
+        // Transposed to one (a0, a1, a2, 0) quad per lane: lane l in half l / 4 of q[l % 4].
+        const __m256 x = __m256(a0), y = __m256(a1), z = __m256(a2), zero = _mm256_setzero_ps();
+        const __m256 xy_lo = _mm256_unpacklo_ps(x, y), xy_hi = _mm256_unpackhi_ps(x, y);
+        const __m256 z0_lo = _mm256_unpacklo_ps(z, zero), z0_hi = _mm256_unpackhi_ps(z, zero);
+        const __m256 q[4] = {_mm256_shuffle_ps(xy_lo, z0_lo, 0x44), _mm256_shuffle_ps(xy_lo, z0_lo, 0xee),
+                             _mm256_shuffle_ps(xy_hi, z0_hi, 0x44), _mm256_shuffle_ps(xy_hi, z0_hi, 0xee)};
+        for (int l = 0; l < 8; ++l) {
+            const __m256d d = _mm256_cvtps_pd(l < 4 ? _mm256_castps256_ps128(q[l]) : _mm256_extractf128_ps(q[l - 4], 1));
+            double* const s = sum + index[l];
+            _mm_storeu_pd(s, _mm_add_pd(_mm_loadu_pd(s), _mm256_castpd256_pd128(d)));
+            _mm_store_sd(s + 2, _mm_add_sd(_mm_load_sd(s + 2), _mm256_extractf128_pd(d, 1)));
+        }
+        return;
+    }
+#endif
+    for (int l = 0; l < lanes_v<V>; ++l) {
+        double* const s = sum + index[l];
+        s[0] += double(a0[l]);
+        s[1] += double(a1[l]);
+        s[2] += double(a2[l]);
+    }
+}
+
 // values[offset[l]] in the active lanes, 0 elsewhere (inactive offsets are not read): one
 // hardware gather where the ISA has it.
 template <Pack V> PSDR_AD_INLINE V gather(const float* values, index_of<V> offset, mask_of<V> active) {

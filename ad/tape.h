@@ -248,39 +248,66 @@ template <class V> class Tape {
 
     // After backward: add every leaf adjoint to its parameter. Scalar leaves all name a parameter
     // and a zero adjoint adds exactly zero, so the scalar loop tests nothing (on a contributing
-    // path the tests only cost: almost no adjoint is zero).
+    // path the tests only cost: almost no adjoint is zero). A packet adds three leaves of
+    // consecutive parameters (a leaves<3> record: a vertex, an RGB texel, a radiance) as one
+    // block per lane.
     void scatter(GradientBuffer& g) const {
+        double* const sum = g.data();
+        const Index* leaf = leaf_;
+        const Index* const end = leaf_ + swept_leaves_;
+        const V* a = adj_ + swept_leaves_ - 1;  // the adjoint of *leaf
         if constexpr (W == 1) {
-            double* const sum = g.data();
-            const V* const base = adj_ + swept_leaves_;
-            for (std::size_t k = 0; k < swept_leaves_; ++k) sum[leaf_[k]] += double(base[-1 - std::ptrdiff_t(k)]);
+            for (; leaf < end; ++leaf, --a) sum[*leaf] += double(*a);
         } else {
-            double* const sum = g.data();
-            const V* const base = adj_ + swept_leaves_;
-            for (std::size_t k = 0; k < swept_leaves_; ++k) {
-                const V a = base[-1 - std::ptrdiff_t(k)];
-                const Index idx = leaf_[k];
-                const unsigned live = lane_bits<W>((a != 0.f) & (idx != -1));
-                if (live == 0) continue;
-                // Lanes that share one parameter (the vertices of a triangle that every lane hit,
-                // the radiance) are summed in registers and added once: an add per lane would
-                // chain its read-modify-writes of one entry through store forwarding.
-                if (lane_bits<W>(idx == idx[0]) == (1u << W) - 1) {
-                    sum[idx[0]] += sum_lanes(a);
-                } else if (lane_bits<W>(idx != -1) == (1u << W) - 1) {
-                    for (int j = 0; j < W; ++j) sum[idx[j]] += double(a[j]);
+            while (end - leaf >= 3) {
+                if (consecutive(leaf[0], leaf[1], leaf[2])) {
+                    add_block(sum, leaf[0], a[0], a[-1], a[-2]);
+                    leaf += 3;
+                    a -= 3;
                 } else {
-                    for (unsigned bits = live; bits; bits &= bits - 1) {
-                        const int j = __builtin_ctz(bits);
-                        sum[idx[j]] += double(a[j]);
-                    }
+                    add_leaf(sum, *leaf++, *a--);
                 }
             }
+            for (; leaf < end; ++leaf, --a) add_leaf(sum, *leaf, *a);
         }
     }
 
   private:
     static thread_local Tape tls_;
+
+    // Whether packet leaves name the parameters p, p + 1, p + 2 in every lane (-1 lanes never do).
+    PSDR_AD_INLINE static bool consecutive(Index p, Index p1, Index p2) {
+        return lane_bits<W>((p1 == p + 1) & (p2 == p + 2) & (p != -1)) == (1u << W) - 1;
+    }
+    // sum[p] += a per lane, skipping dead lanes (zero adjoint or no parameter). Lanes that share
+    // one parameter (the radiance, the vertices of a triangle that every lane hit) are summed in
+    // registers and added once: an add per lane would chain its read-modify-writes of one entry
+    // through store forwarding.
+    PSDR_AD_INLINE static void add_leaf(double* sum, Index p, V a) {
+        const unsigned live = lane_bits<W>((a != 0.f) & (p != -1));
+        if (live == 0) return;
+        if (lane_bits<W>(p == p[0]) == (1u << W) - 1) {
+            sum[p[0]] += sum_lanes(a);
+        } else if (lane_bits<W>(p != -1) == (1u << W) - 1) {
+            add_lanes(sum, p, a);  // no per-lane tests: a zero adjoint adds exactly zero
+        } else {
+            for (unsigned bits = live; bits; bits &= bits - 1) {
+                const int j = __builtin_ctz(bits);
+                sum[p[j]] += double(a[j]);
+            }
+        }
+    }
+    // sum[p + c] += a_c for c < 3, per lane (every lane names parameters).
+    PSDR_AD_INLINE static void add_block(double* sum, Index p, V a0, V a1, V a2) {
+        if (lane_bits<W>(p == p[0]) == (1u << W) - 1) {
+            double* const s = sum + p[0];
+            s[0] += sum_lanes(a0);
+            s[1] += sum_lanes(a1);
+            s[2] += sum_lanes(a2);
+        } else {
+            add_lanes3(sum, p, a0, a1, a2);
+        }
+    }
 
     // The adjoint slot of an edge's parent. link & ~kTagMask is the parent id times 64, i.e.
     // already the byte offset for 64-byte packets: one AND instead of shifting down and up.

@@ -234,6 +234,51 @@ TYPED_TEST(AdPacket, ManyLanesScatterToOneTexelSum) {
     for (int l = 0; l < W; ++l) EXPECT_EQ(d[l], 0.5625f * seeds[l]);
 }
 
+// The packet scatter adds three leaves of consecutive parameters as one block per lane, sums
+// lanes that share a parameter in registers, and adds lane by lane otherwise: each way the
+// buffer holds exactly the lane sums. Small integer adjoints make every sum exact, whatever the
+// order of the adds.
+TYPED_TEST(AdPacket, ScatterEqualsLaneSumsForEveryLaneLayout) {
+    using V = TypeParam;
+    using T = Var<V>;
+    constexpr int W = lanes_v<V>;
+    const std::vector<float> values(3 * W + 16, 1.f);
+    // The first parameter of each lane's triple, -1 for a lane that reads none.
+    const std::pair<const char*, int (*)(int)> layouts[] = {
+        {"distinct", [](int l) { return 3 * l; }},
+        {"pairs share", [](int l) { return 3 * (l / 2); }},
+        {"all share", [](int) { return 9; }},
+        {"overlapping", [](int l) { return l; }},
+        {"odd lanes none", [](int l) { return l % 2 ? -1 : 3 * l; }},
+        {"odd lanes none, even share", [](int l) { return l % 2 ? -1 : 9; }},
+    };
+    float seeds[16];
+    for (int l = 0; l < W; ++l) seeds[l] = float(l + 1);
+    for (const auto& [name, first] : layouts) {
+        index_of<V> offset{};
+        mask_of<V> active{};
+        for (int l = 0; l < W; ++l) {
+            offset[l] = std::max(first(l), 0);
+            active[l] = first(l) >= 0 ? -1 : 0;
+        }
+        // A single leaf before and after the triple: the scatter must not fold it into a block.
+        begin_path<T>();
+        const T before = gather_param<T>(values.data(), offset + 2, 0, active);
+        const Vec3<T> v = gather_param_vec3<T>(values.data(), offset, 0, active);
+        const T after = gather_param<T>(values.data(), offset + 3, 0, active);
+        const T out = before * 16.f + dot(v, Vec3<T>(T(1.f), T(2.f), T(4.f))) + after * 8.f;
+        GradientBuffer g(values.size());
+        backward(out, from_lanes<T>(seeds), g);
+        std::vector<double> expected(values.size());
+        for (int l = 0; l < W; ++l) {
+            if (first(l) < 0) continue;
+            for (const auto& [k, w] : {std::pair{2, 16}, {0, 1}, {1, 2}, {2, 4}, {3, 8}})
+                expected[std::size_t(first(l) + k)] += double(seeds[l]) * w;
+        }
+        for (std::size_t i = 0; i < values.size(); ++i) EXPECT_EQ(g[ParamIndex(i)], expected[i]) << name << " " << i;
+    }
+}
+
 // Even lanes on, odd lanes off: x[l] = on_x(l) or off_x.
 template <class F> void alternate_lanes(int W, bool* on, float* x, F on_x, float off_x) {
     for (int l = 0; l < W; ++l) {
