@@ -107,15 +107,9 @@ template <int W> PSDR_AD_INLINE unsigned lane_bits(PackI<W> m) {
     return bits;
 }
 
-// The sum of the lanes in double precision (each lane converted exactly, then added pairwise).
+// The sum of the lanes in double precision: each lane converted exactly, then added (pairwise for
+// W = 8 with AVX, in lane order otherwise).
 template <Pack V> PSDR_AD_INLINE double sum_lanes(V a) {
-#if defined(__AVX512F__)
-    if constexpr (lanes_v<V> == 16) {
-        const __m512 v = __m512(a);
-        const __m256 hi = _mm256_castpd_ps(_mm512_extractf64x4_pd(_mm512_castps_pd(v), 1));
-        return _mm512_reduce_add_pd(_mm512_add_pd(_mm512_cvtps_pd(_mm512_castps512_ps256(v)), _mm512_cvtps_pd(hi)));
-    }
-#endif
 #if defined(__AVX__)
     if constexpr (lanes_v<V> == 8) {
         const __m256 v = __m256(a);
