@@ -358,8 +358,8 @@ template <class V> class Tape {
             case kWeighted3:
                 for (int j = 0; j < 3; ++j) madd3(base, l + 3 * j, p[j], ax, ay, az);
                 break;
-            case kCross:  // r = A × B: ∂(r·a)/∂A = B × a, ∂/∂B = a × A
-            case kAreaNormal: {  // n = e1 × e2 with e1 = v1 − v0, e2 = v2 − v0: ∂/∂v0 = −(both)
+            case kCross:  // r = A × B: ∂(r·a)/∂A = g = B × a, ∂/∂B = h = a × A
+            case kAreaNormal: {  // r = e1 × e2, e1 = v1 − v0, e2 = v2 − v0: ∂/∂v1 = g, ∂/∂v2 = h, ∂/∂v0 = −(g + h)
                 const V gx = p[4] * az - p[5] * ay, gy = p[5] * ax - p[3] * az, gz = p[3] * ay - p[4] * ax;
                 const V hx = ay * p[2] - az * p[1], hy = az * p[0] - ax * p[2], hz = ax * p[1] - ay * p[0];
                 const std::int32_t* const lv = kind == kCross ? l : l + 3;
