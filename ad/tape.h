@@ -277,7 +277,7 @@ template <class V> class Tape {
 
     // Whether packet leaves name the parameters p, p + 1, p + 2 in every lane (-1 lanes never do).
     PSDR_AD_INLINE static bool consecutive(Index p, Index p1, Index p2) {
-        return lane_bits<W>((p1 == p + 1) & (p2 == p + 2) & (p != -1)) == (1u << W) - 1;
+        return all((p1 == p + 1) & (p2 == p + 2) & (p != -1));
     }
     // sum[p] += a per lane, skipping dead lanes (zero adjoint or no parameter). Lanes that share
     // one parameter (the radiance, the vertices of a triangle that every lane hit) are summed in
@@ -286,9 +286,9 @@ template <class V> class Tape {
     PSDR_AD_INLINE static void add_leaf(double* sum, Index p, V a) {
         const unsigned live = lane_bits<W>((a != 0.f) & (p != -1));
         if (live == 0) return;
-        if (lane_bits<W>(p == p[0]) == (1u << W) - 1) {
+        if (all(p == p[0])) {
             sum[p[0]] += sum_lanes(a);
-        } else if (lane_bits<W>(p != -1) == (1u << W) - 1) {
+        } else if (all(p != -1)) {
             add_lanes(sum, p, a);  // no per-lane tests: a zero adjoint adds exactly zero
         } else {
             for (unsigned bits = live; bits; bits &= bits - 1) {
@@ -299,7 +299,7 @@ template <class V> class Tape {
     }
     // sum[p + c] += a_c for c < 3, per lane (every lane names parameters).
     PSDR_AD_INLINE static void add_block(double* sum, Index p, V a0, V a1, V a2) {
-        if (lane_bits<W>(p == p[0]) == (1u << W) - 1) {
+        if (all(p == p[0])) {
             double* const s = sum + p[0];
             s[0] += sum_lanes(a0);
             s[1] += sum_lanes(a1);
