@@ -211,6 +211,7 @@ public:
         scene->where = {path.string(), 0};
         parseFile(path, *scene, std::nullopt);
         created_.push_back(scene);
+        rejectReferenceCycles();
         resolveReferences();
         document_.scene = scene;
         return document_;
@@ -361,6 +362,35 @@ private:
             fail(where, "recursive include of " + path.string());
         document_.searchPaths.push_back(path.parent_path());
         parseFile(path, into, where);
+    }
+
+    // An object that contains itself through <ref> has no finite meaning, and resolved it would be a
+    // shared_ptr cycle that is never freed. Checked before resolving, so that no cycle is ever made.
+    void rejectReferenceCycles() const {
+        std::map<const Object*, bool> finished;  // absent: not visited; false: on the current path
+        for (const std::shared_ptr<Object>& object : created_) visitReferences(*object, finished);
+    }
+
+    void visitReferences(const Object& object, std::map<const Object*, bool>& finished) const {
+        if (const auto it = finished.find(&object); it != finished.end()) return;
+        finished[&object] = false;
+        auto follow = [&](const std::shared_ptr<const Object>& slot) {
+            const Object* target = slot.get();
+            if (slot->tag == "ref") {
+                const auto it = objects_.find(slot->id);
+                if (it == objects_.end()) return;  // resolveReferences reports it
+                target = it->second.get();
+            }
+            if (const auto it = finished.find(target); it != finished.end() && !it->second)
+                fail(slot->where, "reference to id '" + slot->id + "' makes a cycle: the " + target->describe() +
+                                      " it names (" + target->where.file + " line " +
+                                      std::to_string(target->where.line) + ") contains this reference");
+            visitReferences(*target, finished);
+        };
+        for (const std::shared_ptr<const Object>& child : object.children) follow(child);
+        for (const auto& [name, property] : object.properties)
+            if (property.kind == Property::Kind::Object) follow(property.object);
+        finished[&object] = true;
     }
 
     void resolveReferences() {

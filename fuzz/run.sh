@@ -3,10 +3,13 @@
 # fuzz/corpus/<loader> in two lanes (one per core): mesh and gltf in one, scene_json, mitsuba_xml
 # and optimize_config in the other, about 100 s per lane on the CI machine.
 # A run is a fixed number of executions from a fixed seed (PSDR_FUZZ_SEED, default 1), not a
-# time: the same commit explores the same inputs on every machine, so a CI failure reproduces with
-# this script, and a commit that passes here passes in CI. PSDR_FUZZ_FACTOR (default 1) multiplies
-# the executions for a longer hunt; with another seed it explores elsewhere. A time cap of 5 × the
-# nominal time stops a run that slows down; it is reported, as it makes the run machine-dependent.
+# time, with address randomisation off (setarch -R, where the system allows it): libFuzzer feeds the
+# values the code compares, pointers included, into its mutations, so with randomised addresses two
+# runs of one binary explore differently (392 and 397 new inputs in 20,000 executions, measured);
+# without, they are identical on one machine. Another machine can still explore differently (its
+# environment moves the stack), so a CI failure may need a longer hunt here to reproduce:
+# PSDR_FUZZ_FACTOR (default 1) multiplies the executions, another seed explores elsewhere. A time
+# cap of 5 × the nominal time stops a run that slows down; it is reported.
 # A crash, sanitizer report, leak or timeout fails the run and leaves the input in
 # build-fuzz/artifacts/: fix the bug, then move the input to fuzz/regressions/<loader>/ (replayed by
 # ctest).
@@ -29,11 +32,13 @@ export ASAN_OPTIONS="halt_on_error=1:abort_on_error=1:detect_leaks=1"
 export UBSAN_OPTIONS="halt_on_error=1:print_stacktrace=1:suppressions=$here/cmake/ubsan.supp"
 export LSAN_OPTIONS="suppressions=$here/cmake/lsan.supp"
 mkdir -p "$build/artifacts"
+fixed_addresses=()
+if setarch "$(uname -m)" -R true 2>/dev/null; then fixed_addresses=(setarch "$(uname -m)" -R); fi
 fuzz() {
   local loader=$1 corpus="$build/corpus/$1" log="$build/fuzz_$1.log"
   local n=$((runs[$1] * factor)) cap=$((5 * seconds[$1] * factor))
   rm -rf "$corpus" && mkdir -p "$corpus"  # new inputs of this run only; the seeds stay untouched
-  if "$build/fuzz/fuzz_$loader" -seed="$seed" -runs="$n" -max_total_time="$cap" -reload=0 -timeout=20 -rss_limit_mb=2048 \
+  if "${fixed_addresses[@]}" "$build/fuzz/fuzz_$loader" -seed="$seed" -runs="$n" -max_total_time="$cap" -reload=0 -timeout=20 -rss_limit_mb=2048 \
     -max_len=65536 -print_final_stats=1 -artifact_prefix="$build/artifacts/$loader-" "$corpus" "$here/fuzz/corpus/$loader" \
     >"$log" 2>&1; then
     local done_runs elapsed

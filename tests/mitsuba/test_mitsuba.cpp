@@ -443,6 +443,12 @@ TEST(MitsubaXml, ErrorsNameTheFileAndLine) {
                          "bad.xml: line 8: file not found: missing.obj"));
     EXPECT_TRUE(contains(error(sensor + "  <shape type=\"cube\"><ref id=\"nowhere\"/></shape>\n"),
                          "bad.xml: line 8: reference to unknown id 'nowhere'"));
+    // References must not make an object contain itself (found by fuzz_mitsuba_xml as a leak).
+    EXPECT_TRUE(contains(error(sensor + "  <bsdf type=\"diffuse\" id=\"a\">\n    <ref id=\"a\"/>\n  </bsdf>\n"),
+                         "bad.xml: line 9: reference to id 'a' makes a cycle: the <bsdf type=\"diffuse\"> it names ("));
+    EXPECT_TRUE(contains(error(sensor + "  <texture type=\"bitmap\" id=\"t\"><ref name=\"x\" id=\"b\"/></texture>\n"
+                                        "  <bsdf type=\"diffuse\" id=\"b\"><ref name=\"reflectance\" id=\"t\"/></bsdf>\n"),
+                         "bad.xml: line 9: reference to id 't' makes a cycle: the <texture type=\"bitmap\"> it names ("));
     EXPECT_TRUE(contains(error(sensor + "  <emitter type=\"point\"/>\n"), "bad.xml: line 8: emitter type 'point' is not supported"));
     EXPECT_TRUE(contains(expectError([&] { loadScene(dir.write("nover.xml", "<scene>\n</scene>\n")); }),
                          "nover.xml: line 1: <scene> needs the attribute 'version'"));
