@@ -25,9 +25,9 @@ namespace psdr::ad {
 // negative id -1, -2, ...; 0 is "constant". A Var's `node` holds its id as a handle, shifted
 // into link position (see handle()).
 // Nodes have any number of parents (n-ary, fused operations); the tape stores only their edges,
-// in recording order: partial[e] (∂node/∂parent) and link[e] = parent·64 + tag, where the tag is
+// in recording order: partial[e] (∂node/∂parent) and link[e] = parent·32 + tag, where the tag is
 // set on the node's last edge and 0 on the others: for a scalar node its arity (its edge count,
-// 1 to 31), for a vector record (below) its kind (32 and up). A node
+// 1 to 26), for a vector record (below) its kind (27 to 31). A node
 // is recorded only if an operand is active; its edges to constant operands are kept, at fixed
 // positions, and point at the constant's slot 0, a sink that is never read (storing them costs
 // less than compacting them away). The sweep visits the nodes last to first: it reads a node's
@@ -50,7 +50,7 @@ template <class V> class Tape {
     // Vector record kinds (the tag on the record's last link) with their partials; a, b, v0..v2
     // are parent vectors (three links each, in component order).
     enum Kind : std::int32_t {
-        kWeighted3 = 32,  // r = w0 v0 + w1 v1 + w2 v2    partials w0, w1, w2
+        kWeighted3 = 27,  // r = w0 v0 + w1 v1 + w2 v2    partials w0, w1, w2
         kWeighted4,       // r = Σ w_j v_j, j < 4         partials w0..w3
         kCross,           // r = a × b                    partials a, b
         kAreaNormal,      // r = (v1 − v0) × (v2 − v0)    partials e1 = v1 − v0, e2 = v2 − v0
@@ -65,7 +65,7 @@ template <class V> class Tape {
     }
 
     // A Var's node holds its id shifted left by kTagBits (a handle; 0: constant).
-    static constexpr int kTagBits = 6;
+    static constexpr int kTagBits = 5;
     static constexpr std::uint32_t kIdStep = 1u << kTagBits;
 
     // A constant-initialised thread_local with a trivial destructor: no guard, no TLS wrapper
@@ -309,11 +309,12 @@ template <class V> class Tape {
         }
     }
 
-    // The adjoint slot of an edge's parent. link & ~kTagMask is the parent id times 64, i.e.
-    // already the byte offset for 64-byte packets: one AND instead of shifting down and up.
+    // The adjoint slot of an edge's parent. link & ~kTagMask is the parent id times 32, i.e.
+    // already the byte offset of a 32-byte packet slot (W = 8; W = 16 scales it by 2 in the
+    // address): one AND instead of shifting down and up.
     PSDR_AD_INLINE static V* parent_slot(V* base, std::int32_t link) {
-        if constexpr (sizeof(V) % 64 == 0) {
-            const std::ptrdiff_t bytes = std::ptrdiff_t(link & ~kTagMask) * std::ptrdiff_t(sizeof(V) / 64);
+        if constexpr (sizeof(V) % 32 == 0) {
+            const std::ptrdiff_t bytes = std::ptrdiff_t(link & ~kTagMask) * std::ptrdiff_t(sizeof(V) / 32);
             return reinterpret_cast<V*>(reinterpret_cast<char*>(base) + bytes);
         } else {
             return base + (link >> kTagBits);
@@ -387,15 +388,16 @@ template <class V> class Tape {
         }
     }
 
-    // Ids are signed and shifted left by kTagBits in the links: both counts stay below 2^25 (a
+    // Ids are signed and shifted left by kTagBits in the links: both counts stay below 2^26 (a
     // record has at least as many entries as outputs, so ids never outnumber entries).
     static constexpr std::int32_t kTagMask = (1 << kTagBits) - 1;
     // A Var's `node` is its id already shifted into link position (a handle): recording an edge
     // is then one OR with the tag, no shift. slot() is the id back, the adjoint's index.
     static constexpr std::uint32_t handle(std::int32_t id) { return std::uint32_t(id) << kTagBits; }
     static constexpr std::int32_t slot(std::uint32_t handle) { return std::int32_t(handle) >> kTagBits; }
-    static constexpr std::size_t kMaxArity = 31;
-    static_assert(kMaxArity < std::size_t(kWeighted3), "psdr::ad::Tape: arities and record kinds share the tag");
+    static constexpr std::size_t kMaxArity = 26;
+    static_assert(kMaxArity < std::size_t(kWeighted3) && kNormalize <= kTagMask,
+                  "psdr::ad::Tape: arities and record kinds share the tag");
     static constexpr std::size_t kMaxIds = std::size_t(1) << (31 - kTagBits);
 
     struct Owner {
