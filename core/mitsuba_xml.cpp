@@ -364,6 +364,14 @@ private:
         parseFile(path, into, where);
     }
 
+    // Calls visit on each slot of `object` that holds an object: its children and its object
+    // properties (a <ref> placeholder until resolveReferences).
+    template <class O, class Visit> static void forEachObjectSlot(O& object, const Visit& visit) {
+        for (auto& child : object.children) visit(child);
+        for (auto& [name, property] : object.properties)
+            if (property.kind == Property::Kind::Object) visit(property.object);
+    }
+
     // An object that contains itself through <ref> has no finite meaning, and resolved it would be a
     // shared_ptr cycle that is never freed. Checked before resolving, so that no cycle is ever made.
     void rejectReferenceCycles() const {
@@ -372,9 +380,8 @@ private:
     }
 
     void visitReferences(const Object& object, std::map<const Object*, bool>& finished) const {
-        if (const auto it = finished.find(&object); it != finished.end()) return;
-        finished[&object] = false;
-        auto follow = [&](const std::shared_ptr<const Object>& slot) {
+        if (!finished.try_emplace(&object, false).second) return;
+        forEachObjectSlot(object, [&](const std::shared_ptr<const Object>& slot) {
             const Object* target = slot.get();
             if (slot->tag == "ref") {
                 const auto it = objects_.find(slot->id);
@@ -386,25 +393,18 @@ private:
                                       " it names (" + target->where.file + " line " +
                                       std::to_string(target->where.line) + ") contains this reference");
             visitReferences(*target, finished);
-        };
-        for (const std::shared_ptr<const Object>& child : object.children) follow(child);
-        for (const auto& [name, property] : object.properties)
-            if (property.kind == Property::Kind::Object) follow(property.object);
+        });
         finished[&object] = true;
     }
 
     void resolveReferences() {
-        auto resolve = [&](std::shared_ptr<const Object>& slot) {
-            if (slot->tag != "ref") return;
-            const auto it = objects_.find(slot->id);
-            if (it == objects_.end()) fail(slot->where, "reference to unknown id '" + slot->id + "'");
-            slot = it->second;
-        };
-        for (const std::shared_ptr<Object>& object : created_) {
-            for (std::shared_ptr<const Object>& child : object->children) resolve(child);
-            for (auto& [name, property] : object->properties)
-                if (property.kind == Property::Kind::Object) resolve(property.object);
-        }
+        for (const std::shared_ptr<Object>& object : created_)
+            forEachObjectSlot(*object, [&](std::shared_ptr<const Object>& slot) {
+                if (slot->tag != "ref") return;
+                const auto it = objects_.find(slot->id);
+                if (it == objects_.end()) fail(slot->where, "reference to unknown id '" + slot->id + "'");
+                slot = it->second;
+            });
     }
 
     std::shared_ptr<Object> parseObject(const pugi::xml_node& node, const SourceFile& file) {
