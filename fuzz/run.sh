@@ -5,11 +5,11 @@
 # A run is a fixed number of executions from a fixed seed (PSDR_FUZZ_SEED, default 1), not a
 # time, with address randomisation off (setarch -R, where the system allows it): with randomised
 # addresses two runs of one binary explore differently (392 and 397 new inputs in 20,000
-# executions, measured; libFuzzer mutates with the operands of the code's comparisons, and pointers
-# are among them), without they are identical on one machine. Another machine can still explore differently (its
-# environment moves the stack), so a CI failure may need a longer hunt here to reproduce:
-# PSDR_FUZZ_FACTOR (default 1) multiplies the executions, another seed explores elsewhere. A time
-# cap of 5 × the nominal time stops a run that slows down; it is reported.
+# executions, measured; libFuzzer mutates with the operands of the code's comparisons, and
+# pointers are among them), without they are identical on one machine. Another machine can still
+# explore differently (its environment moves the stack), so a CI failure may need a longer hunt
+# here to reproduce: PSDR_FUZZ_FACTOR (default 1) multiplies the executions, another seed explores
+# elsewhere. A time cap of 5 × the nominal time stops a run that slows down; it is reported.
 # A crash, sanitizer report, leak or timeout fails the run and leaves the input in
 # build-fuzz/artifacts/: fix the bug, then move the input to fuzz/regressions/<loader>/ (replayed by
 # ctest).
