@@ -85,7 +85,9 @@ PSDR_AD_INLINE Vec3<T> gather_param_vec3(const float* values, index_t<T> offset,
         if (active) v = {values[offset], values[offset + 1], values[offset + 2]};
         idx = active && base != kNoParam ? std::int32_t(base) + offset : -1;
     } else {
-        gather3<V>(values, offset, active, v.x, v.y, v.z);
+        V c[3];
+        gather_n<3>(values, offset, active, c);
+        v = {c[0], c[1], c[2]};
         idx = select(active, offset + std::int32_t(base), index_of<V>{} - 1);
     }
     if constexpr (!is_taped<T>) {

@@ -130,8 +130,10 @@ template <Pack V> PSDR_AD_INLINE void add_lanes(double* sum, index_of<V> index, 
 }
 
 // sum[index[l] + c] += a_c[l] for c < 3 and every lane (three consecutive entries per lane: a
-// vertex, an RGB texel), in lane order, in double precision; every index must be valid.
-template <Pack V> PSDR_AD_INLINE void add_lanes3(double* sum, index_of<V> index, V a0, V a1, V a2) {
+// vertex, an RGB texel), in lane order, in double precision; every index must be valid. The
+// indices are read from memory, lane by lane (one load each, not an extract and a sign extension).
+template <Pack V> PSDR_AD_INLINE void add_lanes3(double* sum, const index_of<V>& indices, V a0, V a1, V a2) {
+    const std::int32_t* const index = reinterpret_cast<const std::int32_t*>(&indices);
 #if defined(__AVX__)
     if constexpr (lanes_v<V> == 8) {
         // Transposed to one (a0, a1, a2, 0) quad per lane: lane l in half l / 4 of q[l % 4].
@@ -143,8 +145,8 @@ template <Pack V> PSDR_AD_INLINE void add_lanes3(double* sum, index_of<V> index,
         for (int l = 0; l < 8; ++l) {
             const __m256d d = _mm256_cvtps_pd(l < 4 ? _mm256_castps256_ps128(q[l]) : _mm256_extractf128_ps(q[l - 4], 1));
             double* const s = sum + index[l];
-            _mm_storeu_pd(s, _mm_add_pd(_mm_loadu_pd(s), _mm256_castpd256_pd128(d)));
-            _mm_store_sd(s + 2, _mm_add_sd(_mm_load_sd(s + 2), _mm256_extractf128_pd(d, 1)));
+            _mm_storeu_pd(s, _mm_add_pd(_mm256_castpd256_pd128(d), _mm_loadu_pd(s)));
+            s[2] += _mm_cvtsd_f64(_mm256_extractf128_pd(d, 1));
         }
         return;
     }
@@ -175,31 +177,32 @@ template <Pack V> PSDR_AD_INLINE V gather(const float* values, index_of<V> offse
     return v;
 }
 
-// values[offset[l] + 0, 1, 2] of each active lane as three packets (a vertex position), 0 in
-// inactive lanes, which read nothing. Eight lanes, all active (the common case), load three
-// floats per lane and transpose: cheaper than three hardware gathers.
-template <Pack V>
-PSDR_AD_INLINE void gather3(const float* values, index_of<V> offset, mask_of<V> active, V& x, V& y, V& z) {
+// values[offset[l] + c] for c < N of each active lane as N packets (N = 2: a uv pair, N = 3: a
+// vertex position, an RGB texel), 0 in inactive lanes, which read nothing. Eight lanes, all active
+// (the common case), load N floats per lane and transpose: cheaper than N hardware gathers.
+template <int N, Pack V>
+PSDR_AD_INLINE void gather_n(const float* values, index_of<V> offset, mask_of<V> active, V (&out)[N]) {
+    static_assert(N == 2 || N == 3, "psdr::ad::gather_n: pairs and triples");
 #if defined(__AVX2__)
     if constexpr (lanes_v<V> == 8) {
         if (lane_bits<8>(active) == 0xff) {
-            const __m128i xyz = _mm_setr_epi32(-1, -1, -1, 0);  // a masked load never reads lane 3
-            __m256 t[4];  // lane l in the low half, lane l + 4 in the high half: (x, y, z, 0)
+            // One lane's N floats, zero above (a masked load never reads lane 3 of a triple).
+            const auto load = [values](std::int32_t o) {
+                if constexpr (N == 2) return _mm_castsi128_ps(_mm_loadu_si64(values + o));
+                else return _mm_maskload_ps(values + o, _mm_setr_epi32(-1, -1, -1, 0));
+            };
+            __m256 t[4];  // lane l in the low half, lane l + 4 in the high half
             for (int l = 0; l < 4; ++l)
-                t[l] = _mm256_insertf128_ps(_mm256_castps128_ps256(_mm_maskload_ps(values + offset[l], xyz)),
-                                            _mm_maskload_ps(values + offset[l + 4], xyz), 1);
+                t[l] = _mm256_insertf128_ps(_mm256_castps128_ps256(load(offset[l])), load(offset[l + 4]), 1);
             const __m256 lo01 = _mm256_unpacklo_ps(t[0], t[1]), lo23 = _mm256_unpacklo_ps(t[2], t[3]);
-            const __m256 hi01 = _mm256_unpackhi_ps(t[0], t[1]), hi23 = _mm256_unpackhi_ps(t[2], t[3]);
-            x = V(_mm256_shuffle_ps(lo01, lo23, 0x44));
-            y = V(_mm256_shuffle_ps(lo01, lo23, 0xee));
-            z = V(_mm256_shuffle_ps(hi01, hi23, 0x44));
+            out[0] = V(_mm256_shuffle_ps(lo01, lo23, 0x44));
+            out[1] = V(_mm256_shuffle_ps(lo01, lo23, 0xee));
+            if constexpr (N == 3) out[2] = V(_mm256_shuffle_ps(_mm256_unpackhi_ps(t[0], t[1]), _mm256_unpackhi_ps(t[2], t[3]), 0x44));
             return;
         }
     }
 #endif
-    x = gather<V>(values, offset, active);
-    y = gather<V>(values, offset + 1, active);
-    z = gather<V>(values, offset + 2, active);
+    for (int c = 0; c < N; ++c) out[c] = gather<V>(values, offset + c, active);
 }
 
 // Lane-wise application of a float function. Used for transcendentals so that every lane is

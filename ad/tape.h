@@ -298,7 +298,7 @@ template <class V> class Tape {
         }
     }
     // sum[p + c] += a_c for c < 3, per lane (every lane names parameters).
-    PSDR_AD_INLINE static void add_block(double* sum, Index p, V a0, V a1, V a2) {
+    PSDR_AD_INLINE static void add_block(double* sum, const Index& p, V a0, V a1, V a2) {
         if (all(p == p[0])) {
             double* const s = sum + p[0];
             s[0] += sum_lanes(a0);

@@ -114,16 +114,27 @@ template <class T> index_t<T> index_lanes(const std::int32_t* a) {
         return v;
     }
 }
-// table[i] per lane: one hardware gather of 32-bit words (as floats, bit for bit).
-template <class I> I gather_index(const std::int32_t* table, I i) {
-    if constexpr (std::is_integral_v<I>) return table[i];
-    else return std::bit_cast<I>(gather<PackF<int(sizeof(I) / 4)>>(reinterpret_cast<const float*>(table), i, true_mask<I>()));
-}
-
-// The three vertex ids of triangle `tri`, read once per triangle (positions and uvs use them).
+// The three vertex ids of triangle `tri`, read once per triangle (positions and uvs use them);
+// packets load each lane's three index words at once (as floats, bit for bit).
 template <class T> PSDR_AD_INLINE std::array<index_t<T>, 3> triangle_vertices(const std::vector<std::int32_t>& tris, index_t<T> tri) {
-    return {gather_index(tris.data(), tri * 3), gather_index(tris.data(), tri * 3 + 1),
-            gather_index(tris.data(), tri * 3 + 2)};
+    if constexpr (lanes_of<T> == 1) {
+        return {tris[std::size_t(tri * 3)], tris[std::size_t(tri * 3 + 1)], tris[std::size_t(tri * 3 + 2)]};
+    } else {
+        using V = value_t<T>;
+        V v[3];
+        gather_n<3>(reinterpret_cast<const float*>(tris.data()), tri * 3, true_mask<mask_t<T>>(), v);
+        return {std::bit_cast<index_t<T>>(v[0]), std::bit_cast<index_t<T>>(v[1]), std::bit_cast<index_t<T>>(v[2])};
+    }
+}
+// The (constant) uv of receiver vertex v; packets load each lane's pair at once.
+template <class T> PSDR_AD_INLINE Vec2<T> vertex_uv(const Scene& s, index_t<T> v) {
+    if constexpr (lanes_of<T> == 1) {
+        return {T(s.recv_uv[std::size_t(v * 2)]), T(s.recv_uv[std::size_t(v * 2 + 1)])};
+    } else {
+        value_t<T> uv[2];
+        gather_n<2>(s.recv_uv.data(), v * 2, true_mask<mask_t<T>>(), uv);
+        return {T(uv[0]), T(uv[1])};
+    }
 }
 // The position of vertex v (positions are parameters from `base`).
 template <class T> PSDR_AD_INLINE Vec3<T> vertex(const Scene& s, ParamIndex base, index_t<T> v) {
@@ -148,12 +159,7 @@ template <class T> T contribution(const Scene& s, const Samples& in, int i) {
 
     // uv at the shading point from constant vertex uvs.
     Vec2<T> uv;
-    for (int k = 0; k < 3; ++k) {
-        const index_t<T> v = rv[k] * 2;
-        const T w = k == 0 ? 1.f - b1 - b2 : k == 1 ? b1 : b2;
-        uv.x = uv.x + gather_param<T>(s.recv_uv.data(), v, kNoParam) * w;
-        uv.y = uv.y + gather_param<T>(s.recv_uv.data(), v + 1, kNoParam) * w;
-    }
+    for (int k = 0; k < 3; ++k) uv = uv + vertex_uv<T>(s, rv[k]) * (k == 0 ? 1.f - b1 - b2 : k == 1 ? b1 : b2);
     const Vec3<T> albedo = bilinear(s.texture(), uv);
     const Vec3<T> Le = param_vec3<T>(&s.params[s.radiance], s.radiance);
 
@@ -228,10 +234,12 @@ constexpr int kPaths = 4096;
 struct Fixture;
 void run_grad(Fixture& f, const Samples& in);
 void run_hand(Fixture& f, const Samples& in);
+void run_packet(Fixture& f, const Samples& in);
 
-// The hand-written gradient must equal the tape's, or its time means nothing: both are summed
-// over all paths of each order and compared entry by entry (float partials in a different order:
-// 1e-5 of the largest entry covers their rounding, a wrong partial is off by far more).
+// The hand-written and the packet gradients must equal the scalar tape's, or their times mean
+// nothing: each is summed over all paths of each order and compared with the tape's entry by
+// entry (float partials in a different order and lane sums in double: 1e-5 of the largest entry
+// covers their rounding, a wrong partial or a lost lane is off by far more).
 struct Fixture {
     Scene scene;
     Samples random{scene, kPaths, Order::Random}, pixels{scene, kPaths, Order::Pixels};
@@ -241,17 +249,20 @@ struct Fixture {
         for (const Samples* in : {&random, &pixels}) {
             run_grad(*this, *in);
             const GradientBuffer tape = grad;
-            grad.clear();
-            run_hand(*this, *in);
-            double largest = 0, worst = 0;
-            for (std::size_t k = 0; k < grad.size(); ++k) {
-                largest = std::max(largest, std::abs(tape[ParamIndex(k)]));
-                worst = std::max(worst, std::abs(grad[ParamIndex(k)] - tape[ParamIndex(k)]));
-            }
-            if (!(worst <= 1e-5 * largest) || largest == 0) {
-                std::fprintf(stderr, "psdr-bench-ad: the hand-written gradient differs from the tape's by %g (largest entry %g, %s order)\n",
-                             worst, largest, in == &random ? "random" : "pixel");
-                std::exit(1);
+            using Run = void (*)(Fixture&, const Samples&);
+            for (const auto& [run, name] : {std::pair<Run, const char*>{run_hand, "hand-written"}, {run_packet, "packet"}}) {
+                grad.clear();
+                run(*this, *in);
+                double largest = 0, worst = 0;
+                for (std::size_t k = 0; k < grad.size(); ++k) {
+                    largest = std::max(largest, std::abs(tape[ParamIndex(k)]));
+                    worst = std::max(worst, std::abs(grad[ParamIndex(k)] - tape[ParamIndex(k)]));
+                }
+                if (!(worst <= 1e-5 * largest) || largest == 0) {
+                    std::fprintf(stderr, "psdr-bench-ad: the %s gradient differs from the tape's by %g (largest entry %g, %s order)\n",
+                                 name, worst, largest, in == &random ? "random" : "pixel");
+                    std::exit(1);
+                }
             }
             grad.clear();
         }

@@ -18,10 +18,11 @@ def inclusive(binary, bench):
             if fn in line and '.cold' not in line: ir[fn] = ir.get(fn, 0) + int(line.split()[0].replace(',', ''))
     return ir
 for b in sys.argv[1:]:
-    p = inclusive(b, 'BM_Primal')  # the fixture's check runs run_grad and run_hand once each
+    p = inclusive(b, 'BM_Primal')  # the fixture's check runs run_grad, run_hand and run_packet
+    p.setdefault('run_packet(', 0)  # (binaries before 2026-12-20 did not check the packet)
     primal = (p['BM_Primal('] - p['fixture()']) / 4096
     grad = (inclusive(b, 'BM_Gradient')['run_grad('] - p['run_grad(']) / 4096
-    packet = inclusive(b, 'BM_Packet')['run_packet('] / 4096
+    packet = (inclusive(b, 'BM_Packet')['run_packet('] - p['run_packet(']) / 4096
     hand = (inclusive(b, 'BM_Hand')['run_hand('] - p['run_hand(']) / 4096
     print(f"{b}: Ir/path primal {primal:.0f} grad {grad:.0f} packet {packet:.0f} hand {hand:.0f}  "
           f"grad/primal {grad/primal:.2f} scalar/packet {grad/packet:.2f} hand/primal {hand/primal:.2f}")

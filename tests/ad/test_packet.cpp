@@ -367,30 +367,32 @@ TYPED_TEST(AdPacket, MaskedGatherReadsActiveLanesOnly) {
     for (int l = 0; l < W; ++l) EXPECT_EQ(v[l], active[l] ? values[std::size_t(offset[l])] : 0.f) << l;
 }
 
-// gather3 (the vertex read of gather_param_vec3) equals three masked gathers, with every lane
-// active (the transposing load) and with some inactive (their offsets point far outside).
-TYPED_TEST(AdPacket, Gather3EqualsThreeGathers) {
-    using V = TypeParam;
+// gather_n<N> (N = 3: the vertex read of gather_param_vec3; N = 2: a uv pair) equals N masked
+// gathers, with every lane active (the transposing load) and with some inactive (their offsets
+// point far outside). The last lane reads the array's last N floats: a load of more than N would
+// read past its end.
+template <int N, class V> void expect_gather_n_equals_gathers() {
     constexpr int W = lanes_v<V>;
-    std::vector<float> values(3 * 20);
+    std::vector<float> values(N * 20);
     for (std::size_t i = 0; i < values.size(); ++i) values[i] = 0.5f * float(i) - 7.f;
     for (const bool all_on : {true, false}) {
         index_of<V> offset{};
         mask_of<V> active{};
         for (int l = 0; l < W; ++l) {
             const bool on = all_on || l % 3 != 1;
-            offset[l] = on ? 3 * ((7 * l + 5) % 20) : 1 << 30;
+            offset[l] = on ? N * (l == W - 1 ? 19 : (7 * l + 5) % 20) : 1 << 30;
             active[l] = on ? -1 : 0;
         }
-        V x, y, z;
-        gather3<V>(values.data(), offset, active, x, y, z);
-        for (int l = 0; l < W; ++l) {
-            const std::size_t o = std::size_t(offset[l]);
-            EXPECT_EQ(x[l], active[l] ? values[o] : 0.f) << l;
-            EXPECT_EQ(y[l], active[l] ? values[o + 1] : 0.f) << l;
-            EXPECT_EQ(z[l], active[l] ? values[o + 2] : 0.f) << l;
-        }
+        V c[N];
+        gather_n<N>(values.data(), offset, active, c);
+        for (int l = 0; l < W; ++l)
+            for (int k = 0; k < N; ++k)
+                EXPECT_EQ(c[k][l], active[l] ? values[std::size_t(offset[l] + k)] : 0.f) << N << " " << l << " " << k;
     }
+}
+TYPED_TEST(AdPacket, GatherNEqualsNGathers) {
+    expect_gather_n_equals_gathers<2, TypeParam>();
+    expect_gather_n_equals_gathers<3, TypeParam>();
 }
 
 // Packet gather_param_vec3: lane l is the scalar read of lane l (values, leaf parameters,
