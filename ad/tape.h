@@ -32,9 +32,12 @@ namespace psdr::ad {
 // positions, and point at the constant's slot 0, a sink that is never read (storing them costs
 // less than compacting them away). The sweep visits the nodes last to first: it reads a node's
 // arity from its last edge, loads and tests the node's adjoint once and adds partial · adjoint to
-// each parent, no node table needed. Leaves have no edges at all: a leaf is an adjoint slot and a
-// parameter index. Adjoints live in one array indexed by id, leaves below `base`, nodes above, so
-// clearing them costs one slot per node, not per edge (a packet slot is W floats).
+// each parent, no node table needed. Leaves have no edges at all: a leaf is an adjoint slot bound to
+// a parameter. They are recorded in leaf records of one or three leaves bound to consecutive
+// parameters (a vertex, an RGB texel, a radiance), each stored once as its first parameter (per
+// lane) and its count: the scatter then adds a record as one block without testing its indices.
+// Adjoints live in one array indexed by id, leaves below `base`, nodes above, so clearing them
+// costs one slot per node, not per edge (a packet slot is W floats).
 //
 // Vector records: a Vec3 operation whose Jacobian shares its partials between components (a
 // weighted sum of vectors, w·I per parent; a cross product; the area normal; a normalisation,
@@ -82,6 +85,7 @@ template <class V> class Tape {
         n_edges_ = 0;
         n_nodes_ = 0;
         n_leaves_ = 0;
+        n_leaf_records_ = 0;
     }
     // Recorded nodes and leaves.
     std::size_t size() const { return node_count() + n_leaves_; }
@@ -133,16 +137,17 @@ template <class V> class Tape {
     // (kNoParam / -1); a scalar leaf always names one (param() records no leaf for kNoParam).
     PSDR_AD_INLINE std::uint32_t leaf(Index param) { return leaves<1>(param); }
 
-    // N leaves for the consecutive parameters first, first + 1, ... of each lane (-1 lanes stay
-    // -1), e.g. a vertex position: one capacity check and one count update for all N. Returns the
-    // id of the first; leaf i has id first − i.
+    // A record of N leaves for the consecutive parameters first, first + 1, ... of each lane (a
+    // -1 lane names none of them), e.g. a vertex position: one capacity check and one record for
+    // all N. Returns the id of the first; leaf i has id first − i.
     template <int N> PSDR_AD_INLINE std::uint32_t leaves(Index first) {
-        const std::size_t k = n_leaves_;
-        if (k + N > leaf_cap_) [[unlikely]] grow_leaves(N);
-        Index step = Index{} + 1;
-        if constexpr (W > 1) step = select(first != -1, Index{} + 1, Index{});  // -1 lanes stay -1
-        for (int i = 0; i < N; ++i) leaf_[k + std::size_t(i)] = first + i * step;
+        static_assert(N == 1 || N == 3, "psdr::ad::Tape: leaf records hold one or three leaves");
+        const std::size_t k = n_leaves_, r = n_leaf_records_;
+        if (k + N > leaf_cap_) [[unlikely]] grow_leaves(N);  // records never outnumber leaves
+        leaf_first_[r] = first;
+        leaf_count_[r] = N;
         n_leaves_ = k + N;
+        n_leaf_records_ = r + 1;
         return handle(-std::int32_t(k + 1));
     }
     // The handle of leaf i of a leaves<N> record whose first handle is `first`.
@@ -156,6 +161,7 @@ template <class V> class Tape {
         if (n > adj_cap_) [[unlikely]] grow_adjoints(n);
         std::memset(static_cast<void*>(adj_), 0, n * sizeof(V));
         swept_leaves_ = n_leaves_;
+        swept_records_ = n_leaf_records_;
         swept_nodes_ = n_nodes_;
         V* const base = adj_ + n_leaves_;
         if (out == 0) return;
@@ -199,16 +205,16 @@ template <class V> class Tape {
     // After backward: d(out)/d(param) summed over all reads of that parameter (per lane).
     V derivative(ParamIndex param) const {
         V d{};
-        const V* const base = adj_ + swept_leaves_;
-        for (std::size_t k = 0; k < swept_leaves_; ++k) {
-            const V a = base[-1 - std::ptrdiff_t(k)];
-            if constexpr (W == 1) {
-                if (ParamIndex(leaf_[k]) == param) d += a;
-            } else {
-                for (int j = 0; j < W; ++j)
-                    if (ParamIndex(leaf_[k][j]) == param) d[j] += a[j];
+        for_each_leaf_record([&d, param](const Index& first, std::int32_t n, const V* a) {
+            for (std::int32_t i = 0; i < n; ++i) {
+                if constexpr (W == 1) {
+                    if (ParamIndex(first + i) == param) d += a[-i];
+                } else {
+                    for (int j = 0; j < W; ++j)
+                        if (first[j] != -1 && ParamIndex(first[j] + i) == param) d[j] += a[-i][j];
+                }
             }
-        }
+        });
         return d;
     }
 
@@ -216,21 +222,20 @@ template <class V> class Tape {
     // Lanes that read the same parameter are visited once each; zero adjoints (masked lanes) are
     // skipped.
     template <class Visit> PSDR_AD_INLINE void for_each_adjoint(Visit&& visit) const {
-        const V* const base = adj_ + swept_leaves_;
-        for (std::size_t k = 0; k < swept_leaves_; ++k) {
-            const V a = base[-1 - std::ptrdiff_t(k)];
-            if constexpr (W == 1) {
-                if (a != 0.f && leaf_[k] != -1) visit(ParamIndex(leaf_[k]), float(a));
-            } else {
-                const Index idx = leaf_[k];
-                // One test per leaf, then only the lanes that carry something (usually all or
-                // none: a data-dependent branch per lane mispredicts).
-                for (unsigned bits = lane_bits<W>((a != 0.f) & (idx != -1)); bits; bits &= bits - 1) {
-                    const int j = __builtin_ctz(bits);
-                    visit(ParamIndex(idx[j]), float(a[j]));
+        for_each_leaf_record([&visit](const Index& first, std::int32_t n, const V* a) {
+            for (std::int32_t i = 0; i < n; ++i) {
+                if constexpr (W == 1) {
+                    if (a[-i] != 0.f) visit(ParamIndex(first + i), float(a[-i]));
+                } else {
+                    // One test per leaf, then only the lanes that carry something (usually all
+                    // or none: a data-dependent branch per lane mispredicts).
+                    for (unsigned bits = lane_bits<W>((a[-i] != 0.f) & (first != -1)); bits; bits &= bits - 1) {
+                        const int j = __builtin_ctz(bits);
+                        visit(ParamIndex(first[j] + i), float(a[-i][j]));
+                    }
                 }
             }
-        }
+        });
     }
 
     // After backward: whether every leaf adjoint bound to a parameter is finite (all lanes), so
@@ -248,36 +253,36 @@ template <class V> class Tape {
 
     // After backward: add every leaf adjoint to its parameter. Scalar leaves all name a parameter
     // and a zero adjoint adds exactly zero, so the scalar loop tests nothing (on a contributing
-    // path the tests only cost: almost no adjoint is zero). A packet adds three leaves of
-    // consecutive parameters (a leaves<3> record: a vertex, an RGB texel, a radiance) as one
-    // block per lane.
+    // path the tests only cost: almost no adjoint is zero). A packet adds a record of three leaves
+    // whose lanes all name parameters (a vertex, an RGB texel, a radiance) as one block per lane.
     void scatter(GradientBuffer& g) const {
         double* const sum = g.data();
-        const Index* leaf = leaf_;
-        const Index* const end = leaf_ + swept_leaves_;
-        const V* a = adj_ + swept_leaves_ - 1;  // the adjoint of *leaf
-        if constexpr (W == 1) {
-            for (; leaf < end; ++leaf, --a) sum[*leaf] += double(*a);
-        } else {
-            while (end - leaf >= 3) {
-                if (consecutive(leaf[0], leaf[1], leaf[2])) {
-                    add_block(sum, leaf[0], a[0], a[-1], a[-2]);
-                    leaf += 3;
-                    a -= 3;
-                } else {
-                    add_leaf(sum, *leaf++, *a--);
-                }
+        for_each_leaf_record([sum](const Index& first, std::int32_t n, const V* a) {
+            if constexpr (W == 1) {
+                double* const s = sum + first;  // (a loop over n costs twice as many instructions)
+                s[0] += double(a[0]);
+                if (n == 3) s[1] += double(a[-1]), s[2] += double(a[-2]);
+            } else if (n == 3 && all(first != -1)) {
+                add_block(sum, first, a[0], a[-1], a[-2]);
+            } else {
+                // Some lanes name no parameter: leaf by leaf, those lanes staying -1.
+                for (std::int32_t i = 0; i < n; ++i) add_leaf(sum, select(first != -1, first + i, first), a[-i]);
             }
-            for (; leaf < end; ++leaf, --a) add_leaf(sum, *leaf, *a);
-        }
+        });
     }
 
   private:
     static thread_local Tape tls_;
 
-    // Whether packet leaves name the parameters p, p + 1, p + 2 in every lane (-1 lanes never do).
-    PSDR_AD_INLINE static bool consecutive(Index p, Index p1, Index p2) {
-        return all((p1 == p + 1) & (p2 == p + 2) & (p != -1));
+    // visit(first, count, a) for each leaf record of the last sweep, in recording order: its first
+    // parameter (per lane), its number of leaves, and a, where a[-i] is the adjoint of its leaf i.
+    template <class Visit> PSDR_AD_INLINE void for_each_leaf_record(Visit&& visit) const {
+        const V* a = adj_ + swept_leaves_ - 1;
+        for (std::size_t r = 0; r < swept_records_; ++r) {
+            const std::int32_t n = leaf_count_[r];
+            visit(leaf_first_[r], n, a);
+            a -= n;
+        }
     }
     // sum[p] += a per lane, skipping dead lanes (zero adjoint or no parameter). Lanes that share
     // one parameter (the radiance, the vertices of a triangle that every lane hit) are summed in
@@ -430,7 +435,8 @@ template <class V> class Tape {
     [[gnu::noinline, gnu::cold]] void grow_leaves(std::size_t extra) {
         own();
         const std::size_t c = next_capacity(leaf_cap_, n_leaves_ + extra, 256);
-        leaf_ = regrow(leaf_, n_leaves_, c);
+        leaf_first_ = regrow(leaf_first_, n_leaf_records_, c);
+        leaf_count_ = regrow(leaf_count_, n_leaf_records_, c);
         leaf_cap_ = c;
     }
     [[gnu::noinline, gnu::cold]] void grow_adjoints(std::size_t n) {
@@ -443,11 +449,13 @@ template <class V> class Tape {
     void release() {
         delete[] partial_;
         delete[] link_;
-        delete[] leaf_;
+        delete[] leaf_first_;
+        delete[] leaf_count_;
         delete[] adj_;
         partial_ = nullptr;
         link_ = nullptr;
-        leaf_ = nullptr;
+        leaf_first_ = nullptr;
+        leaf_count_ = nullptr;
         adj_ = nullptr;
         edge_cap_ = leaf_cap_ = adj_cap_ = 0;
         clear();
@@ -458,11 +466,12 @@ template <class V> class Tape {
     // compiler keeps them in registers from one recorded operation to the next.
     V* partial_ = nullptr;
     std::int32_t* link_ = nullptr;
-    Index* leaf_ = nullptr;
+    Index* leaf_first_ = nullptr;       // per leaf record
+    std::int32_t* leaf_count_ = nullptr;
     V* adj_ = nullptr;
     std::size_t n_edges_ = 0, n_nodes_ = 0, edge_cap_ = 0;
-    std::size_t n_leaves_ = 0, leaf_cap_ = 0;
-    std::size_t adj_cap_ = 0, swept_leaves_ = 0, swept_nodes_ = 0;
+    std::size_t n_leaves_ = 0, n_leaf_records_ = 0, leaf_cap_ = 0;  // leaves: adjoint slots
+    std::size_t adj_cap_ = 0, swept_leaves_ = 0, swept_records_ = 0, swept_nodes_ = 0;
 };
 
 template <class V> constinit thread_local Tape<V> Tape<V>::tls_{};

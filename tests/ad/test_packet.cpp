@@ -426,6 +426,34 @@ TYPED_TEST(AdPacket, GatherParamVec3LanesEqualScalar) {
     }
 }
 
+// An inactive lane of a leaf record names no parameter (its first parameter is -1), even where
+// its adjoints are not zero: derivative(), for_each_adjoint() and scatter() must not read it as
+// the parameters -1 + 1 and -1 + 2, which here no lane reads.
+TYPED_TEST(AdPacket, InactiveLanesOfALeafRecordNameNoParameter) {
+    using V = TypeParam;
+    using T = Var<V>;
+    constexpr int W = lanes_v<V>;
+    const std::vector<float> params = make_params();
+    index_of<V> offset{};
+    mask_of<V> active{};
+    for (int l = 0; l < W; ++l) {
+        offset[l] = 3 + 3 * l;
+        active[l] = l % 2 ? 0 : -1;
+    }
+    begin_path<T>();
+    const Vec3<T> v = gather_param_vec3<T>(params.data(), offset, 0, active);
+    const T out = v.x + v.y * 2.f + v.z * 3.f;  // adjoints 1, 2, 3 in every lane
+    GradientBuffer g(params.size());
+    backward(out, T(1.f), g);
+    for (int l = 0; l < W; ++l)
+        for (int k = 0; k < 3; ++k) {
+            EXPECT_EQ(derivative<V>(ParamIndex(k))[l], 0.f) << l << " " << k;
+            EXPECT_EQ(derivative<V>(ParamIndex(offset[l] + k))[l], active[l] ? float(k + 1) : 0.f) << l << " " << k;
+        }
+    Tape<V>::local().for_each_adjoint([](ParamIndex p, float) { EXPECT_GE(p, 3u) << "a lane without parameter named " << p; });
+    for (int k = 0; k < 3; ++k) EXPECT_EQ(g[ParamIndex(k)], 0.0) << k;
+}
+
 // param_vec3: one record of three leaves that gives, lane by lane, the values and derivatives
 // of three param() calls; kNoParam gives constants and records nothing.
 TYPED_TEST(AdPacket, ParamVec3EqualsThreeParams) {
