@@ -205,14 +205,12 @@ template <class V> class Tape {
     // After backward: d(out)/d(param) summed over all reads of that parameter (per lane).
     V derivative(ParamIndex param) const {
         V d{};
-        for_each_leaf_record([&d, param](const Index& first, std::int32_t n, const V* a) {
-            for (std::int32_t i = 0; i < n; ++i) {
-                if constexpr (W == 1) {
-                    if (ParamIndex(first + i) == param) d += a[-i];
-                } else {
-                    for (int j = 0; j < W; ++j)
-                        if (first[j] != -1 && ParamIndex(first[j] + i) == param) d[j] += a[-i][j];
-                }
+        for_each_leaf([&d, param](const Index& first, std::int32_t i, const V& a) {
+            if constexpr (W == 1) {
+                if (ParamIndex(first + i) == param) d += a;
+            } else {
+                for (int j = 0; j < W; ++j)
+                    if (first[j] != -1 && ParamIndex(first[j] + i) == param) d[j] += a[j];
             }
         });
         return d;
@@ -222,17 +220,15 @@ template <class V> class Tape {
     // Lanes that read the same parameter are visited once each; zero adjoints (masked lanes) are
     // skipped.
     template <class Visit> PSDR_AD_INLINE void for_each_adjoint(Visit&& visit) const {
-        for_each_leaf_record([&visit](const Index& first, std::int32_t n, const V* a) {
-            for (std::int32_t i = 0; i < n; ++i) {
-                if constexpr (W == 1) {
-                    if (a[-i] != 0.f) visit(ParamIndex(first + i), float(a[-i]));
-                } else {
-                    // One test per leaf, then only the lanes that carry something (usually all
-                    // or none: a data-dependent branch per lane mispredicts).
-                    for (unsigned bits = lane_bits<W>((a[-i] != 0.f) & (first != -1)); bits; bits &= bits - 1) {
-                        const int j = __builtin_ctz(bits);
-                        visit(ParamIndex(first[j] + i), float(a[-i][j]));
-                    }
+        for_each_leaf([&visit](const Index& first, std::int32_t i, const V& a) {
+            if constexpr (W == 1) {
+                if (a != 0.f) visit(ParamIndex(first + i), float(a));
+            } else {
+                // One test per leaf, then only the lanes that carry something (usually all or
+                // none: a data-dependent branch per lane mispredicts).
+                for (unsigned bits = lane_bits<W>((a != 0.f) & (first != -1)); bits; bits &= bits - 1) {
+                    const int j = __builtin_ctz(bits);
+                    visit(ParamIndex(first[j] + i), float(a[j]));
                 }
             }
         });
@@ -257,18 +253,22 @@ template <class V> class Tape {
     // whose lanes all name parameters (a vertex, an RGB texel, a radiance) as one block per lane.
     void scatter(GradientBuffer& g) const {
         double* const sum = g.data();
-        for_each_leaf_record([sum](const Index& first, std::int32_t n, const V* a) {
-            if constexpr (W == 1) {
-                double* const s = sum + first;  // (a loop over n costs twice as many instructions)
+        if constexpr (W == 1) {
+            for_each_leaf_record([sum](std::int32_t first, std::int32_t n, const float* a) {
+                double* const s = sum + first;  // (through for_each_leaf: 43 more instructions per path)
                 s[0] += double(a[0]);
                 if (n == 3) s[1] += double(a[-1]), s[2] += double(a[-2]);
-            } else if (n == 3 && all(first != -1)) {
-                add_block(sum, first, a[0], a[-1], a[-2]);
-            } else {
-                // Some lanes name no parameter: leaf by leaf, those lanes staying -1.
-                for (std::int32_t i = 0; i < n; ++i) add_leaf(sum, select(first != -1, first + i, first), a[-i]);
-            }
-        });
+            });
+        } else {
+            for_each_leaf_record([sum](const Index& first, std::int32_t n, const V* a) {
+                if (n == 3 && all(first != -1)) {
+                    add_block(sum, first, a[0], a[-1], a[-2]);
+                } else {
+                    // Some lanes name no parameter: leaf by leaf, those lanes staying -1.
+                    for (std::int32_t i = 0; i < n; ++i) add_leaf(sum, select(first != -1, first + i, first), a[-i]);
+                }
+            });
+        }
     }
 
   private:
@@ -283,6 +283,14 @@ template <class V> class Tape {
             visit(leaf_first_[r], n, a);
             a -= n;
         }
+    }
+    // visit(first, i, adjoint) for leaf i of each leaf record, in leaf order. A record holds one
+    // or three leaves: two shapes, not a loop over the count (which costs twice the instructions).
+    template <class Visit> PSDR_AD_INLINE void for_each_leaf(Visit&& visit) const {
+        for_each_leaf_record([&visit](const Index& first, std::int32_t n, const V* a) {
+            visit(first, 0, a[0]);
+            if (n == 3) visit(first, 1, a[-1]), visit(first, 2, a[-2]);
+        });
     }
     // sum[p] += a per lane, skipping dead lanes (zero adjoint or no parameter). Lanes that share
     // one parameter (the radiance, the vertices of a triangle that every lane hit) are summed in
