@@ -1,4 +1,4 @@
-// psdr-make-scenes OUTDIR [--shared-data DIR]: writes the paper-analogue benchmark scenes
+// psdr-make-scenes OUTDIR [--assets DIR]: writes the paper-analogue benchmark scenes
 // (docs/bench-scenes.md) into OUTDIR/<scene>/, replacing what was there. The output depends only
 // on this program and its inputs, so running it twice gives byte-identical files.
 #include <cstdio>
@@ -11,20 +11,20 @@
 namespace fs = std::filesystem;
 
 int main(int argc, char** argv) {
-    fs::path out, sharedData = PSDR_SHARED_DATA_DIR;
+    fs::path out, assets = PSDR_ASSET_DATA_DIR;
     for (int i = 1; i < argc; ++i) {
         const std::string arg = argv[i];
-        if (arg == "--shared-data" && i + 1 < argc)
-            sharedData = argv[++i];
+        if (arg == "--assets" && i + 1 < argc)
+            assets = argv[++i];
         else if (out.empty() && arg[0] != '-')
             out = arg;
         else {
-            std::fprintf(stderr, "usage: psdr-make-scenes OUTDIR [--shared-data DIR]\n");
+            std::fprintf(stderr, "usage: psdr-make-scenes OUTDIR [--assets DIR]\n");
             return 2;
         }
     }
     if (out.empty()) {
-        std::fprintf(stderr, "usage: psdr-make-scenes OUTDIR [--shared-data DIR]\n");
+        std::fprintf(stderr, "usage: psdr-make-scenes OUTDIR [--assets DIR]\n");
         return 2;
     }
     try {
@@ -33,7 +33,7 @@ int main(int argc, char** argv) {
             const fs::path folder = out / scene.name;
             fs::remove_all(folder);  // no stale files from an earlier version of the scene
             fs::create_directories(folder);
-            scene.write({folder, sharedData});
+            scene.write({folder, assets});
             std::printf("%s\n", folder.string().c_str());
         }
         psdr::tools::writeTextFile(out / "SOURCES.md", psdr::tools::paperScenesSources());

@@ -219,7 +219,7 @@ void writeKey(const SceneFolder& folder) {
 // ---- Pig (Fig. 8) -----------------------------------------------------------------------------
 
 void writePig(const SceneFolder& folder) {
-    std::filesystem::copy_file(folder.sharedData / "meshes/spot/spot_triangulated.obj", folder.path / "spot.obj",
+    std::filesystem::copy_file(folder.assets / "meshes/spot/spot_triangulated.obj", folder.path / "spot.obj",
                                std::filesystem::copy_options::overwrite_existing);
     // spot.obj spans y ∈ [−0.737, 0.954]; at scale 0.5 it stands on the floor at y = 0.
     const double scale = 0.5, lift = 0.737 * scale;
@@ -384,7 +384,7 @@ double backlightRotation(const Image& map) {
 }
 
 void writeKitty(const SceneFolder& folder) {
-    const TriangleMesh kitten = readMeshFile(folder.sharedData / "meshes/kitten/kitten.obj");
+    const TriangleMesh kitten = readMeshFile(folder.assets / "meshes/kitten/kitten.obj");
     Mesh mesh;
     for (const Vec3& p : kitten.objectPositions) mesh.addVertex(dvec3(p));
     mesh.triangles = kitten.triangles;
@@ -395,7 +395,7 @@ void writeKitty(const SceneFolder& folder) {
                  kGenerated);
     const Image albedo = tabbyTexture(kTextureSide);
     writeImage(albedo, folder.path / "kitty_albedo.png");
-    const Image map = downsampled(readImage(folder.sharedData / "envmaps/venice_sunset_1k.hdr"), 4);
+    const Image map = downsampled(readImage(folder.assets / "envmaps/venice_sunset_1k.hdr"), 4);
     writeImage(map, folder.path / "venice_sunset_256x128.hdr");
 
     const Json materials{{"fur", diffuseTexture("kitty_albedo.png")}};
@@ -589,9 +589,9 @@ kitty/kitty_albedo.png) is written by the generator itself and has the project's
 
 | file | origin | licence |
 |---|---|---|
-| `pig/spot.obj` | `../shared/data/meshes/spot/spot_triangulated.obj`, copied unchanged (Keenan Crane's Spot, via alecjacobson/common-3d-test-models @ 8a4f8642acaf43f9cd7b67858a1502e1055ef202) | public domain (Keenan Crane) |
-| `kitty/kitten.obj` | `../shared/data/meshes/kitten/kitten.obj` (zeux/niagara data/kitten.obj @ 95f289b7b8c04dc0b904571b60e7fdc15962116c; the AIM@SHAPE kitten): same positions and faces, normals dropped, cylindrical uvs added | **unknown** (niagara's code is MIT; no licence is given for the mesh) |
-| `kitty/venice_sunset_256x128.hdr` | `../shared/data/envmaps/venice_sunset_1k.hdr` (pmndrs/drei-assets hdri/venice_sunset_1k.hdr @ 456060a26bbeb8fdf79326f224b6d99b8bcce736), box-filtered 4 × 4 to 256 × 128 (RGBE, like the original) | CC0 (Poly Haven) |
+| `pig/spot.obj` | `data/assets/meshes/spot/spot_triangulated.obj`, copied unchanged (Keenan Crane's Spot, via alecjacobson/common-3d-test-models @ 8a4f8642acaf43f9cd7b67858a1502e1055ef202) | public domain (Keenan Crane) |
+| `kitty/kitten.obj` | `data/assets/meshes/kitten/kitten.obj` (zeux/niagara data/kitten.obj @ 95f289b7b8c04dc0b904571b60e7fdc15962116c; the AIM@SHAPE kitten): same positions and faces, normals dropped, cylindrical uvs added | **unknown** (niagara's code is MIT; no licence is given for the mesh) |
+| `kitty/venice_sunset_256x128.hdr` | `data/assets/envmaps/venice_sunset_1k.hdr` (pmndrs/drei-assets hdri/venice_sunset_1k.hdr @ 456060a26bbeb8fdf79326f224b6d99b8bcce736), box-filtered 4 × 4 to 256 × 128 (RGBE, like the original) | CC0 (Poly Haven) |
 | `oxalis/scene.json`, `painting/scene.json` texture | `../../../textures/starry_night_128.png`, i.e. data/textures/starry_night_128.png (see data/SOURCES.md) | public domain |
 )";
 }

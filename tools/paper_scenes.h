@@ -9,7 +9,7 @@ namespace psdr::tools {
 
 struct SceneFolder {
     std::filesystem::path path;        // where the scene's files go
-    std::filesystem::path sharedData;  // ../shared/data, for the meshes and maps that are copied
+    std::filesystem::path assets;  // data/assets, for the meshes and maps that are copied
 };
 
 struct PaperScene {

@@ -95,10 +95,10 @@ TEST(RayTracer, RefitFollowsMovedVertices) {
 
 TEST(Images, RealEnvironmentMapsLoad) {
     // museum.exr is half-float with PIZ compression; venice_sunset is Radiance RGBE.
-    const Image museum = readImage(sharedData("envmaps/museum.exr"));
+    const Image museum = readImage(assetData("envmaps/museum.exr"));
     EXPECT_EQ(museum.width(), 512);
     EXPECT_EQ(museum.height(), 256);
-    const Image venice = readImage(sharedData("envmaps/venice_sunset_1k.hdr"));
+    const Image venice = readImage(assetData("envmaps/venice_sunset_1k.hdr"));
     EXPECT_EQ(venice.width(), 1024);
     EXPECT_EQ(venice.height(), 512);
     EXPECT_GT(maxComponent(venice.mean()), 0.0f);

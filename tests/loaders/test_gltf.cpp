@@ -1,4 +1,4 @@
-// loadGltfScene / readGltfMesh on the Khronos sample assets in ../shared/data, emissive variants of
+// loadGltfScene / readGltfMesh on the Khronos sample assets in data/assets, emissive variants of
 // them (a scene needs an emitter), and a small hand-built file for accessor corner cases.
 #include <gtest/gtest.h>
 
@@ -24,7 +24,7 @@ using namespace psdr;
 
 namespace {
 
-const fs::path kGltf = fs::path(PSDR_SHARED_DATA_DIR) / "gltf";
+const fs::path kGltf = fs::path(PSDR_SOURCE_DIR) / "data/assets/gltf";
 
 class Gltf : public ::testing::Test {
 protected:

@@ -18,7 +18,7 @@ using namespace psdr;
 
 namespace {
 
-const fs::path kMeshes = fs::path(PSDR_SHARED_DATA_DIR) / "meshes";
+const fs::path kMeshes = fs::path(PSDR_SOURCE_DIR) / "data/assets/meshes";
 
 // A private directory per test (ctest runs tests as parallel processes).
 class MeshIO : public ::testing::Test {

@@ -15,7 +15,7 @@ namespace {
 
 constexpr int kFilm = 96;  // the cbox renders: 96² keeps the light region ~20 pixels wide
 
-std::filesystem::path cbox(const std::string& file) { return sharedData("scenes/cbox_mitsuba3/" + file); }
+std::filesystem::path cbox(const std::string& file) { return assetData("scenes/cbox_mitsuba3/" + file); }
 
 // A wrapper that sets the film size before including a scene (the first <default> wins).
 std::filesystem::path downscaled(const TempDir& dir, const std::filesystem::path& scene, int res) {

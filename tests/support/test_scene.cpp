@@ -28,8 +28,8 @@ std::filesystem::path TempDir::write(const std::string& name, const std::string&
     return p;
 }
 
-std::filesystem::path sharedData(const std::string& relative) {
-    return std::filesystem::path(PSDR_SHARED_DATA_DIR) / relative;
+std::filesystem::path assetData(const std::string& relative) {
+    return std::filesystem::path(PSDR_SOURCE_DIR) / "data/assets" / relative;
 }
 
 std::filesystem::path projectData(const std::string& relative) {

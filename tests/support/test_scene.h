@@ -60,8 +60,8 @@ std::vector<PixelStatistics> statisticsOverRuns(int runs, uint64_t seed0, const 
 std::unique_ptr<DifferentiableScene> differentiableScene(const TempDir& dir, const nlohmann::json& scene,
                                                          const std::vector<std::string>& parameters);
 
-// Paths of the assets in ../shared/data and of the project's own data/.
-std::filesystem::path sharedData(const std::string& relative);
+// Paths of the third-party test assets in data/assets (data/SOURCES.md) and of the project's own data/.
+std::filesystem::path assetData(const std::string& relative);
 std::filesystem::path projectData(const std::string& relative);
 
 }  // namespace psdr::test
