@@ -31,7 +31,7 @@ std::vector<std::string> splitTerms(const std::string& terms) {
 // --terms: "default" is what the parameters need (note §4).
 GradientTerms parseTerms(const GradArgs& args, const ParameterSet& parameters) {
     if (args.terms == "default") return neededGradientTerms(parameters);
-    GradientTerms terms{false, false, false, false};
+    GradientTerms terms;
     for (const std::string& term : splitTerms(args.terms))
         if (!selectGradientTerm(terms, term))
             fail("", "--terms", "unknown term '" + term + "' (interior, primary, pixel, secondary, all)");

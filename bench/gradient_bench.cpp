@@ -61,7 +61,7 @@ void BM_DerivativeThreads(benchmark::State& state) {
     GradientOptions options;
     options.spp = 4;
     options.showProgress = false;
-    options.terms = GradientTerms{true, true, true, true};
+    options.terms = GradientTerms::all();
     const ad::ParamIndex k = scene.parameters().scalarIndex("box.vertices[0].x");
     const GradientRenderer renderer(scene);
     const ThreadLimit threads(int(state.range(0)));

@@ -13,8 +13,8 @@
 namespace psdr::bench {
 namespace {
 
-constexpr GradientTerms kInterior{true, false, false, false};
-constexpr GradientTerms kAllTerms{true, true, true, true};
+constexpr GradientTerms kInterior{.interior = true};
+constexpr GradientTerms kAllTerms = GradientTerms::all();
 constexpr int kCandidates = 4;
 // Series colours of the error-against-time plots (the anchor is drawn solid, the others dashed).
 const char* const kPlotColours[] = {"#1f77b4", "#d62728", "#2ca02c", "#9467bd", "#ff7f0e", "#8c564b", "#e377c2", "#17becf"};
@@ -61,9 +61,9 @@ GradientOptions antithetic(GradientOptions o, int group, bool sharedNeighbours) 
 }
 
 std::vector<Suite> suites() {
-    const GradientTerms interiorPrimaryPixel{true, true, true, false};
-    const GradientTerms boundaries{false, true, true, true};
-    const GradientTerms secondary{false, false, false, true};
+    const GradientTerms interiorPrimaryPixel{.interior = true, .primary = true, .pixel = true};
+    const GradientTerms boundaries{.primary = true, .pixel = true, .secondary = true};
+    const GradientTerms secondary{.secondary = true};
     return {
         {"fig9_tree", "Fig. 9: full derivative (all terms) of a tree's shadow", "tree", kAllTerms, 4096,
          {{"pt", {options(Method::PT, 1, kAllTerms)}},
@@ -97,9 +97,9 @@ std::vector<Suite> suites() {
 // Knot, Key and Tree (every term) and on Oxalis (the interior term of a texel).
 std::vector<Suite> componentSuites() {
     const std::pair<const char*, GradientTerms> terms[] = {{"interior", kInterior},
-                                                           {"primary", {false, true, false, false}},
-                                                           {"pixel", {false, false, true, false}},
-                                                           {"secondary", {false, false, false, true}}};
+                                                           {"primary", GradientTerms{.primary = true}},
+                                                           {"pixel", GradientTerms{.pixel = true}},
+                                                           {"secondary", GradientTerms{.secondary = true}}};
     auto suite = [](const std::string& scene, const std::string& term, GradientTerms t) {
         return Suite{"components_" + scene + "_" + term,
                      "Component " + term + " of the " + scene + " derivative",

@@ -47,7 +47,7 @@ struct InteriorStore {
         options.method = Method::ReSTIR;
         options.spp = 1;
         options.showProgress = false;
-        GradientRenderer(scene).render(options, nullptr, &store);
+        GradientRenderer(scene).render(options, {.next = &store});
         store.update(scene.scene());
     }
 };
@@ -89,9 +89,9 @@ struct EdgeStore {
         GradientOptions options;
         options.spp = 1;
         options.showProgress = false;
-        options.terms = GradientTerms{false, false, false, true};
-        GradientRenderer(*scene).derivativeImage(scene->parameters().scalarIndex("tree.rotate"), options, nullptr,
-                                                 nullptr, nullptr, &store);
+        options.terms = GradientTerms{.secondary = true};
+        GradientRenderer(*scene).derivativeImage(scene->parameters().scalarIndex("tree.rotate"), options,
+                                                 {.nextEdges = &store});
     }
 };
 

@@ -3,7 +3,7 @@ add_library(psdr_integrators STATIC
   interior/interior_estimator.cpp pixel_boundary/pixel_boundary_sampler.cpp
   primary_boundary/primary_boundary_sampler.cpp
   secondary_boundary/secondary_boundary_sampler.cpp secondary_boundary/secondary_path.cpp secondary_boundary/shadow_edge_sampler.cpp
-  pipeline/boundary_terms.cpp pipeline/differentiable_scene.cpp pipeline/frame_sequence.cpp
+  pipeline/boundary_terms.cpp pipeline/differentiable_scene.cpp pipeline/frame_sequence.cpp pipeline/reservoir_history.cpp
   pipeline/gradient_renderer.cpp reparam/occluder_selection.cpp reparam/reparam_estimator.cpp
   optimize/checkpoint.cpp optimize/mesh_laplacian.cpp optimize/optimization_config.cpp optimize/optimization_loop.cpp
   optimize/large_steps.cpp optimize/optimizer.cpp optimize/triangle_guard.cpp)

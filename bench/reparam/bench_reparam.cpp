@@ -113,7 +113,7 @@ int main(int argc, char** argv) {
                 o.method = method;
                 o.spp = 4;
                 o.ris.candidates = 4;
-                o.terms = GradientTerms{true, true, true, true};
+                o.terms = GradientTerms::all();
                 o.visibility = visibility;
                 const Estimate e = runFor(budget, 1, [&](uint64_t seed) { return derivativeImage(scene, k, o, seed); });
                 const double perRun = e.seconds / e.runs;

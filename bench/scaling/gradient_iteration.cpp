@@ -22,6 +22,8 @@ GradientIteration::GradientIteration(const DifferentiableScene& scene, const Gra
     : scene_(scene), options_(options) {
     const Camera& camera = scene.scene().cameras.at(size_t(options.camera));
     target_ = Image(camera.width(), camera.height(), Color(0.1f));
+    const size_t slots = size_t(camera.width()) * size_t(camera.height()) * size_t(options.spp);
+    if (options.method == Method::ReSTIR) reservoirs_ = ReservoirHistory(std::span(&slots, 1));
 }
 
 IterationTime GradientIteration::run() {
@@ -30,20 +32,18 @@ IterationTime GradientIteration::run() {
     IterationTime time;
     const double cpuStart = processCpuSeconds();
     Timer timer;
-    const RenderResult image = renderer.render(options_, reuses ? &previous_ : nullptr, reuses ? &next_ : nullptr);
+    const ReservoirPass pass = reuses ? reservoirs_.pass(0) : ReservoirPass{};
+    const RenderResult image = renderer.render(options_, pass);
     time.sampling = timer.seconds();
     time.reuseThread = image.reuseSeconds;
     timer.reset();
     const LossResult loss = evaluateLoss(LossType::L2, image.image, target_);
-    renderer.backward(loss.gradient, options_, reuses ? &previous_ : nullptr, reuses ? &previousEdges_ : nullptr,
-                      reuses ? &nextEdges_ : nullptr);
+    renderer.backward(loss.gradient, options_, pass);
     time.backward = timer.seconds();
     if (reuses) {
         timer.reset();
-        std::swap(previous_, next_);
-        std::swap(previousEdges_, nextEdges_);
-        previous_.update(scene_.scene());
-        previousEdges_.update(scene_.scene());
+        reservoirs_.keep(0);
+        reservoirs_.update(scene_.scene(), nullptr);
         time.store = timer.seconds();
     }
     ++options_.frame;

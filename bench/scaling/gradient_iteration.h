@@ -7,6 +7,7 @@
 
 #include "integrators/pipeline/differentiable_scene.h"
 #include "integrators/pipeline/gradient_renderer.h"
+#include "integrators/pipeline/reservoir_history.h"
 
 namespace psdr::scaling {
 
@@ -31,8 +32,7 @@ private:
     const DifferentiableScene& scene_;
     GradientOptions options_;
     Image target_;
-    ReservoirStore previous_, next_;
-    EdgeReservoirStore previousEdges_, nextEdges_;
+    ReservoirHistory reservoirs_;
 };
 
 // The part-wise median over `repeats` timed iterations after `warmUp` untimed ones (which also

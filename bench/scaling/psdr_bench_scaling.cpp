@@ -40,10 +40,10 @@ const Work kAllTerms{"all", {"floor.albedo", "occluder.translate"}, {}};
 // The albedo alone needs only the interior term: light sampling is then all of the cost.
 const Work kInterior{"interior", {"floor.albedo"}, {}};
 // kAllTerms restricted to one term, to see which term costs what.
-const Work kSingleTerms[] = {{"interior", kAllTerms.parameters, GradientTerms{true, false, false, false}},
-                             {"primary", kAllTerms.parameters, GradientTerms{false, true, false, false}},
-                             {"pixel", kAllTerms.parameters, GradientTerms{false, false, true, false}},
-                             {"secondary", kAllTerms.parameters, GradientTerms{false, false, false, true}}};
+const Work kSingleTerms[] = {{"interior", kAllTerms.parameters, GradientTerms{.interior = true}},
+                             {"primary", kAllTerms.parameters, GradientTerms{.primary = true}},
+                             {"pixel", kAllTerms.parameters, GradientTerms{.pixel = true}},
+                             {"secondary", kAllTerms.parameters, GradientTerms{.secondary = true}}};
 
 struct Settings {
     SceneSize base;
@@ -118,7 +118,7 @@ public:
             options.spp = settings_.spp;
             options.ris.candidates = candidates;
             options.showProgress = false;
-            options.terms = work.terms.value_or(neededGradientTerms(scene.parameters()));
+            options.terms = work.terms;
             const IterationTime t = medianIteration(scene, options, settings_.warmUp, settings_.repeats);
             points_.push_back({ladder, work.name, m, x, size, candidates, activeThreads(), t});
             std::fprintf(stderr, "[%6.0f s] %-19s %-6s x=%-8g %8.1f ms (sampling %.1f, backward %.1f, store %.1f)\n",

@@ -126,10 +126,10 @@ ParameterReference readReference(const std::filesystem::path& file, const std::s
 
 // "terms": "all" or an array of interior, primary, pixel, secondary.
 GradientTerms readTerms(const JsonReader& j) {
-    GradientTerms terms{false, false, false, false};
+    GradientTerms terms;
     if (j.isString()) {
         if (j.string() != "all") j.fail("expected \"all\" or an array of interior, primary, pixel, secondary");
-        return GradientTerms{true, true, true, true};
+        return GradientTerms::all();
     }
     j.requireArray();
     if (j.size() == 0) j.fail("at least one term is needed");

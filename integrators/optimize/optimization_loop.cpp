@@ -197,13 +197,7 @@ OptimizationLoop::OptimizationLoop(OptimizationConfig config, const std::filesys
         }
     }
 
-    if (reuses()) {
-        offsets_.push_back(0);
-        for (const Camera& camera : scene_->scene().cameras)
-            offsets_.push_back(offsets_.back() + size_t(camera.width()) * size_t(camera.height()) * size_t(config_.render.spp));
-        store_ = ReservoirStore(offsets_.back());
-        edgePasses_.resize(scene_->scene().cameras.size());
-    }
+    if (reuses()) reservoirs_ = ReservoirHistory::forCameras(scene_->scene(), config_.render.spp);
 }
 
 void OptimizationLoop::prepareVertexParameters() {
@@ -254,46 +248,20 @@ std::vector<size_t> OptimizationLoop::batchViews(int iteration) const {
     return views;
 }
 
-void OptimizationLoop::keepReservoirs(size_t view, const ReservoirStore& pass) {
-    for (size_t i = 0; i < pass.size(); ++i) store_[offsets_[view] + i] = pass[i];
-}
-
-void OptimizationLoop::keepEdgeReservoirs(size_t view, EdgeReservoirStore&& pass) { edgePasses_[view] = std::move(pass); }
-
-void OptimizationLoop::updateStores(bool moved) {
+void OptimizationLoop::updateReservoirs(bool moved) {
     // After a parameter update the reservoirs' targets stay on the geometry they were made on.
-    store_.update(scene_->scene(), moved && scene_->parameters().movesGeometry() ? &scene_->previousTracer() : nullptr);
-    size_t total = 0;
-    for (const EdgeReservoirStore& pass : edgePasses_) total += pass.size();
-    edgeStore_ = EdgeReservoirStore(total);
-    size_t slot = 0;
-    for (const EdgeReservoirStore& pass : edgePasses_)
-        for (const EdgeReservoir& r : pass.reservoirs()) edgeStore_[slot++] = r;
-    edgeStore_.update(scene_->scene());
+    reservoirs_.update(scene_->scene(), moved && scene_->parameters().movesGeometry() ? &scene_->previousTracer() : nullptr);
 }
 
 void OptimizationLoop::burnIn() {
     burnedIn_ = true;
     if (!reuses()) return;
     const GradientRenderer renderer(*scene_);
-    std::vector<ReservoirStore> passes(viewCount());
-    std::vector<EdgeReservoirStore> edgePasses(viewCount());
     for (int b = 0; b < config_.burnIn; ++b) {
         // Every view reuses the same previous stores; they change only after the whole pass.
-        for (size_t v = 0; v < viewCount(); ++v) {
-            const GradientOptions options = viewOptions(v, uint64_t(b));
-            renderer.render(options, &store_, &passes[v]);
-            if (!options.terms.secondary) continue;
-            // The edge reservoirs come from a secondary-only pass whose derivative is discarded.
-            GradientOptions edgesOnly = options;
-            edgesOnly.terms = GradientTerms{false, false, false, true};
-            renderer.derivativeImage(0, edgesOnly, nullptr, nullptr, &edgeStore_, &edgePasses[v]);
-        }
-        for (size_t v = 0; v < viewCount(); ++v) {
-            keepReservoirs(v, passes[v]);
-            if (config_.render.terms.secondary) keepEdgeReservoirs(v, std::move(edgePasses[v]));
-        }
-        updateStores(false);
+        for (size_t v = 0; v < viewCount(); ++v) reservoirs_.samplingPass(renderer, viewOptions(v, uint64_t(b)), v);
+        for (size_t v = 0; v < viewCount(); ++v) reservoirs_.keep(v);
+        updateReservoirs(false);
     }
 }
 
@@ -302,24 +270,20 @@ IterationRecord OptimizationLoop::step() {
     if (!burnedIn_) burnIn();
     const std::vector<size_t> views = batchViews(iteration_);
     const GradientRenderer renderer(*scene_);
-    const ReservoirStore* previous = reuses() ? &store_ : nullptr;
-    const EdgeReservoirStore* previousEdges = reuses() ? &edgeStore_ : nullptr;
-    std::vector<ReservoirStore> passes(views.size());
-    std::vector<EdgeReservoirStore> edgePasses(views.size());
     std::vector<double> gradient(scene_->parameters().size(), 0.0);
     IterationRecord record{iteration_, 0.0, 0.0, parameterError(), regularization(), triangleIssues()};
     const double perView = 1.0 / double(views.size());
     for (size_t i = 0; i < views.size(); ++i) {
         const GradientOptions options = viewOptions(views[i], uint64_t(config_.burnIn + iteration_));
-        const RenderResult image = renderer.render(options, previous, reuses() ? &passes[i] : nullptr);
-        const LossResult loss =
-            evaluateLoss(config_.loss,
-                         config_.decorrelateLoss ? renderer.render(viewOptions(views[i], kLossFrame + options.frame), previous).image
-                                                 : image.image,
-                         targets_[views[i]]);
+        const ReservoirPass pass = reuses() ? reservoirs_.pass(views[i]) : ReservoirPass{};
+        const RenderResult image = renderer.render(options, pass);
+        const LossResult loss = evaluateLoss(
+            config_.loss,
+            config_.decorrelateLoss ? renderer.render(viewOptions(views[i], kLossFrame + options.frame), reservoirs_.reuseOnly()).image
+                                    : image.image,
+            targets_[views[i]]);
         // The replay reuses from the same previous store, so it differentiates the paths just drawn.
-        const GradientResult g =
-            renderer.backward(loss.gradient, options, previous, previousEdges, reuses() ? &edgePasses[i] : nullptr);
+        const GradientResult g = renderer.backward(loss.gradient, options, pass);
         for (size_t k = 0; k < gradient.size(); ++k) gradient[k] += g.gradient[k] * perView;
         record.loss += loss.value * perView;
     }
@@ -334,11 +298,8 @@ IterationRecord OptimizationLoop::step() {
     if (reuses()) {
         // Algorithm 8: views outside the batch keep (forward) their reservoirs, interior and edge;
         // the batch's are replaced.
-        for (size_t i = 0; i < views.size(); ++i) {
-            keepReservoirs(views[i], passes[i]);
-            if (config_.render.terms.secondary) keepEdgeReservoirs(views[i], std::move(edgePasses[i]));
-        }
-        updateStores(true);
+        for (const size_t v : views) reservoirs_.keep(v);
+        updateReservoirs(true);
     }
     ++iteration_;
     seconds_ += timer.seconds();
@@ -423,7 +384,7 @@ Image OptimizationLoop::referenceImage(const std::string& name) const {
 
 Image OptimizationLoop::renderView(size_t view) const {
     const GradientOptions options = viewOptions(view, kSnapshotFrame + uint64_t(iteration_));
-    return GradientRenderer(*scene_).render(options, reuses() ? &store_ : nullptr).image;
+    return GradientRenderer(*scene_).render(options, reservoirs_.reuseOnly()).image;
 }
 
 Checkpoint OptimizationLoop::checkpoint() const {
@@ -436,8 +397,9 @@ Checkpoint OptimizationLoop::checkpoint() const {
     c.parameters = scene_->parameterValues();
     c.previousParameters = previousParameters_;
     c.optimizer = optimizer_->state();
-    c.reservoirs.assign(store_.reservoirs().begin(), store_.reservoirs().end());
-    for (const EdgeReservoirStore& pass : edgePasses_) c.edgeReservoirs.emplace_back(pass.reservoirs().begin(), pass.reservoirs().end());
+    c.reservoirs.assign(reservoirs_.interiorReservoirs().begin(), reservoirs_.interiorReservoirs().end());
+    for (const EdgeReservoirStore& view : reservoirs_.keptEdges())
+        c.edgeReservoirs.emplace_back(view.reservoirs().begin(), view.reservoirs().end());
     c.history = history_;
     return c;
 }
@@ -447,20 +409,16 @@ void OptimizationLoop::restore(const Checkpoint& c) {
     if (const auto field = fieldChangedForResume(c.config, config_.json))
         fail(file, *field, "differs from the checkpoint's config (--resume may change only iterations, checkpoint_every "
                            "and snapshot_every)");
-    if (c.parameters.size() != scene_->parameters().size() || c.reservoirs.size() != store_.size() ||
-        (!c.edgeReservoirs.empty() && c.edgeReservoirs.size() != edgePasses_.size()))
+    if (c.parameters.size() != scene_->parameters().size() || c.reservoirs.size() != reservoirs_.slotCount() ||
+        (!c.edgeReservoirs.empty() && c.edgeReservoirs.size() != reservoirs_.viewCount()))
         fail(file, "", "the checkpoint does not fit this config's scene (parameter or reservoir count differs)");
     // The previous parameters first, so the previous geometry is where the stored reservoirs were made.
     if (c.previousParameters.size() == c.parameters.size()) scene_->setParameterValues(c.previousParameters);
     scene_->setParameterValues(c.parameters);
     previousParameters_ = c.previousParameters;
     optimizer_->setState(c.optimizer);
-    for (size_t i = 0; i < c.reservoirs.size(); ++i) store_[i] = c.reservoirs[i];
-    for (size_t v = 0; v < c.edgeReservoirs.size(); ++v) {
-        edgePasses_[v] = EdgeReservoirStore(c.edgeReservoirs[v].size());
-        for (size_t i = 0; i < c.edgeReservoirs[v].size(); ++i) edgePasses_[v][i] = c.edgeReservoirs[v][i];
-    }
-    if (reuses()) updateStores(!previousParameters_.empty());
+    reservoirs_.restore(c.reservoirs, c.edgeReservoirs);
+    if (reuses()) updateReservoirs(!previousParameters_.empty());
     iteration_ = c.iteration;
     burnedIn_ = c.burnedIn;
     seconds_ = c.seconds;

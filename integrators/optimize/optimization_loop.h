@@ -17,7 +17,7 @@
 #include "integrators/optimize/optimizer.h"
 #include "integrators/optimize/triangle_guard.h"
 #include "integrators/pipeline/differentiable_scene.h"
-#include "reservoir/reservoir_store.h"
+#include "integrators/pipeline/reservoir_history.h"
 
 namespace psdr {
 
@@ -81,12 +81,9 @@ private:
     GradientOptions viewOptions(size_t view, uint64_t frame) const;
     std::vector<size_t> batchViews(int iteration) const;
     void burnIn();
-    // Writes a pass's reservoirs into the view's segment of the shared store.
-    void keepReservoirs(size_t view, const ReservoirStore& pass);
-    void keepEdgeReservoirs(size_t view, EdgeReservoirStore&& pass);
     // Re-evaluates both stores on the current geometry (Algorithm 7: updateReservoirs); `moved`:
     // the parameters changed since the reservoirs were made.
-    void updateStores(bool moved);
+    void updateReservoirs(bool moved);
     // Sets up the Laplacian penalties, preconditioners and triangle guards of the vertex parameters.
     void prepareVertexParameters();
     void addRegularization(std::span<const float> theta, std::vector<double>& gradient) const;
@@ -126,12 +123,8 @@ private:
     std::vector<VertexPreconditioner> preconditioners_;
     std::vector<WatchedMesh> watched_;
 
-    // One store for all views: view v owns slots [offsets_[v], offsets_[v + 1]). The edge
-    // reservoirs of the secondary boundary are kept per view and joined into one store.
-    ReservoirStore store_;
-    std::vector<size_t> offsets_;
-    std::vector<EdgeReservoirStore> edgePasses_;
-    EdgeReservoirStore edgeStore_;
+    // One history for all views (empty without reuse): the interior and edge reservoirs.
+    ReservoirHistory reservoirs_;
 
     std::vector<float> previousParameters_;  // before the last update (empty before the first)
     bool burnedIn_ = false;

@@ -20,8 +20,7 @@ constexpr size_t kChunk = 256;
 struct BoundarySampleCounts {
     size_t primary = 0, pixel = 0, secondary = 0;
 
-    BoundarySampleCounts(const GradientOptions& options, const Camera& camera) {
-        const GradientTerms& t = options.terms;
+    BoundarySampleCounts(const GradientOptions& options, const GradientTerms& t, const Camera& camera) {
         const auto count = [&](bool selected, int requested) {
             if (!selected) return size_t(0);
             return size_t(requested > 0 ? requested : camera.width() * camera.height() * options.spp);
@@ -36,29 +35,29 @@ struct BoundarySampleCounts {
 
 // Draws the selected boundary samples in fixed chunks (deterministic keys) and hands each to visit
 // on the worker that drew it; visit(chunk, sample). With RIS, the secondary samples' edge
-// reservoirs are written to edges.next (slot = sample index) and its k-d tree is built.
+// reservoirs are written to reservoirs.nextEdges (slot = sample index) and its k-d tree is built.
 template <class Visit>
 PassStatistics forEachBoundarySample(const DifferentiableScene& scene, const GradientOptions& options,
-                                     const ReservoirStore* previous, EdgeReservoirs edges, const Image* adjoint,
+                                     ReservoirPass reservoirs, const Image* adjoint,
                                      const Visit& visit) {
     PassStatistics total;
-    const GradientTerms& terms = options.terms;
-    if (!scene.parameters().movesGeometry() || (!terms.primary && !terms.pixel && !terms.secondary)) return total;
+    const GradientTerms terms = options.termsFor(scene.parameters());
+    if (!scene.parameters().movesGeometry() || !terms.anyBoundary()) return total;
     const Camera& camera = scene.scene().cameras.at(size_t(options.camera));
-    const PathSampler paths{scene.scene(), scene.tracer(), scene.lights(), previous, options.restir};
+    const PathSampler paths{scene.scene(), scene.tracer(), scene.lights(), reservoirs.previous, options.restir};
     const LightStrategy strategy = ForwardRenderer::strategy(options.method);
-    const BoundarySampleCounts counts(options, camera);
+    const BoundarySampleCounts counts(options, terms, camera);
     const std::span<const MeshEdge> none;
     const SilhouetteSampler silhouettes(scene.scene(), camera, terms.primary ? scene.edges() : none);
-    const bool reuseEdges = strategy == LightStrategy::ReSTIR && edges.previous;
+    const bool reuseEdges = strategy == LightStrategy::ReSTIR && reservoirs.previousEdges;
     const ShadowEdgeSampler shadowEdges(scene.scene(), terms.secondary ? scene.edges() : none,
-                                        reuseEdges ? edges.previous : nullptr, options.edgeGuide);
+                                        reuseEdges ? reservoirs.previousEdges : nullptr, options.edgeGuide);
     const PrimaryBoundarySampler primary(paths, camera, silhouettes, options.camera, int(counts.primary));
     const PixelBoundarySampler pixel(paths, camera, options.camera, int(counts.pixel));
-    const SecondaryBoundarySampler secondary(paths, camera, shadowEdges, reuseEdges ? edges.previous : nullptr,
+    const SecondaryBoundarySampler secondary(paths, camera, shadowEdges, reuseEdges ? reservoirs.previousEdges : nullptr,
                                              adjoint, options.camera, int(counts.secondary));
-    const bool storeEdges = edges.next && strategy != LightStrategy::PT;
-    if (edges.next) edges.next->reset(storeEdges ? counts.secondary : 0);
+    const bool storeEdges = reservoirs.nextEdges && strategy != LightStrategy::PT;
+    if (reservoirs.nextEdges) reservoirs.nextEdges->reset(storeEdges ? counts.secondary : 0);
     std::mutex mutex;
     const size_t first = counts.primary, second = first + counts.pixel, samples = counts.total();
     parallelFor(counts.chunks(), [&](size_t begin, size_t end) {
@@ -71,27 +70,27 @@ PassStatistics forEachBoundarySample(const DifferentiableScene& scene, const Gra
                     b = pixel.sample(uint32_t(i - first), options.seed, options.frame, strategy, options.ris, count);
                 else
                     b = secondary.sample(uint32_t(i - second), options.seed, options.frame, strategy, options.ris, count,
-                                         storeEdges ? &(*edges.next)[i - second] : nullptr);
+                                         storeEdges ? &(*reservoirs.nextEdges)[i - second] : nullptr);
                 if (b) visit(chunk, *b);
             }
         const std::lock_guard lock(mutex);
         total += count;
     });
-    if (storeEdges) edges.next->update(scene.scene());
+    if (storeEdges) reservoirs.nextEdges->update(scene.scene());
     return total;
 }
 
 }  // namespace
 
 PassStatistics accumulateBoundaryGradient(const DifferentiableScene& scene, const Image& adjoint,
-                                          const GradientOptions& options, const ReservoirStore* previous,
-                                          EdgeReservoirs edges, std::span<double> gradient) {
+                                          const GradientOptions& options, ReservoirPass reservoirs,
+                                          std::span<double> gradient) {
     const Camera& camera = scene.scene().cameras.at(size_t(options.camera));
     const ContributionContext ctx{scene.scene(), scene.geometry(), scene.parameters(), camera};
-    TileOrderedGradients gradients(scene.parameters().size(), BoundarySampleCounts(options, camera).chunks(),
+    TileOrderedGradients gradients(scene.parameters().size(), BoundarySampleCounts(options, options.termsFor(scene.parameters()), camera).chunks(),
                                    size_t(tbb::this_task_arena::max_concurrency()));
     std::atomic<uint64_t> nonFinite{0};
-    PassStatistics stats = forEachBoundarySample(scene, options, previous, edges, &adjoint, [&](size_t chunk, const BoundarySample& b) {
+    PassStatistics stats = forEachBoundarySample(scene, options, reservoirs, &adjoint, [&](size_t chunk, const BoundarySample& b) {
         // Eq. 20 / 26: detach(Σ_j sign_j ∂L/∂I[q_j] · Δf / pdf) · motion(θ).
         float seed = 0.0f;
         for (int j = 0; j < 2; ++j)
@@ -117,14 +116,14 @@ PassStatistics accumulateBoundaryGradient(const DifferentiableScene& scene, cons
 }
 
 PassStatistics accumulateBoundaryDerivative(const DifferentiableScene& scene, ad::ParamIndex k,
-                                            const GradientOptions& options, const ReservoirStore* previous,
-                                            EdgeReservoirs edges, std::vector<glm::dvec3>& sums) {
+                                            const GradientOptions& options, ReservoirPass reservoirs,
+                                            std::vector<glm::dvec3>& sums) {
     const Camera& camera = scene.scene().cameras.at(size_t(options.camera));
     const ContributionContext ctx{scene.scene(), scene.geometry(), scene.parameters(), camera};
     // Deposits are kept per chunk and added in chunk order, so the image does not depend on threads.
     std::map<size_t, std::vector<std::pair<int, glm::dvec3>>> deposits;
     std::mutex mutex;
-    const PassStatistics stats = forEachBoundarySample(scene, options, previous, edges, nullptr, [&](size_t chunk, const BoundarySample& b) {
+    const PassStatistics stats = forEachBoundarySample(scene, options, reservoirs, nullptr, [&](size_t chunk, const BoundarySample& b) {
         ad::begin_path<ad::Real>();
         const ad::Real motion = b.motion<ad::Real>(scene.geometry(), ctx);
         ad::backward(motion, ad::Real(1.0f));

@@ -11,21 +11,17 @@
 
 namespace psdr {
 
-// The edge reservoirs read and written by the secondary boundary (both optional).
-struct EdgeReservoirs {
-    const EdgeReservoirStore* previous = nullptr;
-    EdgeReservoirStore* next = nullptr;
-};
-
-// Adds the selected boundary terms of dL/dθ for ∂L/∂I = adjoint into `gradient`.
+// Adds the selected boundary terms of dL/dθ for ∂L/∂I = adjoint into `gradient`. The primary and
+// pixel boundaries reuse reservoirs.previous; the secondary boundary reuses previousEdges and
+// writes nextEdges (reservoirs.next is not used).
 PassStatistics accumulateBoundaryGradient(const DifferentiableScene& scene, const Image& adjoint,
-                                          const GradientOptions& options, const ReservoirStore* previous,
-                                          EdgeReservoirs edges, std::span<double> gradient);
+                                          const GradientOptions& options, ReservoirPass reservoirs,
+                                          std::span<double> gradient);
 
 // Adds the selected boundary terms of dI/dθ_k into per-pixel sums (`sums` holds the pixel count
 // entries; boundary samples are already normalised, so the caller must not divide them by spp).
 PassStatistics accumulateBoundaryDerivative(const DifferentiableScene& scene, ad::ParamIndex k,
-                                            const GradientOptions& options, const ReservoirStore* previous,
-                                            EdgeReservoirs edges, std::vector<glm::dvec3>& sums);
+                                            const GradientOptions& options, ReservoirPass reservoirs,
+                                            std::vector<glm::dvec3>& sums);
 
 }  // namespace psdr

@@ -4,6 +4,7 @@
 #include <cmath>
 #include "core/error.h"
 #include "core/resources.h"
+#include "integrators/pipeline/reservoir_history.h"
 
 namespace psdr {
 
@@ -21,15 +22,9 @@ Animation parseAnimation(const std::string& text) {
 
 namespace {
 
-// The two reservoir sets carried from frame to frame (Algorithm 7: "resvr" and "edgeResvr").
-struct Reservoirs {
-    ReservoirStore interior;
-    EdgeReservoirStore edges;
-};
-
-// Runs burn-in and frames; `frame(options, previous, next, burnIn)` renders one frame, reusing
-// `previous` and filling `next`, and returns its image (burn-in frames need only sampling).
-// `next` is null when nothing will reuse it (PT, RIS, the last frame): no store, no k-d tree.
+// Runs burn-in and frames; `frame(options, reservoirs, burnIn)` renders one frame with the given
+// reservoir state and returns its image (burn-in frames need only sampling). A frame that nothing
+// will reuse (PT, RIS, the last frame) reads the history and writes nothing: no store, no k-d tree.
 template <class Options, class Frame>
 SequenceResult runSequence(DifferentiableScene& scene, Options options, const SequenceOptions& sequence,
                            const Frame& frame) {
@@ -42,15 +37,17 @@ SequenceResult runSequence(DifferentiableScene& scene, Options options, const Se
     const bool geometryMoves = animated && scene.parameters().owner(*animated).movesGeometry();
     options.restir.weights = resolveReuseWeights(options.restir.weights, geometryMoves);
 
+    const Camera& camera = scene.scene().cameras.at(size_t(options.camera));
+    const size_t slots = size_t(camera.width()) * size_t(camera.height()) * size_t(options.spp);
+    ReservoirHistory history = reuse ? ReservoirHistory(std::span(&slots, 1)) : ReservoirHistory();
     SequenceResult result;
-    Reservoirs previous, next;
     std::vector<glm::dvec3> sum;
     Timer timer;
     const int total = sequence.burnIn + sequence.frames;
     for (int f = 0; f < total; ++f) {
         options.frame = uint64_t(f);
         const bool carried = reuse && f + 1 < total;
-        const RenderResult r = frame(options, previous, carried ? &next : nullptr, f < sequence.burnIn);
+        const RenderResult r = frame(options, history, carried, f < sequence.burnIn);
         result.rays += r.rays;
         result.reuseSeconds += r.reuseSeconds;
         result.nonFinite += r.nonFinite;
@@ -68,11 +65,10 @@ SequenceResult runSequence(DifferentiableScene& scene, Options options, const Se
         }
         if (!carried) continue;
         Timer storeTimer;
-        std::swap(previous, next);
-        // updateInteriorReservoirs (Algorithm 4, line 3); their targets stay on the geometry they
-        // were made on, which is the previous one only when this frame moved it.
-        previous.interior.update(scene.scene(), moved ? &scene.previousTracer() : nullptr);
-        previous.edges.update(scene.scene());  // updateEdgeReservoirs (Algorithm 6, line 5)
+        history.keep(0);
+        // Algorithm 4 line 3 and Algorithm 6 line 5; the targets stay on the geometry the
+        // reservoirs were made on, which is the previous one only when this frame moved it.
+        history.update(scene.scene(), moved ? &scene.previousTracer() : nullptr);
         result.storeSeconds += storeTimer.seconds();
     }
     result.seconds = timer.seconds();
@@ -81,34 +77,25 @@ SequenceResult runSequence(DifferentiableScene& scene, Options options, const Se
     return result;
 }
 
+// The frame's reservoir state: write for the next frame when it is carried, else only read.
+ReservoirPass framePass(ReservoirHistory& history, bool carried) { return carried ? history.pass(0) : history.reuseOnly(); }
+
 }  // namespace
 
 SequenceResult renderSequence(DifferentiableScene& scene, const RenderOptions& options, const SequenceOptions& sequence) {
-    return runSequence(scene, options, sequence,
-                       [&](const RenderOptions& o, const Reservoirs& previous, Reservoirs* next, bool) {
-                           return GradientRenderer(scene).render(o, &previous.interior, next ? &next->interior : nullptr);
-                       });
+    return runSequence(scene, options, sequence, [&](const RenderOptions& o, ReservoirHistory& history, bool carried, bool) {
+        return GradientRenderer(scene).render(o, framePass(history, carried));
+    });
 }
 
 SequenceResult derivativeSequence(DifferentiableScene& scene, ad::ParamIndex k, const GradientOptions& options,
                                   const SequenceOptions& sequence) {
     return runSequence(scene, options, sequence,
-                       [&](const GradientOptions& o, const Reservoirs& previous, Reservoirs* next, bool burnIn) {
+                       [&](const GradientOptions& o, ReservoirHistory& history, bool carried, bool burnIn) {
                            const GradientRenderer renderer(scene);
-                           ReservoirStore* nextInterior = next ? &next->interior : nullptr;
-                           EdgeReservoirStore* nextEdges = next ? &next->edges : nullptr;
-                           if (!burnIn)
-                               return renderer.derivativeImage(k, o, &previous.interior, nextInterior, &previous.edges,
-                                                               nextEdges);
-                           // Burn-in fills both stores: the camera paths' reservoirs, and the edge
-                           // reservoirs of a secondary-only pass (its derivative is discarded).
-                           RenderResult r = renderer.render(o, &previous.interior, nextInterior);
-                           if (o.terms.secondary) {
-                               GradientOptions edgesOnly = o;
-                               edgesOnly.terms = GradientTerms{false, false, false, true};
-                               r.rays += renderer.derivativeImage(k, edgesOnly, nullptr, nullptr, &previous.edges, nextEdges).rays;
-                           }
-                           return r;
+                           if (!burnIn) return renderer.derivativeImage(k, o, framePass(history, carried));
+                           // Burn-in without reuse only costs time: its images are discarded.
+                           return carried ? history.samplingPass(renderer, o, 0) : renderer.render(o);
                        });
 }
 

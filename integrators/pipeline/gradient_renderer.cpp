@@ -17,7 +17,7 @@ bool selectGradientTerm(GradientTerms& terms, const std::string& name) {
     else if (name == "primary") terms.primary = true;
     else if (name == "pixel") terms.pixel = true;
     else if (name == "secondary") terms.secondary = true;
-    else if (name == "all") terms = GradientTerms{true, true, true, true};
+    else if (name == "all") terms = GradientTerms::all();
     else return false;
     return true;
 }
@@ -35,17 +35,15 @@ void makeReparamEstimator(std::optional<ReparamEstimator>& estimator, const Diff
 
 GradientTerms neededGradientTerms(const ParameterSet& parameters) {
     const bool moves = parameters.movesGeometry();
-    return GradientTerms{true, moves, moves, moves};
+    return GradientTerms{.interior = true, .primary = moves, .pixel = moves, .secondary = moves};
 }
 
-RenderResult GradientRenderer::render(const RenderOptions& options, const ReservoirStore* previous,
-                                      ReservoirStore* next) const {
-    return ForwardRenderer(scene_.scene(), scene_.tracer(), scene_.lights()).render(options, previous, next);
+RenderResult GradientRenderer::render(const RenderOptions& options, ReservoirPass reservoirs) const {
+    return ForwardRenderer(scene_.scene(), scene_.tracer(), scene_.lights()).render(options, reservoirs.previous, reservoirs.next);
 }
 
 GradientResult GradientRenderer::backward(const Image& adjoint, const GradientOptions& options,
-                                          const ReservoirStore* previous, const EdgeReservoirStore* previousEdges,
-                                          EdgeReservoirStore* nextEdges) const {
+                                          ReservoirPass reservoirs) const {
     const Scene& scene = scene_.scene();
     const Camera& camera = scene.cameras.at(size_t(options.camera));
     if (adjoint.width() != camera.width() || adjoint.height() != camera.height())
@@ -60,10 +58,11 @@ GradientResult GradientRenderer::backward(const Image& adjoint, const GradientOp
     GradientResult result;
     std::optional<ReparamEstimator> reparam;
     makeReparamEstimator(reparam, scene_, options);
-    const PassStatistics stats = samplePaths(PathSampler{scene, scene_.tracer(), scene_.lights(), previous, options.restir}, ForwardRenderer::sampling(options, "gradient"),
+    const bool interior = options.termsFor(scene_.parameters()).interior;
+    const PassStatistics stats = samplePaths(PathSampler{scene, scene_.tracer(), scene_.lights(), reservoirs.previous, options.restir}, ForwardRenderer::sampling(options, "gradient"),
                               [&](int x, int y, int s, const PathSample& path) {
                                   const Color a = adjoint(x, y) * perSample;
-                                  if (a == Color(0.0f) || !options.terms.interior) return;
+                                  if (a == Color(0.0f) || !interior) return;
                                   const size_t thread = size_t(tbb::this_task_arena::current_thread_index());
                                   const size_t tile = size_t(y / kSampleTile) * tilesX + size_t(x / kSampleTile);
                                   const auto sink = [&](ad::ParamIndex i, float g) { gradients.add(thread, tile, i, g); };
@@ -75,7 +74,7 @@ GradientResult GradientRenderer::backward(const Image& adjoint, const GradientOp
     result.gradient.assign(scene_.parameters().size(), 0.0);
     gradients.reduce(result.gradient);
     const PassStatistics boundary = reparam ? PassStatistics{reparam->rays()}
-        : accumulateBoundaryGradient(scene_, adjoint, options, previous, {previousEdges, nextEdges}, result.gradient);
+        : accumulateBoundaryGradient(scene_, adjoint, options, reservoirs, result.gradient);
     result.rays += boundary.rays;
     result.nonFinite += boundary.nonFinite;
     result.seconds = timer.seconds();
@@ -83,8 +82,8 @@ GradientResult GradientRenderer::backward(const Image& adjoint, const GradientOp
 }
 
 RenderResult GradientRenderer::derivativeImage(ad::ParamIndex k, const GradientOptions& options,
-                                              const ReservoirStore* previous, ReservoirStore* next,
-                                              const EdgeReservoirStore* previousEdges, EdgeReservoirStore* nextEdges) const {
+                                              ReservoirPass reservoirs) const {
+    ReservoirStore* next = reservoirs.next;
     const Scene& scene = scene_.scene();
     const Camera& camera = scene.cameras.at(size_t(options.camera));
     const ContributionContext ctx{scene, scene_.geometry(), scene_.parameters(), camera};
@@ -97,11 +96,12 @@ RenderResult GradientRenderer::derivativeImage(ad::ParamIndex k, const GradientO
     RenderResult result;
     std::optional<ReparamEstimator> reparam;
     makeReparamEstimator(reparam, scene_, options);
+    const bool interior = options.termsFor(scene_.parameters()).interior;
     // The camera paths are needed for the interior term and for this step's reservoirs.
-    const PassStatistics stats = !options.terms.interior && !next ? PassStatistics{} : samplePaths(PathSampler{scene, scene_.tracer(), scene_.lights(), previous, options.restir}, ForwardRenderer::sampling(options, "derivative"),
+    const PassStatistics stats = !interior && !next ? PassStatistics{} : samplePaths(PathSampler{scene, scene_.tracer(), scene_.lights(), reservoirs.previous, options.restir}, ForwardRenderer::sampling(options, "derivative"),
                               [&](int x, int y, int s, const PathSample& path) {
                                   const size_t pixel = size_t(y) * size_t(camera.width()) + size_t(x);
-                                  const Color d = !options.terms.interior ? Color(0.0f)
+                                  const Color d = !interior ? Color(0.0f)
                                                   : reparam ? reparamDerivative(*reparam, x, y, s, path, k)
                                                             : interiorDerivative(ctx, path, k);
                                   if (isFinite(d))
@@ -115,7 +115,7 @@ RenderResult GradientRenderer::derivativeImage(ad::ParamIndex k, const GradientO
     result.nonFinite = stats.nonFinite + nonFinite.load();
     std::vector<glm::dvec3> boundary(pixels, glm::dvec3(0.0));
     const PassStatistics boundaryStats = reparam ? PassStatistics{reparam->rays()}
-        : accumulateBoundaryDerivative(scene_, k, options, previous, {previousEdges, nextEdges}, boundary);
+        : accumulateBoundaryDerivative(scene_, k, options, reservoirs, boundary);
     result.rays += boundaryStats.rays;
     result.nonFinite += boundaryStats.nonFinite;
     result.seconds = timer.seconds();

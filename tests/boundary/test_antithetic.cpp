@@ -49,7 +49,7 @@ TEST(Antithetic, MirroredRaysReduceTheVarianceOfTheInteriorDerivative) {
             o.antithetic = groups[g];
             o.seed = seed;
             o.showProgress = false;
-            o.terms = {true, false, false};
+            o.terms = GradientTerms{.interior = true};
             return GradientRenderer(*s).derivativeImage(k, o).image;
         });
         variance[g] = meanVariance(stats, runs);
@@ -77,10 +77,10 @@ TEST(Antithetic, SharedNeighbourSetKeepsReSTIRPathsCorrelated) {
     o.restir.neighbours.count = 6;
     o.showProgress = false;
     ReservoirStore first, second;
-    GradientRenderer(*s).render(o, nullptr, &first);
+    GradientRenderer(*s).render(o, {.next = &first});
     first.update(s->scene());
     o.frame = 1;
-    GradientRenderer(*s).render(o, &first, &second);
+    GradientRenderer(*s).render(o, {.previous = &first, .next = &second});
     second.update(s->scene());
     o.frame = 2;
     const Camera& camera = s->scene().cameras[0];
@@ -112,7 +112,7 @@ TEST(Antithetic, SharedNeighbourSetKeepsReSTIRPathsCorrelated) {
             g.spp = 4;
             g.seed = seed;
             g.restir.shareAntitheticNeighbours = sharedSet;
-            g.terms = {true, false, false};
+            g.terms = GradientTerms{.interior = true};
             SequenceOptions sequence;
             sequence.frames = 4;
             return derivativeSequence(*s, k, g, sequence).last;

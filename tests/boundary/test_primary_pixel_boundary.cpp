@@ -143,7 +143,7 @@ auto areaDerivativeOf(const json& scene, Perturb perturb, double h) {
 }
 
 const json kPose = {{"translate", {0.13, -0.07, 1.0}}, {"rotate", {{"axis", {0, 0, 1}}, {"angle_deg", 20}}}, {"scale", {1.1, 0.9, 1.0}}};
-const GradientTerms kAll{true, true, true};
+const GradientTerms kAll{.interior = true, .primary = true, .pixel = true};
 
 TEST(Boundary, TranslationInThePlaneAllTerms) {
     const json scene = occluderScene(kPose);
@@ -156,8 +156,8 @@ TEST(Boundary, TranslationSplitsIntoPixelAndPrimaryTerms) {
     // (L_occ·dA/dθ) and the primary boundary uncovers or covers the background (−L_bg·dA/dθ).
     const json scene = occluderScene(kPose);
     const auto dA = areaDerivativeOf(scene, [](Transform& t, auto&, double h) { t.translate.y += float(h); }, 1e-3);
-    expectBoundaryDerivative(scene, "occluder.translate", "occluder.translate.y", {false, false, true}, 1.0, 0.0, dA);
-    expectBoundaryDerivative(scene, "occluder.translate", "occluder.translate.y", {false, true, false}, 0.0, 1.0, dA);
+    expectBoundaryDerivative(scene, "occluder.translate", "occluder.translate.y", GradientTerms{.pixel = true}, 1.0, 0.0, dA);
+    expectBoundaryDerivative(scene, "occluder.translate", "occluder.translate.y", GradientTerms{.primary = true}, 0.0, 1.0, dA);
 }
 
 TEST(Boundary, DepthTranslationNeedsTheInteriorTermToo) {
@@ -215,7 +215,7 @@ int expectPlaneMatchesCentralDifferences(const std::string& block, const std::st
         g.spp = 16;
         g.seed = seed;
         g.showProgress = false;
-        g.terms = {true, false, true};
+        g.terms = GradientTerms{.interior = true, .pixel = true};
         return GradientRenderer(*s).derivativeImage(k, g).image;
     });
     int compared = 0;
@@ -264,7 +264,7 @@ TEST(Boundary, PrimaryBoundaryIsUnbiasedWithAndWithoutReuse) {
             o.ris.candidates = 2;
             o.seed = seed;
             o.showProgress = false;
-            o.terms = {false, true, false};
+            o.terms = GradientTerms{.primary = true};
             o.primarySamples = 4 * kSize * kSize * o.spp;
             SequenceOptions sequence;
             sequence.frames = method == Method::ReSTIR ? 4 : 1;

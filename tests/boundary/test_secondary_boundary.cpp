@@ -187,7 +187,7 @@ GradientOptions secondaryOptions(Method method, uint64_t seed) {
     o.spp = 4;
     o.seed = seed;
     o.showProgress = false;
-    o.terms = GradientTerms{true, true, true, true};
+    o.terms = GradientTerms::all();
     o.ris.candidates = 4;
     o.secondarySamples = (method == Method::PT ? 128 : 8) * kSize * kSize;
     return o;
@@ -253,7 +253,7 @@ TEST(SecondaryBoundary, EdgeImportanceSamplingLowersVarianceWhenMostEdgesAreHidd
         const int runs = 16;
         const auto stats = statisticsOverRuns(runs, 300, [&](uint64_t seed) {
             GradientOptions o = secondaryOptions(Method::ReSTIR, seed);
-            o.terms = GradientTerms{false, false, false, true};
+            o.terms = GradientTerms{.secondary = true};
             o.edgeGuide.enabled = guided;
             return derivativeSequence(*s, k, o, SequenceOptions{3, 2, std::nullopt}).last;
         });

@@ -17,14 +17,18 @@ TEST(Resources, ThreadCpuSecondsCountsWorkNotSleep) {
     EXPECT_GE(slept, 0.0);
     EXPECT_LT(slept, 0.05);  // a sleeping thread uses (almost) no CPU
 
+    // Work until the clock has counted 0.1 s, however many other jobs share the core (the wall
+    // bound only stops a clock that does not advance); a thread's CPU time never exceeds its wall time.
     const Timer wall;
     const double t1 = threadCpuSeconds();
     volatile double x = 0.0;
-    while (wall.seconds() < 0.2) x = x + std::sqrt(x + 1.0);
-    const double worked = threadCpuSeconds() - t1;
-    // At most the wall time; at least a quarter of it even if other jobs share the core.
+    double worked = 0.0;
+    while (worked < 0.1 && wall.seconds() < 20.0) {
+        for (int i = 0; i < 10000; ++i) x = x + std::sqrt(x + 1.0);
+        worked = threadCpuSeconds() - t1;
+    }
+    EXPECT_GE(worked, 0.1);
     EXPECT_LE(worked, wall.seconds() + 1e-3);
-    EXPECT_GT(worked, 0.05);
 }
 
 }  // namespace

@@ -178,8 +178,8 @@ TEST(Restir, EmptyStoreIsStreamingRISExactly) {
     ris.method = Method::RIS;
     const Image a = GradientRenderer(*s).render(ris).image;
     const ReservoirStore empty;
-    const Image b = GradientRenderer(*s).render(restirOptions(4), &empty).image;
-    const Image c = GradientRenderer(*s).render(restirOptions(4), nullptr).image;
+    const Image b = GradientRenderer(*s).render(restirOptions(4), {.previous = &empty}).image;
+    const Image c = GradientRenderer(*s).render(restirOptions(4)).image;
     for (size_t i = 0; i < a.pixelCount(); ++i) {
         ASSERT_EQ(a[i], b[i]) << i;
         ASSERT_EQ(a[i], c[i]) << i;
@@ -254,7 +254,7 @@ TEST(Restir, StoredReservoirsFollowMovingGeometry) {
     TempDir dir;
     const auto s = differentiableScene(dir, floorUnderLight(), {"floor.translate", "light.translate"});
     ReservoirStore store;
-    GradientRenderer(*s).render(restirOptions(), nullptr, &store);
+    GradientRenderer(*s).render(restirOptions(), {.next = &store});
     store.update(s->scene());
     ASSERT_GT(store.validCount(), 100u);
     std::vector<Vec3> before, lightsBefore;
@@ -294,7 +294,7 @@ TEST(Restir, NeighboursAcrossACreaseAreRejectedByNormal) {
                                      {"transform", {{"translate", {1.5, 2.0, 1.5}}, {"rotate", {{"axis", {1, 0, 0}}, {"angle_deg", 135}}}}}}}}};
     const auto s = differentiableScene(dir, scene, {});
     ReservoirStore store;
-    GradientRenderer(*s).render(restirOptions(4), nullptr, &store);
+    GradientRenderer(*s).render(restirOptions(4), {.next = &store});
     store.update(s->scene());
     NeighbourOptions wide;
     wide.count = 32;

@@ -108,7 +108,7 @@ inline Measured measure(const Case& c, const GradientOptions& options, int runs,
     const auto fd = finiteDifferences(*s, k, Method::PT, 4096, c.h, 4);
     GradientOptions interiorOnly = options;
     interiorOnly.visibility = VisibilityMethod::Edge;
-    interiorOnly.terms = GradientTerms{true, false, false, false};
+    interiorOnly.terms = GradientTerms{.interior = true};
     const Measured m{compare(pipeline(*s, k, options, runs), fd), compare(pipeline(*s, k, interiorOnly, runs), fd)};
     print(label, m.reparam);
     print("  control (interior only)", m.control);

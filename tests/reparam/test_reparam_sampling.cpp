@@ -37,7 +37,7 @@ TEST(ReparamSampling, DetachedWeightsUnderAScaledLight) {
     const auto fd = finiteDifferences(*s, k, Method::PT, 4096, kScaledLight.h, 4);
     GradientOptions interiorOnly = reparamOptions(Method::PT, 8);
     interiorOnly.visibility = VisibilityMethod::Edge;
-    interiorOnly.terms = GradientTerms{true, false, false, false};
+    interiorOnly.terms = GradientTerms{.interior = true};
     const Comparison control = compare(pipeline(*s, k, interiorOnly, 16), fd);
     print("  control (interior only)", control);
     for (const Method method : {Method::PT, Method::RIS}) {

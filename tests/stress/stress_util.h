@@ -50,7 +50,7 @@ inline EstimatorRun runAllEstimators(DifferentiableScene& s, int spp = 4) {
         // Every term, boundaries included, when geometry moves.
         GradientOptions gradientOptions = options;
         if (s.parameters().movesGeometry()) {
-            gradientOptions.terms = GradientTerms{true, true, true, true};
+            gradientOptions.terms = GradientTerms::all();
             gradientOptions.primarySamples = gradientOptions.pixelSamples = gradientOptions.secondarySamples = 2048;
         }
         const RenderResult image = renderer.render(gradientOptions);

@@ -29,7 +29,7 @@ Outputs run(DifferentiableScene& s, Method method, int threads) {
     const Image image = renderer.render(options).image;
     const Image target(image.width(), image.height(), Color(0.1f));
     GradientOptions gradient = options;
-    gradient.terms = GradientTerms{true, true, true, true};
+    gradient.terms = GradientTerms::all();
     gradient.secondarySamples = 4096;
     out.gradient = renderer.backward(evaluateLoss(LossType::L2, image, target).gradient, gradient).gradient;
     return out;
