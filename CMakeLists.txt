@@ -28,7 +28,7 @@ include(cmake/PsdrSanitize.cmake)
 # ---- dependencies (Debian packages; scripts/setup.sh installs them) ------------------------
 include(cmake/PsdrDependencies.cmake)
 
-# ---- the library, one static target per layer (arrows point down DESIGN.md's list) ----------
+# ---- the library, one static target per layer (the layers of docs/design.md) --------------
 add_subdirectory(ad)
 add_subdirectory(core)
 add_subdirectory(geometry)

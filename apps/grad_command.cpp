@@ -28,7 +28,7 @@ std::vector<std::string> splitTerms(const std::string& terms) {
     return out;
 }
 
-// --terms: "default" is what the parameters need (note §4).
+// --terms: "default" is what the parameters need (docs/derivations.md §4).
 GradientTerms parseTerms(const GradArgs& args, const ParameterSet& parameters) {
     if (args.terms == "default") return neededGradientTerms(parameters);
     GradientTerms terms{false, false, false, false};

@@ -1,5 +1,5 @@
-// psdr-restir: the command line (DESIGN.md, CONTRACT: command line). Thin: parse, load, call the
-// library, write files. Every failure is one line on stderr and a non-zero exit.
+// psdr-restir: the command line (docs/design.md, contract: command line). Thin: parse, load, call
+// the library, write files. Every failure is one line on stderr and a non-zero exit.
 #include <CLI/CLI.hpp>
 
 #include <cmath>

@@ -1,7 +1,7 @@
 // psdr-bench: PT (B.1), RIS (B.2) and ReSTIR compared by error at equal time (the benchmark
-// contract of DESIGN.md): the image suites (forward images and derivative images, image_suites.h)
-// and the inverse-rendering comparisons (inverse_suite.h). Writes DIR/results.jsonl and
-// DIR/report.md.
+// contract of docs/design.md): the image suites (forward images and derivative images,
+// image_suites.h) and the inverse-rendering comparisons (inverse_suite.h). Writes
+// DIR/results.jsonl and DIR/report.md.
 #include <CLI/CLI.hpp>
 
 #include <cstdio>

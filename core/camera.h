@@ -1,5 +1,5 @@
-// Pinhole camera of the scene contract (DESIGN.md): film point (sx, sy) in [0,W]x[0,H], y = 0 at
-// the top row, pixel value = box-filtered average of radiance over the pixel square.
+// Pinhole camera of the scene contract (docs/design.md): film point (sx, sy) in [0,W]x[0,H], y = 0
+// at the top row, pixel value = box-filtered average of radiance over the pixel square.
 #pragma once
 #include <optional>
 #include "core/math.h"
@@ -29,7 +29,7 @@ public:
     // Film point of a world point in front of the camera (the inverse of direction()).
     std::optional<Vec2> project(const Vec3& point) const;
 
-    // Film-area to solid-angle factor of the note's §1: ds = (H/2t)^2 / cos^3(θc) dω.
+    // Film-area to solid-angle factor of docs/derivations.md §1: ds = (H/2t)^2 / cos^3(θc) dω.
     float filmDensity(const Vec3& unitDirection) const;
 
 private:

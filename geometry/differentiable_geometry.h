@@ -1,8 +1,8 @@
-// Material form (paper §3.3, note §2): the spatial position of a material point (triangle id,
-// barycentrics) as an AD function of the scene parameters, x(θ) = b0·v0(θ) + b1·v1(θ) + b2·v2(θ),
-// with each vertex v(θ) = R(θ)·(S(θ)·p(θ)) + t(θ) built from whichever of object-space vertices,
-// scale, rotation angle and translation are parameters. Unselected shapes are constants and
-// record nothing on the tape.
+// Material form (paper §3.3, docs/derivations.md §2): the spatial position of a material point
+// (triangle id, barycentrics) as an AD function of the scene parameters,
+// x(θ) = b0·v0(θ) + b1·v1(θ) + b2·v2(θ), with each vertex v(θ) = R(θ)·(S(θ)·p(θ)) + t(θ) built
+// from whichever of object-space vertices, scale, rotation angle and translation are parameters.
+// Unselected shapes are constants and record nothing on the tape.
 #pragma once
 #include <array>
 #include <vector>

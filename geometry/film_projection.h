@@ -1,5 +1,5 @@
 // The camera projection on the scalar type T: the film point s(x) of a world point, so that film
-// velocities of moving points (boundary terms, note §3) come out of the tape.
+// velocities of moving points (boundary terms, docs/derivations.md §3) come out of the tape.
 #pragma once
 #include "ad/ad.h"
 #include "core/camera.h"

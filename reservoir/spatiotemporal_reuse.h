@@ -1,4 +1,4 @@
-// Spatiotemporal reuse (paper Algorithm 3, read as the note reservoir-reuse.md spells it out):
+// Spatiotemporal reuse (paper Algorithm 3, read as docs/derivations.md §6 spells it out):
 // the current reservoir r0 and neighbours r1..rk are resampled with weights p̂(r_i.y; p0)·r_i.W·r_i.M,
 // and the result's W is normalised by Z = Σ_i [p̂(s.y; p_i) > 0]·r_i.M so that the estimator stays
 // unbiased when the neighbours' domains differ. Confidence M of reused reservoirs is capped.

@@ -1,5 +1,5 @@
-// The one mechanism behind every boundary term (note §3): a sampled point on a moving
-// discontinuity, the radiance that appears or disappears across it, and its normal velocity
+// The one mechanism behind every boundary term (docs/derivations.md §3): a sampled point on a
+// moving discontinuity, the radiance that appears or disappears across it, and its normal velocity
 // relative to the material of the surface it lies on, recorded on the tape from points that move
 // with θ. d/dθ ∫ f = ∫ (f_A − f_B)(n·v) dℓ then becomes, per sample,
 // Σ_j sign_j · ∂L/∂I[q_j] · radiance · d(motion)/dθ. The primary and pixel boundaries (Eq. 19-20)

@@ -1,5 +1,6 @@
-// The material-form contribution f̂(p̄) of a sampled path (paper Eq. 8, note §2), written once on
-// the scalar type T: float reproduces the forward estimate, ad::Real records it on the tape.
+// The material-form contribution f̂(p̄) of a sampled path (paper Eq. 8, docs/derivations.md §2),
+// written once on the scalar type T: float reproduces the forward estimate, ad::Real records it on
+// the tape.
 //   f̂ = L_e(x0→x1) · f_s · G(x0↔x1) · [W_e G(x1↔x2) / p(x1)] · A0(θ)/A0(θ0) · A1(θ)/A1(θ0)
 // with material points fixed, visibility constant (its jumps are the boundary terms), and the
 // camera factor divided by its detached value (1 at θ0; its derivative is the film-space motion).
@@ -69,8 +70,8 @@ struct MaterialFrame {
     }
 };
 
-// W_e·G(x1↔x2)/p(x1) of the note's §1 up to its constant (H/2t)²: |n1·(e − x1)| / (f·(x1 − e))³,
-// divided by its own detached value.
+// W_e·G(x1↔x2)/p(x1) of docs/derivations.md §1 up to its constant (H/2t)²:
+// |n1·(e − x1)| / (f·(x1 − e))³, divided by its own detached value.
 template <class T>
 T cameraFactor(const Camera& camera, const ad::Vec3<T>& x1, const ad::Vec3<T>& n1) {
     using namespace psdr::ad;

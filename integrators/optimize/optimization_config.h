@@ -1,4 +1,4 @@
-// The optimisation config (DESIGN.md, CONTRACT: optimisation config, with the extensions of
+// The optimisation config (docs/design.md, contract: optimisation config, with the extensions of
 // docs/optimize.md), read from JSON so that every problem is one line "file: field.path: problem".
 #pragma once
 #include <filesystem>
@@ -69,7 +69,8 @@ struct OptimizationConfig {
     int batch = 1;                 // views per iteration
     int checkpointEvery = 0;       // 0: only at the end and on SIGINT/SIGTERM
     int snapshotEvery = 10;
-    std::optional<GradientTerms> terms;  // "terms"; default: what the parameters need (note §4)
+    // "terms"; default: what the parameters need (docs/derivations.md §4)
+    std::optional<GradientTerms> terms;
     // ∂L/∂I from an independent render instead of the paths being differentiated: one more
     // sampling pass per view, but E[gradient] = ∇L for L2 even when the image is noisy.
     bool decorrelateLoss = false;

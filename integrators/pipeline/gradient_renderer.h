@@ -22,7 +22,8 @@ struct GradientTerms {
 // Adds the term called `name` (interior, primary, pixel, secondary; "all" selects every one) to
 // `terms`; false for an unknown name.
 bool selectGradientTerm(GradientTerms& terms, const std::string& name);
-// Every term when a parameter moves geometry, the interior alone otherwise (note §4).
+// Every term when a parameter moves geometry, the interior alone otherwise
+// (docs/derivations.md §4).
 GradientTerms neededGradientTerms(const ParameterSet& parameters);
 
 // How visibility derivatives are estimated: edge sampling (the primary, pixel and secondary boundary

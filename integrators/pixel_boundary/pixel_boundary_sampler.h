@@ -1,4 +1,4 @@
-// Pixel-boundary paths (paper §6, note §3 "Pixel boundary"): the box filter jumps at pixel borders,
+// Pixel-boundary paths (paper §6, docs/derivations.md §3.2): the box filter jumps at pixel borders,
 // which are fixed in film space, so material points crossing them carry radiance from one pixel
 // into its neighbour. Border points are sampled uniformly over all pixel borders (image border
 // included, where the neighbour is outside and receives nothing); the visible surface is the same

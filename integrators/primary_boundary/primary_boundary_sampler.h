@@ -2,7 +2,8 @@
 // silhouettes projected onto the film, the background just past the silhouette as the visible
 // side, and its light vertex by RIS with spatiotemporal reuse of the interior reservoirs (no new
 // reservoirs are stored, as in the paper). In material form the jump is the background's radiance
-// and the velocity is the silhouette's film motion relative to the background's material (note §3).
+// and the velocity is the silhouette's film motion relative to the background's material
+// (docs/derivations.md §3.1).
 #pragma once
 #include "geometry/silhouette.h"
 #include "integrators/boundary/boundary_sample.h"

@@ -1,4 +1,4 @@
-// The measure change J^B of multi-directional sampling (paper Eq. 23; note §3; derivation in
+// The measure change J^B of multi-directional sampling (paper Eq. 23; docs/derivations.md §3.3;
 // docs/secondary-boundary.md): a secondary boundary path drawn as an edge point x_B (length
 // measure) and an emitter point x0 (area measure), with x1 found by tracing from x_B away from
 // x0, has density w.r.t. dA(x1)·dℓ(x0) — x1's area times arc length along the shadow boundary

@@ -40,7 +40,7 @@ SecondaryPath connectSecondaryPath(const Scene& scene, const RayTracer& tracer, 
     const SurfacePoint x1 = resolveSurfacePoint(scene, hit->triangle, hit->bary);
     if (!x1.material) return path;
 
-    // S.3: the camera centre x2, the pixel x1 lands in, and W_e G(x1↔x2) (note §1).
+    // S.3: the camera centre x2, the pixel x1 lands in, and W_e G(x1↔x2) (docs/derivations.md §1).
     const std::optional<Vec2> film = camera.project(x1.position);
     if (!film || film->x < 0.0f || film->y < 0.0f || film->x >= float(camera.width()) || film->y >= float(camera.height()))
         return path;

@@ -2,8 +2,8 @@
 // given an edge point x_B and a light vertex x0 that sees it, trace from x_B away from x0 to the
 // receiver x1, connect x1 to the camera centre, and evaluate
 //   f(x0, x1, x2) · J^B = L_e · f_s · G(x0↔x1) · W_e G(x1↔x2) · J^B
-// (camera importance of note §1), with the boundary normal n_∂ on the emitter pointing to the
-// side that the edge's faces shadow from x1 (f jumps from f to 0 across it).
+// (camera importance of docs/derivations.md §1), with the boundary normal n_∂ on the emitter
+// pointing to the side that the edge's faces shadow from x1 (f jumps from f to 0 across it).
 #pragma once
 #include "core/light_sampler.h"
 #include "geometry/mesh_edges.h"

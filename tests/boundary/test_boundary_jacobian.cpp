@@ -1,9 +1,10 @@
-// J^B of multi-directional sampling (Eq. 23, note §3) against a finite-difference Jacobian of the
-// sampling map itself, in random configurations. The map takes (ℓ along the edge, a, b on the
-// emitter plane) to (u, v on the receiver plane, s = arc length along the shadow-boundary line
-// C(x1) on the emitter); the measure dA(x1)·dℓ(x0) is du·dv·ds in those coordinates, so
-// |det ∂(u,v,s)/∂(ℓ,a,b)| is J^B exactly. Central differences in double with h = 1e-6 have a
-// relative error near 1e-9; the float closed form agrees to 1e-4 relative (its rounding).
+// J^B of multi-directional sampling (Eq. 23, docs/derivations.md §3.3) against a finite-difference
+// Jacobian of the sampling map itself, in random configurations. The map takes (ℓ along the edge,
+// a, b on the emitter plane) to (u, v on the receiver plane, s = arc length along the
+// shadow-boundary line C(x1) on the emitter); the measure dA(x1)·dℓ(x0) is du·dv·ds in those
+// coordinates, so |det ∂(u,v,s)/∂(ℓ,a,b)| is J^B exactly. Central differences in double with
+// h = 1e-6 have a relative error near 1e-9; the float closed form agrees to 1e-4 relative (its
+// rounding).
 #include <gtest/gtest.h>
 
 #include <random>

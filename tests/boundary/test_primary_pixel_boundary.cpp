@@ -1,12 +1,13 @@
-// Primary- and pixel-boundary terms (paper §5.1, §6; note §3) against exact references. Scenes are
-// made of Lambertian emitters only, so a pixel's value is L_occ·A + L_bg·(1 − A) with A the exact
-// area of the projected occluder polygon inside the pixel (polygon clipping in double), and
-// dI/dθ = (L_occ − L_bg)·dA/dθ by central differences of A — an exact reference for translation,
-// in-plane rotation, scaling and moving one vertex on the silhouette. Per-pixel z-tests over 24
-// independent seeds: |z| < 5 on every pixel (256 pixels × 3 channels: false alarm < 2e-4), mean z²
-// < 1.6. Also: interior + pixel boundary of a textured plane moving along its normal against
-// central differences with common random numbers, and a 24-vertex cube against a welded 8-vertex
-// cube (identical derivative images: welding leaves no spurious boundary edges).
+// Primary- and pixel-boundary terms (paper §5.1, §6; docs/derivations.md §3.1-3.2) against exact
+// references. Scenes are made of Lambertian emitters only, so a pixel's value is
+// L_occ·A + L_bg·(1 − A) with A the exact area of the projected occluder polygon inside the pixel
+// (polygon clipping in double), and dI/dθ = (L_occ − L_bg)·dA/dθ by central differences of A — an
+// exact reference for translation, in-plane rotation, scaling and moving one vertex on the
+// silhouette. Per-pixel z-tests over 24 independent seeds: |z| < 5 on every pixel (256 pixels × 3
+// channels: false alarm < 2e-4), mean z² < 1.6. Also: interior + pixel boundary of a textured plane
+// moving along its normal against central differences with common random numbers, and a 24-vertex
+// cube against a welded 8-vertex cube (identical derivative images: welding leaves no spurious
+// boundary edges).
 #include <gtest/gtest.h>
 
 #include <fstream>

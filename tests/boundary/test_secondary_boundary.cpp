@@ -1,16 +1,16 @@
-// Secondary boundary (paper §5.2, Eq. 21-26; note §3) against exact references. A camera between
-// an occluder and a floor looks down and sees only the floor and the occluder's shadow, so the
-// whole derivative of the image with respect to the occluder's pose is the secondary boundary
-// term. The floor's irradiance is exact: Lambert's formula for the emitter minus the part of it
-// that the occluder hides from the floor point (the occluder projected from that point onto the
-// emitter plane, clipped to the emitter: convex polygons in double). Pixel values are 16×16-point
-// averages of it, and the reference dI/dθ is a central difference of those in double.
-// Per-pixel z-tests over independent seeds: |z| < 5 on every pixel and channel, mean z² < 1.6
-// (1.6 flags standard errors too small by 25%, or a bias of half a standard error everywhere).
-// The per-sample estimates are heavy-tailed (J^B grows as the shadow plane grazes the receiver),
-// so standard errors need many runs to be honest: with 32 runs a ReSTIR pixel reached |z| = 6.2,
-// and the same pixel had |z| < 3.3 with 256 runs (a tail, not a bias); 64 PT runs and 128
-// RIS/ReSTIR runs of fewer samples each keep every setup below 3.5 here.
+// Secondary boundary (paper §5.2, Eq. 21-26; docs/derivations.md §3.3) against exact references. A
+// camera between an occluder and a floor looks down and sees only the floor and the occluder's
+// shadow, so the whole derivative of the image with respect to the occluder's pose is the secondary
+// boundary term. The floor's irradiance is exact: Lambert's formula for the emitter minus the part
+// of it that the occluder hides from the floor point (the occluder projected from that point onto
+// the emitter plane, clipped to the emitter: convex polygons in double). Pixel values are
+// 16×16-point averages of it, and the reference dI/dθ is a central difference of those in double.
+// Per-pixel z-tests over independent seeds: |z| < 5 on every pixel and channel, mean z² < 1.6 (1.6
+// flags standard errors too small by 25%, or a bias of half a standard error everywhere). The
+// per-sample estimates are heavy-tailed (J^B grows as the shadow plane grazes the receiver), so
+// standard errors need many runs to be honest: with 32 runs a ReSTIR pixel reached |z| = 6.2, and
+// the same pixel had |z| < 3.3 with 256 runs (a tail, not a bias); 64 PT runs and 128 RIS/ReSTIR
+// runs of fewer samples each keep every setup below 3.5 here.
 #include <gtest/gtest.h>
 
 #include "../support/analytic.h"
