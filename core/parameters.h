@@ -1,6 +1,6 @@
-// Scene parameters: named blocks of scene state that gradients are taken with respect to
-// (DESIGN.md parameter names). Each block owns a range of global parameter indices into one flat
-// gradient vector; reading and writing a block goes straight to the scene's storage.
+// Scene parameters: named blocks of scene state that gradients are taken with respect to (the
+// parameter names of docs/design.md). Each block owns a range of global parameter indices into one
+// flat gradient vector; reading and writing a block goes straight to the scene's storage.
 #pragma once
 #include <span>
 #include <string>
@@ -47,7 +47,8 @@ public:
 
     std::vector<float> values(const Scene& scene) const;
     // Writes values into the scene; call Scene::updateGeometry() (and refit, rebuild light
-    // tables) afterwards when movesGeometry() — see DifferentiableScene::setParameters.
+    // tables) afterwards when movesGeometry(). DifferentiableScene::setParameterValues
+    // (integrators/pipeline/differentiable_scene.h) does all of it.
     void setValues(Scene& scene, std::span<const float> values) const;
 
     // One scalar for `grad`: NAME, NAME.x|y|z|r|g|b, NAME[i].c for vertices and texels, NAME[i]

@@ -1,10 +1,14 @@
-// The optimisation loop of paper Algorithms 7-8, restricted to the interior term: burn-in passes
-// that only fill the reservoir store, then per iteration a mini-batch of views, each rendered with
-// reuse from the store, compared with its target, and differentiated by replaying the same paths;
-// the batch's mean gradient, plus the gradient of any Laplacian penalty on vertex parameters,
-// drives an Adam/SGD step with bounds, and the store follows the new parameters; flipped or
-// degenerate triangles after a step are reported on stderr, not fatal. Every random number is keyed by (seed, iteration, view, pixel, sample), so the loop's
-// state is its parameters, optimiser moments, iteration count and store (see checkpoint.h).
+// The optimisation loop of paper Algorithms 7-8, with the gradient terms the parameters need (the
+// config's `terms`, by default neededGradientTerms: the interior alone for textures and radiance,
+// the primary, pixel and secondary boundary terms too when a parameter moves geometry): burn-in
+// passes that only fill the interior and edge reservoir stores, then per iteration a mini-batch of
+// views, each rendered with reuse from the stores, compared with its target, and differentiated by
+// replaying the same paths. The batch's mean gradient, plus the gradient of any Laplacian penalty
+// on vertex parameters and preconditioned for large-steps parameters, drives an Adam/SGD step with
+// bounds; then the batch's views replace their reservoirs, the other views keep theirs, and both
+// stores follow the new parameters. Flipped or degenerate triangles after a step are reported on
+// stderr, not fatal. Every random number is keyed by (seed, iteration, view, pixel, sample), so the
+// loop's state is its parameters, optimiser moments, iteration count and stores (see checkpoint.h).
 #pragma once
 #include <filesystem>
 #include <memory>
@@ -46,7 +50,7 @@ public:
     const DifferentiableScene& scene() const { return *scene_; }
     size_t viewCount() const { return targets_.size(); }
     const Image& target(size_t view) const { return targets_[view]; }
-    // Notes for the user (e.g. a shape parameter optimised with the interior term only).
+    // Notes for the user (e.g. mesh faces a Laplacian penalty had to leave out).
     const std::vector<std::string>& notes() const { return notes_; }
 
     int iteration() const { return iteration_; }  // iterations completed
