@@ -1,5 +1,6 @@
-// Loading a scene from disk: scene JSON version 1 (docs/scene-format.md) or a whole glTF file,
-// chosen by extension. The result is finalized and ready to render.
+// Loading a scene from disk: scene JSON version 1 (docs/scene-format.md), a whole glTF file or a
+// Mitsuba 3 XML file (docs/mitsuba.md), chosen by extension. The result is finalized and ready to
+// render.
 #pragma once
 #include <filesystem>
 #include "core/scene.h"

@@ -19,8 +19,8 @@ enum class ReuseWeights {
 };
 
 // What Auto stands for. Under motion Algorithm 3 is unbiased only with every neighbour's exact
-// domain, and even then its W ∝ 1/p̂_i makes fireflies that feed on themselves (an optimised
-// relief: loss 0.02 → 1.8 in 8 iterations); pairwise MIS stays bounded (docs/restir.md).
+// domain, and even then its W ∝ 1/p̂_i makes fireflies that feed on themselves; pairwise MIS stays
+// bounded (measurements in docs/restir.md).
 inline ReuseWeights resolveReuseWeights(ReuseWeights requested, bool geometryMoves) {
     if (requested != ReuseWeights::Auto) return requested;
     return geometryMoves ? ReuseWeights::Pairwise : ReuseWeights::Algorithm3;

@@ -1,5 +1,6 @@
 // Forward rendering of direct illumination: box-filtered camera rays, emission seen directly, and
-// one bounce of emitted light estimated by PT (B.1) or RIS (B.2), one PathSample per camera ray.
+// one bounce of emitted light estimated by PT (B.1), RIS (B.2) or ReSTIR (RIS, then reuse of the
+// previous frame's reservoirs), one PathSample per camera ray.
 #pragma once
 #include <cstdint>
 #include <functional>

@@ -1,7 +1,7 @@
 // One sampled camera path of direct illumination (the non-differentiable sampling stage of
 // Algorithm 4): the camera sample, the shading point p1 as a material point, the light vertex y
-// drawn by PT or RIS, and its detached weight (1/p_c for PT, r.W for RIS). The forward renderer
-// evaluates it in float; the gradient pipeline re-evaluates the same path on the tape.
+// drawn by PT, RIS or ReSTIR, and its detached weight (1/p_c for PT, r.W otherwise). The forward
+// renderer evaluates it in float; the gradient pipeline re-evaluates the same path on the tape.
 #pragma once
 #include <functional>
 

@@ -1,6 +1,6 @@
 // The interior term (paper Eq. 13) per sampled path, by radiative backpropagation (Eq. 16):
 // record f̂(p̄) on the tape, seed it with detach(∂L/∂I[q] · weight / spp), sweep, scatter.
-// PT and RIS paths differ only in their weight (1/p_c or r.W, Eq. 15).
+// PT, RIS and ReSTIR paths differ only in their weight (1/p_c or r.W, Eq. 15).
 #pragma once
 
 #include "integrators/interior/material_contribution.h"

@@ -1,7 +1,8 @@
-// The gradient pipeline (paper Algorithm 4 without reuse): a non-differentiable sampling pass
-// renders I; the caller's loss gives ∂L/∂I; a differentiable pass replays the same paths (same
-// random-number keys, so nothing is stored per sample and memory does not grow with spp) and
-// back-propagates each path's material-form contribution into dL/dθ.
+// The gradient pipeline (paper Algorithms 4-7; with ReSTIR, reuse from the stores the caller
+// passes in): a non-differentiable sampling pass renders I; the caller's loss gives ∂L/∂I; a
+// differentiable pass replays the same paths (same random-number keys, so nothing is stored per
+// sample and memory does not grow with spp) and back-propagates each path's material-form
+// contribution, and the selected boundary terms, into dL/dθ.
 #pragma once
 #include <vector>
 #include "integrators/forward/forward_renderer.h"
@@ -37,6 +38,7 @@ struct GradientOptions : RenderOptions {
     GradientOptions() = default;
     // Implicit: every forward-render option set is a gradient option set with the default terms.
     GradientOptions(const RenderOptions& render, GradientTerms t = {}) : RenderOptions(render), terms(t) {}
+    // The interior alone unless set: neededGradientTerms(parameters) is what the parameters need.
     GradientTerms terms;
     int primarySamples = 0;
     int pixelSamples = 0;
