@@ -1,8 +1,7 @@
 // The state --resume continues from: parameters, optimiser moments and step, the iteration count,
-// the loss history and the reservoir stores (interior, and per view the edge reservoirs of the
-// secondary boundary). Random numbers need no state of their own: they are keyed by (seed,
-// iteration, view, pixel, sample). Written atomically (core/atomic_file.h) as CBOR with the large
-// arrays as raw little-endian blobs.
+// the loss history, the interior and edge reservoir stores. Random numbers have no state: they are
+// keyed by (seed, iteration, view, pixel, sample). Written atomically (core/atomic_file.h) as CBOR
+// with the large arrays as raw little-endian blobs.
 #pragma once
 #include <filesystem>
 #include <nlohmann/json.hpp>

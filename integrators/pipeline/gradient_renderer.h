@@ -23,8 +23,7 @@ struct GradientTerms {
 // Adds the term called `name` (interior, primary, pixel, secondary; "all" selects every one) to
 // `terms`; false for an unknown name.
 bool selectGradientTerm(GradientTerms& terms, const std::string& name);
-// Every term when a parameter moves geometry, the interior alone otherwise
-// (docs/derivations.md §4).
+// Every term when a parameter moves geometry, the interior alone otherwise (note §4).
 GradientTerms neededGradientTerms(const ParameterSet& parameters);
 
 // How visibility derivatives are estimated: edge sampling (the primary, pixel and secondary boundary
@@ -38,7 +37,6 @@ struct GradientOptions : RenderOptions {
     GradientOptions() = default;
     // Implicit: every forward-render option set is a gradient option set with the default terms.
     GradientOptions(const RenderOptions& render, GradientTerms t = {}) : RenderOptions(render), terms(t) {}
-    // The interior alone unless set: neededGradientTerms(parameters) is what the parameters need.
     GradientTerms terms;
     int primarySamples = 0;
     int pixelSamples = 0;
