@@ -1,4 +1,4 @@
-// Spatiotemporal reuse (paper Algorithm 3, read as the note reservoir-reuse.md spells it out):
+// Spatiotemporal reuse (paper Algorithm 3, read as docs/derivations.md §6 spells it out):
 // the current reservoir r0 and neighbours r1..rk are resampled with weights p̂(r_i.y; p0)·r_i.W·r_i.M,
 // and the result's W is normalised by Z = Σ_i [p̂(s.y; p_i) > 0]·r_i.M so that the estimator stays
 // unbiased when the neighbours' domains differ. Confidence M of reused reservoirs is capped.
@@ -19,8 +19,8 @@ enum class ReuseWeights {
 };
 
 // What Auto stands for. Under motion Algorithm 3 is unbiased only with every neighbour's exact
-// domain, and even then its W ∝ 1/p̂_i makes fireflies that feed on themselves (an optimised
-// relief: loss 0.02 → 1.8 in 8 iterations); pairwise MIS stays bounded (docs/restir.md).
+// domain, and even then its W ∝ 1/p̂_i makes fireflies that feed on themselves; pairwise MIS stays
+// bounded (measurements in docs/restir.md).
 inline ReuseWeights resolveReuseWeights(ReuseWeights requested, bool geometryMoves) {
     if (requested != ReuseWeights::Auto) return requested;
     return geometryMoves ? ReuseWeights::Pairwise : ReuseWeights::Algorithm3;

@@ -1,7 +1,8 @@
-// The gradient pipeline (paper Algorithm 4 without reuse): a non-differentiable sampling pass
-// renders I; the caller's loss gives ∂L/∂I; a differentiable pass replays the same paths (same
-// random-number keys, so nothing is stored per sample and memory does not grow with spp) and
-// back-propagates each path's material-form contribution into dL/dθ.
+// The gradient pipeline (paper Algorithms 4-7; with ReSTIR, reuse from the stores the caller
+// passes in): a non-differentiable sampling pass renders I; the caller's loss gives ∂L/∂I; a
+// differentiable pass replays the same paths (same random-number keys, so nothing is stored per
+// sample and memory does not grow with spp) and back-propagates each path's material-form
+// contribution, and the selected boundary terms, into dL/dθ.
 #pragma once
 #include <optional>
 #include <vector>
