@@ -81,9 +81,9 @@ void BM_ContributionRatios(benchmark::State& state) {
     for (int y = 0; y < camera.height(); ++y)
         for (int x = 0; x < camera.width(); ++x) {
             const uint64_t pixel = uint64_t(y) * uint64_t(camera.width()) + uint64_t(x);
-            Sampler cameraRng(1, kPurposeCamera, 0, pixel, 0), lightRng(1, kPurposeLight, 0, pixel, 0);
+            Rng cameraRng(1, kPurposeCamera, 0, pixel, 0), lightRng(1, kPurposeLight, 0, pixel, 0);
             const Vec2 film(float(x) + cameraRng.next(), float(y) + cameraRng.next());
-            PathSample path = sampler.sample(camera, film, ForwardRenderer::strategy(Method::RIS), RisOptions{}, lightRng, count);
+            PathSample path = sampler.sample(camera, film, Method::RIS, RisOptions{}, lightRng, count);
             if (interiorContributes(ctx, path)) paths.push_back(path);
         }
     ad::GradientBuffer gradient(scene.parameters().size());

@@ -57,7 +57,7 @@ RaySet ptRays(const BenchScene& s) {
     for (int y = 0; y < camera.height(); ++y)
         for (int x = 0; x < camera.width(); ++x) {
             const uint64_t pixel = uint64_t(y) * camera.width() + x;
-            Sampler cameraRng(1, kPurposeCamera, 0, pixel, 0), lightRng(1, kPurposeLight, 0, pixel, 0);
+            Rng cameraRng(1, kPurposeCamera, 0, pixel, 0), lightRng(1, kPurposeLight, 0, pixel, 0);
             const Vec3 dir = camera.direction(x + cameraRng.next(), y + cameraRng.next());
             RTCRayHit rh{};
             rh.ray = toRTC(Ray{camera.eye(), dir});

@@ -17,7 +17,7 @@ constexpr int kNeighbours = 4;
 constexpr float kRadius = 0.05f;  // NeighbourOptions' default, in units of the scene radius
 
 std::vector<Vec3> randomPoints(size_t n, uint64_t seed) {
-    Sampler rng(seed, 0, 0, 0, 0);
+    Rng rng(seed, 0, 0, 0, 0);
     std::vector<Vec3> points(n);
     for (Vec3& p : points) p = Vec3(rng.next(), rng.next(), rng.next());
     return points;
@@ -125,7 +125,7 @@ void BM_EdgeReservoirStoreNeighbours(benchmark::State& state) {
 void BM_SpatiotemporalReuseMerge(benchmark::State& state) {
     const int k = int(state.range(0));
     std::vector<ReuseCandidate<LightSample>> inputs(size_t(k + 1), ReuseCandidate<LightSample>{LightSample{}, 0.5f, 4.0f});
-    Sampler rng(3, 0, 0, 0, 0);
+    Rng rng(3, 0, 0, 0, 0);
     const auto target = [](const LightSample&, size_t) { return 1.0f; };
     for (auto _ : state)
         benchmark::DoNotOptimize(spatiotemporalReuse<LightSample>(inputs, 80.0f, target, [&](size_t) { return rng.next(); }).W);

@@ -15,9 +15,9 @@ inline constexpr uint64_t mix64(uint64_t z) {
 
 // A stream of uniforms for one (seed, purpose, frame, pixel, sample) tuple. Each call to next()
 // advances a dimension counter; the value is a hash of the key and the counter.
-class Sampler {
+class Rng {
 public:
-    Sampler(uint64_t seed, uint64_t purpose, uint64_t frame, uint64_t pixel, uint64_t sample)
+    Rng(uint64_t seed, uint64_t purpose, uint64_t frame, uint64_t pixel, uint64_t sample)
         : key_(mix64(mix64(mix64(mix64(mix64(seed) ^ purpose) ^ frame) ^ pixel) ^ sample)) {}
 
     // Uniform in [0, 1): the top 24 bits, so every value is exactly representable as a float.
@@ -30,8 +30,16 @@ private:
     uint64_t dimension_ = 0;
 };
 
+// The pixel field of a key: the camera index above bit 40, so the views of a multi-view pass draw
+// independent streams; below it the pixel index y·W + x of a camera path, or for a boundary sample
+// its kind bit and sample index (primary samples have neither kind bit).
+inline constexpr uint64_t cameraKey(int camera) { return uint64_t(camera) << 40; }
+inline constexpr uint64_t pixelKey(int camera, uint64_t pixelIndex) { return cameraKey(camera) | pixelIndex; }
+inline constexpr uint64_t kPixelBoundaryKey = 1ull << 39;
+inline constexpr uint64_t kSecondaryBoundaryKey = 1ull << 38;
+
 // Purposes keep independent streams apart (camera sampling vs light sampling vs reuse).
-enum SamplerPurpose : uint64_t {
+enum RngPurpose : uint64_t {
     kPurposeCamera = 1,
     kPurposeLight = 2,
     kPurposeReuse = 3,

@@ -1,5 +1,7 @@
-// The gradient of an L2 loss with respect to a texture, in the form a research user writes it:
-// load, choose parameters, render, give dL/dI, read dL/dθ, take a step.
+// The gradient of an L2 loss with respect to any parameter (a texture, an emitter's radiance, a
+// shape's translation or vertices), in the form a research user writes it: load, choose
+// parameters, render, give dL/dI, read dL/dθ, take a step. The default options estimate every
+// term the parameter needs (the boundary terms too, when it moves geometry).
 #include <cstdio>
 
 #include "core/error.h"
@@ -9,11 +11,11 @@
 
 int main(int argc, char** argv) {
     if (argc != 3) {
-        std::fprintf(stderr, "usage: gradient_step SCENE.json MATERIAL   (e.g. painting.json canvas)\n");
+        std::fprintf(stderr, "usage: gradient_step SCENE.json PARAMETER   (e.g. painting.json canvas.albedo)\n");
         return 2;
     }
     try {
-        psdr::DifferentiableScene scene(psdr::loadScene(argv[1]), {std::string(argv[2]) + ".albedo"});
+        psdr::DifferentiableScene scene(psdr::loadScene(argv[1]), {argv[2]});
         psdr::GradientOptions options;
         options.method = psdr::Method::RIS;
         options.spp = 4;

@@ -4,7 +4,7 @@ namespace psdr {
 
 Reservoir<LightSample> streamingRIS(const SurfacePoint& x1, const Vec3& wo, const LightSampler& lights,
                                     const RayTracer& tracer, const Scene& scene, const RisOptions& options,
-                                    Sampler& lightRng, PassStatistics& count, Color& chosen) {
+                                    Rng& lightRng, PassStatistics& count, Color& chosen) {
     Reservoir<LightSample> r;
     Ray chosenShadowRay{};
     chosen = Color(0.0f);

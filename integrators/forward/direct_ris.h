@@ -20,6 +20,6 @@ inline float targetFunction(const Color& contribution) { return average(contribu
 // `chosen` receives f(y) with visibility (0 when occluded).
 Reservoir<LightSample> streamingRIS(const SurfacePoint& x1, const Vec3& wo, const LightSampler& lights,
                                     const RayTracer& tracer, const Scene& scene, const RisOptions& options,
-                                    Sampler& lightRng, PassStatistics& count, Color& chosen);
+                                    Rng& lightRng, PassStatistics& count, Color& chosen);
 
 }  // namespace psdr

@@ -24,16 +24,16 @@ std::string methodName(Method method) {
 }
 
 Color ForwardRenderer::radiance(const Camera& camera, float sx, float sy, const RenderOptions& options,
-                                Sampler& lightRng, PassStatistics& count) const {
+                                Rng& lightRng, PassStatistics& count) const {
     const PathSampler sampler{scene_, tracer_, lights_};
-    return sampler.sample(camera, Vec2(sx, sy), strategy(options.method), options.ris, lightRng, count).radiance();
+    return sampler.sample(camera, Vec2(sx, sy), options.method, options.ris, lightRng, count).radiance();
 }
 
 ImageSampling ForwardRenderer::sampling(const RenderOptions& options, const char* label) {
     ImageSampling s;
     s.camera = options.camera;
     s.spp = options.spp;
-    s.strategy = strategy(options.method);
+    s.strategy = options.method;
     s.ris = options.ris;
     s.antithetic = options.antithetic;
     s.seed = options.seed;

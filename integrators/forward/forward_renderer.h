@@ -10,7 +10,6 @@
 
 namespace psdr {
 
-enum class Method { PT, RIS, ReSTIR };
 Method parseMethod(const std::string& name);  // "pt" | "ris" | "restir"; throws psdr::Error
 std::string methodName(Method method);
 
@@ -51,13 +50,9 @@ public:
                         ReservoirStore* next = nullptr) const;
 
     // Radiance of one camera ray through film point (sx, sy): emission seen + direct light.
-    Color radiance(const Camera& camera, float sx, float sy, const RenderOptions& options, Sampler& lightRng,
+    Color radiance(const Camera& camera, float sx, float sy, const RenderOptions& options, Rng& lightRng,
                    PassStatistics& count) const;
 
-    // The light strategy of a method.
-    static LightStrategy strategy(Method method) {
-        return method == Method::PT ? LightStrategy::PT : method == Method::RIS ? LightStrategy::RIS : LightStrategy::ReSTIR;
-    }
     // How a pass with these options draws its camera paths (every pass over the same options
     // replays the same paths).
     static ImageSampling sampling(const RenderOptions& options, const char* label);

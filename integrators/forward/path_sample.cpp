@@ -18,8 +18,8 @@ std::optional<ReuseWeights> parseReuseWeights(const std::string& name) {
     return std::nullopt;
 }
 
-PathSample PathSampler::sample(const Camera& camera, Vec2 film, LightStrategy strategy, const RisOptions& ris,
-                               Sampler& lightRng, PassStatistics& count, const NeighbourSet* forced) const {
+PathSample PathSampler::sample(const Camera& camera, Vec2 film, Method strategy, const RisOptions& ris,
+                               Rng& lightRng, PassStatistics& count, const NeighbourSet* forced) const {
     PathSample path;
     path.film = film;
     path.direction = camera.direction(film.x, film.y);
@@ -37,7 +37,7 @@ PathSample PathSampler::sample(const Camera& camera, Vec2 film, LightStrategy st
     if (x1.emitter) path.emitted = x1.emitter->emitted(glm::dot(x1.geometricNormal, wo), x1.uv);
     if (!x1.material) return path;
 
-    if (strategy == LightStrategy::PT) {
+    if (strategy == Method::PT) {
         const float u0 = lightRng.next(), u1 = lightRng.next(), u2 = lightRng.next();
         const LightSample y = lights.sample(u0, u1, u2);
         const float pdf = lights.pdf(y);
@@ -55,14 +55,23 @@ PathSample PathSampler::sample(const Camera& camera, Vec2 film, LightStrategy st
     Color chosen;
     Reservoir<LightSample> r = streamingRIS(x1, wo, lights, tracer, scene, ris, lightRng, count, chosen);
     const float side = glm::dot(x1.geometricNormal, wo) >= 0.0f ? 1.0f : -1.0f;
-    if (strategy == LightStrategy::ReSTIR && previous) {
+    if (strategy == Method::ReSTIR && previous) {
         const Timer timer;
         const NeighbourSet neighbours = forced ? *forced : pickNeighbours(x1, side * x1.geometricNormal);
         count.reuseNanoseconds += uint64_t(timer.seconds() * 1e9);
         r = reuse(x1, wo, neighbours, r, ris, lightRng, count, chosen);
     }
-    path.reservoir = StoredReservoir{true, hit->triangle, hit->bary, side, r.y, r.W, r.M, x1.position, side * x1.geometricNormal,
-                                     x1.position, x1.geometricNormal};
+    path.reservoir = StoredReservoir{.valid = true,
+                                     .triangle = hit->triangle,
+                                     .bary = hit->bary,
+                                     .side = side,
+                                     .y = r.y,
+                                     .W = r.W,
+                                     .M = r.M,
+                                     .position = x1.position,
+                                     .normal = side * x1.geometricNormal,
+                                     .domainPosition = x1.position,
+                                     .domainNormal = x1.geometricNormal};
     if (r.W > 0.0f && chosen != Color(0.0f)) {
         path.lit = true;
         path.y = r.y;
@@ -91,7 +100,7 @@ NeighbourSet PathSampler::neighboursAt(const Camera& camera, Vec2 film, PassStat
 
 Reservoir<LightSample> PathSampler::reuse(const SurfacePoint& x1, const Vec3& wo, const NeighbourSet& neighbours,
                                           const Reservoir<LightSample>& current, const RisOptions& ris,
-                                          Sampler& lightRng, PassStatistics& count, Color& chosen) const {
+                                          Rng& lightRng, PassStatistics& count, Color& chosen) const {
     constexpr int kMaxNeighbours = NeighbourSet::kMax;
     const uint32_t* slots = neighbours.slots;
     const int n = neighbours.count;
@@ -170,7 +179,7 @@ PassStatistics samplePaths(const PathSampler& sampler, const ImageSampling& samp
     std::mutex totalMutex;
     // Views of a multi-camera scene get their own streams: the camera index lives in the key's
     // high pixel bits.
-    const uint64_t view = uint64_t(sampling.camera) << 40;
+    const uint64_t view = cameraKey(sampling.camera);
     parallelForTiles(
         width, height, kTile,
         [&](const Tile& tile) {
@@ -183,12 +192,12 @@ PassStatistics samplePaths(const PathSampler& sampler, const ImageSampling& samp
                         // Antithetic groups (§6): the members of a group share every random number and
                         // mirror the film offset about the pixel centre.
                         const int group = antithetic > 1 ? s / antithetic : s, member = antithetic > 1 ? s % antithetic : 0;
-                        Sampler cameraRng(sampling.seed, kPurposeCamera, sampling.frame, pixel, uint64_t(group));
-                        Sampler lightRng(sampling.seed, kPurposeLight, sampling.frame, pixel, uint64_t(group));
+                        Rng cameraRng(sampling.seed, kPurposeCamera, sampling.frame, pixel, uint64_t(group));
+                        Rng lightRng(sampling.seed, kPurposeLight, sampling.frame, pixel, uint64_t(group));
                         const Vec2 u(cameraRng.next(), cameraRng.next());
                         const Vec2 film = Vec2(float(x), float(y)) + mirrored(u, member);
                         // With ReSTIR all members reuse the neighbours Q* of one member picked at random.
-                        const bool share = antithetic > 1 && sampling.strategy == LightStrategy::ReSTIR &&
+                        const bool share = antithetic > 1 && sampling.strategy == Method::ReSTIR &&
                                            sampler.previous && sampler.restir.shareAntitheticNeighbours;
                         if (share && member == 0) {
                             const int chosen = std::min(int(cameraRng.next() * float(antithetic)), antithetic - 1);

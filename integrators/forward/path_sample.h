@@ -27,7 +27,9 @@ struct PathSample {
     Color radiance() const { return emitted + reflected; }
 };
 
-enum class LightStrategy { PT, RIS, ReSTIR };
+// How a pass samples light at the shading point: PT (Appendix B.1), RIS (B.2) or RIS with
+// spatiotemporal reuse (ReSTIR, §4).
+enum class Method { PT, RIS, ReSTIR };
 
 // Spatiotemporal reuse (Algorithm 3) of the previous step's reservoirs.
 // "auto" | "algorithm3" | "pairwise"; nullopt for anything else.
@@ -57,8 +59,8 @@ struct PathSampler {
     // The camera sample at film point (sx, sy) and its light vertex, with random numbers from
     // lightRng (so the same key replays the same path).
     // `forced`, when given, replaces the path's own neighbour search (antithetic Q*).
-    PathSample sample(const Camera& camera, Vec2 film, LightStrategy strategy, const RisOptions& ris,
-                      Sampler& lightRng, PassStatistics& count, const NeighbourSet* forced = nullptr) const;
+    PathSample sample(const Camera& camera, Vec2 film, Method strategy, const RisOptions& ris,
+                      Rng& lightRng, PassStatistics& count, const NeighbourSet* forced = nullptr) const;
 
     // PickNeighbors at the shading point seen through a film point (empty on a miss).
     NeighbourSet neighboursAt(const Camera& camera, Vec2 film, PassStatistics& count) const;
@@ -66,7 +68,7 @@ struct PathSampler {
 private:
     // Algorithm 3 at p1 with the previous store's neighbours; `chosen` receives f(s.y).
     Reservoir<LightSample> reuse(const SurfacePoint& x1, const Vec3& wo, const NeighbourSet& neighbours,
-                                 const Reservoir<LightSample>& current, const RisOptions& ris, Sampler& lightRng,
+                                 const Reservoir<LightSample>& current, const RisOptions& ris, Rng& lightRng,
                                  PassStatistics& count, Color& chosen) const;
     NeighbourSet pickNeighbours(const SurfacePoint& x1, const Vec3& normal) const;
 };
@@ -77,7 +79,7 @@ private:
 struct ImageSampling {
     int camera = 0;
     int spp = 16;
-    LightStrategy strategy = LightStrategy::RIS;
+    Method strategy = Method::RIS;
     RisOptions ris;
     int antithetic = 0;  // 0, or 2 / 4 camera rays mirrored about the pixel centre sharing random numbers (§6)
     uint64_t seed = 1;

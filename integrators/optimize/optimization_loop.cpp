@@ -239,7 +239,7 @@ std::vector<size_t> OptimizationLoop::batchViews(int iteration) const {
     for (size_t v = 0; v < views.size(); ++v) views[v] = v;
     if (size_t(config_.batch) >= views.size()) return views;
     // Partial Fisher-Yates shuffle keyed by (seed, iteration).
-    Sampler rng(config_.render.seed, kPurposeBatch, uint64_t(iteration), 0, 0);
+    Rng rng(config_.render.seed, kPurposeBatch, uint64_t(iteration), 0, 0);
     for (size_t i = 0; i < size_t(config_.batch); ++i) {
         const size_t j = std::min(views.size() - 1, i + size_t(rng.next() * float(views.size() - i)));
         std::swap(views[i], views[j]);

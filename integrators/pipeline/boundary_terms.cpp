@@ -45,18 +45,18 @@ PassStatistics forEachBoundarySample(const DifferentiableScene& scene, const Gra
     if (!scene.parameters().movesGeometry() || !terms.anyBoundary()) return total;
     const Camera& camera = scene.scene().cameras.at(size_t(options.camera));
     const PathSampler paths{scene.scene(), scene.tracer(), scene.lights(), reservoirs.previous, options.restir};
-    const LightStrategy strategy = ForwardRenderer::strategy(options.method);
+    const Method method = options.method;
     const BoundarySampleCounts counts(options, terms, camera);
     const std::span<const MeshEdge> none;
     const SilhouetteSampler silhouettes(scene.scene(), camera, terms.primary ? scene.edges() : none);
-    const bool reuseEdges = strategy == LightStrategy::ReSTIR && reservoirs.previousEdges;
+    const bool reuseEdges = method == Method::ReSTIR && reservoirs.previousEdges;
     const ShadowEdgeSampler shadowEdges(scene.scene(), terms.secondary ? scene.edges() : none,
                                         reuseEdges ? reservoirs.previousEdges : nullptr, options.edgeGuide);
     const PrimaryBoundarySampler primary(paths, camera, silhouettes, options.camera, int(counts.primary));
     const PixelBoundarySampler pixel(paths, camera, options.camera, int(counts.pixel));
     const SecondaryBoundarySampler secondary(paths, camera, shadowEdges, reuseEdges ? reservoirs.previousEdges : nullptr,
                                              adjoint, options.camera, int(counts.secondary));
-    const bool storeEdges = reservoirs.nextEdges && strategy != LightStrategy::PT;
+    const bool storeEdges = reservoirs.nextEdges && method != Method::PT;
     if (reservoirs.nextEdges) reservoirs.nextEdges->reset(storeEdges ? counts.secondary : 0);
     std::mutex mutex;
     const size_t first = counts.primary, second = first + counts.pixel, samples = counts.total();
@@ -65,11 +65,11 @@ PassStatistics forEachBoundarySample(const DifferentiableScene& scene, const Gra
         for (size_t chunk = begin; chunk < end; ++chunk)
             for (size_t i = chunk * kChunk; i < std::min(samples, (chunk + 1) * kChunk); ++i) {
                 std::optional<BoundarySample> b;
-                if (i < first) b = primary.sample(uint32_t(i), options.seed, options.frame, strategy, options.ris, count);
+                if (i < first) b = primary.sample(uint32_t(i), options.seed, options.frame, method, options.ris, count);
                 else if (i < second)
-                    b = pixel.sample(uint32_t(i - first), options.seed, options.frame, strategy, options.ris, count);
+                    b = pixel.sample(uint32_t(i - first), options.seed, options.frame, method, options.ris, count);
                 else
-                    b = secondary.sample(uint32_t(i - second), options.seed, options.frame, strategy, options.ris, count,
+                    b = secondary.sample(uint32_t(i - second), options.seed, options.frame, method, options.ris, count,
                                          storeEdges ? &(*reservoirs.nextEdges)[i - second] : nullptr);
                 if (b) visit(chunk, *b);
             }

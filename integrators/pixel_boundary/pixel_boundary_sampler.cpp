@@ -6,16 +6,16 @@
 namespace psdr {
 
 PixelBoundarySampler::PixelBoundarySampler(const PathSampler& paths, const Camera& camera, int cameraIndex, int sampleCount)
-    : paths_(paths), camera_(camera), view_(uint64_t(cameraIndex) << 40), sampleCount_(sampleCount) {
+    : paths_(paths), camera_(camera), view_(cameraKey(cameraIndex)), sampleCount_(sampleCount) {
     const double w = camera.width(), h = camera.height();
     verticalLength_ = (w + 1.0) * h;  // lines x = 0 … W, each of length H
     totalLength_ = verticalLength_ + (h + 1.0) * w;
 }
 
 std::optional<BoundarySample> PixelBoundarySampler::sample(uint32_t i, uint64_t seed, uint64_t frame,
-                                                           LightStrategy strategy, const RisOptions& ris,
+                                                           Method strategy, const RisOptions& ris,
                                                            PassStatistics& count) const {
-    Sampler rng(seed, kPurposeBoundary, frame, view_ | (1ull << 39) | i, 0);
+    Rng rng(seed, kPurposeBoundary, frame, view_ | kPixelBoundaryKey | i, 0);
     const int w = camera_.width(), h = camera_.height();
     const double t = double(rng.next()) * totalLength_;
     const float along = rng.next();
@@ -39,7 +39,7 @@ std::optional<BoundarySample> PixelBoundarySampler::sample(uint32_t i, uint64_t 
         inside = line < h ? line * w + column : -1;
         outside = line > 0 ? (line - 1) * w + column : -1;
     }
-    Sampler lightRng(seed, kPurposeBoundary, frame, view_ | (1ull << 39) | i, 1);
+    Rng lightRng(seed, kPurposeBoundary, frame, view_ | kPixelBoundaryKey | i, 1);
     const PathSample path = paths_.sample(camera_, film, strategy, ris, lightRng, count);
     if (!path.hit) return std::nullopt;  // the environment does not move in the film
     const Color L = path.radiance();

@@ -12,7 +12,7 @@ class PixelBoundarySampler {
 public:
     PixelBoundarySampler(const PathSampler& paths, const Camera& camera, int cameraIndex, int sampleCount);
 
-    std::optional<BoundarySample> sample(uint32_t i, uint64_t seed, uint64_t frame, LightStrategy strategy,
+    std::optional<BoundarySample> sample(uint32_t i, uint64_t seed, uint64_t frame, Method strategy,
                                          const RisOptions& ris, PassStatistics& count) const;
 
 private:

@@ -6,12 +6,12 @@ namespace psdr {
 
 PrimaryBoundarySampler::PrimaryBoundarySampler(const PathSampler& paths, const Camera& camera,
                                                const SilhouetteSampler& silhouettes, int cameraIndex, int sampleCount)
-    : paths_(paths), camera_(camera), silhouettes_(silhouettes), view_(uint64_t(cameraIndex) << 40), sampleCount_(sampleCount) {}
+    : paths_(paths), camera_(camera), silhouettes_(silhouettes), view_(cameraKey(cameraIndex)), sampleCount_(sampleCount) {}
 
 std::optional<BoundarySample> PrimaryBoundarySampler::sample(uint32_t i, uint64_t seed, uint64_t frame,
-                                                             LightStrategy strategy, const RisOptions& ris,
+                                                             Method strategy, const RisOptions& ris,
                                                              PassStatistics& count) const {
-    Sampler rng(seed, kPurposeBoundary, frame, view_ | i, 0);
+    Rng rng(seed, kPurposeBoundary, frame, view_ | i, 0);
     const float u0 = rng.next(), u1 = rng.next();
     const std::optional<SilhouetteSample> s = silhouettes_.sample(u0, u1);
     if (!s) return std::nullopt;
@@ -26,7 +26,7 @@ std::optional<BoundarySample> PrimaryBoundarySampler::sample(uint32_t i, uint64_
     if (paths_.tracer.occluded(paths_.tracer.segment(camera_.eye(), xB))) return std::nullopt;
 
     // The visible side: the background seen just past the silhouette (1e-3 pixel away).
-    Sampler lightRng(seed, kPurposeBoundary, frame, view_ | i, 1);
+    Rng lightRng(seed, kPurposeBoundary, frame, view_ | i, 1);
     const Vec2 film = s->film - 1e-3f * s->occluderSide;
     const PathSample background = paths_.sample(camera_, film, strategy, ris, lightRng, count);
     const Color L = background.radiance();

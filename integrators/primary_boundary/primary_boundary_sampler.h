@@ -17,7 +17,7 @@ public:
 
     // Sample i of `sampleCount` (keyed by seed, frame, camera, i); nullopt when the sampled
     // silhouette point is hidden behind something else or nothing can be differentiated.
-    std::optional<BoundarySample> sample(uint32_t i, uint64_t seed, uint64_t frame, LightStrategy strategy,
+    std::optional<BoundarySample> sample(uint32_t i, uint64_t seed, uint64_t frame, Method strategy,
                                          const RisOptions& ris, PassStatistics& count) const;
 
 private:

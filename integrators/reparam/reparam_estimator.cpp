@@ -51,7 +51,7 @@ Rotation<Real> following(const V3& origin, const V3& point) {
 }
 
 // Point i of n in [0, 1)²: in cell i of a strata × strata grid, uniform once the grid is full.
-Vec2 stratified(int i, int strata, Sampler& rng) {
+Vec2 stratified(int i, int strata, Rng& rng) {
     const Vec2 u(rng.next(), rng.next());
     return i < strata * strata ? (Vec2(float(i % strata), float(i / strata)) + u) / float(strata) : u;
 }
@@ -133,7 +133,7 @@ ReparamEstimator::ReparamEstimator(const DifferentiableScene& scene, const Gradi
     outlineTotal_ = outlineLength_.total();
 }
 
-Rotation<Real> ReparamEstimator::pixelRotation(int x, int y, Sampler& rng) const {
+Rotation<Real> ReparamEstimator::pixelRotation(int x, int y, Rng& rng) const {
     // Auxiliary film points stratified over the footprint square around the pixel centre.
     const int n = options_.reparam.auxiliaryRays, strata = int(std::sqrt(float(n)));
     const float side = options_.reparam.pixelFootprint;
@@ -151,14 +151,14 @@ Rotation<Real> ReparamEstimator::pixelRotation(int x, int y, Sampler& rng) const
     return following(constant(camera_.eye()), materialPosition(scene_.geometry(), hits[chosen].triangle, hits[chosen].bary));
 }
 
-ad::Vec3<Real> ReparamEstimator::pixelBorderFlux(int x, int y, const Rotation<Real>& pixel, Sampler& rng) const {
+ad::Vec3<Real> ReparamEstimator::pixelBorderFlux(int x, int y, const Rotation<Real>& pixel, Rng& rng) const {
     // −∮ L (v_R·n) dl over the pixel border (length 4). Paired: two points at the same parameter on
     // opposite sides (weight 2 each), whose fluxes of a near-uniform film motion cancel where L is
     // the same at both; unpaired: one point on one of the four sides.
     const bool paired = options_.reparam.pairedBorders;
     const int side0 = std::min(int(rng.next() * 4.0f), 3);
     const float t = rng.next();
-    const LightStrategy strategy = options_.method == Method::PT ? LightStrategy::PT : LightStrategy::RIS;
+    const Method strategy = options_.method == Method::PT ? Method::PT : Method::RIS;
     V3 flux(Vec3(0.0f));
     for (int i = 0; i < (paired ? 2 : 1); ++i) {
         const int side = (side0 + 2 * i) % 4;  // 0 top, 1 right, 2 bottom, 3 left
@@ -184,7 +184,7 @@ bool ReparamEstimator::convolved(const Shading& x1, uint32_t shape) const {
     return angularRadius > options_.reparam.convolutionAngle;
 }
 
-ReparamEstimator::EmitterFrame ReparamEstimator::emitterFrame(const Shading& x1, uint32_t shape, Sampler& rng) const {
+ReparamEstimator::EmitterFrame ReparamEstimator::emitterFrame(const Shading& x1, uint32_t shape, Rng& rng) const {
     // Auxiliary rays towards points of the emitter (the support of its integral), stratified by
     // area. A ray that reaches its point contributes the emitter point itself.
     const Scene& s = scene_.scene();
@@ -207,7 +207,7 @@ ReparamEstimator::EmitterFrame ReparamEstimator::emitterFrame(const Shading& x1,
 }
 
 ReparamEstimator::EmitterFrame ReparamEstimator::kernelFrame(const Shading& x1, uint32_t shape, const Vec3& mean,
-                                                             Sampler& rng) const {
+                                                             Rng& rng) const {
     // The auxiliary rays follow k(ω, ·), the support of the inner integral around the mean ω.
     const float kappa = options_.reparam.kappa;
     const int n = options_.reparam.auxiliaryRays, strata = int(std::sqrt(float(n)));
@@ -227,7 +227,7 @@ ReparamEstimator::EmitterFrame ReparamEstimator::kernelFrame(const Shading& x1, 
 }
 
 ReparamEstimator::EmitterFrames ReparamEstimator::kernelFrames(const Shading& x1, uint32_t shape, const Vec3& wi,
-                                                               Sampler& rng) const {
+                                                               Rng& rng) const {
     // Eq. 16-18 with the two samples drawn in the other order: the integration direction ν = ω_i is
     // the pipeline's sample (density p), and the kernel's mean ω ~ k(ν, ·) (k is symmetric). The
     // pair has density p(ν) k(ν, ω), which covers the emitter in ν and the whole sphere in ω, so no
@@ -249,7 +249,7 @@ ReparamEstimator::EmitterFrames ReparamEstimator::kernelFrames(const Shading& x1
 }
 
 ReparamEstimator::EmitterFrames ReparamEstimator::framesFor(const Shading& x1, uint32_t shape, const Vec3& wi,
-                                                            Sampler& rng) const {
+                                                            Rng& rng) const {
     return convolved(x1, shape) ? kernelFrames(x1, shape, wi, rng) : EmitterFrames{{emitterFrame(x1, shape, rng)}};
 }
 
@@ -302,7 +302,7 @@ ad::Vec3<Real> ReparamEstimator::lightSampleIntegrand(const Shading& x1, const E
 }
 
 ad::Vec3<Real> ReparamEstimator::outlineFlux(const Shading& x1, const std::optional<EmitterFrames>& light,
-                                             uint32_t lightShape, Sampler& rng) const {
+                                             uint32_t lightShape, Rng& rng) const {
     if (outline_.empty()) return V3(Vec3(0.0f));
     // A point uniform by length on the emitters' outlines: −∮ f_A V (v·n) dl, v the motion of the
     // rotated ray's point on the emitter relative to the emitter's own border.
@@ -369,8 +369,8 @@ ad::Vec3<Real> ReparamEstimator::outlineFlux(const Shading& x1, const std::optio
 
 ad::Vec3<Real> ReparamEstimator::record(int x, int y, int s, const PathSample& path) const {
     const Scene& scene = scene_.scene();
-    const uint64_t pixel = (uint64_t(options_.camera) << 40) | (uint64_t(y) * uint64_t(camera_.width()) + uint64_t(x));
-    Sampler rng(options_.seed, kPurposeReparam, options_.frame, pixel, uint64_t(s));
+    const uint64_t pixel = pixelKey(options_.camera, uint64_t(y) * uint64_t(camera_.width()) + uint64_t(x));
+    Rng rng(options_.seed, kPurposeReparam, options_.frame, pixel, uint64_t(s));
     const Rotation<Real> pixelR = pixelRotation(x, y, rng);
     V3 out = pixelBorderFlux(x, y, pixelR, rng);
     if (path.hit) {

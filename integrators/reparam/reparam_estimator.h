@@ -68,20 +68,20 @@ private:
         ad::Vec3<ad::Real> position, normal, reflectance;  // x1(θ), n1, f_s
     };
 
-    Rotation<ad::Real> pixelRotation(int x, int y, Sampler& rng) const;
-    ad::Vec3<ad::Real> pixelBorderFlux(int x, int y, const Rotation<ad::Real>& pixel, Sampler& rng) const;
+    Rotation<ad::Real> pixelRotation(int x, int y, Rng& rng) const;
+    ad::Vec3<ad::Real> pixelBorderFlux(int x, int y, const Rotation<ad::Real>& pixel, Rng& rng) const;
     bool convolved(const Shading& x1, uint32_t shape) const;
-    EmitterFrame emitterFrame(const Shading& x1, uint32_t shape, Sampler& rng) const;
-    EmitterFrame kernelFrame(const Shading& x1, uint32_t shape, const Vec3& mean, Sampler& rng) const;
-    EmitterFrames kernelFrames(const Shading& x1, uint32_t shape, const Vec3& wi, Sampler& rng) const;
-    EmitterFrames framesFor(const Shading& x1, uint32_t shape, const Vec3& wi, Sampler& rng) const;
+    EmitterFrame emitterFrame(const Shading& x1, uint32_t shape, Rng& rng) const;
+    EmitterFrame kernelFrame(const Shading& x1, uint32_t shape, const Vec3& mean, Rng& rng) const;
+    EmitterFrames kernelFrames(const Shading& x1, uint32_t shape, const Vec3& wi, Rng& rng) const;
+    EmitterFrames framesFor(const Shading& x1, uint32_t shape, const Vec3& wi, Rng& rng) const;
     ad::Vec3<ad::Real> emitterIntegrand(const Shading& x1, const EmitterFrame& frame, const Vec3& wi, uint32_t triangle,
                                         float weight, bool fixedScene = false) const;
     // emitterIntegrand of the light sample and, convolved, of its mirrored partner (averaged).
     ad::Vec3<ad::Real> lightSampleIntegrand(const Shading& x1, const EmitterFrame& frame, const Vec3& wi, uint32_t triangle,
                                             float weight) const;
     ad::Vec3<ad::Real> outlineFlux(const Shading& x1, const std::optional<EmitterFrames>& light, uint32_t lightShape,
-                                   Sampler& rng) const;
+                                   Rng& rng) const;
 
     const DifferentiableScene& scene_;
     const Camera& camera_;

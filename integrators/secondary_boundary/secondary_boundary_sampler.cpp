@@ -10,7 +10,7 @@ SecondaryBoundarySampler::SecondaryBoundarySampler(const PathSampler& paths, con
                                                    const ShadowEdgeSampler& edges, const EdgeReservoirStore* previous,
                                                    const Image* adjoint, int cameraIndex, int sampleCount)
     : paths_(paths), camera_(camera), edges_(edges), previous_(previous), adjoint_(adjoint),
-      view_(uint64_t(cameraIndex) << 40), sampleCount_(sampleCount) {}
+      view_(cameraKey(cameraIndex)), sampleCount_(sampleCount) {}
 
 SecondaryBoundarySampler::Candidate SecondaryBoundarySampler::evaluate(const MeshEdge& edge, const Vec3& xB,
                                                                        const LightSample& y,
@@ -26,9 +26,9 @@ SecondaryBoundarySampler::Candidate SecondaryBoundarySampler::evaluate(const Mes
 }
 
 std::optional<BoundarySample> SecondaryBoundarySampler::sample(uint32_t i, uint64_t seed, uint64_t frame,
-                                                               LightStrategy strategy, const RisOptions& ris,
+                                                               Method strategy, const RisOptions& ris,
                                                                PassStatistics& count, EdgeReservoir* reservoir) const {
-    Sampler rng(seed, kPurposeBoundary, frame, view_ | (1ull << 38) | i, 0);
+    Rng rng(seed, kPurposeBoundary, frame, view_ | kSecondaryBoundaryKey | i, 0);
     const float e0 = rng.next(), e1 = rng.next();
     const std::optional<ShadowEdgePoint> point = edges_.sample(e0, e1);
     if (!point) return std::nullopt;
@@ -38,7 +38,7 @@ std::optional<BoundarySample> SecondaryBoundarySampler::sample(uint32_t i, uint6
     // S.1: the light vertex and its detached weight 1/p(p0 | p^B).
     Candidate chosen;
     float weight = 0.0f;
-    if (strategy == LightStrategy::PT) {
+    if (strategy == Method::PT) {
         const float u0 = rng.next(), u1 = rng.next(), u2 = rng.next();
         const LightSample y = lights.sample(u0, u1, u2);
         const float pdf = lights.pdf(y);
@@ -56,7 +56,7 @@ std::optional<BoundarySample> SecondaryBoundarySampler::sample(uint32_t i, uint6
         }
         r.finalize();
         const float meanWeight = r.M > 0.0f ? r.wSum / r.M : 0.0f;
-        if (strategy == LightStrategy::ReSTIR && previous_) {
+        if (strategy == Method::ReSTIR && previous_) {
             const LightSample before = r.y;
             r = reuse(*point, r, ris, rng, count);
             if (r.W > 0.0f && (r.y.triangle != before.triangle || r.y.coords != before.coords))
@@ -64,9 +64,20 @@ std::optional<BoundarySample> SecondaryBoundarySampler::sample(uint32_t i, uint6
         }
         weight = r.W;
         if (reservoir) {
-            *reservoir = EdgeReservoir{true, edge.shape, edge.v0, edge.v1, point->u, r.y, r.W, r.M, meanWeight,
-                                       point->pdf, chosen.path.reachedReceiver, chosen.path.receiverTriangle,
-                                       chosen.path.receiverBary, point->position};
+            *reservoir = EdgeReservoir{.valid = true,
+                                       .shape = edge.shape,
+                                       .v0 = edge.v0,
+                                       .v1 = edge.v1,
+                                       .u = point->u,
+                                       .y = r.y,
+                                       .W = r.W,
+                                       .M = r.M,
+                                       .meanWeight = meanWeight,
+                                       .edgePdf = point->pdf,
+                                       .reachedReceiver = chosen.path.reachedReceiver,
+                                       .receiverTriangle = chosen.path.receiverTriangle,
+                                       .receiverBary = chosen.path.receiverBary,
+                                       .position = point->position};
         }
     }
     const SecondaryPath& path = chosen.path;
@@ -92,7 +103,7 @@ std::optional<BoundarySample> SecondaryBoundarySampler::sample(uint32_t i, uint6
 
 Reservoir<LightSample> SecondaryBoundarySampler::reuse(const ShadowEdgePoint& point,
                                                        const Reservoir<LightSample>& current, const RisOptions& ris,
-                                                       Sampler& rng, PassStatistics& count) const {
+                                                       Rng& rng, PassStatistics& count) const {
     constexpr int kMax = NeighbourSet::kMax;
     const NeighbourOptions& options = paths_.restir.neighbours;
     uint32_t slots[kMax];

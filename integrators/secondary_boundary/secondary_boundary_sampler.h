@@ -22,7 +22,7 @@ public:
 
     // Sample i of `sampleCount` (keyed by seed, frame, camera, i). `reservoir`, when given,
     // receives the sample's edge reservoir (RIS and ReSTIR).
-    std::optional<BoundarySample> sample(uint32_t i, uint64_t seed, uint64_t frame, LightStrategy strategy,
+    std::optional<BoundarySample> sample(uint32_t i, uint64_t seed, uint64_t frame, Method strategy,
                                          const RisOptions& ris, PassStatistics& count,
                                          EdgeReservoir* reservoir = nullptr) const;
 
@@ -33,7 +33,7 @@ private:
     };
     Candidate evaluate(const MeshEdge& edge, const Vec3& xB, const LightSample& y, PassStatistics& count) const;
     Reservoir<LightSample> reuse(const ShadowEdgePoint& point, const Reservoir<LightSample>& current,
-                                 const RisOptions& ris, Sampler& rng, PassStatistics& count) const;
+                                 const RisOptions& ris, Rng& rng, PassStatistics& count) const;
 
     const PathSampler& paths_;
     const Camera& camera_;

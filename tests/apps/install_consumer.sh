@@ -10,6 +10,9 @@ cmake --build "$work/build" -j 2 >/dev/null
 render=$("$work/build/render_scene" "$source/data/scenes/cornell/cornell.json")
 echo "$render"
 [[ "$render" == "128x128 mean "* ]]
-gradient=$("$work/build/gradient_step" "$source/data/scenes/painting/painting.json" canvas)
+gradient=$("$work/build/gradient_step" "$source/data/scenes/painting/painting.json" canvas.albedo)
 echo "$gradient"
 [[ "$gradient" == "loss "*", 49152 parameters, "* ]]
+shape=$("$work/build/gradient_step" "$source/data/scenes/gltf_box/box.json" box.translate)
+echo "$shape"
+[[ "$shape" == "loss "*", 3 parameters, "* ]]

@@ -13,7 +13,7 @@ TEST(Distribution1D, SampleFrequenciesMatchWeights) {
     EXPECT_DOUBLE_EQ(d.total(), 10.0);
     std::vector<int> counts(4, 0);
     const int n = 200000;
-    Sampler rng(1, 0, 0, 0, 0);
+    Rng rng(1, 0, 0, 0, 0);
     for (int i = 0; i < n; ++i) {
         float remapped;
         const size_t k = d.sample(rng.next(), &remapped);
@@ -39,7 +39,7 @@ TEST(Distribution2D, DensityIntegratesToOneAndMatchesSamples) {
     for (int y = 0; y < h; ++y)
         for (int x = 0; x < w; ++x) integral += d.pdf(Vec2((x + 0.5f) / w, (y + 0.5f) / h)) / (w * h);
     EXPECT_NEAR(integral, 1.0, 1e-5);
-    Sampler rng(2, 0, 0, 0, 0);
+    Rng rng(2, 0, 0, 0, 0);
     for (int i = 0; i < 1000; ++i) {
         float pdf;
         const Vec2 uv = d.sample(Vec2(rng.next(), rng.next()), &pdf);

@@ -143,9 +143,9 @@ TEST(MaterialContribution, MatchesForwardEstimate) {
     PassStatistics count;
     int lit = 0;
     for (int i = 0; i < 200; ++i) {
-        Sampler rng(3, kPurposeLight, 0, 0, uint64_t(i));
+        Rng rng(3, kPurposeLight, 0, 0, uint64_t(i));
         const Vec2 film(8.0f * float(i % 17) / 17.0f, 8.0f * float(i % 13) / 13.0f);
-        const PathSample path = sampler.sample(camera, film, i % 2 ? LightStrategy::PT : LightStrategy::RIS, RisOptions{}, rng, count);
+        const PathSample path = sampler.sample(camera, film, i % 2 ? Method::PT : Method::RIS, RisOptions{}, rng, count);
         if (!path.hit) continue;
         lit += path.lit;
         const ad::Vec3<float> f = materialContribution<float>(ctx, path);

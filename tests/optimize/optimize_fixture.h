@@ -26,7 +26,7 @@ inline nlohmann::json canvasScene(const std::string& texture) {
 // iterations to be set by the caller) whose paths are relative to dir.
 inline nlohmann::json writeCanvasProblem(const TempDir& dir) {
     Image start(8, 8, Color(0.5f)), truth(8, 8);
-    Sampler rng(7, 0, 0, 0, 0);
+    Rng rng(7, 0, 0, 0, 0);
     for (Color& c : truth.pixels()) c = Color(0.1f + 0.8f * rng.next(), 0.1f + 0.8f * rng.next(), 0.1f + 0.8f * rng.next());
     writeImage(start, dir.path() / "start.exr");
     writeImage(truth, dir.path() / "true.exr");

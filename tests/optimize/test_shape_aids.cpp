@@ -26,7 +26,7 @@ std::vector<float> flat(const std::vector<Vec3>& positions) {
 // A 162-vertex sphere (its curvature alone gives R > 0) with every coordinate moved by up to ±0.05.
 TriangleMesh noisySphere() {
     TriangleMesh sphere = makeSphere(1.0f, 2);
-    Sampler rng(3, 0, 0, 0, 0);
+    Rng rng(3, 0, 0, 0, 0);
     for (Vec3& p : sphere.objectPositions) p += 0.1f * (Vec3(rng.next(), rng.next(), rng.next()) - 0.5f);
     return sphere;
 }

@@ -201,7 +201,7 @@ TEST(Stress, NeighbourQueriesWithNoNeighbour) {
     EXPECT_EQ(empty.neighbours(Vec3(0.0f), Vec3(0, 0, 1), options, 1.0f, out), 0);
 
     ReservoirStore one(1);
-    one[0] = StoredReservoir{true, 0, Vec2(0.1f, 0.1f), 1.0f, LightSample{}, 1.0f, 1.0f};
+    one[0] = StoredReservoir{.valid = true, .triangle = 0, .bary = Vec2(0.1f, 0.1f), .side = 1.0f, .W = 1.0f, .M = 1.0f};
     one.update(s->scene);
     const Vec3 p = one[0].position, n = one[0].normal;
     EXPECT_EQ(one.neighbours(p, n, options, 1.0f, out), 1);

@@ -77,17 +77,17 @@ struct Moments {
 PixelStatistics derivativeStatistics(const DifferentiableScene& s, const GradientOptions& options, ad::ParamIndex k,
                                      int x, int y, int samples) {
     const Camera& camera = s.scene().cameras[size_t(options.camera)];
-    const uint64_t pixel = (uint64_t(options.camera) << 40) | (uint64_t(y) * uint64_t(camera.width()) + uint64_t(x));
+    const uint64_t pixel = pixelKey(options.camera, uint64_t(y) * uint64_t(camera.width()) + uint64_t(x));
     const PathSampler sampler{s.scene(), s.tracer(), s.lights()};
     const ContributionContext ctx{s.scene(), s.geometry(), s.parameters(), camera};
     PassStatistics count;
     Moments moments;
     for (int i = 0; i < samples; ++i) {
-        Sampler cameraRng(options.seed, kPurposeCamera, options.frame, pixel, uint64_t(i));
-        Sampler lightRng(options.seed, kPurposeLight, options.frame, pixel, uint64_t(i));
+        Rng cameraRng(options.seed, kPurposeCamera, options.frame, pixel, uint64_t(i));
+        Rng lightRng(options.seed, kPurposeLight, options.frame, pixel, uint64_t(i));
         const Vec2 film(float(x) + cameraRng.next(), float(y) + cameraRng.next());
         const PathSample path =
-            sampler.sample(camera, film, ForwardRenderer::strategy(options.method), options.ris, lightRng, count);
+            sampler.sample(camera, film, options.method, options.ris, lightRng, count);
         moments.add(interiorDerivative(ctx, path, k));
     }
     return moments.statistics();
@@ -113,12 +113,12 @@ std::unique_ptr<DifferentiableScene> differentiableScene(const TempDir& dir, con
 PixelStatistics pixelStatistics(const LoadedScene& s, const RenderOptions& options, int x, int y, int samples) {
     const ForwardRenderer renderer = s.renderer();
     const Camera& camera = s.scene.cameras[size_t(options.camera)];
-    const uint64_t pixel = (uint64_t(options.camera) << 40) | (uint64_t(y) * uint64_t(camera.width()) + uint64_t(x));
+    const uint64_t pixel = pixelKey(options.camera, uint64_t(y) * uint64_t(camera.width()) + uint64_t(x));
     PassStatistics count;
     Moments moments;
     for (int i = 0; i < samples; ++i) {
-        Sampler cameraRng(options.seed, kPurposeCamera, options.frame, pixel, uint64_t(i));
-        Sampler lightRng(options.seed, kPurposeLight, options.frame, pixel, uint64_t(i));
+        Rng cameraRng(options.seed, kPurposeCamera, options.frame, pixel, uint64_t(i));
+        Rng lightRng(options.seed, kPurposeLight, options.frame, pixel, uint64_t(i));
         const float sx = float(x) + cameraRng.next(), sy = float(y) + cameraRng.next();
         moments.add(renderer.radiance(camera, sx, sy, options, lightRng, count));
     }
