@@ -35,10 +35,11 @@ struct GradArgs : CommonArgs {
     float reparamKappa = 1000.0f;              // vMF concentration of the convolution (§4.2)
 };
 
-// optimize CONFIG.json -o OUTDIR [--resume] (docs/optimize.md).
+// optimize CONFIG.json -o OUTDIR [--resume | --overwrite] (docs/optimize.md).
 struct OptimizeArgs {
     std::string config, output;
     bool resume = false;
+    bool overwrite = false;  // replace a previous run's outputs in OUTDIR
     int threads = 0;
 };
 

@@ -120,6 +120,8 @@ int main(int argc, char** argv) {
     optimizeCmd->add_option("-o,--output", optimize.output, "Output directory (created; loss.csv, snapshots, index.html, checkpoint)")
         ->required();
     optimizeCmd->add_flag("--resume", optimize.resume, "Continue from OUTDIR/checkpoint.cbor");
+    optimizeCmd->add_flag("--overwrite", optimize.overwrite,
+                          "Replace a previous run's outputs in OUTDIR (the cached targets are kept; other files are refused)");
     optimizeCmd->add_option("--threads", optimize.threads, "Worker threads (0 = all cores)")->check(CLI::NonNegativeNumber)->capture_default_str();
 
     try {

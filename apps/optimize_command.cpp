@@ -1,10 +1,15 @@
 // psdr-restir optimize: inverse rendering of textures and emitter radiance from target images by
 // the loop of integrators/optimize (interior term), with the report, checkpoints every K
-// iterations and on SIGINT/SIGTERM (exit status 130), and --resume.
+// iterations and on SIGINT/SIGTERM (exit status 130), --resume, and an exclusive lock on OUTDIR.
+#include <fcntl.h>
+#include <sys/file.h>
 #include <unistd.h>
 
+#include <algorithm>
+#include <cerrno>
 #include <csignal>
 #include <cstdio>
+#include <cstring>
 #include "apps/commands.h"
 #include "apps/optimize_report.h"
 #include "core/error.h"
@@ -39,6 +44,80 @@ private:
 
 constexpr int kInterruptedStatus = 130;
 
+// What a run writes into OUTDIR (docs/optimize.md, Outputs). --overwrite removes these and the
+// temporary files of an interrupted write; targets/ is a cache checked by its key, and kept.
+constexpr const char* kRunOutputs[] = {"loss.csv",  "loss.svg",   "snapshots",   "params.json",
+                                       "reference", "index.html", "config.json", "checkpoint.cbor"};
+constexpr const char* kLockFile = ".lock";
+constexpr const char* kTargetCache = "targets";
+
+bool isRunOutput(const std::string& name) {
+    for (const char* output : kRunOutputs)
+        if (name == output) return true;
+    return name.size() > 1 && name[0] == '.' && name.find(".tmp") != std::string::npos;  // AtomicFile's names
+}
+
+// OUTDIR, created if missing and locked (flock on OUTDIR/.lock) until the run ends, so that a
+// second run into it fails at once instead of mixing its files with this one's. The kernel drops
+// the lock when the process ends, however it ends.
+class LockedOutputDirectory {
+public:
+    LockedOutputDirectory(const std::filesystem::path& dir, const std::string& option) {
+        std::error_code error;
+        created_ = std::filesystem::create_directory(dir, error);
+        if (error) fail(dir.string(), option, "cannot create the directory (" + error.message() + ")");
+        dir_ = dir;
+        const std::filesystem::path lock = dir / kLockFile;
+        fd_ = ::open(lock.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+        if (fd_ < 0) fail(lock.string(), "", std::string("cannot create the lock file (") + std::strerror(errno) + ")");
+        if (::flock(fd_, LOCK_EX | LOCK_NB) != 0)
+            fail(dir.string(), option,
+                 errno == EWOULDBLOCK ? "another psdr-restir optimize is writing to this directory (it holds " + lock.string() + ")"
+                                      : std::string("cannot lock ") + lock.string() + " (" + std::strerror(errno) + ")");
+    }
+    ~LockedOutputDirectory() { ::close(fd_); }
+    LockedOutputDirectory(const LockedOutputDirectory&) = delete;
+    LockedOutputDirectory& operator=(const LockedOutputDirectory&) = delete;
+
+    // What the directory holds apart from the lock.
+    std::vector<std::string> entries() const {
+        std::vector<std::string> names;
+        for (const auto& entry : std::filesystem::directory_iterator(dir_))
+            if (entry.path().filename() != kLockFile) names.push_back(entry.path().filename().string());
+        std::sort(names.begin(), names.end());
+        return names;
+    }
+    // Removes the directory again when this run created it and wrote nothing into it.
+    void discardIfUnused() {
+        if (!created_ || !entries().empty()) return;
+        std::error_code ignored;
+        std::filesystem::remove(dir_ / kLockFile, ignored);
+        std::filesystem::remove(dir_, ignored);
+    }
+
+private:
+    std::filesystem::path dir_;
+    bool created_ = false;
+    int fd_ = -1;
+};
+
+// A directory that holds files must be a run's to continue (--resume) or replace (--overwrite):
+// a new run never mixes its files with another's, and --overwrite never deletes what a run did
+// not write.
+void prepareOutputDirectory(const OptimizeArgs& args, const LockedOutputDirectory& dir) {
+    const std::vector<std::string> entries = dir.entries();
+    if (entries.empty() || args.resume) return;
+    if (!args.overwrite)
+        fail(args.output, "-o", "is not empty (it holds '" + entries.front() +
+                                    "'); continue that run with --resume or replace its outputs with --overwrite");
+    for (const std::string& name : entries)
+        if (name != kTargetCache && !isRunOutput(name))
+            fail(args.output, "--overwrite", "holds '" + name + "', which psdr-restir optimize does not write; "
+                                             "--overwrite removes only a previous run's outputs (choose another directory)");
+    for (const std::string& name : entries)
+        if (name != kTargetCache) std::filesystem::remove_all(std::filesystem::path(args.output) / name);
+}
+
 }  // namespace
 
 int runOptimize(const OptimizeArgs& args) {
@@ -47,13 +126,28 @@ int runOptimize(const OptimizeArgs& args) {
     if (std::filesystem::exists(outdir) && !std::filesystem::is_directory(outdir))
         fail(args.output, "-o", "exists and is not a directory");
     if (!std::filesystem::is_directory(parent)) fail(args.output, "-o", "parent directory does not exist");
+    if (args.resume && args.overwrite) fail("", "--overwrite", "give --resume or --overwrite, not both");
     const std::filesystem::path checkpointFile = outdir / "checkpoint.cbor";
     const ThreadLimit threads(args.threads);
 
     OptimizationConfig config = readOptimizationConfig(args.config);
+    std::error_code error;
+    const std::filesystem::path configDir = config.file.has_parent_path() ? config.file.parent_path() : ".";
+    if (std::filesystem::equivalent(outdir, configDir, error))
+        fail(args.output, "-o", "is the config's own directory; the run would write its config.json and outputs among the "
+                                "inputs (choose another directory)");
+    LockedOutputDirectory lock(outdir, "-o");
+    std::optional<OptimizationLoop> started;
     std::optional<Checkpoint> saved;
-    if (args.resume) saved = readCheckpoint(checkpointFile);
-    OptimizationLoop loop(std::move(config), outdir);
+    try {
+        prepareOutputDirectory(args, lock);
+        if (args.resume) saved = readCheckpoint(checkpointFile);
+        started.emplace(std::move(config), outdir);
+    } catch (const Error&) {
+        lock.discardIfUnused();
+        throw;
+    }
+    OptimizationLoop& loop = *started;
     for (const std::string& note : loop.notes()) std::fprintf(stderr, "psdr-restir: note: %s\n", note.c_str());
     if (saved) loop.restore(*saved);
     const OptimizationConfig& c = loop.config();

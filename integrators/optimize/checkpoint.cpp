@@ -5,6 +5,7 @@
 #include <fstream>
 #include <sstream>
 #include "core/atomic_file.h"
+#include "core/content_hash.h"
 #include "core/error.h"
 
 namespace psdr {
@@ -12,8 +13,18 @@ namespace {
 
 static_assert(std::endian::native == std::endian::little, "checkpoint blobs are little-endian");
 
-// 2: edge reservoirs, previous parameters, reservoir domains; 3: history rows with penalty and triangles
-constexpr int kFormatVersion = 3;
+// 2: edge reservoirs, previous parameters, reservoir domains; 3: history rows with penalty and
+// triangles; 4: input hashes, and the body inside a checksummed envelope
+constexpr int kFormatVersion = 4;
+[[noreturn]] void corrupted(const std::string& file, const std::string& why) {
+    fail(file, "", "the checkpoint is corrupted (" + why + "); start again with --overwrite");
+}
+
+std::string checksum(const std::vector<uint8_t>& body) {
+    ContentHash hash;
+    hash.bytes(body.data(), body.size());
+    return hash.hex();
+}
 
 // Appends and reads back trivially copyable values as raw bytes. Both are archives for the field
 // lists below, so that a record's fields are listed once for writing and reading.
@@ -33,7 +44,7 @@ struct ByteReader {
     size_t at = 0;
     template <class T>
     void operator()(T& value) {
-        if (at + sizeof(T) > bytes.size()) fail(file, "", "truncated checkpoint");
+        if (at + sizeof(T) > bytes.size()) corrupted(file, "a blob ends early");
         std::memcpy(&value, bytes.data() + at, sizeof(T));
         at += sizeof(T);
     }
@@ -79,7 +90,7 @@ nlohmann::json blob(const std::vector<T>& records) {
 
 template <class T, class Fields = ValueFields>
 std::vector<T> unblob(const nlohmann::json& j, const std::string& file) {
-    if (!j.is_binary()) fail(file, "", "corrupt checkpoint");
+    if (!j.is_binary()) corrupted(file, "a blob is missing");
     ByteReader r{j.get_binary(), file};
     std::vector<T> records;
     while (r.at < r.bytes.size()) Fields{}(r, records.emplace_back());
@@ -99,9 +110,8 @@ void writeCheckpoint(const Checkpoint& c, const std::filesystem::path& path) {
     }
     nlohmann::json edgeViews = nlohmann::json::array();
     for (const std::vector<EdgeReservoir>& view : c.edgeReservoirs) edgeViews.push_back(blob<EdgeReservoirFields>(view));
-    const nlohmann::json j = {{"format", "psdr-restir checkpoint"},
-                              {"version", kFormatVersion},
-                              {"config", c.config},
+    const nlohmann::json j = {{"config", c.config},
+                              {"inputs", c.inputs},
                               {"iteration", c.iteration},
                               {"burned_in", c.burnedIn},
                               {"seconds", c.seconds},
@@ -115,7 +125,10 @@ void writeCheckpoint(const Checkpoint& c, const std::filesystem::path& path) {
                               {"reservoirs", blob<StoredReservoirFields>(c.reservoirs)},
                               {"edge_reservoirs", edgeViews},
                               {"history", history}};
-    const std::vector<uint8_t> bytes = nlohmann::json::to_cbor(j);
+    std::vector<uint8_t> body = nlohmann::json::to_cbor(j);
+    const std::string sum = checksum(body);
+    const std::vector<uint8_t> bytes = nlohmann::json::to_cbor(
+        {{"format", "psdr-restir checkpoint"}, {"version", kFormatVersion}, {"checksum", sum}, {"body", nlohmann::json::binary(std::move(body))}});
     writeTextFile(path, std::string(bytes.begin(), bytes.end()));
 }
 
@@ -127,11 +140,17 @@ Checkpoint readCheckpoint(const std::filesystem::path& path) {
     text << in.rdbuf();
     const std::string s = text.str();
     try {
-        const nlohmann::json j = nlohmann::json::from_cbor(std::vector<uint8_t>(s.begin(), s.end()));
-        if (j.value("format", "") != "psdr-restir checkpoint" || j.value("version", 0) != kFormatVersion)
+        const nlohmann::json envelope = nlohmann::json::from_cbor(std::vector<uint8_t>(s.begin(), s.end()));
+        if (!envelope.is_object() || envelope.value("format", "") != "psdr-restir checkpoint" ||
+            envelope.value("version", 0) != kFormatVersion)
             fail(file, "", "not a psdr-restir checkpoint of format version " + std::to_string(kFormatVersion));
+        const nlohmann::json& body = envelope.at("body");
+        if (!body.is_binary() || envelope.at("checksum") != checksum(body.get_binary()))
+            corrupted(file, "its contents do not match its checksum");
+        const nlohmann::json j = nlohmann::json::from_cbor(body.get_binary());
         Checkpoint c;
         c.config = j.at("config");
+        c.inputs = j.at("inputs");
         c.iteration = j.at("iteration").get<int>();
         c.burnedIn = j.at("burned_in").get<bool>();
         c.seconds = j.at("seconds").get<double>();
@@ -142,7 +161,7 @@ Checkpoint readCheckpoint(const std::filesystem::path& path) {
         c.optimizer.v = unblob<double>(j.at("adam_v"), file);
         c.optimizer.step = j.at("optimizer_step").get<uint64_t>();
         c.reservoirs = unblob<StoredReservoir, StoredReservoirFields>(j.at("reservoirs"), file);
-        if (c.reservoirs.size() != j.at("reservoir_count").get<size_t>()) fail(file, "", "corrupt checkpoint");
+        if (c.reservoirs.size() != j.at("reservoir_count").get<size_t>()) corrupted(file, "the reservoir count does not match");
         for (const nlohmann::json& view : j.at("edge_reservoirs")) c.edgeReservoirs.push_back(unblob<EdgeReservoir, EdgeReservoirFields>(view, file));
         for (const nlohmann::json& row : j.at("history")) {
             IterationRecord r{row.at("iteration").get<int>(), row.at("loss").get<double>(), row.at("seconds").get<double>(),
@@ -153,7 +172,7 @@ Checkpoint readCheckpoint(const std::filesystem::path& path) {
         }
         return c;
     } catch (const nlohmann::json::exception&) {
-        fail(file, "", "corrupt checkpoint");
+        corrupted(file, "it does not parse");
     }
 }
 

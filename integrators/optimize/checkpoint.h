@@ -1,7 +1,8 @@
 // The state --resume continues from: parameters, optimiser moments and step, the iteration count,
 // the loss history and the reservoir store. Random numbers need no state of their own: they are
 // keyed by (seed, iteration, view, pixel, sample). Written atomically (core/atomic_file.h) as CBOR
-// with the large arrays as raw little-endian blobs.
+// with the large arrays as raw little-endian blobs, inside an envelope that holds the body's
+// checksum, so that a damaged file is refused instead of resumed from.
 #pragma once
 #include <filesystem>
 #include <nlohmann/json.hpp>
@@ -12,6 +13,7 @@ namespace psdr {
 
 struct Checkpoint {
     nlohmann::json config;                 // the config it was made with
+    nlohmann::json inputs;                 // hashes of the run's inputs (OptimizationLoop::inputHashes)
     int iteration = 0;                     // iterations completed
     bool burnedIn = false;
     double seconds = 0.0;

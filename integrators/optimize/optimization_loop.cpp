@@ -5,6 +5,7 @@
 #include <fstream>
 #include <limits>
 #include "core/atomic_file.h"
+#include "core/content_hash.h"
 #include "core/error.h"
 #include "core/json_reader.h"
 #include "core/resources.h"
@@ -42,6 +43,48 @@ Image readFieldImage(const OptimizationConfig& c, const std::string& field, cons
 std::string textOf(const std::filesystem::path& path) {
     std::ifstream in(path, std::ios::binary);
     return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+}
+
+std::string fileHash(const std::filesystem::path& path) {
+    ContentHash hash;
+    hash.text(textOf(path));
+    return hash.hex();
+}
+
+void hashImage(ContentHash& hash, const Image& image) {
+    hash.value(image.width());
+    hash.value(image.height());
+    hash.values(image.pixels());
+}
+
+// Everything a loaded scene holds that rendering reads, so that an edited mesh, texture,
+// environment map or include changes it even when the scene file itself is unchanged.
+std::string sceneHash(const Scene& scene) {
+    ContentHash hash;
+    for (const Camera& camera : scene.cameras) {
+        hash.value(camera.eye()), hash.value(camera.forward()), hash.value(camera.up()), hash.value(camera.fovYDegrees());
+        hash.value(camera.width()), hash.value(camera.height());
+    }
+    for (const Shape& shape : scene.shapes) {
+        const TriangleMesh& mesh = shape.mesh;
+        hash.text(shape.name);
+        hash.value(shape.material), hash.value(shape.emitter);
+        hash.values(mesh.objectPositions), hash.values(mesh.triangles), hash.values(mesh.cornerUVs), hash.values(mesh.cornerNormals);
+        hash.value(mesh.useVertexNormals);
+        hash.values(mesh.positions);  // world space: covers every form of transform
+    }
+    for (const DiffuseMaterial& material : scene.materials) {
+        hash.text(material.name);
+        hash.value(material.albedo.constant());
+        if (!material.albedo.isConstant()) hashImage(hash, *material.albedo.image());
+    }
+    for (const AreaEmitter& emitter : scene.emitters)
+        hash.value(emitter.radiance), hash.value(emitter.exponent), hash.value(emitter.mesh), hash.value(emitter.smoothWidth);
+    if (scene.envmap) {
+        hashImage(hash, scene.envmap->image());
+        hash.value(scene.envmap->scale()), hash.value(scene.envmap->rotateDegrees());
+    }
+    return hash.hex();
 }
 
 void checkViews(const OptimizationConfig& c, const std::string& field, const Scene& scene, const std::vector<Image>& images) {
@@ -89,6 +132,8 @@ OptimizationLoop::OptimizationLoop(OptimizationConfig config, const std::filesys
     const std::string file = config_.file.string();
     requireFile(config_, "scene", config_.scene);
     Scene scene = loadConfigScene(config_, config_.scene);
+    inputs_ = {{"scene", fileHash(config_.scene)}, {"scene_content", sceneHash(scene)}};
+    if (!config_.targetScene.empty()) inputs_["target_scene"] = fileHash(config_.targetScene);
 
     std::vector<std::string> names;
     for (size_t i = 0; i < config_.parameters.size(); ++i) {
@@ -196,6 +241,12 @@ OptimizationLoop::OptimizationLoop(OptimizationConfig config, const std::filesys
             }
         }
     }
+
+    ContentHash targets, references;
+    for (const Image& image : targets_) hashImage(targets, image);
+    for (const std::vector<float>& values : references_) references.values(values);
+    inputs_["targets"] = targets.hex();
+    inputs_["reference"] = references.hex();
 
     if (reuses()) {
         offsets_.push_back(0);
@@ -429,6 +480,7 @@ Image OptimizationLoop::renderView(size_t view) const {
 Checkpoint OptimizationLoop::checkpoint() const {
     Checkpoint c;
     c.config = config_.json;
+    c.inputs = inputs_;
     c.iteration = iteration_;
     c.burnedIn = burnedIn_;
     c.seconds = seconds_;
@@ -442,11 +494,28 @@ Checkpoint OptimizationLoop::checkpoint() const {
     return c;
 }
 
+void OptimizationLoop::checkInputs(const nlohmann::json& saved) const {
+    const std::string file = config_.file.string();
+    const char* again = "; --resume needs the inputs the checkpoint was made with (restore them, or start again with --overwrite)";
+    auto changed = [&](const char* key) {
+        return !saved.is_object() || saved.value(key, std::string()) != inputs_.value(key, std::string());
+    };
+    if (changed("scene")) fail(file, "scene", config_.scene.string() + " changed since the checkpoint was written" + again);
+    if (changed("scene_content"))
+        fail(file, "scene", "a file the scene refers to (mesh, texture, environment map, include) changed since the checkpoint "
+                            "was written" + std::string(again));
+    if (changed("target_scene"))
+        fail(file, "target_scene", config_.targetScene.string() + " changed since the checkpoint was written" + again);
+    if (changed("targets")) fail(file, "targets", "the target images differ from the checkpoint's" + std::string(again));
+    if (changed("reference")) fail(file, "reference", "the reference values differ from the checkpoint's" + std::string(again));
+}
+
 void OptimizationLoop::restore(const Checkpoint& c) {
     const std::string file = config_.file.string();
     if (const auto field = fieldChangedForResume(c.config, config_.json))
         fail(file, *field, "differs from the checkpoint's config (--resume may change only iterations, checkpoint_every "
                            "and snapshot_every)");
+    checkInputs(c.inputs);
     if (c.parameters.size() != scene_->parameters().size() || c.reservoirs.size() != store_.size() ||
         (!c.edgeReservoirs.empty() && c.edgeReservoirs.size() != edgePasses_.size()))
         fail(file, "", "the checkpoint does not fit this config's scene (parameter or reservoir count differs)");

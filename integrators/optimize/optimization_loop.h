@@ -72,8 +72,13 @@ public:
     // use of the store, so it never changes what the optimisation does.
     Image renderView(size_t view) const;
 
+    // Hashes of what the run reads besides the config: the scene file, the loaded scene (which
+    // covers the files it refers to), the target scene file, the target images and the references.
+    const nlohmann::json& inputHashes() const { return inputs_; }
+
     Checkpoint checkpoint() const;
-    // Continues from a checkpoint of the same config; throws psdr::Error when it does not fit.
+    // Continues from a checkpoint of the same config and inputs; throws psdr::Error naming the
+    // changed field or input when it does not fit.
     void restore(const Checkpoint& checkpoint);
 
 private:
@@ -93,6 +98,8 @@ private:
     void precondition(std::vector<double>& gradient) const;
     // Checks the triangles of every vertex parameter and warns when their state changed.
     void watchTriangles(std::span<const float> theta);
+    // Fails naming the first input whose hash differs from the checkpoint's.
+    void checkInputs(const nlohmann::json& saved) const;
 
     // A Laplacian penalty on one vertex parameter.
     struct VertexRegularizer {
@@ -117,6 +124,7 @@ private:
     };
 
     OptimizationConfig config_;
+    nlohmann::json inputs_;
     std::unique_ptr<DifferentiableScene> scene_;
     std::vector<Image> targets_;
     std::vector<std::vector<float>> references_;  // per parameter (empty when none), flat like its values

@@ -24,9 +24,39 @@ std::vector<std::string> lines(const std::filesystem::path& path) {
     return out;
 }
 
+// Runs psdr-restir with `arguments` in the background, output discarded; returns its pid.
+pid_t startInBackground(const std::string& arguments) {
+    const std::string command = "exec " + std::string(PSDR_CLI) + " " + arguments + " >/dev/null 2>/dev/null";
+    const pid_t pid = fork();
+    if (pid == 0) {
+        execl("/bin/sh", "sh", "-c", command.c_str(), static_cast<char*>(nullptr));
+        _exit(127);
+    }
+    return pid;
+}
+
+// Sends SIGTERM and waits; returns the exit status (-1 when the process did not exit).
+int stopWithSigterm(pid_t pid) {
+    kill(pid, SIGTERM);
+    int status = 0;
+    waitpid(pid, &status, 0);
+    return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+// Waits (at most 30 s) until loss.csv has `rows` iterations.
+void waitForRows(const std::filesystem::path& csv, size_t rows) {
+    for (int wait = 0; wait < 600 && lines(csv).size() < rows + 1; ++wait) std::this_thread::sleep_for(std::chrono::milliseconds(50));
+}
+
 std::string optimize(const TempDir& dir, const nlohmann::json& config, const std::string& name, const std::string& out,
                      const std::string& extra = "") {
     return "optimize " + dir.write(name, config.dump(2)).string() + " -o " + (dir.path() / out).string() + " " + extra;
+}
+
+// Starts `config` with a million iterations into dir/out, one thread, in the background.
+pid_t startLongRun(const TempDir& dir, nlohmann::json config) {
+    config["iterations"] = 1000000;
+    return startInBackground(optimize(dir, config, "long.json", "out", "--threads 1"));
 }
 
 TEST(OptimizeCli, BadConfigsGetOneClearLineAndNoOutput) {
@@ -123,9 +153,9 @@ TEST(OptimizeCli, WritesLossCsvSnapshotsReportAndAnAtomicCheckpoint) {
     for (const auto& entry : std::filesystem::recursive_directory_iterator(out))
         EXPECT_EQ(entry.path().filename().string().find(".tmp"), std::string::npos) << entry.path();
 
-    // A rerun renders nothing new for the targets: they are cached in OUTDIR.
+    // A rerun with --overwrite renders nothing new for the targets: they are cached in OUTDIR.
     const auto stamp = std::filesystem::last_write_time(out / "targets/view0.exr");
-    ASSERT_EQ(run(optimize(dir, config, "config.json", "out"), dir).exitCode, 0);
+    ASSERT_EQ(run(optimize(dir, config, "config.json", "out", "--overwrite"), dir).exitCode, 0);
     EXPECT_EQ(std::filesystem::last_write_time(out / "targets/view0.exr"), stamp);
 }
 
@@ -168,22 +198,11 @@ TEST(OptimizeCli, ResumeContinuesBitForBit) {
 TEST(OptimizeCli, SigtermWritesACheckpointAndExitsWith130) {
     TempDir dir;
     nlohmann::json config = writeCanvasProblem(dir);
-    config["iterations"] = 1000000;
-    const std::string command = "exec " + std::string(PSDR_CLI) + " " + optimize(dir, config, "long.json", "out", "--threads 1") +
-                                " >/dev/null 2>/dev/null";
-    const pid_t pid = fork();
+    const pid_t pid = startLongRun(dir, config);
     ASSERT_GE(pid, 0);
-    if (pid == 0) {
-        execl("/bin/sh", "sh", "-c", command.c_str(), static_cast<char*>(nullptr));
-        _exit(127);
-    }
     const std::filesystem::path csv = dir.path() / "out" / "loss.csv";
-    for (int wait = 0; wait < 600 && lines(csv).size() < 4; ++wait) std::this_thread::sleep_for(std::chrono::milliseconds(50));
-    kill(pid, SIGTERM);
-    int status = 0;
-    waitpid(pid, &status, 0);
-    ASSERT_TRUE(WIFEXITED(status));
-    EXPECT_EQ(WEXITSTATUS(status), 130);
+    waitForRows(csv, 3);
+    EXPECT_EQ(stopWithSigterm(pid), 130);
     const size_t done = lines(csv).size() - 1;
     EXPECT_GE(done, 3u);
     ASSERT_TRUE(std::filesystem::exists(dir.path() / "out" / "checkpoint.cbor"));
@@ -192,6 +211,114 @@ TEST(OptimizeCli, SigtermWritesACheckpointAndExitsWith130) {
     const CommandResult resumed = run(optimize(dir, config, "long.json", "out", "--resume"), dir);
     ASSERT_EQ(resumed.exitCode, 0) << resumed.stderrText;
     EXPECT_EQ(lines(csv).size(), done + 3);
+}
+
+// A second run into a directory another run is writing to fails at once (flock on OUTDIR/.lock),
+// and leaves the first run's files alone.
+TEST(OptimizeCli, ASecondRunIntoALockedDirectoryFails) {
+    TempDir dir;
+    nlohmann::json config = writeCanvasProblem(dir);
+    const pid_t pid = startLongRun(dir, config);
+    ASSERT_GE(pid, 0);
+    waitForRows(dir.path() / "out" / "loss.csv", 1);
+    config["iterations"] = 2;
+    for (const char* flags : {"--overwrite", "--resume", ""}) {
+        const CommandResult second = run(optimize(dir, config, "short.json", "out", flags), dir);
+        EXPECT_EQ(second.exitCode, 1) << flags;
+        EXPECT_NE(second.stderrText.find("another psdr-restir optimize is writing to this directory"), std::string::npos)
+            << flags << ": " << second.stderrText;
+    }
+    EXPECT_EQ(stopWithSigterm(pid), 130);
+    EXPECT_TRUE(std::filesystem::exists(dir.path() / "out" / "checkpoint.cbor"));
+}
+
+// A directory with a previous run's files needs --resume or --overwrite; --overwrite removes that
+// run's outputs (its later snapshots included) but keeps the target cache, and refuses a
+// directory that holds anything else. -o may not be the config's own directory.
+TEST(OptimizeCli, NonEmptyOutputNeedsResumeOrOverwrite) {
+    TempDir dir;
+    nlohmann::json config = writeCanvasProblem(dir);
+    config["iterations"] = 4;
+    config["snapshot_every"] = 1;
+    const std::filesystem::path out = dir.path() / "out";
+    ASSERT_EQ(run(optimize(dir, config, "config.json", "out"), dir).exitCode, 0);
+    ASSERT_TRUE(std::filesystem::exists(out / "snapshots/000004"));
+    const auto stamp = std::filesystem::last_write_time(out / "targets/view0.exr");
+
+    config["iterations"] = 2;
+    const CommandResult again = run(optimize(dir, config, "config.json", "out"), dir);
+    EXPECT_EQ(again.exitCode, 1);
+    EXPECT_NE(again.stderrText.find("out: -o: is not empty"), std::string::npos) << again.stderrText;
+    EXPECT_NE(again.stderrText.find("--resume"), std::string::npos) << again.stderrText;
+    EXPECT_EQ(std::count(again.stderrText.begin(), again.stderrText.end(), '\n'), 1) << again.stderrText;
+    EXPECT_TRUE(std::filesystem::exists(out / "snapshots/000004"));
+    EXPECT_EQ(run(optimize(dir, config, "config.json", "out", "--resume --overwrite"), dir).exitCode, 1);
+
+    ASSERT_EQ(run(optimize(dir, config, "config.json", "out", "--overwrite"), dir).exitCode, 0);
+    EXPECT_TRUE(std::filesystem::exists(out / "snapshots/000002"));
+    EXPECT_FALSE(std::filesystem::exists(out / "snapshots/000003"));
+    EXPECT_FALSE(std::filesystem::exists(out / "snapshots/000004"));
+    EXPECT_EQ(lines(out / "loss.csv").size(), 3u);
+    EXPECT_EQ(std::filesystem::last_write_time(out / "targets/view0.exr"), stamp);
+
+    dir.write("out/notes.txt", "mine");
+    const CommandResult foreign = run(optimize(dir, config, "config.json", "out", "--overwrite"), dir);
+    EXPECT_EQ(foreign.exitCode, 1);
+    EXPECT_NE(foreign.stderrText.find("holds 'notes.txt', which psdr-restir optimize does not write"), std::string::npos)
+        << foreign.stderrText;
+    EXPECT_TRUE(std::filesystem::exists(out / "notes.txt"));
+    EXPECT_TRUE(std::filesystem::exists(out / "checkpoint.cbor"));
+
+    const std::string original = config.dump(2);
+    const CommandResult own = run("optimize " + (dir.path() / "config.json").string() + " -o " + dir.path().string() + " --overwrite", dir);
+    EXPECT_EQ(own.exitCode, 1);
+    EXPECT_NE(own.stderrText.find("-o: is the config's own directory"), std::string::npos) << own.stderrText;
+    std::ifstream kept(dir.path() / "config.json");
+    EXPECT_EQ(std::string((std::istreambuf_iterator<char>(kept)), std::istreambuf_iterator<char>()), original);
+}
+
+// --resume refuses a checkpoint whose inputs changed (the scene file, a file the scene refers
+// to) or whose bytes were damaged, naming which; with the inputs restored it resumes.
+TEST(OptimizeCli, ResumeRefusesChangedInputsAndACorruptedCheckpoint) {
+    TempDir dir;
+    nlohmann::json config = writeCanvasProblem(dir);
+    config["iterations"] = 2;
+    ASSERT_EQ(run(optimize(dir, config, "config.json", "out", "--threads 1"), dir).exitCode, 0);
+    config["iterations"] = 3;
+    auto resume = [&] { return run(optimize(dir, config, "config.json", "out", "--threads 1 --resume"), dir); };
+    auto expectRefused = [&](const std::string& expected) {
+        const CommandResult r = resume();
+        EXPECT_EQ(r.exitCode, 1) << expected;
+        EXPECT_NE(r.stderrText.find(expected), std::string::npos) << r.stderrText;
+        EXPECT_EQ(std::count(r.stderrText.begin(), r.stderrText.end(), '\n'), 1) << r.stderrText;
+    };
+
+    const std::string scene = canvasScene("start.exr").dump(2);
+    nlohmann::json brighter = canvasScene("start.exr");
+    brighter["shapes"][2]["emitter"]["radiance"] = {151, 150, 150};
+    dir.write("scene.json", brighter.dump(2));
+    expectRefused("config.json: scene: " + (dir.path() / "scene.json").string() + " changed since the checkpoint was written");
+    dir.write("scene.json", scene);
+
+    writeImage(Image(8, 8, Color(0.25f)), dir.path() / "start.exr");
+    expectRefused("config.json: scene: a file the scene refers to (mesh, texture, environment map, include) changed");
+    writeImage(Image(8, 8, Color(0.5f)), dir.path() / "start.exr");
+
+    const std::filesystem::path checkpoint = dir.path() / "out" / "checkpoint.cbor";
+    std::string bytes;
+    {
+        std::ifstream in(checkpoint, std::ios::binary);
+        bytes.assign((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    }
+    std::string flipped = bytes;
+    flipped[flipped.size() / 2] ^= 0x10;
+    std::ofstream(checkpoint, std::ios::binary) << flipped;
+    expectRefused("checkpoint.cbor: the checkpoint is corrupted (its contents do not match its checksum)");
+    std::ofstream(checkpoint, std::ios::binary) << bytes;
+
+    const CommandResult resumed = resume();
+    EXPECT_EQ(resumed.exitCode, 0) << resumed.stderrText;
+    EXPECT_EQ(lines(dir.path() / "out" / "loss.csv").size(), 4u);
 }
 
 }  // namespace
