@@ -1,11 +1,13 @@
 #include "apps/cli_support.h"
 
 #include <algorithm>
+#include <cstdio>
 #include <filesystem>
 #include "core/atomic_file.h"
 #include "core/error.h"
 #include "core/resources.h"
 #include "core/scene_loader.h"
+#include "geometry/ray_tracer.h"
 
 namespace psdr::cli {
 
@@ -18,6 +20,29 @@ void checkOutputPath(const std::string& path, const std::string& option, bool im
     }
     const std::filesystem::path dir = p.has_parent_path() ? p.parent_path() : ".";
     if (!std::filesystem::is_directory(dir)) fail(path, option, "output directory does not exist");
+}
+
+void checkOutputs(const CommonArgs& args, const std::vector<std::pair<std::string, std::string>>& extra) {
+    checkOutputPath(args.output, "-o", true);
+    std::vector<std::pair<std::string, std::string>> outputs = {{"-o", args.output}};
+    if (!args.meanOut.empty()) {
+        checkOutputPath(args.meanOut, "--mean-out", true);
+        outputs.emplace_back("--mean-out", args.meanOut);
+    }
+    if (!args.stats.empty()) {
+        checkOutputPath(args.stats, "--stats", false);
+        outputs.emplace_back("--stats", args.stats);
+    }
+    outputs.insert(outputs.end(), extra.begin(), extra.end());
+    for (size_t i = 0; i < outputs.size(); ++i)
+        for (size_t j = 0; j < i; ++j)
+            if (std::filesystem::weakly_canonical(outputs[i].second) == std::filesystem::weakly_canonical(outputs[j].second))
+                fail(outputs[i].second, outputs[i].first, "is also the file of " + outputs[j].first + " (one would overwrite the other)");
+}
+
+void warnAboutPrecision(const Scene& scene, const std::string& file) {
+    for (const std::string& warning : precisionWarnings(scene))
+        std::fprintf(stderr, "psdr-restir: warning: %s: %s\n", file.c_str(), warning.c_str());
 }
 
 RenderOptions renderOptions(const CommonArgs& args) {
@@ -59,6 +84,7 @@ std::unique_ptr<DifferentiableScene> loadDifferentiableScene(const CommonArgs& a
         if (std::find(names.begin(), names.end(), animated) == names.end()) names.push_back(animated);
     }
     auto scene = std::make_unique<DifferentiableScene>(loadScene(args.scene), names);
+    warnAboutPrecision(scene->scene(), args.scene);
     if (size_t(args.camera) >= scene->scene().cameras.size())
         fail(args.scene, "--camera", "the scene has " + std::to_string(scene->scene().cameras.size()) + " camera(s)");
     return scene;

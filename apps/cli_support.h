@@ -10,6 +10,14 @@ namespace psdr::cli {
 // Fails (one line) unless the directory exists and, for images, the extension is .exr/.png/.jpg.
 void checkOutputPath(const std::string& path, const std::string& option, bool image);
 
+// Checks -o, --mean-out and --stats, plus `extra` (option, path) outputs, and that no two of them
+// name the same file (one would overwrite the other).
+void checkOutputs(const CommonArgs& args, const std::vector<std::pair<std::string, std::string>>& extra = {});
+
+// Prints "psdr-restir: warning: FILE: …" for each way rays would miss in the scene
+// (precisionWarnings in geometry/ray_tracer.h).
+void warnAboutPrecision(const Scene& scene, const std::string& file);
+
 RenderOptions renderOptions(const CommonArgs& args);
 SequenceOptions sequenceOptions(const CommonArgs& args);
 

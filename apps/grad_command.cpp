@@ -38,12 +38,17 @@ GradientTerms parseTerms(const GradArgs& args, const ParameterSet& parameters) {
     return terms;
 }
 
+// The false-colour PNG written beside the derivative image (the image itself for -o d.png).
+std::filesystem::path falseColourPath(const std::string& output) {
+    std::filesystem::path png = output;
+    return png.replace_extension(".png");
+}
+
 }  // namespace
 
 int runGrad(const GradArgs& args) {
-    checkOutputPath(args.output, "-o", true);
-    if (!args.meanOut.empty()) checkOutputPath(args.meanOut, "--mean-out", true);
-    if (!args.stats.empty()) checkOutputPath(args.stats, "--stats", false);
+    if (falseColourPath(args.output) == std::filesystem::path(args.output)) checkOutputs(args);
+    else checkOutputs(args, {{"the false-colour PNG beside -o", falseColourPath(args.output).string()}});
     GradientOptions options(renderOptions(args));  // the passes sample like a render
     options.primarySamples = args.primarySamples;
     options.antithetic = args.antithetic;
@@ -79,8 +84,7 @@ int runGrad(const GradArgs& args) {
     }
 
     writeFrames(args, frames);
-    std::filesystem::path png = args.output;
-    png.replace_extension(".png");
+    const std::filesystem::path png = falseColourPath(args.output);
     const float scale = robustSignedScale(frames.last);
     if (png != std::filesystem::path(args.output)) {
         writeImage(divergingColormap(frames.last, scale), png);

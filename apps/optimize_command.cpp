@@ -10,6 +10,7 @@
 #include <csignal>
 #include <cstdio>
 #include <cstring>
+#include "apps/cli_support.h"
 #include "apps/commands.h"
 #include "apps/optimize_report.h"
 #include "core/error.h"
@@ -148,6 +149,7 @@ int runOptimize(const OptimizeArgs& args) {
         throw;
     }
     OptimizationLoop& loop = *started;
+    warnAboutPrecision(loop.scene().scene(), loop.config().scene.string());
     for (const std::string& note : loop.notes()) std::fprintf(stderr, "psdr-restir: note: %s\n", note.c_str());
     if (saved) loop.restore(*saved);
     const OptimizationConfig& c = loop.config();

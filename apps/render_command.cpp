@@ -6,9 +6,7 @@
 namespace psdr::cli {
 
 int runRender(const RenderArgs& args) {
-    checkOutputPath(args.output, "-o", true);
-    if (!args.meanOut.empty()) checkOutputPath(args.meanOut, "--mean-out", true);
-    if (!args.stats.empty()) checkOutputPath(args.stats, "--stats", false);
+    checkOutputs(args);
     const RenderOptions options = renderOptions(args);
     const SequenceOptions sequence = sequenceOptions(args);
     const ThreadLimit threads(args.threads);

@@ -2,10 +2,64 @@
 
 #include <cmath>
 #include <fstream>
+#include <set>
 #include <sstream>
 #include "core/error.h"
 
 namespace psdr {
+namespace {
+
+// A parser callback that refuses a key given twice in one object (nlohmann would keep the last,
+// silently), naming it by its field path ("shapes[1].name").
+class DuplicateKeyCheck {
+public:
+    explicit DuplicateKeyCheck(std::string file) : file_(std::move(file)) {}
+
+    bool operator()(int, nlohmann::json::parse_event_t event, const nlohmann::json& parsed) {
+        using Event = nlohmann::json::parse_event_t;
+        switch (event) {
+            case Event::object_start: open_.push_back({true, {}, {}, 0}); break;
+            case Event::array_start: open_.push_back({false, {}, {}, 0}); break;
+            case Event::key: {
+                Frame& frame = open_.back();
+                frame.key = parsed.get<std::string>();
+                if (!frame.keys.insert(frame.key).second)
+                    fail(file_, path(), "key given twice in one object (JSON would keep only the last)");
+                break;
+            }
+            case Event::object_end:
+            case Event::array_end:
+                open_.pop_back();
+                elementDone();
+                break;
+            case Event::value: elementDone(); break;
+        }
+        return true;
+    }
+
+private:
+    struct Frame {
+        bool object;
+        std::set<std::string> keys;
+        std::string key;   // objects: the member being read
+        size_t index;      // arrays: the element being read
+    };
+
+    void elementDone() {
+        if (!open_.empty() && !open_.back().object) ++open_.back().index;
+    }
+    std::string path() const {
+        std::string out;
+        for (const Frame& frame : open_)
+            out += frame.object ? (out.empty() ? "" : ".") + frame.key : "[" + std::to_string(frame.index) + "]";
+        return out;
+    }
+
+    std::string file_;
+    std::vector<Frame> open_;
+};
+
+}  // namespace
 
 nlohmann::json parseJsonFile(const std::filesystem::path& path) {
     std::ifstream in(path);
@@ -13,7 +67,7 @@ nlohmann::json parseJsonFile(const std::filesystem::path& path) {
     std::stringstream text;
     text << in.rdbuf();
     try {
-        return nlohmann::json::parse(text.str());
+        return nlohmann::json::parse(text.str(), DuplicateKeyCheck(path.string()));
     } catch (const nlohmann::json::exception& e) {
         // e.what() is "[json.exception.parse_error.101] parse error at line 3, column 5: ...";
         // keep what follows the bracketed id.

@@ -385,6 +385,8 @@ private:
             if (!filename || filename->kind != Property::Kind::String) fail(t.where, t.describe() + " needs a <string name=\"filename\">");
             const std::filesystem::path path = mitsuba::resolveFile(document_, *filename);
             image = std::make_shared<Image>(readImage(path));
+            if (const auto negative = negativeTexel(*image))
+                fail(filename->where, path.filename().string() + ": " + *negative + "; a reflectance must not be negative");
             // raw="true" keeps 8-bit values as they are: undo the sRGB decoding readImage did.
             std::string ext = path.extension().string();
             std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });

@@ -6,8 +6,10 @@
 #include <algorithm>
 #include <cctype>
 #include <charconv>
+#include <cmath>
 #include <fstream>
 #include <iostream>
+#include <limits>
 #include <map>
 #include <sstream>
 
@@ -172,6 +174,9 @@ double parseNumber(const std::string& text, const Location& where) {
     const auto [ptr, ec] = std::from_chars(t.data() + (!t.empty() && t[0] == '+'), end, value);
     if (t.empty() || ec != std::errc() || ptr != end || !std::isfinite(value))
         fail(where, "'" + text + "' is not a finite number");
+    // Every number becomes a float: beyond its range it would be infinite.
+    if (std::abs(value) > double(std::numeric_limits<float>::max()))
+        fail(where, "'" + text + "' is out of the float range (|x| above 3.4e38)");
     return value;
 }
 

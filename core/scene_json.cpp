@@ -87,6 +87,8 @@ private:
         t.allowOnly({"texture", "scale"});
         const std::filesystem::path file = resolve(t["texture"]);
         auto image = std::make_shared<Image>(readImage(file));
+        if (const auto negative = negativeTexel(*image))
+            t["texture"].fail(file.filename().string() + ": " + *negative + "; an albedo must not be negative");
         if (t.has("scale")) {
             const Color scale = t["scale"].color();
             for (Color& c : image->pixels()) c *= scale;

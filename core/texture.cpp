@@ -1,6 +1,8 @@
 #include "core/texture.h"
 
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
 
 namespace psdr {
 
@@ -15,6 +17,20 @@ BilinearFootprint bilinearFootprint(int width, int height, Vec2 uv) {
     const float xf = std::floor(x), yf = std::floor(y);
     const int xi = int(xf), yi = int(yf);
     return {wrap(xi, width), wrap(yi, height), wrap(xi + 1, width), wrap(yi + 1, height), x - xf, y - yf};
+}
+
+std::optional<std::string> negativeTexel(const Image& image) {
+    for (size_t i = 0; i < image.pixelCount(); ++i) {
+        const Color& c = image[i];
+        const float lowest = std::min({c.x, c.y, c.z});
+        if (lowest < 0.0f) {
+            char value[32];
+            std::snprintf(value, sizeof(value), "%g", double(lowest));
+            return "pixel (" + std::to_string(i % size_t(image.width())) + ", " + std::to_string(i / size_t(image.width())) +
+                   ") is negative (" + value + ")";
+        }
+    }
+    return std::nullopt;
 }
 
 Color Texture::eval(Vec2 uv) const {

@@ -2,6 +2,8 @@
 // uv (0,0) is the top-left corner of the image; texel (i, j) has its centre at ((i+.5)/W, (j+.5)/H).
 #pragma once
 #include <memory>
+#include <optional>
+#include <string>
 #include "core/image.h"
 
 namespace psdr {
@@ -12,6 +14,10 @@ struct BilinearFootprint {
 };
 
 BilinearFootprint bilinearFootprint(int width, int height, Vec2 uv);
+
+// "pixel (x, y) is negative (-0.2)" for the first texel with a negative channel: a reflectance
+// texture must not have one (it would give negative radiance).
+std::optional<std::string> negativeTexel(const Image& image);
 
 class Texture {
 public:

@@ -2,7 +2,10 @@
 
 #include <embree3/rtcore.h>
 
+#include <algorithm>
+#include <cstdio>
 #include <cstring>
+#include <limits>
 #include <string>
 #include "core/error.h"
 
@@ -57,7 +60,7 @@ RayTracer::RayTracer(const Scene& scene) : impl_(std::make_unique<Impl>()) {
         rtcReleaseGeometry(geometry);  // the scene holds the reference
     }
     rtcCommitScene(impl_->rtcScene);
-    epsilon_ = 1e-5f * std::max(scene.bounds().radius(), 1e-3f);
+    epsilon_ = epsilonFor(scene);
 }
 
 RayTracer::~RayTracer() = default;
@@ -148,6 +151,37 @@ Ray RayTracer::segment(const Vec3& from, const Vec3& to) const {
     const float length = glm::length(d);
     const float shorten = length > 0.0f ? epsilon_ / length : 0.0f;
     return Ray{from, d, shorten, 1.0f - shorten};
+}
+
+std::vector<std::string> precisionWarnings(const Scene& scene) {
+    auto text = [](double v) {
+        char out[32];
+        std::snprintf(out, sizeof(out), "%.3g", v);
+        return std::string(out);
+    };
+    const double offset = RayTracer::epsilonFor(scene), radius = scene.bounds().radius();
+    const std::string offsetText = "the ray offset " + text(offset) + " (1e-5 of the scene radius " + text(radius) + ")";
+    std::vector<std::string> warnings;
+    float farthest = 0.0f;
+    auto reach = [&](const Vec3& p) { farthest = std::max({farthest, std::abs(p.x), std::abs(p.y), std::abs(p.z)}); };
+    reach(scene.bounds().lower), reach(scene.bounds().upper);
+    for (const Camera& camera : scene.cameras) reach(camera.eye());
+    const double spacing = double(farthest) * std::numeric_limits<float>::epsilon();
+    if (spacing > offset)
+        warnings.push_back("coordinates reach " + text(farthest) + ", where floats are " + text(spacing) + " apart, coarser than " +
+                           offsetText + ": rays hit the surfaces they leave and the image comes out too dark; move the "
+                           "scene near the origin");
+    double smallest = std::numeric_limits<double>::max();
+    for (const AreaEmitter& emitter : scene.emitters) {
+        Bounds box;
+        for (const Vec3& p : scene.shapes[size_t(emitter.mesh)].mesh.positions) box.extend(p);
+        smallest = std::min(smallest, double(glm::length(box.upper - box.lower)));
+    }
+    if (!scene.emitters.empty() && offset > 0.1 * smallest)
+        warnings.push_back(offsetText + " exceeds a tenth of the smallest emitter (" + text(smallest) +
+                           " across): rays skip what lies that close to where they start and the image comes out dark "
+                           "or black; keep the shapes within a narrower range of sizes and positions");
+    return warnings;
 }
 
 }  // namespace psdr

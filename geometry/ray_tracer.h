@@ -1,9 +1,12 @@
 // Ray queries against the scene through Embree: one device, one Embree scene holding every shape as
 // a triangle geometry over shared vertex buffers, so moving vertices only needs a refit.
 #pragma once
+#include <algorithm>
 #include <cstdint>
 #include <memory>
 #include <optional>
+#include <string>
+#include <vector>
 #include "core/scene.h"
 
 namespace psdr {
@@ -43,6 +46,7 @@ public:
 
     // Offset for spawning rays off surfaces, relative to the scene's size.
     float epsilon() const { return epsilon_; }
+    static float epsilonFor(const Scene& scene) { return 1e-5f * std::max(scene.bounds().radius(), 1e-3f); }
     // Shadow ray between two surface points (both ends shortened by epsilon).
     Ray segment(const Vec3& from, const Vec3& to) const;
 
@@ -51,5 +55,12 @@ private:
     std::unique_ptr<Impl> impl_;
     float epsilon_;
 };
+
+// Why rays would go wrong in this scene, one line each (empty when they do not): coordinates so
+// far from the origin that floats are coarser than the ray offset (rays hit the surface they
+// leave), or an offset above a tenth of the smallest emitter (one far or huge shape inflates it
+// until rays skip what is near their start). Either makes the image dark or black without any
+// other sign.
+std::vector<std::string> precisionWarnings(const Scene& scene);
 
 }  // namespace psdr

@@ -53,6 +53,10 @@ TEST(Cli, BadInputGivesOneClearLineAndNoOutput) {
         {"unknown_material", replaced(good, "\"material\": \"white\"", "\"material\": \"black\""), "unknown material 'black'"},
         {"typo_field", replaced(good, "\"radiance\"", "\"radience\""), "radience: unknown field"},
         {"zero_width", replaced(good, "\"width\": 8", "\"width\": 0"), "camera.width"},
+        {"duplicate_key", replaced(good, "\"width\": 8", "\"width\": 8, \"width\": 16"),
+         "camera.width: key given twice in one object"},
+        {"duplicate_shape_key", replaced(good, "\"size\": [2,2]", "\"size\": [2,2], \"size\": [3,3]"),
+         "shapes[0].size: key given twice in one object"},
     };
     for (const BadCase& c : cases) {
         TempDir dir;
@@ -168,6 +172,73 @@ TEST(Cli, GradRejectsBadSelectorsAndTerms) {
         EXPECT_NE(r.stderrText.find(expected), std::string::npos) << arguments << ": " << r.stderrText;
         EXPECT_FALSE(std::filesystem::exists(out)) << arguments;
     }
+}
+
+// Two outputs of one command may not be the same file: --stats would overwrite the image.
+TEST(Cli, OutputsMustBeDistinctFiles) {
+    TempDir dir;
+    const std::string scene = dir.write("good.json", kGoodScene).string();
+    const std::string image = (dir.path() / "a.exr").string(), png = (dir.path() / "d.png").string();
+    const std::vector<std::pair<std::string, std::string>> cases = {
+        {"render " + scene + " -o " + image + " --stats " + image, "a.exr: --stats: is also the file of -o"},
+        {"render " + scene + " -o " + image + " --mean-out " + (dir.path() / "." / "a.exr").string(), "--mean-out: is also the file of -o"},
+        {"grad " + scene + " -o " + (dir.path() / "d.exr").string() + " --param light.radiance.g --stats " + png,
+         "the false-colour PNG beside -o: is also the file of --stats"},
+    };
+    for (const auto& [arguments, expected] : cases) {
+        const CommandResult r = run(arguments + " --spp 1", dir);
+        EXPECT_EQ(r.exitCode, 1) << arguments;
+        EXPECT_NE(r.stderrText.find(expected), std::string::npos) << arguments << ": " << r.stderrText;
+    }
+    EXPECT_FALSE(std::filesystem::exists(image));
+    EXPECT_FALSE(std::filesystem::exists(png));
+}
+
+// A scene far from the origin, far larger than its emitters, or beside one far-off shape renders
+// too dark or black because of float precision; the command warns instead of writing such an
+// image without a word.
+TEST(Cli, ScenesThatDefeatFloatPrecisionAreWarnedAbout) {
+    TempDir dir;
+    nlohmann::json far = nlohmann::json::parse(kGoodScene);  // moved along the floor's normal
+    far["camera"]["eye"] = {0, 0, 1e6 + 3};
+    far["camera"]["target"] = {0, 0, 1e6};
+    far["shapes"][0]["transform"] = {{"translate", {0, 0, 1e6}}};
+    far["shapes"][1]["transform"]["translate"] = {0, 0, 1e6 + 1};
+    nlohmann::json wide = nlohmann::json::parse(kGoodScene);
+    wide["shapes"][0]["size"] = {1e6, 1e6};
+    nlohmann::json box = nlohmann::json::parse(kGoodScene);
+    box["shapes"].push_back({{"name", "box"}, {"type", "cube"}, {"size", 1}, {"material", "white"},
+                             {"transform", {{"translate", {1e6, 0, 0}}}}});
+    const std::vector<std::pair<std::string, std::string>> cases = {
+        {"far.json", "where floats are 0.119 apart, coarser than the ray offset"},
+        {"wide.json", "exceeds a tenth of the smallest emitter"},
+        {"box.json", "the ray offset 5 (1e-5 of the scene radius 5e+05) exceeds a tenth of the smallest emitter"},
+    };
+    dir.write("far.json", far.dump());
+    dir.write("wide.json", wide.dump());
+    dir.write("box.json", box.dump());
+    for (const auto& [file, expected] : cases) {
+        const CommandResult r = run("render " + (dir.path() / file).string() + " -o " + (dir.path() / "o.exr").string() + " --spp 1", dir);
+        EXPECT_EQ(r.exitCode, 0) << file << ": " << r.stderrText;
+        EXPECT_NE(r.stderrText.find("psdr-restir: warning: "), std::string::npos) << file << ": " << r.stderrText;
+        EXPECT_NE(r.stderrText.find(expected), std::string::npos) << file << ": " << r.stderrText;
+    }
+    const CommandResult good = run("render " + dir.write("good.json", kGoodScene).string() + " -o " + (dir.path() / "o.exr").string() + " --spp 1", dir);
+    EXPECT_EQ(good.stderrText.find("warning"), std::string::npos) << good.stderrText;
+}
+
+// An albedo texture with a negative texel (possible in EXR) is refused, naming the texel.
+TEST(Cli, NegativeAlbedoTexelsAreRefused) {
+    TempDir dir;
+    Image texture(4, 2, Color(0.5f));
+    texture[6] = Color(0.5f, -0.25f, 0.5f);
+    writeImage(texture, dir.path() / "neg.exr");
+    const auto scene = dir.write("neg.json", replaced(kGoodScene, "\"albedo\": [0.8,0.8,0.8]", "\"albedo\": {\"texture\": \"neg.exr\"}"));
+    const CommandResult r = run("render " + scene.string() + " -o " + (dir.path() / "o.exr").string() + " --spp 1", dir);
+    EXPECT_EQ(r.exitCode, 1);
+    EXPECT_NE(r.stderrText.find("neg.json: materials.white.albedo.texture: neg.exr: pixel (2, 1) is negative (-0.25); an albedo must not be negative"), std::string::npos)
+        << r.stderrText;
+    EXPECT_FALSE(std::filesystem::exists(dir.path() / "o.exr"));
 }
 
 }  // namespace

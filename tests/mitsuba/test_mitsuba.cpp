@@ -450,6 +450,16 @@ TEST(MitsubaXml, ErrorsNameTheFileAndLine) {
                                         "  <bsdf type=\"diffuse\" id=\"b\"><ref name=\"reflectance\" id=\"t\"/></bsdf>\n"),
                          "bad.xml: line 9: reference to id 't' makes a cycle: the <texture type=\"bitmap\"> it names ("));
     EXPECT_TRUE(contains(error(sensor + "  <emitter type=\"point\"/>\n"), "bad.xml: line 8: emitter type 'point' is not supported"));
+    // Numbers finite as doubles but not as floats would become infinite (JSON scenes refuse them too).
+    EXPECT_TRUE(contains(error(sensor + "  <shape type=\"cube\"><emitter type=\"area\"><rgb name=\"radiance\" value=\"1e39\"/></emitter></shape>\n"),
+                         "bad.xml: line 8: '1e39' is out of the float range"));
+    // A negative texel in a reflectance texture (EXR allows them).
+    Image negative(2, 2, Color(0.5f));
+    negative[3] = Color(-1.0f, 0.5f, 0.5f);
+    writeImage(negative, dir.path() / "negative.exr");
+    EXPECT_TRUE(contains(error(sensor + "  <shape type=\"cube\"><bsdf type=\"diffuse\"><texture type=\"bitmap\" name=\"reflectance\">\n"
+                                        "    <string name=\"filename\" value=\"negative.exr\"/></texture></bsdf></shape>\n"),
+                         "bad.xml: line 9: negative.exr: pixel (1, 1) is negative (-1"));
     EXPECT_TRUE(contains(expectError([&] { loadScene(dir.write("nover.xml", "<scene>\n</scene>\n")); }),
                          "nover.xml: line 1: <scene> needs the attribute 'version'"));
     dir.write("loop.xml", "<scene version=\"3.0.0\">\n\n  <include filename=\"loop.xml\"/>\n</scene>\n");
