@@ -1,5 +1,5 @@
 find_package(CLI11 REQUIRED)
-add_executable(psdr-restir main.cpp cli_support.cpp grad_command.cpp render_command.cpp optimize_command.cpp optimize_report.cpp)
+add_executable(psdr-restir main.cpp cli_parse.cpp cli_support.cpp grad_command.cpp render_command.cpp optimize_command.cpp optimize_report.cpp)
 target_link_libraries(psdr-restir PRIVATE psdr::psdr CLI11::CLI11 nlohmann_json::nlohmann_json)
 target_compile_definitions(psdr-restir PRIVATE PSDR_VERSION="${PROJECT_VERSION}")
 install(TARGETS psdr-restir RUNTIME DESTINATION bin)

@@ -69,18 +69,9 @@ SequenceOptions sequenceOptions(const CommonArgs& args) {
     return sequence;
 }
 
-std::string parameterBlock(const std::string& selector) {
-    std::string name = selector;
-    if (const size_t open = name.find('['); open != std::string::npos) return name.substr(0, open);
-    const size_t last = name.rfind('.');
-    if (last != std::string::npos && last + 2 == name.size() && std::string("xyzrgb").find(name.back()) != std::string::npos)
-        name.resize(last);
-    return name;
-}
-
 std::unique_ptr<DifferentiableScene> loadDifferentiableScene(const CommonArgs& args, std::vector<std::string> names) {
     if (!args.animate.empty()) {
-        const std::string animated = parameterBlock(parseAnimation(args.animate).selector);
+        const std::string animated = parameterBlockOf(parseAnimation(args.animate).selector);
         if (std::find(names.begin(), names.end(), animated) == names.end()) names.push_back(animated);
     }
     auto scene = std::make_unique<DifferentiableScene>(loadScene(args.scene), names);

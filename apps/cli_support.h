@@ -24,9 +24,6 @@ SequenceOptions sequenceOptions(const CommonArgs& args);
 // The scene with the parameters `names` plus the animated one (if any) selected.
 std::unique_ptr<DifferentiableScene> loadDifferentiableScene(const CommonArgs& args, std::vector<std::string> names);
 
-// "box.translate.x" → "box.translate"; "paint.albedo[3].r" → "paint.albedo"; "box.rotate" stays.
-std::string parameterBlock(const std::string& selector);
-
 // Writes the sequence's last frame to args.output and, with --mean-out, the mean of all frames.
 void writeFrames(const CommonArgs& args, const SequenceResult& frames);
 

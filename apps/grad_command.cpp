@@ -65,7 +65,7 @@ int runGrad(const GradArgs& args) {
     const ThreadLimit threads(args.threads);
 
     Timer loadTimer;
-    const auto loaded = loadDifferentiableScene(args, {parameterBlock(args.param)});
+    const auto loaded = loadDifferentiableScene(args, {parameterBlockOf(args.param)});
     DifferentiableScene& scene = *loaded;
     const ad::ParamIndex k = scene.parameters().scalarIndex(args.param);
     options.terms = parseTerms(args, scene.parameters());

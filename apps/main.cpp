@@ -5,7 +5,9 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <filesystem>
 
+#include "apps/cli_parse.h"
 #include "apps/commands.h"
 #include "core/error.h"
 
@@ -18,45 +20,45 @@ namespace {
 void addCommonOptions(CLI::App* command, psdr::cli::CommonArgs& args, const char* outputHelp) {
     command->add_option("scene", args.scene, "Scene file (.json, .gltf, .glb, .xml)")->required();
     command->add_option("-o,--output", args.output, outputHelp)->required();
-    command->add_option("--spp", args.spp, "Samples (camera rays) per pixel")->check(CLI::Range(1, 1 << 20))->capture_default_str();
+    command->add_option("--spp", args.spp, "Samples (camera rays) per pixel")->check(psdr::cli::wholeNumber(1, 1 << 20))->capture_default_str();
     command->add_option("--method", args.method, "Light sampling: pt (B.1), ris (B.2) or restir (RIS with spatiotemporal reuse)")
-        ->check(CLI::IsMember({"pt", "ris", "restir"}))
+        ->check(psdr::cli::oneOf({"pt", "ris", "restir"}))
         ->capture_default_str();
     command->add_option("--candidates", args.candidates, "RIS candidates M per shading point")
-        ->check(CLI::Range(1, 1 << 16))
+        ->check(psdr::cli::wholeNumber(1, 1 << 16))
         ->capture_default_str();
     command->add_option("--target-visibility", args.targetVisibility,
                         "RIS target with visibility (Eq. 14: 1) or without (Eq. 17: 0)")
         ->capture_default_str();
-    command->add_option("--camera", args.camera, "Index of the scene camera")->check(CLI::NonNegativeNumber)->capture_default_str();
+    command->add_option("--camera", args.camera, "Index of the scene camera")->check(psdr::cli::wholeNumber(0))->capture_default_str();
     command->add_option("--seed", args.seed, "Random seed (results are identical for a seed at any thread count)")
         ->capture_default_str();
-    command->add_option("--threads", args.threads, "Worker threads (0 = all cores)")->check(CLI::NonNegativeNumber)->capture_default_str();
+    command->add_option("--threads", args.threads, "Worker threads (0 = all cores)")->check(psdr::cli::wholeNumber(0))->capture_default_str();
     command->add_option("--stats", args.stats, "Write timings, ray count and peak memory as JSON");
     command->add_option("--frames", args.frames, "Successive frames, each reusing the previous frame's reservoirs")
-        ->check(CLI::Range(1, 1 << 20))
+        ->check(psdr::cli::wholeNumber(1, 1 << 20))
         ->capture_default_str();
     command->add_option("--burn-in", args.burnIn, "Sampling-only frames before the first output frame (fills the store)")
-        ->check(CLI::NonNegativeNumber)
+        ->check(psdr::cli::wholeNumber(0))
         ->capture_default_str();
     command->add_option("--animate", args.animate, "NAME.x:DELTA: move one parameter by DELTA after every frame");
     command->add_option("--mean-out", args.meanOut, "Also write the mean over all frames to this image");
     command->add_option("--neighbours", args.neighbours, "ReSTIR: previous reservoirs merged per shading point")
-        ->check(CLI::Range(0, 32))
+        ->check(psdr::cli::wholeNumber(0, 32))
         ->capture_default_str();
     command->add_option("--radius", args.radius, "ReSTIR: neighbour search radius, in scene bounding radii")
-        ->check(CLI::PositiveNumber)
+        ->check(psdr::cli::positiveNumber())
         ->capture_default_str();
     command->add_option("--normal-threshold", args.normalThreshold, "ReSTIR: reject neighbours with n·n_i below this")
-        ->check(CLI::Range(-1.0, 1.0))
+        ->check(psdr::cli::finiteNumber(-1.0, 1.0))
         ->capture_default_str();
     command->add_option("--confidence-cap", args.confidenceCap, "ReSTIR: cap on reused M, in multiples of --candidates")
-        ->check(CLI::PositiveNumber)
+        ->check(psdr::cli::positiveNumber())
         ->capture_default_str();
     command->add_option("--reuse-weights", args.reuseWeights,
                         "ReSTIR: algorithm3 (the paper's Z normalisation), pairwise (pairwise MIS, bounded under motion) "
                         "or auto (pairwise when --animate moves geometry)")
-        ->check(CLI::IsMember({"auto", "algorithm3", "pairwise"}))
+        ->check(psdr::cli::oneOf({"auto", "algorithm3", "pairwise"}))
         ->capture_default_str();
 }
 
@@ -80,39 +82,34 @@ int main(int argc, char** argv) {
     gradCmd->add_option("--terms", grad.terms,
                         "Comma-separated: interior, primary, pixel, secondary, all (default: what the parameter needs)");
     gradCmd->add_option("--primary-samples", grad.primarySamples, "Primary-boundary (silhouette) samples (0: pixels × spp)")
-        ->check(CLI::NonNegativeNumber);
+        ->check(psdr::cli::wholeNumber(0));
     gradCmd->add_option("--pixel-samples", grad.pixelSamples, "Pixel-boundary samples (0: pixels × spp)")
-        ->check(CLI::NonNegativeNumber);
+        ->check(psdr::cli::wholeNumber(0));
     gradCmd->add_option("--secondary-samples", grad.secondarySamples, "Secondary-boundary (shadow edge) samples (0: pixels × spp)")
-        ->check(CLI::NonNegativeNumber);
+        ->check(psdr::cli::wholeNumber(0));
     gradCmd->add_option("--edge-epsilon", grad.edgeEpsilon,
                         "ReSTIR: ε of Eq. 27 edge importance sampling, as the fraction of edge samples drawn by length")
-        ->check(CLI::Range(1e-6, 0.999999))
+        ->check(psdr::cli::finiteNumber(1e-6, 0.999999))
         ->capture_default_str();
     gradCmd->add_flag("--no-edge-guide", grad.noEdgeGuide, "ReSTIR: pick shadow edges by length only (no Eq. 27)");
     gradCmd->add_option("--antithetic", grad.antithetic, "Correlated camera rays mirrored about the pixel centre: 0, 2 or 4")
-        ->check(CLI::IsMember({0, 2, 4}))
+        ->check(psdr::cli::oneOf({"0", "2", "4"}))
         ->capture_default_str();
     gradCmd->add_flag("--independent-neighbours", grad.independentNeighbours,
                       "ReSTIR: let antithetic paths pick their own neighbours instead of one shared set Q*");
     gradCmd->add_option("--boundary", grad.boundary,
                         "Visibility derivatives: edge (boundary terms by edge sampling) or reparam (Loubet et al. 2019)")
-        ->check(CLI::IsMember({"edge", "reparam"}))
+        ->check(psdr::cli::oneOf({"edge", "reparam"}))
         ->capture_default_str();
     gradCmd->add_option("--reparam-rays", grad.reparamRays, "--boundary reparam: auxiliary rays per integral")
-        ->check(CLI::Range(1, 16))
+        ->check(psdr::cli::wholeNumber(1, 16))
         ->capture_default_str();
     gradCmd->add_option("--reparam-kappa", grad.reparamKappa,
                         "--boundary reparam: concentration of the vMF kernel that convolves large emitter integrals")
-        ->check(CLI::Validator(
-            [](std::string& text) {
-                const float kappa = std::strtof(text.c_str(), nullptr);
-                return kappa > 0.0f && std::isfinite(kappa) ? std::string() : "must be a positive finite number, not " + text;
-            },
-            "K > 0"))
+        ->check(psdr::cli::positiveNumber())
         ->capture_default_str();
     gradCmd->add_option("--fd", grad.fd, "Central finite differences with step EPS (common random numbers) instead of AD")
-        ->check(CLI::PositiveNumber);
+        ->check(psdr::cli::positiveNumber());
 
     psdr::cli::OptimizeArgs optimize;
     CLI::App* optimizeCmd = app.add_subcommand("optimize", "Recover textures and emitter radiance from target images");
@@ -122,12 +119,14 @@ int main(int argc, char** argv) {
     optimizeCmd->add_flag("--resume", optimize.resume, "Continue from OUTDIR/checkpoint.cbor");
     optimizeCmd->add_flag("--overwrite", optimize.overwrite,
                           "Replace a previous run's outputs in OUTDIR (the cached targets are kept; other files are refused)");
-    optimizeCmd->add_option("--threads", optimize.threads, "Worker threads (0 = all cores)")->check(CLI::NonNegativeNumber)->capture_default_str();
+    optimizeCmd->add_option("--threads", optimize.threads, "Worker threads (0 = all cores)")
+        ->check(psdr::cli::wholeNumber(0))
+        ->capture_default_str();
 
     try {
         app.parse(argc, argv);
     } catch (const CLI::ParseError& e) {
-        return app.exit(e);
+        return psdr::cli::reportParseError(app, e);
     }
     try {
         if (renderCmd->parsed()) return psdr::cli::runRender(render);
@@ -135,6 +134,11 @@ int main(int argc, char** argv) {
         if (optimizeCmd->parsed()) return psdr::cli::runOptimize(optimize);
     } catch (const psdr::Error& e) {
         std::fprintf(stderr, "psdr-restir: error: %s\n", e.what());
+        return 1;
+    } catch (const std::filesystem::filesystem_error& e) {
+        // A path the user gave that the system cannot follow (a symbolic link loop, a directory
+        // where a file belongs): bad input, not a fault of the program.
+        std::fprintf(stderr, "psdr-restir: error: %s: %s\n", e.path1().string().c_str(), e.code().message().c_str());
         return 1;
     } catch (const std::exception& e) {
         std::fprintf(stderr, "psdr-restir: internal error: %s\n", e.what());

@@ -1,7 +1,9 @@
 #include "core/parameters.h"
 
+#include <algorithm>
 #include <charconv>
 #include "core/error.h"
+#include "core/suggest.h"
 
 namespace psdr {
 namespace {
@@ -15,6 +17,25 @@ constexpr KindName kKinds[] = {{"albedo", ParameterKind::Albedo},       {"radian
                                {"rotate", ParameterKind::Rotate},       {"scale", ParameterKind::Scale},
                                {"displacement", ParameterKind::Displacement}};
 
+std::vector<std::string> kindNames() {
+    std::vector<std::string> names;
+    for (const KindName& k : kKinds) names.push_back(k.suffix);
+    return names;
+}
+
+template <class Items>
+std::vector<std::string> namesOf(const Items& items) {
+    std::vector<std::string> names;
+    for (const auto& item : items) names.push_back(item.name);
+    return names;
+}
+
+// "no shape named 'cwo' (did you mean 'cow'?) (shapes: cow, floor, light)".
+std::string noneNamed(const char* what, const std::string& name, const std::vector<std::string>& existing) {
+    return std::string("no ") + what + " named '" + name + "'" + didYouMean(name, existing) + " (" + what + "s: " +
+           (existing.empty() ? std::string("none") : nameList(existing)) + ")";
+}
+
 int componentIndex(char c) {
     switch (c) {
         case 'x': case 'r': return 0;
@@ -26,26 +47,50 @@ int componentIndex(char c) {
 
 }  // namespace
 
+std::string parameterBlockOf(const std::string& selector) {
+    size_t end = 0;
+    for (const KindName& k : kKinds) {
+        const std::string suffix = std::string(".") + k.suffix;
+        for (size_t at = selector.find(suffix); at != std::string::npos; at = selector.find(suffix, at + 1)) {
+            const size_t after = at + suffix.size();
+            if (after == selector.size() || selector[after] == '[' || selector[after] == '.') end = std::max(end, after);
+        }
+    }
+    if (end > 0) return selector.substr(0, end);
+    // No known kind: still cut an element or a one-letter component, so that the kind is what
+    // the error names ("box.translte.x": unknown parameter 'translte').
+    if (const size_t open = selector.find('['); open != std::string::npos) return selector.substr(0, open);
+    const size_t last = selector.rfind('.');
+    if (last != std::string::npos && last + 2 == selector.size() && selector.find('.') < last) return selector.substr(0, last);
+    return selector;
+}
+
 ParameterSet::ParameterSet(const Scene& scene, const std::vector<std::string>& names, const std::string& source) {
     for (const std::string& name : names) {
-        const size_t dot = name.rfind('.');
+        const std::string block = parameterBlockOf(name);
+        const size_t dot = block.rfind('.');
         if (dot == std::string::npos) fail(source, name, "expected <material>.albedo or <shape>.<radiance|vertices|translate|rotate|scale|displacement>");
-        const std::string owner = name.substr(0, dot), what = name.substr(dot + 1);
+        const std::string owner = block.substr(0, dot), what = block.substr(dot + 1);
         const KindName* kind = nullptr;
         for (const KindName& k : kKinds)
             if (what == k.suffix) kind = &k;
-        if (!kind) fail(source, name, "unknown parameter '" + what + "' (albedo, radiance, vertices, translate, rotate, scale, displacement)");
+        if (!kind)
+            fail(source, name, "unknown parameter '" + what + "'" + didYouMean(what, kindNames()) +
+                                   " (albedo, radiance, vertices, translate, rotate, scale, displacement)");
+        if (block != name)
+            fail(source, name, "selects part of " + block + "; a parameter is optimised whole (give '" + block +
+                                   "': single components and elements cannot be chosen)");
         if (find(name)) fail(source, name, "parameter given twice");
 
         Parameter p{name, kind->kind, -1, ad::ParamIndex(size_), 0};
         if (p.kind == ParameterKind::Albedo) {
             p.target = scene.findMaterial(owner);
-            if (p.target < 0) fail(source, name, "no material named '" + owner + "'");
+            if (p.target < 0) fail(source, name, noneNamed("material", owner, namesOf(scene.materials)));
             const Texture& albedo = scene.materials[size_t(p.target)].albedo;
             p.count = albedo.isConstant() ? 3u : uint32_t(3 * albedo.image()->pixelCount());
         } else {
             p.target = scene.findShape(owner);
-            if (p.target < 0) fail(source, name, "no shape named '" + owner + "'");
+            if (p.target < 0) fail(source, name, noneNamed("shape", owner, namesOf(scene.shapes)));
             const Shape& shape = scene.shapes[size_t(p.target)];
             switch (p.kind) {
                 case ParameterKind::Radiance:
@@ -138,39 +183,52 @@ void ParameterSet::setValues(Scene& scene, std::span<const float> values) const 
 }
 
 ad::ParamIndex ParameterSet::scalarIndex(const std::string& selector) const {
-    // Split "NAME[i].c" / "NAME.c" / "NAME".
-    std::string name = selector;
-    int component = -1;
-    if (name.size() > 2 && name[name.size() - 2] == '.' && componentIndex(name.back()) >= 0) {
-        component = componentIndex(name.back());
-        name.resize(name.size() - 2);
-    }
-    long element = -1;
-    if (const size_t open = name.find('['); open != std::string::npos && name.back() == ']') {
-        const std::string digits = name.substr(open + 1, name.size() - open - 2);
-        const auto [end, error] = std::from_chars(digits.data(), digits.data() + digits.size(), element);
-        if (error != std::errc() || end != digits.data() + digits.size() || element < 0)
-            fail("--param", selector, "bad element index");
-        name.resize(open);
-    }
+    // "NAME", then "[i]" and/or ".c".
+    const std::string name = parameterBlockOf(selector);
     const Parameter* p = find(name);
     if (!p) fail("--param", selector, "not a selected parameter");
+    const bool colour = p->kind == ParameterKind::Albedo || p->kind == ParameterKind::Radiance;
+    std::string rest = selector.substr(name.size());
+    long element = -1;
+    if (!rest.empty() && rest[0] == '[') {
+        const size_t close = rest.find(']');
+        const std::string digits = rest.substr(1, close == std::string::npos ? std::string::npos : close - 1);
+        const auto [end, error] = std::from_chars(digits.data(), digits.data() + digits.size(), element);
+        if (close == std::string::npos || error != std::errc() || end != digits.data() + digits.size() || element < 0)
+            fail("--param", selector, "bad element index '" + digits + "' (a whole number in [])");
+        rest = rest.substr(close + 1);
+    }
+    int component = -1;
+    if (!rest.empty()) {
+        const std::string c = rest.substr(1);
+        if (rest[0] != '.' || c.size() != 1 || componentIndex(c[0]) < 0)
+            fail("--param", selector, "'" + (rest[0] == '.' ? c : rest) + "' is not a component of " + p->name + " (" +
+                                          (p->count == 1 ? std::string("it is a single number") : colour ? "r, g or b" : "x, y or z") + ")");
+        component = componentIndex(c[0]);
+    }
+    const bool perVertex = p->kind == ParameterKind::Vertices || p->kind == ParameterKind::Displacement;
+    const long elements = p->kind == ParameterKind::Displacement ? long(p->count) : long(p->count / 3);
+    const bool array = perVertex || p->count > 3;
+    const std::string range = "i in [0, " + std::to_string(elements - 1) + "]" +
+                              (p->kind == ParameterKind::Albedo ? " (" + std::to_string(elements) + " texels, row-major)" : "");
+    if (array && element >= elements)
+        fail("--param", selector, "element index " + std::to_string(element) + " out of range: " + range);
     if (p->kind == ParameterKind::Displacement) {
-        if (component >= 0 || element < 0) fail("--param", selector, "pick a vertex: " + p->name + "[i]");
-        if (element >= long(p->count)) fail("--param", selector, "element index out of range");
+        if (component >= 0 || element < 0) fail("--param", selector, "pick a vertex: " + p->name + "[i] with " + range);
         return p->base + ad::ParamIndex(element);
     }
     if (p->count == 1) {
         if (component > 0 || element >= 0) fail("--param", selector, p->name + " is a single number");
         return p->base;
     }
-    if (component < 0) fail("--param", selector, "pick one component: " + p->name + ".x|y|z (or .r|g|b)");
-    const bool array = p->kind == ParameterKind::Vertices || p->count > 3;
-    if (array && element < 0) fail("--param", selector, "pick an element: " + p->name + "[i]." + "xyz"[component]);
+    const char* letters = colour ? "rgb" : "xyz";
+    if (component < 0)
+        fail("--param", selector, "pick one component: " + p->name + (array ? "[i]" : "") + "." + letters[0] + "|" + letters[1] +
+                                      "|" + letters[2]);
+    if (array && element < 0)
+        fail("--param", selector, "pick an element: " + p->name + "[i]." + letters[component] + " with " + range);
     if (!array && element >= 0) fail("--param", selector, p->name + " has no elements");
-    const long offset = 3 * std::max(element, 0L) + component;
-    if (offset >= long(p->count)) fail("--param", selector, "element index out of range");
-    return p->base + ad::ParamIndex(offset);
+    return p->base + ad::ParamIndex(3 * std::max(element, 0L) + component);
 }
 
 }  // namespace psdr

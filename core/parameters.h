@@ -30,6 +30,11 @@ struct Parameter {
     bool movesGeometry() const { return kind != ParameterKind::Albedo && kind != ParameterKind::Radiance; }
 };
 
+// The parameter a selector is part of: "box.translate.x" → "box.translate", "paint.albedo[3].r" →
+// "paint.albedo", "box.translate.w" → "box.translate" (scalarIndex then says that w is not a
+// component). A selector without a parameter kind after a dot is returned unchanged.
+std::string parameterBlockOf(const std::string& selector);
+
 class ParameterSet {
 public:
     ParameterSet() = default;
@@ -51,7 +56,7 @@ public:
     void setValues(Scene& scene, std::span<const float> values) const;
 
     // One scalar for `grad`: NAME, NAME.x|y|z|r|g|b, NAME[i].c for vertices and texels, NAME[i]
-    // for displacement heights.
+    // for displacement heights. Errors say what the selector may be (components, index range).
     ad::ParamIndex scalarIndex(const std::string& selector) const;
 
     // Global index of the first scalar of a block, or kNoParam when not selected.

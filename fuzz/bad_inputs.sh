@@ -59,3 +59,36 @@ row "unknown output extension" render ok.json -o o.bmp
 row "output directory missing" render ok.json -o nodir/o.exr
 row "grad: unknown parameter" grad ok.json --param nope.albedo -o d.exr
 row "grad: component out of range" grad ok.json --param w.albedo.w -o d.exr
+printf '%s' "$good" | sed 's/"width":8,/"width":8,"width":16,/' > dupkey.json; row "duplicate JSON key" render dupkey.json -o o.exr
+printf '<scene version="3.0.0"><shape type="rectangle"><emitter type="area"><rgb name="radiance" value="1e39"/></emitter></shape></scene>' > big.xml
+row "Mitsuba radiance beyond float range" render big.xml -o o.exr
+oiiotool --pattern constant:color=0.5,-0.25,0.5 2x2 3 -d float -o neg.exr >/dev/null 2>&1
+scene 's["materials"]["w"]["albedo"]={"texture":"neg.exr"}' t19.json; row "negative EXR texel as albedo" render t19.json -o o.exr
+scene 's["shapes"].append({"name":"box","type":"cube","size":1,"material":"w","transform":{"translate":[1e6,0,0]}})' farbox.json
+row "a box at translate 1e6 beside the scene (warning, renders)" render farbox.json -o o.exr --spp 1
+scene 's["camera"]["eye"]=[0,0,1e6+3]; s["shapes"][0]["transform"]={"translate":[0,0,1e6]}; s["shapes"][1]["transform"]["translate"]=[0,0,1e6+1]' far.json
+row "the scene moved to z = 1e6 (warning, renders)" render far.json -o o.exr --spp 1
+scene 's["shapes"][0]["size"]=[1e6,1e6]' wide.json; row "1e6 × 1e6 floor under a small light (warning, renders)" render wide.json -o o.exr --spp 1
+row "--stats equal to -o" render ok.json -o o.exr --stats o.exr
+row "--spp 2.5" render ok.json -o o.exr --spp 2.5
+row "--threads -1" render ok.json -o o.exr --threads -1
+row "--radius nan" render ok.json -o o.exr --radius nan
+row "grad --fd nan" grad ok.json --param light.radiance.g -o d.exr --fd nan
+row "misspelt option" render ok.json -o o.exr --sppp 4
+row "misspelt command" rendr ok.json -o o.exr
+row "grad: misspelt shape" grad ok.json --param lihgt.translate.x -o d.exr
+row "grad: w is not a component" grad ok.json --param light.translate.w -o d.exr
+ln -s loop.json loop.json; row "symbolic link loop" render loop.json -o o.exr
+mkdir -p opt; cp ok.json opt/scene.json; "$cli" render ok.json -o opt/view0.exr --spp 4 >/dev/null 2>&1
+printf '{"scene":"scene.json","targets":["view0.exr"],"parameters":[{"name":"%s","lr":0.01}],"iterations":2}' light.radiance > opt/c.json
+printf '{"scene":"scene.json","targets":["view0.exr"],"parameters":[{"name":"%s","lr":0.01}],"iterations":2}' light.translate.x > opt/sel.json
+row "optimize: component selector" optimize opt/sel.json -o out
+row "optimize: -o is the config's directory" optimize opt/c.json -o opt --overwrite
+"$cli" optimize opt/c.json -o out >/dev/null 2>&1
+row "optimize: non-empty -o without --resume" optimize opt/c.json -o out
+printf 'x' > out/notes.txt; row "optimize --overwrite over foreign files" optimize opt/c.json -o out --overwrite; rm out/notes.txt
+printf '{"camera":{"eye":[0,0,3],"target":[0,0,0],"fov_y_deg":40,"width":8,"height":8},"materials":{"w":{"type":"diffuse","albedo":[0.5,0.5,0.5]}},"shapes":[{"name":"floor","type":"rectangle","size":[2,2],"material":"w"},{"name":"light","type":"rectangle","size":[0.5,0.5],"emitter":{"radiance":[6,5,5]},"transform":{"translate":[0,0,1],"rotate":{"axis":[1,0,0],"angle_deg":180}}}]}' > opt/scene.json
+row "optimize --resume after the scene changed" optimize opt/c.json -o out --resume
+cp ok.json opt/scene.json
+python3 -c "import sys; b=bytearray(open('out/checkpoint.cbor','rb').read()); b[len(b)//2]^=16; open('out/checkpoint.cbor','wb').write(b)"
+row "optimize --resume from a checkpoint with a flipped bit" optimize opt/c.json -o out --resume

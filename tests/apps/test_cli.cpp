@@ -162,16 +162,78 @@ TEST(Cli, GradRejectsBadSelectorsAndTerms) {
         {"--param white.colour.r", "unknown parameter 'colour'"},
         {"--param white.albedo", "pick one component"},
         {"--param floor.vertices.x", "pick an element"},
-        {"--param floor.vertices[99].x", "out of range"},
+        {"--param floor.vertices[99].x", "element index 99 out of range: i in [0, 3]"},
+        {"--param light.translate.w", "'w' is not a component of light.translate (x, y or z)"},
+        {"--param light.radiance.a", "'a' is not a component of light.radiance (r, g or b)"},
+        {"--param lihgt.translate.x", "no shape named 'lihgt' (did you mean 'light'?) (shapes: floor, light)"},
+        {"--param light.translte.x", "unknown parameter 'translte' (did you mean 'translate'?)"},
+        {"--param whte.albedo.r", "no material named 'whte' (did you mean 'white'?) (materials: white)"},
         {"--param floor.radiance.r", "not an emitter"},
         {"--param light.translate.x --terms sideways", "unknown term 'sideways'"},
     };
     for (const auto& [arguments, expected] : cases) {
         const CommandResult r = run(base + arguments, dir);
-        EXPECT_NE(r.exitCode, 0) << arguments;
+        EXPECT_EQ(r.exitCode, 1) << arguments;
         EXPECT_NE(r.stderrText.find(expected), std::string::npos) << arguments << ": " << r.stderrText;
         EXPECT_FALSE(std::filesystem::exists(out)) << arguments;
     }
+}
+
+// A texel selector gives the valid index range of the texture.
+TEST(Cli, GradTextureSelectorsGiveTheIndexRange) {
+    TempDir dir;
+    writeImage(Image(4, 2, Color(0.5f)), dir.path() / "tex.exr");
+    const auto scene = dir.write("tex.json", replaced(kGoodScene, "\"albedo\": [0.8,0.8,0.8]", "\"albedo\": {\"texture\": \"tex.exr\"}"));
+    const std::string base = "grad " + scene.string() + " -o " + (dir.path() / "d.exr").string() + " --spp 1 --param ";
+    for (const auto& [selector, expected] : std::vector<std::pair<std::string, std::string>>{
+             {"white.albedo.r", "pick an element: white.albedo[i].r with i in [0, 7] (8 texels, row-major)"},
+             {"white.albedo[8].g", "element index 8 out of range: i in [0, 7] (8 texels, row-major)"}}) {
+        const CommandResult r = run(base + selector, dir);
+        EXPECT_EQ(r.exitCode, 1) << selector;
+        EXPECT_NE(r.stderrText.find(expected), std::string::npos) << selector << ": " << r.stderrText;
+    }
+    EXPECT_EQ(run(base + "white.albedo[7].b", dir).exitCode, 0);
+}
+
+// Every usage error exits with status 1 on one line in the project's wording: unknown options and
+// commands get a suggestion, numbers say what they must be (NaN refused), bounds print short.
+TEST(Cli, UsageErrorsAreOneLineWithStatusOne) {
+    TempDir dir;
+    const std::string scene = dir.write("good.json", kGoodScene).string(), out = (dir.path() / "a.png").string();
+    const std::string render = "render " + scene + " -o " + out + " ";
+    const std::string grad = "grad " + scene + " -o " + (dir.path() / "d.exr").string() + " --param light.radiance.g ";
+    const std::vector<std::pair<std::string, std::string>> cases = {
+        {render + "--sppp 4", "render: unknown option '--sppp' (did you mean '--spp'?)"},
+        {"rendr " + scene, "unknown command 'rendr' (did you mean 'render'?) (commands: render, grad, optimize)"},
+        {"", "a command is needed: render, grad, optimize"},
+        {"render " + scene, "render: --output is required"},
+        {render + "--spp 2.5", "--spp: expected a whole number (got '2.5')"},
+        {render + "--spp 0", "--spp: must be in [1, 1048576] (got '0')"},
+        {render + "--threads -1", "--threads: must be at least 0 (got '-1')"},
+        {render + "--method mlt", "--method: unknown value 'mlt' (pt, ris, restir)"},
+        {render + "--method rsi", "--method: unknown value 'rsi' (did you mean 'ris'?)"},
+        {render + "--radius nan", "--radius: must be a finite number (got 'nan')"},
+        {render + "--radius 0", "--radius: must be positive (got '0')"},
+        {render + "--normal-threshold nan", "--normal-threshold: must be a finite number (got 'nan')"},
+        {render + "--confidence-cap nan", "--confidence-cap: must be a finite number (got 'nan')"},
+        {grad + "--fd nan", "--fd: must be a finite number (got 'nan')"},
+        {grad + "--fd -1", "--fd: must be positive (got '-1')"},
+        {render + "extra", "render: unexpected argument 'extra'"},
+        {render + "--seed abc", "render: --seed: cannot read 'abc'"},
+        {render + "--spp", "render: --spp: needs a value"},
+    };
+    for (const auto& [arguments, expected] : cases) {
+        const CommandResult r = run(arguments, dir);
+        EXPECT_EQ(r.exitCode, 1) << arguments;
+        EXPECT_EQ(r.stderrText.rfind("psdr-restir: error: ", 0), 0u) << arguments << ": " << r.stderrText;
+        EXPECT_NE(r.stderrText.find(expected), std::string::npos) << arguments << ": " << r.stderrText;
+        EXPECT_EQ(std::count(r.stderrText.begin(), r.stderrText.end(), '\n'), 1) << arguments << ": " << r.stderrText;
+        EXPECT_LT(r.stderrText.size(), 200u) << arguments << ": " << r.stderrText;
+        EXPECT_EQ(r.stderrText.find("not in range"), std::string::npos) << arguments << ": " << r.stderrText;
+    }
+    EXPECT_FALSE(std::filesystem::exists(out));
+    EXPECT_EQ(run("--help", dir).exitCode, 0);
+    EXPECT_EQ(run("render --help", dir).exitCode, 0);
 }
 
 // Two outputs of one command may not be the same file: --stats would overwrite the image.
@@ -239,6 +301,17 @@ TEST(Cli, NegativeAlbedoTexelsAreRefused) {
     EXPECT_NE(r.stderrText.find("neg.json: materials.white.albedo.texture: neg.exr: pixel (2, 1) is negative (-0.25); an albedo must not be negative"), std::string::npos)
         << r.stderrText;
     EXPECT_FALSE(std::filesystem::exists(dir.path() / "o.exr"));
+}
+
+// Errors from the file system (a symbolic link loop) are one line naming the file, status 1.
+TEST(Cli, FileSystemErrorsNameTheFile) {
+    TempDir dir;
+    const std::filesystem::path loop = dir.path() / "loop.json";
+    std::filesystem::create_symlink(loop, loop);
+    const CommandResult r = run("render " + loop.string() + " -o " + (dir.path() / "o.exr").string(), dir);
+    EXPECT_EQ(r.exitCode, 1) << r.stderrText;
+    EXPECT_NE(r.stderrText.find("psdr-restir: error: " + loop.string() + ": "), std::string::npos) << r.stderrText;
+    EXPECT_EQ(std::count(r.stderrText.begin(), r.stderrText.end(), '\n'), 1) << r.stderrText;
 }
 
 }  // namespace

@@ -1,0 +1,26 @@
+// Option checks and parse-error reporting for the CLI11 command line, in the project's wording:
+// every usage error is one line "psdr-restir: error: …" with exit status 1 (docs/cli.md).
+#pragma once
+#include <CLI/CLI.hpp>
+#include <climits>
+#include <cmath>
+#include <string>
+#include <vector>
+
+namespace psdr::cli {
+
+// A whole number in [lo, hi] ("--spp: must be in [1, 1048576] (got '0')", "expected a whole
+// number (got '2.5')"); hi = INT_MAX reads "at least lo".
+CLI::Validator wholeNumber(long long lo, long long hi = INT_MAX);
+// A number finite as a float (NaN, infinities and |x| > 3.4e38 refused) in [lo, hi], or above lo
+// when `aboveLo`.
+CLI::Validator finiteNumber(double lo, double hi, bool aboveLo = false);
+inline CLI::Validator positiveNumber() { return finiteNumber(0.0, HUGE_VAL, true); }
+// One of `names`, with a suggestion for a near miss.
+CLI::Validator oneOf(std::vector<std::string> names);
+
+// Prints the error of a failed parse as one line and returns the exit status: 0 for --help and
+// --version, 1 for every usage error.
+int reportParseError(CLI::App& app, const CLI::ParseError& error);
+
+}  // namespace psdr::cli
