@@ -10,14 +10,19 @@ namespace psdr::cli {
 // Fails (one line) unless the directory exists and, for images, the extension is .exr/.png/.jpg.
 void checkOutputPath(const std::string& path, const std::string& option, bool image);
 
+// Checks -o, --mean-out and --stats, plus `extra` (option, path) outputs, and that no two of them
+// name the same file (one would overwrite the other).
+void checkOutputs(const CommonArgs& args, const std::vector<std::pair<std::string, std::string>>& extra = {});
+
+// Prints "psdr-restir: warning: FILE: …" for each way rays would miss in the scene
+// (precisionWarnings in geometry/ray_tracer.h).
+void warnAboutPrecision(const Scene& scene, const std::string& file);
+
 RenderOptions renderOptions(const CommonArgs& args);
 SequenceOptions sequenceOptions(const CommonArgs& args);
 
 // The scene with the parameters `names` plus the animated one (if any) selected.
 std::unique_ptr<DifferentiableScene> loadDifferentiableScene(const CommonArgs& args, std::vector<std::string> names);
-
-// "box.translate.x" → "box.translate"; "paint.albedo[3].r" → "paint.albedo"; "box.rotate" stays.
-std::string parameterBlock(const std::string& selector);
 
 // Writes the sequence's last frame to args.output and, with --mean-out, the mean of all frames.
 void writeFrames(const CommonArgs& args, const SequenceResult& frames);

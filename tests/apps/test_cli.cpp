@@ -53,6 +53,10 @@ TEST(Cli, BadInputGivesOneClearLineAndNoOutput) {
         {"unknown_material", replaced(good, "\"material\": \"white\"", "\"material\": \"black\""), "unknown material 'black'"},
         {"typo_field", replaced(good, "\"radiance\"", "\"radience\""), "radience: unknown field"},
         {"zero_width", replaced(good, "\"width\": 8", "\"width\": 0"), "camera.width"},
+        {"duplicate_key", replaced(good, "\"width\": 8", "\"width\": 8, \"width\": 16"),
+         "camera.width: key given twice in one object"},
+        {"duplicate_shape_key", replaced(good, "\"size\": [2,2]", "\"size\": [2,2], \"size\": [3,3]"),
+         "shapes[0].size: key given twice in one object"},
     };
     for (const BadCase& c : cases) {
         TempDir dir;
@@ -158,16 +162,156 @@ TEST(Cli, GradRejectsBadSelectorsAndTerms) {
         {"--param white.colour.r", "unknown parameter 'colour'"},
         {"--param white.albedo", "pick one component"},
         {"--param floor.vertices.x", "pick an element"},
-        {"--param floor.vertices[99].x", "out of range"},
+        {"--param floor.vertices[99].x", "element index 99 out of range: i in [0, 3]"},
+        {"--param light.translate.w", "'w' is not a component of light.translate (x, y or z)"},
+        {"--param light.radiance.a", "'a' is not a component of light.radiance (r, g or b)"},
+        {"--param lihgt.translate.x", "no shape named 'lihgt' (did you mean 'light'?) (shapes: floor, light)"},
+        {"--param light.translte.x", "unknown parameter 'translte' (did you mean 'translate'?)"},
+        {"--param whte.albedo.r", "no material named 'whte' (did you mean 'white'?) (materials: white)"},
         {"--param floor.radiance.r", "not an emitter"},
         {"--param light.translate.x --terms sideways", "unknown term 'sideways'"},
     };
     for (const auto& [arguments, expected] : cases) {
         const CommandResult r = run(base + arguments, dir);
-        EXPECT_NE(r.exitCode, 0) << arguments;
+        EXPECT_EQ(r.exitCode, 1) << arguments;
         EXPECT_NE(r.stderrText.find(expected), std::string::npos) << arguments << ": " << r.stderrText;
         EXPECT_FALSE(std::filesystem::exists(out)) << arguments;
     }
+}
+
+// A texel selector gives the valid index range of the texture.
+TEST(Cli, GradTextureSelectorsGiveTheIndexRange) {
+    TempDir dir;
+    writeImage(Image(4, 2, Color(0.5f)), dir.path() / "tex.exr");
+    const auto scene = dir.write("tex.json", replaced(kGoodScene, "\"albedo\": [0.8,0.8,0.8]", "\"albedo\": {\"texture\": \"tex.exr\"}"));
+    const std::string base = "grad " + scene.string() + " -o " + (dir.path() / "d.exr").string() + " --spp 1 --param ";
+    for (const auto& [selector, expected] : std::vector<std::pair<std::string, std::string>>{
+             {"white.albedo.r", "pick an element: white.albedo[i].r with i in [0, 7] (8 texels, row-major)"},
+             {"white.albedo[8].g", "element index 8 out of range: i in [0, 7] (8 texels, row-major)"}}) {
+        const CommandResult r = run(base + selector, dir);
+        EXPECT_EQ(r.exitCode, 1) << selector;
+        EXPECT_NE(r.stderrText.find(expected), std::string::npos) << selector << ": " << r.stderrText;
+    }
+    EXPECT_EQ(run(base + "white.albedo[7].b", dir).exitCode, 0);
+}
+
+// Every usage error exits with status 1 on one line in the project's wording: unknown options and
+// commands get a suggestion, numbers say what they must be (NaN refused), bounds print short.
+TEST(Cli, UsageErrorsAreOneLineWithStatusOne) {
+    TempDir dir;
+    const std::string scene = dir.write("good.json", kGoodScene).string(), out = (dir.path() / "a.png").string();
+    const std::string render = "render " + scene + " -o " + out + " ";
+    const std::string grad = "grad " + scene + " -o " + (dir.path() / "d.exr").string() + " --param light.radiance.g ";
+    const std::vector<std::pair<std::string, std::string>> cases = {
+        {render + "--sppp 4", "render: unknown option '--sppp' (did you mean '--spp'?)"},
+        {"rendr " + scene, "unknown command 'rendr' (did you mean 'render'?) (commands: render, grad, optimize)"},
+        {"", "a command is needed: render, grad, optimize"},
+        {"render " + scene, "render: --output is required"},
+        {render + "--spp 2.5", "--spp: expected a whole number (got '2.5')"},
+        {render + "--spp 0", "--spp: must be in [1, 1048576] (got '0')"},
+        {render + "--threads -1", "--threads: must be at least 0 (got '-1')"},
+        {render + "--method mlt", "--method: unknown value 'mlt' (pt, ris, restir)"},
+        {render + "--method rsi", "--method: unknown value 'rsi' (did you mean 'ris'?)"},
+        {render + "--radius nan", "--radius: must be a finite number (got 'nan')"},
+        {render + "--radius 0", "--radius: must be positive (got '0')"},
+        {render + "--normal-threshold nan", "--normal-threshold: must be a finite number (got 'nan')"},
+        {render + "--confidence-cap nan", "--confidence-cap: must be a finite number (got 'nan')"},
+        {grad + "--fd nan", "--fd: must be a finite number (got 'nan')"},
+        {grad + "--fd -1", "--fd: must be positive (got '-1')"},
+        {render + "extra", "render: unexpected argument 'extra'"},
+        {render + "--seed abc", "render: --seed: cannot read 'abc'"},
+        {render + "--spp", "render: --spp: needs a value"},
+    };
+    for (const auto& [arguments, expected] : cases) {
+        const CommandResult r = run(arguments, dir);
+        EXPECT_EQ(r.exitCode, 1) << arguments;
+        EXPECT_EQ(r.stderrText.rfind("psdr-restir: error: ", 0), 0u) << arguments << ": " << r.stderrText;
+        EXPECT_NE(r.stderrText.find(expected), std::string::npos) << arguments << ": " << r.stderrText;
+        EXPECT_EQ(std::count(r.stderrText.begin(), r.stderrText.end(), '\n'), 1) << arguments << ": " << r.stderrText;
+        EXPECT_LT(r.stderrText.size(), 200u) << arguments << ": " << r.stderrText;
+        EXPECT_EQ(r.stderrText.find("not in range"), std::string::npos) << arguments << ": " << r.stderrText;
+    }
+    EXPECT_FALSE(std::filesystem::exists(out));
+    EXPECT_EQ(run("--help", dir).exitCode, 0);
+    EXPECT_EQ(run("render --help", dir).exitCode, 0);
+}
+
+// Two outputs of one command may not be the same file: --stats would overwrite the image.
+TEST(Cli, OutputsMustBeDistinctFiles) {
+    TempDir dir;
+    const std::string scene = dir.write("good.json", kGoodScene).string();
+    const std::string image = (dir.path() / "a.exr").string(), png = (dir.path() / "d.png").string();
+    const std::vector<std::pair<std::string, std::string>> cases = {
+        {"render " + scene + " -o " + image + " --stats " + image, "a.exr: --stats: is also the file of -o"},
+        {"render " + scene + " -o " + image + " --mean-out " + (dir.path() / "." / "a.exr").string(), "--mean-out: is also the file of -o"},
+        {"grad " + scene + " -o " + (dir.path() / "d.exr").string() + " --param light.radiance.g --stats " + png,
+         "the false-colour PNG beside -o: is also the file of --stats"},
+    };
+    for (const auto& [arguments, expected] : cases) {
+        const CommandResult r = run(arguments + " --spp 1", dir);
+        EXPECT_EQ(r.exitCode, 1) << arguments;
+        EXPECT_NE(r.stderrText.find(expected), std::string::npos) << arguments << ": " << r.stderrText;
+    }
+    EXPECT_FALSE(std::filesystem::exists(image));
+    EXPECT_FALSE(std::filesystem::exists(png));
+}
+
+// A scene far from the origin, far larger than its emitters, or beside one far-off shape renders
+// too dark or black because of float precision; the command warns instead of writing such an
+// image without a word.
+TEST(Cli, ScenesThatDefeatFloatPrecisionAreWarnedAbout) {
+    TempDir dir;
+    nlohmann::json far = nlohmann::json::parse(kGoodScene);  // moved along the floor's normal
+    far["camera"]["eye"] = {0, 0, 1e6 + 3};
+    far["camera"]["target"] = {0, 0, 1e6};
+    far["shapes"][0]["transform"] = {{"translate", {0, 0, 1e6}}};
+    far["shapes"][1]["transform"]["translate"] = {0, 0, 1e6 + 1};
+    nlohmann::json wide = nlohmann::json::parse(kGoodScene);
+    wide["shapes"][0]["size"] = {1e6, 1e6};
+    nlohmann::json box = nlohmann::json::parse(kGoodScene);
+    box["shapes"].push_back({{"name", "box"}, {"type", "cube"}, {"size", 1}, {"material", "white"},
+                             {"transform", {{"translate", {1e6, 0, 0}}}}});
+    const std::vector<std::pair<std::string, std::string>> cases = {
+        {"far.json", "where floats are 0.119 apart, coarser than the ray offset"},
+        {"wide.json", "exceeds a tenth of the smallest emitter"},
+        {"box.json", "the ray offset 5 (1e-5 of the scene radius 5e+05) exceeds a tenth of the smallest emitter"},
+    };
+    dir.write("far.json", far.dump());
+    dir.write("wide.json", wide.dump());
+    dir.write("box.json", box.dump());
+    for (const auto& [file, expected] : cases) {
+        const CommandResult r = run("render " + (dir.path() / file).string() + " -o " + (dir.path() / "o.exr").string() + " --spp 1", dir);
+        EXPECT_EQ(r.exitCode, 0) << file << ": " << r.stderrText;
+        EXPECT_NE(r.stderrText.find("psdr-restir: warning: "), std::string::npos) << file << ": " << r.stderrText;
+        EXPECT_NE(r.stderrText.find(expected), std::string::npos) << file << ": " << r.stderrText;
+    }
+    const CommandResult good = run("render " + dir.write("good.json", kGoodScene).string() + " -o " + (dir.path() / "o.exr").string() + " --spp 1", dir);
+    EXPECT_EQ(good.stderrText.find("warning"), std::string::npos) << good.stderrText;
+}
+
+// An albedo texture with a negative texel (possible in EXR) is refused, naming the texel.
+TEST(Cli, NegativeAlbedoTexelsAreRefused) {
+    TempDir dir;
+    Image texture(4, 2, Color(0.5f));
+    texture[6] = Color(0.5f, -0.25f, 0.5f);
+    writeImage(texture, dir.path() / "neg.exr");
+    const auto scene = dir.write("neg.json", replaced(kGoodScene, "\"albedo\": [0.8,0.8,0.8]", "\"albedo\": {\"texture\": \"neg.exr\"}"));
+    const CommandResult r = run("render " + scene.string() + " -o " + (dir.path() / "o.exr").string() + " --spp 1", dir);
+    EXPECT_EQ(r.exitCode, 1);
+    EXPECT_NE(r.stderrText.find("neg.json: materials.white.albedo.texture: neg.exr: pixel (2, 1) is negative (-0.25); an albedo must not be negative"), std::string::npos)
+        << r.stderrText;
+    EXPECT_FALSE(std::filesystem::exists(dir.path() / "o.exr"));
+}
+
+// Errors from the file system (a symbolic link loop) are one line naming the file, status 1.
+TEST(Cli, FileSystemErrorsNameTheFile) {
+    TempDir dir;
+    const std::filesystem::path loop = dir.path() / "loop.json";
+    std::filesystem::create_symlink(loop, loop);
+    const CommandResult r = run("render " + loop.string() + " -o " + (dir.path() / "o.exr").string(), dir);
+    EXPECT_EQ(r.exitCode, 1) << r.stderrText;
+    EXPECT_NE(r.stderrText.find("psdr-restir: error: " + loop.string() + ": "), std::string::npos) << r.stderrText;
+    EXPECT_EQ(std::count(r.stderrText.begin(), r.stderrText.end(), '\n'), 1) << r.stderrText;
 }
 
 }  // namespace
