@@ -17,6 +17,7 @@ public:
     bool empty() const { return total_ <= 0.0; }
 
     // Discrete sample: index with probability weight/total; u is remapped to [0,1) in the cell.
+    // The distribution must not be empty().
     size_t sample(float u, float* remapped = nullptr) const;
     float probability(size_t i) const { return float(weights_[i] / total_); }
 

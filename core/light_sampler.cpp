@@ -44,6 +44,8 @@ LightSampler::LightSampler(const Scene& scene) : scene_(&scene) {
 
 LightSample LightSampler::sample(float u0, float u1, float u2) const {
     LightSample y;
+    // No emitter with power (a dark scene): an environment sample of density 0, which callers skip.
+    if (triangles_.empty() && !(environmentProbability_ > 0.0f)) return y;
     if (u0 < environmentProbability_) {
         float pdfDir;
         y.coords = scene_->envmap->directionToUV(scene_->envmap->sample(Vec2(u1, u2), &pdfDir));
@@ -60,7 +62,9 @@ LightSample LightSampler::sample(float u0, float u1, float u2) const {
 
 float LightSampler::pdf(const LightSample& y) const {
     if (y.isEnvironment())
-        return environmentProbability_ * scene_->envmap->pdf(scene_->envmap->uvToDirection(y.coords));
+        return environmentProbability_ > 0.0f
+                   ? environmentProbability_ * scene_->envmap->pdf(scene_->envmap->uvToDirection(y.coords))
+                   : 0.0f;
     const int32_t slot = slotOfTriangle_[y.triangle];
     return slot < 0 ? 0.0f : (1.0f - environmentProbability_) * areaPdf_[size_t(slot)];
 }
@@ -68,6 +72,7 @@ float LightSampler::pdf(const LightSample& y) const {
 LightVertex LightSampler::resolve(const LightSample& y) const {
     LightVertex v;
     if (y.isEnvironment()) {
+        if (!scene_->envmap) return v;  // the sample of a dark scene: nothing is emitted
         v.atInfinity = true;
         v.direction = scene_->envmap->uvToDirection(y.coords);
         return v;

@@ -34,6 +34,7 @@ public:
     LightSampler() = default;
     explicit LightSampler(const Scene& scene);
 
+    // In a scene whose emitters all have zero power, every sample has pdf() 0.
     LightSample sample(float u0, float u1, float u2) const;
     // Density of sample() at y: area measure for triangles, solid angle for the environment.
     float pdf(const LightSample& y) const;

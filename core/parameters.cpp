@@ -1,6 +1,8 @@
 #include "core/parameters.h"
 
 #include <charconv>
+#include <cmath>
+#include <sstream>
 #include "core/error.h"
 
 namespace psdr {
@@ -127,6 +129,16 @@ std::vector<float> ParameterSet::values(const Scene& scene) const {
         std::copy(s.begin(), s.end(), out.begin() + p.base);
     }
     return out;
+}
+
+void ParameterSet::checkValue(ad::ParamIndex index, float value, const std::string& source) const {
+    const Parameter& p = owner(index);
+    if (!std::isfinite(value)) fail(source, p.name, "value " + std::to_string(index - p.base) + " is not finite");
+    if (value < 0.0f && (p.kind == ParameterKind::Radiance || p.kind == ParameterKind::Albedo)) {
+        std::ostringstream text;
+        text << "must not be negative (got " << value << ")";
+        fail(source, p.name, text.str());
+    }
 }
 
 void ParameterSet::setValues(Scene& scene, std::span<const float> values) const {

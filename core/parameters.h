@@ -46,6 +46,9 @@ public:
     const Parameter& owner(ad::ParamIndex index) const;
 
     std::vector<float> values(const Scene& scene) const;
+    // Fails, naming `source` and the block, when global scalar `index` cannot take `value`: it
+    // must be finite, and radiance and albedo must not be negative.
+    void checkValue(ad::ParamIndex index, float value, const std::string& source) const;
     // Writes values into the scene; call Scene::updateGeometry() (and refit, rebuild light
     // tables) afterwards when movesGeometry() — see DifferentiableScene::setParameters.
     void setValues(Scene& scene, std::span<const float> values) const;

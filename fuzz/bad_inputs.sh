@@ -51,10 +51,12 @@ scene 's["shapes"][0]={"type":"mesh","file":"trunc.ply","material":"w"}' t18.jso
 printf 'glTF\x02\x00\x00\x00' > trunc.glb;                         row "truncated GLB" render trunc.glb -o o.exr
 printf '<scene version="3.0.0"><shape type="obj">' > trunc.xml;    row "truncated Mitsuba XML" render trunc.xml -o o.exr
 printf '<scene version="3.0.0"><shape type="obj"><ref id="nope"/></shape></scene>' > ref.xml; row "Mitsuba reference to an unknown id" render ref.xml -o o.exr
+scene 'pass' ok.json
 scene 's["camera"]["width"]=16384; s["camera"]["height"]=16384' huge.json
 row "16384² film, ReSTIR, --spp 1024 (store of 2.7e11 reservoirs)" render huge.json -o o.exr --spp 1024 --method restir --frames 2
+scene 's["shapes"][1]["emitter"]["radiance"]=[0,0,0]' dark.json;  row "zero radiance (a dark scene: black image)" render dark.json -o dark.exr --spp 1
+row "--animate radiance below zero" render ok.json -o o.exr --frames 3 --animate light.radiance.r:-3
 row "unknown --method" render t1.json -o o.exr --method mlt
-scene 'pass' ok.json
 row "unknown output extension" render ok.json -o o.bmp
 row "output directory missing" render ok.json -o nodir/o.exr
 row "grad: unknown parameter" grad ok.json --param nope.albedo -o d.exr

@@ -36,7 +36,13 @@ SequenceResult runSequence(DifferentiableScene& scene, Options options, const Se
     if (sequence.frames < 1) fail("", "--frames", "must be at least 1");
     if (sequence.burnIn < 0) fail("", "--burn-in", "must not be negative");
     std::optional<ad::ParamIndex> animated;
-    if (sequence.animation) animated = scene.parameters().scalarIndex(sequence.animation->selector);
+    if (sequence.animation) {
+        animated = scene.parameters().scalarIndex(sequence.animation->selector);
+        // The value of the last frame, reached as the loop reaches it: refused before any frame.
+        float last = scene.parameterValues()[*animated];
+        for (int f = 1; f < sequence.frames; ++f) last += sequence.animation->delta;
+        scene.parameters().checkValue(*animated, last, "--animate");
+    }
     if (options.method == Method::ReSTIR) scene.keepPreviousGeometry();
     const bool reuse = options.method == Method::ReSTIR;
     const bool geometryMoves = animated && scene.parameters().owner(*animated).movesGeometry();

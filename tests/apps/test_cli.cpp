@@ -170,5 +170,74 @@ TEST(Cli, GradRejectsBadSelectorsAndTerms) {
     }
 }
 
+// A scene whose emitters all have zero power renders black (and differentiates to zero) under
+// every method: zero radiance, an all-zero or scale-0 environment map, a Mitsuba radiance of 0.
+TEST(Cli, DarkScenesRenderBlack) {
+    TempDir dir;
+    Image zeros(4, 2), ones(4, 2);
+    for (Color& c : ones.pixels()) c = Color(1.0f);
+    writeImage(zeros, dir.path() / "zero.exr");
+    writeImage(ones, dir.path() / "one.exr");
+    const std::string good = kGoodScene;
+    const std::string floorOnly = replaced(
+        good, R"(,
+    {"name": "light", "type": "rectangle", "size": [0.5,0.5], "emitter": {"radiance": [10,10,10]},
+     "transform": {"translate": [0,0,1], "rotate": {"axis": [1,0,0], "angle_deg": 180}}}
+  ])", "\n  ]");
+    const std::vector<std::filesystem::path> scenes = {
+        dir.write("zero_radiance.json", replaced(good, "[10,10,10]", "[0,0,0]")),
+        dir.write("zero_envmap.json", replaced(floorOnly, "\n  ]\n}", "\n  ],\n  \"envmap\": {\"file\": \"zero.exr\"}\n}")),
+        dir.write("scale0_envmap.json",
+                  replaced(floorOnly, "\n  ]\n}", "\n  ],\n  \"envmap\": {\"file\": \"one.exr\", \"scale\": 0}\n}")),
+        dir.write("zero_radiance.xml", R"(<scene version="3.0.0">
+  <sensor type="perspective">
+    <float name="fov" value="40"/>
+    <transform name="to_world"><lookat origin="0, 0, 3" target="0, 0, 0" up="0, 1, 0"/></transform>
+    <film type="hdrfilm"><integer name="width" value="8"/><integer name="height" value="6"/></film>
+  </sensor>
+  <shape type="rectangle" id="floor"><bsdf type="diffuse"/></shape>
+  <shape type="rectangle">
+    <transform name="to_world"><scale value="0.25"/><rotate x="1" angle="180"/><translate z="1"/></transform>
+    <emitter type="area"><spectrum name="radiance" value="0"/></emitter>
+  </shape>
+</scene>
+)"),
+    };
+    for (const std::filesystem::path& scene : scenes)
+        for (const char* method : {"pt", "ris", "restir"}) {
+            const std::string what = scene.filename().string() + " " + method;
+            const auto out = dir.path() / "out.exr";
+            const CommandResult r =
+                run("render " + scene.string() + " -o " + out.string() + " --spp 2 --frames 2 --method " + method, dir);
+            ASSERT_EQ(r.exitCode, 0) << what << ": " << r.stderrText;
+            const Image image = readImage(out);
+            for (size_t i = 0; i < image.pixelCount(); ++i) ASSERT_EQ(image[i], Color(0.0f)) << what << " pixel " << i;
+            if (std::string(method) != "pt") continue;  // the derivative passes share the light sampler
+            const CommandResult g =
+                run("grad " + scene.string() + " -o " + out.string() + " --param floor.translate.x --spp 2 --method pt", dir);
+            ASSERT_EQ(g.exitCode, 0) << what << ": " << g.stderrText;
+            const Image derivative = readImage(out);
+            for (size_t i = 0; i < derivative.pixelCount(); ++i) ASSERT_EQ(derivative[i], Color(0.0f)) << what << " pixel " << i;
+        }
+}
+
+// Radiance must not become negative, whether in the scene or through --animate; the run is
+// refused before any frame and writes nothing.
+TEST(Cli, AnimatingRadianceBelowZeroIsRefused) {
+    TempDir dir;
+    const auto scene = dir.write("good.json", kGoodScene);
+    const auto out = dir.path() / "out.exr";
+    for (const char* step : {"-10", "-6"}) {
+        const CommandResult r =
+            run("render " + scene.string() + " -o " + out.string() + " --spp 1 --frames 3 --animate light.radiance.r:" + step, dir);
+        EXPECT_EQ(r.exitCode, 1) << step;
+        EXPECT_NE(r.stderrText.find("--animate: light.radiance: must not be negative"), std::string::npos) << r.stderrText;
+        EXPECT_EQ(std::count(r.stderrText.begin(), r.stderrText.end(), '\n'), 1) << r.stderrText;
+        EXPECT_FALSE(std::filesystem::exists(out)) << step;
+    }
+    // Down to exactly zero is a dark light, not an error.
+    EXPECT_EQ(run("render " + scene.string() + " -o " + out.string() + " --spp 1 --frames 3 --animate light.radiance.r:-5", dir).exitCode, 0);
+}
+
 }  // namespace
 }  // namespace psdr::test
