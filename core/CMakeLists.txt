@@ -1,5 +1,5 @@
 add_library(psdr_core STATIC
-  atomic_file.cpp camera.cpp colormap.cpp distribution.cpp envmap.cpp error.cpp gltf_loader.cpp image.cpp json_reader.cpp
+  atomic_file.cpp camera.cpp colormap.cpp distribution.cpp envmap.cpp error.cpp gltf_loader.cpp image.cpp input_file.cpp json_reader.cpp
   light_sampler.cpp loss.cpp mesh.cpp mesh_file_checks.cpp mesh_io.cpp mitsuba_loader.cpp mitsuba_spectrum.cpp mitsuba_xml.cpp parallel.cpp parameters.cpp progress.cpp resources.cpp scene.cpp
   scene_json.cpp surface_point.cpp svg_plot.cpp texture.cpp transform.cpp)
 add_library(psdr::core ALIAS psdr_core)

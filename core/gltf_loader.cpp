@@ -28,6 +28,7 @@
 
 #include "core/error.h"
 #include "core/image.h"
+#include "core/input_file.h"
 
 namespace psdr {
 namespace {
@@ -50,18 +51,39 @@ bool keepEncodedImage(tinygltf::Image* image, const int, std::string*, std::stri
     return true;
 }
 
+// tinygltf's file callbacks, so that the buffers and images a glTF names are read as every input
+// is (its own FileExists opens the file, which waits forever on a FIFO).
+bool inputFileExists(const std::string& path, void*) {
+    std::error_code ec;
+    return std::filesystem::exists(path, ec);
+}
+
+bool readGltfResource(std::vector<unsigned char>* out, std::string* error, const std::string& path, void*) {
+    try {
+        const std::string bytes = readInputFile(path);
+        out->assign(bytes.begin(), bytes.end());
+        return true;
+    } catch (const Error& e) {
+        *error = e.what();
+        return false;
+    }
+}
+
 // Parses the file; images stay encoded (their bytes kept only when the caller will decode them).
 tinygltf::Model loadModel(const std::filesystem::path& path, bool keepImages) {
     const std::string file = path.string();
-    std::error_code ec;
-    if (!std::filesystem::exists(path, ec)) fail(file, "", "glTF file not found");
+    const std::string bytes = readInputFile(path);
     tinygltf::TinyGLTF gltf;
     gltf.SetImageLoader(keepEncodedImage, &keepImages);
+    gltf.SetFsCallbacks({inputFileExists, tinygltf::ExpandFilePath, readGltfResource, tinygltf::WriteWholeFile, nullptr});
     tinygltf::Model model;
     std::string error, warning;
     const bool binary = lowerExtension(path) == ".glb";
-    const bool ok = binary ? gltf.LoadBinaryFromFile(&model, &error, &warning, file)
-                           : gltf.LoadASCIIFromFile(&model, &error, &warning, file);
+    const std::string directory = path.parent_path().string();
+    const bool ok =
+        binary ? gltf.LoadBinaryFromMemory(&model, &error, &warning, reinterpret_cast<const unsigned char*>(bytes.data()),
+                                           unsigned(bytes.size()), directory)
+               : gltf.LoadASCIIFromString(&model, &error, &warning, bytes.data(), unsigned(bytes.size()), directory);
     if (!ok) {
         // tinygltf's messages can span lines; the contract wants one.
         std::replace(error.begin(), error.end(), '\n', ' ');

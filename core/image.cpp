@@ -9,6 +9,7 @@
 #include <string>
 #include "core/atomic_file.h"
 #include "core/error.h"
+#include "core/input_file.h"
 
 namespace psdr {
 
@@ -82,7 +83,7 @@ bool pngChunksFit(std::span<const unsigned char> png) {
 
 Image readImage(const std::filesystem::path& path) {
     const std::string name = path.string();
-    if (!std::filesystem::exists(path)) fail(name, "", "file not found");
+    checkInputFile(path);  // OpenImageIO opens it by name
     auto input = OIIO::ImageInput::open(name);
     if (!input) fail(name, "", "cannot read image (" + OIIO::geterror() + ")");
     return readPixels(*input, name, "");
@@ -118,15 +119,17 @@ void writeImage(const Image& image, const std::filesystem::path& path) {
     if (!linear && ext != ".png" && ext != ".jpg" && ext != ".jpeg")
         fail(path.string(), "", "unsupported output format '" + ext + "' (use .exr or .png)");
 
-    AtomicFile file(path);
-    auto output = OIIO::ImageOutput::create(file.temporaryPath().string());
+    // Encoded in memory, then written by writeTextFile: OpenImageIO's PNG writer does not report
+    // a failed write, so a full disk would leave a truncated file behind a success.
+    std::vector<unsigned char> encoded;
+    OIIO::Filesystem::IOVecOutput memory(encoded);
+    auto output = OIIO::ImageOutput::create(path.string());
     if (!output) fail(path.string(), "", "cannot create image writer (" + OIIO::geterror() + ")");
     const int w = image.width(), h = image.height();
-    bool ok;
+    bool ok = output->set_ioproxy(&memory);
     if (linear) {
         OIIO::ImageSpec spec(w, h, 3, OIIO::TypeDesc::FLOAT);
-        ok = output->open(file.temporaryPath().string(), spec) &&
-             output->write_image(OIIO::TypeDesc::FLOAT, image.pixels().data());
+        ok = ok && output->open(path.string(), spec) && output->write_image(OIIO::TypeDesc::FLOAT, image.pixels().data());
     } else {
         std::vector<unsigned char> bytes(size_t(w) * h * 3);
         for (size_t i = 0; i < image.pixelCount(); ++i)
@@ -135,12 +138,11 @@ void writeImage(const Image& image, const std::filesystem::path& path) {
                 bytes[i * 3 + c] = (unsigned char)std::lround(v * 255.0f);
             }
         OIIO::ImageSpec spec(w, h, 3, OIIO::TypeDesc::UINT8);
-        ok = output->open(file.temporaryPath().string(), spec) &&
-             output->write_image(OIIO::TypeDesc::UINT8, bytes.data());
+        ok = ok && output->open(path.string(), spec) && output->write_image(OIIO::TypeDesc::UINT8, bytes.data());
     }
     ok = output->close() && ok;
-    if (!ok) fail(path.string(), "", "cannot write image (" + output->geterror() + ")");
-    file.commit();
+    if (!ok) fail(path.string(), "", "cannot write image (" + oneLine(output->geterror()) + ")");
+    writeTextFile(path, std::string_view(reinterpret_cast<const char*>(encoded.data()), encoded.size()));
 }
 
 }  // namespace psdr

@@ -1,19 +1,15 @@
 #include "core/json_reader.h"
 
 #include <cmath>
-#include <fstream>
-#include <sstream>
 #include "core/error.h"
+#include "core/input_file.h"
 
 namespace psdr {
 
 nlohmann::json parseJsonFile(const std::filesystem::path& path) {
-    std::ifstream in(path);
-    if (!in) psdr::fail(path.string(), "", std::filesystem::exists(path) ? "cannot read file" : "file not found");
-    std::stringstream text;
-    text << in.rdbuf();
+    const std::string text = readInputFile(path);
     try {
-        return nlohmann::json::parse(text.str());
+        return nlohmann::json::parse(text);
     } catch (const nlohmann::json::exception& e) {
         // e.what() is "[json.exception.parse_error.101] parse error at line 3, column 5: ...";
         // keep what follows the bracketed id.

@@ -20,6 +20,7 @@
 #include <vector>
 
 #include "core/error.h"
+#include "core/input_file.h"
 
 namespace psdr {
 namespace {
@@ -75,14 +76,20 @@ void checkObjFile(const std::filesystem::path& path) {
             // The rest of the line, trimmed, after the OBJ's directory, as OpenMesh joins them.
             const size_t first = line.find_first_not_of(" \t\r", line.find("mtllib") + 6);
             const size_t last = line.find_last_not_of(" \t\r");
-            // A device or pipe never ends (a directory reads as empty).
+            // OpenMesh reads what it names to its end: a device or pipe never ends (a missing
+            // library is only warned about, a directory reads as empty).
             if (first != std::string::npos) {
                 const std::string directory = path.has_parent_path() ? path.parent_path().string() + "/" : "./";
                 const std::filesystem::path library = directory + line.substr(first, last + 1 - first);
                 std::error_code ec;
                 const auto status = std::filesystem::status(library, ec);
-                if (std::filesystem::exists(status) && !std::filesystem::is_regular_file(status) && !std::filesystem::is_directory(status))
-                    fail(file, where, "mtllib names '" + library.string() + "', which is not a regular file");
+                if (std::filesystem::exists(status) && !std::filesystem::is_directory(status)) {
+                    try {
+                        checkInputFile(library);
+                    } catch (const Error& e) {
+                        fail(file, where, std::string("mtllib names ") + e.what());
+                    }
+                }
             }
         } else if (keyword == "f") {
             if (rest.size() < 3) fail(file, where, "a face needs at least 3 corners");

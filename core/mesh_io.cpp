@@ -16,6 +16,7 @@
 #include "core/error.h"
 #include "core/mesh_file_checks.h"
 #include "core/gltf_loader.h"
+#include "core/input_file.h"
 
 namespace psdr {
 namespace {
@@ -241,9 +242,7 @@ TriangleMesh readWithOpenMesh(const std::filesystem::path& path, const std::stri
 
 TriangleMesh readMeshFile(const std::filesystem::path& path) {
     const std::string file = path.string();
-    std::error_code ec;
-    if (!std::filesystem::exists(path, ec)) fail(file, "", "mesh file not found");
-    if (!std::filesystem::is_regular_file(path, ec)) fail(file, "", "not a regular file");
+    checkInputFile(path);  // OpenMesh and the checks open it by name
     const std::string ext = lowerExtension(path);
     if (ext == ".gltf" || ext == ".glb") return readGltfMesh(path);
     if (ext == ".obj" || ext == ".ply" || ext == ".off" || ext == ".stl") return readWithOpenMesh(path, ext);

@@ -6,12 +6,12 @@
 #include <algorithm>
 #include <cctype>
 #include <charconv>
-#include <fstream>
 #include <iostream>
 #include <map>
 #include <sstream>
 
 #include "core/error.h"
+#include "core/input_file.h"
 #include "core/transform.h"
 
 namespace psdr::mitsuba {
@@ -125,6 +125,16 @@ std::filesystem::path resolveFile(const Document& document, const Property& file
 
 namespace {
 
+// A file the scene names (an include, a spectrum), read as every input is; its problems are
+// reported at `where`, after `what`.
+std::string readNamedFile(const Location& where, const std::string& what, const std::filesystem::path& path) {
+    try {
+        return readInputFile(path);
+    } catch (const Error& e) {
+        fail(where, what + " " + e.what());
+    }
+}
+
 // One XML file being parsed: its text (for line numbers) and its format version.
 struct SourceFile {
     std::string path, text;
@@ -220,12 +230,9 @@ public:
 private:
     void parseFile(const std::filesystem::path& path, Object& into, const std::optional<Location>& includedFrom) {
         const std::string name = path.string();
-        std::ifstream in(path, std::ios::binary);
-        if (!in && includedFrom) fail(*includedFrom, "cannot read included file " + name);
-        if (!in) psdr::fail(name, "", "cannot read file");
         SourceFile file;
         file.path = name;
-        file.text.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+        file.text = includedFrom ? readNamedFile(*includedFrom, "included file", path) : readInputFile(path);
         file.lineStarts.push_back(0);
         for (size_t i = 0; i < file.text.size(); ++i)
             if (file.text[i] == '\n') file.lineStarts.push_back(i + 1);
@@ -496,7 +503,7 @@ private:
             name.string = attribute(node, file, "filename");
             name.where = where;
             const std::filesystem::path path = resolveFile(document_, name);
-            std::ifstream in(path);
+            std::istringstream in(readNamedFile(where, "spectrum file", path));
             for (std::string line; std::getline(in, line);) {
                 const std::vector<std::string> tokens = splitList(line.substr(0, line.find('#')));
                 if (tokens.empty()) continue;

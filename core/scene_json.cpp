@@ -5,6 +5,7 @@
 
 #include "core/error.h"
 #include "core/gltf_loader.h"
+#include "core/input_file.h"
 #include "core/json_reader.h"
 #include "core/mesh_io.h"
 #include "core/mitsuba_loader.h"
@@ -51,6 +52,11 @@ private:
         const std::filesystem::path file = field.string();
         const std::filesystem::path full = file.is_absolute() ? file : dir_ / file;
         if (!std::filesystem::exists(full)) field.fail("file not found: " + full.string());
+        try {
+            checkInputFile(full);
+        } catch (const Error& e) {
+            field.fail(e.what());
+        }
         return full;
     }
 

@@ -51,6 +51,15 @@ scene 's["shapes"][0]={"type":"mesh","file":"trunc.ply","material":"w"}' t18.jso
 printf 'glTF\x02\x00\x00\x00' > trunc.glb;                         row "truncated GLB" render trunc.glb -o o.exr
 printf '<scene version="3.0.0"><shape type="obj">' > trunc.xml;    row "truncated Mitsuba XML" render trunc.xml -o o.exr
 printf '<scene version="3.0.0"><shape type="obj"><ref id="nope"/></shape></scene>' > ref.xml; row "Mitsuba reference to an unknown id" render ref.xml -o o.exr
+mkfifo fifo.png; scene 's["materials"]["w"]["albedo"]={"texture":"fifo.png"}' t19.json; row "FIFO as a texture" render t19.json -o o.exr
+scene 's["envmap"]={"file":"/dev/zero"}' t20.json;                row "/dev/zero as an environment map" render t20.json -o o.exr
+printf '<scene version="3.0.0"><include filename="/dev/zero"/></scene>' > inc.xml; row "Mitsuba include of /dev/zero" render inc.xml -o o.exr
+printf '<scene version="3.0.0"><shape type="cube"><bsdf type="diffuse"><spectrum name="reflectance" filename="/dev/zero"/></bsdf></shape></scene>' > spd.xml
+row "Mitsuba spectrum file /dev/zero" render spd.xml -o o.exr
+printf '#!/bin/sh\ntrap "" XFSZ; ulimit -f 1; exec "%s" "$@"\n' "$cli" > limited; chmod +x limited
+real_cli=$cli; cli=./limited; scene 's["camera"]["width"]=96; s["camera"]["height"]=64' big.json
+row "PNG write cut short (full disk; here a 1 KiB file size limit)" render big.json -o o.png --spp 1 --method pt
+cli=$real_cli
 scene 'pass' ok.json
 scene 's["camera"]["width"]=16384; s["camera"]["height"]=16384' huge.json
 row "16384² film, ReSTIR, --spp 1024 (store of 2.7e11 reservoirs)" render huge.json -o o.exr --spp 1024 --method restir --frames 2

@@ -36,7 +36,7 @@ int main(int argc, char** argv) {
             scene.write({folder, sharedData});
             std::printf("%s\n", folder.string().c_str());
         }
-        psdr::tools::writeTextFile(out / "SOURCES.md", psdr::tools::paperScenesSources());
+        psdr::writeTextFile(out / "SOURCES.md", psdr::tools::paperScenesSources());
     } catch (const std::exception& e) {
         std::fprintf(stderr, "psdr-make-scenes: error: %s\n", e.what());
         return 1;

@@ -2,7 +2,6 @@
 
 #include <cmath>
 #include <cstdio>
-#include <fstream>
 #include "core/error.h"
 
 namespace psdr::tools {
@@ -64,12 +63,6 @@ std::string layoutJson(const Json& value) {
     std::string out;
     layout(value, 0, 0, out);
     return out + "\n";
-}
-
-void writeTextFile(const std::filesystem::path& path, const std::string& text) {
-    std::ofstream file(path, std::ios::binary | std::ios::trunc);
-    file << text;
-    if (!file.flush()) fail(path.string(), "", "cannot write file");
 }
 
 }  // namespace psdr::tools

@@ -4,6 +4,7 @@
 #include <filesystem>
 #include <nlohmann/json.hpp>
 #include <string>
+#include "core/atomic_file.h"  // writeTextFile, for the generators
 
 namespace psdr::tools {
 
@@ -15,7 +16,5 @@ std::string formatNumber(double value);
 // JSON with a compact, readable layout: a value stays on one line when it fits in ~100 columns,
 // otherwise its members go one per line.
 std::string layoutJson(const Json& value);
-
-void writeTextFile(const std::filesystem::path& path, const std::string& text);
 
 }  // namespace psdr::tools

@@ -2,10 +2,9 @@
 
 #include <bit>
 #include <cstring>
-#include <fstream>
-#include <sstream>
 #include "core/atomic_file.h"
 #include "core/error.h"
+#include "core/input_file.h"
 
 namespace psdr {
 namespace {
@@ -121,11 +120,9 @@ void writeCheckpoint(const Checkpoint& c, const std::filesystem::path& path) {
 
 Checkpoint readCheckpoint(const std::filesystem::path& path) {
     const std::string file = path.string();
-    std::ifstream in(path, std::ios::binary);
-    if (!in) fail(file, "", std::filesystem::exists(path) ? "cannot read file" : "no checkpoint to resume from");
-    std::stringstream text;
-    text << in.rdbuf();
-    const std::string s = text.str();
+    std::error_code ec;
+    if (!std::filesystem::exists(path, ec)) fail(file, "", "no checkpoint to resume from");
+    const std::string s = readInputFile(path);
     try {
         const nlohmann::json j = nlohmann::json::from_cbor(std::vector<uint8_t>(s.begin(), s.end()));
         if (j.value("format", "") != "psdr-restir checkpoint" || j.value("version", 0) != kFormatVersion)

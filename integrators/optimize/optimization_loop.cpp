@@ -2,10 +2,10 @@
 
 #include <cmath>
 #include <cstdio>
-#include <fstream>
 #include <limits>
 #include "core/atomic_file.h"
 #include "core/error.h"
+#include "core/input_file.h"
 #include "core/json_reader.h"
 #include "core/resources.h"
 #include "core/rng.h"
@@ -37,11 +37,6 @@ Image readFieldImage(const OptimizationConfig& c, const std::string& field, cons
     } catch (const Error& e) {
         fail(c.file.string(), field, e.what());
     }
-}
-
-std::string textOf(const std::filesystem::path& path) {
-    std::ifstream in(path, std::ios::binary);
-    return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
 }
 
 void checkViews(const OptimizationConfig& c, const std::string& field, const Scene& scene, const std::vector<Image>& images) {
@@ -162,7 +157,7 @@ OptimizationLoop::OptimizationLoop(OptimizationConfig config, const std::filesys
         checkViews(config_, "targets", scene_->scene(), targets_);
     } else {
         requireFile(config_, "target_scene", config_.targetScene);
-        const nlohmann::json key = {{"target_scene", textOf(config_.targetScene)},
+        const nlohmann::json key = {{"target_scene", readInputFile(config_.targetScene)},
                                     {"target_spp", config_.targetSpp},
                                     {"candidates", config_.render.ris.candidates},
                                     {"seed", config_.render.seed},

@@ -1,10 +1,14 @@
 // The command line as a user meets it: bad input gets one clear line naming the file and the
 // problem, a non-zero exit and no output file; good input writes the image and the stats JSON.
 #include <gtest/gtest.h>
+#include <sys/mount.h>
+#include <sys/stat.h>
 #include <sys/wait.h>
 
 #include <array>
+#include <cerrno>
 #include <cstdio>
+#include <cstring>
 #include <fstream>
 #include <nlohmann/json.hpp>
 
@@ -237,6 +241,76 @@ TEST(Cli, AnimatingRadianceBelowZeroIsRefused) {
     }
     // Down to exactly zero is a dark light, not an error.
     EXPECT_EQ(run("render " + scene.string() + " -o " + out.string() + " --spp 1 --frames 3 --animate light.radiance.r:-5", dir).exitCode, 0);
+}
+
+// A write that fails part-way (a full disk) is an error: exit 1 naming the file, and neither the
+// truncated file nor a temporary one is left. The image is noisy enough to need several KiB.
+void expectFailedWritesLeaveNothing(const std::string& cli, const std::filesystem::path& outputDir, const TempDir& dir) {
+    const auto scene = dir.write("big.json", replaced(kGoodScene, "\"width\": 8, \"height\": 6", "\"width\": 96, \"height\": 64"));
+    for (const char* name : {"n.png", "n.exr"}) {
+        const auto out = outputDir / name;
+        const CommandResult r = runCli(cli, "render " + scene.string() + " -o " + out.string() + " --spp 1 --method pt", dir);
+        EXPECT_EQ(r.exitCode, 1) << name << ": " << r.stderrText;
+        EXPECT_NE(r.stderrText.find(out.string() + ": cannot write"), std::string::npos) << r.stderrText;
+        EXPECT_EQ(std::count(r.stderrText.begin(), r.stderrText.end(), '\n'), 1) << r.stderrText;
+        EXPECT_FALSE(std::filesystem::exists(out)) << name;
+    }
+    for (const auto& entry : std::filesystem::directory_iterator(outputDir))
+        EXPECT_EQ(entry.path().filename().string().find(".tmp"), std::string::npos) << entry.path();
+}
+
+// A file size limit of 1 KiB (ulimit -f, with SIGXFSZ ignored so that write() fails with EFBIG)
+// makes every output write fail part-way, without root.
+TEST(Cli, WritesCutShortByAFileSizeLimitFail) {
+    TempDir dir;
+    expectFailedWritesLeaveNothing(std::string("trap '' XFSZ; ulimit -f 1; exec ") + PSDR_CLI, dir.path(), dir);
+}
+
+// The same on a real full disk: a 64 KiB tmpfs filled to the last byte (needs root to mount).
+TEST(Cli, WritesToAFullDiskFail) {
+    TempDir dir;
+    const auto disk = dir.path() / "disk";
+    std::filesystem::create_directory(disk);
+    if (::mount("tmpfs", disk.c_str(), "tmpfs", 0, "size=64k") != 0)
+        GTEST_SKIP() << "cannot mount a tmpfs (needs root): " << std::strerror(errno);
+    {
+        std::ofstream filler(disk / "filler", std::ios::binary);
+        const std::string block(4096, 'x');
+        while (filler.write(block.data(), std::streamsize(block.size()))) {}
+    }
+    expectFailedWritesLeaveNothing(PSDR_CLI, disk, dir);
+    EXPECT_EQ(::umount2(disk.c_str(), MNT_DETACH), 0) << std::strerror(errno);
+}
+
+// Every file a scene names must be a regular file: a FIFO or /dev/zero as the scene, a texture,
+// an environment map or a mesh blocked or never ended. Each is refused at once, naming the file.
+TEST(Cli, SpecialFilesAreRefused) {
+    TempDir dir;
+    const auto fifo = dir.path() / "fifo.png";
+    ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
+    std::filesystem::create_symlink("/dev/zero", dir.path() / "zero.exr");
+    std::filesystem::create_symlink(fifo, dir.path() / "fifo.json");
+    std::filesystem::create_symlink(fifo, dir.path() / "fifo.obj");
+    const std::string good = kGoodScene;
+    const std::vector<std::pair<std::filesystem::path, std::string>> cases = {
+        {dir.path() / "fifo.json", "fifo.json: not a regular file (a FIFO)"},
+        {dir.write("texture.json", replaced(good, "\"albedo\": [0.8,0.8,0.8]", "\"albedo\": {\"texture\": \"fifo.png\"}")),
+         "fifo.png: not a regular file (a FIFO)"},
+        {dir.write("zero_texture.json", replaced(good, "\"albedo\": [0.8,0.8,0.8]", "\"albedo\": {\"texture\": \"zero.exr\"}")),
+         "zero.exr: not a regular file (a character device)"},
+        {dir.write("envmap.json", replaced(good, "\n  ]\n}", "\n  ],\n  \"envmap\": {\"file\": \"zero.exr\"}\n}")),
+         "zero.exr: not a regular file (a character device)"},
+        {dir.write("mesh.json", replaced(good, "\"type\": \"rectangle\", \"size\": [2,2]", "\"type\": \"mesh\", \"file\": \"fifo.obj\"")),
+         "fifo.obj: not a regular file (a FIFO)"},
+    };
+    for (const auto& [scene, expected] : cases) {
+        const auto out = dir.path() / "out.exr";
+        const CommandResult r = run("render " + scene.string() + " -o " + out.string() + " --spp 1", dir);
+        EXPECT_EQ(r.exitCode, 1) << scene;
+        EXPECT_NE(r.stderrText.find(expected), std::string::npos) << scene << ": " << r.stderrText;
+        EXPECT_EQ(std::count(r.stderrText.begin(), r.stderrText.end(), '\n'), 1) << r.stderrText;
+        EXPECT_FALSE(std::filesystem::exists(out)) << scene;
+    }
 }
 
 }  // namespace

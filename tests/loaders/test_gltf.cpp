@@ -2,6 +2,7 @@
 // them (a scene needs an emitter), and a small hand-built file for accessor corner cases.
 #include <gtest/gtest.h>
 
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <cmath>
@@ -448,4 +449,31 @@ TEST_F(Gltf, BadImagesNameTheFileAndTheImage) {
     const fs::path missing = emissiveCopy(kGltf / "BoxTextured/glTF/BoxTextured.gltf");
     fs::remove(dir_ / "CesiumLogoFlat.png");
     expectError(missing, "images[0]: image file 'CesiumLogoFlat.png' could not be read", loadScene);
+}
+
+// The glTF file, and the buffers and images it names, must be regular files: a FIFO blocked and
+// /dev/zero never ended. Each is refused at once, naming the file.
+TEST_F(Gltf, SpecialFilesAreRefused) {
+    ASSERT_EQ(::mkfifo((dir_ / "fifo").c_str(), 0600), 0);
+    fs::create_symlink("/dev/zero", dir_ / "zero");
+    fs::create_symlink(dir_ / "fifo", dir_ / "fifo.gltf");
+    fs::create_symlink("/dev/zero", dir_ / "zero.glb");
+    expectError(dir_ / "fifo.gltf", "not a regular file (a FIFO)", loadScene);
+    expectError(dir_ / "zero.glb", "not a regular file (a character device)", readGltfMesh);
+
+    const fs::path textured = emissiveCopy(kGltf / "BoxTextured/glTF/BoxTextured.gltf");
+    json gltf = json::parse(std::ifstream(textured));
+    for (const char* special : {"fifo", "zero"}) {
+        json buffer = gltf;
+        buffer["buffers"][0]["uri"] = special;
+        const fs::path bufferFile = dir_ / (std::string("buffer_") + special + ".gltf");
+        std::ofstream(bufferFile) << buffer.dump();
+        expectError(bufferFile, "not a regular file", loadScene);
+        expectError(bufferFile, "not a regular file", readGltfMesh);
+        json image = gltf;
+        image["images"][0]["uri"] = special;
+        const fs::path imageFile = dir_ / (std::string("image_") + special + ".gltf");
+        std::ofstream(imageFile) << image.dump();
+        expectError(imageFile, "images[0]: image file '" + std::string(special) + "' could not be read", loadScene);
+    }
 }

@@ -2,6 +2,7 @@
 // expected camera, shapes and emitter and renders like the same scene written in our JSON; the XML
 // machinery (<default>, $name, <include>, transforms, fov axes, shapes, emitters) and its errors.
 #include <gtest/gtest.h>
+#include <sys/stat.h>
 
 #include <cmath>
 #include <functional>
@@ -454,6 +455,24 @@ TEST(MitsubaXml, ErrorsNameTheFileAndLine) {
                          "nover.xml: line 1: <scene> needs the attribute 'version'"));
     dir.write("loop.xml", "<scene version=\"3.0.0\">\n\n  <include filename=\"loop.xml\"/>\n</scene>\n");
     EXPECT_TRUE(contains(expectError([&] { loadScene(dir.path() / "loop.xml"); }), "loop.xml: line 3: recursive include"));
+}
+
+// Files a scene names must be regular files: /dev/zero or a FIFO as an include or a spectrum
+// file is refused at once (they grew without bound or blocked), naming the line and the file.
+TEST(MitsubaXml, SpecialFilesAreRefused) {
+    TempDir dir;
+    const std::filesystem::path fifo = dir.path() / "fifo.xml";
+    ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
+    const std::string sensor = kSensorAndLight;  // lines 2-7
+    auto error = [&](const std::string& body) { return expectError([&] { loadXml(dir, body, "bad.xml"); }); };
+    EXPECT_TRUE(contains(error(sensor + "  <include filename=\"/dev/zero\"/>\n"),
+                         "bad.xml: line 8: included file /dev/zero: not a regular file (a character device)"));
+    EXPECT_TRUE(contains(error(sensor + "  <include filename=\"fifo.xml\"/>\n"),
+                         "bad.xml: line 8: included file " + fifo.string() + ": not a regular file (a FIFO)"));
+    for (const std::string& file : {std::string("/dev/zero"), fifo.string()})
+        EXPECT_TRUE(contains(error(sensor + "  <shape type=\"cube\"><bsdf type=\"diffuse\">\n    <spectrum name=\"reflectance\" filename=\"" +
+                                   file + "\"/>\n  </bsdf></shape>\n"),
+                             "bad.xml: line 9: spectrum file " + file + ": not a regular file"));
 }
 
 }  // namespace

@@ -1,9 +1,11 @@
 // The optimisation loop as research code calls it: texture recovery for each method, the
 // optimiser's bounds and non-finite handling, the learning-rate schedules.
 #include <gtest/gtest.h>
+#include <sys/stat.h>
 
 #include <cmath>
 #include <cstdio>
+#include "core/error.h"
 #include "integrators/optimize/checkpoint.h"
 #include "integrators/optimize/optimization_loop.h"
 #include "optimize_fixture.h"
@@ -197,4 +199,19 @@ TEST(Optimizer, Schedules) {
 }
 
 }  // namespace
+// A checkpoint must be a regular file: a FIFO blocked the resume and /dev/zero never ended.
+TEST(Checkpoint, SpecialFilesAreRefused) {
+    TempDir dir;
+    const std::filesystem::path fifo = dir.path() / "checkpoint.cbor";
+    ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
+    for (const std::filesystem::path& path : {fifo, std::filesystem::path("/dev/zero")}) {
+        try {
+            readCheckpoint(path);
+            ADD_FAILURE() << "no error for " << path;
+        } catch (const Error& e) {
+            EXPECT_NE(std::string(e.what()).find(path.string() + ": not a regular file"), std::string::npos) << e.what();
+        }
+    }
+}
+
 }  // namespace psdr::test

@@ -1,0 +1,5 @@
+<scene version="3.0.0">
+  <shape type="cube">
+    <bsdf type="diffuse"><spectrum name="reflectance" filename="/dev/zero"/></bsdf>
+  </shape>
+</scene>
