@@ -13,7 +13,6 @@
 #include <cctype>
 #include <cmath>
 #include <cstring>
-#include <functional>
 #include <glm/gtc/constants.hpp>
 #include <glm/gtc/matrix_transform.hpp>
 #include <glm/gtc/quaternion.hpp>
@@ -23,6 +22,7 @@
 #include <set>
 #include <span>
 #include <string>
+#include <string_view>
 #include <unordered_map>
 #include <vector>
 
@@ -69,6 +69,27 @@ bool readGltfResource(std::vector<unsigned char>* out, std::string* error, const
     }
 }
 
+// The deepest nesting of arrays and objects in JSON text (strings skipped). tinygltf converts
+// extras and extensions by recursion, so a deep one would overflow the stack.
+size_t jsonNesting(std::string_view text) {
+    size_t depth = 0, deepest = 0;
+    bool inString = false;
+    for (size_t i = 0; i < text.size(); ++i) {
+        const char c = text[i];
+        if (inString) {
+            if (c == '\\') ++i;
+            else if (c == '"') inString = false;
+        } else if (c == '"') {
+            inString = true;
+        } else if (c == '[' || c == '{') {
+            deepest = std::max(deepest, ++depth);
+        } else if ((c == ']' || c == '}') && depth > 0) {
+            --depth;
+        }
+    }
+    return deepest;
+}
+
 // Parses the file; images stay encoded (their bytes kept only when the caller will decode them).
 tinygltf::Model loadModel(const std::filesystem::path& path, bool keepImages) {
     const std::string file = path.string();
@@ -80,6 +101,16 @@ tinygltf::Model loadModel(const std::filesystem::path& path, bool keepImages) {
     std::string error, warning;
     const bool binary = lowerExtension(path) == ".glb";
     const std::string directory = path.parent_path().string();
+    // A GLB's JSON chunk starts at byte 20, its length at byte 12 (little-endian).
+    std::string_view json = bytes;
+    if (binary && bytes.size() >= 20) {
+        const auto at = [&](size_t i) { return uint32_t(uint8_t(bytes[i])); };
+        const size_t length = at(12) | at(13) << 8 | at(14) << 16 | at(15) << 24;
+        json = std::string_view(bytes).substr(20, length);
+    }
+    constexpr size_t kMaxNesting = 100;
+    if (jsonNesting(json) > kMaxNesting)
+        fail(file, "", "JSON arrays and objects nest more than " + std::to_string(kMaxNesting) + " deep");
     const bool ok =
         binary ? gltf.LoadBinaryFromMemory(&model, &error, &warning, reinterpret_cast<const unsigned char*>(bytes.data()),
                                            unsigned(bytes.size()), directory)
@@ -252,18 +283,25 @@ std::vector<NodeInstance> sceneNodes(const tinygltf::Model& model, const std::st
             if (!isChild[n]) roots.push_back(int(n));
     }
 
+    // An explicit stack, not recursion: a chain of nodes is as deep as the file is long. glTF nodes
+    // form trees, so a node reached twice closes a cycle or has a second parent; either is refused
+    // (a second parent could also multiply the instances exponentially).
     std::vector<NodeInstance> instances;
-    std::vector<bool> onPath(model.nodes.size(), false);
-    std::function<void(int, const DMat4&)> visit = [&](int n, const DMat4& parent) {
+    std::vector<bool> reached(model.nodes.size(), false);
+    std::vector<NodeInstance> pending;  // node and its parent's transform, last to visit first
+    for (auto root = roots.rbegin(); root != roots.rend(); ++root) pending.push_back({*root, DMat4(1.0)});
+    while (!pending.empty()) {
+        const NodeInstance next = pending.back();
+        pending.pop_back();
+        const int n = next.node;
         if (n < 0 || size_t(n) >= model.nodes.size()) fail(file, "nodes", "node " + std::to_string(n) + " does not exist");
-        if (onPath[n]) fail(file, "nodes[" + std::to_string(n) + "]", "node hierarchy has a cycle");
-        onPath[n] = true;
-        const DMat4 toWorld = parent * localTransform(model.nodes[n]);
+        if (reached[n]) fail(file, "nodes[" + std::to_string(n) + "]", "node is reached twice: the hierarchy has a cycle or a node with two parents");
+        reached[n] = true;
+        const DMat4 toWorld = next.toWorld * localTransform(model.nodes[n]);
         instances.push_back({n, toWorld});
-        for (int child : model.nodes[n].children) visit(child, toWorld);
-        onPath[n] = false;
-    };
-    for (int root : roots) visit(root, DMat4(1.0));
+        const std::vector<int>& children = model.nodes[n].children;
+        for (auto child = children.rbegin(); child != children.rend(); ++child) pending.push_back({*child, toWorld});
+    }
     return instances;
 }
 
@@ -335,6 +373,7 @@ bool readTrianglePrimitive(const tinygltf::Model& model, const tinygltf::Primiti
     mesh = TriangleMesh();
     mesh.objectPositions.reserve(positions.size());
     for (const Vec3& p : positions) mesh.objectPositions.push_back(Vec3(m * Vec4(p, 1.0f)));
+    checkWorldPositions(mesh.objectPositions, file, field);
     for (size_t t = 0; t < indices.size(); t += 3) {
         const uint32_t corner[3] = {indices[t], indices[t + (mirrored ? 2 : 1)], indices[t + (mirrored ? 1 : 2)]};
         mesh.triangles.push_back({corner[0], corner[1], corner[2]});
@@ -461,6 +500,9 @@ Scene loadGltfScene(const std::filesystem::path& path, const GltfLoadOptions& op
             // aspectRatio is optional in glTF (the viewport decides); without it the film is square.
             const double aspect = camera.aspectRatio > 0.0 ? camera.aspectRatio : 1.0;
             const Mat4 m(instance.toWorld);
+            const float determinant = glm::determinant(Mat3(m));
+            if (determinant == 0.0f || !std::isfinite(determinant))
+                fail(file, "nodes[" + std::to_string(instance.node) + "]", "the camera's transform is singular");
             const Vec3 eye(m * Vec4(0, 0, 0, 1));
             // A glTF camera looks down its local -Z with +Y up.
             const Vec3 forward = glm::normalize(Vec3(m * Vec4(0, 0, -1, 0)));

@@ -23,6 +23,10 @@ inline float luminance(const Color& c) { return 0.2126f * c.x + 0.7152f * c.y + 
 inline bool isFinite(const Vec3& v) { return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z); }
 inline float maxComponent(const Vec3& v) { return std::fmax(v.x, std::fmax(v.y, v.z)); }
 
+// The largest coordinate magnitude ray tracing handles: Embree aborts on vertices near 1e20, and
+// squared distances must stay finite in float.
+inline constexpr float kMaxCoordinate = 1e18f;
+
 // Orthonormal basis around a unit vector n (Duff et al. 2017), for local sampling frames.
 inline void orthonormalBasis(const Vec3& n, Vec3& t, Vec3& b) {
     const float sign = std::copysign(1.0f, n.z);

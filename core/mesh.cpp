@@ -2,8 +2,25 @@
 
 #include <algorithm>
 #include <map>
+#include <sstream>
+#include "core/error.h"
 
 namespace psdr {
+
+std::string coordinateProblem(const Vec3& p) {
+    if (!isFinite(p)) return "is not finite";
+    if (maxComponent(glm::abs(p)) <= kMaxCoordinate) return "";
+    std::ostringstream text;
+    text << "lies at (" << p.x << ", " << p.y << ", " << p.z << "), beyond ±" << kMaxCoordinate
+         << ", the coordinates ray tracing handles";
+    return text.str();
+}
+
+void checkWorldPositions(const std::vector<Vec3>& positions, const std::string& file, const std::string& field) {
+    for (size_t v = 0; v < positions.size(); ++v)
+        if (const std::string problem = coordinateProblem(positions[v]); !problem.empty())
+            fail(file, field, "vertex " + std::to_string(v) + " " + problem);
+}
 
 void TriangleMesh::enableDisplacement() {
     if (displacement) return;

@@ -41,6 +41,12 @@ struct TriangleMesh {
     Vec3 point(size_t tri, Vec2 bary) const;
 };
 
+// Why a world-space point cannot be ray traced ("is not finite", "lies at (x, y, z), beyond ±1e18
+// ..."), or empty when it can.
+std::string coordinateProblem(const Vec3& p);
+// Fails naming file and field at the first position that cannot be ray traced.
+void checkWorldPositions(const std::vector<Vec3>& positions, const std::string& file, const std::string& field);
+
 // The contract's procedural shapes, in object space.
 TriangleMesh makeRectangle(float width, float height);
 TriangleMesh makeDisk(float radius, int segments);

@@ -298,7 +298,16 @@ private:
         return file.camelCaseNames ? camelToSnake(name) : name;
     }
 
+    // Objects and includes nest by recursion: the depth is bounded so that a deep file is an error,
+    // not a stack overflow. Real scenes nest a few levels.
+    static constexpr int kMaxDepth = 100;
+
     void parseChildren(const pugi::xml_node& node, Object& into, const SourceFile& file) {
+        struct Level {
+            int& depth;
+            ~Level() { --depth; }
+        } level{++depth_};
+        if (depth_ > kMaxDepth) fail(at(node, file), "elements nest more than " + std::to_string(kMaxDepth) + " deep");
         for (const pugi::xml_node& child : node.children()) {
             if (child.type() != pugi::node_element) continue;
             const std::string tag = child.name();
@@ -590,6 +599,7 @@ private:
     std::map<std::string, std::shared_ptr<const Object>> objects_;  // by id
     std::vector<std::shared_ptr<Object>> created_;                  // every object, for resolveReferences
     std::vector<std::filesystem::path> includeStack_;
+    int depth_ = 0;  // parseChildren calls in progress
 };
 
 }  // namespace

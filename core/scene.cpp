@@ -8,11 +8,8 @@ void Scene::updateGeometry() {
     bounds_ = Bounds();
     for (Shape& shape : shapes) {
         shape.mesh.updateWorldPositions();
-        for (size_t v = 0; v < shape.mesh.positions.size(); ++v) {
-            if (!isFinite(shape.mesh.positions[v]))
-                fail(source, "shapes." + shape.name, "vertex " + std::to_string(v) + " is not finite");
-            bounds_.extend(shape.mesh.positions[v]);
-        }
+        checkWorldPositions(shape.mesh.positions, source, "shapes." + shape.name);
+        for (const Vec3& p : shape.mesh.positions) bounds_.extend(p);
     }
 }
 
@@ -20,6 +17,12 @@ void Scene::finalize() {
     if (cameras.empty()) fail(source, "camera", "the scene has no camera");
     if (shapes.empty() && !envmap) fail(source, "shapes", "the scene is empty (no shapes)");
     if (emitters.empty() && !envmap) fail(source, "", "the scene has no emitter (add an emitter to a shape or an envmap)");
+    for (size_t c = 0; c < cameras.size(); ++c) {
+        const std::string field = "cameras[" + std::to_string(c) + "]";
+        if (const std::string problem = coordinateProblem(cameras[c].eye()); !problem.empty()) fail(source, field, "the eye " + problem);
+        if (!isFinite(cameras[c].forward()) || !isFinite(cameras[c].up()))
+            fail(source, field, "the view direction is not finite (a singular camera transform?)");
+    }
 
     shapeTriangleOffset_.clear();
     triangleShape_.clear();

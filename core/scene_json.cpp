@@ -1,5 +1,7 @@
 // Scene JSON version 1: see docs/scene-format.md for every field.
 #include <algorithm>
+#include <cfloat>
+#include <sstream>
 #include <map>
 #include <set>
 
@@ -63,6 +65,7 @@ private:
     Camera readCamera(const JsonReader& c) const {
         c.allowOnly({"eye", "target", "up", "fov_y_deg", "width", "height"});
         const Vec3 eye = c["eye"].vec3(), target = c["target"].vec3();
+        if (const std::string problem = coordinateProblem(eye); !problem.empty()) c["eye"].fail("the eye " + problem);
         const Vec3 up = c.has("up") ? c["up"].vec3() : Vec3(0, 1, 0);
         const float fov = float(c["fov_y_deg"].positive());
         if (fov >= 180.0f) c["fov_y_deg"].fail("must be below 180 degrees");
@@ -127,6 +130,13 @@ private:
             const JsonReader s = t["scale"];
             transform.scale = s.isNumber() ? Vec3(float(s.number())) : s.vec3();
             if (transform.scale.x == 0.0f || transform.scale.y == 0.0f || transform.scale.z == 0.0f) s.fail("scale must not be zero");
+            // The transform is inverted (normals): its determinant must be a normal float.
+            const double determinant = std::abs(double(transform.scale.x) * transform.scale.y * transform.scale.z);
+            if (!(determinant >= double(FLT_MIN) && determinant <= double(FLT_MAX))) {
+                std::ostringstream text;
+                text << "the product of the scale factors (" << determinant << ") is beyond the float range: the transform is singular";
+                s.fail(text.str());
+            }
         }
         return transform;
     }
@@ -166,6 +176,8 @@ private:
         if (!names_.insert(shape.name).second) s["name"].fail("duplicate shape name '" + shape.name + "'");
         shape.mesh = readGeometry(s, s["type"].string());
         if (s.has("transform")) shape.mesh.transform = readTransform(s["transform"]);
+        shape.mesh.updateWorldPositions();
+        checkWorldPositions(shape.mesh.positions, path_.string(), s.has("transform") ? s["transform"].path() : s.path());
         if (s.has("material")) {
             const std::string name = s["material"].string();
             shape.material = scene_.findMaterial(name);

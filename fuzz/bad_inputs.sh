@@ -60,6 +60,14 @@ printf '#!/bin/sh\ntrap "" XFSZ; ulimit -f 1; exec "%s" "$@"\n' "$cli" > limited
 real_cli=$cli; cli=./limited; scene 's["camera"]["width"]=96; s["camera"]["height"]=64' big.json
 row "PNG write cut short (full disk; here a 1 KiB file size limit)" render big.json -o o.png --spp 1 --method pt
 cli=$real_cli
+scene 's["shapes"][1]["transform"]["translate"]=[0,1e20,1]' t21.json; row "translate [0, 1e20, 1]" render t21.json -o o.exr
+scene 's["shapes"][1]["transform"]["scale"]=1e20' t22.json;       row "scale 1e20" render t22.json -o o.exr
+python3 -c "import json,sys; g=json.load(open(sys.argv[1])); g.setdefault('materials',[{}])[0]['emissiveFactor']=[1,1,1]; [p.update(material=0) for m in g['meshes'] for p in m['primitives']]; g['nodes'][1]['scale']=[0,0,0]; print(json.dumps(g))" "$here/fuzz/corpus/gltf/Cameras.gltf" > flatcam.gltf
+row "glTF camera node with scale [0, 0, 0]" render flatcam.gltf -o o.exr
+python3 -c "import sys; t=open(sys.argv[1]).read(); print(t[:t.rindex('}')] + ',\"extras\":' + '[' * 100000 + ']' * 100000 + '}')" "$here/fuzz/corpus/gltf/Box.gltf" > deep.gltf
+row "glTF extras nested 100,000 deep" render deep.gltf -o o.exr
+python3 -c "print('<scene version=\"3.0.0\">\n<shape type=\"cube\">' + '<bsdf type=\"twosided\">' * 10000 + '</bsdf>' * 10000 + '</shape></scene>')" > deep.xml
+row "Mitsuba XML nested 10,000 deep" render deep.xml -o o.exr
 scene 'pass' ok.json
 scene 's["camera"]["width"]=16384; s["camera"]["height"]=16384' huge.json
 row "16384² film, ReSTIR, --spp 1024 (store of 2.7e11 reservoirs)" render huge.json -o o.exr --spp 1024 --method restir --frames 2

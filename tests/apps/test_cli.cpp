@@ -313,5 +313,36 @@ TEST(Cli, SpecialFilesAreRefused) {
     }
 }
 
+// Coordinates beyond what ray tracing handles (Embree aborted with exit 134 near 1e20) and
+// singular scales are refused with the field, at load and when --animate moves a shape there.
+TEST(Cli, CoordinatesBeyondRayTracingAreRefused) {
+    TempDir dir;
+    const std::string good = kGoodScene;
+    const std::vector<BadCase> cases = {
+        {"translate", replaced(good, "\"translate\": [0,0,1]", "\"translate\": [0,1e20,1]"), "shapes[1].transform: vertex 0 lies at"},
+        {"scale", replaced(good, "\"translate\": [0,0,1]", "\"translate\": [0,0,1], \"scale\": 1e20"),
+         "shapes[1].transform.scale: the product of the scale factors"},
+        {"tiny_scale", replaced(good, "\"translate\": [0,0,1]", "\"translate\": [0,0,1], \"scale\": 1e-20"),
+         "shapes[1].transform.scale: the product of the scale factors"},
+        {"eye", replaced(good, "\"eye\": [0,0,3]", "\"eye\": [0,0,3e20]"), "camera.eye: the eye lies at"},
+    };
+    for (const BadCase& c : cases) {
+        const auto scene = dir.write(std::string(c.name) + ".json", c.scene);
+        const auto out = dir.path() / "out.exr";
+        const CommandResult r = run("render " + scene.string() + " -o " + out.string() + " --spp 1", dir);
+        EXPECT_EQ(r.exitCode, 1) << c.name << ": " << r.stderrText;
+        EXPECT_NE(r.stderrText.find(c.expected), std::string::npos) << c.name << ": " << r.stderrText;
+        EXPECT_EQ(std::count(r.stderrText.begin(), r.stderrText.end(), '\n'), 1) << c.name << ": " << r.stderrText;
+        EXPECT_FALSE(std::filesystem::exists(out)) << c.name;
+    }
+    const auto scene = dir.write("good.json", good);
+    const auto out = dir.path() / "out.exr";
+    const CommandResult r =
+        run("render " + scene.string() + " -o " + out.string() + " --spp 1 --frames 2 --animate light.translate.y:1e20", dir);
+    EXPECT_EQ(r.exitCode, 1) << r.stderrText;
+    EXPECT_NE(r.stderrText.find("shapes.light: vertex 0 lies at"), std::string::npos) << r.stderrText;
+    EXPECT_FALSE(std::filesystem::exists(out));
+}
+
 }  // namespace
 }  // namespace psdr::test

@@ -477,3 +477,48 @@ TEST_F(Gltf, SpecialFilesAreRefused) {
         expectError(imageFile, "images[0]: image file '" + std::string(special) + "' could not be read", loadScene);
     }
 }
+
+// A camera node whose transform is singular (scale 0) has no view direction; Embree aborted on its
+// NaN rays. A node scaling a mesh beyond the coordinates ray tracing handles is refused too.
+TEST_F(Gltf, SingularCamerasAndHugeNodesAreRefused) {
+    json gltf = json::parse(std::ifstream(emissiveCopy(kGltf / "Cameras/glTF/Cameras.gltf")));
+    json flat = gltf;
+    flat["nodes"][1]["scale"] = {0.0, 0.0, 0.0};
+    std::ofstream(dir_ / "flat.gltf") << flat.dump();
+    expectError(dir_ / "flat.gltf", "nodes[1]: the camera's transform is singular", loadScene);
+    json huge = gltf;
+    huge["nodes"][0]["scale"] = {1e20, 1e20, 1e20};
+    std::ofstream(dir_ / "huge.gltf") << huge.dump();
+    expectError(dir_ / "huge.gltf", "meshes[0].primitives[0]: vertex", loadScene);
+    expectError(dir_ / "huge.gltf", "beyond", readGltfMesh);
+}
+
+// A node chain 20,000 deep overflowed the stack; the hierarchy is walked without recursion. A node
+// with two parents (glTF requires trees) is refused: its instances could multiply exponentially.
+TEST_F(Gltf, DeepNodeChainsLoadAndSecondParentsAreRefused) {
+    json gltf = json::parse(std::ifstream(emissiveCopy(kGltf / "Box/glTF-Embedded/Box.gltf")));
+    const size_t first = gltf["nodes"].size();
+    constexpr size_t kDepth = 20000;
+    for (size_t i = 0; i < kDepth; ++i)
+        gltf["nodes"].push_back(i + 1 < kDepth ? json{{"children", {first + i + 1}}} : json{{"mesh", 0}});
+    gltf["scenes"] = json::array({{{"nodes", {first}}}});
+    gltf["scene"] = 0;
+    std::ofstream(dir_ / "chain.gltf") << gltf.dump();
+    EXPECT_EQ(loadGltfScene(dir_ / "chain.gltf").shapes.size(), 1u);
+    EXPECT_EQ(readGltfMesh(dir_ / "chain.gltf").triangleCount(), 12u);
+
+    gltf["nodes"][first]["children"].push_back(first + kDepth - 1);  // the last node gets a second parent
+    std::ofstream(dir_ / "two_parents.gltf") << gltf.dump();
+    expectError(dir_ / "two_parents.gltf", "nodes[" + std::to_string(first + kDepth - 1) + "]: node is reached twice", loadScene);
+}
+
+// tinygltf converts extras by recursion: 100,000 nested arrays overflowed the stack.
+TEST_F(Gltf, DeeplyNestedJsonIsAnError) {
+    std::ifstream in(emissiveCopy(kGltf / "Box/glTF-Embedded/Box.gltf"));
+    std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    text.erase(text.rfind('}'));
+    text += ", \"extras\": " + std::string(100000, '[') + std::string(100000, ']') + "}";
+    std::ofstream(dir_ / "deep.gltf") << text;
+    expectError(dir_ / "deep.gltf", "JSON arrays and objects nest more than 100 deep", loadScene);
+    expectError(dir_ / "deep.gltf", "JSON arrays and objects nest more than 100 deep", readGltfMesh);
+}

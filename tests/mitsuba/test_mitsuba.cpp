@@ -475,5 +475,15 @@ TEST(MitsubaXml, SpecialFilesAreRefused) {
                              "bad.xml: line 9: spectrum file " + file + ": not a regular file"));
 }
 
+// 10,000 nested elements overflowed the stack; nesting is bounded with an error naming the line.
+TEST(MitsubaXml, DeepNestingIsAnError) {
+    TempDir dir;
+    std::string body = std::string(kSensorAndLight) + "  <shape type=\"cube\">\n";  // line 8
+    for (int i = 0; i < 10000; ++i) body += "<bsdf type=\"twosided\">";
+    for (int i = 0; i < 10000; ++i) body += "</bsdf>";
+    body += "\n  </shape>\n";
+    EXPECT_TRUE(contains(expectError([&] { loadXml(dir, body, "deep.xml"); }), "deep.xml: line 9: elements nest more than 100 deep"));
+}
+
 }  // namespace
 }  // namespace psdr::test
