@@ -7,13 +7,13 @@
 #include <cctype>
 #include <charconv>
 #include <cmath>
-#include <fstream>
 #include <iostream>
 #include <limits>
 #include <map>
 #include <sstream>
 
 #include "core/error.h"
+#include "core/input_file.h"
 #include "core/transform.h"
 
 namespace psdr::mitsuba {
@@ -127,6 +127,16 @@ std::filesystem::path resolveFile(const Document& document, const Property& file
 
 namespace {
 
+// A file the scene names (an include, a spectrum), read as every input is; its problems are
+// reported at `where`, after `what`.
+std::string readNamedFile(const Location& where, const std::string& what, const std::filesystem::path& path) {
+    try {
+        return readInputFile(path);
+    } catch (const Error& e) {
+        fail(where, what + " " + e.what());
+    }
+}
+
 // One XML file being parsed: its text (for line numbers) and its format version.
 struct SourceFile {
     std::string path, text;
@@ -225,12 +235,9 @@ public:
 private:
     void parseFile(const std::filesystem::path& path, Object& into, const std::optional<Location>& includedFrom) {
         const std::string name = path.string();
-        std::ifstream in(path, std::ios::binary);
-        if (!in && includedFrom) fail(*includedFrom, "cannot read included file " + name);
-        if (!in) psdr::fail(name, "", "cannot read file");
         SourceFile file;
         file.path = name;
-        file.text.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+        file.text = includedFrom ? readNamedFile(*includedFrom, "included file", path) : readInputFile(path);
         file.lineStarts.push_back(0);
         for (size_t i = 0; i < file.text.size(); ++i)
             if (file.text[i] == '\n') file.lineStarts.push_back(i + 1);
@@ -296,7 +303,16 @@ private:
         return file.camelCaseNames ? camelToSnake(name) : name;
     }
 
+    // Objects and includes nest by recursion: the depth is bounded so that a deep file is an error,
+    // not a stack overflow. Real scenes nest a few levels.
+    static constexpr int kMaxDepth = 100;
+
     void parseChildren(const pugi::xml_node& node, Object& into, const SourceFile& file) {
+        struct Level {
+            int& depth;
+            ~Level() { --depth; }
+        } level{++depth_};
+        if (depth_ > kMaxDepth) fail(at(node, file), "elements nest more than " + std::to_string(kMaxDepth) + " deep");
         for (const pugi::xml_node& child : node.children()) {
             if (child.type() != pugi::node_element) continue;
             const std::string tag = child.name();
@@ -501,7 +517,7 @@ private:
             name.string = attribute(node, file, "filename");
             name.where = where;
             const std::filesystem::path path = resolveFile(document_, name);
-            std::ifstream in(path);
+            std::istringstream in(readNamedFile(where, "spectrum file", path));
             for (std::string line; std::getline(in, line);) {
                 const std::vector<std::string> tokens = splitList(line.substr(0, line.find('#')));
                 if (tokens.empty()) continue;
@@ -588,6 +604,7 @@ private:
     std::map<std::string, std::shared_ptr<const Object>> objects_;  // by id
     std::vector<std::shared_ptr<Object>> created_;                  // every object, for resolveReferences
     std::vector<std::filesystem::path> includeStack_;
+    int depth_ = 0;  // parseChildren calls in progress
 };
 
 }  // namespace

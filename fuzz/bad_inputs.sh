@@ -51,10 +51,29 @@ scene 's["shapes"][0]={"type":"mesh","file":"trunc.ply","material":"w"}' t18.jso
 printf 'glTF\x02\x00\x00\x00' > trunc.glb;                         row "truncated GLB" render trunc.glb -o o.exr
 printf '<scene version="3.0.0"><shape type="obj">' > trunc.xml;    row "truncated Mitsuba XML" render trunc.xml -o o.exr
 printf '<scene version="3.0.0"><shape type="obj"><ref id="nope"/></shape></scene>' > ref.xml; row "Mitsuba reference to an unknown id" render ref.xml -o o.exr
+mkfifo fifo.png; scene 's["materials"]["w"]["albedo"]={"texture":"fifo.png"}' t19.json; row "FIFO as a texture" render t19.json -o o.exr
+scene 's["envmap"]={"file":"/dev/zero"}' t20.json;                row "/dev/zero as an environment map" render t20.json -o o.exr
+printf '<scene version="3.0.0"><include filename="/dev/zero"/></scene>' > inc.xml; row "Mitsuba include of /dev/zero" render inc.xml -o o.exr
+printf '<scene version="3.0.0"><shape type="cube"><bsdf type="diffuse"><spectrum name="reflectance" filename="/dev/zero"/></bsdf></shape></scene>' > spd.xml
+row "Mitsuba spectrum file /dev/zero" render spd.xml -o o.exr
+printf '#!/bin/sh\ntrap "" XFSZ; ulimit -f 1; exec "%s" "$@"\n' "$cli" > limited; chmod +x limited
+real_cli=$cli; cli=./limited; scene 's["camera"]["width"]=96; s["camera"]["height"]=64' big.json
+row "PNG write cut short (full disk; here a 1 KiB file size limit)" render big.json -o o.png --spp 1 --method pt
+cli=$real_cli
+scene 's["shapes"][1]["transform"]["translate"]=[0,1e20,1]' t21.json; row "translate [0, 1e20, 1]" render t21.json -o o.exr
+scene 's["shapes"][1]["transform"]["scale"]=1e20' t22.json;       row "scale 1e20" render t22.json -o o.exr
+python3 -c "import json,sys; g=json.load(open(sys.argv[1])); g.setdefault('materials',[{}])[0]['emissiveFactor']=[1,1,1]; [p.update(material=0) for m in g['meshes'] for p in m['primitives']]; g['nodes'][1]['scale']=[0,0,0]; print(json.dumps(g))" "$here/fuzz/corpus/gltf/Cameras.gltf" > flatcam.gltf
+row "glTF camera node with scale [0, 0, 0]" render flatcam.gltf -o o.exr
+python3 -c "import sys; t=open(sys.argv[1]).read(); print(t[:t.rindex('}')] + ',\"extras\":' + '[' * 100000 + ']' * 100000 + '}')" "$here/fuzz/corpus/gltf/Box.gltf" > deep.gltf
+row "glTF extras nested 100,000 deep" render deep.gltf -o o.exr
+python3 -c "print('<scene version=\"3.0.0\">\n<shape type=\"cube\">' + '<bsdf type=\"twosided\">' * 10000 + '</bsdf>' * 10000 + '</shape></scene>')" > deep.xml
+row "Mitsuba XML nested 10,000 deep" render deep.xml -o o.exr
+scene 'pass' ok.json
 scene 's["camera"]["width"]=16384; s["camera"]["height"]=16384' huge.json
 row "16384² film, ReSTIR, --spp 1024 (store of 2.7e11 reservoirs)" render huge.json -o o.exr --spp 1024 --method restir --frames 2
+scene 's["shapes"][1]["emitter"]["radiance"]=[0,0,0]' dark.json;  row "zero radiance (a dark scene: black image)" render dark.json -o dark.exr --spp 1
+row "--animate radiance below zero" render ok.json -o o.exr --frames 3 --animate light.radiance.r:-3
 row "unknown --method" render t1.json -o o.exr --method mlt
-scene 'pass' ok.json
 row "unknown output extension" render ok.json -o o.bmp
 row "output directory missing" render ok.json -o nodir/o.exr
 row "grad: unknown parameter" grad ok.json --param nope.albedo -o d.exr

@@ -2,11 +2,10 @@
 
 #include <bit>
 #include <cstring>
-#include <fstream>
-#include <sstream>
 #include "core/atomic_file.h"
 #include "core/content_hash.h"
 #include "core/error.h"
+#include "core/input_file.h"
 
 namespace psdr {
 namespace {
@@ -134,11 +133,9 @@ void writeCheckpoint(const Checkpoint& c, const std::filesystem::path& path) {
 
 Checkpoint readCheckpoint(const std::filesystem::path& path) {
     const std::string file = path.string();
-    std::ifstream in(path, std::ios::binary);
-    if (!in) fail(file, "", std::filesystem::exists(path) ? "cannot read file" : "no checkpoint to resume from");
-    std::stringstream text;
-    text << in.rdbuf();
-    const std::string s = text.str();
+    std::error_code ec;
+    if (!std::filesystem::exists(path, ec)) fail(file, "", "no checkpoint to resume from");
+    const std::string s = readInputFile(path);
     try {
         const nlohmann::json envelope = nlohmann::json::from_cbor(std::vector<uint8_t>(s.begin(), s.end()));
         if (!envelope.is_object() || envelope.value("format", "") != "psdr-restir checkpoint" ||

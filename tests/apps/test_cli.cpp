@@ -1,10 +1,14 @@
 // The command line as a user meets it: bad input gets one clear line naming the file and the
 // problem, a non-zero exit and no output file; good input writes the image and the stats JSON.
 #include <gtest/gtest.h>
+#include <sys/mount.h>
+#include <sys/stat.h>
 #include <sys/wait.h>
 
 #include <array>
+#include <cerrno>
 #include <cstdio>
+#include <cstring>
 #include <fstream>
 #include <nlohmann/json.hpp>
 
@@ -312,6 +316,176 @@ TEST(Cli, FileSystemErrorsNameTheFile) {
     EXPECT_EQ(r.exitCode, 1) << r.stderrText;
     EXPECT_NE(r.stderrText.find("psdr-restir: error: " + loop.string() + ": "), std::string::npos) << r.stderrText;
     EXPECT_EQ(std::count(r.stderrText.begin(), r.stderrText.end(), '\n'), 1) << r.stderrText;
+}
+
+// A scene whose emitters all have zero power renders black (and differentiates to zero) under
+// every method: zero radiance, an all-zero or scale-0 environment map, a Mitsuba radiance of 0.
+TEST(Cli, DarkScenesRenderBlack) {
+    TempDir dir;
+    Image zeros(4, 2), ones(4, 2);
+    for (Color& c : ones.pixels()) c = Color(1.0f);
+    writeImage(zeros, dir.path() / "zero.exr");
+    writeImage(ones, dir.path() / "one.exr");
+    const std::string good = kGoodScene;
+    const std::string floorOnly = replaced(
+        good, R"(,
+    {"name": "light", "type": "rectangle", "size": [0.5,0.5], "emitter": {"radiance": [10,10,10]},
+     "transform": {"translate": [0,0,1], "rotate": {"axis": [1,0,0], "angle_deg": 180}}}
+  ])", "\n  ]");
+    const std::vector<std::filesystem::path> scenes = {
+        dir.write("zero_radiance.json", replaced(good, "[10,10,10]", "[0,0,0]")),
+        dir.write("zero_envmap.json", replaced(floorOnly, "\n  ]\n}", "\n  ],\n  \"envmap\": {\"file\": \"zero.exr\"}\n}")),
+        dir.write("scale0_envmap.json",
+                  replaced(floorOnly, "\n  ]\n}", "\n  ],\n  \"envmap\": {\"file\": \"one.exr\", \"scale\": 0}\n}")),
+        dir.write("zero_radiance.xml", R"(<scene version="3.0.0">
+  <sensor type="perspective">
+    <float name="fov" value="40"/>
+    <transform name="to_world"><lookat origin="0, 0, 3" target="0, 0, 0" up="0, 1, 0"/></transform>
+    <film type="hdrfilm"><integer name="width" value="8"/><integer name="height" value="6"/></film>
+  </sensor>
+  <shape type="rectangle" id="floor"><bsdf type="diffuse"/></shape>
+  <shape type="rectangle">
+    <transform name="to_world"><scale value="0.25"/><rotate x="1" angle="180"/><translate z="1"/></transform>
+    <emitter type="area"><spectrum name="radiance" value="0"/></emitter>
+  </shape>
+</scene>
+)"),
+    };
+    for (const std::filesystem::path& scene : scenes)
+        for (const char* method : {"pt", "ris", "restir"}) {
+            const std::string what = scene.filename().string() + " " + method;
+            const auto out = dir.path() / "out.exr";
+            const CommandResult r =
+                run("render " + scene.string() + " -o " + out.string() + " --spp 2 --frames 2 --method " + method, dir);
+            ASSERT_EQ(r.exitCode, 0) << what << ": " << r.stderrText;
+            const Image image = readImage(out);
+            for (size_t i = 0; i < image.pixelCount(); ++i) ASSERT_EQ(image[i], Color(0.0f)) << what << " pixel " << i;
+            if (std::string(method) != "pt") continue;  // the derivative passes share the light sampler
+            const CommandResult g =
+                run("grad " + scene.string() + " -o " + out.string() + " --param floor.translate.x --spp 2 --method pt", dir);
+            ASSERT_EQ(g.exitCode, 0) << what << ": " << g.stderrText;
+            const Image derivative = readImage(out);
+            for (size_t i = 0; i < derivative.pixelCount(); ++i) ASSERT_EQ(derivative[i], Color(0.0f)) << what << " pixel " << i;
+        }
+}
+
+// Radiance must not become negative, whether in the scene or through --animate; the run is
+// refused before any frame and writes nothing.
+TEST(Cli, AnimatingRadianceBelowZeroIsRefused) {
+    TempDir dir;
+    const auto scene = dir.write("good.json", kGoodScene);
+    const auto out = dir.path() / "out.exr";
+    for (const char* step : {"-10", "-6"}) {
+        const CommandResult r =
+            run("render " + scene.string() + " -o " + out.string() + " --spp 1 --frames 3 --animate light.radiance.r:" + step, dir);
+        EXPECT_EQ(r.exitCode, 1) << step;
+        EXPECT_NE(r.stderrText.find("--animate: light.radiance: must not be negative"), std::string::npos) << r.stderrText;
+        EXPECT_EQ(std::count(r.stderrText.begin(), r.stderrText.end(), '\n'), 1) << r.stderrText;
+        EXPECT_FALSE(std::filesystem::exists(out)) << step;
+    }
+    // Down to exactly zero is a dark light, not an error.
+    EXPECT_EQ(run("render " + scene.string() + " -o " + out.string() + " --spp 1 --frames 3 --animate light.radiance.r:-5", dir).exitCode, 0);
+}
+
+// A write that fails part-way (a full disk) is an error: exit 1 naming the file, and neither the
+// truncated file nor a temporary one is left. The image is noisy enough to need several KiB.
+void expectFailedWritesLeaveNothing(const std::string& cli, const std::filesystem::path& outputDir, const TempDir& dir) {
+    const auto scene = dir.write("big.json", replaced(kGoodScene, "\"width\": 8, \"height\": 6", "\"width\": 96, \"height\": 64"));
+    for (const char* name : {"n.png", "n.exr"}) {
+        const auto out = outputDir / name;
+        const CommandResult r = runCli(cli, "render " + scene.string() + " -o " + out.string() + " --spp 1 --method pt", dir);
+        EXPECT_EQ(r.exitCode, 1) << name << ": " << r.stderrText;
+        EXPECT_NE(r.stderrText.find(out.string() + ": cannot write"), std::string::npos) << r.stderrText;
+        EXPECT_EQ(std::count(r.stderrText.begin(), r.stderrText.end(), '\n'), 1) << r.stderrText;
+        EXPECT_FALSE(std::filesystem::exists(out)) << name;
+    }
+    for (const auto& entry : std::filesystem::directory_iterator(outputDir))
+        EXPECT_EQ(entry.path().filename().string().find(".tmp"), std::string::npos) << entry.path();
+}
+
+// A file size limit of 1 KiB (ulimit -f, with SIGXFSZ ignored so that write() fails with EFBIG)
+// makes every output write fail part-way, without root.
+TEST(Cli, WritesCutShortByAFileSizeLimitFail) {
+    TempDir dir;
+    expectFailedWritesLeaveNothing(std::string("trap '' XFSZ; ulimit -f 1; exec ") + PSDR_CLI, dir.path(), dir);
+}
+
+// The same on a real full disk: a 64 KiB tmpfs filled to the last byte (needs root to mount).
+TEST(Cli, WritesToAFullDiskFail) {
+    TempDir dir;
+    const auto disk = dir.path() / "disk";
+    std::filesystem::create_directory(disk);
+    if (::mount("tmpfs", disk.c_str(), "tmpfs", 0, "size=64k") != 0)
+        GTEST_SKIP() << "cannot mount a tmpfs (needs root): " << std::strerror(errno);
+    {
+        std::ofstream filler(disk / "filler", std::ios::binary);
+        const std::string block(4096, 'x');
+        while (filler.write(block.data(), std::streamsize(block.size()))) {}
+    }
+    expectFailedWritesLeaveNothing(PSDR_CLI, disk, dir);
+    EXPECT_EQ(::umount2(disk.c_str(), MNT_DETACH), 0) << std::strerror(errno);
+}
+
+// Every file a scene names must be a regular file: a FIFO or /dev/zero as the scene, a texture,
+// an environment map or a mesh blocked or never ended. Each is refused at once, naming the file.
+TEST(Cli, SpecialFilesAreRefused) {
+    TempDir dir;
+    const auto fifo = dir.path() / "fifo.png";
+    ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
+    std::filesystem::create_symlink("/dev/zero", dir.path() / "zero.exr");
+    std::filesystem::create_symlink(fifo, dir.path() / "fifo.json");
+    std::filesystem::create_symlink(fifo, dir.path() / "fifo.obj");
+    const std::string good = kGoodScene;
+    const std::vector<std::pair<std::filesystem::path, std::string>> cases = {
+        {dir.path() / "fifo.json", "fifo.json: not a regular file (a FIFO)"},
+        {dir.write("texture.json", replaced(good, "\"albedo\": [0.8,0.8,0.8]", "\"albedo\": {\"texture\": \"fifo.png\"}")),
+         "fifo.png: not a regular file (a FIFO)"},
+        {dir.write("zero_texture.json", replaced(good, "\"albedo\": [0.8,0.8,0.8]", "\"albedo\": {\"texture\": \"zero.exr\"}")),
+         "zero.exr: not a regular file (a character device)"},
+        {dir.write("envmap.json", replaced(good, "\n  ]\n}", "\n  ],\n  \"envmap\": {\"file\": \"zero.exr\"}\n}")),
+         "zero.exr: not a regular file (a character device)"},
+        {dir.write("mesh.json", replaced(good, "\"type\": \"rectangle\", \"size\": [2,2]", "\"type\": \"mesh\", \"file\": \"fifo.obj\"")),
+         "fifo.obj: not a regular file (a FIFO)"},
+    };
+    for (const auto& [scene, expected] : cases) {
+        const auto out = dir.path() / "out.exr";
+        const CommandResult r = run("render " + scene.string() + " -o " + out.string() + " --spp 1", dir);
+        EXPECT_EQ(r.exitCode, 1) << scene;
+        EXPECT_NE(r.stderrText.find(expected), std::string::npos) << scene << ": " << r.stderrText;
+        EXPECT_EQ(std::count(r.stderrText.begin(), r.stderrText.end(), '\n'), 1) << r.stderrText;
+        EXPECT_FALSE(std::filesystem::exists(out)) << scene;
+    }
+}
+
+// Coordinates beyond what ray tracing handles (Embree aborted with exit 134 near 1e20) and
+// singular scales are refused with the field, at load and when --animate moves a shape there.
+TEST(Cli, CoordinatesBeyondRayTracingAreRefused) {
+    TempDir dir;
+    const std::string good = kGoodScene;
+    const std::vector<BadCase> cases = {
+        {"translate", replaced(good, "\"translate\": [0,0,1]", "\"translate\": [0,1e20,1]"), "shapes[1].transform: vertex 0 lies at"},
+        {"scale", replaced(good, "\"translate\": [0,0,1]", "\"translate\": [0,0,1], \"scale\": 1e20"),
+         "shapes[1].transform.scale: the product of the scale factors"},
+        {"tiny_scale", replaced(good, "\"translate\": [0,0,1]", "\"translate\": [0,0,1], \"scale\": 1e-20"),
+         "shapes[1].transform.scale: the product of the scale factors"},
+        {"eye", replaced(good, "\"eye\": [0,0,3]", "\"eye\": [0,0,3e20]"), "camera.eye: the eye lies at"},
+    };
+    for (const BadCase& c : cases) {
+        const auto scene = dir.write(std::string(c.name) + ".json", c.scene);
+        const auto out = dir.path() / "out.exr";
+        const CommandResult r = run("render " + scene.string() + " -o " + out.string() + " --spp 1", dir);
+        EXPECT_EQ(r.exitCode, 1) << c.name << ": " << r.stderrText;
+        EXPECT_NE(r.stderrText.find(c.expected), std::string::npos) << c.name << ": " << r.stderrText;
+        EXPECT_EQ(std::count(r.stderrText.begin(), r.stderrText.end(), '\n'), 1) << c.name << ": " << r.stderrText;
+        EXPECT_FALSE(std::filesystem::exists(out)) << c.name;
+    }
+    const auto scene = dir.write("good.json", good);
+    const auto out = dir.path() / "out.exr";
+    const CommandResult r =
+        run("render " + scene.string() + " -o " + out.string() + " --spp 1 --frames 2 --animate light.translate.y:1e20", dir);
+    EXPECT_EQ(r.exitCode, 1) << r.stderrText;
+    EXPECT_NE(r.stderrText.find("shapes.light: vertex 0 lies at"), std::string::npos) << r.stderrText;
+    EXPECT_FALSE(std::filesystem::exists(out));
 }
 
 }  // namespace
