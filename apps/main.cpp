@@ -112,7 +112,7 @@ int main(int argc, char** argv) {
         ->check(psdr::cli::positiveNumber());
 
     psdr::cli::OptimizeArgs optimize;
-    CLI::App* optimizeCmd = app.add_subcommand("optimize", "Recover textures and emitter radiance from target images");
+    CLI::App* optimizeCmd = app.add_subcommand("optimize", "Recover textures, emitter radiance and shapes from target images");
     optimizeCmd->add_option("config", optimize.config, "Optimisation config (.json, see docs/optimize.md)")->required();
     optimizeCmd->add_option("-o,--output", optimize.output, "Output directory (created; loss.csv, snapshots, index.html, checkpoint)")
         ->required();

@@ -1,6 +1,7 @@
-// psdr-restir optimize: inverse rendering of textures and emitter radiance from target images by
-// the loop of integrators/optimize (interior term), with the report, checkpoints every K
-// iterations and on SIGINT/SIGTERM (exit status 130), --resume, and an exclusive lock on OUTDIR.
+// psdr-restir optimize: inverse rendering of textures, emitter radiance and shapes from target
+// images by the loop of integrators/optimize (every term the parameters need), with the report,
+// checkpoints every K iterations and on SIGINT/SIGTERM (exit status 130), --resume, and an
+// exclusive lock on OUTDIR.
 #include <fcntl.h>
 #include <sys/file.h>
 #include <unistd.h>

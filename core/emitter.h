@@ -39,12 +39,20 @@ struct AreaEmitter {
                smoothstep01((T(1.0f) - v) * k);
     }
 
+    // The lobe cos^exponent θ (1 for a Lambertian emitter) for cos θ > 0, on float or an AD type:
+    // the forward estimate and every taped contribution share it.
+    template <class T>
+    T lobe(const T& cosTheta) const {
+        if (exponent == 0.0f) return T(1.0f);
+        if constexpr (std::is_same_v<T, float>) return std::pow(cosTheta, exponent);
+        else return pow(cosTheta, T(exponent));
+    }
+
     // Emitted radiance towards a direction making cos θ with the geometric normal, at rectangle
     // coordinates uv (read only by smooth emitters).
     Color emitted(float cosTheta, Vec2 uv) const {
         if (!(cosTheta > 0.0f)) return Color(0.0f);
-        const Color lobe = exponent == 0.0f ? radiance : radiance * std::pow(cosTheta, exponent);
-        return lobe * falloff(uv.x, uv.y);
+        return radiance * lobe(cosTheta) * falloff(uv.x, uv.y);
     }
     // Power per unit area per unit radiance: ∫ cos^n θ · cos θ dω = 2π / (n + 2). For a smooth
     // emitter this is an upper bound (light selection stays valid, only less efficient).

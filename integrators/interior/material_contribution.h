@@ -98,7 +98,7 @@ ad::Vec3<T> materialContribution(const ContributionContext& ctx, const PathSampl
         const ad::Vec3<T> toEye = ad::Vec3<T>(ctx.camera.eye()) - x1.position;
         const T cosE = dot(frame1.normal, toEye) / length(toEye);
         if (value(cosE) > 0.0f) {
-            const T lobe = e.exponent == 0.0f ? T(1.0f) : pow(cosE, T(e.exponent));
+            const T lobe = e.lobe(cosE);
             const psdr::Vec2 uv = shape1.mesh.uv(ref1.local, path.bary);  // fixed on a material point
             f += ctx.radiance<T>(int(ref1.shape)) * (lobe * e.falloff(uv.x, uv.y) * frame1.areaJacobian * camera);
         }
@@ -124,10 +124,10 @@ ad::Vec3<T> materialContribution(const ContributionContext& ctx, const PathSampl
     const TriangleRef ref0 = scene.locate(path.y.triangle);
     const AreaEmitter& e = scene.emitters[size_t(scene.shapes[ref0.shape].emitter)];
     T lobe(1.0f);
-    if (e.exponent != 0.0f) {
+    if (e.exponent != 0.0f) {  // a Lambertian emitter records no light-point frame
         const MaterialPoint<T> x0(v0, b0);
         const ad::Vec3<T> d = x1.position - x0.position;
-        lobe = pow(dot(normalize(x0.areaNormal), d) / length(d), T(e.exponent));
+        lobe = e.lobe(dot(normalize(x0.areaNormal), d) / length(d));
     }
     const psdr::Vec2 uv0 = scene.shapes[ref0.shape].mesh.uv(ref0.local, path.y.coords);
     const T scalar = lobe * e.falloff(uv0.x, uv0.y) * g * frame1.areaJacobian * camera * path.weight;

@@ -266,7 +266,7 @@ ad::Vec3<Real> ReparamEstimator::emitterIntegrand(const Shading& x1, const Emitt
     const RayPoint x0 = intersectOnTape(scene_.geometry(), triangle, origin, w, fixedScene);
     const Real cos0 = -dot(x0.normal, w), cos1 = abs(dot(normal, w));
     const AreaEmitter& e = scene.emitters[size_t(scene.shapes[ref.shape].emitter)];
-    const Real lobe = (e.exponent == 0.0f ? Real(1.0f) : pow(cos0, Real(e.exponent))) * falloffOnTape(e, scene.shapes[ref.shape].mesh, ref.local, x0.bary);
+    const Real lobe = e.lobe(cos0) * falloffOnTape(e, scene.shapes[ref.shape].mesh, ref.local, x0.bary);
     Real kernel(1.0f);
     if (frame.kernel) {
         const Real k = vmfPdf<Real>(constant(*frame.kernel), w, options_.reparam.kappa);
@@ -387,8 +387,7 @@ ad::Vec3<Real> ReparamEstimator::record(int x, int y, int s, const PathSample& p
             const AreaEmitter& e = scene.emitters[size_t(shape1.emitter)];
             const Real cosE = -dot(x1.normal, d);
             if (value(cosE) > 0.0f)
-                f += ctx_.radiance<Real>(int(ref1.shape)) * ((e.exponent == 0.0f ? Real(1.0f) : pow(cosE, Real(e.exponent))) *
-                                                             falloffOnTape(e, shape1.mesh, ref1.local, x1.bary));
+                f += ctx_.radiance<Real>(int(ref1.shape)) * (e.lobe(cosE) * falloffOnTape(e, shape1.mesh, ref1.local, x1.bary));
         }
         if (shape1.material >= 0) {
             const SurfacePoint p = resolveSurfacePoint(scene, path.triangle, path.bary);
