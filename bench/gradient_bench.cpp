@@ -11,6 +11,7 @@
 #include "core/scene_loader.h"
 #include "integrators/forward/forward_renderer.h"
 #include "integrators/interior/interior_estimator.h"
+#include "integrators/pipeline/tape_sink.h"
 #include "integrators/pipeline/gradient_renderer.h"
 
 namespace psdr {
@@ -69,13 +70,14 @@ void BM_DerivativeThreads(benchmark::State& state) {
 }
 
 // psdr-bench-ad's ratio on the renderer's contribution: materialContribution<float> against
-// accumulateInterior (the same contribution taped, seeded, swept, checked finite and visited),
+// sweepGradient (the same contribution taped, seeded, swept, checked finite and visited),
 // per path, over the contributing camera paths of one RIS pass (1 spp, sampled once, untimed).
 void BM_ContributionRatios(benchmark::State& state) {
     const DifferentiableScene& scene = sceneFor(int(state.range(0)));
     const Camera& camera = scene.scene().cameras[0];
     const PathSampler sampler{scene.scene(), scene.tracer(), scene.lights()};
     const ContributionContext ctx{scene.scene(), scene.geometry(), scene.parameters(), camera};
+    const InteriorEstimator interior(ctx);
     std::vector<PathSample> paths;
     PassStatistics count;
     for (int y = 0; y < camera.height(); ++y)
@@ -84,7 +86,7 @@ void BM_ContributionRatios(benchmark::State& state) {
             Rng cameraRng(1, kPurposeCamera, 0, pixel, 0), lightRng(1, kPurposeLight, 0, pixel, 0);
             const Vec2 film(float(x) + cameraRng.next(), float(y) + cameraRng.next());
             PathSample path = sampler.sample(camera, film, Method::RIS, RisOptions{}, lightRng, count);
-            if (interiorContributes(ctx, path)) paths.push_back(path);
+            if (interior.contributes(path)) paths.push_back(path);
         }
     ad::GradientBuffer gradient(scene.parameters().size());
     const Color adjoint(0.3f, 0.5f, 0.2f);
@@ -99,7 +101,7 @@ void BM_ContributionRatios(benchmark::State& state) {
         benchmark::DoNotOptimize(sum);
         const double t1 = threadCpuSeconds();
         for (const PathSample& path : paths)
-            accumulateInterior(ctx, path, adjoint, [&](ad::ParamIndex i, float g) { gradient.add(i, double(g)); });
+            sweepGradient(interior, path, adjoint, [&](ad::ParamIndex i, float g) { gradient.add(i, double(g)); });
         const double t2 = threadCpuSeconds();
         primal += t1 - t0;
         taped += t2 - t1;

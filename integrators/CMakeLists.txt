@@ -1,6 +1,6 @@
 add_library(psdr_integrators STATIC
   forward/direct_lighting.cpp forward/direct_ris.cpp forward/forward_renderer.cpp forward/path_sample.cpp
-  interior/interior_estimator.cpp pixel_boundary/pixel_boundary_sampler.cpp
+  pixel_boundary/pixel_boundary_sampler.cpp
   primary_boundary/primary_boundary_sampler.cpp
   secondary_boundary/secondary_boundary_sampler.cpp secondary_boundary/secondary_path.cpp secondary_boundary/shadow_edge_sampler.cpp
   pipeline/boundary_terms.cpp pipeline/differentiable_scene.cpp pipeline/frame_sequence.cpp pipeline/reservoir_history.cpp

@@ -67,4 +67,19 @@ private:
     }
 };
 
+// The boundary terms' estimator: a sample records motion(θ), the same in every channel; it reaches
+// each of its pixels weighted by ±radiance (Eq. 20 / 26 once seeded with ∂L/∂I).
+class BoundaryEstimator {
+public:
+    explicit BoundaryEstimator(const ContributionContext& ctx) : ctx_(ctx) {}
+
+    ad::Vec3<ad::Real> record(const BoundarySample& b) const {
+        const ad::Real motion = b.motion<ad::Real>(ctx_.geometry, ctx_);
+        return {motion, motion, motion};
+    }
+
+private:
+    ContributionContext ctx_;
+};
+
 }  // namespace psdr

@@ -88,6 +88,12 @@ struct ImageSampling {
     const char* label = "render";
 };
 
+// One camera sample of a pass: sample s of pixel (x, y) and the path it drew.
+struct CameraSample {
+    int x, y, s;
+    const PathSample& path;
+};
+
 // Side of the square tiles samplePaths hands to threads.
 constexpr int kSampleTile = 16;
 

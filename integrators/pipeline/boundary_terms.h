@@ -1,27 +1,34 @@
 // The boundary terms of the gradient pipeline (Algorithm 7, lines 4-5): the primary and pixel
 // boundaries (reusing the interior reservoirs, Algorithm 5) and the secondary boundary (with its
 // own edge reservoirs, Algorithm 6). Each samples its discontinuity points without
-// differentiation, then records the normal velocity of each point on the tape and sweeps it with
-// its detached weight. Results do not depend on the thread count.
+// differentiation; the gradient renderer's sink then records each point's BoundaryEstimator
+// contribution on the tape and sweeps it with its detached weight.
 #pragma once
-#include <span>
+#include <functional>
 #include "integrators/pipeline/differentiable_scene.h"
+#include "integrators/boundary/boundary_sample.h"
 #include "integrators/pipeline/gradient_renderer.h"
+#include "integrators/pipeline/tape_sink.h"
 #include "reservoir/edge_reservoir_store.h"
 
 namespace psdr {
 
-// Adds the selected boundary terms of dL/dθ for ∂L/∂I = adjoint into `gradient`. The primary and
-// pixel boundaries reuse reservoirs.previous; the secondary boundary reuses previousEdges and
-// writes nextEdges (reservoirs.next is not used).
-PassStatistics accumulateBoundaryGradient(const DifferentiableScene& scene, const Image& adjoint,
-                                          const GradientOptions& options, ReservoirPass reservoirs,
-                                          std::span<double> gradient);
+// The number of sample chunks the boundary pass draws: 0 when no selected boundary term applies.
+size_t boundaryChunks(const DifferentiableScene& scene, const GradientOptions& options);
 
-// Adds the selected boundary terms of dI/dθ_k into per-pixel sums (`sums` holds the pixel count
-// entries; boundary samples are already normalised, so the caller must not divide them by spp).
-PassStatistics accumulateBoundaryDerivative(const DifferentiableScene& scene, ad::ParamIndex k,
-                                            const GradientOptions& options, ReservoirPass reservoirs,
-                                            std::vector<glm::dvec3>& sums);
+// Draws the selected boundary samples (primary, pixel, secondary, in that order) in fixed chunks
+// with deterministic keys, and hands each to visit(chunk, sample) on the worker that drew it, the
+// samples of one chunk in order. The primary and pixel boundaries reuse reservoirs.previous; the
+// secondary boundary reuses previousEdges and, with RIS or ReSTIR, writes this pass's edge
+// reservoirs to nextEdges (slot = sample index) and builds their k-d tree. `adjoint`, when given,
+// guides the secondary boundary's choice of shadow edges.
+PassStatistics sampleBoundaries(const DifferentiableScene& scene, const GradientOptions& options, ReservoirPass reservoirs,
+                                const Image* adjoint,
+                                const std::function<void(size_t chunk, const BoundarySample& sample)>& visit);
+
+// Where a boundary sample's motion lands: each of its pixels, weighted by ±Δf/pdf.
+inline SampleFootprint footprint(const BoundarySample& b) {
+    return {{b.pixels[0], b.pixels[1]}, {b.radiance * b.signs[0], b.radiance * b.signs[1]}};
+}
 
 }  // namespace psdr

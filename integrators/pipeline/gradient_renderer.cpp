@@ -1,13 +1,10 @@
 #include "integrators/pipeline/gradient_renderer.h"
 
-#include <tbb/task_arena.h>
-
-#include <atomic>
 #include "core/error.h"
 #include "core/resources.h"
 #include "integrators/interior/interior_estimator.h"
 #include "integrators/pipeline/boundary_terms.h"
-#include "integrators/pipeline/ordered_gradients.h"
+#include "integrators/pipeline/tape_sink.h"
 #include "integrators/reparam/reparam_estimator.h"
 
 namespace psdr {
@@ -24,11 +21,53 @@ bool selectGradientTerm(GradientTerms& terms, const std::string& name) {
 
 namespace {
 
-// Builds the reparameterised estimator when it is selected and something moves (otherwise the
-// interior term is the whole derivative and there is no visibility to reparameterise).
-void makeReparamEstimator(std::optional<ReparamEstimator>& estimator, const DifferentiableScene& scene,
-                          const GradientOptions& options) {
-    if (options.visibility == VisibilityMethod::Reparam && scene.parameters().movesGeometry()) estimator.emplace(scene, options);
+// The differentiable pass, run with either sink (tape_sink.h): the camera paths carry the interior
+// term (or the reparameterised estimate, which holds the visibility derivatives as well) and, when
+// reservoirs.next is given, this step's reservoirs; the boundary samples carry the selected
+// boundary terms. Both replay the sampling pass's paths (same keys, same reservoirs.previous).
+template <class Sink>
+PassStatistics differentiate(const DifferentiableScene& ds, const GradientOptions& options, ReservoirPass reservoirs,
+                             Sink& sink, const char* label) {
+    const Scene& scene = ds.scene();
+    const Camera& camera = scene.cameras.at(size_t(options.camera));
+    const ContributionContext ctx{scene, ds.geometry(), ds.parameters(), camera};
+    const bool interior = options.termsFor(ds.parameters()).interior;
+    // Reparameterised when selected and something moves (otherwise the interior term is the whole
+    // derivative and there is no visibility to reparameterise).
+    std::optional<ReparamEstimator> reparam;
+    if (options.visibility == VisibilityMethod::Reparam && ds.parameters().movesGeometry()) reparam.emplace(ds, options);
+    PassStatistics stats;
+    if (interior || reservoirs.next) {
+        const InteriorEstimator material(ctx);
+        const size_t tilesX = size_t((camera.width() + kSampleTile - 1) / kSampleTile);
+        const size_t tiles = tilesX * size_t((camera.height() + kSampleTile - 1) / kSampleTile);
+        const float perSample = 1.0f / float(options.spp);
+        if (reservoirs.next) reservoirs.next->reset(size_t(camera.width()) * size_t(camera.height()) * size_t(options.spp));
+        sink.beginPass(tiles, true);
+        stats = samplePaths(PathSampler{scene, ds.tracer(), ds.lights(), reservoirs.previous, options.restir},
+                            ForwardRenderer::sampling(options, label), [&](int x, int y, int s, const PathSample& path) {
+            const int pixel = y * camera.width() + x;
+            if (reservoirs.next) (*reservoirs.next)[size_t(pixel) * size_t(options.spp) + size_t(s)] = path.reservoir;
+            if (!interior) return;
+            const CameraSample sample{x, y, s, path};
+            const SampleFootprint at{{pixel, -1}, {Color(perSample), Color(0.0f)}};
+            const size_t tile = size_t(y / kSampleTile) * tilesX + size_t(x / kSampleTile);
+            if (reparam) sink(tile, at, *reparam, sample);
+            else if (material.contributes(path)) sink(tile, at, material, sample);
+        });
+        sink.endPass();
+    }
+    if (reparam) {
+        stats.rays += reparam->rays();
+        return stats;
+    }
+    const BoundaryEstimator boundary(ctx);
+    sink.beginPass(boundaryChunks(ds, options));
+    stats += sampleBoundaries(ds, options, reservoirs, sink.adjoint(), [&](size_t chunk, const BoundarySample& b) {
+        sink(chunk, footprint(b), boundary, b);
+    });
+    sink.endPass();
+    return stats;
 }
 
 }  // namespace
@@ -44,83 +83,35 @@ RenderResult GradientRenderer::render(const RenderOptions& options, ReservoirPas
 
 GradientResult GradientRenderer::backward(const Image& adjoint, const GradientOptions& options,
                                           ReservoirPass reservoirs) const {
-    const Scene& scene = scene_.scene();
-    const Camera& camera = scene.cameras.at(size_t(options.camera));
+    const Camera& camera = scene_.scene().cameras.at(size_t(options.camera));
     if (adjoint.width() != camera.width() || adjoint.height() != camera.height())
         fail("", "adjoint", "the adjoint image size differs from the camera's film");
-    const ContributionContext ctx{scene, scene_.geometry(), scene_.parameters(), camera};
-    const size_t tilesX = size_t((camera.width() + kSampleTile - 1) / kSampleTile);
-    const size_t tiles = tilesX * size_t((camera.height() + kSampleTile - 1) / kSampleTile);
-    TileOrderedGradients gradients(scene_.parameters().size(), tiles, size_t(tbb::this_task_arena::max_concurrency()));
-    std::atomic<uint64_t> nonFinite{0};
-    const float perSample = 1.0f / float(options.spp);
     Timer timer;
+    GradientSink sink(adjoint, scene_.parameters().size());
+    reservoirs.next = nullptr;  // the interior reservoirs are the sampling pass's
+    const PassStatistics stats = differentiate(scene_, options, reservoirs, sink, "gradient");
     GradientResult result;
-    std::optional<ReparamEstimator> reparam;
-    makeReparamEstimator(reparam, scene_, options);
-    const bool interior = options.termsFor(scene_.parameters()).interior;
-    const PassStatistics stats = samplePaths(PathSampler{scene, scene_.tracer(), scene_.lights(), reservoirs.previous, options.restir}, ForwardRenderer::sampling(options, "gradient"),
-                              [&](int x, int y, int s, const PathSample& path) {
-                                  const Color a = adjoint(x, y) * perSample;
-                                  if (a == Color(0.0f) || !interior) return;
-                                  const size_t thread = size_t(tbb::this_task_arena::current_thread_index());
-                                  const size_t tile = size_t(y / kSampleTile) * tilesX + size_t(x / kSampleTile);
-                                  const auto sink = [&](ad::ParamIndex i, float g) { gradients.add(thread, tile, i, g); };
-                                  if (!(reparam ? accumulateReparam(*reparam, x, y, s, path, a, sink) : accumulateInterior(ctx, path, a, sink)))
-                                      nonFinite.fetch_add(1, std::memory_order_relaxed);
-                              });
+    result.gradient = std::move(sink.gradient());
     result.rays = stats.rays;
-    result.nonFinite = stats.nonFinite + nonFinite.load();
-    result.gradient.assign(scene_.parameters().size(), 0.0);
-    gradients.reduce(result.gradient);
-    const PassStatistics boundary = reparam ? PassStatistics{reparam->rays()}
-        : accumulateBoundaryGradient(scene_, adjoint, options, reservoirs, result.gradient);
-    result.rays += boundary.rays;
-    result.nonFinite += boundary.nonFinite;
+    result.nonFinite = stats.nonFinite + sink.nonFinite();
     result.seconds = timer.seconds();
     return result;
 }
 
 RenderResult GradientRenderer::derivativeImage(ad::ParamIndex k, const GradientOptions& options,
                                               ReservoirPass reservoirs) const {
-    ReservoirStore* next = reservoirs.next;
-    const Scene& scene = scene_.scene();
-    const Camera& camera = scene.cameras.at(size_t(options.camera));
-    const ContributionContext ctx{scene, scene_.geometry(), scene_.parameters(), camera};
-    const size_t pixels = size_t(camera.width()) * size_t(camera.height());
-    requireMemory(filmBytes(camera, options.spp, next != nullptr), scene.source, "camera", filmDescription(camera, options.spp));
-    std::vector<glm::dvec3> sums(pixels, glm::dvec3(0.0));
-    if (next) next->reset(pixels * size_t(options.spp));
-    std::atomic<uint64_t> nonFinite{0};
+    const Camera& camera = scene_.scene().cameras.at(size_t(options.camera));
+    requireMemory(filmBytes(camera, options.spp, reservoirs.next != nullptr), scene_.scene().source, "camera",
+                  filmDescription(camera, options.spp));
     Timer timer;
+    DerivativeSink sink(k, camera.width(), camera.height());
+    const PassStatistics stats = differentiate(scene_, options, reservoirs, sink, "derivative");
     RenderResult result;
-    std::optional<ReparamEstimator> reparam;
-    makeReparamEstimator(reparam, scene_, options);
-    const bool interior = options.termsFor(scene_.parameters()).interior;
-    // The camera paths are needed for the interior term and for this step's reservoirs.
-    const PassStatistics stats = !interior && !next ? PassStatistics{} : samplePaths(PathSampler{scene, scene_.tracer(), scene_.lights(), reservoirs.previous, options.restir}, ForwardRenderer::sampling(options, "derivative"),
-                              [&](int x, int y, int s, const PathSample& path) {
-                                  const size_t pixel = size_t(y) * size_t(camera.width()) + size_t(x);
-                                  const Color d = !interior ? Color(0.0f)
-                                                  : reparam ? reparamDerivative(*reparam, x, y, s, path, k)
-                                                            : interiorDerivative(ctx, path, k);
-                                  if (isFinite(d))
-                                      sums[pixel] += glm::dvec3(d);
-                                  else
-                                      nonFinite.fetch_add(1, std::memory_order_relaxed);
-                                  if (next) (*next)[pixel * size_t(options.spp) + size_t(s)] = path.reservoir;
-                              });
+    result.image = sink.image();
     result.rays = stats.rays;
     result.reuseSeconds = double(stats.reuseNanoseconds) * 1e-9;
-    result.nonFinite = stats.nonFinite + nonFinite.load();
-    std::vector<glm::dvec3> boundary(pixels, glm::dvec3(0.0));
-    const PassStatistics boundaryStats = reparam ? PassStatistics{reparam->rays()}
-        : accumulateBoundaryDerivative(scene_, k, options, reservoirs, boundary);
-    result.rays += boundaryStats.rays;
-    result.nonFinite += boundaryStats.nonFinite;
+    result.nonFinite = stats.nonFinite + sink.nonFinite();
     result.seconds = timer.seconds();
-    result.image = Image(camera.width(), camera.height());
-    for (size_t i = 0; i < sums.size(); ++i) result.image[i] = Color(sums[i] / double(options.spp) + boundary[i]);
     return result;
 }
 

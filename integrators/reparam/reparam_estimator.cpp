@@ -367,7 +367,8 @@ ad::Vec3<Real> ReparamEstimator::outlineFlux(const Shading& x1, const std::optio
     return out;
 }
 
-ad::Vec3<Real> ReparamEstimator::record(int x, int y, int s, const PathSample& path) const {
+ad::Vec3<Real> ReparamEstimator::record(const CameraSample& sample) const {
+    const auto& [x, y, s, path] = sample;
     const Scene& scene = scene_.scene();
     const uint64_t pixel = pixelKey(options_.camera, uint64_t(y) * uint64_t(camera_.width()) + uint64_t(x));
     Rng rng(options_.seed, kPurposeReparam, options_.frame, pixel, uint64_t(s));
@@ -418,16 +419,6 @@ ad::Vec3<Real> ReparamEstimator::record(int x, int y, int s, const PathSample& p
         out += f * jacobian;
     }
     return out;
-}
-
-Color reparamDerivative(const ReparamEstimator& estimator, int x, int y, int s, const PathSample& path, ad::ParamIndex k) {
-    ad::begin_path<ad::Real>();
-    const ad::Vec3<ad::Real> f = estimator.record(x, y, s, path);
-    auto derivative = [k](const ad::Real& channel) {
-        ad::backward(channel, ad::Real(1.0f));
-        return ad::derivative<float>(k);
-    };
-    return Color(derivative(f.x), derivative(f.y), derivative(f.z));
 }
 
 }  // namespace psdr

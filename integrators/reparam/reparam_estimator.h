@@ -32,9 +32,9 @@ class ReparamEstimator {
 public:
     ReparamEstimator(const DifferentiableScene& scene, const GradientOptions& options);
 
-    // Records on the current tape (the caller begins the path) the estimate of camera sample s of
-    // pixel (x, y), whose θ-derivative is that sample's dI/dθ (RGB, before division by spp).
-    ad::Vec3<ad::Real> record(int x, int y, int s, const PathSample& path) const;
+    // Records on the current tape (the sink begins the path) the estimate of a camera sample, whose
+    // θ-derivative is that sample's dI/dθ (RGB, before division by spp).
+    ad::Vec3<ad::Real> record(const CameraSample& sample) const;
 
     // Rays traced by record() so far (auxiliary, border and outline rays).
     uint64_t rays() const { return rays_.load(std::memory_order_relaxed); }
@@ -96,23 +96,5 @@ private:
     double outlineTotal_ = 0.0;
     mutable std::atomic<uint64_t> rays_{0};
 };
-
-// dI/dθ_k of one camera sample (RGB, before division by spp); NaN-free or reported non-finite.
-Color reparamDerivative(const ReparamEstimator& estimator, int x, int y, int s, const PathSample& path,
-                        ad::ParamIndex k);
-
-// Calls sink(param, dL/dθ_param) for the sample's adjoints, `adjoint` being ∂L/∂I[pixel]/spp;
-// false (and nothing called) when an adjoint is not finite.
-template <class Sink>
-bool accumulateReparam(const ReparamEstimator& estimator, int x, int y, int s, const PathSample& path,
-                       const Color& adjoint, Sink&& sink) {
-    ad::begin_path<ad::Real>();
-    const ad::Vec3<ad::Real> f = estimator.record(x, y, s, path);
-    ad::backward(f.x * adjoint.x + f.y * adjoint.y + f.z * adjoint.z, ad::Real(1.0f));
-    const ad::Tape<float>& tape = ad::Tape<float>::local();
-    if (!tape.adjoints_finite()) return false;
-    tape.for_each_adjoint(sink);
-    return true;
-}
 
 }  // namespace psdr

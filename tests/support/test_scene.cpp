@@ -7,6 +7,7 @@
 #include <fstream>
 
 #include "integrators/interior/interior_estimator.h"
+#include "integrators/pipeline/tape_sink.h"
 
 namespace psdr::test {
 
@@ -80,6 +81,7 @@ PixelStatistics derivativeStatistics(const DifferentiableScene& s, const Gradien
     const uint64_t pixel = pixelKey(options.camera, uint64_t(y) * uint64_t(camera.width()) + uint64_t(x));
     const PathSampler sampler{s.scene(), s.tracer(), s.lights()};
     const ContributionContext ctx{s.scene(), s.geometry(), s.parameters(), camera};
+    const InteriorEstimator interior(ctx);
     PassStatistics count;
     Moments moments;
     for (int i = 0; i < samples; ++i) {
@@ -88,7 +90,7 @@ PixelStatistics derivativeStatistics(const DifferentiableScene& s, const Gradien
         const Vec2 film(float(x) + cameraRng.next(), float(y) + cameraRng.next());
         const PathSample path =
             sampler.sample(camera, film, options.method, options.ris, lightRng, count);
-        moments.add(interiorDerivative(ctx, path, k));
+        moments.add(interior.contributes(path) ? sweepDerivative(interior, path, k) : Color(0.0f));
     }
     return moments.statistics();
 }
