@@ -159,26 +159,30 @@ TEST(MaterialContribution, MatchesForwardEstimate) {
     EXPECT_GT(lit, 150);
 }
 
-// backward() and derivative images are two code paths to one number: with the same samples,
-// dL/dθ_k = Σ_q ∂L/∂I_q · dI_q/dθ_k up to summation order.
+// backward() and derivative images run one driver with two sinks (GradientSink, DerivativeSink):
+// with the same samples, dL/dθ_k = Σ_q ∂L/∂I_q · dI_q/dθ_k up to summation order, for the edge
+// terms (interior + boundaries) and for the reparameterised estimator.
 TEST(GradientPipeline, BackwardEqualsAdjointTimesDerivativeImage) {
     TempDir dir;
     writeImage(Image(2, 2, Color(0.6f, 0.5f, 0.4f)), dir.path() / "paint.exr");
-    const auto s = differentiableScene(dir, floorUnderLight({{"texture", "paint.exr"}}), {"light.translate", "floor.albedo", "light.radiance"});
-    GradientOptions options;
-    options.spp = 8;
-    const GradientRenderer renderer(*s);
-    const Image image = renderer.render(options).image;
-    const LossResult loss = evaluateLoss(LossType::L2, image, Image(8, 8, Color(0.1f)));
-    const GradientResult g = renderer.backward(loss.gradient, options);
-    for (const char* selector : {"light.translate.z", "light.translate.x", "floor.albedo[3].g", "light.radiance.b"}) {
-        const ad::ParamIndex k = s->parameters().scalarIndex(selector);
-        const Image d = renderer.derivativeImage(k, options).image;
-        double dot = 0.0;
-        for (size_t i = 0; i < d.pixelCount(); ++i)
-            for (int c = 0; c < 3; ++c) dot += double(loss.gradient[i][c]) * d[i][c];
-        EXPECT_NEAR(g.gradient[k], dot, 1e-4 * std::abs(dot) + 1e-12) << selector;
-        EXPECT_NE(dot, 0.0) << selector;
+    const auto s = differentiableScene(dir, floorUnderLight({{"texture", "paint.exr"}}), {"light.translate", "floor.translate", "floor.albedo", "light.radiance"});
+    for (const VisibilityMethod visibility : {VisibilityMethod::Edge, VisibilityMethod::Reparam}) {
+        GradientOptions options;
+        options.spp = 8;
+        options.visibility = visibility;
+        const GradientRenderer renderer(*s);
+        const Image image = renderer.render(options).image;
+        const LossResult loss = evaluateLoss(LossType::L2, image, Image(8, 8, Color(0.1f)));
+        const GradientResult g = renderer.backward(loss.gradient, options);
+        for (const char* selector : {"light.translate.z", "light.translate.x", "floor.translate.x", "floor.albedo[3].g", "light.radiance.b"}) {
+            const ad::ParamIndex k = s->parameters().scalarIndex(selector);
+            const Image d = renderer.derivativeImage(k, options).image;
+            double dot = 0.0;
+            for (size_t i = 0; i < d.pixelCount(); ++i)
+                for (int c = 0; c < 3; ++c) dot += double(loss.gradient[i][c]) * d[i][c];
+            EXPECT_NEAR(g.gradient[k], dot, 1e-4 * std::abs(dot) + 1e-12) << selector << " reparam " << (visibility == VisibilityMethod::Reparam);
+            EXPECT_NE(dot, 0.0) << selector;
+        }
     }
 }
 
