@@ -22,8 +22,7 @@ GradientIteration::GradientIteration(const DifferentiableScene& scene, const Gra
     : scene_(scene), options_(options) {
     const Camera& camera = scene.scene().cameras.at(size_t(options.camera));
     target_ = Image(camera.width(), camera.height(), Color(0.1f));
-    const size_t slots = size_t(camera.width()) * size_t(camera.height()) * size_t(options.spp);
-    if (options.method == Method::ReSTIR) reservoirs_ = ReservoirHistory(std::span(&slots, 1));
+    if (options.method == Method::ReSTIR) reservoirs_ = ReservoirHistory::forCamera(scene.scene(), options.camera, options.spp);
 }
 
 IterationTime GradientIteration::run() {

@@ -43,9 +43,7 @@ SequenceResult runSequence(DifferentiableScene& scene, Options options, const Se
     const bool geometryMoves = animated && scene.parameters().owner(*animated).movesGeometry();
     options.restir.weights = resolveReuseWeights(options.restir.weights, geometryMoves);
 
-    const Camera& camera = scene.scene().cameras.at(size_t(options.camera));
-    const size_t slots = size_t(camera.width()) * size_t(camera.height()) * size_t(options.spp);
-    ReservoirHistory history = reuse ? ReservoirHistory(std::span(&slots, 1)) : ReservoirHistory();
+    ReservoirHistory history = reuse ? ReservoirHistory::forCamera(scene.scene(), options.camera, options.spp) : ReservoirHistory();
     SequenceResult result;
     std::vector<glm::dvec3> sum;
     Timer timer;

@@ -1,6 +1,8 @@
 #include "integrators/pipeline/reservoir_history.h"
 
+#include <algorithm>
 #include "core/error.h"
+#include "core/resources.h"
 
 namespace psdr {
 
@@ -11,10 +13,32 @@ ReservoirHistory::ReservoirHistory(std::span<const size_t> viewSlots)
     interior_ = ReservoirStore(offsets_.back());
 }
 
-ReservoirHistory ReservoirHistory::forCameras(const Scene& scene, int spp) {
+namespace {
+
+// The interior slots of the given cameras (pixels × spp each), after checking that the history
+// holds them twice (kept and pending) beside the largest camera's film.
+std::vector<size_t> checkedSlots(const Scene& scene, std::span<const Camera> cameras, int spp) {
     std::vector<size_t> slots;
-    for (const Camera& camera : scene.cameras) slots.push_back(size_t(camera.width()) * size_t(camera.height()) * size_t(spp));
-    return ReservoirHistory(slots);
+    double bytes = 0.0, film = 0.0;
+    for (const Camera& camera : cameras) {
+        slots.push_back(size_t(camera.width()) * size_t(camera.height()) * size_t(spp));
+        bytes += 2.0 * double(slots.back()) * double(sizeof(StoredReservoir));
+        film = std::max(film, filmBytes(camera, spp, false));
+    }
+    const std::string what = cameras.size() == 1 ? filmDescription(cameras[0], spp)
+                                                 : std::to_string(cameras.size()) + " films at " + std::to_string(spp) + " spp";
+    requireMemory(bytes + film, scene.source, "camera", what + " with its ReSTIR reservoirs");
+    return slots;
+}
+
+}  // namespace
+
+ReservoirHistory ReservoirHistory::forCamera(const Scene& scene, int camera, int spp) {
+    return ReservoirHistory(checkedSlots(scene, std::span(&scene.cameras.at(size_t(camera)), 1), spp));
+}
+
+ReservoirHistory ReservoirHistory::forCameras(const Scene& scene, int spp) {
+    return ReservoirHistory(checkedSlots(scene, scene.cameras, spp));
 }
 
 RenderResult ReservoirHistory::samplingPass(const GradientRenderer& renderer, const GradientOptions& options, size_t view) {

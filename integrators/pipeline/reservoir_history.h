@@ -20,8 +20,12 @@ public:
     ReservoirHistory() = default;
     // One view per entry, with that many interior slots (pixels × spp of its camera).
     explicit ReservoirHistory(std::span<const size_t> viewSlots);
+    // One view, camera `camera` of `scene`, with pixels × spp slots.
+    static ReservoirHistory forCamera(const Scene& scene, int camera, int spp);
     // One view per camera of `scene`, each with pixels × spp slots.
     static ReservoirHistory forCameras(const Scene& scene, int spp);
+    // Both fail up front, naming the scene's camera, when the history (its kept and its pending
+    // reservoirs) and a pass's film would not fit in the available memory.
 
     size_t viewCount() const { return pendingInterior_.size(); }
     size_t slotCount() const { return interior_.size(); }

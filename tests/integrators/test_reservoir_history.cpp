@@ -103,5 +103,24 @@ TEST(ReservoirHistory, OneViewEqualsAStoreKeptByHand) {
     EXPECT_TRUE(sameReservoirs(history.interiorReservoirs(), previous.reservoirs()));
 }
 
+// A film whose reservoirs cannot fit fails up front with the scene's camera named, before any
+// store is allocated (16384² × 1024 spp would be ~45000 GiB); a small one is sized exactly.
+TEST(ReservoirHistory, AHistoryThatCannotFitIsRefusedUpFront) {
+    TempDir dir;
+    json scene = floorUnderLight();
+    scene["camera"]["width"] = 16384;
+    scene["camera"]["height"] = 16384;
+    const auto s = differentiableScene(dir, scene, {});
+    try {
+        ReservoirHistory::forCamera(s->scene(), 0, 1024);
+        FAIL() << "expected psdr::Error";
+    } catch (const Error& e) {
+        EXPECT_NE(std::string(e.what()).find("camera: a 16384x16384 film at 1024 spp with its ReSTIR reservoirs needs about"),
+                  std::string::npos) << e.what();
+    }
+    EXPECT_THROW(ReservoirHistory::forCameras(s->scene(), 1024), Error);
+    EXPECT_EQ(ReservoirHistory::forCamera(s->scene(), 0, 0).slotCount(), 0u);
+}
+
 }  // namespace
 }  // namespace psdr::test
