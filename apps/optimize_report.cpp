@@ -16,20 +16,6 @@ std::string number(double v, const char* format = "%.6g") {
     return text;
 }
 
-std::string htmlEscape(const std::string& text) {
-    std::string out;
-    for (char c : text) {
-        switch (c) {
-            case '<': out += "&lt;"; break;
-            case '>': out += "&gt;"; break;
-            case '&': out += "&amp;"; break;
-            case '"': out += "&quot;"; break;
-            default: out += c;
-        }
-    }
-    return out;
-}
-
 // rendered | target | |rendered − target|, separated by white bars.
 Image sideBySide(const Image& rendered, const Image& target) {
     constexpr int gap = 2;
@@ -112,7 +98,7 @@ void OptimizationReport::writeIndex(bool running) const {
     if (running) html << "<meta http-equiv=\"refresh\" content=\"5\">\n";
     html << "<style>body{font-family:sans-serif;margin:1.5em}img.px{image-rendering:pixelated}"
             "td{padding:0 1em 1em 0;vertical-align:top}pre{background:#f4f4f4;padding:1em}</style></head><body>\n";
-    html << "<h1>psdr-restir optimize</h1>\n<p>" << htmlEscape(config.file.string()) << ": iteration " << loop_.iteration()
+    html << "<h1>psdr-restir optimize</h1>\n<p>" << xmlEscaped(config.file.string()) << ": iteration " << loop_.iteration()
          << " of " << config.iterations << (running ? " (running)" : "") << ", method " << methodName(config.render.method)
          << ", " << number(loop_.history().empty() ? 0.0 : loop_.history().back().seconds, "%.2f") << " s";
     if (!loop_.history().empty()) html << ", last loss " << number(loop_.history().back().loss);
@@ -128,13 +114,13 @@ void OptimizationReport::writeIndex(bool running) const {
         html << "</tr></table>\n<h2>Parameters</h2>\n<table><tr>";
         for (const Parameter& p : loop_.scene().parameters().parameters()) {
             if (!textureOf(loop_.scene(), p)) continue;
-            html << "<td>" << htmlEscape(p.name) << "<br><img class=\"px\" width=\"256\" src=\"" << latest_ << "/" << p.name << ".png\"></td>";
+            html << "<td>" << xmlEscaped(p.name) << "<br><img class=\"px\" width=\"256\" src=\"" << latest_ << "/" << p.name << ".png\"></td>";
             if (!loop_.referenceImage(p.name).empty())
                 html << "<td>reference<br><img class=\"px\" width=\"256\" src=\"reference/" << p.name << ".png\"></td>";
         }
         html << "</tr></table>\n";
     }
-    html << "<h2>Config</h2>\n<pre>" << htmlEscape(config.json.dump(2)) << "</pre>\n</body></html>\n";
+    html << "<h2>Config</h2>\n<pre>" << xmlEscaped(config.json.dump(2)) << "</pre>\n</body></html>\n";
     writeTextFile(outdir_ / "index.html", html.str());
 }
 

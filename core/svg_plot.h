@@ -16,8 +16,13 @@ struct Series {
 struct PlotAxes {
     std::string title, xLabel, yLabel;
     bool logX = true, logY = true;
+    bool yFromZero = true;  // a linear y axis starts at 0 (or below); false: fits the data
 };
 
+// Text with <, >, & and " escaped for XML and HTML.
+std::string xmlEscaped(const std::string& text);
+
+// The SVG starts with a <title> (the plot's title, or "yLabel against xLabel"); labels are escaped.
 std::string plotSvg(const PlotAxes& axes, const std::vector<Series>& series);
 
 }  // namespace psdr

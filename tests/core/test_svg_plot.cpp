@@ -37,5 +37,21 @@ TEST(SvgPlot, LinearAxisStartsAtZeroAndMarkersAreOptional) {
     EXPECT_NE(svg.find("points=\"70,"), std::string::npos);  // x = 0 at the left edge
 }
 
+// Every plot carries a <title> (shown as a tooltip and read by screen readers), labels are
+// escaped, and a linear axis can fit the data instead of starting at 0.
+TEST(SvgPlot, TitlesEscapingAndAFittedAxis) {
+    const Series a{"a<b", "#000", {0.0, 1.0}, {10.0, 11.0}};
+    EXPECT_NE(plotSvg({"x & y", "iteration", "value", false, false}, {a}).find("<title>x &amp; y</title>"), std::string::npos);
+    const std::string untitled = plotSvg({"", "iteration", "value", false, false}, {a});
+    EXPECT_NE(untitled.find("<title>value against iteration</title>"), std::string::npos) << untitled;
+    EXPECT_NE(untitled.find(">a&lt;b</text>"), std::string::npos);
+    PlotAxes fitted{"", "iteration", "value", false, false};
+    fitted.yFromZero = false;
+    const std::string svg = plotSvg(fitted, {a});
+    // y from 9.95 to 11.05 (a 5% margin): 10 and 11 lie 0.05/1.1 of the box's 280 px inside it.
+    EXPECT_NE(svg.find("points=\"70,301.273 431.905,46.7273 \""), std::string::npos) << svg;
+    EXPECT_NE(svg.find(">10.5</text>"), std::string::npos);
+}
+
 }  // namespace
 }  // namespace psdr
