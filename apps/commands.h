@@ -33,6 +33,11 @@ struct GradArgs : CommonArgs {
     std::string boundary = "edge";             // edge | reparam (Loubet et al. 2019)
     int reparamRays = 4;                       // auxiliary rays per reparameterised integral
     float reparamKappa = 1000.0f;              // vMF concentration of the convolution (§4.2)
+    // The false-colour picture (docs/cli.md): its range (0: the robust scale of the image), the
+    // map (auto: one-sided for an image of one sign) and the dimmed forward image underneath.
+    double scale = 0.0;
+    std::string colormap = "auto";
+    bool context = false;
 };
 
 // optimize CONFIG.json -o OUTDIR [--resume | --overwrite] (docs/optimize.md).

@@ -1,7 +1,7 @@
 // psdr-restir grad: the derivative image dI/dθ of one scalar parameter, by the gradient pipeline
 // (interior, primary, pixel and secondary boundary terms) or, with --fd EPS, by central
-// finite differences of two renders with common random numbers. A diverging false-colour PNG is
-// written next to the EXR.
+// finite differences of two renders with common random numbers. The false-colour picture (with its
+// colour bar) is written next to the EXR, or is the output itself for -o d.png.
 #include <cstdio>
 #include <filesystem>
 
@@ -38,17 +38,41 @@ GradientTerms parseTerms(const GradArgs& args, const ParameterSet& parameters) {
     return terms;
 }
 
-// The false-colour PNG written beside the derivative image (the image itself for -o d.png).
-std::filesystem::path falseColourPath(const std::string& output) {
+// An 8-bit output (.png, .jpg) of a derivative holds its false-colour picture, so that negative
+// values are not clamped away; an EXR holds the signed values and gets the picture beside it.
+bool isPicture(const std::string& output) { return std::filesystem::path(output).extension() != ".exr"; }
+
+std::filesystem::path picturePathBeside(const std::string& output) {
     std::filesystem::path png = output;
     return png.replace_extension(".png");
+}
+
+// The range and the colour map of a derivative's picture: --scale or the robust scale of the
+// image, one-sided for an image of one sign unless --colormap diverging.
+struct PictureScale {
+    float scale;
+    ColourMap map;
+};
+PictureScale pictureScale(const GradArgs& args, const Image& derivative) {
+    return {args.scale > 0.0 ? float(args.scale) : robustSignedScale(derivative),
+            args.colormap == "diverging" ? ColourMap::Diverging : chooseColourMap(derivative)};
+}
+
+// "blue -0.1 … white 0 … red +0.1", what the picture's colours mean.
+std::string describe(const PictureScale& p) {
+    const std::string s = colourBarLabel(p.scale), minus = colourBarLabel(-p.scale);
+    switch (p.map) {
+        case ColourMap::Positive: return "one-sided: white 0 … dark red " + s;
+        case ColourMap::Negative: return "one-sided: dark blue " + minus + " … white 0";
+        default: return "diverging: blue " + minus + " … white 0 … red " + s;
+    }
 }
 
 }  // namespace
 
 int runGrad(const GradArgs& args) {
-    if (falseColourPath(args.output) == std::filesystem::path(args.output)) checkOutputs(args);
-    else checkOutputs(args, {{"the false-colour PNG beside -o", falseColourPath(args.output).string()}});
+    if (isPicture(args.output)) checkOutputs(args);
+    else checkOutputs(args, {{"the false-colour PNG beside -o", picturePathBeside(args.output).string()}});
     GradientOptions options(renderOptions(args));  // the passes sample like a render
     options.primarySamples = args.primarySamples;
     options.antithetic = args.antithetic;
@@ -83,17 +107,30 @@ int runGrad(const GradArgs& args) {
         frames = derivativeSequence(scene, k, options, sequence);
     }
 
-    writeFrames(args, frames);
-    const std::filesystem::path png = falseColourPath(args.output);
-    const float scale = robustSignedScale(frames.last);
-    if (png != std::filesystem::path(args.output)) {
-        writeImage(divergingColormap(frames.last, scale), png);
-        std::fprintf(stderr, "psdr-restir: wrote %s and %s (blue −%.4g … white 0 … red +%.4g)\n", args.output.c_str(),
-                     png.string().c_str(), double(scale), double(scale));
+    // The forward image of the last frame's state, for --context.
+    const Image context = args.context ? renderSequence(scene, renderOptions(args), SequenceOptions{}).last : Image();
+    const Image* under = args.context ? &context : nullptr;
+    const auto write = [&](const Image& derivative, const std::string& path) {
+        if (!isPicture(path)) {
+            writeImage(derivative, path);
+            return;
+        }
+        const PictureScale p = pictureScale(args, derivative);
+        writeImage(derivativePicture(derivative, p.scale, p.map, under), path);
+    };
+    write(frames.last, args.output);
+    if (!args.meanOut.empty()) write(frames.mean, args.meanOut);
+    const PictureScale picture = pictureScale(args, frames.last);
+    std::string wrote = args.output;
+    if (!isPicture(args.output)) {
+        const std::filesystem::path png = picturePathBeside(args.output);
+        writeImage(derivativePicture(frames.last, picture.scale, picture.map, under), png);
+        wrote += " and " + png.string();
     }
+    std::fprintf(stderr, "psdr-restir: wrote %s (false colour, %s)\n", wrote.c_str(), describe(picture).c_str());
     writeStats(args, secondsLoad, frames,
                {{"param", args.param}, {"estimator", args.fd > 0.0 ? "finite_differences" : "pipeline"},
-                {"fd_step", args.fd}, {"png_scale", scale}});
+                {"fd_step", args.fd}, {"png_scale", picture.scale}, {"png_colormap", colourMapName(picture.map)}});
     return 0;
 }
 

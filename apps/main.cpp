@@ -76,7 +76,8 @@ int main(int argc, char** argv) {
     psdr::cli::GradArgs grad;
     grad.spp = 16;
     CLI::App* gradCmd = app.add_subcommand("grad", "Derivative image dI/dθ of one scalar parameter");
-    addCommonOptions(gradCmd, grad, "Output derivative image (.exr, signed; a false-colour .png is written beside it)");
+    addCommonOptions(gradCmd, grad,
+                     "Output derivative image: .exr (signed; the false-colour .png is written beside it) or .png (the false-colour picture)");
     gradCmd->add_option("--param", grad.param, "NAME.x|y|z (r|g|b), NAME[i].c for vertices/texels, or NAME for rotate")
         ->required();
     gradCmd->add_option("--terms", grad.terms,
@@ -110,6 +111,14 @@ int main(int argc, char** argv) {
         ->capture_default_str();
     gradCmd->add_option("--fd", grad.fd, "Central finite differences with step EPS (common random numbers) instead of AD")
         ->check(psdr::cli::positiveNumber());
+    gradCmd->add_option("--scale", grad.scale,
+                        "False-colour PNG: saturate at ±S (fixed, to compare images; default: the 99th percentile of |dI|)")
+        ->check(psdr::cli::positiveNumber());
+    gradCmd->add_option("--colormap", grad.colormap,
+                        "False-colour PNG: auto (one-sided for a derivative of one sign, else diverging) or diverging")
+        ->check(psdr::cli::oneOf({"auto", "diverging"}))
+        ->capture_default_str();
+    gradCmd->add_flag("--context", grad.context, "False-colour PNG: the forward image, dimmed, underneath (one more render)");
 
     psdr::cli::OptimizeArgs optimize;
     CLI::App* optimizeCmd = app.add_subcommand("optimize", "Recover textures, emitter radiance and shapes from target images");

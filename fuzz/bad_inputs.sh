@@ -93,6 +93,10 @@ row "--spp 2.5" render ok.json -o o.exr --spp 2.5
 row "--threads -1" render ok.json -o o.exr --threads -1
 row "--radius nan" render ok.json -o o.exr --radius nan
 row "grad --fd nan" grad ok.json --param light.radiance.g -o d.exr --fd nan
+row "grad --scale 0" grad ok.json --param light.radiance.g -o d.png --scale 0
+row "grad --scale -1" grad ok.json --param light.radiance.g -o d.png --scale -1
+row "grad --scale nan" grad ok.json --param light.radiance.g -o d.png --scale nan
+row "grad --colormap rainbow" grad ok.json --param light.radiance.g -o d.png --colormap rainbow
 row "misspelt option" render ok.json -o o.exr --sppp 4
 row "misspelt command" rendr ok.json -o o.exr
 row "grad: misspelt shape" grad ok.json --param lihgt.translate.x -o d.exr

@@ -32,6 +32,7 @@ target_compile_definitions(psdr_test_support PRIVATE
 psdr_add_test(test_camera core/test_camera.cpp LIBS psdr_core)
 psdr_add_test(test_distribution core/test_distribution.cpp LIBS psdr_core)
 psdr_add_test(test_svg_plot core/test_svg_plot.cpp LIBS psdr_core)
+psdr_add_test(test_colormap core/test_colormap.cpp LIBS psdr_core)
 psdr_add_test(test_resources core/test_resources.cpp LIBS psdr_core)
 psdr_add_test(test_input_file core/test_input_file.cpp LIBS psdr_core)
 psdr_add_test(test_direct_lighting integrators/test_direct_lighting.cpp LIBS psdr_test_support)
@@ -39,6 +40,9 @@ psdr_add_test(test_envmap_texture integrators/test_envmap_texture.cpp LIBS psdr_
 psdr_add_test(test_cli apps/test_cli.cpp LIBS psdr_test_support)
 target_compile_definitions(test_cli PRIVATE PSDR_CLI="$<TARGET_FILE:psdr-restir>")
 add_dependencies(test_cli psdr-restir)
+psdr_add_test(test_grad_picture apps/test_grad_picture.cpp LIBS psdr_test_support)
+target_compile_definitions(test_grad_picture PRIVATE PSDR_CLI="$<TARGET_FILE:psdr-restir>")
+add_dependencies(test_grad_picture psdr-restir)
 
 # The installed package works for a downstream CMake project (examples/render_scene).
 add_test(NAME install_and_build_consumer
