@@ -48,8 +48,8 @@ constexpr int kInterruptedStatus = 130;
 
 // What a run writes into OUTDIR (docs/optimize.md, Outputs). --overwrite removes these and the
 // temporary files of an interrupted write; targets/ is a cache checked by its key, and kept.
-constexpr const char* kRunOutputs[] = {"loss.csv",  "loss.svg",   "snapshots",   "params.json",
-                                       "reference", "index.html", "config.json", "checkpoint.cbor"};
+constexpr const char* kRunOutputs[] = {"loss.csv",  "loss.svg",   "snapshots",   "params.json",    "parameters.csv",
+                                       "plots",     "reference",  "index.html",  "checkpoint.cbor", "config.json"};
 constexpr const char* kLockFile = ".lock";
 constexpr const char* kTargetCache = "targets";
 
@@ -159,6 +159,7 @@ int runOptimize(const OptimizeArgs& args) {
     const bool terminal = ::isatty(STDERR_FILENO) != 0;
     const StopOnSignal stop;
     bool ranAny = false;
+    if (loop.iteration() == 0) report.snapshot();  // the start, for the report's slider
     while (!loop.finished()) {
         const double before = loop.history().empty() ? 0.0 : loop.history().back().seconds;
         const IterationRecord r = loop.step();

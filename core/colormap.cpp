@@ -162,8 +162,9 @@ Image derivativePicture(const Image& image, float scale, ColourMap map, const Im
     const int xs[3] = {bar.x0, (bar.x0 + bar.x1) / 2, bar.x1};
     const double values[3] = {lo, 0.5 * (lo + hi), hi};
     for (int i = 0; i < 3; ++i) {
+        const int tickLeft = xs[i] - (i == 2 ? bar.font - 1 : 0);  // the right tick ends at the ramp's last column
         for (int y = 0; y < 2 * bar.font; ++y)
-            for (int dx = 0; dx < bar.font; ++dx) out(std::min(xs[i] + dx - (i == 2 ? bar.font - 1 : 0), bar.width - 1), tickTop + y) = Color(0.0f);
+            for (int dx = 0; dx < bar.font; ++dx) out(std::min(tickLeft + dx, bar.width - 1), tickTop + y) = Color(0.0f);
         // Left label starts at the left end, right label ends at the right end, middle is centred.
         const std::string label = colourBarLabel(scale > 0.0f ? values[i] : 0.0);
         const int w = textWidth(label, bar.font);

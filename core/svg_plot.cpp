@@ -23,7 +23,8 @@ struct Axis {
             return t;
         }
         const double step = niceStep((hi - lo) / 5.0);
-        for (double v = std::ceil(lo / step) * step; v <= hi + 1e-9 * step; v += step) t.push_back(v);
+        for (double v = std::ceil(lo / step) * step; v <= hi + 1e-9 * step; v += step)
+            t.push_back(std::abs(v) < 1e-9 * step ? 0.0 : v);  // never "-0" or "1e-17" for zero
         return t;
     }
     static double niceStep(double rough) {

@@ -11,7 +11,8 @@ packages=(build-essential cmake pkg-config
   libembree-dev libopenimageio-dev openimageio-tools libopenexr-dev libglm-dev libtinygltf-dev
   libstb-dev libopenmesh-dev libtbb-dev libnanoflann-dev libcli11-dev nlohmann-json3-dev
   libpugixml-dev libeigen3-dev libgtest-dev libgmock-dev libbenchmark-dev
-  clang libclang-rt-14-dev)  # libFuzzer and the sanitizer runtimes for fuzz/run.sh
+  clang libclang-rt-14-dev   # libFuzzer and the sanitizer runtimes for fuzz/run.sh
+  chromium python3)          # headless Chromium and the checks of the optimize report's test (tests/apps/report_in_chromium.sh)
 
 missing=()
 for p in "${packages[@]}"; do

@@ -44,6 +44,12 @@ psdr_add_test(test_grad_picture apps/test_grad_picture.cpp LIBS psdr_test_suppor
 target_compile_definitions(test_grad_picture PRIVATE PSDR_CLI="$<TARGET_FILE:psdr-restir>")
 add_dependencies(test_grad_picture psdr-restir)
 
+# The optimize report loads in headless Chromium without console errors, and every file it links
+# exists (skipped, exit 77, where chromium is not installed).
+add_test(NAME optimize_report_in_chromium
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/apps/report_in_chromium.sh ${PROJECT_BINARY_DIR})
+set_tests_properties(optimize_report_in_chromium PROPERTIES LABELS "quick" TIMEOUT 300 SKIP_RETURN_CODE 77)
+
 # The installed package works for a downstream CMake project (examples/render_scene).
 add_test(NAME install_and_build_consumer
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/apps/install_consumer.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})

@@ -66,7 +66,8 @@ TEST(GradPicture, ScaleFixesTheRange) {
     const auto exr = dir.path() / "d.exr";
     for (const float scale : {0.25f, 1.0f}) {
         const auto stats = dir.path() / "s.json";
-        const CommandResult r = run(common + "-o " + exr.string() + " --stats " + stats.string() + " --scale " + std::to_string(scale), dir);
+        const CommandResult r =
+            run(common + "-o " + exr.string() + " --stats " + stats.string() + " --scale " + std::to_string(scale), dir);
         ASSERT_EQ(r.exitCode, 0) << r.stderrText;
         const nlohmann::json s = readJson(stats);
         EXPECT_FLOAT_EQ(s["png_scale"].get<float>(), scale);

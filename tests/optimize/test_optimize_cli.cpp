@@ -148,7 +148,8 @@ TEST(OptimizeCli, WritesLossCsvSnapshotsReportAndAnAtomicCheckpoint) {
     EXPECT_EQ(csv[6].rfind("5,", 0), 0u);
     for (const char* file : {"index.html", "loss.svg", "params.json", "config.json", "checkpoint.cbor", "targets/view0.exr",
                              "reference/canvas.albedo.png", "snapshots/000003/view0.png", "snapshots/000006/view0.png",
-                             "snapshots/000006/canvas.albedo.png", "snapshots/000006/canvas.albedo.exr"})
+                             "snapshots/000006/canvas.albedo.png", "snapshots/000006/canvas.albedo.exr", "snapshots/000000/view0.png",
+                             "parameters.csv", "plots/parameter_error.svg"})
         EXPECT_TRUE(std::filesystem::exists(out / file)) << file;
     const Image view = readImage(out / "snapshots/000006/view0.png");
     EXPECT_EQ(view.width(), 3 * 32 + 4);  // rendered | target | difference
@@ -188,6 +189,10 @@ TEST(OptimizeCli, ResumeContinuesBitForBit) {
         return row.substr(0, second) + row.substr(third);
     };
     for (size_t i = 1; i < csvA.size(); ++i) EXPECT_EQ(withoutSeconds(csvA[i]), withoutSeconds(csvB[i])) << i;
+    // parameters.csv continues across the resume: the rows of the run in one go, iterations 0 to 8.
+    const std::vector<std::string> paramsA = lines(dir.path() / "full/parameters.csv");
+    EXPECT_EQ(paramsA.size(), 10u);
+    EXPECT_EQ(paramsA, lines(dir.path() / "split/parameters.csv"));
 
     // Only the run length and output cadence may change on resume.
     nlohmann::json changed = config;
@@ -196,6 +201,41 @@ TEST(OptimizeCli, ResumeContinuesBitForBit) {
     EXPECT_EQ(refused.exitCode, 1);
     EXPECT_NE(refused.stderrText.find("changed.json: parameters: differs from the checkpoint's config"), std::string::npos)
         << refused.stderrText;
+}
+
+// parameters.csv has every non-texture parameter's values and each referenced parameter's RMSE at
+// the start of every iteration; the report plots them and shows the snapshots behind a slider.
+TEST(OptimizeCli, TheReportFollowsEveryParameter) {
+    TempDir dir;
+    nlohmann::json config = writeCanvasProblem(dir);
+    config["iterations"] = 3;
+    config["snapshot_every"] = 2;
+    config["parameters"].push_back({{"name", "spot.radiance"}, {"lr", 1.0}});
+    config["parameters"].push_back({{"name", "fill.translate"}, {"lr", 0.01}});
+    config["reference"]["spot.radiance"] = {160, 150, 140};
+    config["reference"]["fill.translate"] = "target_scene";
+    const CommandResult r = run(optimize(dir, config, "config.json", "out"), dir);
+    ASSERT_EQ(r.exitCode, 0) << r.stderrText;
+    const std::filesystem::path out = dir.path() / "out";
+    const std::vector<std::string> csv = lines(out / "parameters.csv");
+    ASSERT_EQ(csv.size(), 5u);  // the header and iterations 0 to 3
+    EXPECT_EQ(csv[0],
+              "iteration,spot.radiance.r,spot.radiance.g,spot.radiance.b,fill.translate.x,fill.translate.y,fill.translate.z,"
+              "canvas.albedo.rmse,spot.radiance.rmse,fill.translate.rmse");
+    // The start: radiance 150 against (160, 150, 140), RMSE sqrt(200 / 3); fill at its true place.
+    EXPECT_EQ(csv[1].rfind("0,150,150,150,0,0,2.5,", 0), 0u) << csv[1];
+    EXPECT_NE(csv[1].find(",8.16496581,0"), std::string::npos) << csv[1];
+    EXPECT_EQ(csv[4].rfind("3,", 0), 0u);
+    for (const char* file : {"plots/spot.radiance.svg", "plots/fill.translate.svg", "plots/parameter_error.svg"}) {
+        std::ifstream in(out / file);
+        const std::string svg((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+        EXPECT_NE(svg.find("<title>"), std::string::npos) << file;
+    }
+    std::ifstream in(out / "index.html");
+    const std::string html((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    for (const char* part : {"src=\"plots/spot.radiance.svg\"", "src=\"plots/parameter_error.svg\"", "id=\"snapshot\" min=\"0\" max=\"2\"",
+                             "const snapshots = [\"000000\", \"000002\", \"000003\"]", "<td>spot.radiance</td><td>150, 150, 150 (iteration 0)</td>"})
+        EXPECT_NE(html.find(part), std::string::npos) << part;
 }
 
 TEST(OptimizeCli, SigtermWritesACheckpointAndExitsWith130) {
