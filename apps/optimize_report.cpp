@@ -305,7 +305,7 @@ void OptimizationReport::writeIndex(bool running) const {
     html << "<!DOCTYPE html>\n<html><head><meta charset=\"utf-8\"><title>psdr-restir optimize</title>\n";
     if (running) html << "<meta http-equiv=\"refresh\" content=\"5\">\n";
     html << "<style>body{font-family:sans-serif;margin:1.5em}img.px{image-rendering:pixelated}"
-            "td,th{padding:0 1em 0.5em 0;vertical-align:top;text-align:left}pre{background:#f4f4f4;padding:1em}"
+            "td,th{padding:0 1em 0.5em 0;vertical-align:top;text-align:left}pre{background:#f4f4f4;padding:1em;white-space:pre-wrap}"
             ".plots img{margin:0 1em 1em 0}</style></head><body>\n";
     html << "<h1>psdr-restir optimize</h1>\n<p>" << xmlEscaped(config.file.string()) << ": iteration " << loop_.iteration()
          << " of " << config.iterations << (running ? " (running)" : "") << ", method " << methodName(config.render.method)
