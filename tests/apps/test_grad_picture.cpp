@@ -81,6 +81,16 @@ TEST(GradPicture, ScaleFixesTheRange) {
             }
         if (scale == 0.25f) EXPECT_GT(saturated, 0);  // the fixed range saturates where the derivative is large
     }
+    // -o x.png writes the same picture as the PNG beside -o d.exr: negative values are shown (blue),
+    // not clamped to black.
+    ASSERT_EQ(run(common + "-o " + (dir.path() / "x.png").string() + " --scale 1", dir).exitCode, 0);
+    const Image beside = readImage(dir.path() / "d.png"), alone = readImage(dir.path() / "x.png");
+    ASSERT_EQ(alone.pixelCount(), beside.pixelCount());
+    for (size_t i = 0; i < alone.pixelCount(); ++i) EXPECT_EQ(alone[i], beside[i]) << i;
+    int blue = 0;
+    for (int y = 0; y < 12; ++y)
+        for (int x = 0; x < 16; ++x) blue += alone(x, y).z > alone(x, y).x + 0.1f;
+    EXPECT_GT(blue, 0);
     // The same derivative under --colormap diverging: the ends of the bar are ±scale.
     ASSERT_EQ(run(common + "-o " + exr.string() + " --scale 2 --colormap diverging", dir).exitCode, 0);
     const Image picture = readImage(dir.path() / "d.png");
