@@ -58,6 +58,7 @@ psdr_add_test(test_ray_tracer geometry/test_ray_tracer.cpp LIBS psdr_test_suppor
 psdr_add_test(test_interior_gradient integrators/test_interior_gradient.cpp LIBS psdr_test_support)
 psdr_add_test(test_gradient_defaults integrators/test_gradient_defaults.cpp LIBS psdr_test_support)
 psdr_add_test(test_reservoir_history integrators/test_reservoir_history.cpp LIBS psdr_test_support)
+psdr_add_test(test_path_choices integrators/test_path_choices.cpp LIBS psdr_test_support)
 add_subdirectory(mitsuba)
 psdr_add_test(test_restir integrators/test_restir.cpp LIBS psdr_test_support)
 add_subdirectory(fuzz_regressions)

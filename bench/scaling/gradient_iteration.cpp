@@ -31,7 +31,8 @@ IterationTime GradientIteration::run() {
     IterationTime time;
     const double cpuStart = processCpuSeconds();
     Timer timer;
-    const ReservoirPass pass = reuses ? reservoirs_.pass(0) : ReservoirPass{};
+    ReservoirPass pass = reuses ? reservoirs_.pass(0) : ReservoirPass{};
+    pass.choices = &choices_;
     const RenderResult image = renderer.render(options_, pass);
     time.sampling = timer.seconds();
     time.reuseThread = image.reuseSeconds;

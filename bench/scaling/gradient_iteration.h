@@ -33,6 +33,7 @@ private:
     GradientOptions options_;
     Image target_;
     ReservoirHistory reservoirs_;
+    PathChoices choices_;
 };
 
 // The part-wise median over `repeats` timed iterations after `warmUp` untimed ones (which also

@@ -29,20 +29,6 @@ Color ForwardRenderer::radiance(const Camera& camera, float sx, float sy, const 
     return sampler.sample(camera, Vec2(sx, sy), options.method, options.ris, lightRng, count).radiance();
 }
 
-ImageSampling ForwardRenderer::sampling(const RenderOptions& options, const char* label) {
-    ImageSampling s;
-    s.camera = options.camera;
-    s.spp = options.spp;
-    s.strategy = options.method;
-    s.ris = options.ris;
-    s.antithetic = options.antithetic;
-    s.seed = options.seed;
-    s.frame = options.frame;
-    s.showProgress = options.showProgress;
-    s.label = label;
-    return s;
-}
-
 double filmBytes(const Camera& camera, int spp, bool storeReservoirs) {
     const double pixels = double(camera.width()) * double(camera.height());
     const double perPixel = double(sizeof(glm::dvec3) + sizeof(Color)) + (storeReservoirs ? double(spp) * sizeof(StoredReservoir) : 0.0);
@@ -54,7 +40,7 @@ std::string filmDescription(const Camera& camera, int spp) {
 }
 
 RenderResult ForwardRenderer::render(const RenderOptions& options, const ReservoirStore* previous,
-                                     ReservoirStore* next) const {
+                                     ReservoirStore* next, PathChoices* choices) const {
     if (options.camera < 0 || size_t(options.camera) >= scene_.cameras.size())
         fail(scene_.source, "camera", "camera index out of range");
     const Camera& camera = scene_.cameras[size_t(options.camera)];
@@ -63,13 +49,15 @@ RenderResult ForwardRenderer::render(const RenderOptions& options, const Reservo
     requireMemory(filmBytes(camera, options.spp, next != nullptr), scene_.source, "camera", filmDescription(camera, options.spp));
     std::vector<glm::dvec3> sums(pixels, glm::dvec3(0.0));
     if (next) next->reset(pixels * size_t(options.spp));
+    if (choices) choices->reset(options, pixels * size_t(options.spp));
     Timer timer;
     RenderResult result;
     const PathSampler sampler{scene_, tracer_, lights_, previous, options.restir};
-    const PassStatistics stats = samplePaths(sampler, sampling(options, "render"), [&](int x, int y, int s, const PathSample& path) {
+    const PassStatistics stats = samplePaths(sampler, options, "render", [&](int x, int y, int s, const PathSample& path) {
         const size_t pixel = size_t(y) * size_t(camera.width()) + size_t(x);
         sums[pixel] += glm::dvec3(path.radiance());
         if (next) (*next)[pixel * size_t(options.spp) + size_t(s)] = path.reservoir;
+        if (choices) (*choices)[pixel * size_t(options.spp) + size_t(s)] = PathChoice::of(path);
     });
     result.seconds = timer.seconds();
     result.rays = stats.rays;

@@ -13,16 +13,10 @@ namespace psdr {
 Method parseMethod(const std::string& name);  // "pt" | "ris" | "restir"; throws psdr::Error
 std::string methodName(Method method);
 
-struct RenderOptions {
-    Method method = Method::RIS;
-    int spp = 16;
-    RisOptions ris;
+// A forward render's options: its pass context (light sampling, spp, antithetic groups, keys)
+// and how ReSTIR reuses the previous store.
+struct RenderOptions : PassContext {
     RestirOptions restir;
-    int antithetic = 0;  // 0, 2 or 4 correlated camera rays per group (§6); spp must be a multiple
-    uint64_t seed = 1;
-    uint64_t frame = 0;     // part of every random-number key (successive frames differ)
-    int camera = 0;         // index into Scene::cameras
-    bool showProgress = true;
 };
 
 // Memory a pass over this film needs: per-pixel double sums and the image, plus one stored
@@ -45,17 +39,14 @@ public:
         : scene_(scene), tracer_(tracer), lights_(lights) {}
 
     // With ReSTIR, `previous` is the store reused from (null or empty: plain RIS) and `next`, when
-    // given, receives this pass's reservoirs (one slot per pixel sample).
+    // given, receives this pass's reservoirs (one slot per pixel sample). `choices`, when given,
+    // receives every sample's path choices, for a differentiable pass to replay.
     RenderResult render(const RenderOptions& options, const ReservoirStore* previous = nullptr,
-                        ReservoirStore* next = nullptr) const;
+                        ReservoirStore* next = nullptr, PathChoices* choices = nullptr) const;
 
     // Radiance of one camera ray through film point (sx, sy): emission seen + direct light.
     Color radiance(const Camera& camera, float sx, float sy, const RenderOptions& options, Rng& lightRng,
                    PassStatistics& count) const;
-
-    // How a pass with these options draws its camera paths (every pass over the same options
-    // replays the same paths).
-    static ImageSampling sampling(const RenderOptions& options, const char* label);
 
 private:
     const Scene& scene_;

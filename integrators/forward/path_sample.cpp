@@ -161,25 +161,25 @@ Vec2 mirrored(Vec2 u, int member) {
 
 }  // namespace
 
-PassStatistics samplePaths(const PathSampler& sampler, const ImageSampling& sampling,
-                     const std::function<void(int x, int y, int s, const PathSample& path)>& visit) {
+PassStatistics samplePaths(const PathSampler& sampler, const PassContext& pass, const char* label,
+                           const std::function<void(int x, int y, int s, const PathSample& path)>& visit) {
     const Scene& scene = sampler.scene;
-    if (sampling.camera < 0 || size_t(sampling.camera) >= scene.cameras.size())
-        fail(scene.source, "camera", "camera index " + std::to_string(sampling.camera) + " out of range");
-    const Camera& camera = scene.cameras[size_t(sampling.camera)];
+    if (pass.camera < 0 || size_t(pass.camera) >= scene.cameras.size())
+        fail(scene.source, "camera", "camera index " + std::to_string(pass.camera) + " out of range");
+    const Camera& camera = scene.cameras[size_t(pass.camera)];
     const int width = camera.width(), height = camera.height();
-    const int antithetic = sampling.antithetic;
+    const int antithetic = pass.antithetic;
     if (antithetic != 0 && antithetic != 2 && antithetic != 4) fail("", "--antithetic", "must be 0, 2 or 4");
-    if (antithetic > 1 && sampling.spp % antithetic != 0)
+    if (antithetic > 1 && pass.spp % antithetic != 0)
         fail("", "--spp", "must be a multiple of --antithetic (" + std::to_string(antithetic) + ")");
     constexpr int kTile = kSampleTile;
     const size_t tiles = size_t((width + kTile - 1) / kTile) * size_t((height + kTile - 1) / kTile);
-    Progress progress(sampling.label, sampling.showProgress ? tiles : 0);
+    Progress progress(label, pass.showProgress ? tiles : 0);
     PassStatistics total;
     std::mutex totalMutex;
     // Views of a multi-camera scene get their own streams: the camera index lives in the key's
     // high pixel bits.
-    const uint64_t view = cameraKey(sampling.camera);
+    const uint64_t view = cameraKey(pass.camera);
     parallelForTiles(
         width, height, kTile,
         [&](const Tile& tile) {
@@ -188,22 +188,22 @@ PassStatistics samplePaths(const PathSampler& sampler, const ImageSampling& samp
                 for (int x = tile.x0; x < tile.x1; ++x) {
                     const uint64_t pixel = view | (uint64_t(y) * uint64_t(width) + uint64_t(x));
                     NeighbourSet shared;
-                    for (int s = 0; s < sampling.spp; ++s) {
+                    for (int s = 0; s < pass.spp; ++s) {
                         // Antithetic groups (§6): the members of a group share every random number and
                         // mirror the film offset about the pixel centre.
                         const int group = antithetic > 1 ? s / antithetic : s, member = antithetic > 1 ? s % antithetic : 0;
-                        Rng cameraRng(sampling.seed, kPurposeCamera, sampling.frame, pixel, uint64_t(group));
-                        Rng lightRng(sampling.seed, kPurposeLight, sampling.frame, pixel, uint64_t(group));
+                        Rng cameraRng(pass.seed, kPurposeCamera, pass.frame, pixel, uint64_t(group));
+                        Rng lightRng(pass.seed, kPurposeLight, pass.frame, pixel, uint64_t(group));
                         const Vec2 u(cameraRng.next(), cameraRng.next());
                         const Vec2 film = Vec2(float(x), float(y)) + mirrored(u, member);
                         // With ReSTIR all members reuse the neighbours Q* of one member picked at random.
-                        const bool share = antithetic > 1 && sampling.strategy == Method::ReSTIR &&
+                        const bool share = antithetic > 1 && pass.method == Method::ReSTIR &&
                                            sampler.previous && sampler.restir.shareAntitheticNeighbours;
                         if (share && member == 0) {
                             const int chosen = std::min(int(cameraRng.next() * float(antithetic)), antithetic - 1);
                             shared = sampler.neighboursAt(camera, Vec2(float(x), float(y)) + mirrored(u, chosen), count);
                         }
-                        PathSample path = sampler.sample(camera, film, sampling.strategy, sampling.ris, lightRng, count,
+                        PathSample path = sampler.sample(camera, film, pass.method, pass.ris, lightRng, count,
                                                          share ? &shared : nullptr);
                         if (!isFinite(path.radiance())) {
                             ++count.nonFinite;
@@ -218,9 +218,23 @@ PassStatistics samplePaths(const PathSampler& sampler, const ImageSampling& samp
             total += count;
         },
         [&] {
-            if (sampling.showProgress) progress.advance();
+            if (pass.showProgress) progress.advance();
         });
     return total;
+}
+
+void replayPaths(const Camera& camera, const PathChoices& choices, int spp,
+                 const std::function<void(int x, int y, int s, const PathSample& path)>& visit) {
+    const int width = camera.width();
+    if (choices.size() != size_t(width) * size_t(camera.height()) * size_t(spp))
+        fail("", "choices", "the stored path choices do not fit this pass's film and spp");
+    parallelForTiles(width, camera.height(), kSampleTile, [&](const Tile& tile) {
+        for (int y = tile.y0; y < tile.y1; ++y)
+            for (int x = tile.x0; x < tile.x1; ++x) {
+                const size_t first = (size_t(y) * size_t(width) + size_t(x)) * size_t(spp);
+                for (int s = 0; s < spp; ++s) visit(x, y, s, choices[first + size_t(s)].path());
+            }
+    }, [] {});
 }
 
 }  // namespace psdr

@@ -6,7 +6,7 @@
 #include <functional>
 
 #include "core/rng.h"
-#include "integrators/forward/direct_ris.h"
+#include "integrators/forward/pass_context.h"
 #include "reservoir/reservoir_store.h"
 #include "reservoir/spatiotemporal_reuse.h"
 
@@ -26,10 +26,6 @@ struct PathSample {
     StoredReservoir reservoir;  // RIS/ReSTIR: the reservoir at p1, for the next step's reuse
     Color radiance() const { return emitted + reflected; }
 };
-
-// How a pass samples light at the shading point: PT (Appendix B.1), RIS (B.2) or RIS with
-// spatiotemporal reuse (ReSTIR, §4).
-enum class Method { PT, RIS, ReSTIR };
 
 // Spatiotemporal reuse (Algorithm 3) of the previous step's reservoirs.
 // "auto" | "algorithm3" | "pairwise"; nullopt for anything else.
@@ -73,19 +69,55 @@ private:
     NeighbourSet pickNeighbours(const SurfacePoint& x1, const Vec3& normal) const;
 };
 
-// How an image's camera paths are drawn: one PathSample per (pixel, sample index), keyed by
-// (seed, frame, camera, pixel, sample) so that a second pass over the same keys replays exactly the
-// same paths (the gradient pipeline's differentiable pass relies on it).
-struct ImageSampling {
-    int camera = 0;
-    int spp = 16;
-    Method strategy = Method::RIS;
-    RisOptions ris;
-    int antithetic = 0;  // 0, or 2 / 4 camera rays mirrored about the pixel centre sharing random numbers (§6)
-    uint64_t seed = 1;
-    uint64_t frame = 0;
-    bool showProgress = true;
-    const char* label = "render";
+// The sampling pass's choices for one camera sample: what the differentiable pass reads of the
+// path (the shading point, the selected light sample and its weight r.W or 1/p_c), so that it can
+// record the path's contribution without drawing it again (no camera ray, no candidates, no reuse).
+struct PathChoice {
+    Vec3 direction{0.0f};
+    Vec2 bary{0.0f};
+    uint32_t triangle = 0;
+    LightSample y{};
+    float weight = 0.0f;
+    bool hit = false, lit = false;
+
+    static PathChoice of(const PathSample& path) {
+        return {.direction = path.direction, .bary = path.bary, .triangle = path.triangle, .y = path.y,
+                .weight = path.weight, .hit = path.hit, .lit = path.lit};
+    }
+    // The path with these choices (its radiance and reservoir are not kept).
+    PathSample path() const {
+        PathSample p;
+        p.direction = direction;
+        p.hit = hit;
+        p.triangle = triangle;
+        p.bary = bary;
+        p.lit = lit;
+        p.y = y;
+        p.weight = weight;
+        return p;
+    }
+};
+
+// The choices of every camera sample of one pass, slot (y·W + x)·spp + s, with the context they
+// were drawn in: only a pass over the same context replays them.
+class PathChoices {
+public:
+    void reset(const PassContext& pass, size_t slots) {
+        pass_ = pass;
+        choices_.assign(slots, PathChoice{});
+    }
+    bool madeFor(const PassContext& pass) const {
+        return !choices_.empty() && pass.method == pass_.method && pass.ris.candidates == pass_.ris.candidates &&
+               pass.spp == pass_.spp && pass.antithetic == pass_.antithetic && pass.seed == pass_.seed &&
+               pass.frame == pass_.frame && pass.camera == pass_.camera;
+    }
+    PathChoice& operator[](size_t slot) { return choices_[slot]; }
+    const PathChoice& operator[](size_t slot) const { return choices_[slot]; }
+    size_t size() const { return choices_.size(); }
+
+private:
+    PassContext pass_;
+    std::vector<PathChoice> choices_;
 };
 
 // One camera sample of a pass: sample s of pixel (x, y) and the path it drew.
@@ -97,11 +129,18 @@ struct CameraSample {
 // Side of the square tiles samplePaths hands to threads.
 constexpr int kSampleTile = 16;
 
-// Calls visit(x, y, s, path) for every camera sample s of every pixel, in parallel over
+// Calls visit(x, y, s, path) for every camera sample s of every pixel of the pass's camera, keyed
+// by (seed, frame, camera, pixel, s) so that a second pass over the same context replays exactly
+// the same paths (the gradient pipeline's differentiable pass relies on it), in parallel over
 // kSampleTile² tiles (all samples of one tile on one thread, in order); returns what the pass did.
 // A path whose radiance is not finite is visited as a black path (not lit, no reservoir) and
 // counted in nonFinite. The reservoir slot of a sample is (y·width + x)·spp + s.
-PassStatistics samplePaths(const PathSampler& sampler, const ImageSampling& sampling,
-                     const std::function<void(int x, int y, int s, const PathSample& path)>& visit);
+PassStatistics samplePaths(const PathSampler& sampler, const PassContext& pass, const char* label,
+                           const std::function<void(int x, int y, int s, const PathSample& path)>& visit);
+
+// Calls visit(x, y, s, path) for the paths a pass over `choices`' context drew, in samplePaths'
+// tiles and order, from the stored choices (nothing is traced or sampled).
+void replayPaths(const Camera& camera, const PathChoices& choices, int spp,
+                 const std::function<void(int x, int y, int s, const PathSample& path)>& visit);
 
 }  // namespace psdr

@@ -321,14 +321,16 @@ IterationRecord OptimizationLoop::step() {
     const double perView = 1.0 / double(views.size());
     for (size_t i = 0; i < views.size(); ++i) {
         const GradientOptions options = viewOptions(views[i], uint64_t(config_.burnIn + iteration_));
-        const ReservoirPass pass = reuses() ? reservoirs_.pass(views[i]) : ReservoirPass{};
+        ReservoirPass pass = reuses() ? reservoirs_.pass(views[i]) : ReservoirPass{};
+        pass.choices = &choices_;
         const RenderResult image = renderer.render(options, pass);
         const LossResult loss = evaluateLoss(
             config_.loss,
             config_.decorrelateLoss ? renderer.render(viewOptions(views[i], kLossFrame + options.frame), reservoirs_.reuseOnly()).image
                                     : image.image,
             targets_[views[i]]);
-        // The replay reuses from the same previous store, so it differentiates the paths just drawn.
+        // The sampling pass's paths are replayed from their choices; the boundary terms reuse from
+        // the same previous store, so they differentiate the same state.
         const GradientResult g = renderer.backward(loss.gradient, options, pass);
         for (size_t k = 0; k < gradient.size(); ++k) gradient[k] += g.gradient[k] * perView;
         record.loss += loss.value * perView;

@@ -137,6 +137,7 @@ private:
 
     // One history for all views (empty without reuse): the interior and edge reservoirs.
     ReservoirHistory reservoirs_;
+    PathChoices choices_;  // the sampling pass's choices, replayed by the backward pass
 
     std::vector<float> previousParameters_;  // before the last update (empty before the first)
     bool burnedIn_ = false;

@@ -44,18 +44,17 @@ PassStatistics sampleBoundaries(const DifferentiableScene& scene, const Gradient
     const GradientTerms terms = options.termsFor(scene.parameters());
     const Camera& camera = scene.scene().cameras.at(size_t(options.camera));
     const PathSampler paths{scene.scene(), scene.tracer(), scene.lights(), reservoirs.previous, options.restir};
-    const Method method = options.method;
     const BoundarySampleCounts counts(options, terms, camera);
     const std::span<const MeshEdge> none;
     const SilhouetteSampler silhouettes(scene.scene(), camera, terms.primary ? scene.edges() : none);
-    const bool reuseEdges = method == Method::ReSTIR && reservoirs.previousEdges;
+    const bool reuseEdges = options.method == Method::ReSTIR && reservoirs.previousEdges;
     const ShadowEdgeSampler shadowEdges(scene.scene(), terms.secondary ? scene.edges() : none,
                                         reuseEdges ? reservoirs.previousEdges : nullptr, options.edgeGuide);
-    const PrimaryBoundarySampler primary(paths, camera, silhouettes, options.camera, int(counts.primary));
-    const PixelBoundarySampler pixel(paths, camera, options.camera, int(counts.pixel));
-    const SecondaryBoundarySampler secondary(paths, camera, shadowEdges, reuseEdges ? reservoirs.previousEdges : nullptr,
-                                             adjoint, options.camera, int(counts.secondary));
-    const bool storeEdges = reservoirs.nextEdges && method != Method::PT;
+    const PrimaryBoundarySampler primary(paths, options, camera, silhouettes, int(counts.primary));
+    const PixelBoundarySampler pixel(paths, options, camera, int(counts.pixel));
+    const SecondaryBoundarySampler secondary(paths, options, camera, shadowEdges,
+                                             reuseEdges ? reservoirs.previousEdges : nullptr, adjoint, int(counts.secondary));
+    const bool storeEdges = reservoirs.nextEdges && options.method != Method::PT;
     if (reservoirs.nextEdges) reservoirs.nextEdges->reset(storeEdges ? counts.secondary : 0);
     std::mutex mutex;
     const size_t first = counts.primary, second = first + counts.pixel, samples = counts.total();
@@ -64,12 +63,9 @@ PassStatistics sampleBoundaries(const DifferentiableScene& scene, const Gradient
         for (size_t chunk = begin; chunk < end; ++chunk)
             for (size_t i = chunk * kChunk; i < std::min(samples, (chunk + 1) * kChunk); ++i) {
                 std::optional<BoundarySample> b;
-                if (i < first) b = primary.sample(uint32_t(i), options.seed, options.frame, method, options.ris, count);
-                else if (i < second)
-                    b = pixel.sample(uint32_t(i - first), options.seed, options.frame, method, options.ris, count);
-                else
-                    b = secondary.sample(uint32_t(i - second), options.seed, options.frame, method, options.ris, count,
-                                         storeEdges ? &(*reservoirs.nextEdges)[i - second] : nullptr);
+                if (i < first) b = primary.sample(uint32_t(i), count);
+                else if (i < second) b = pixel.sample(uint32_t(i - first), count);
+                else b = secondary.sample(uint32_t(i - second), count, storeEdges ? &(*reservoirs.nextEdges)[i - second] : nullptr);
                 if (b) visit(chunk, *b);
             }
         const std::lock_guard lock(mutex);

@@ -44,8 +44,7 @@ PassStatistics differentiate(const DifferentiableScene& ds, const GradientOption
         const float perSample = 1.0f / float(options.spp);
         if (reservoirs.next) reservoirs.next->reset(size_t(camera.width()) * size_t(camera.height()) * size_t(options.spp));
         sink.beginPass(tiles, true);
-        stats = samplePaths(PathSampler{scene, ds.tracer(), ds.lights(), reservoirs.previous, options.restir},
-                            ForwardRenderer::sampling(options, label), [&](int x, int y, int s, const PathSample& path) {
+        const auto visit = [&](int x, int y, int s, const PathSample& path) {
             const int pixel = y * camera.width() + x;
             if (reservoirs.next) (*reservoirs.next)[size_t(pixel) * size_t(options.spp) + size_t(s)] = path.reservoir;
             if (!interior) return;
@@ -54,7 +53,13 @@ PassStatistics differentiate(const DifferentiableScene& ds, const GradientOption
             const size_t tile = size_t(y / kSampleTile) * tilesX + size_t(x / kSampleTile);
             if (reparam) sink(tile, at, *reparam, sample);
             else if (material.contributes(path)) sink(tile, at, material, sample);
-        });
+        };
+        // The sampling pass's own paths when it handed them over (and none are to be stored).
+        if (reservoirs.choices && !reservoirs.next && reservoirs.choices->madeFor(options))
+            replayPaths(camera, *reservoirs.choices, options.spp, visit);
+        else
+            stats = samplePaths(PathSampler{scene, ds.tracer(), ds.lights(), reservoirs.previous, options.restir}, options,
+                                label, visit);
         sink.endPass();
     }
     if (reparam) {
@@ -78,7 +83,8 @@ GradientTerms neededGradientTerms(const ParameterSet& parameters) {
 }
 
 RenderResult GradientRenderer::render(const RenderOptions& options, ReservoirPass reservoirs) const {
-    return ForwardRenderer(scene_.scene(), scene_.tracer(), scene_.lights()).render(options, reservoirs.previous, reservoirs.next);
+    return ForwardRenderer(scene_.scene(), scene_.tracer(), scene_.lights())
+        .render(options, reservoirs.previous, reservoirs.next, reservoirs.choices);
 }
 
 GradientResult GradientRenderer::backward(const Image& adjoint, const GradientOptions& options,

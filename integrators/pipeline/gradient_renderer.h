@@ -63,11 +63,15 @@ struct GradientOptions : RenderOptions {
 // The reservoir state one pass reads and writes (Algorithm 4, lines 3-19; Algorithm 6): it reuses
 // the interior and edge reservoirs of `previous`/`previousEdges` and writes its own to
 // `next`/`nextEdges`. A null pointer reuses or keeps nothing. ReservoirHistory hands these out.
+// `choices` hands the sampling pass's per-sample choices to the differentiable pass: render()
+// writes them, and backward() replays them instead of drawing the paths again (and so redoing
+// the reuse), when they were made for the same pass context.
 struct ReservoirPass {
     const ReservoirStore* previous = nullptr;
     const EdgeReservoirStore* previousEdges = nullptr;
     ReservoirStore* next = nullptr;
     EdgeReservoirStore* nextEdges = nullptr;
+    PathChoices* choices = nullptr;
 };
 
 struct GradientResult {
@@ -83,13 +87,16 @@ public:
     const DifferentiableScene& scene() const { return scene_; }
 
     // The sampling pass: the image I that the loss is evaluated on. With ReSTIR, reservoirs are
-    // reused from reservoirs.previous and this step's are written to reservoirs.next.
+    // reused from reservoirs.previous and this step's are written to reservoirs.next; the samples'
+    // choices to reservoirs.choices.
     RenderResult render(const RenderOptions& options, ReservoirPass reservoirs = {}) const;
     // dL/dθ for ∂L/∂I = adjoint: the interior term (Eq. 13 by Eq. 16) and the selected boundary
     // terms (EstimateGradient of Algorithm 7). reservoirs.previous must be the store the sampling
     // pass reused from, so that the replay draws the same paths; the secondary boundary reuses
     // previousEdges and writes this step's edge reservoirs to nextEdges (Algorithm 6). The
-    // interior reservoirs are the sampling pass's: `next` is not written.
+    // interior reservoirs are the sampling pass's: `next` is not written. With reservoirs.choices
+    // made by render() over the same options, the camera paths are replayed from them, which gives
+    // the same dL/dθ bit for bit without tracing or resampling them.
     GradientResult backward(const Image& adjoint, const GradientOptions& options, ReservoirPass reservoirs = {}) const;
     // dI/dθ_k per pixel (the selected terms), for derivative images and tests; the replay also
     // yields this step's reservoirs, written to `next` (and `nextEdges`) when given.

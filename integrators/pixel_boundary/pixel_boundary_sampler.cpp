@@ -5,17 +5,16 @@
 
 namespace psdr {
 
-PixelBoundarySampler::PixelBoundarySampler(const PathSampler& paths, const Camera& camera, int cameraIndex, int sampleCount)
-    : paths_(paths), camera_(camera), view_(cameraKey(cameraIndex)), sampleCount_(sampleCount) {
+PixelBoundarySampler::PixelBoundarySampler(const PathSampler& paths, const PassContext& pass, const Camera& camera,
+                                           int sampleCount)
+    : paths_(paths), pass_(pass), camera_(camera), view_(cameraKey(pass.camera)), sampleCount_(sampleCount) {
     const double w = camera.width(), h = camera.height();
     verticalLength_ = (w + 1.0) * h;  // lines x = 0 … W, each of length H
     totalLength_ = verticalLength_ + (h + 1.0) * w;
 }
 
-std::optional<BoundarySample> PixelBoundarySampler::sample(uint32_t i, uint64_t seed, uint64_t frame,
-                                                           Method strategy, const RisOptions& ris,
-                                                           PassStatistics& count) const {
-    Rng rng(seed, kPurposeBoundary, frame, view_ | kPixelBoundaryKey | i, 0);
+std::optional<BoundarySample> PixelBoundarySampler::sample(uint32_t i, PassStatistics& count) const {
+    Rng rng(pass_.seed, kPurposeBoundary, pass_.frame, view_ | kPixelBoundaryKey | i, 0);
     const int w = camera_.width(), h = camera_.height();
     const double t = double(rng.next()) * totalLength_;
     const float along = rng.next();
@@ -39,8 +38,8 @@ std::optional<BoundarySample> PixelBoundarySampler::sample(uint32_t i, uint64_t 
         inside = line < h ? line * w + column : -1;
         outside = line > 0 ? (line - 1) * w + column : -1;
     }
-    Rng lightRng(seed, kPurposeBoundary, frame, view_ | kPixelBoundaryKey | i, 1);
-    const PathSample path = paths_.sample(camera_, film, strategy, ris, lightRng, count);
+    Rng lightRng(pass_.seed, kPurposeBoundary, pass_.frame, view_ | kPixelBoundaryKey | i, 1);
+    const PathSample path = paths_.sample(camera_, film, pass_.method, pass_.ris, lightRng, count);
     if (!path.hit) return std::nullopt;  // the environment does not move in the film
     const Color L = path.radiance();
     if (L == Color(0.0f) || !isFinite(L)) return std::nullopt;

@@ -10,13 +10,14 @@ namespace psdr {
 
 class PixelBoundarySampler {
 public:
-    PixelBoundarySampler(const PathSampler& paths, const Camera& camera, int cameraIndex, int sampleCount);
+    PixelBoundarySampler(const PathSampler& paths, const PassContext& pass, const Camera& camera, int sampleCount);
 
-    std::optional<BoundarySample> sample(uint32_t i, uint64_t seed, uint64_t frame, Method strategy,
-                                         const RisOptions& ris, PassStatistics& count) const;
+    // Sample i of `sampleCount` (keyed by the pass's seed, frame and camera, and i).
+    std::optional<BoundarySample> sample(uint32_t i, PassStatistics& count) const;
 
 private:
     const PathSampler& paths_;
+    const PassContext& pass_;
     const Camera& camera_;
     uint64_t view_;
     int sampleCount_;

@@ -4,14 +4,13 @@
 
 namespace psdr {
 
-PrimaryBoundarySampler::PrimaryBoundarySampler(const PathSampler& paths, const Camera& camera,
-                                               const SilhouetteSampler& silhouettes, int cameraIndex, int sampleCount)
-    : paths_(paths), camera_(camera), silhouettes_(silhouettes), view_(cameraKey(cameraIndex)), sampleCount_(sampleCount) {}
+PrimaryBoundarySampler::PrimaryBoundarySampler(const PathSampler& paths, const PassContext& pass, const Camera& camera,
+                                               const SilhouetteSampler& silhouettes, int sampleCount)
+    : paths_(paths), pass_(pass), camera_(camera), silhouettes_(silhouettes), view_(cameraKey(pass.camera)),
+      sampleCount_(sampleCount) {}
 
-std::optional<BoundarySample> PrimaryBoundarySampler::sample(uint32_t i, uint64_t seed, uint64_t frame,
-                                                             Method strategy, const RisOptions& ris,
-                                                             PassStatistics& count) const {
-    Rng rng(seed, kPurposeBoundary, frame, view_ | i, 0);
+std::optional<BoundarySample> PrimaryBoundarySampler::sample(uint32_t i, PassStatistics& count) const {
+    Rng rng(pass_.seed, kPurposeBoundary, pass_.frame, view_ | i, 0);
     const float u0 = rng.next(), u1 = rng.next();
     const std::optional<SilhouetteSample> s = silhouettes_.sample(u0, u1);
     if (!s) return std::nullopt;
@@ -26,9 +25,9 @@ std::optional<BoundarySample> PrimaryBoundarySampler::sample(uint32_t i, uint64_
     if (paths_.tracer.occluded(paths_.tracer.segment(camera_.eye(), xB))) return std::nullopt;
 
     // The visible side: the background seen just past the silhouette (1e-3 pixel away).
-    Rng lightRng(seed, kPurposeBoundary, frame, view_ | i, 1);
+    Rng lightRng(pass_.seed, kPurposeBoundary, pass_.frame, view_ | i, 1);
     const Vec2 film = s->film - 1e-3f * s->occluderSide;
-    const PathSample background = paths_.sample(camera_, film, strategy, ris, lightRng, count);
+    const PathSample background = paths_.sample(camera_, film, pass_.method, pass_.ris, lightRng, count);
     const Color L = background.radiance();
     if (L == Color(0.0f) || !isFinite(L)) return std::nullopt;
 

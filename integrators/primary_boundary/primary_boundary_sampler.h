@@ -12,16 +12,17 @@ namespace psdr {
 
 class PrimaryBoundarySampler {
 public:
-    PrimaryBoundarySampler(const PathSampler& paths, const Camera& camera, const SilhouetteSampler& silhouettes,
-                           int cameraIndex, int sampleCount);
+    // `camera` is the pass's camera (pass.camera of the scene's cameras).
+    PrimaryBoundarySampler(const PathSampler& paths, const PassContext& pass, const Camera& camera,
+                           const SilhouetteSampler& silhouettes, int sampleCount);
 
-    // Sample i of `sampleCount` (keyed by seed, frame, camera, i); nullopt when the sampled
-    // silhouette point is hidden behind something else or nothing can be differentiated.
-    std::optional<BoundarySample> sample(uint32_t i, uint64_t seed, uint64_t frame, Method strategy,
-                                         const RisOptions& ris, PassStatistics& count) const;
+    // Sample i of `sampleCount` (keyed by the pass's seed, frame and camera, and i); nullopt when
+    // the sampled silhouette point is hidden behind something else or nothing can be differentiated.
+    std::optional<BoundarySample> sample(uint32_t i, PassStatistics& count) const;
 
 private:
     const PathSampler& paths_;
+    const PassContext& pass_;
     const Camera& camera_;
     const SilhouetteSampler& silhouettes_;
     uint64_t view_;

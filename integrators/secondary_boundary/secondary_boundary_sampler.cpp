@@ -6,11 +6,11 @@
 
 namespace psdr {
 
-SecondaryBoundarySampler::SecondaryBoundarySampler(const PathSampler& paths, const Camera& camera,
+SecondaryBoundarySampler::SecondaryBoundarySampler(const PathSampler& paths, const PassContext& pass, const Camera& camera,
                                                    const ShadowEdgeSampler& edges, const EdgeReservoirStore* previous,
-                                                   const Image* adjoint, int cameraIndex, int sampleCount)
-    : paths_(paths), camera_(camera), edges_(edges), previous_(previous), adjoint_(adjoint),
-      view_(cameraKey(cameraIndex)), sampleCount_(sampleCount) {}
+                                                   const Image* adjoint, int sampleCount)
+    : paths_(paths), pass_(pass), camera_(camera), edges_(edges), previous_(previous), adjoint_(adjoint),
+      view_(cameraKey(pass.camera)), sampleCount_(sampleCount) {}
 
 SecondaryBoundarySampler::Candidate SecondaryBoundarySampler::evaluate(const MeshEdge& edge, const Vec3& xB,
                                                                        const LightSample& y,
@@ -25,10 +25,9 @@ SecondaryBoundarySampler::Candidate SecondaryBoundarySampler::evaluate(const Mes
     return c;
 }
 
-std::optional<BoundarySample> SecondaryBoundarySampler::sample(uint32_t i, uint64_t seed, uint64_t frame,
-                                                               Method strategy, const RisOptions& ris,
-                                                               PassStatistics& count, EdgeReservoir* reservoir) const {
-    Rng rng(seed, kPurposeBoundary, frame, view_ | kSecondaryBoundaryKey | i, 0);
+std::optional<BoundarySample> SecondaryBoundarySampler::sample(uint32_t i, PassStatistics& count,
+                                                               EdgeReservoir* reservoir) const {
+    Rng rng(pass_.seed, kPurposeBoundary, pass_.frame, view_ | kSecondaryBoundaryKey | i, 0);
     const float e0 = rng.next(), e1 = rng.next();
     const std::optional<ShadowEdgePoint> point = edges_.sample(e0, e1);
     if (!point) return std::nullopt;
@@ -38,7 +37,7 @@ std::optional<BoundarySample> SecondaryBoundarySampler::sample(uint32_t i, uint6
     // S.1: the light vertex and its detached weight 1/p(p0 | p^B).
     Candidate chosen;
     float weight = 0.0f;
-    if (strategy == Method::PT) {
+    if (pass_.method == Method::PT) {
         const float u0 = rng.next(), u1 = rng.next(), u2 = rng.next();
         const LightSample y = lights.sample(u0, u1, u2);
         const float pdf = lights.pdf(y);
@@ -47,7 +46,7 @@ std::optional<BoundarySample> SecondaryBoundarySampler::sample(uint32_t i, uint6
         weight = 1.0f / pdf;
     } else {
         Reservoir<LightSample> r;
-        for (int m = 0; m < ris.candidates; ++m) {
+        for (int m = 0; m < pass_.ris.candidates; ++m) {
             const float u0 = rng.next(), u1 = rng.next(), u2 = rng.next(), uSelect = rng.next();
             const LightSample y = lights.sample(u0, u1, u2);
             const float pc = lights.pdf(y);
@@ -56,9 +55,9 @@ std::optional<BoundarySample> SecondaryBoundarySampler::sample(uint32_t i, uint6
         }
         r.finalize();
         const float meanWeight = r.M > 0.0f ? r.wSum / r.M : 0.0f;
-        if (strategy == Method::ReSTIR && previous_) {
+        if (pass_.method == Method::ReSTIR && previous_) {
             const LightSample before = r.y;
-            r = reuse(*point, r, ris, rng, count);
+            r = reuse(*point, r, rng, count);
             if (r.W > 0.0f && (r.y.triangle != before.triangle || r.y.coords != before.coords))
                 chosen = evaluate(edge, point->position, r.y, count);
         }
@@ -102,7 +101,7 @@ std::optional<BoundarySample> SecondaryBoundarySampler::sample(uint32_t i, uint6
 }
 
 Reservoir<LightSample> SecondaryBoundarySampler::reuse(const ShadowEdgePoint& point,
-                                                       const Reservoir<LightSample>& current, const RisOptions& ris,
+                                                       const Reservoir<LightSample>& current,
                                                        Rng& rng, PassStatistics& count) const {
     constexpr int kMax = NeighbourSet::kMax;
     const NeighbourOptions& options = paths_.restir.neighbours;
@@ -134,7 +133,7 @@ Reservoir<LightSample> SecondaryBoundarySampler::reuse(const ShadowEdgePoint& po
     float uniforms[kMax + 1];
     for (int i = 0; i <= n; ++i) uniforms[i] = rng.next();
     return reuseReservoirs<LightSample>(paths_.restir.weights, std::span(inputs, size_t(n + 1)),
-                                        paths_.restir.confidenceCap * float(ris.candidates), target,
+                                        paths_.restir.confidenceCap * float(pass_.ris.candidates), target,
                                         [&](size_t i) { return uniforms[i]; });
 }
 

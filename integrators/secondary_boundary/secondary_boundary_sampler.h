@@ -16,15 +16,13 @@ class SecondaryBoundarySampler {
 public:
     // `previous`: the edge reservoirs to reuse (ReSTIR; null otherwise). `adjoint`: ∂L/∂I, the
     // factor of F_bnd in the RIS target (Eq. 24); null for derivative images (target f·J^B).
-    SecondaryBoundarySampler(const PathSampler& paths, const Camera& camera, const ShadowEdgeSampler& edges,
-                             const EdgeReservoirStore* previous, const Image* adjoint, int cameraIndex,
+    SecondaryBoundarySampler(const PathSampler& paths, const PassContext& pass, const Camera& camera,
+                             const ShadowEdgeSampler& edges, const EdgeReservoirStore* previous, const Image* adjoint,
                              int sampleCount);
 
-    // Sample i of `sampleCount` (keyed by seed, frame, camera, i). `reservoir`, when given,
-    // receives the sample's edge reservoir (RIS and ReSTIR).
-    std::optional<BoundarySample> sample(uint32_t i, uint64_t seed, uint64_t frame, Method strategy,
-                                         const RisOptions& ris, PassStatistics& count,
-                                         EdgeReservoir* reservoir = nullptr) const;
+    // Sample i of `sampleCount` (keyed by the pass's seed, frame and camera, and i). `reservoir`,
+    // when given, receives the sample's edge reservoir (RIS and ReSTIR).
+    std::optional<BoundarySample> sample(uint32_t i, PassStatistics& count, EdgeReservoir* reservoir = nullptr) const;
 
 private:
     struct Candidate {
@@ -32,10 +30,11 @@ private:
         float target = 0.0f;
     };
     Candidate evaluate(const MeshEdge& edge, const Vec3& xB, const LightSample& y, PassStatistics& count) const;
-    Reservoir<LightSample> reuse(const ShadowEdgePoint& point, const Reservoir<LightSample>& current,
-                                 const RisOptions& ris, Rng& rng, PassStatistics& count) const;
+    Reservoir<LightSample> reuse(const ShadowEdgePoint& point, const Reservoir<LightSample>& current, Rng& rng,
+                                 PassStatistics& count) const;
 
     const PathSampler& paths_;
+    const PassContext& pass_;
     const Camera& camera_;
     const ShadowEdgeSampler& edges_;
     const EdgeReservoirStore* previous_;

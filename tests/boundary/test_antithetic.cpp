@@ -89,7 +89,7 @@ TEST(Antithetic, SharedNeighbourSetKeepsReSTIRPathsCorrelated) {
         g.restir.shareAntitheticNeighbours = shared;
         std::vector<LightSample> y(size_t(camera.width() * camera.height() * g.spp));
         std::vector<char> lit(y.size(), 0);
-        samplePaths(PathSampler{s->scene(), s->tracer(), s->lights(), &second, g.restir}, ForwardRenderer::sampling(g, "test"),
+        samplePaths(PathSampler{s->scene(), s->tracer(), s->lights(), &second, g.restir}, g, "test",
                     [&](int x, int yy, int k, const PathSample& path) {
                         const size_t slot = size_t(yy * camera.width() + x) * size_t(g.spp) + size_t(k);
                         y[slot] = path.y;
