@@ -57,6 +57,7 @@ SequenceResult runSequence(DifferentiableScene& scene, Options options, const Se
         result.rays += r.rays;
         result.reuseSeconds += r.reuseSeconds;
         result.nonFinite += r.nonFinite;
+        if (sequence.onFrame) sequence.onFrame();
         if (f >= sequence.burnIn) {
             if (sum.empty()) sum.assign(r.image.pixelCount(), glm::dvec3(0.0));
             for (size_t i = 0; i < sum.size(); ++i) sum[i] += glm::dvec3(r.image[i]);

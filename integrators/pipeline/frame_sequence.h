@@ -2,6 +2,7 @@
 // reservoirs (updated on the current geometry first), optionally after burn-in frames that only
 // fill the store (§7), and optionally animating one parameter by a fixed step per frame (Fig. 6).
 #pragma once
+#include <functional>
 #include <optional>
 #include <string>
 #include "integrators/pipeline/gradient_renderer.h"
@@ -19,6 +20,7 @@ struct SequenceOptions {
     int frames = 1;
     int burnIn = 0;                      // sampling-only frames on the initial configuration
     std::optional<Animation> animation;  // its parameter must be in the DifferentiableScene
+    std::function<void()> onFrame;       // after each frame, burn-in included (progress in logs)
 };
 
 struct SequenceResult {
