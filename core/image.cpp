@@ -3,8 +3,14 @@
 #include <OpenImageIO/filesystem.h>
 #include <OpenImageIO/imageio.h>
 
+#include <unistd.h>
+
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <exception>
+#include <mutex>
+#include <optional>
 #include <random>
 #include <string>
 #include "core/atomic_file.h"
@@ -61,6 +67,41 @@ Image readPixels(OIIO::ImageInput& input, const std::string& name, const std::st
     return image;
 }
 
+// Runs `read` with the process's stderr going to a temporary file, and returns what was written
+// there: libpng prints "libpng error: …" itself before OpenImageIO hands the same error to us
+// (OpenImageIO's handler returns, so libpng's default one runs too), and an error must be one line
+// of ours. Images are read while the scene loads, when no other thread writes to stderr.
+template <class Read>
+std::string withStderrCaptured(const Read& read) {
+    static std::mutex mutex;
+    const std::lock_guard lock(mutex);
+    std::FILE* capture = std::tmpfile();
+    const int saved = capture ? ::dup(STDERR_FILENO) : -1;
+    if (saved < 0) {
+        if (capture) std::fclose(capture);
+        read();
+        return "";
+    }
+    std::fflush(stderr);
+    ::dup2(::fileno(capture), STDERR_FILENO);
+    std::exception_ptr thrown;
+    try {
+        read();
+    } catch (...) {
+        thrown = std::current_exception();
+    }
+    std::fflush(stderr);
+    ::dup2(saved, STDERR_FILENO);
+    ::close(saved);
+    std::string text;
+    std::rewind(capture);
+    char buffer[512];
+    for (size_t n; text.size() < 4096 && (n = std::fread(buffer, 1, sizeof(buffer), capture)) > 0;) text.append(buffer, n);
+    std::fclose(capture);
+    if (thrown) std::rethrow_exception(thrown);
+    return oneLine(text);
+}
+
 bool startsWith(std::span<const unsigned char> bytes, std::initializer_list<unsigned char> magic) {
     return bytes.size() >= magic.size() && std::equal(magic.begin(), magic.end(), bytes.begin());
 }
@@ -84,9 +125,15 @@ bool pngChunksFit(std::span<const unsigned char> png) {
 Image readImage(const std::filesystem::path& path) {
     const std::string name = path.string();
     checkInputFile(path);  // OpenImageIO opens it by name
-    auto input = OIIO::ImageInput::open(name);
-    if (!input) fail(name, "", "cannot read image (" + OIIO::geterror() + ")");
-    return readPixels(*input, name, "");
+    std::optional<Image> image;
+    std::string error;
+    const std::string printed = withStderrCaptured([&] {
+        auto input = OIIO::ImageInput::open(name);
+        if (input) image = readPixels(*input, name, "");
+        else error = oneLine(OIIO::geterror());
+    });
+    if (!image) fail(name, "", "cannot read image (" + (error.empty() ? printed : error) + ")");
+    return std::move(*image);
 }
 
 Image decodeImage(std::span<const unsigned char> encoded, const std::string& name, const std::string& field) {
@@ -102,14 +149,21 @@ Image decodeImage(std::span<const unsigned char> encoded, const std::string& nam
         fail(name, field, std::string("OpenImageIO cannot read ") + format + " from memory (" + oneLine(OIIO::geterror()) + ")");
     OIIO::ImageSpec config, spec;
     config.attribute("oiio:UnassociatedAlpha", 1);  // glTF colour is not premultiplied
-    if (!input->set_ioproxy(&memory) || !input->open(std::string("embedded.") + format, spec, config))
-        fail(name, field, std::string("cannot read ") + format + " image (" + oneLine(input->geterror()) + ")");
+    bool opened = false;
+    const std::string printed = withStderrCaptured(
+        [&] { opened = input->set_ioproxy(&memory) && input->open(std::string("embedded.") + format, spec, config); });
+    if (!opened) {
+        const std::string error = oneLine(input->geterror());
+        fail(name, field, std::string("cannot read ") + format + " image (" + (error.empty() ? printed : error) + ")");
+    }
     constexpr int kMaxSide = 16384;
     if (spec.width > kMaxSide || spec.height > kMaxSide)
         fail(name, field,
              "image is " + std::to_string(spec.width) + "x" + std::to_string(spec.height) + ", more than " +
                  std::to_string(kMaxSide) + " texels a side");
-    return readPixels(*input, name, field);
+    std::optional<Image> image;
+    withStderrCaptured([&] { image = readPixels(*input, name, field); });
+    return std::move(*image);
 }
 
 void writeImage(const Image& image, const std::filesystem::path& path) {
