@@ -1,10 +1,13 @@
 #include "apps/cli_parse.h"
 
+#include <cctype>
 #include <cfloat>
 #include <charconv>
 #include <cmath>
 #include <cstdio>
 #include <sstream>
+#include "core/camera.h"
+#include "core/error.h"
 #include "core/suggest.h"
 
 namespace psdr::cli {
@@ -116,6 +119,65 @@ CLI::Validator oneOf(std::vector<std::string> names) {
             return "unknown value '" + input + "'" + didYouMean(input, names) + " (" + list + ")";
         },
         "{" + list + "}");
+}
+
+CLI::Validator zeroOrOne() {
+    return CLI::Validator([](std::string& input) { return input == "0" || input == "1" ? std::string() : "must be 0 or 1" + got(input); },
+                          "{0, 1}");
+}
+
+CLI::Validator unsignedNumber() {
+    return CLI::Validator(
+        [](std::string& input) {
+            uint64_t value = 0;
+            const char* end = input.data() + input.size();
+            const auto [stop, error] = std::from_chars(input.data(), end, value);
+            if (!input.empty() && input[0] == '-') return "must not be negative" + got(input);
+            if (error == std::errc::result_out_of_range) return "must be at most 18446744073709551615" + got(input);
+            if (error != std::errc() || stop != end) return "expected a whole number" + got(input);
+            return std::string();
+        },
+        "UINT64");
+}
+
+glm::ivec2 parseFilmSize(const std::string& text) {
+    const size_t x = text.find_first_of("xX");
+    glm::ivec2 size(0);
+    const char* end = text.data() + text.size();
+    const bool read = x != std::string::npos && x > 0 &&
+                      std::from_chars(text.data(), text.data() + x, size.x).ptr == text.data() + x &&
+                      std::from_chars(text.data() + x + 1, end, size.y).ptr == end && x + 1 < text.size();
+    if (!read) fail("", "--resolution", "expected WIDTHxHEIGHT, e.g. 640x480" + got(text));
+    if (size.x < 1 || size.y < 1 || size.x > kMaxFilmSide || size.y > kMaxFilmSide)
+        fail("", "--resolution", "width and height must be in [1, " + std::to_string(kMaxFilmSide) + "]" + got(text));
+    return size;
+}
+
+CLI::Validator filmSize() {
+    return CLI::Validator(
+        [](std::string& input) {
+            try {
+                parseFilmSize(input);
+            } catch (const Error& e) {
+                const std::string message = e.what();
+                return message.substr(message.find(": ") + 2);  // without "--resolution: ", which CLI11 adds
+            }
+            return std::string();
+        },
+        "WIDTHxHEIGHT");
+}
+
+CLI::Validator definition() {
+    return CLI::Validator(
+        [](std::string& input) {
+            const size_t equals = input.find('=');
+            if (equals == std::string::npos || equals == 0) return "expected NAME=VALUE" + got(input);
+            for (size_t i = 0; i < equals; ++i)
+                if (!std::isalnum(static_cast<unsigned char>(input[i])) && input[i] != '_')
+                    return "a parameter name has only letters, digits and '_'" + got(input);
+            return std::string();
+        },
+        "NAME=VALUE");
 }
 
 int reportParseError(CLI::App& app, const CLI::ParseError& error) {

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <string>
 #include <vector>
+#include "core/math.h"
 
 namespace psdr::cli {
 
@@ -18,6 +19,15 @@ CLI::Validator finiteNumber(double lo, double hi, bool aboveLo = false);
 inline CLI::Validator positiveNumber() { return finiteNumber(0.0, HUGE_VAL, true); }
 // One of `names`, with a suggestion for a near miss.
 CLI::Validator oneOf(std::vector<std::string> names);
+// 0 or 1, and nothing else (a switch such as --target-visibility; 2 is not "true").
+CLI::Validator zeroOrOne();
+// A whole number in [0, 2^64 - 1] (--seed; a negative seed is refused, not wrapped around).
+CLI::Validator unsignedNumber();
+// "WIDTHxHEIGHT", each in [1, kMaxFilmSide] (--resolution), and the size it gives.
+CLI::Validator filmSize();
+glm::ivec2 parseFilmSize(const std::string& text);
+// "NAME=VALUE" with NAME of letters, digits and '_' (-D, a Mitsuba $name).
+CLI::Validator definition();
 
 // Prints the error of a failed parse as one line and returns the exit status: 0 for --help and
 // --version, 1 for every usage error.

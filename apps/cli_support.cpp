@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cstdio>
 #include <filesystem>
+#include "apps/cli_parse.h"
 #include "core/atomic_file.h"
 #include "core/error.h"
 #include "core/resources.h"
@@ -45,6 +46,95 @@ void warnAboutPrecision(const Scene& scene, const std::string& file) {
         std::fprintf(stderr, "psdr-restir: warning: %s: %s\n", file.c_str(), warning.c_str());
 }
 
+void warnIdle(const std::string& option, const std::string& why) {
+    std::fprintf(stderr, "psdr-restir: warning: %s: %s\n", option.c_str(), why.c_str());
+}
+
+void warnAboutIdleOptions(const CommonArgs& args) {
+    auto given = [&](const char* option) { return std::find(args.given.begin(), args.given.end(), option) != args.given.end(); };
+    if (!args.animate.empty() && args.frames == 1)
+        warnIdle("--animate", "does nothing with one frame (the parameter moves after each frame but the last; give --frames 2 or more)");
+    if (args.method == "pt")
+        for (const char* option : {"--candidates", "--target-visibility"})
+            if (given(option))
+                warnIdle(option, "does nothing with --method pt (one light sample per camera ray; RIS and ReSTIR use it)");
+    if (args.method != "restir") {
+        for (const char* option : {"--neighbours", "--radius", "--normal-threshold", "--confidence-cap", "--reuse-weights"})
+            if (given(option)) warnIdle(option, "does nothing with --method " + args.method + " (a ReSTIR option)");
+        if (args.burnIn > 0)
+            warnIdle("--burn-in", "does nothing with --method " + args.method + " but take time (nothing is reused from frame to frame)");
+    }
+}
+
+void warnAboutUnlitViews(const DifferentiableScene& differentiable, const std::vector<int>& cameras, const std::string& file) {
+    // A cheap test, without occlusion, so that it never warns about a scene that is lit: 32 × 32
+    // camera rays. A ray that meets the front of an emitter shows light; otherwise some emitter
+    // triangle's front half-space must reach the bounding box of the points the rays hit, else
+    // no point seen can receive light (a one-sided emitter lights only its front).
+    const Scene& scene = differentiable.scene();
+    if (scene.envmap) return;
+    auto bright = [&](int emitter) {
+        if (emitter < 0) return false;
+        const Color& radiance = scene.emitters[size_t(emitter)].radiance;
+        return std::max({radiance.r, radiance.g, radiance.b}) > 0.0f;
+    };
+    bool anyBright = false;
+    for (size_t e = 0; e < scene.emitters.size(); ++e) anyBright = anyBright || bright(int(e));
+    if (!anyBright) return;  // a dark scene is black on purpose
+    constexpr int kRays = 32;
+    for (const int c : cameras) {
+        const Camera& camera = scene.cameras[size_t(c)];
+        Bounds seen;
+        bool hitAny = false, emitterSeen = false;
+        for (int j = 0; j < kRays && !emitterSeen; ++j)
+            for (int i = 0; i < kRays && !emitterSeen; ++i) {
+                const Vec3 direction = camera.direction((float(i) + 0.5f) / kRays * float(camera.width()),
+                                                        (float(j) + 0.5f) / kRays * float(camera.height()));
+                const std::optional<Hit> hit = differentiable.tracer().intersect(Ray{camera.eye(), direction});
+                if (!hit) continue;
+                hitAny = true;
+                const TriangleRef ref = scene.locate(hit->triangle);
+                const Shape& shape = scene.shapes[ref.shape];
+                if (bright(shape.emitter) && glm::dot(shape.mesh.areaNormal(ref.local), direction) < 0.0f) emitterSeen = true;
+                seen.extend(camera.eye() + hit->t * direction);
+            }
+        if (emitterSeen) continue;
+        const std::string view = scene.cameras.size() > 1 ? "camera " + std::to_string(c) : "the camera";
+        if (!hitAny) {
+            std::fprintf(stderr, "psdr-restir: warning: %s: %s sees no surface and the scene has no environment map: the image is black\n",
+                         file.c_str(), view.c_str());
+            continue;
+        }
+        bool lit = false;
+        for (size_t e = 0; e < scene.emitters.size() && !lit; ++e) {
+            if (!bright(int(e))) continue;
+            const TriangleMesh& mesh = scene.shapes[size_t(scene.emitters[e].mesh)].mesh;
+            for (size_t t = 0; t < mesh.triangleCount() && !lit; ++t) {
+                const Vec3 n = mesh.areaNormal(t), p = mesh.positions[mesh.triangles[t].x];
+                for (int corner = 0; corner < 8 && !lit; ++corner) {
+                    const Vec3 q((corner & 1) ? seen.upper.x : seen.lower.x, (corner & 2) ? seen.upper.y : seen.lower.y,
+                                 (corner & 4) ? seen.upper.z : seen.lower.z);
+                    lit = glm::dot(q - p, n) > 0.0f;
+                }
+            }
+        }
+        if (!lit)
+            std::fprintf(stderr, "psdr-restir: warning: %s: every emitter faces away from what %s sees: the image shows no reflected light\n",
+                         file.c_str(), view.c_str());
+    }
+}
+
+SceneLoadOptions sceneLoadOptions(const std::string& resolution, const std::vector<std::string>& defines) {
+    SceneLoadOptions options;
+    if (!resolution.empty()) options.resolution = parseFilmSize(resolution);
+    for (const std::string& define : defines) {
+        const size_t equals = define.find('=');  // checked by the option
+        if (!options.defines.emplace(define.substr(0, equals), define.substr(equals + 1)).second)
+            fail("", "-D", "'" + define.substr(0, equals) + "' is given twice");
+    }
+    return options;
+}
+
 RenderOptions renderOptions(const CommonArgs& args) {
     RenderOptions options;
     options.method = parseMethod(args.method);
@@ -74,10 +164,11 @@ std::unique_ptr<DifferentiableScene> loadDifferentiableScene(const CommonArgs& a
         const std::string animated = parameterBlockOf(parseAnimation(args.animate).selector);
         if (std::find(names.begin(), names.end(), animated) == names.end()) names.push_back(animated);
     }
-    auto scene = std::make_unique<DifferentiableScene>(loadScene(args.scene), names);
+    auto scene = std::make_unique<DifferentiableScene>(loadScene(args.scene, sceneLoadOptions(args.resolution, args.defines)), names);
     warnAboutPrecision(scene->scene(), args.scene);
     if (size_t(args.camera) >= scene->scene().cameras.size())
         fail(args.scene, "--camera", "the scene has " + std::to_string(scene->scene().cameras.size()) + " camera(s)");
+    warnAboutUnlitViews(*scene, {args.camera}, args.scene);
     return scene;
 }
 

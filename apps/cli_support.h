@@ -3,6 +3,7 @@
 #include <nlohmann/json.hpp>
 #include <string>
 #include "apps/commands.h"
+#include "core/scene_loader.h"
 #include "integrators/pipeline/frame_sequence.h"
 
 namespace psdr::cli {
@@ -17,6 +18,18 @@ void checkOutputs(const CommonArgs& args, const std::vector<std::pair<std::strin
 // Prints "psdr-restir: warning: FILE: …" for each way rays would miss in the scene
 // (precisionWarnings in geometry/ray_tracer.h).
 void warnAboutPrecision(const Scene& scene, const std::string& file);
+
+// Warnings for options that change nothing (issue 28, usability 5), one line each:
+// "psdr-restir: warning: --candidates: does nothing with --method pt (…)".
+void warnAboutIdleOptions(const CommonArgs& args);
+void warnIdle(const std::string& option, const std::string& why);
+
+// "psdr-restir: warning: FILE: …" when no emitter can light anything a camera of `cameras` sees
+// (every emitter faces away from it), so the image shows no reflected light.
+void warnAboutUnlitViews(const DifferentiableScene& scene, const std::vector<int>& cameras, const std::string& file);
+
+// --resolution and -D as the loaders take them; a name given twice to -D is refused.
+SceneLoadOptions sceneLoadOptions(const std::string& resolution, const std::vector<std::string>& defines);
 
 RenderOptions renderOptions(const CommonArgs& args);
 SequenceOptions sequenceOptions(const CommonArgs& args);

@@ -2,6 +2,7 @@
 #pragma once
 #include <cstdint>
 #include <string>
+#include <vector>
 
 namespace psdr::cli {
 
@@ -18,6 +19,10 @@ struct CommonArgs {
     int neighbours = 4;
     float radius = 0.05f, normalThreshold = 0.9f, confidenceCap = 20.0f;
     std::string reuseWeights = "auto";
+    // Film size "WxH" (empty: the scene's) and Mitsuba XML defaults "NAME=VALUE" (-D).
+    std::string resolution;
+    std::vector<std::string> defines;
+    std::vector<std::string> given;  // the long names of the options on the command line
 };
 
 struct RenderArgs : CommonArgs {};
@@ -41,6 +46,8 @@ struct OptimizeArgs {
     bool resume = false;
     bool overwrite = false;  // replace a previous run's outputs in OUTDIR
     int threads = 0;
+    std::string resolution;            // overrides the config's "resolution"
+    std::vector<std::string> defines;  // added to the config's "defines"
 };
 
 int runRender(const RenderArgs& args);

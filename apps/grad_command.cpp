@@ -9,6 +9,8 @@
 #include "core/colormap.h"
 #include "core/error.h"
 #include "core/parallel.h"
+#include "core/progress.h"
+#include "core/suggest.h"
 #include "core/resources.h"
 #include "integrators/pipeline/central_difference.h"
 #include "integrators/pipeline/frame_sequence.h"
@@ -38,6 +40,28 @@ GradientTerms parseTerms(const GradArgs& args, const ParameterSet& parameters) {
     return terms;
 }
 
+std::string termNames(const GradientTerms& terms) {
+    std::vector<std::string> names;
+    if (terms.interior) names.push_back("interior");
+    if (terms.primary) names.push_back("primary");
+    if (terms.pixel) names.push_back("pixel");
+    if (terms.secondary) names.push_back("secondary");
+    return nameList(names);
+}
+
+// --terms that the estimate does not use (--fd) or that are all zero for the parameter.
+void warnAboutTerms(const GradArgs& args, const GradientTerms& terms, const ParameterSet& parameters) {
+    if (args.terms == "default") return;
+    if (args.fd > 0.0) return warnIdle("--terms", "does nothing with --fd (central differences include every term)");
+    // With --boundary reparam the interior estimator carries the visibility derivatives too.
+    const GradientTerms needed = args.boundary == "reparam" ? GradientTerms{.interior = true} : neededGradientTerms(parameters);
+    const bool zero = !((terms.interior && needed.interior) || (terms.primary && needed.primary) ||
+                        (terms.pixel && needed.pixel) || (terms.secondary && needed.secondary));
+    if (zero)
+        warnIdle("--terms", termNames(terms) + ": none of these terms depends on " + parameterBlockOf(args.param) + " (it needs " +
+                                termNames(needed) + "): the derivative image is zero");
+}
+
 // The false-colour PNG written beside the derivative image (the image itself for -o d.png).
 std::filesystem::path falseColourPath(const std::string& output) {
     std::filesystem::path png = output;
@@ -59,7 +83,7 @@ int runGrad(const GradArgs& args) {
     options.visibility = args.boundary == "reparam" ? VisibilityMethod::Reparam : VisibilityMethod::Edge;
     options.reparam.auxiliaryRays = args.reparamRays;
     options.reparam.kappa = args.reparamKappa;
-    const SequenceOptions sequence = sequenceOptions(args);
+    SequenceOptions sequence = sequenceOptions(args);
     if (args.fd > 0.0 && (args.frames > 1 || args.burnIn > 0 || !args.animate.empty()))
         fail("", "--fd", "finite differences are of a single frame (drop --frames, --burn-in, --animate)");
     const ThreadLimit threads(args.threads);
@@ -70,7 +94,12 @@ int runGrad(const GradArgs& args) {
     const ad::ParamIndex k = scene.parameters().scalarIndex(args.param);
     options.terms = parseTerms(args, scene.parameters());
     const double secondsLoad = loadTimer.seconds();
+    warnAboutIdleOptions(args);
+    warnAboutTerms(args, *options.terms, scene.parameters());
 
+    // Central differences render twice; a derivative frame has one sampled pass.
+    ProgressLog progress("grad", size_t(args.burnIn + args.frames), "frame", args.fd > 0.0 ? 2 : 1);
+    sequence.onFrame = [&] { progress.unitDone(); };
     SequenceResult frames;
     if (args.fd > 0.0) {
         const RenderResult d = centralDifference(scene, k, options, args.fd);

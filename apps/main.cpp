@@ -17,6 +17,15 @@
 
 namespace {
 
+// --resolution and -D, which change the scene as it loads (render, grad, optimize).
+void addSceneOptions(CLI::App* command, std::string& resolution, std::vector<std::string>& defines) {
+    command->add_option("--resolution", resolution, "WIDTHxHEIGHT: film size of every camera (the field of view is kept)")
+        ->check(psdr::cli::filmSize());
+    command->add_option("-D", defines, "NAME=VALUE: a Mitsuba XML <default> parameter (repeatable)")
+        ->check(psdr::cli::definition())
+        ->allow_extra_args(false);
+}
+
 void addCommonOptions(CLI::App* command, psdr::cli::CommonArgs& args, const char* outputHelp) {
     command->add_option("scene", args.scene, "Scene file (.json, .gltf, .glb, .xml)")->required();
     command->add_option("-o,--output", args.output, outputHelp)->required();
@@ -29,9 +38,11 @@ void addCommonOptions(CLI::App* command, psdr::cli::CommonArgs& args, const char
         ->capture_default_str();
     command->add_option("--target-visibility", args.targetVisibility,
                         "RIS target with visibility (Eq. 14: 1) or without (Eq. 17: 0)")
+        ->check(psdr::cli::zeroOrOne())
         ->capture_default_str();
     command->add_option("--camera", args.camera, "Index of the scene camera")->check(psdr::cli::wholeNumber(0))->capture_default_str();
     command->add_option("--seed", args.seed, "Random seed (results are identical for a seed at any thread count)")
+        ->check(psdr::cli::unsignedNumber())
         ->capture_default_str();
     command->add_option("--threads", args.threads, "Worker threads (0 = all cores)")->check(psdr::cli::wholeNumber(0))->capture_default_str();
     command->add_option("--stats", args.stats, "Write timings, ray count and peak memory as JSON");
@@ -60,6 +71,15 @@ void addCommonOptions(CLI::App* command, psdr::cli::CommonArgs& args, const char
                         "or auto (pairwise when --animate moves geometry)")
         ->check(psdr::cli::oneOf({"auto", "algorithm3", "pairwise"}))
         ->capture_default_str();
+    addSceneOptions(command, args.resolution, args.defines);
+}
+
+// The long names of the options given to `command`, for the warnings about options that do nothing.
+std::vector<std::string> givenOptions(const CLI::App& command) {
+    std::vector<std::string> names;
+    for (const CLI::Option* option : command.get_options())
+        if (option->count() > 0 && !option->get_lnames().empty()) names.push_back("--" + option->get_lnames().front());
+    return names;
 }
 
 }  // namespace
@@ -122,12 +142,15 @@ int main(int argc, char** argv) {
     optimizeCmd->add_option("--threads", optimize.threads, "Worker threads (0 = all cores)")
         ->check(psdr::cli::wholeNumber(0))
         ->capture_default_str();
+    addSceneOptions(optimizeCmd, optimize.resolution, optimize.defines);
 
     try {
         app.parse(argc, argv);
     } catch (const CLI::ParseError& e) {
         return psdr::cli::reportParseError(app, e);
     }
+    render.given = givenOptions(*renderCmd);
+    grad.given = givenOptions(*gradCmd);
     try {
         if (renderCmd->parsed()) return psdr::cli::runRender(render);
         if (gradCmd->parsed()) return psdr::cli::runGrad(grad);

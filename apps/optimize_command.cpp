@@ -16,6 +16,7 @@
 #include "apps/optimize_report.h"
 #include "core/error.h"
 #include "core/parallel.h"
+#include "core/progress.h"
 #include "integrators/optimize/checkpoint.h"
 
 namespace psdr::cli {
@@ -120,6 +121,20 @@ void prepareOutputDirectory(const OptimizeArgs& args, const LockedOutputDirector
         if (name != kTargetCache) std::filesystem::remove_all(std::filesystem::path(args.output) / name);
 }
 
+// --resolution and -D in place of (and beside) the config's "resolution" and "defines". The echoed
+// config takes them too, so that the report shows them and --resume needs them again.
+void applySceneOptions(const OptimizeArgs& args, OptimizationConfig& config) {
+    const SceneLoadOptions options = sceneLoadOptions(args.resolution, args.defines);
+    if (options.resolution) {
+        config.resolution = options.resolution;
+        config.json["resolution"] = {options.resolution->x, options.resolution->y};
+    }
+    for (const auto& [name, value] : options.defines) {
+        config.defines[name] = value;
+        config.json["defines"][name] = value;
+    }
+}
+
 }  // namespace
 
 int runOptimize(const OptimizeArgs& args) {
@@ -133,6 +148,7 @@ int runOptimize(const OptimizeArgs& args) {
     const ThreadLimit threads(args.threads);
 
     OptimizationConfig config = readOptimizationConfig(args.config);
+    applySceneOptions(args, config);
     std::error_code error;
     const std::filesystem::path configDir = config.file.has_parent_path() ? config.file.parent_path() : ".";
     if (std::filesystem::equivalent(outdir, configDir, error))
@@ -151,6 +167,9 @@ int runOptimize(const OptimizeArgs& args) {
     }
     OptimizationLoop& loop = *started;
     warnAboutPrecision(loop.scene().scene(), loop.config().scene.string());
+    std::vector<int> views(loop.scene().scene().cameras.size());
+    for (size_t v = 0; v < views.size(); ++v) views[v] = int(v);
+    warnAboutUnlitViews(loop.scene(), views, loop.config().scene.string());
     for (const std::string& note : loop.notes()) std::fprintf(stderr, "psdr-restir: note: %s\n", note.c_str());
     if (saved) loop.restore(*saved);
     const OptimizationConfig& c = loop.config();
@@ -159,15 +178,17 @@ int runOptimize(const OptimizeArgs& args) {
     const bool terminal = ::isatty(STDERR_FILENO) != 0;
     const StopOnSignal stop;
     bool ranAny = false;
+    ProgressLog progress("optimize", size_t(std::max(c.iterations - loop.iteration(), 1)), "iteration", 1, true);
     while (!loop.finished()) {
         const double before = loop.history().empty() ? 0.0 : loop.history().back().seconds;
         const IterationRecord r = loop.step();
         ranAny = true;
         report.writeLossFiles();
         const int done = loop.iteration();
+        progress.unitDone();
         if (terminal)
-            std::fprintf(stderr, "\rpsdr-restir optimize: iteration %d/%d  loss %.4g  %.3f s/iteration   ", done, c.iterations,
-                         r.loss, r.seconds - before);
+            std::fprintf(stderr, "\rpsdr-restir optimize: iteration %d/%d  loss %.4g  %.3f s/iteration  ends about %s   ", done,
+                         c.iterations, r.loss, r.seconds - before, ProgressLog::finishClock(progress.secondsLeft()).c_str());
         if (done % c.snapshotEvery == 0 || loop.finished()) report.snapshot();
         const bool interrupted = stop.requested() && !loop.finished();
         if ((c.checkpointEvery > 0 && done % c.checkpointEvery == 0) || loop.finished() || interrupted)

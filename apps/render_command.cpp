@@ -1,6 +1,7 @@
 // psdr-restir render: forward rendering of a scene to an image (or F frames with temporal reuse).
 #include "apps/cli_support.h"
 #include "core/parallel.h"
+#include "core/progress.h"
 #include "core/resources.h"
 
 namespace psdr::cli {
@@ -8,14 +9,17 @@ namespace psdr::cli {
 int runRender(const RenderArgs& args) {
     checkOutputs(args);
     const RenderOptions options = renderOptions(args);
-    const SequenceOptions sequence = sequenceOptions(args);
+    SequenceOptions sequence = sequenceOptions(args);
     const ThreadLimit threads(args.threads);
 
     Timer loadTimer;
     const auto loaded = loadDifferentiableScene(args, {});
     DifferentiableScene& scene = *loaded;
     const double secondsLoad = loadTimer.seconds();
+    warnAboutIdleOptions(args);
 
+    ProgressLog progress("render", size_t(args.burnIn + args.frames), "frame");
+    sequence.onFrame = [&] { progress.unitDone(); };
     const SequenceResult frames = renderSequence(scene, options, sequence);
     writeFrames(args, frames);
     writeStats(args, secondsLoad, frames);

@@ -6,6 +6,9 @@
 
 namespace psdr {
 
+// The largest film side the loaders and --resolution accept.
+inline constexpr int kMaxFilmSide = 16384;
+
 class Camera {
 public:
     Camera() = default;

@@ -22,7 +22,6 @@ using mitsuba::Property;
 using mitsuba::fail;
 using mitsuba::warn;
 
-constexpr int kMaxFilmSide = 16384;
 constexpr float kDefaultReflectance = 0.5f;  // Mitsuba's diffuse default, and the documented grey
 constexpr int kDiskSegments = 128;            // polygon area within 0.04% of the disk's
 constexpr int kSphereSubdivisions = 4;        // 5120 triangles, area within 0.2% of the sphere's
@@ -97,7 +96,8 @@ std::string sanitizedName(std::string name) {
 
 class MitsubaLoader {
 public:
-    explicit MitsubaLoader(const std::filesystem::path& path) : path_(path), document_(mitsuba::readMitsubaXml(path)) {}
+    MitsubaLoader(const std::filesystem::path& path, const SceneLoadOptions& options)
+        : path_(path), document_(mitsuba::readMitsubaXml(path, options.defines)), resolution_(options.resolution) {}
 
     Scene load() {
         scene_.source = path_.string();
@@ -144,6 +144,7 @@ private:
                 fail(child->where, child->describe() + " inside a <sensor> is not supported");
             }
         }
+        if (resolution_) width = resolution_->x, height = resolution_->y;  // --resolution: fov_axis keeps its angle
         const float aspect = float(width) / float(height);
         const float fovY = verticalFov(s, aspect);
 
@@ -441,6 +442,7 @@ private:
 
     std::filesystem::path path_;
     mitsuba::Document document_;
+    std::optional<glm::ivec2> resolution_;  // --resolution, in place of every film size
     Scene scene_;
     std::map<const Object*, int> materials_;
     std::map<const Object*, std::shared_ptr<Image>> images_;
@@ -450,6 +452,8 @@ private:
 
 }  // namespace
 
-Scene loadMitsubaScene(const std::filesystem::path& path) { return MitsubaLoader(path).load(); }
+Scene loadMitsubaScene(const std::filesystem::path& path, const SceneLoadOptions& options) {
+    return MitsubaLoader(path, options).load();
+}
 
 }  // namespace psdr

@@ -3,10 +3,10 @@
 // See docs/mitsuba.md.
 #pragma once
 #include <filesystem>
-#include "core/scene.h"
+#include "core/scene_loader.h"
 
 namespace psdr {
 
-Scene loadMitsubaScene(const std::filesystem::path& path);
+Scene loadMitsubaScene(const std::filesystem::path& path, const SceneLoadOptions& options = {});
 
 }  // namespace psdr

@@ -10,10 +10,12 @@
 #include <iostream>
 #include <limits>
 #include <map>
+#include <set>
 #include <sstream>
 
 #include "core/error.h"
 #include "core/input_file.h"
+#include "core/suggest.h"
 #include "core/transform.h"
 
 namespace psdr::mitsuba {
@@ -219,12 +221,16 @@ Mat4 lookAt(const Vec3& origin, const Vec3& target, const Vec3& up, const Locati
 
 class Parser {
 public:
+    // The defines are in place before any <default>, which then does not replace them.
+    explicit Parser(const std::map<std::string, std::string>& defines) : parameters_(defines) {}
+
     Document run(const std::filesystem::path& path) {
         document_.directory = path.parent_path();
         auto scene = std::make_shared<Object>();
         scene->tag = "scene";
         scene->where = {path.string(), 0};
         parseFile(path, *scene, std::nullopt);
+        checkDefines(path);
         created_.push_back(scene);
         rejectReferenceCycles();
         resolveReferences();
@@ -233,6 +239,16 @@ public:
     }
 
 private:
+    // Every define must name a parameter of the file: a misspelt -D would otherwise change nothing.
+    void checkDefines(const std::filesystem::path& path) const {
+        const std::vector<std::string> known(declared_.begin(), declared_.end());
+        for (const auto& [name, value] : parameters_)
+            if (!declared_.contains(name) && !used_.contains(name))
+                psdr::fail(path.string(), "-D", "'" + name + "' is not a parameter of the scene" + didYouMean(name, known) +
+                                                    (known.empty() ? " (it declares no <default> parameters)"
+                                                                   : " (its <default> parameters: " + nameList(known) + ")"));
+    }
+
     void parseFile(const std::filesystem::path& path, Object& into, const std::optional<Location>& includedFrom) {
         const std::string name = path.string();
         SourceFile file;
@@ -289,6 +305,7 @@ private:
             size_t j = i + 1;
             while (j < text.size() && (std::isalnum(static_cast<unsigned char>(text[j])) || text[j] == '_')) ++j;
             const std::string name = text.substr(i + 1, j - i - 1);
+            used_.insert(name);
             const auto it = parameters_.find(name);
             if (it == parameters_.end())
                 fail(where, "undefined parameter '$" + name + "' (define it with <default name=\"" + name + "\" value=\"...\"/>)");
@@ -318,7 +335,9 @@ private:
             const std::string tag = child.name();
             if (tag == "default") {
                 checkAttributes(child, file, {"name", "value"});
-                parameters_.try_emplace(attribute(child, file, "name"), attribute(child, file, "value"));
+                const std::string name = attribute(child, file, "name");
+                declared_.insert(name);
+                parameters_.try_emplace(name, attribute(child, file, "value"));
             } else if (tag == "include") {
                 checkAttributes(child, file, {"filename"});
                 include(child, into, file);
@@ -601,6 +620,8 @@ private:
 
     Document document_;
     std::map<std::string, std::string> parameters_;
+    std::set<std::string> declared_;      // names of the <default>s and of the $names substituted:
+    mutable std::set<std::string> used_;  // a define must name one of them
     std::map<std::string, std::shared_ptr<const Object>> objects_;  // by id
     std::vector<std::shared_ptr<Object>> created_;                  // every object, for resolveReferences
     std::vector<std::filesystem::path> includeStack_;
@@ -609,6 +630,8 @@ private:
 
 }  // namespace
 
-Document readMitsubaXml(const std::filesystem::path& path) { return Parser().run(path); }
+Document readMitsubaXml(const std::filesystem::path& path, const std::map<std::string, std::string>& defines) {
+    return Parser(defines).run(path);
+}
 
 }  // namespace psdr::mitsuba

@@ -5,6 +5,7 @@
 #pragma once
 #include <filesystem>
 #include <initializer_list>
+#include <map>
 #include <memory>
 #include <optional>
 #include <string>
@@ -78,7 +79,9 @@ struct Document {
     std::filesystem::path directory;                // the main file's directory
     std::vector<std::filesystem::path> searchPaths;  // each included file's directory and each <path value>
 };
-Document readMitsubaXml(const std::filesystem::path& path);
+// `defines` (-D name=value) take the place of the <default> values of their names; a name the
+// file neither declares by a <default> nor uses as $name is an error listing the defaults.
+Document readMitsubaXml(const std::filesystem::path& path, const std::map<std::string, std::string>& defines = {});
 
 // A file named by a property: tried relative to the main file's directory (Mitsuba's resolver
 // root), then to the directory of the file the property is written in, then each search path in

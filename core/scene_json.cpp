@@ -16,7 +16,6 @@
 namespace psdr {
 namespace {
 
-constexpr int kMaxFilmSide = 16384;
 
 class SceneJsonLoader {
 public:
@@ -229,13 +228,19 @@ std::string lowerExtension(const std::filesystem::path& path) {
 
 Scene loadSceneJson(const std::filesystem::path& path) { return SceneJsonLoader(path).load(); }
 
-Scene loadScene(const std::filesystem::path& path) {
+Scene loadScene(const std::filesystem::path& path, const SceneLoadOptions& options) {
     if (!std::filesystem::exists(path)) fail(path.string(), "", "file not found");
     const std::string ext = lowerExtension(path);
-    if (ext == ".json") return loadSceneJson(path);
-    if (ext == ".gltf" || ext == ".glb") return loadGltfScene(path);
-    if (ext == ".xml") return loadMitsubaScene(path);
-    fail(path.string(), "", "unknown scene format '" + ext + "' (expected .json, .gltf, .glb or .xml)");
+    const bool json = ext == ".json", gltf = ext == ".gltf" || ext == ".glb";
+    if (ext == ".xml") return loadMitsubaScene(path, options);
+    if (!json && !gltf) fail(path.string(), "", "unknown scene format '" + ext + "' (expected .json, .gltf, .glb or .xml)");
+    if (!options.defines.empty())
+        fail(path.string(), "-D", "only Mitsuba XML scenes have <default> parameters to set (this is a " +
+                                      std::string(json ? "JSON" : "glTF") + " scene)");
+    Scene scene = json ? loadSceneJson(path) : loadGltfScene(path);
+    if (options.resolution)
+        for (Camera& camera : scene.cameras) camera = camera.withFilmSize(options.resolution->x, options.resolution->y);
+    return scene;
 }
 
 }  // namespace psdr

@@ -3,11 +3,25 @@
 // render.
 #pragma once
 #include <filesystem>
+#include <map>
+#include <optional>
+#include <string>
 #include "core/scene.h"
 
 namespace psdr {
 
-Scene loadScene(const std::filesystem::path& path);
+// What the command line changes in a scene as it loads it (render, grad and optimize
+// --resolution and -D name=value).
+struct SceneLoadOptions {
+    // Values of the Mitsuba XML <default> parameters (each name must be declared by the file, by a
+    // <default> or a $name it uses); refused for other formats.
+    std::map<std::string, std::string> defines;
+    // Film size of every camera. The field of view is kept: the vertical one for JSON and glTF,
+    // the one along fov_axis for Mitsuba, as Mitsuba itself does for another film size.
+    std::optional<glm::ivec2> resolution;
+};
+
+Scene loadScene(const std::filesystem::path& path, const SceneLoadOptions& options = {});
 Scene loadSceneJson(const std::filesystem::path& path);
 
 }  // namespace psdr

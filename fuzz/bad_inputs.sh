@@ -98,6 +98,21 @@ row "misspelt command" rendr ok.json -o o.exr
 row "grad: misspelt shape" grad ok.json --param lihgt.translate.x -o d.exr
 row "grad: w is not a component" grad ok.json --param light.translate.w -o d.exr
 ln -s loop.json loop.json; row "symbolic link loop" render loop.json -o o.exr
+row "--resolution 0x5" render ok.json -o o.exr --resolution 0x5
+row "--resolution abc" render ok.json -o o.exr --resolution abc
+printf '<scene version="3.0.0"><default name="res" value="8"/><sensor type="perspective"><film type="hdrfilm"><integer name="width" value="$res"/><integer name="height" value="$res"/></film></sensor><shape type="rectangle"><emitter type="area"><rgb name="radiance" value="1"/></emitter></shape></scene>' > defs.xml
+row "-D of a name the XML file does not declare" render defs.xml -o o.exr -D spp=4
+row "-D on a JSON scene" render ok.json -o o.exr -D res=4
+row "-D without a value" render defs.xml -o o.exr -D res
+row "--seed -1" render ok.json -o o.exr --seed -1
+row "--target-visibility 2" render ok.json -o o.exr --target-visibility 2
+head -c 200 "$here/data/assets/gltf/BoxTextured/glTF/CesiumLogoFlat.png" > cut.png
+scene 's["materials"]["w"]["albedo"]={"texture":"cut.png"}' cutpng.json; row "PNG texture cut short (no libpng line before ours)" render cutpng.json -o o.exr
+row "--animate with one frame (warning, renders)" render ok.json -o o.exr --spp 1 --animate light.translate.z:0.1
+row "--candidates with --method pt (warning, renders)" render ok.json -o o.exr --spp 1 --method pt --candidates 4
+row "grad --terms primary for a texture (warning: a zero image)" grad ok.json --param w.albedo.r -o d.exr --spp 1 --terms primary
+scene 's["shapes"][1]["transform"]={"translate":[0,2,0.5],"rotate":{"axis":[1,0,0],"angle_deg":-90}}' away.json
+row "the only emitter faces away from the view (warning, renders black)" render away.json -o o.exr --spp 1
 mkdir -p opt; cp ok.json opt/scene.json; "$cli" render ok.json -o opt/view0.exr --spp 4 >/dev/null 2>&1
 printf '{"scene":"scene.json","targets":["view0.exr"],"parameters":[{"name":"%s","lr":0.01}],"iterations":2}' light.radiance > opt/c.json
 printf '{"scene":"scene.json","targets":["view0.exr"],"parameters":[{"name":"%s","lr":0.01}],"iterations":2}' light.translate.x > opt/sel.json

@@ -39,6 +39,9 @@ psdr_add_test(test_envmap_texture integrators/test_envmap_texture.cpp LIBS psdr_
 psdr_add_test(test_cli apps/test_cli.cpp LIBS psdr_test_support)
 target_compile_definitions(test_cli PRIVATE PSDR_CLI="$<TARGET_FILE:psdr-restir>")
 add_dependencies(test_cli psdr-restir)
+psdr_add_test(test_cli_options apps/test_cli_options.cpp LIBS psdr_test_support)
+target_compile_definitions(test_cli_options PRIVATE PSDR_CLI="$<TARGET_FILE:psdr-restir>")
+add_dependencies(test_cli_options psdr-restir)
 
 # The installed package works for a downstream CMake project (examples/render_scene).
 add_test(NAME install_and_build_consumer

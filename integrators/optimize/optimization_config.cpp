@@ -149,7 +149,7 @@ OptimizationConfig readOptimizationConfig(const std::filesystem::path& file) {
     root.allowOnly({"scene", "target_scene", "targets", "target_spp", "parameters", "reference", "optimizer", "schedule",
                     "loss", "iterations", "method", "spp", "candidates", "target_visibility", "restir", "burn_in", "batch",
                     "seed", "checkpoint_every", "snapshot_every", "terms", "primary_samples", "pixel_samples",
-                    "secondary_samples", "edge_epsilon", "decorrelate_loss", "resolution", "comment"});
+                    "secondary_samples", "edge_epsilon", "decorrelate_loss", "resolution", "defines", "comment"});
     c.scene = resolve(file, root["scene"]);
     if (root.has("target_scene") == root.has("targets")) root.fail("give exactly one of \"target_scene\" or \"targets\"");
     if (root.has("target_scene")) c.targetScene = resolve(file, root["target_scene"]);
@@ -164,6 +164,12 @@ OptimizationConfig readOptimizationConfig(const std::filesystem::path& file) {
         size.requireArray();
         if (size.size() != 2) size.fail("expected [width, height]");
         c.resolution = glm::ivec2(size[0].integer(1, 1 << 14), size[1].integer(1, 1 << 14));
+    }
+    if (root.has("defines")) {
+        const JsonReader defines = root["defines"];
+        defines.requireObject();
+        for (const auto& item : defines.json().items())
+            c.defines[item.key()] = item.value().is_number() ? item.value().dump() : defines[item.key()].string();
     }
     if (root.has("target_spp")) {
         if (!root.has("target_scene")) root["target_spp"].fail("only used with \"target_scene\"");

@@ -3,6 +3,7 @@
 #pragma once
 #include <filesystem>
 #include <nlohmann/json.hpp>
+#include <map>
 #include <optional>
 #include <string>
 #include <vector>
@@ -57,6 +58,7 @@ struct OptimizationConfig {
     std::filesystem::path targetScene;              // either this ...
     std::vector<std::filesystem::path> targets;     // ... or one image per camera
     std::optional<glm::ivec2> resolution;           // film size of every view of both scenes
+    std::map<std::string, std::string> defines;     // <default> values of the scenes that are Mitsuba XML
     std::vector<ParameterConfig> parameters;
     std::vector<ParameterReference> references;
     OptimizerConfig optimizer;

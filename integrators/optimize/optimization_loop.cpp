@@ -92,12 +92,18 @@ void checkViews(const OptimizationConfig& c, const std::string& field, const Sce
     }
 }
 
-// A scene of the config, its views at the config's film size when it gives one.
+bool isXml(const std::filesystem::path& path) { return path.extension() == ".xml" || path.extension() == ".XML"; }
+
+// A scene of the config, its views at the config's film size when it gives one, with the
+// config's defines when it is Mitsuba XML.
 Scene loadConfigScene(const OptimizationConfig& c, const std::filesystem::path& path) {
-    Scene scene = loadScene(path);
-    if (c.resolution)
-        for (Camera& camera : scene.cameras) camera = camera.withFilmSize(c.resolution->x, c.resolution->y);
-    return scene;
+    if (!c.defines.empty() && !isXml(c.scene) && !isXml(c.targetScene))
+        fail(c.file.string(), "defines", "only Mitsuba XML scenes have <default> parameters to set (-D or \"defines\"), and no "
+                                         "scene of the config is XML");
+    SceneLoadOptions options;
+    if (isXml(path)) options.defines = c.defines;
+    options.resolution = c.resolution;
+    return loadScene(path, options);
 }
 
 // The values of parameter `p` in the target scene, for a "target_scene" reference.
@@ -105,7 +111,7 @@ std::vector<float> targetSceneValues(const OptimizationConfig& c, const std::str
     requireFile(c, "target_scene", c.targetScene);
     if (p.kind == ParameterKind::Displacement)
         fail(c.file.string(), field, "a target scene has no displacement heights; give numbers for '" + p.name + "'");
-    const Scene target = loadScene(c.targetScene);
+    const Scene target = loadConfigScene(c, c.targetScene);
     ParameterSet set;
     try {
         set = ParameterSet(target, {p.name}, "");
@@ -202,12 +208,13 @@ OptimizationLoop::OptimizationLoop(OptimizationConfig config, const std::filesys
         checkViews(config_, "targets", scene_->scene(), targets_);
     } else {
         requireFile(config_, "target_scene", config_.targetScene);
-        const nlohmann::json key = {{"target_scene", readInputFile(config_.targetScene)},
+        nlohmann::json key = {{"target_scene", readInputFile(config_.targetScene)},
                                     {"target_spp", config_.targetSpp},
                                     {"candidates", config_.render.ris.candidates},
                                     {"seed", config_.render.seed},
                                     {"resolution", config_.resolution ? nlohmann::json{config_.resolution->x, config_.resolution->y}
                                                                       : nlohmann::json()}};
+        if (!config_.defines.empty()) key["defines"] = config_.defines;
         const std::filesystem::path dir = targetCache / "targets", keyFile = dir / "key.json";
         auto viewFile = [&](size_t v) { return dir / ("view" + std::to_string(v) + ".exr"); };
         bool cached = !targetCache.empty() && std::filesystem::exists(keyFile);

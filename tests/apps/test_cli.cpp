@@ -20,15 +20,7 @@ namespace {
 
 CommandResult run(const std::string& arguments, const TempDir& dir) { return runCli(PSDR_CLI, arguments, dir); }
 
-const char* kGoodScene = R"({
-  "camera": {"eye": [0,0,3], "target": [0,0,0], "up": [0,1,0], "fov_y_deg": 40, "width": 8, "height": 6},
-  "materials": {"white": {"type": "diffuse", "albedo": [0.8,0.8,0.8]}},
-  "shapes": [
-    {"name": "floor", "type": "rectangle", "size": [2,2], "material": "white"},
-    {"name": "light", "type": "rectangle", "size": [0.5,0.5], "emitter": {"radiance": [10,10,10]},
-     "transform": {"translate": [0,0,1], "rotate": {"axis": [1,0,0], "angle_deg": 180}}}
-  ]
-})";
+const char* const kGoodScene = kCliScene;
 
 std::string replaced(std::string text, const std::string& from, const std::string& to) {
     const size_t at = text.find(from);
@@ -223,7 +215,7 @@ TEST(Cli, UsageErrorsAreOneLineWithStatusOne) {
         {grad + "--fd nan", "--fd: must be a finite number (got 'nan')"},
         {grad + "--fd -1", "--fd: must be positive (got '-1')"},
         {render + "extra", "render: unexpected argument 'extra'"},
-        {render + "--seed abc", "render: --seed: cannot read 'abc'"},
+        {render + "--seed abc", "render: --seed: expected a whole number (got 'abc')"},
         {render + "--spp", "render: --spp: needs a value"},
     };
     for (const auto& [arguments, expected] : cases) {

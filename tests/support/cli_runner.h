@@ -25,4 +25,15 @@ inline CommandResult runCli(const std::string& cli, const std::string& arguments
             std::string((std::istreambuf_iterator<char>(err)), std::istreambuf_iterator<char>())};
 }
 
+// The CLI tests' good scene: a floor under a small light that faces it, 8 × 6 pixels.
+inline const char* const kCliScene = R"({
+  "camera": {"eye": [0,0,3], "target": [0,0,0], "up": [0,1,0], "fov_y_deg": 40, "width": 8, "height": 6},
+  "materials": {"white": {"type": "diffuse", "albedo": [0.8,0.8,0.8]}},
+  "shapes": [
+    {"name": "floor", "type": "rectangle", "size": [2,2], "material": "white"},
+    {"name": "light", "type": "rectangle", "size": [0.5,0.5], "emitter": {"radiance": [10,10,10]},
+     "transform": {"translate": [0,0,1], "rotate": {"axis": [1,0,0], "angle_deg": 180}}}
+  ]
+})";
+
 }  // namespace psdr::test
