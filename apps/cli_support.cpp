@@ -62,7 +62,7 @@ void warnAboutIdleOptions(const CommonArgs& args) {
         for (const char* option : {"--neighbours", "--radius", "--normal-threshold", "--confidence-cap", "--reuse-weights"})
             if (given(option)) warnIdle(option, "does nothing with --method " + args.method + " (a ReSTIR option)");
         if (args.burnIn > 0)
-            warnIdle("--burn-in", "does nothing with --method " + args.method + " but take time (nothing is reused from frame to frame)");
+            warnIdle("--burn-in", "does nothing with --method " + args.method + " (nothing is reused from frame to frame; burn-in frames only take time)");
     }
 }
 

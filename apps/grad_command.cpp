@@ -10,8 +10,8 @@
 #include "core/error.h"
 #include "core/parallel.h"
 #include "core/progress.h"
-#include "core/suggest.h"
 #include "core/resources.h"
+#include "core/suggest.h"
 #include "integrators/pipeline/central_difference.h"
 #include "integrators/pipeline/frame_sequence.h"
 
@@ -52,7 +52,10 @@ std::string termNames(const GradientTerms& terms) {
 // --terms that the estimate does not use (--fd) or that are all zero for the parameter.
 void warnAboutTerms(const GradArgs& args, const GradientTerms& terms, const ParameterSet& parameters) {
     if (args.terms == "default") return;
-    if (args.fd > 0.0) return warnIdle("--terms", "does nothing with --fd (central differences include every term)");
+    if (args.fd > 0.0) {
+        warnIdle("--terms", "does nothing with --fd (central differences include every term)");
+        return;
+    }
     // With --boundary reparam the interior estimator carries the visibility derivatives too.
     const GradientTerms needed = args.boundary == "reparam" ? GradientTerms{.interior = true} : neededGradientTerms(parameters);
     const bool zero = !((terms.interior && needed.interior) || (terms.primary && needed.primary) ||
