@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cstdio>
 #include <filesystem>
+#include <set>
 #include "apps/cli_parse.h"
 #include "core/atomic_file.h"
 #include "core/error.h"
@@ -69,7 +70,7 @@ void warnAboutIdleOptions(const CommonArgs& args) {
 void warnAboutUnlitViews(const DifferentiableScene& differentiable, const std::vector<int>& cameras, const std::string& file) {
     // A cheap test, without occlusion, so that it never warns about a scene that is lit: 32 × 32
     // camera rays. A ray that meets the front of an emitter shows light; otherwise some emitter
-    // triangle's front half-space must reach the bounding box of the points the rays hit, else
+    // triangle's front half-space must reach the bounding box of the shapes the rays hit, else
     // no point seen can receive light (a one-sided emitter lights only its front).
     const Scene& scene = differentiable.scene();
     if (scene.envmap) return;
@@ -84,7 +85,8 @@ void warnAboutUnlitViews(const DifferentiableScene& differentiable, const std::v
     constexpr int kRays = 32;
     for (const int c : cameras) {
         const Camera& camera = scene.cameras[size_t(c)];
-        Bounds seen;
+        Bounds seen;  // of the shapes seen, whole
+        std::set<uint32_t> hitShapes;
         bool hitAny = false, emitterSeen = false;
         for (int j = 0; j < kRays && !emitterSeen; ++j)
             for (int i = 0; i < kRays && !emitterSeen; ++i) {
@@ -96,7 +98,8 @@ void warnAboutUnlitViews(const DifferentiableScene& differentiable, const std::v
                 const TriangleRef ref = scene.locate(hit->triangle);
                 const Shape& shape = scene.shapes[ref.shape];
                 if (bright(shape.emitter) && glm::dot(shape.mesh.areaNormal(ref.local), direction) < 0.0f) emitterSeen = true;
-                seen.extend(camera.eye() + hit->t * direction);
+                if (hitShapes.insert(ref.shape).second)
+                    for (const Vec3& p : shape.mesh.positions) seen.extend(p);
             }
         if (emitterSeen) continue;
         const std::string view = scene.cameras.size() > 1 ? "camera " + std::to_string(c) : "the camera";
