@@ -228,11 +228,13 @@ std::string lowerExtension(const std::filesystem::path& path) {
 
 Scene loadSceneJson(const std::filesystem::path& path) { return SceneJsonLoader(path).load(); }
 
+bool isMitsubaScene(const std::filesystem::path& path) { return lowerExtension(path) == ".xml"; }
+
 Scene loadScene(const std::filesystem::path& path, const SceneLoadOptions& options) {
     if (!std::filesystem::exists(path)) fail(path.string(), "", "file not found");
     const std::string ext = lowerExtension(path);
     const bool json = ext == ".json", gltf = ext == ".gltf" || ext == ".glb";
-    if (ext == ".xml") return loadMitsubaScene(path, options);
+    if (isMitsubaScene(path)) return loadMitsubaScene(path, options);
     if (!json && !gltf) fail(path.string(), "", "unknown scene format '" + ext + "' (expected .json, .gltf, .glb or .xml)");
     if (!options.defines.empty())
         fail(path.string(), "-D", "only Mitsuba XML scenes have <default> parameters to set (this is a " +

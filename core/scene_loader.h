@@ -22,6 +22,8 @@ struct SceneLoadOptions {
 };
 
 Scene loadScene(const std::filesystem::path& path, const SceneLoadOptions& options = {});
+// Whether loadScene reads `path` as Mitsuba XML (a .xml file, in any case).
+bool isMitsubaScene(const std::filesystem::path& path);
 Scene loadSceneJson(const std::filesystem::path& path);
 
 }  // namespace psdr

@@ -92,16 +92,14 @@ void checkViews(const OptimizationConfig& c, const std::string& field, const Sce
     }
 }
 
-bool isXml(const std::filesystem::path& path) { return path.extension() == ".xml" || path.extension() == ".XML"; }
-
 // A scene of the config, its views at the config's film size when it gives one, with the
 // config's defines when it is Mitsuba XML.
 Scene loadConfigScene(const OptimizationConfig& c, const std::filesystem::path& path) {
-    if (!c.defines.empty() && !isXml(c.scene) && !isXml(c.targetScene))
+    if (!c.defines.empty() && !isMitsubaScene(c.scene) && !isMitsubaScene(c.targetScene))
         fail(c.file.string(), "defines", "only Mitsuba XML scenes have <default> parameters to set (-D or \"defines\"), and no "
                                          "scene of the config is XML");
     SceneLoadOptions options;
-    if (isXml(path)) options.defines = c.defines;
+    if (isMitsubaScene(path)) options.defines = c.defines;
     options.resolution = c.resolution;
     return loadScene(path, options);
 }
