@@ -20,7 +20,7 @@ struct SequenceOptions {
     int frames = 1;
     int burnIn = 0;                      // sampling-only frames on the initial configuration
     std::optional<Animation> animation;  // its parameter must be in the DifferentiableScene
-    std::function<void()> onFrame;       // after each frame, burn-in included (progress in logs)
+    std::function<void()> onFrame = {};  // after each frame, burn-in included (progress in logs)
 };
 
 struct SequenceResult {
