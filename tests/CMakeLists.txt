@@ -49,6 +49,9 @@ add_dependencies(test_grad_picture psdr-restir)
 add_test(NAME optimize_report_in_chromium
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/apps/report_in_chromium.sh ${PROJECT_BINARY_DIR})
 set_tests_properties(optimize_report_in_chromium PROPERTIES LABELS "quick" TIMEOUT 300 SKIP_RETURN_CODE 77)
+psdr_add_test(test_cli_options apps/test_cli_options.cpp LIBS psdr_test_support)
+target_compile_definitions(test_cli_options PRIVATE PSDR_CLI="$<TARGET_FILE:psdr-restir>")
+add_dependencies(test_cli_options psdr-restir)
 
 # The installed package works for a downstream CMake project (examples/render_scene).
 add_test(NAME install_and_build_consumer
