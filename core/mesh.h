@@ -5,6 +5,7 @@
 #include <optional>
 #include <string>
 #include <vector>
+#include "ad/vector.h"
 #include "core/math.h"
 #include "core/transform.h"
 
@@ -38,6 +39,14 @@ struct TriangleMesh {
     Vec3 areaNormal(size_t tri) const;
     float area(size_t tri) const { return 0.5f * glm::length(areaNormal(tri)); }
     Vec2 uv(size_t tri, Vec2 bary) const;  // bary = (b1, b2), b0 = 1 - b1 - b2
+    // The same on the tape, for barycentrics that move with θ (a ray point's); the corner uvs are fixed.
+    template <class T>
+    ad::Vec2<T> uv(size_t tri, const ad::Vec2<T>& bary) const {
+        if (cornerUVs.empty()) return bary;
+        const Vec2* c = &cornerUVs[3 * tri];
+        const T b0 = T(1.0f) - bary.x - bary.y;
+        return {b0 * c[0].x + bary.x * c[1].x + bary.y * c[2].x, b0 * c[0].y + bary.x * c[1].y + bary.y * c[2].y};
+    }
     Vec3 point(size_t tri, Vec2 bary) const;
 };
 

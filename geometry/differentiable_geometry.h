@@ -32,6 +32,13 @@ public:
         return {vertex<T>(mesh, b, t[0]), vertex<T>(mesh, b, t[1]), vertex<T>(mesh, b, t[2])};
     }
 
+    // The position x(θ) of the material point (triangle, barycentrics (b1, b2)).
+    template <class T>
+    ad::Vec3<T> position(uint32_t globalTriangle, psdr::Vec2 bary) const {
+        const std::array<ad::Vec3<T>, 3> v = triangle<T>(globalTriangle);
+        return ad::barycentric(v[0], v[1], v[2], bary.x, bary.y);
+    }
+
     // One vertex of a shape's mesh (edge end points of the boundary terms).
     template <class T>
     ad::Vec3<T> vertex(uint32_t shape, uint32_t index) const {

@@ -21,9 +21,9 @@ LightContribution unshadowedContribution(const SurfacePoint& x1, const Vec3& wo,
     const Vec3 offsetOrigin = x1.position + std::copysign(tracer.epsilon(), cosView) * x1.geometricNormal;
     if (light.atInfinity) {
         const Vec3& wi = light.direction;
-        if (glm::dot(x1.geometricNormal, wi) * cosView <= 0.0f) return c;
+        if (!x1.material->reflects(glm::dot(x1.geometricNormal, wi), cosView)) return c;
         const float cos1 = std::abs(glm::dot(x1.shadingNormal, wi));
-        c.value = scene.envmap->eval(wi) * x1.material->eval(x1.uv) * cos1;
+        c.value = unshadowedContribution(scene.envmap->eval(wi), x1.material->albedo.eval(x1.uv), 1.0f, cos1);
         c.shadowRay = Ray{offsetOrigin, wi, 0.0f, std::numeric_limits<float>::infinity()};
         return c;
     }
@@ -32,12 +32,14 @@ LightContribution unshadowedContribution(const SurfacePoint& x1, const Vec3& wo,
     const float r2 = glm::dot(d, d);
     if (!(r2 > 0.0f)) return c;
     const Vec3 wi = d / std::sqrt(r2);
-    if (glm::dot(x1.geometricNormal, wi) * cosView <= 0.0f) return c;
+    if (!x1.material->reflects(glm::dot(x1.geometricNormal, wi), cosView)) return c;
     const float cos0 = -glm::dot(light.normal, wi);
-    const Color emitted = light.emitter->emitted(cos0, emitterCoordinates(scene, *light.emitter, light.position));
-    if (emitted == Color(0.0f)) return c;
+    const AreaEmitter& e = *light.emitter;
+    const Vec2 uv = emitterCoordinates(scene, e, light.position);
+    const float emission = e.eval(cos0, uv.x, uv.y);
+    if (e.radiance * emission == Color(0.0f)) return c;
     const float cos1 = std::abs(glm::dot(x1.shadingNormal, wi));
-    c.value = emitted * x1.material->eval(x1.uv) * (cos0 * cos1 / r2);
+    c.value = unshadowedContribution(e.radiance, x1.material->albedo.eval(x1.uv), emission, cos0 * cos1 / r2);
     c.shadowRay = tracer.segment(offsetOrigin, light.position);
     return c;
 }

@@ -29,6 +29,20 @@ struct PassStatistics {
     }
 };
 
+// L_e·f_s·G of Eq. 2 / 14 without visibility, on float or the tape: the light's radiance L times
+// its emission factor (AreaEmitter::eval; 1 for the environment), the diffuse f_s of the albedo
+// at x1, and G given as its factors (cos θ0·cos θ1/r² in area measure, |cos θ1| for the
+// environment; the taped contributions append their Jacobians, camera factor and sample weight).
+// The forward estimate (Color) multiplies in that order. A contribution (ad::Vec3, on float or the
+// tape) multiplies the scalar factors first, so that the tape records one node per factor and a
+// single colour product; the two orders round differently, and each path keeps its own.
+template <class C, class S, class G, class... Gs>
+C unshadowedContribution(const C& radiance, const C& albedo, const S& emission, const G& geometry, const Gs&... factors) {
+    const C fs = DiffuseMaterial::eval(albedo);
+    if constexpr (std::is_same_v<C, Color>) return radiance * emission * fs * (geometry * ... * factors);
+    else return radiance * fs * ((emission * geometry) * ... * factors);
+}
+
 // Both surfaces one-sided for emission; the receiver diffuse and two-sided, lit only from the
 // viewer's side.
 LightContribution unshadowedContribution(const SurfacePoint& x1, const Vec3& wo, const LightVertex& light,

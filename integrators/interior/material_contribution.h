@@ -10,6 +10,7 @@
 #include "core/light_sampler.h"
 #include "core/surface_point.h"
 #include "geometry/differentiable_geometry.h"
+#include "integrators/forward/direct_lighting.h"
 #include "integrators/forward/path_sample.h"
 
 namespace psdr {
@@ -22,15 +23,17 @@ struct ContributionContext {
     const ParameterSet& parameters;
     const Camera& camera;
 
+    // The albedo at uv, read through its parameter: fixed uv for a material point, uv on the tape
+    // for a ray point that slides over the surface.
     template <class T>
-    ad::Vec3<T> albedo(const DiffuseMaterial& material, int materialIndex, psdr::Vec2 uv) const {
+    ad::Vec3<T> albedo(const DiffuseMaterial& material, int materialIndex, const ad::Vec2<T>& uv) const {
         using namespace psdr::ad;
         const ad::ParamIndex base = parameters.base(ParameterKind::Albedo, materialIndex);
         const Texture& texture = material.albedo;
         if (texture.isConstant()) return ad::param_vec3<T>(&texture.constant().x, base);
         const Image& image = *texture.image();
         const ad::TextureRef ref{reinterpret_cast<const float*>(image.pixels().data()), image.width(), image.height(), base};
-        return bilinear(ref, ad::Vec2<T>(T(uv.x), T(uv.y)));
+        return bilinear(ref, uv);
     }
 
     template <class T>
@@ -98,22 +101,22 @@ ad::Vec3<T> materialContribution(const ContributionContext& ctx, const PathSampl
         const ad::Vec3<T> toEye = ad::Vec3<T>(ctx.camera.eye()) - x1.position;
         const T cosE = dot(frame1.normal, toEye) / length(toEye);
         if (value(cosE) > 0.0f) {
-            const T lobe = e.lobe(cosE);
             const psdr::Vec2 uv = shape1.mesh.uv(ref1.local, path.bary);  // fixed on a material point
-            f += ctx.radiance<T>(int(ref1.shape)) * (lobe * e.falloff(uv.x, uv.y) * frame1.areaJacobian * camera);
+            f += ctx.radiance<T>(int(ref1.shape)) * (e.eval(cosE, uv.x, uv.y) * frame1.areaJacobian * camera);
         }
     }
     if (!path.lit || shape1.material < 0) return f;
 
     const DiffuseMaterial& material = scene.materials[size_t(shape1.material)];
-    const ad::Vec3<T> fs = ctx.albedo<T>(material, shape1.material, shape1.mesh.uv(ref1.local, path.bary)) * kInvPi;
+    const ad::Vec3<T> albedo = ctx.albedo<T>(material, shape1.material, shape1.mesh.uv(ref1.local, path.bary));
     const bool shadingNormals = shape1.mesh.useVertexNormals;  // fixed in derivatives (docs/gradients.md)
     const ad::Vec3<T> n1 = shadingNormals ? ad::Vec3<T>(resolveSurfacePoint(scene, path.triangle, path.bary).shadingNormal)
                                           : frame1.normal;
     if (path.y.isEnvironment()) {
         const psdr::Vec3 w = scene.envmap->uvToDirection(path.y.coords);
         const T cos1 = abs(dot(n1, ad::Vec3<T>(w)));
-        return f + ad::Vec3<T>(scene.envmap->eval(w)) * fs * (cos1 * frame1.areaJacobian * camera * path.weight);
+        return f + unshadowedContribution(ad::Vec3<T>(scene.envmap->eval(w)), albedo, T(1.0f), cos1, frame1.areaJacobian,
+                                          camera, T(path.weight));
     }
     // cos0·cos1/r²·A0(θ)/A0(θ0) of the light point x0 in one fused node, straight from its
     // triangle's vertices (cos0 > 0 on lit paths: emitters are one-sided).
@@ -123,15 +126,17 @@ ad::Vec3<T> materialContribution(const ContributionContext& ctx, const PathSampl
                 (1.0f / length(area_normal(value(v0[0]), value(v0[1]), value(v0[2]))));
     const TriangleRef ref0 = scene.locate(path.y.triangle);
     const AreaEmitter& e = scene.emitters[size_t(scene.shapes[ref0.shape].emitter)];
-    T lobe(1.0f);
-    if (e.exponent != 0.0f) {  // a Lambertian emitter records no light-point frame
+    // cos θ0 on the tape only where the lobe reads it: a Lambertian emitter records no light-point
+    // frame (and cos θ0 > 0 on lit paths).
+    T cos0(1.0f);
+    if (!e.lambertian()) {
         const MaterialPoint<T> x0(v0, b0);
         const ad::Vec3<T> d = x1.position - x0.position;
-        lobe = e.lobe(dot(normalize(x0.areaNormal), d) / length(d));
+        cos0 = dot(normalize(x0.areaNormal), d) / length(d);
     }
     const psdr::Vec2 uv0 = scene.shapes[ref0.shape].mesh.uv(ref0.local, path.y.coords);
-    const T scalar = lobe * e.falloff(uv0.x, uv0.y) * g * frame1.areaJacobian * camera * path.weight;
-    return f + ctx.radiance<T>(int(ref0.shape)) * fs * scalar;
+    return f + unshadowedContribution(ctx.radiance<T>(int(ref0.shape)), albedo, e.eval(cos0, uv0.x, uv0.y), g,
+                                      frame1.areaJacobian, camera, T(path.weight));
 }
 
 }  // namespace psdr

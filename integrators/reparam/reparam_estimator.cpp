@@ -38,11 +38,6 @@ RayPoint intersectOnTape(const DifferentiableGeometry& geometry, uint32_t triang
     return {o + d * h.t, normalize(cross(v[1] - v[0], v[2] - v[0])), {h.b1, h.b2}};
 }
 
-V3 materialPosition(const DifferentiableGeometry& geometry, uint32_t triangle, Vec2 bary) {
-    const auto v = geometry.triangle<Real>(triangle);
-    return v[0] * (1.0f - bary.x - bary.y) + v[1] * bary.x + v[2] * bary.y;
-}
-
 // Eq. 19: R(θ0) = I and ∂R ω_P0 = ∂ω_P, with ω_P the unit direction from `origin` to the selected
 // point (Appendix B's rotation from its detached value to itself).
 Rotation<Real> following(const V3& origin, const V3& point) {
@@ -61,30 +56,6 @@ Rotation<Real> identity() { return rotationBetween(V3(Vec3(0, 0, 1)), V3(Vec3(0,
 AuxiliaryHit auxiliaryHit(const Scene& scene, uint32_t triangle, Vec2 bary) {
     const SurfacePoint p = resolveSurfacePoint(scene, triangle, bary);
     return {triangle, bary, p.position, p.geometricNormal, scene.locate(triangle).shape};
-}
-
-// The albedo at a uv on the tape (it moves with the ray point).
-ad::Vec3<Real> albedoAt(const ContributionContext& ctx, int materialIndex, const ad::Vec2<Real>& uv) {
-    const DiffuseMaterial& material = ctx.scene.materials[size_t(materialIndex)];
-    if (material.albedo.isConstant()) return ctx.albedo<Real>(material, materialIndex, Vec2(0.0f));
-    const Image& image = *material.albedo.image();
-    const ad::TextureRef ref{reinterpret_cast<const float*>(image.pixels().data()), image.width(), image.height(),
-                             ctx.parameters.base(ParameterKind::Albedo, materialIndex)};
-    return ad::bilinear(ref, uv);
-}
-
-ad::Vec2<Real> uvOnTape(const TriangleMesh& mesh, uint32_t local, const ad::Vec2<Real>& b) {
-    if (mesh.cornerUVs.empty()) return b;
-    const Vec2 *c = &mesh.cornerUVs[3 * size_t(local)];
-    const Real b0 = Real(1.0f) - b.x - b.y;
-    return {b0 * c[0].x + b.x * c[1].x + b.y * c[2].x, b0 * c[0].y + b.x * c[1].y + b.y * c[2].y};
-}
-
-// A smooth emitter's falloff at the ray point's uv (§6); it moves with the point, so it is on the tape.
-Real falloffOnTape(const AreaEmitter& emitter, const TriangleMesh& mesh, uint32_t local, const ad::Vec2<Real>& bary) {
-    if (!emitter.smooth()) return Real(1.0f);
-    const ad::Vec2<Real> uv = uvOnTape(mesh, local, bary);
-    return emitter.falloff(uv.x, uv.y);
 }
 
 }  // namespace
@@ -148,7 +119,7 @@ Rotation<Real> ReparamEstimator::pixelRotation(int x, int y, Rng& rng) const {
     rays_.fetch_add(uint64_t(n), std::memory_order_relaxed);
     const int chosen = selectOccluder(camera_.eye(), std::span(hits, size_t(count)));
     if (chosen < 0) return identity();
-    return following(constant(camera_.eye()), materialPosition(scene_.geometry(), hits[chosen].triangle, hits[chosen].bary));
+    return following(constant(camera_.eye()), scene_.geometry().position<Real>(hits[chosen].triangle, hits[chosen].bary));
 }
 
 ad::Vec3<Real> ReparamEstimator::pixelBorderFlux(int x, int y, const Rotation<Real>& pixel, Rng& rng) const {
@@ -202,7 +173,7 @@ ReparamEstimator::EmitterFrame ReparamEstimator::emitterFrame(const Shading& x1,
     }
     rays_.fetch_add(uint64_t(n), std::memory_order_relaxed);
     const AuxiliaryHit& chosen = hits[selectOccluder(x1.origin, std::span(hits, size_t(n)))];
-    return {following(x1.position, materialPosition(scene_.geometry(), chosen.triangle, chosen.bary)), float(reached) / float(n),
+    return {following(x1.position, scene_.geometry().position<Real>(chosen.triangle, chosen.bary)), float(reached) / float(n),
             std::nullopt};
 }
 
@@ -222,7 +193,7 @@ ReparamEstimator::EmitterFrame ReparamEstimator::kernelFrame(const Shading& x1, 
     rays_.fetch_add(uint64_t(n), std::memory_order_relaxed);
     const int chosen = selectOccluder(x1.origin, std::span(hits, size_t(count)));
     const Rotation<Real> rotation =
-        chosen < 0 ? identity() : following(x1.position, materialPosition(scene_.geometry(), hits[chosen].triangle, hits[chosen].bary));
+        chosen < 0 ? identity() : following(x1.position, scene_.geometry().position<Real>(hits[chosen].triangle, hits[chosen].bary));
     return {rotation, float(reached) / float(n), mean};
 }
 
@@ -266,14 +237,16 @@ ad::Vec3<Real> ReparamEstimator::emitterIntegrand(const Shading& x1, const Emitt
     const RayPoint x0 = intersectOnTape(scene_.geometry(), triangle, origin, w, fixedScene);
     const Real cos0 = -dot(x0.normal, w), cos1 = abs(dot(normal, w));
     const AreaEmitter& e = scene.emitters[size_t(scene.shapes[ref.shape].emitter)];
-    const Real lobe = e.lobe(cos0) * falloffOnTape(e, scene.shapes[ref.shape].mesh, ref.local, x0.bary);
+    // The point slides over the emitter, so its uv is on the tape; only a smooth emitter reads it.
+    const ad::Vec2<Real> uv = e.smooth() ? scene.shapes[ref.shape].mesh.uv(ref.local, x0.bary) : x0.bary;
     Real kernel(1.0f);
     if (frame.kernel) {
         const Real k = vmfPdf<Real>(constant(*frame.kernel), w, options_.reparam.kappa);
         kernel = k / value(k);  // R = I at θ0, so value(k) = k(ω_i, ω)
     }
-    const V3 radiance = ctx_.radiance<Real>(int(ref.shape)) * x1.reflectance;
-    return (fixedScene ? detach(radiance) : radiance) * (lobe * cos1 * weight * kernel);
+    const V3 radiance = ctx_.radiance<Real>(int(ref.shape));
+    return unshadowedContribution(fixedScene ? detach(radiance) : radiance, fixedScene ? detach(x1.albedo) : x1.albedo,
+                                  e.eval(cos0, uv.x, uv.y), cos1, Real(weight), kernel);
 }
 
 ad::Vec3<Real> ReparamEstimator::lightSampleIntegrand(const Shading& x1, const EmitterFrame& frame, const Vec3& wi,
@@ -387,8 +360,10 @@ ad::Vec3<Real> ReparamEstimator::record(const CameraSample& sample) const {
         if (shape1.emitter >= 0) {
             const AreaEmitter& e = scene.emitters[size_t(shape1.emitter)];
             const Real cosE = -dot(x1.normal, d);
-            if (value(cosE) > 0.0f)
-                f += ctx_.radiance<Real>(int(ref1.shape)) * (e.lobe(cosE) * falloffOnTape(e, shape1.mesh, ref1.local, x1.bary));
+            if (value(cosE) > 0.0f) {
+                const ad::Vec2<Real> uv = e.smooth() ? shape1.mesh.uv(ref1.local, x1.bary) : x1.bary;  // read if smooth
+                f += e.emitted(ctx_.radiance<Real>(int(ref1.shape)), cosE, uv.x, uv.y);
+            }
         }
         if (shape1.material >= 0) {
             const SurfacePoint p = resolveSurfacePoint(scene, path.triangle, path.bary);
@@ -396,13 +371,15 @@ ad::Vec3<Real> ReparamEstimator::record(const CameraSample& sample) const {
             const Vec3 origin = p.position + std::copysign(scene_.tracer().epsilon(), glm::dot(p.geometricNormal, wo)) * p.geometricNormal;
             const Shading x{p, wo, origin, x1.position,
                             shape1.mesh.useVertexNormals ? constant(p.shadingNormal) : x1.normal,  // fixed (docs/gradients.md)
-                            albedoAt(ctx_, shape1.material, uvOnTape(shape1.mesh, ref1.local, x1.bary)) * kInvPi};
+                            ctx_.albedo<Real>(scene.materials[size_t(shape1.material)], shape1.material,
+                                              shape1.mesh.uv(ref1.local, x1.bary))};
             std::optional<EmitterFrames> light;
             uint32_t lightShape = 0;
             if (path.lit && path.y.isEnvironment()) {
                 // Environment light: the direction is not reparameterised (its occluders are missed).
                 const Vec3 w = scene.envmap->uvToDirection(path.y.coords);
-                f += constant(scene.envmap->eval(w)) * x.reflectance * (abs(dot(x.normal, constant(w))) * path.weight);
+                f += unshadowedContribution(constant(scene.envmap->eval(w)), x.albedo, Real(1.0f), abs(dot(x.normal, constant(w))),
+                                            Real(path.weight));
             } else if (path.lit) {
                 const LightVertex vertex = scene_.lights().resolve(path.y);
                 const Vec3 toLight = vertex.position - p.position;

@@ -65,7 +65,7 @@ private:
     struct Shading {
         const SurfacePoint& point;
         Vec3 wo, origin;  // towards the camera; the offset origin of rays leaving the point
-        ad::Vec3<ad::Real> position, normal, reflectance;  // x1(θ), n1, f_s
+        ad::Vec3<ad::Real> position, normal, albedo;  // x1(θ), n1, the albedo at x1(θ)
     };
 
     Rotation<ad::Real> pixelRotation(int x, int y, Rng& rng) const;
