@@ -11,6 +11,7 @@ namespace psdr {
 struct RisOptions {
     int candidates = 8;
     bool visibilityInTarget = true;  // Eq. 14 (true) or Eq. 17 (false)
+    bool operator==(const RisOptions&) const = default;
 };
 
 // Scalar target from an RGB contribution (channel mean; see core/math.h average()).

@@ -22,6 +22,12 @@ struct PassContext {
     uint64_t frame = 0;     // part of every random-number key (successive frames differ)
     int camera = 0;         // index into Scene::cameras, part of every key
     bool showProgress = true;
+
+    // The same samples: everything but the progress display agrees.
+    bool drawsLike(const PassContext& o) const {
+        return method == o.method && ris == o.ris && spp == o.spp && antithetic == o.antithetic && seed == o.seed &&
+               frame == o.frame && camera == o.camera;
+    }
 };
 
 }  // namespace psdr

@@ -106,11 +106,7 @@ public:
         pass_ = pass;
         choices_.assign(slots, PathChoice{});
     }
-    bool madeFor(const PassContext& pass) const {
-        return !choices_.empty() && pass.method == pass_.method && pass.ris.candidates == pass_.ris.candidates &&
-               pass.spp == pass_.spp && pass.antithetic == pass_.antithetic && pass.seed == pass_.seed &&
-               pass.frame == pass_.frame && pass.camera == pass_.camera;
-    }
+    bool madeFor(const PassContext& pass) const { return !choices_.empty() && pass_.drawsLike(pass); }
     PathChoice& operator[](size_t slot) { return choices_[slot]; }
     const PathChoice& operator[](size_t slot) const { return choices_[slot]; }
     size_t size() const { return choices_.size(); }
