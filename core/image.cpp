@@ -9,6 +9,7 @@
 #include <cmath>
 #include <cstdio>
 #include <exception>
+#include <fstream>
 #include <mutex>
 #include <optional>
 #include <random>
@@ -106,6 +107,8 @@ bool startsWith(std::span<const unsigned char> bytes, std::initializer_list<unsi
     return bytes.size() >= magic.size() && std::equal(magic.begin(), magic.end(), bytes.begin());
 }
 
+bool isPng(std::span<const unsigned char> bytes) { return startsWith(bytes, {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'}); }
+
 // Whether every chunk of a PNG, up to IEND, lies inside `png`. Then libpng never reads past the
 // end: OpenImageIO 2.4's PNG read callback leaks its error message when it does (it longjmps
 // past the std::string), which LeakSanitizer reports.
@@ -125,6 +128,15 @@ bool pngChunksFit(std::span<const unsigned char> png) {
 Image readImage(const std::filesystem::path& path) {
     const std::string name = path.string();
     checkInputFile(path);  // OpenImageIO opens it by name
+    // A PNG cut short is refused before libpng reads past its end (pngChunksFit).
+    std::ifstream file(path, std::ios::binary);
+    unsigned char signature[8] = {};
+    file.read(reinterpret_cast<char*>(signature), sizeof signature);
+    if (isPng(std::span(signature, size_t(file.gcount())))) {
+        const std::string bytes = readInputFile(path);
+        if (!pngChunksFit(std::span(reinterpret_cast<const unsigned char*>(bytes.data()), bytes.size())))
+            fail(name, "", "cannot read image (PNG chunks run past the end of the file)");
+    }
     std::optional<Image> image;
     std::string error;
     const std::string printed = withStderrCaptured([&] {
@@ -138,9 +150,9 @@ Image readImage(const std::filesystem::path& path) {
 
 Image decodeImage(std::span<const unsigned char> encoded, const std::string& name, const std::string& field) {
     // The format comes from the magic bytes, so OpenImageIO never guesses (nor looks for a file).
-    const char* format = startsWith(encoded, {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'}) ? "png"
-                         : startsWith(encoded, {0xff, 0xd8, 0xff})                       ? "jpeg"
-                                                                                         : nullptr;
+    const char* format = isPng(encoded)                            ? "png"
+                         : startsWith(encoded, {0xff, 0xd8, 0xff}) ? "jpeg"
+                                                                   : nullptr;
     if (!format) fail(name, field, "image is neither PNG nor JPEG");
     if (format == std::string("png") && !pngChunksFit(encoded)) fail(name, field, "PNG chunks run past the end of the image data");
     OIIO::Filesystem::IOMemReader memory(encoded.data(), encoded.size());  // outlives the reader, which closes it
