@@ -28,24 +28,30 @@ include(cmake/PsdrSanitize.cmake)
 # ---- dependencies (Debian packages; scripts/setup.sh installs them) ------------------------
 include(cmake/PsdrDependencies.cmake)
 
-# ---- the library, one static target per layer (the layers of docs/design.md) --------------
+# ---- the library, one static target per layer (the layers of docs/architecture.md) --------
+# Project headers are included as <psdr/LAYER/...> in the build tree as in the install tree: the
+# build tree's include/psdr holds one link per layer folder.
+set(PSDR_INCLUDE_DIR ${PROJECT_BINARY_DIR}/include)
+file(MAKE_DIRECTORY ${PSDR_INCLUDE_DIR}/psdr)
+foreach(layer ad core geometry reservoir integrators apps)
+  file(CREATE_LINK ${PROJECT_SOURCE_DIR}/${layer} ${PSDR_INCLUDE_DIR}/psdr/${layer} SYMBOLIC)
+endforeach()
+file(CREATE_LINK ${PROJECT_SOURCE_DIR}/apps/facade/psdr.h ${PSDR_INCLUDE_DIR}/psdr/psdr.h SYMBOLIC)  # the umbrella
 add_subdirectory(ad)
 add_subdirectory(core)
 add_subdirectory(geometry)
 add_subdirectory(reservoir)
 add_subdirectory(integrators)
+add_subdirectory(apps)  # the optimiser and the facade always; the command line with PSDR_BUILD_APPS
 
 add_library(psdr INTERFACE)
 add_library(psdr::psdr ALIAS psdr)
-target_link_libraries(psdr INTERFACE psdr_integrators psdr_reservoir psdr_geometry psdr_core psdr_ad)
+target_link_libraries(psdr INTERFACE psdr_facade psdr_optimize psdr_integrators psdr_reservoir psdr_geometry psdr_io psdr_core psdr_ad)
 
 if(PSDR_BUILD_TESTS OR PSDR_FUZZ)
   add_subdirectory(fuzz)
 endif()
-if(PSDR_BUILD_APPS)
-  add_subdirectory(apps)
-endif()
-add_subdirectory(tools)
+add_subdirectory(bench/paper_scenes)  # the scene generator, which the tests run
 if(PSDR_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)

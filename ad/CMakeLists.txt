@@ -23,8 +23,8 @@ find_package(glm REQUIRED)
 
 add_library(psdr_ad STATIC gradient.cpp)
 target_include_directories(psdr_ad PUBLIC
-  $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>
-  $<INSTALL_INTERFACE:include/psdr>)
+  $<BUILD_INTERFACE:${PSDR_INCLUDE_DIR}>
+  $<INSTALL_INTERFACE:include>)
 target_compile_definitions(psdr_ad PUBLIC PSDR_SIMD_WIDTH=${PSDR_SIMD_WIDTH})
 # No implicit a*b+c contraction: fused multiply-adds are written out (fma), so the float, taped
 # scalar and packet instantiations of one estimator round identically, lane by lane.
@@ -32,7 +32,4 @@ target_compile_options(psdr_ad PUBLIC -ffp-contract=off)
 target_compile_features(psdr_ad PUBLIC cxx_std_20)
 target_link_libraries(psdr_ad PUBLIC glm::glm)
 
-# Every header is public (the installed-package test builds against them).
-file(GLOB PSDR_AD_HEADERS ${CMAKE_CURRENT_SOURCE_DIR}/*.h)
-install(FILES ${PSDR_AD_HEADERS} DESTINATION include/psdr/ad)
 install(TARGETS psdr_ad EXPORT psdr_restirTargets ARCHIVE DESTINATION lib)

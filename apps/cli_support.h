@@ -2,9 +2,9 @@
 #pragma once
 #include <nlohmann/json.hpp>
 #include <string>
-#include "apps/commands.h"
-#include "core/scene_loader.h"
-#include "integrators/pipeline/frame_sequence.h"
+#include <psdr/apps/commands.h>
+#include <psdr/core/io/scene_loader.h>
+#include <psdr/integrators/pipeline/frame_sequence.h>
 
 namespace psdr::cli {
 
@@ -19,7 +19,7 @@ void checkOutputs(const CommonArgs& args, const std::vector<std::pair<std::strin
 // (precisionWarnings in geometry/ray_tracer.h).
 void warnAboutPrecision(const Scene& scene, const std::string& file);
 
-// Warnings for options that change nothing (issue 28, usability 5), one line each:
+// Warnings for options that change nothing, one line each:
 // "psdr-restir: warning: --candidates: does nothing with --method pt (…)".
 void warnAboutIdleOptions(const CommonArgs& args);
 void warnIdle(const std::string& option, const std::string& why);

@@ -1,5 +1,5 @@
 // psdr-restir optimize: inverse rendering of textures, emitter radiance and shapes from target
-// images by the loop of integrators/optimize (every term the parameters need), with the report,
+// images by the loop of apps/optimize (every term the parameters need), with the report,
 // checkpoints every K iterations and on SIGINT/SIGTERM (exit status 130), --resume, and an
 // exclusive lock on OUTDIR.
 #include <fcntl.h>
@@ -11,13 +11,14 @@
 #include <csignal>
 #include <cstdio>
 #include <cstring>
-#include "apps/cli_support.h"
-#include "apps/commands.h"
-#include "apps/optimize_report.h"
-#include "core/error.h"
-#include "core/parallel.h"
-#include "core/progress.h"
-#include "integrators/optimize/checkpoint.h"
+#include <nlohmann/json.hpp>
+#include <psdr/apps/cli_support.h>
+#include <psdr/apps/commands.h>
+#include <psdr/apps/optimize/optimize_report.h>
+#include <psdr/core/error.h>
+#include <psdr/core/parallel.h>
+#include <psdr/core/progress.h>
+#include <psdr/apps/optimize/checkpoint.h>
 
 namespace psdr::cli {
 namespace {
@@ -125,14 +126,16 @@ void prepareOutputDirectory(const OptimizeArgs& args, const LockedOutputDirector
 // config takes them too, so that the report shows them and --resume needs them again.
 void applySceneOptions(const OptimizeArgs& args, OptimizationConfig& config) {
     const SceneLoadOptions options = sceneLoadOptions(args.resolution, args.defines);
+    nlohmann::json json = nlohmann::json::parse(config.json);
     if (options.resolution) {
         config.resolution = options.resolution;
-        config.json["resolution"] = {options.resolution->x, options.resolution->y};
+        json["resolution"] = {options.resolution->x, options.resolution->y};
     }
     for (const auto& [name, value] : options.defines) {
         config.defines[name] = value;
-        config.json["defines"][name] = value;
+        json["defines"][name] = value;
     }
+    config.json = json.dump();
 }
 
 }  // namespace

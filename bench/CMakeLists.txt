@@ -1,4 +1,5 @@
 find_package(benchmark REQUIRED)
+include_directories(${PROJECT_SOURCE_DIR})  # "bench/..."
 
 # psdr_add_bench(NAME SOURCES... LIBS libs...): a Google Benchmark binary under build/bench/.
 function(psdr_add_bench name)

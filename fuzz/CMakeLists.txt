@@ -2,7 +2,8 @@
 # with PSDR_FUZZ=ON (Clang) one libFuzzer target fuzz_<loader> per entry point; fuzz/run.sh runs
 # them for a bounded time on fuzz/corpus/<loader>.
 add_library(psdr_fuzz_loaders STATIC fuzz_loaders.cpp)
-target_link_libraries(psdr_fuzz_loaders PUBLIC psdr_integrators)  # psdr_core and the optimisation config
+target_include_directories(psdr_fuzz_loaders PUBLIC ${PROJECT_SOURCE_DIR})  # "fuzz/..."
+target_link_libraries(psdr_fuzz_loaders PUBLIC psdr_io psdr_optimize)  # the loaders and the optimisation config
 
 if(PSDR_FUZZ)
   foreach(loader scene_json mitsuba_xml mesh gltf optimize_config)

@@ -1,4 +1,4 @@
-// The entry points the libFuzzer targets and their regression replay (tests/fuzz_regressions)
+// The entry points the libFuzzer targets and their regression replay (tests/fuzz)
 // share: the input bytes go into a file in a private temporary directory and one loader reads it.
 // Rejecting bad input with psdr::Error is the expected outcome; anything else (another exception,
 // a crash, a sanitizer report) is a bug.

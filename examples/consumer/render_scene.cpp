@@ -1,12 +1,7 @@
 // Loads a scene, renders it with RIS and prints the mean pixel value: the smallest useful
 // program against the installed psdr-restir library.
 #include <cstdio>
-
-#include "core/error.h"
-#include "core/light_sampler.h"
-#include "core/scene_loader.h"
-#include "geometry/ray_tracer.h"
-#include "integrators/forward/forward_renderer.h"
+#include <psdr/psdr.h>
 
 int main(int argc, char** argv) {
     if (argc != 2) {
@@ -14,16 +9,14 @@ int main(int argc, char** argv) {
         return 2;
     }
     try {
-        const psdr::Scene scene = psdr::loadScene(argv[1]);
-        const psdr::RayTracer tracer(scene);
-        const psdr::LightSampler lights(scene);
-        psdr::RenderOptions options;
+        psdr::Session session = psdr::Session::fromFile(argv[1], {});
+        psdr::GradientOptions options;
         options.method = psdr::Method::RIS;
         options.spp = 4;
         options.showProgress = false;
-        const psdr::RenderResult result = psdr::ForwardRenderer(scene, tracer, lights).render(options);
-        const psdr::Color mean = result.image.mean();
-        std::printf("%dx%d mean %.6f %.6f %.6f\n", result.image.width(), result.image.height(), mean.x, mean.y, mean.z);
+        const psdr::Image image = session.render(options);
+        const psdr::Color mean = image.mean();
+        std::printf("%dx%d mean %.6f %.6f %.6f\n", image.width(), image.height(), mean.x, mean.y, mean.z);
     } catch (const psdr::Error& e) {
         std::fprintf(stderr, "render_scene: %s\n", e.what());
         return 1;

@@ -1,11 +1,11 @@
-#include "integrators/pipeline/gradient_renderer.h"
+#include <psdr/integrators/pipeline/gradient_renderer.h>
 
-#include "core/error.h"
-#include "core/resources.h"
-#include "integrators/interior/interior_estimator.h"
-#include "integrators/pipeline/boundary_terms.h"
-#include "integrators/pipeline/tape_sink.h"
-#include "integrators/reparam/reparam_estimator.h"
+#include <psdr/core/error.h>
+#include <psdr/core/resources.h>
+#include <psdr/integrators/interior/interior_estimator.h>
+#include <psdr/integrators/pipeline/boundary_terms.h>
+#include <psdr/integrators/pipeline/tape_sink.h>
+#include <psdr/integrators/reparam/reparam_estimator.h>
 
 namespace psdr {
 
@@ -35,7 +35,7 @@ PassStatistics differentiate(const DifferentiableScene& ds, const GradientOption
     // Reparameterised when selected and something moves (otherwise the interior term is the whole
     // derivative and there is no visibility to reparameterise).
     std::optional<ReparamEstimator> reparam;
-    if (options.visibility == VisibilityMethod::Reparam && ds.parameters().movesGeometry()) reparam.emplace(ds, options);
+    if (options.visibility == VisibilityMethod::Reparam && ds.parameters().movesGeometry()) reparam.emplace(ds, options, options.reparam);
     PassStatistics stats;
     if (interior || reservoirs.next) {
         const InteriorEstimator material(ctx);

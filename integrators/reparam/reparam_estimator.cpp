@@ -1,13 +1,13 @@
-#include "integrators/reparam/reparam_estimator.h"
+#include <psdr/integrators/reparam/reparam_estimator.h>
 
 #include <algorithm>
 #include <cmath>
 
-#include "core/error.h"
-#include "geometry/film_projection.h"
-#include "geometry/mesh_edges.h"
-#include "integrators/reparam/occluder_selection.h"
-#include "integrators/reparam/von_mises_fisher.h"
+#include <psdr/core/error.h>
+#include <psdr/geometry/film_projection.h>
+#include <psdr/geometry/mesh_edges.h>
+#include <psdr/integrators/reparam/occluder_selection.h>
+#include <psdr/integrators/reparam/von_mises_fisher.h>
 
 namespace psdr {
 namespace {
@@ -60,16 +60,18 @@ AuxiliaryHit auxiliaryHit(const Scene& scene, uint32_t triangle, Vec2 bary) {
 
 }  // namespace
 
-ReparamEstimator::ReparamEstimator(const DifferentiableScene& scene, const GradientOptions& options)
+ReparamEstimator::ReparamEstimator(const DifferentiableScene& scene, const RenderOptions& pass,
+                                   const ReparamOptions& reparam)
     : scene_(scene),
-      camera_(scene.scene().cameras.at(size_t(options.camera))),
+      camera_(scene.scene().cameras.at(size_t(pass.camera))),
       ctx_{scene.scene(), scene.geometry(), scene.parameters(), camera_},
-      options_(options),
-      borderPaths_{scene.scene(), scene.tracer(), scene.lights(), nullptr, options.restir} {
-    if (options.reparam.auxiliaryRays < 1 || options.reparam.auxiliaryRays > kMaxAuxiliaryRays)
+      pass_(pass),
+      reparam_(reparam),
+      borderPaths_{scene.scene(), scene.tracer(), scene.lights(), nullptr, pass.restir} {
+    if (reparam.auxiliaryRays < 1 || reparam.auxiliaryRays > kMaxAuxiliaryRays)
         fail("", "--reparam-rays", "must be between 1 and " + std::to_string(kMaxAuxiliaryRays));
-    if (!(options.reparam.kappa > 0.0f) || !std::isfinite(options.reparam.kappa))
-        fail("", "--reparam-kappa", "must be a positive finite number, not " + std::to_string(options.reparam.kappa));
+    if (!(reparam.kappa > 0.0f) || !std::isfinite(reparam.kappa))
+        fail("", "--reparam-kappa", "must be a positive finite number, not " + std::to_string(reparam.kappa));
     const Scene& s = scene.scene();
     emitterArea_.resize(s.shapes.size());
     bounds_.resize(s.shapes.size());
@@ -106,8 +108,8 @@ ReparamEstimator::ReparamEstimator(const DifferentiableScene& scene, const Gradi
 
 Rotation<Real> ReparamEstimator::pixelRotation(int x, int y, Rng& rng) const {
     // Auxiliary film points stratified over the footprint square around the pixel centre.
-    const int n = options_.reparam.auxiliaryRays, strata = int(std::sqrt(float(n)));
-    const float side = options_.reparam.pixelFootprint;
+    const int n = reparam_.auxiliaryRays, strata = int(std::sqrt(float(n)));
+    const float side = reparam_.pixelFootprint;
     AuxiliaryHit hits[kMaxAuxiliaryRays];
     int count = 0;
     for (int i = 0; i < n; ++i) {
@@ -126,10 +128,10 @@ ad::Vec3<Real> ReparamEstimator::pixelBorderFlux(int x, int y, const Rotation<Re
     // −∮ L (v_R·n) dl over the pixel border (length 4). Paired: two points at the same parameter on
     // opposite sides (weight 2 each), whose fluxes of a near-uniform film motion cancel where L is
     // the same at both; unpaired: one point on one of the four sides.
-    const bool paired = options_.reparam.pairedBorders;
+    const bool paired = reparam_.pairedBorders;
     const int side0 = std::min(int(rng.next() * 4.0f), 3);
     const float t = rng.next();
-    const Method strategy = options_.method == Method::PT ? Method::PT : Method::RIS;
+    const Method strategy = pass_.method == Method::PT ? Method::PT : Method::RIS;
     V3 flux(Vec3(0.0f));
     for (int i = 0; i < (paired ? 2 : 1); ++i) {
         const int side = (side0 + 2 * i) % 4;  // 0 top, 1 right, 2 bottom, 3 left
@@ -137,7 +139,7 @@ ad::Vec3<Real> ReparamEstimator::pixelBorderFlux(int x, int y, const Rotation<Re
         const Vec2 normal = side == 0 ? Vec2(0, -1) : side == 1 ? Vec2(1, 0) : side == 2 ? Vec2(0, 1) : Vec2(-1, 0);
         const Vec2 film = Vec2(float(x), float(y)) + offset;
         PassStatistics count;
-        const Color L = borderPaths_.sample(camera_, film, strategy, options_.ris, rng, count).radiance();
+        const Color L = borderPaths_.sample(camera_, film, strategy, pass_.ris, rng, count).radiance();
         rays_.fetch_add(count.rays, std::memory_order_relaxed);
         if (L == Color(0.0f) || !isFinite(L)) continue;
         // v_R·n: the film motion of the rotated border ray along n.
@@ -152,14 +154,14 @@ bool ReparamEstimator::convolved(const Shading& x1, uint32_t shape) const {
     const auto& [centre, radius] = bounds_[shape];
     const float distance = glm::length(centre - x1.point.position);
     const float angularRadius = distance > radius ? std::asin(radius / distance) : kPi;
-    return angularRadius > options_.reparam.convolutionAngle;
+    return angularRadius > reparam_.convolutionAngle;
 }
 
 ReparamEstimator::EmitterFrame ReparamEstimator::emitterFrame(const Shading& x1, uint32_t shape, Rng& rng) const {
     // Auxiliary rays towards points of the emitter (the support of its integral), stratified by
     // area. A ray that reaches its point contributes the emitter point itself.
     const Scene& s = scene_.scene();
-    const int n = options_.reparam.auxiliaryRays;
+    const int n = reparam_.auxiliaryRays;
     AuxiliaryHit hits[kMaxAuxiliaryRays];
     int reached = 0;
     for (int i = 0; i < n; ++i) {
@@ -180,8 +182,8 @@ ReparamEstimator::EmitterFrame ReparamEstimator::emitterFrame(const Shading& x1,
 ReparamEstimator::EmitterFrame ReparamEstimator::kernelFrame(const Shading& x1, uint32_t shape, const Vec3& mean,
                                                              Rng& rng) const {
     // The auxiliary rays follow k(ω, ·), the support of the inner integral around the mean ω.
-    const float kappa = options_.reparam.kappa;
-    const int n = options_.reparam.auxiliaryRays, strata = int(std::sqrt(float(n)));
+    const float kappa = reparam_.kappa;
+    const int n = reparam_.auxiliaryRays, strata = int(std::sqrt(float(n)));
     AuxiliaryHit hits[kMaxAuxiliaryRays];
     int count = 0, reached = 0;
     for (int i = 0; i < n; ++i) {
@@ -205,9 +207,9 @@ ReparamEstimator::EmitterFrames ReparamEstimator::kernelFrames(const Shading& x1
     // support is lost and Appendix D's C(μ) is 1 here (it corrects an outer sample confined to the
     // hemisphere, which ours is not); and the primal f(ν)/p(ν) is the pipeline's own.
     EmitterFrames frames;
-    const Vec3 mean = sampleVonMisesFisher(wi, options_.reparam.kappa, Vec2(rng.next(), rng.next()));
+    const Vec3 mean = sampleVonMisesFisher(wi, reparam_.kappa, Vec2(rng.next(), rng.next()));
     frames.frame[0] = kernelFrame(x1, shape, mean, rng);
-    if (options_.reparam.antitheticKernels) {
+    if (reparam_.antitheticKernels) {
         // §5.4 in our order: the partner shares ν (and its shadow ray) and differs only in the
         // reparameterisation's random numbers. Its mean is ω turned by π about ν, which has the same
         // density k(ν, ·) (k depends on ν·ω only), so each half is unbiased. The kernel weight's
@@ -241,7 +243,7 @@ ad::Vec3<Real> ReparamEstimator::emitterIntegrand(const Shading& x1, const Emitt
     const ad::Vec2<Real> uv = e.smooth() ? scene.shapes[ref.shape].mesh.uv(ref.local, x0.bary) : x0.bary;
     Real kernel(1.0f);
     if (frame.kernel) {
-        const Real k = vmfPdf<Real>(constant(*frame.kernel), w, options_.reparam.kappa);
+        const Real k = vmfPdf<Real>(constant(*frame.kernel), w, reparam_.kappa);
         kernel = k / value(k);  // R = I at θ0, so value(k) = k(ω_i, ω)
     }
     const V3 radiance = ctx_.radiance<Real>(int(ref.shape));
@@ -252,7 +254,7 @@ ad::Vec3<Real> ReparamEstimator::emitterIntegrand(const Shading& x1, const Emitt
 ad::Vec3<Real> ReparamEstimator::lightSampleIntegrand(const Shading& x1, const EmitterFrame& frame, const Vec3& wi,
                                                       uint32_t triangle, float weight) const {
     const V3 f = emitterIntegrand(x1, frame, wi, triangle, weight);
-    if (!frame.kernel || !options_.reparam.mirroredDirections) return f;
+    if (!frame.kernel || !reparam_.mirroredDirections) return f;
     // §5.4's pair with a shared kernel (Eq. 27-28 share ω and R_ω, not the direction): the partner
     // of the lit light sample ν is ν' = ν turned by π about the kernel's mean ω. It makes the same
     // angle with ω, so k(ν', ω) = k(ν, ω), and the map (ν, ω) ↦ (ν', ω) keeps measure: (ν', ω) has
@@ -298,10 +300,10 @@ ad::Vec3<Real> ReparamEstimator::outlineFlux(const Shading& x1, const std::optio
     // Eq. 25-26 with α = the frame's visible fraction (it depends on the auxiliary rays only): a
     // rotation keeps solid angle, so for the unshadowed integrand f of the scene at θ0, turned by
     // R(θ), the flux ∮ f v_R·n and ∫ ∂f(Rω) dω over the emitter cancel in expectation given R;
-    // when only R moves things, a fully lit emitter's flux terms cancel exactly. A convolved integral gets none: every sample has its own rotation R_ω, so the
-    // control variate's samples would not share the light sample's and would only add their own
-    // variance (4.5× more under the large light of test_reparam_convolution).
-    const float alpha = options_.reparam.controlVariates && !frames.convolved() ? frames.frame[0].visible : 0.0f;
+    // when only R moves things, a fully lit emitter's flux terms cancel exactly. A convolved
+    // integral gets none: every sample has its own rotation R_ω, so the control variate's samples
+    // would not share the light sample's and would only add their own variance (docs/reparam.md).
+    const float alpha = reparam_.controlVariates && !frames.convolved() ? frames.frame[0].visible : 0.0f;
     V3 out(Vec3(0.0f));
     if (c.value != Color(0.0f) && (visible || alpha > 0.0f)) {
         // The rotated ray's point q against the outline's point m: with the scene on the tape for
@@ -343,8 +345,8 @@ ad::Vec3<Real> ReparamEstimator::outlineFlux(const Shading& x1, const std::optio
 ad::Vec3<Real> ReparamEstimator::record(const CameraSample& sample) const {
     const auto& [x, y, s, path] = sample;
     const Scene& scene = scene_.scene();
-    const uint64_t pixel = pixelKey(options_.camera, uint64_t(y) * uint64_t(camera_.width()) + uint64_t(x));
-    Rng rng(options_.seed, kPurposeReparam, options_.frame, pixel, uint64_t(s));
+    const uint64_t pixel = pixelKey(pass_.camera, uint64_t(y) * uint64_t(camera_.width()) + uint64_t(x));
+    Rng rng(pass_.seed, kPurposeReparam, pass_.frame, pixel, uint64_t(s));
     const Rotation<Real> pixelR = pixelRotation(x, y, rng);
     V3 out = pixelBorderFlux(x, y, pixelR, rng);
     if (path.hit) {

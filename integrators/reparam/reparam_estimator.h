@@ -19,18 +19,19 @@
 #include <span>
 #include <vector>
 
-#include "core/distribution.h"
-#include "core/rng.h"
-#include "integrators/interior/material_contribution.h"
-#include "integrators/pipeline/differentiable_scene.h"
-#include "integrators/pipeline/gradient_renderer.h"
-#include "integrators/reparam/rotation.h"
+#include <psdr/core/distribution.h>
+#include <psdr/core/rng.h>
+#include <psdr/integrators/interior/material_contribution.h>
+#include <psdr/geometry/differentiable_scene.h>
+#include <psdr/integrators/forward/forward_renderer.h>
+#include <psdr/integrators/reparam/reparam_options.h>
+#include <psdr/integrators/reparam/rotation.h>
 
 namespace psdr {
 
 class ReparamEstimator {
 public:
-    ReparamEstimator(const DifferentiableScene& scene, const GradientOptions& options);
+    ReparamEstimator(const DifferentiableScene& scene, const RenderOptions& pass, const ReparamOptions& reparam);
 
     // Records on the current tape (the sink begins the path) the estimate of a camera sample, whose
     // θ-derivative is that sample's dI/dθ (RGB, before division by spp).
@@ -86,7 +87,8 @@ private:
     const DifferentiableScene& scene_;
     const Camera& camera_;
     ContributionContext ctx_;
-    const GradientOptions& options_;
+    const RenderOptions& pass_;
+    const ReparamOptions& reparam_;
     PathSampler borderPaths_;                // the radiance at a pixel-border point (no reuse)
     std::vector<Distribution1D> emitterArea_;  // per shape: its triangles by area (emitters only)
     std::vector<double> outlineOfShape_;       // per shape: the length of its outline

@@ -19,6 +19,13 @@ json floorUnderLight(json albedo) {
                {"transform", {{"translate", {0.1, 0, 1}}, {"rotate", {{"axis", {1, 0, 0}}, {"angle_deg", 180}}}}}}}}};
 }
 
+json boxOverLitFloor() {
+    json scene = floorUnderLight();
+    scene["shapes"].push_back({{"name", "box"}, {"type", "cube"}, {"size", 0.2}, {"material", "floor"},
+                               {"transform", {{"translate", {0.3, 0.2, 0.3}}}}});
+    return scene;
+}
+
 json occludedManyLights() {
     json shapes = {{{"name", "floor"}, {"type", "rectangle"}, {"size", {6, 6}}, {"material", "white"}},
                    {{"name", "box"}, {"type", "cube"}, {"size", 0.6}, {"material", "white"},

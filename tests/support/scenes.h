@@ -9,6 +9,11 @@ namespace psdr::test {
 // it sees the lit floor and never the emitter.
 nlohmann::json floorUnderLight(nlohmann::json albedo = {0.5, 0.4, 0.3});
 
+// floorUnderLight with a 0.2 box ("box", translated by (0.3, 0.2, 0.3)) between the floor and the
+// light: the camera sees its silhouette and the shadow it casts, so dL/d(box.translate.x) has
+// interior, primary, pixel and secondary parts.
+nlohmann::json boxOverLitFloor();
+
 // A floor with an occluding box and eight lights of very different power (some spot-like),
 // seen from above at an angle by an 8×8 camera.
 nlohmann::json occludedManyLights();

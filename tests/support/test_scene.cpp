@@ -6,8 +6,8 @@
 #include <cmath>
 #include <fstream>
 
-#include "integrators/interior/interior_estimator.h"
-#include "integrators/pipeline/tape_sink.h"
+#include <psdr/integrators/interior/interior_estimator.h>
+#include <psdr/integrators/pipeline/tape_sink.h>
 
 namespace psdr::test {
 
@@ -125,6 +125,17 @@ PixelStatistics pixelStatistics(const LoadedScene& s, const RenderOptions& optio
         moments.add(renderer.radiance(camera, sx, sy, options, lightRng, count));
     }
     return moments.statistics();
+}
+
+Estimate overSeeds(int runs, const std::function<double(uint64_t seed)>& sample) {
+    double sum = 0.0, squares = 0.0;
+    for (int r = 0; r < runs; ++r) {
+        const double v = sample(uint64_t(100 + r));
+        sum += v;
+        squares += v * v;
+    }
+    const double mean = sum / runs;
+    return {mean, std::sqrt(std::max(0.0, squares / runs - mean * mean) / (runs - 1))};
 }
 
 }  // namespace psdr::test

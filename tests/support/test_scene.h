@@ -7,11 +7,11 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
-#include "core/light_sampler.h"
-#include "core/scene_loader.h"
-#include "geometry/ray_tracer.h"
-#include "integrators/forward/forward_renderer.h"
-#include "integrators/pipeline/gradient_renderer.h"
+#include <psdr/core/light_sampler.h>
+#include <psdr/core/io/scene_loader.h>
+#include <psdr/geometry/ray_tracer.h>
+#include <psdr/integrators/forward/forward_renderer.h>
+#include <psdr/integrators/pipeline/gradient_renderer.h>
 
 namespace psdr::test {
 
@@ -55,6 +55,12 @@ PixelStatistics derivativeStatistics(const DifferentiableScene& s, const Gradien
 // function, e.g. the frame mean of a ReSTIR sequence (frames within a run are correlated, runs are
 // not, so the spread across runs is an honest error).
 std::vector<PixelStatistics> statisticsOverRuns(int runs, uint64_t seed0, const std::function<Image(uint64_t seed)>& run);
+
+// Mean and standard error over `runs` independent runs of a scalar estimate (seeds 100, 101, ...).
+struct Estimate {
+    double mean = 0.0, standardError = 0.0;
+};
+Estimate overSeeds(int runs, const std::function<double(uint64_t seed)>& sample);
 
 // A DifferentiableScene from a JSON scene written into dir.
 std::unique_ptr<DifferentiableScene> differentiableScene(const TempDir& dir, const nlohmann::json& scene,

@@ -1,0 +1,7 @@
+psdr_add_test(test_camera test_camera.cpp LIBS psdr_core)
+psdr_add_test(test_distribution test_distribution.cpp LIBS psdr_core)
+psdr_add_test(test_svg_plot test_svg_plot.cpp LIBS psdr_core)
+psdr_add_test(test_colormap test_colormap.cpp LIBS psdr_core)
+psdr_add_test(test_resources test_resources.cpp LIBS psdr_core)
+psdr_add_test(test_input_file test_input_file.cpp LIBS psdr_core)
+add_subdirectory(io)

@@ -1,0 +1,1 @@
+psdr_add_test(test_ray_tracer test_ray_tracer.cpp LIBS psdr_test_support)
