@@ -12,6 +12,7 @@ packages=(build-essential cmake pkg-config
   libstb-dev libopenmesh-dev libtbb-dev libnanoflann-dev libcli11-dev nlohmann-json3-dev
   libpugixml-dev libeigen3-dev libgtest-dev libgmock-dev libbenchmark-dev
   clang libclang-rt-14-dev   # libFuzzer and the sanitizer runtimes for fuzz/run.sh
+  clang-format-14            # the style of .clang-format, checked by tests/format.sh
   chromium python3)          # headless Chromium and the checks of the optimize report's test (tests/apps/report_in_chromium.sh)
 
 missing=()

@@ -40,3 +40,7 @@ add_subdirectory(stress)
 find_package(Python3 REQUIRED COMPONENTS Interpreter)
 add_test(NAME layering COMMAND Python3::Interpreter ${CMAKE_CURRENT_SOURCE_DIR}/layering.py ${PROJECT_SOURCE_DIR})
 set_tests_properties(layering PROPERTIES LABELS quick)
+
+# The style of .clang-format (skipped, exit 77, without clang-format-14).
+add_test(NAME format COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/format.sh ${PROJECT_SOURCE_DIR})
+set_tests_properties(format PROPERTIES LABELS quick SKIP_RETURN_CODE 77)
