@@ -8,9 +8,9 @@ function(psdr_add_bench name)
   target_compile_definitions(${name} PRIVATE PSDR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 endfunction()
 
-# What psdr-bench and psdr-bench-scaling share (the error measure, cached references, equal-time
-# interpolation, SVG plots); tested in tests/bench.
-add_library(psdr_bench_support STATIC bench_support.cpp equal_time.cpp)
+# What psdr-bench and psdr-bench-scaling share (the error measures, cached references, equal-time
+# interpolation, the light-candidate census); tested in tests/bench.
+add_library(psdr_bench_support STATIC bench_support.cpp equal_time.cpp candidate_census.cpp)
 target_link_libraries(psdr_bench_support PUBLIC psdr::psdr nlohmann_json::nlohmann_json)
 
 add_subdirectory(ad)

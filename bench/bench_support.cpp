@@ -33,6 +33,28 @@ double relativeError(const Image& a, const Image& reference) {
     return norm > 0.0 ? std::sqrt(squaredDistance(a, reference) / norm) : 0.0;
 }
 
+double relativeMse(const Image& a, const Image& reference, double epsilon) {
+    double sum = 0.0;
+    for (size_t i = 0; i < a.pixelCount(); ++i)
+        for (int c = 0; c < 3; ++c) {
+            const double r = reference[i][c], d = double(a[i][c]) - r;
+            sum += d * d / (r * r + epsilon);
+        }
+    return sum / (3.0 * double(a.pixelCount()));
+}
+
+double relativeMseEpsilon(const Image& reference) {
+    double sum = 0.0;
+    for (size_t i = 0; i < reference.pixelCount(); ++i)
+        for (int c = 0; c < 3; ++c) sum += std::abs(double(reference[i][c]));
+    const double scale = 0.1 * sum / (3.0 * double(reference.pixelCount()));
+    return scale * scale;
+}
+
+ImageErrors imageErrors(const Image& a, const Reference& reference) {
+    return {relativeError(a, reference.image), relativeMse(a, reference.image, reference.mseEpsilon())};
+}
+
 std::unique_ptr<DifferentiableScene> loadBenchScene(const std::filesystem::path& file, int resolution,
                                                     const std::vector<std::string>& blocks) {
     Scene scene = loadScene(file.string());
@@ -42,16 +64,21 @@ std::unique_ptr<DifferentiableScene> loadBenchScene(const std::filesystem::path&
 
 Reference cachedReference(const std::filesystem::path& file, const std::function<Image(uint64_t seed)>& half) {
     const std::filesystem::path errorFile = file.string() + ".json";
-    if (std::filesystem::exists(file) && std::filesystem::exists(errorFile))
-        return {readImage(file), readJson(errorFile).at("relative_error").get<double>()};
+    if (std::filesystem::exists(file) && std::filesystem::exists(errorFile)) {
+        const nlohmann::json errors = readJson(errorFile);
+        if (errors.contains("relative_mse"))
+            return {readImage(file), errors.at("relative_error").get<double>(), errors.at("relative_mse").get<double>()};
+    }
     std::fprintf(stderr, "psdr-bench: building reference %s\n", file.filename().c_str());
     const Image a = half(1000001), b = half(1000002);
     Image mean(a.width(), a.height());
     for (size_t i = 0; i < a.pixelCount(); ++i) mean[i] = 0.5f * (a[i] + b[i]);
-    const double norm = squaredDistance(mean, Image(mean.width(), mean.height()));
-    const Reference reference{mean, norm > 0.0 ? 0.5 * std::sqrt(squaredDistance(a, b) / norm) : 0.0};
+    Reference reference{mean};
+    const ImageErrors errors = imageErrors(a, reference);
+    reference.relativeError = errors.relL2;
+    reference.relativeMse = errors.relMse;
     writeImage(mean, file);
-    writeTextFile(errorFile, nlohmann::json{{"relative_error", reference.relativeError}}.dump() + "\n");
+    writeTextFile(errorFile, nlohmann::json{{"relative_error", errors.relL2}, {"relative_mse", errors.relMse}}.dump() + "\n");
     return reference;
 }
 

@@ -19,6 +19,14 @@ nlohmann::json readJson(const std::filesystem::path& file);  // throws psdr::Err
 // ‖a − reference‖₂ / ‖reference‖₂ over all pixels and channels (0 for a black reference).
 double relativeError(const Image& a, const Image& reference);
 
+// The per-pixel relative MSE of the ReSTIR literature: the mean over pixels and channels of
+// (a − ref)² / (ref² + ε).
+double relativeMse(const Image& a, const Image& reference, double epsilon);
+// ε of relativeMse for a reference: (0.1 · mean |ref|)², so that the measure does not change when
+// both images are scaled (a derivative image's units are arbitrary) and pixels far darker than
+// the mean (black, or a zero derivative) do not dominate it.
+double relativeMseEpsilon(const Image& reference);
+
 // A scene with its first camera resized to resolution², differentiable in the named parameter
 // blocks ("floor.albedo", "tree.rotate").
 std::unique_ptr<DifferentiableScene> loadBenchScene(const std::filesystem::path& file, int resolution,
@@ -27,11 +35,20 @@ std::unique_ptr<DifferentiableScene> loadBenchScene(const std::filesystem::path&
 struct Reference {
     Image image;
     double relativeError = 0.0;  // estimated relative L2 error of the reference itself
+    double relativeMse = 0.0;    // and its estimated relative MSE (with mseEpsilon())
+    double mseEpsilon() const { return relativeMseEpsilon(image); }
 };
 
-// The mean of two independent halves half(seed), cached in `file` (EXR) with its relative error
-// in file + ".json": half the relative difference of the halves (which differ by twice the
-// mean's error, in expectation).
+// An estimate's errors against a reference.
+struct ImageErrors {
+    double relL2 = 0.0;   // relativeError
+    double relMse = 0.0;  // relativeMse with the reference's ε
+};
+ImageErrors imageErrors(const Image& a, const Reference& reference);
+
+// The mean of two independent halves half(seed), cached in `file` (EXR) with its errors in
+// file + ".json": each half is as far from the mean as the mean is from the truth, in
+// expectation, so the reference's errors are those of a half measured against the mean.
 Reference cachedReference(const std::filesystem::path& file, const std::function<Image(uint64_t seed)>& half);
 
 // How many units of work (samples per pixel, spp multipliers) fit in `budget` seconds when one

@@ -46,4 +46,9 @@ Interpolated timeForError(std::vector<LadderPoint> ladder, double error) {
                              1.0 / kMonteCarloSlope);
 }
 
+Interpolated costAtTime(const std::vector<LadderPoint>& ladder, double seconds) {
+    const Interpolated e = errorAtTime(ladder, seconds);
+    return {e.value * e.value * seconds, e.extrapolated};
+}
+
 }  // namespace psdr::bench

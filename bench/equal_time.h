@@ -10,7 +10,7 @@ namespace psdr::bench {
 
 struct LadderPoint {
     double seconds;  // wall time per frame
-    double error;    // relative L2 error (mean over seeds)
+    double error;    // an error that falls as t^(−1/2): relative L2, or the root of a relative MSE
 };
 
 struct Interpolated {
@@ -22,5 +22,8 @@ struct Interpolated {
 Interpolated errorAtTime(std::vector<LadderPoint> ladder, double seconds);
 // Time a method needs to reach `error` (the inverse of errorAtTime, same rules).
 Interpolated timeForError(std::vector<LadderPoint> ladder, double error);
+// error² × time at `seconds` (error from errorAtTime): the equal-time cost of a method, constant
+// along a ladder whose error falls as t^(−1/2), so two methods' costs compare at any time.
+Interpolated costAtTime(const std::vector<LadderPoint>& ladder, double seconds);
 
 }  // namespace psdr::bench

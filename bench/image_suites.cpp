@@ -1,6 +1,7 @@
 #include "bench/image_suites.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdio>
 
@@ -137,40 +138,52 @@ std::vector<Suite> forwardSuites() {
 }
 
 struct Run {
-    Image image;
-    double seconds;             // wall time per frame
-    double storeSeconds = 0.0;  // of which: reservoir store updates and k-d tree builds
-    double reuseSeconds = 0.0;  // thread time in neighbour search and merging, per frame
+    Image last, mean;            // the last frame and the mean of the frames after burn-in
+    double seconds;              // wall time per frame, burn-in included
+    double warmupSeconds = 0.0;  // of which, over the whole sequence: the burn-in frames
+    double storeSeconds = 0.0;   // per frame: reservoir store updates and k-d tree builds
+    double reuseSeconds = 0.0;   // thread time in neighbour search and merging, per frame
 };
 
-// A ReSTIR part runs as a frame sequence (burn-in, then frames reusing the interior and edge
-// reservoirs) and is charged the whole sequence's time, burn-in included, per frame; other parts
-// need no history and are one timed frame.
-Run runPart(DifferentiableScene& scene, ad::ParamIndex k, const GradientOptions& o, Quantity quantity,
-            const SuiteSettings& s) {
-    const bool forward = quantity == Quantity::Forward;
-    if (o.method == Method::ReSTIR) {
-        SequenceOptions sequence;
-        sequence.frames = s.frames;
-        sequence.burnIn = s.burnIn;
-        const SequenceResult r = forward ? renderSequence(scene, o, sequence) : derivativeSequence(scene, k, o, sequence);
-        return {r.last, r.seconds / s.frames, r.storeSeconds / s.frames, r.reuseSeconds / s.frames};
-    }
+// Frames after burn-in, and the burn-in that only ReSTIR parts get (PT and RIS keep no history).
+struct Sequence {
+    int frames, burnIn;
+};
+
+// Every part runs as a frame sequence (for ReSTIR, burn-in frames fill the interior and edge
+// reservoirs, then every frame reuses the previous one's) and is charged the whole sequence's
+// time, burn-in included, per frame after burn-in.
+Run runPart(DifferentiableScene& scene, ad::ParamIndex k, const GradientOptions& o, Quantity quantity, Sequence shape) {
+    SequenceOptions sequence;
+    sequence.frames = shape.frames;
+    sequence.burnIn = o.method == Method::ReSTIR ? shape.burnIn : 0;
     Timer timer;
-    const GradientRenderer renderer(scene);
-    Image image = forward ? renderer.render(o).image : renderer.derivativeImage(k, o).image;
-    return {std::move(image), timer.seconds()};
+    double warmup = 0.0;
+    int done = 0;
+    sequence.onFrame = [&] {
+        if (++done == sequence.burnIn) warmup = timer.seconds();
+    };
+    const SequenceResult r = quantity == Quantity::Forward ? renderSequence(scene, o, sequence)
+                                                           : derivativeSequence(scene, k, o, sequence);
+    return {r.last, r.mean, timer.seconds() / shape.frames, warmup, r.storeSeconds / shape.frames,
+            r.reuseSeconds / shape.frames};
+}
+
+void addImage(Image& sum, const Image& part) {
+    for (size_t i = 0; i < part.pixelCount(); ++i) sum[i] += part[i];
 }
 
 Run runVariant(DifferentiableScene& scene, ad::ParamIndex k, const Variant& v, Quantity quantity, int sppScale,
-               uint64_t seed, const SuiteSettings& s) {
-    Run total{Image(s.resolution, s.resolution), 0.0};
+               uint64_t seed, Sequence shape, int resolution) {
+    Run total{Image(resolution, resolution), Image(resolution, resolution), 0.0};
     for (GradientOptions o : v.parts) {
         o.spp *= sppScale;
         o.seed = seed;
-        const Run part = runPart(scene, k, o, quantity, s);
-        for (size_t i = 0; i < part.image.pixelCount(); ++i) total.image[i] += part.image[i];
+        const Run part = runPart(scene, k, o, quantity, shape);
+        addImage(total.last, part.last);
+        addImage(total.mean, part.mean);
         total.seconds += part.seconds;
+        total.warmupSeconds += part.warmupSeconds;
         total.storeSeconds += part.storeSeconds;
         total.reuseSeconds += part.reuseSeconds;
     }
@@ -186,13 +199,37 @@ Reference suiteReference(DifferentiableScene& scene, ad::ParamIndex k, const Sui
     return cachedReference(file, [&](uint64_t seed) {
         GradientOptions o = options(Method::PT, spp / 2, suite.terms);
         o.seed = seed;
-        return runPart(scene, k, o, suite.quantity, s).image;
+        return runPart(scene, k, o, suite.quantity, {1, 0}).last;
     });
 }
 
+// One rung of a ladder: means over the seeds.
+struct Rung {
+    double seconds = 0.0;        // charged per frame
+    double warmupSeconds = 0.0;  // the burn-in frames of one sequence
+    ImageErrors last, mean;      // of the last frame and of the mean over the frames
+};
+
+// The equal-time measures, each an error that falls as t^(−1/2) (the relative MSEs by their roots).
+struct Measure {
+    const char* name;
+    double (*of)(const Rung&);
+    bool root;  // of() is the root of the measure
+    double value(double error) const { return root ? error * error : error; }
+};
+const Measure kMeasures[] = {{"relL2", [](const Rung& r) { return r.last.relL2; }, false},
+                             {"relMSE", [](const Rung& r) { return std::sqrt(r.last.relMse); }, true},
+                             {"relL2 of the mean", [](const Rung& r) { return r.mean.relL2; }, false},
+                             {"relMSE of the mean", [](const Rung& r) { return std::sqrt(r.mean.relMse); }, true}};
+
 struct VariantResult {
     std::vector<int> spp;
-    std::vector<LadderPoint> ladder;
+    std::vector<Rung> rungs;
+    std::vector<LadderPoint> ladder(const Measure& m) const {
+        std::vector<LadderPoint> points;
+        for (const Rung& r : rungs) points.push_back({r.seconds, m.of(r)});
+        return points;
+    }
 };
 
 // What every measurement of one suite shares.
@@ -206,35 +243,59 @@ struct SuiteRun {
     Report& report;
 };
 
-// The variant at each spp multiplier of its base, over the seeds (one JSON record per run).
-VariantResult measureVariant(const SuiteRun& run, const Variant& v, const std::vector<int>& scales) {
+// The variant at one spp multiplier of its base, over the seeds (one JSON record per run).
+Rung measureRung(const SuiteRun& run, const Variant& v, int scale, Sequence shape, const char* kind) {
     const SuiteSettings& s = run.settings;
+    Rung rung;
+    for (int seed = 1; seed <= s.seeds; ++seed) {
+        const Run r = runVariant(run.scene, run.k, v, run.suite.quantity, scale, uint64_t(seed), shape, s.resolution);
+        const ImageErrors last = imageErrors(r.last, run.reference), frameMean = imageErrors(r.mean, run.reference);
+        rung.seconds += r.seconds / s.seeds;
+        rung.warmupSeconds += r.warmupSeconds / s.seeds;
+        rung.last.relL2 += last.relL2 / s.seeds;
+        rung.last.relMse += last.relMse / s.seeds;
+        rung.mean.relL2 += frameMean.relL2 / s.seeds;
+        rung.mean.relMse += frameMean.relMse / s.seeds;
+        run.report.record({{"suite", run.suite.name}, {"kind", kind}, {"scene", run.suite.sceneDir},
+                           {"parameter", run.parameter}, {"variant", v.name}, {"spp", v.parts.front().spp * scale},
+                           {"seed", seed}, {"time_s", r.seconds}, {"warmup_s", r.warmupSeconds},
+                           {"store_s", r.storeSeconds}, {"reuse_thread_s", r.reuseSeconds}, {"rel_error", last.relL2},
+                           {"rel_mse", last.relMse}, {"mean_rel_error", frameMean.relL2},
+                           {"mean_rel_mse", frameMean.relMse}, {"mse_epsilon", run.reference.mseEpsilon()},
+                           {"frames", shape.frames}, {"burn_in", shape.burnIn}, {"resolution", s.resolution},
+                           {"reference_rel_error", run.reference.relativeError},
+                           {"reference_rel_mse", run.reference.relativeMse}});
+    }
+    return rung;
+}
+
+VariantResult measureVariant(const SuiteRun& run, const Variant& v, const std::vector<int>& scales) {
     VariantResult result;
     for (int scale : scales) {
-        LadderPoint mean{0.0, 0.0};
-        for (int seed = 1; seed <= s.seeds; ++seed) {
-            const Run r = runVariant(run.scene, run.k, v, run.suite.quantity, scale, uint64_t(seed), s);
-            const double error = relativeError(r.image, run.reference.image);
-            mean.seconds += r.seconds / s.seeds;
-            mean.error += error / s.seeds;
-            run.report.record({{"suite", run.suite.name}, {"scene", run.suite.sceneDir}, {"parameter", run.parameter},
-                               {"variant", v.name}, {"spp", v.parts.front().spp * scale}, {"seed", seed},
-                               {"time_s", r.seconds}, {"store_s", r.storeSeconds}, {"reuse_thread_s", r.reuseSeconds},
-                               {"rel_error", error}, {"frames", s.frames}, {"burn_in", s.burnIn},
-                               {"resolution", s.resolution}, {"reference_rel_error", run.reference.relativeError}});
-        }
         result.spp.push_back(v.parts.front().spp * scale);
-        result.ladder.push_back(mean);
+        result.rungs.push_back(measureRung(run, v, scale, {run.settings.frames, run.settings.burnIn}, "run"));
     }
     return result;
+}
+
+// ReSTIR at steady state: burn-in of twice the confidence cap in frames (the reservoirs' M, which
+// temporal reuse alone raises by the candidate count a frame, is capped long before), charged per
+// frame after the burn-in, whose time is reported apart.
+constexpr int kSteadyBurnIn = int(2.0f * RestirOptions{}.confidenceCap);
+
+Rung measureSteadyState(const SuiteRun& run, const Variant& anchor) {
+    Rung steady = measureRung(run, anchor, 1, {run.settings.frames, kSteadyBurnIn}, "steady_state");
+    steady.seconds -= steady.warmupSeconds / run.settings.frames;
+    return steady;
 }
 
 // Spp multipliers whose predicted times (linear in spp from one pilot run at the base spp) are
 // the settings' fractions of `time`, so that the ladder brackets the common time; at least two.
 std::vector<int> matchedScales(const SuiteRun& run, const Variant& v, double time) {
-    const double pilot = runVariant(run.scene, run.k, v, run.suite.quantity, 1, 99, run.settings).seconds;
+    const SuiteSettings& s = run.settings;
+    const double pilot = runVariant(run.scene, run.k, v, run.suite.quantity, 1, 99, {s.frames, s.burnIn}, s.resolution).seconds;
     std::vector<int> scales;
-    for (double fraction : run.settings.matchedFractions) {
+    for (double fraction : s.matchedFractions) {
         const int scale = unitsFitting(fraction * time, pilot);
         if (scales.empty() || scale > scales.back()) scales.push_back(scale);
     }
@@ -255,32 +316,110 @@ std::string number(const char* format, double value) {
     return text;
 }
 
-// The equal-time table of one suite: every variant's ladder, its error at the common time, the
-// ratio to the anchor's, and how long it needs to reach the anchor's error.
+constexpr size_t kMeasureCount = std::size(kMeasures);
+using Costs = std::array<Interpolated, kMeasureCount>;  // error² × time, one a measure
+
+Costs costsAtTime(const VariantResult& r, double seconds) {
+    Costs costs;
+    for (size_t m = 0; m < kMeasureCount; ++m) costs[m] = costAtTime(r.ladder(kMeasures[m]), seconds);
+    return costs;
+}
+
+Costs costsOf(const Rung& rung) {
+    Costs costs;
+    for (size_t m = 0; m < kMeasureCount; ++m) costs[m] = {kMeasures[m].of(rung) * kMeasures[m].of(rung) * rung.seconds, false};
+    return costs;
+}
+
+// The measures' own values (relL2 as it is, the relative MSEs squared back) from their costs.
+std::string measureValues(const Costs& costs, double seconds) {
+    std::string cell;
+    for (size_t m = 0; m < kMeasureCount; ++m) {
+        const double e = std::sqrt(costs[m].value / seconds);
+        cell += (m ? " · " : "") + number("%.4g", kMeasures[m].value(e)) + (costs[m].extrapolated ? "†" : "");
+    }
+    return cell;
+}
+
+std::string costRatios(const Costs& costs, const Costs& over) {
+    std::string cell;
+    for (size_t m = 0; m < kMeasureCount; ++m)
+        cell += (m ? " · " : "") + number("%.2f", costs[m].value / over[m].value) + (costs[m].extrapolated ? "†" : "");
+    return cell;
+}
+
+nlohmann::json costRatioRecord(const Costs& costs, const Costs& over) {
+    nlohmann::json record;
+    for (size_t m = 0; m < kMeasureCount; ++m) record[kMeasures[m].name] = costs[m].value / over[m].value;
+    return record;
+}
+
+nlohmann::json valueRecord(const Costs& costs, double seconds) {
+    nlohmann::json record;
+    for (size_t m = 0; m < kMeasureCount; ++m) record[kMeasures[m].name] = kMeasures[m].value(std::sqrt(costs[m].value / seconds));
+    return record;
+}
+
+// The measures' names in the order of the cells.
+std::string measureOrder() {
+    std::string names;
+    for (const Measure& m : kMeasures) names += (names.empty() ? "" : " · ") + std::string(m.name);
+    return names;
+}
+
+// The equal-time table of one suite: every variant's ladder, its errors at the common time, their
+// costs (error² × time) over the anchor's, and how long it needs to reach the anchor's relL2.
 std::string equalTimeTable(const Suite& suite, const std::vector<VariantResult>& results, size_t anchor, double time,
-                           Report& report) {
-    const Interpolated anchorError = errorAtTime(results[anchor].ladder, time);
-    std::string table = "Common time " + number("%.4f", time) + " s per frame.\n\n"
-                        "| variant | spp ladder | s/frame | rel. error | error at common time | error / " + suite.anchor +
-                        " | time to " + suite.anchor + "'s error / common time |\n|---|---|---|---|---|---|---|\n";
-    std::string ratios;
+                           Report& report, std::string& summaryRatios) {
+    const std::vector<LadderPoint> anchorLadder = results[anchor].ladder(kMeasures[0]);
+    const Interpolated anchorError = errorAtTime(anchorLadder, time);
+    const Costs anchorCosts = costsAtTime(results[anchor], time);
+    std::string table = "Common time " + number("%.4f", time) + " s per frame. Errors at the common time and their " +
+                        "error² × time over " + suite.anchor + "'s, each as " + measureOrder() +
+                        " († extrapolated).\n\n| variant | spp ladder | s/frame | warm-up s | relL2 | errors at common time | "
+                        "error² × time / " + suite.anchor + " | time to " + suite.anchor +
+                        "'s relL2 / common time |\n|---|---|---|---|---|---|---|---|\n";
     for (size_t i = 0; i < results.size(); ++i) {
-        const std::vector<LadderPoint>& ladder = results[i].ladder;
+        const std::vector<LadderPoint> ladder = results[i].ladder(kMeasures[0]);
         const Interpolated e = errorAtTime(ladder, time);
-        if (i != anchor) ratios += (ratios.empty() ? "" : ", ") + suite.variants[i].name + " " + number("%.2f", e.value / anchorError.value);
+        const Costs costs = costsAtTime(results[i], time);
+        if (i != anchor) summaryRatios += (summaryRatios.empty() ? "" : "; ") + suite.variants[i].name + " " + costRatios(costs, anchorCosts);
         const Interpolated t = timeForError(ladder, anchorError.value);
-        const char* mark = e.extrapolated ? " (extrap.)" : "";
         table += "| " + suite.variants[i].name + " | " + joined(results[i].spp, [](int n) { return std::to_string(n); }) +
-                 " | " + joined(ladder, [](const LadderPoint& p) { return number("%.3f", p.seconds); }) + " | " +
+                 " | " + joined(results[i].rungs, [](const Rung& r) { return number("%.3f", r.seconds); }) + " | " +
+                 joined(results[i].rungs, [](const Rung& r) { return number("%.3f", r.warmupSeconds); }) + " | " +
                  joined(ladder, [](const LadderPoint& p) { return number("%.4f", p.error); }) + " | " +
-                 number("%.4f", e.value) + mark + " | " + number("%.2f", e.value / anchorError.value) + " | " +
-                 number("%.2f", t.value / time) + (t.extrapolated ? " (extrap.)" : "") + " |\n";
+                 measureValues(costs, time) + " | " + costRatios(costs, anchorCosts) + " | " + number("%.2f", t.value / time) +
+                 (t.extrapolated ? "†" : "") + " |\n";
         report.record({{"suite", suite.name}, {"variant", suite.variants[i].name}, {"kind", "equal_time"},
                        {"common_time_s", time}, {"error_at_common_time", e.value}, {"extrapolated", e.extrapolated},
-                       {"error_ratio_to_anchor", e.value / anchorError.value}, {"anchor", suite.anchor},
-                       {"time_to_anchor_error_s", t.value}});
+                       {"errors_at_common_time", valueRecord(costs, time)}, {"error_ratio_to_anchor", e.value / anchorError.value}, {"anchor", suite.anchor},
+                       {"cost_ratio_to_anchor", costRatioRecord(costs, anchorCosts)}, {"time_to_anchor_error_s", t.value}});
     }
-    report.summary += "| " + suite.name + " | " + suite.anchor + " | " + ratios + " |\n";
+    return table;
+}
+
+// The anchor at steady state against every variant's ladder at its time per frame.
+std::string steadyStateTable(const Suite& suite, const std::vector<VariantResult>& results, const Rung& steady,
+                             Report& report, std::string& summaryRatios) {
+    const Costs steadyCosts = costsOf(steady);
+    std::string table = "**Steady state**: " + suite.anchor + " at its base spp after " + std::to_string(kSteadyBurnIn) +
+                        " burn-in frames (warm-up " + number("%.3f", steady.warmupSeconds) + " s), " +
+                        number("%.4f", steady.seconds) + " s per frame after it; errors " + measureValues(steadyCosts, steady.seconds) +
+                        ". Each variant's error² × time at that time over the steady anchor's:\n\n| variant | error² × time / steady " +
+                        suite.anchor + " |\n|---|---|\n";
+    nlohmann::json ratios;
+    for (size_t i = 0; i < results.size(); ++i) {
+        const Costs costs = costsAtTime(results[i], steady.seconds);
+        const std::string cell = costRatios(costs, steadyCosts);
+        table += "| " + suite.variants[i].name + " | " + cell + " |\n";
+        if (suite.variants[i].name != suite.anchor) summaryRatios += (summaryRatios.empty() ? "" : "; ") + suite.variants[i].name + " " + cell;
+        ratios[suite.variants[i].name] = costRatioRecord(costs, steadyCosts);
+    }
+    report.record({{"suite", suite.name}, {"variant", suite.anchor}, {"kind", "steady_state_summary"},
+                   {"burn_in", kSteadyBurnIn}, {"time_s", steady.seconds}, {"warmup_s", steady.warmupSeconds},
+                   {"rel_error", steady.last.relL2}, {"rel_mse", steady.last.relMse}, {"mean_rel_error", steady.mean.relL2},
+                   {"mean_rel_mse", steady.mean.relMse}, {"cost_ratio_to_steady", ratios}});
     return table;
 }
 
@@ -307,25 +446,32 @@ void runSuite(const Suite& suite, const SuiteSettings& s, const std::filesystem:
                                  suite.variants.begin());
     std::vector<VariantResult> results(suite.variants.size());
     results[anchor] = measureVariant(run, suite.variants[anchor], s.anchorLadder);
-    const double time = std::sqrt(results[anchor].ladder.front().seconds * results[anchor].ladder.back().seconds);
+    const double time = std::sqrt(results[anchor].rungs.front().seconds * results[anchor].rungs.back().seconds);
     for (size_t i = 0; i < suite.variants.size(); ++i)
         if (i != anchor) results[i] = measureVariant(run, suite.variants[i], matchedScales(run, suite.variants[i], time));
+    const Rung steady = measureSteadyState(run, suite.variants[anchor]);
     // Error against time per variant, log-log, with the common time marked by the anchor's point.
     std::vector<Series> series;
     for (size_t i = 0; i < suite.variants.size(); ++i) {
         Series line{suite.variants[i].name, kPlotColours[i % std::size(kPlotColours)], {}, {}, i != anchor};
-        for (const LadderPoint& p : results[i].ladder) line.x.push_back(p.seconds), line.y.push_back(p.error);
+        for (const LadderPoint& p : results[i].ladder(kMeasures[0])) line.x.push_back(p.seconds), line.y.push_back(p.error);
         series.push_back(std::move(line));
     }
     writeTextFile(dir / (suite.name + ".svg"),
                   plotSvg({suite.figure, "seconds per frame", "relative error", true, true}, series));
     const std::string quantity = suite.quantity == Quantity::Forward ? "the image I" : "dI/d`" + parameter + "`";
+    std::string commonRatios, steadyRatios;
+    const std::string tables = equalTimeTable(suite, results, anchor, time, report, commonRatios) + "\n" +
+                               steadyStateTable(suite, results, steady, report, steadyRatios);
+    report.summary += "| " + suite.name + " | " + suite.anchor + " | " + commonRatios + " | " + steadyRatios + " |\n";
     report.markdown += "## " + suite.figure + "\n\nScene `" + suite.sceneDir + "`, " + quantity + ", " +
                        std::to_string(s.resolution) + "² pixels; reference PT at " + std::to_string(suite.referenceSpp * s.referenceScale) +
-                       " spp (relative error " + number("%.4f", reference.relativeError) + "); errors are means over " +
-                       std::to_string(s.seeds) + " seeds; suite time " + number("%.0f", timer.seconds()) + " s.\n\n" +
-                       equalTimeTable(suite, results, anchor, time, report) + "\n![error against time](" + suite.name +
-                       ".svg)\n\n";
+                       " spp (relL2 " + number("%.4f", reference.relativeError) + ", relMSE " +
+                       number("%.3g", reference.relativeMse) + "); relMSE ε = " + number("%.3g", reference.mseEpsilon()) +
+                       " = (0.1 · mean |I_ref|)²; errors are means over " + std::to_string(s.seeds) + " seeds, " +
+                       std::to_string(s.frames) + " frames a run (after " + std::to_string(s.burnIn) +
+                       " burn-in frames for ReSTIR); suite time " + number("%.0f", timer.seconds()) + " s.\n\n" + tables +
+                       "\n![error against time](" + suite.name + ".svg)\n\n";
     std::fprintf(stderr, "psdr-bench: %s done in %.0f s\n", suite.name.c_str(), timer.seconds());
 }
 
@@ -345,6 +491,8 @@ void runImageSuites(const SuiteSettings& settings, const std::filesystem::path& 
     for (const auto& [group, suite] : allSuites())
         if (selected(only, suite.name) || (!group.empty() && selected(only, group))) runSuite(suite, settings, dir, report);
 }
+
+std::string imageMeasureOrder() { return measureOrder(); }
 
 std::vector<std::string> imageSuiteNames() {
     std::vector<std::string> names;

@@ -6,6 +6,7 @@
 // sampling, shared Q*) and each derivative component alone.
 #pragma once
 #include <filesystem>
+#include <string>
 #include <vector>
 
 #include "bench/bench_support.h"
@@ -25,6 +26,9 @@ struct SuiteSettings {
 // ("components" selects all of them).
 void runImageSuites(const SuiteSettings& settings, const std::filesystem::path& dir, Report& report,
                     const std::vector<std::string>& only);
+
+// The error measures of the suites' cells, in their order ("relL2 · relMSE · ...").
+std::string imageMeasureOrder();
 
 // Every name runImageSuites accepts in `only`.
 std::vector<std::string> imageSuiteNames();

@@ -10,6 +10,7 @@
 #include "core/atomic_file.h"
 #include "core/error.h"
 #include "core/resources.h"
+#include "bench/candidate_census.h"
 #include "bench/image_suites.h"
 #include "bench/inverse_suite.h"
 
@@ -24,6 +25,8 @@ int runBench(const std::string& mode, const std::filesystem::path& dir, const st
     std::filesystem::create_directories(dir);
     Timer total;
     bench::Report report;
+    if (bench::selected(only, "candidates"))
+        bench::reportCandidateCensus(std::filesystem::path(PSDR_SOURCE_DIR) / "data/scenes/paper", images.resolution, report);
     bench::runImageSuites(images, dir, report, only);
     // The inverse-rendering comparisons take longer than the rest of the quick suite together: in
     // quick mode they run only when named.
@@ -33,9 +36,11 @@ int runBench(const std::string& mode, const std::filesystem::path& dir, const st
     std::snprintf(footer, sizeof footer, "Total bench time %.1f s.\n", total.seconds());
     const std::string summary =
         report.summary.empty() ? ""
-                               : "## Summary\n\nEach variant's error at the suite's common time over the anchor's "
-                                 "(> 1: the anchor has the lower error).\n\n| suite | anchor | error / anchor's |\n"
-                                 "|---|---|---|\n" + report.summary + "\n";
+                               : "## Summary\n\nEach variant's error² × time over the anchor's (> 1: the anchor needs less "
+                                 "time for the same error), as " + bench::imageMeasureOrder() + " (relL2 and relMSE of the "
+                                 "last frame, then of the mean over the frames; † extrapolated): at the suite's common time, "
+                                 "and at the time per frame of the anchor at steady state.\n\n| suite | anchor | at the "
+                                 "common time | against the anchor at steady state |\n|---|---|---|---|\n" + report.summary + "\n";
     const std::string text = "# psdr-bench " + mode + "\n\n" + summary + report.markdown + footer;
     writeTextFile(dir / "report.md", text);
     std::printf("%s", text.c_str());
@@ -54,6 +59,7 @@ int main(int argc, char** argv) {
         CLI::App* sub = app.add_subcommand(mode, std::string(mode) == "quick" ? "A few minutes on 2 cores" : "The full suite");
         sub->add_option("--out", out, "Output directory (results.jsonl, report.md, cached references)")->capture_default_str();
         std::vector<std::string> suites = psdr::bench::imageSuiteNames();
+        suites.push_back("candidates");
         for (const std::string& name : psdr::bench::inverseSuiteNames()) suites.push_back(name);
         sub->add_option("--only", only, "Run only these suites")->check(CLI::IsMember(suites));
     }

@@ -5,8 +5,11 @@
 #include <cmath>
 #include <filesystem>
 
+#include "../support/scenes.h"
+#include "../support/test_scene.h"
 #include "bench/bench_support.h"
 #include "bench/equal_time.h"
+#include "integrators/pipeline/frame_sequence.h"
 
 namespace psdr::bench {
 namespace {
@@ -73,6 +76,14 @@ TEST(EqualTime, EqualTimeRatioOfTwoMonteCarloMethodsIsTheirConstantsRatio) {
     EXPECT_NEAR(errorAtTime(a, 0.07).value / errorAtTime(b, 0.07).value, 3.0, 1e-12);
 }
 
+TEST(EqualTime, TheCostOfAMonteCarloLadderIsTheSameAtEveryTime) {
+    // error = c/√t: error² × t = c², inside the ladder and outside it.
+    const std::vector<LadderPoint> ladder = monteCarloLadder(0.3, {0.05, 0.1, 0.4});
+    for (double t : {0.01, 0.07, 0.2, 2.0}) EXPECT_NEAR(costAtTime(ladder, t).value, 0.09, 1e-12) << t;
+    EXPECT_TRUE(costAtTime(ladder, 2.0).extrapolated);
+    EXPECT_FALSE(costAtTime(ladder, 0.07).extrapolated);
+}
+
 TEST(BenchSupport, UnitsFittingRoundsAndNeverReturnsZero) {
     EXPECT_EQ(unitsFitting(1.0, 0.1), 10);
     EXPECT_EQ(unitsFitting(1.0, 0.3), 3);   // 3.33
@@ -87,6 +98,63 @@ TEST(BenchSupport, RelativeErrorIsTheL2NormOverAllChannels) {
     EXPECT_NEAR(relativeError(estimate, reference), std::sqrt(9.0 / 18.0), 1e-12);
     EXPECT_EQ(relativeError(reference, reference), 0.0);
     EXPECT_EQ(relativeError(estimate, Image(2, 1)), 0.0);  // black reference: defined as 0
+}
+
+TEST(BenchSupport, RelativeMseIsTheMeanOverPixelsAndChannelsOfTheSquaredErrorOverTheReference) {
+    const Image reference(2, 1, Color(1.0f));
+    Image estimate = reference;
+    estimate[0] = Color(1.5f);  // three of six values off by 0.5
+    EXPECT_NEAR(relativeMse(estimate, reference, 0.0), 3 * 0.25 / 6, 1e-12);
+    EXPECT_NEAR(relativeMse(estimate, reference, 1.0), 3 * 0.25 / 2 / 6, 1e-12);
+    EXPECT_EQ(relativeMse(reference, reference, 0.0), 0.0);
+}
+
+TEST(BenchSupport, RelativeMseEpsilonIsATenthOfTheMeanMagnitudeSquaredEvenForSignedImages) {
+    Image derivative(2, 1);
+    derivative[0] = Color(2.0f), derivative[1] = Color(-2.0f);  // mean 0, mean magnitude 2
+    EXPECT_NEAR(relativeMseEpsilon(derivative), 0.04, 1e-12);
+    EXPECT_EQ(relativeMseEpsilon(Image(2, 1)), 0.0);
+}
+
+TEST(BenchSupport, RelativeMseBoundsPixelsWhereTheReferenceIsZero) {
+    Image reference(2, 1);
+    reference[1] = Color(2.0f);  // mean magnitude 1: ε = 0.01
+    Image estimate = reference;
+    estimate[0] = Color(0.1f);  // a zero pixel off by 0.1 counts as 0.1² / ε = 1 a channel
+    const Reference r{reference};
+    EXPECT_NEAR(r.mseEpsilon(), 0.01, 1e-12);
+    EXPECT_NEAR(imageErrors(estimate, r).relMse, 3.0 / 6.0, 1e-6);
+    EXPECT_NEAR(imageErrors(estimate, r).relL2, relativeError(estimate, reference), 1e-15);
+}
+
+TEST(BenchSupport, RelativeMseDoesNotChangeWhenBothImagesAreScaled) {
+    Image reference(3, 1), estimate(3, 1);
+    reference[0] = Color(1.0f, -2.0f, 0.0f), reference[1] = Color(0.5f), reference[2] = Color(-3.0f, 0.1f, 4.0f);
+    estimate[0] = Color(1.2f, -1.0f, 0.3f), estimate[1] = Color(0.4f), estimate[2] = Color(-2.0f, 0.0f, 4.5f);
+    const double once = imageErrors(estimate, Reference{reference}).relMse;
+    Image scaledReference = reference, scaledEstimate = estimate;
+    for (size_t i = 0; i < 3; ++i) scaledReference[i] *= 1e-3f, scaledEstimate[i] *= 1e-3f;
+    EXPECT_NEAR(imageErrors(scaledEstimate, Reference{scaledReference}).relMse, once, 1e-5 * once);
+}
+
+TEST(BenchSupport, TheMeanOfIndependentFramesHasTheirRelativeMseOverTheFrameCount) {
+    // RIS frames keep no history, so the mean of F frames has 1/F of one frame's MSE in
+    // expectation; a mean that were the last frame would have all of it.
+    const test::TempDir dir;
+    auto scene = test::differentiableScene(dir, test::floorUnderLight(), {});
+    RenderOptions o;
+    o.showProgress = false;
+    o.spp = 8192;
+    const Reference reference{GradientRenderer(*scene).render(o).image};
+    o.method = Method::RIS;
+    o.spp = 1;
+    o.ris.candidates = 2;
+    SequenceOptions sequence;
+    sequence.frames = 16;
+    const SequenceResult frames = renderSequence(*scene, o, sequence);
+    const double single = imageErrors(frames.last, reference).relMse, mean = imageErrors(frames.mean, reference).relMse;
+    EXPECT_GT(single, 0.0);
+    EXPECT_NEAR(mean / single, 1.0 / 16.0, 0.5 / 16.0);
 }
 
 TEST(BenchSupport, CachedReferenceIsBuiltOnceFromTwoIndependentHalves) {
@@ -105,9 +173,11 @@ TEST(BenchSupport, CachedReferenceIsBuiltOnceFromTwoIndependentHalves) {
     EXPECT_NEAR(built.image[5].x, 1.0f, 1e-6f);
     // The halves differ by 0.2 on a mean of 1: the mean's error is half their relative difference.
     EXPECT_NEAR(built.relativeError, 0.1, 1e-6);
+    EXPECT_NEAR(built.relativeMse, 0.01 / (1.0 + 0.01), 1e-6);  // ε = (0.1 · 1)²
     const Reference cached = cachedReference(file, half);
     EXPECT_EQ(seeds.size(), 2u) << "a cached reference must not be rendered again";
     EXPECT_NEAR(cached.relativeError, built.relativeError, 1e-12);
+    EXPECT_NEAR(cached.relativeMse, built.relativeMse, 1e-12);
     EXPECT_EQ(relativeError(cached.image, built.image), 0.0);
     std::filesystem::remove_all(dir);
 }
