@@ -203,6 +203,11 @@ Reference suiteReference(DifferentiableScene& scene, ad::ParamIndex k, const Sui
     });
 }
 
+// Whether a variant has a ReSTIR part, the only kind that runs burn-in frames.
+bool keepsHistory(const Variant& v) {
+    return std::any_of(v.parts.begin(), v.parts.end(), [](const GradientOptions& o) { return o.method == Method::ReSTIR; });
+}
+
 // One rung of a ladder: means over the seeds.
 struct Rung {
     double seconds = 0.0;        // charged per frame
@@ -262,7 +267,7 @@ Rung measureRung(const SuiteRun& run, const Variant& v, int scale, Sequence shap
                            {"store_s", r.storeSeconds}, {"reuse_thread_s", r.reuseSeconds}, {"rel_error", last.relL2},
                            {"rel_mse", last.relMse}, {"mean_rel_error", frameMean.relL2},
                            {"mean_rel_mse", frameMean.relMse}, {"mse_epsilon", run.reference.mseEpsilon()},
-                           {"frames", shape.frames}, {"burn_in", shape.burnIn}, {"resolution", s.resolution},
+                           {"frames", shape.frames}, {"burn_in", keepsHistory(v) ? shape.burnIn : 0}, {"resolution", s.resolution},
                            {"reference_rel_error", run.reference.relativeError},
                            {"reference_rel_mse", run.reference.relativeMse}});
     }
@@ -280,11 +285,14 @@ VariantResult measureVariant(const SuiteRun& run, const Variant& v, const std::v
 
 // ReSTIR at steady state: burn-in of twice the confidence cap in frames (the reservoirs' M, which
 // temporal reuse alone raises by the candidate count a frame, is capped long before), charged per
-// frame after the burn-in, whose time is reported apart.
+// frame after the burn-in, whose time is reported apart. It runs at the anchor ladder's middle spp
+// multiplier, so that its time per frame falls inside the other variants' ladders.
 constexpr int kSteadyBurnIn = int(2.0f * RestirOptions{}.confidenceCap);
 
+int steadyScale(const SuiteSettings& s) { return s.anchorLadder[s.anchorLadder.size() / 2]; }
+
 Rung measureSteadyState(const SuiteRun& run, const Variant& anchor) {
-    Rung steady = measureRung(run, anchor, 1, {run.settings.frames, kSteadyBurnIn}, "steady_state");
+    Rung steady = measureRung(run, anchor, steadyScale(run.settings), {run.settings.frames, kSteadyBurnIn}, "steady_state");
     steady.seconds -= steady.warmupSeconds / run.settings.frames;
     return steady;
 }
@@ -401,9 +409,10 @@ std::string equalTimeTable(const Suite& suite, const std::vector<VariantResult>&
 
 // The anchor at steady state against every variant's ladder at its time per frame.
 std::string steadyStateTable(const Suite& suite, const std::vector<VariantResult>& results, const Rung& steady,
-                             Report& report, std::string& summaryRatios) {
+                             int steadySpp, Report& report, std::string& summaryRatios) {
     const Costs steadyCosts = costsOf(steady);
-    std::string table = "**Steady state**: " + suite.anchor + " at its base spp after " + std::to_string(kSteadyBurnIn) +
+    std::string table = "**Steady state**: " + suite.anchor + " at " + std::to_string(steadySpp) + " spp after " +
+                        std::to_string(kSteadyBurnIn) +
                         " burn-in frames (warm-up " + number("%.3f", steady.warmupSeconds) + " s), " +
                         number("%.4f", steady.seconds) + " s per frame after it; errors " + measureValues(steadyCosts, steady.seconds) +
                         ". Each variant's error² × time at that time over the steady anchor's:\n\n| variant | error² × time / steady " +
@@ -417,7 +426,7 @@ std::string steadyStateTable(const Suite& suite, const std::vector<VariantResult
         ratios[suite.variants[i].name] = costRatioRecord(costs, steadyCosts);
     }
     report.record({{"suite", suite.name}, {"variant", suite.anchor}, {"kind", "steady_state_summary"},
-                   {"burn_in", kSteadyBurnIn}, {"time_s", steady.seconds}, {"warmup_s", steady.warmupSeconds},
+                   {"spp", steadySpp}, {"burn_in", kSteadyBurnIn}, {"time_s", steady.seconds}, {"warmup_s", steady.warmupSeconds},
                    {"rel_error", steady.last.relL2}, {"rel_mse", steady.last.relMse}, {"mean_rel_error", steady.mean.relL2},
                    {"mean_rel_mse", steady.mean.relMse}, {"cost_ratio_to_steady", ratios}});
     return table;
@@ -462,7 +471,8 @@ void runSuite(const Suite& suite, const SuiteSettings& s, const std::filesystem:
     const std::string quantity = suite.quantity == Quantity::Forward ? "the image I" : "dI/d`" + parameter + "`";
     std::string commonRatios, steadyRatios;
     const std::string tables = equalTimeTable(suite, results, anchor, time, report, commonRatios) + "\n" +
-                               steadyStateTable(suite, results, steady, report, steadyRatios);
+                               steadyStateTable(suite, results, steady, suite.variants[anchor].parts.front().spp * steadyScale(s), report,
+                                                steadyRatios);
     report.summary += "| " + suite.name + " | " + suite.anchor + " | " + commonRatios + " | " + steadyRatios + " |\n";
     report.markdown += "## " + suite.figure + "\n\nScene `" + suite.sceneDir + "`, " + quantity + ", " +
                        std::to_string(s.resolution) + "² pixels; reference PT at " + std::to_string(suite.referenceSpp * s.referenceScale) +
