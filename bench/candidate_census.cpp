@@ -4,9 +4,9 @@
 #include <cstdio>
 #include <vector>
 
-#include "core/rng.h"
-#include "core/surface_point.h"
-#include "integrators/forward/direct_lighting.h"
+#include <psdr/core/rng.h>
+#include <psdr/core/surface_point.h>
+#include <psdr/integrators/forward/direct_lighting.h>
 
 namespace psdr::bench {
 namespace {

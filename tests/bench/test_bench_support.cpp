@@ -5,11 +5,11 @@
 #include <cmath>
 #include <filesystem>
 
-#include "../support/scenes.h"
-#include "../support/test_scene.h"
+#include "tests/support/scenes.h"
+#include "tests/support/test_scene.h"
 #include "bench/bench_support.h"
 #include "bench/equal_time.h"
-#include "integrators/pipeline/frame_sequence.h"
+#include <psdr/integrators/pipeline/frame_sequence.h>
 
 namespace psdr::bench {
 namespace {

@@ -4,8 +4,8 @@
 #include <gtest/gtest.h>
 
 #include "bench/candidate_census.h"
-#include "../support/scenes.h"
-#include "../support/test_scene.h"
+#include "tests/support/scenes.h"
+#include "tests/support/test_scene.h"
 
 namespace psdr::bench {
 namespace {
