@@ -5,15 +5,16 @@
 // checksum, so that a damaged file is refused instead of resumed from.
 #pragma once
 #include <filesystem>
-#include <nlohmann/json.hpp>
+#include <map>
+#include <string>
 #include <vector>
 #include <psdr/apps/optimize/optimization_loop.h>
 
 namespace psdr {
 
 struct Checkpoint {
-    nlohmann::json config;                 // the config it was made with
-    nlohmann::json inputs;                 // hashes of the run's inputs (OptimizationLoop::inputHashes)
+    std::string config;                    // the config it was made with (JSON text)
+    std::map<std::string, std::string> inputs;  // hashes of the run's inputs (OptimizationLoop::inputHashes)
     int iteration = 0;                     // iterations completed
     bool burnedIn = false;
     double seconds = 0.0;

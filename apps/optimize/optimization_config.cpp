@@ -18,9 +18,10 @@ double LearningRateSchedule::scale(int iteration) const {
 
 namespace {
 
-std::filesystem::path resolve(const std::filesystem::path& config, const JsonReader& field) {
+// A file named by the config, relative to the config's directory.
+std::filesystem::path resolve(const std::filesystem::path& directory, const JsonReader& field) {
     const std::filesystem::path p = field.string();
-    return p.is_absolute() ? p : config.parent_path() / p;
+    return p.is_absolute() ? p : directory / p;
 }
 
 LaplacianConfig readLaplacian(const JsonReader& r) {
@@ -107,13 +108,13 @@ void readRestir(const JsonReader& r, RestirOptions& restir) {
     }
 }
 
-ParameterReference readReference(const std::filesystem::path& file, const std::string& name, const JsonReader& r) {
+ParameterReference readReference(const std::filesystem::path& directory, const std::string& name, const JsonReader& r) {
     ParameterReference ref;
     ref.name = name;
     if (r.isString() && r.string() == "target_scene") {
         ref.fromTargetScene = true;
     } else if (r.isString()) {
-        ref.image = resolve(file, r);
+        ref.image = resolve(directory, r);
     } else if (r.isNumber()) {
         ref.values = {r.single()};
     } else {
@@ -139,25 +140,32 @@ GradientTerms readTerms(const JsonReader& j) {
     return terms;
 }
 
-}  // namespace
-
-OptimizationConfig readOptimizationConfig(const std::filesystem::path& file) {
+// The config `document` named `file` in messages, its files relative to `directory`; with
+// `sceneInMemory`, the loop gets the scene and targets from its caller, and the config must not
+// name them.
+OptimizationConfig readConfig(const nlohmann::json& document, const std::filesystem::path& file,
+                              const std::filesystem::path& directory, bool sceneInMemory) {
     OptimizationConfig c;
     c.file = file;
-    c.json = parseJsonFile(file);
-    const JsonReader root(c.json, file.string(), "");
+    c.json = document.dump();
+    const JsonReader root(document, file.string(), "");
     root.allowOnly({"scene", "target_scene", "targets", "target_spp", "parameters", "reference", "optimizer", "schedule",
                     "loss", "iterations", "method", "spp", "candidates", "target_visibility", "restir", "burn_in", "batch",
                     "seed", "checkpoint_every", "snapshot_every", "terms", "primary_samples", "pixel_samples",
                     "secondary_samples", "edge_epsilon", "decorrelate_loss", "resolution", "defines", "comment"});
-    c.scene = resolve(file, root["scene"]);
-    if (root.has("target_scene") == root.has("targets")) root.fail("give exactly one of \"target_scene\" or \"targets\"");
-    if (root.has("target_scene")) c.targetScene = resolve(file, root["target_scene"]);
+    if (sceneInMemory) {
+        for (const char* given : {"scene", "target_scene", "targets"})
+            if (root.has(given)) root[given].fail("the scene and the targets are given in memory: leave this out");
+    } else {
+        c.scene = resolve(directory, root["scene"]);
+        if (root.has("target_scene") == root.has("targets")) root.fail("give exactly one of \"target_scene\" or \"targets\"");
+    }
+    if (root.has("target_scene")) c.targetScene = resolve(directory, root["target_scene"]);
     if (root.has("targets")) {
         const JsonReader targets = root["targets"];
         targets.requireArray();
         if (targets.size() == 0) targets.fail("at least one target image is needed");
-        for (size_t i = 0; i < targets.size(); ++i) c.targets.push_back(resolve(file, targets[i]));
+        for (size_t i = 0; i < targets.size(); ++i) c.targets.push_back(resolve(directory, targets[i]));
     }
     if (root.has("resolution")) {
         const JsonReader size = root["resolution"];
@@ -192,7 +200,7 @@ OptimizationConfig readOptimizationConfig(const std::filesystem::path& file) {
             bool selected = false;
             for (const ParameterConfig& p : c.parameters) selected = selected || p.name == item.key();
             if (!selected) r.fail("not one of the optimised parameters");
-            c.references.push_back(readReference(file, item.key(), r));
+            c.references.push_back(readReference(directory, item.key(), r));
             if (c.references.back().fromTargetScene && !root.has("target_scene"))
                 r.fail("\"target_scene\" needs a target scene");
         }
@@ -236,8 +244,19 @@ OptimizationConfig readOptimizationConfig(const std::filesystem::path& file) {
     return c;
 }
 
-std::optional<std::string> fieldChangedForResume(const nlohmann::json& before, const nlohmann::json& now) {
-    auto comparable = [](nlohmann::json j) {
+}  // namespace
+
+OptimizationConfig readOptimizationConfig(const std::filesystem::path& file) {
+    return readConfig(parseJsonFile(file), file, file.parent_path(), false);
+}
+
+OptimizationConfig parseOptimizationConfig(std::string_view json, const std::filesystem::path& directory) {
+    return readConfig(parseJsonText(json, kInMemoryConfig), kInMemoryConfig, directory, true);
+}
+
+std::optional<std::string> fieldChangedForResume(const std::string& before, const std::string& now) {
+    auto comparable = [](const std::string& text) {
+        nlohmann::json j = nlohmann::json::parse(text);
         for (const char* key : {"iterations", "checkpoint_every", "snapshot_every", "comment"}) j.erase(key);
         return j;
     };

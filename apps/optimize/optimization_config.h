@@ -2,10 +2,10 @@
 // docs/optimize.md), read from JSON so that every problem is one line "file: field.path: problem".
 #pragma once
 #include <filesystem>
-#include <nlohmann/json.hpp>
 #include <map>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 #include <psdr/core/loss.h>
 #include <psdr/apps/optimize/mesh_laplacian.h>
@@ -53,7 +53,7 @@ struct ParameterReference {
 
 struct OptimizationConfig {
     std::filesystem::path file;    // the config itself, named in every message
-    nlohmann::json json;           // as read: echoed by the report, compared on --resume
+    std::string json;              // as read (JSON text): echoed by the report, compared on --resume
     std::filesystem::path scene;   // paths are resolved against the config's directory
     std::filesystem::path targetScene;              // either this ...
     std::vector<std::filesystem::path> targets;     // ... or one image per camera
@@ -81,9 +81,15 @@ struct OptimizationConfig {
 // Throws psdr::Error ("file: field: problem") on malformed JSON, unknown or missing fields and
 // out-of-range values. Files are not opened here (the loop checks them against the scene).
 OptimizationConfig readOptimizationConfig(const std::filesystem::path& file);
+// A config held in memory, for OptimizationLoop's in-memory constructor: the same fields but
+// "scene", "target_scene" and "targets"; image references are relative to `directory`. Messages
+// name it "<in-memory config>".
+OptimizationConfig parseOptimizationConfig(std::string_view json,
+                                           const std::filesystem::path& directory = std::filesystem::current_path());
+inline const std::string kInMemoryConfig = "<in-memory config>";
 
 // The first top-level field in which two configs differ, ignoring those --resume may change (the
 // run length and the output cadence: iterations, checkpoint_every, snapshot_every).
-std::optional<std::string> fieldChangedForResume(const nlohmann::json& before, const nlohmann::json& now);
+std::optional<std::string> fieldChangedForResume(const std::string& before, const std::string& now);
 
 }  // namespace psdr

@@ -1,5 +1,5 @@
-// Watches the triangles of a vertex parameter across parameter updates (issue 8, shape
-// optimisation aids): a triangle is flipped when its normal points against its start normal, and
+// Watches the triangles of a vertex parameter across parameter updates (a shape optimisation
+// aid): a triangle is flipped when its normal points against its start normal, and
 // degenerate when its area fell below kDegenerateAreaFraction of its start area. The loop reports
 // them and carries on; the renderer drops the non-finite paths such triangles may produce.
 #pragma once

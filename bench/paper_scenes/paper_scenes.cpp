@@ -9,7 +9,7 @@
 #include "procedural_mesh.h"
 #include "scene_json_builder.h"
 
-namespace psdr::tools {
+namespace psdr::paper_scenes {
 namespace {
 
 constexpr double kPi = std::numbers::pi;
@@ -596,4 +596,4 @@ kitty/kitty_albedo.png) is written by the generator itself and has the project's
 )";
 }
 
-}  // namespace psdr::tools
+}  // namespace psdr::paper_scenes

@@ -5,7 +5,7 @@
 #include <string>
 #include <vector>
 
-namespace psdr::tools {
+namespace psdr::paper_scenes {
 
 struct SceneFolder {
     std::filesystem::path path;        // where the scene's files go
@@ -22,4 +22,4 @@ const std::vector<PaperScene>& paperScenes();
 // SOURCES.md for the whole folder: where every copied or derived file comes from.
 std::string paperScenesSources();
 
-}  // namespace psdr::tools
+}  // namespace psdr::paper_scenes

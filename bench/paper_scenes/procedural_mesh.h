@@ -8,7 +8,7 @@
 #include <vector>
 #include <glm/glm.hpp>
 
-namespace psdr::tools {
+namespace psdr::paper_scenes {
 
 using glm::dvec2;
 using glm::dvec3;
@@ -52,4 +52,4 @@ void addCylindricalUVs(Mesh& mesh);
 // OBJ text: the comment lines, then v, vt and f lines with fixed number formatting.
 void writeObj(const Mesh& mesh, const std::filesystem::path& path, const std::string& comment);
 
-}  // namespace psdr::tools
+}  // namespace psdr::paper_scenes

@@ -3,7 +3,7 @@
 #include <cmath>
 #include <numbers>
 
-namespace psdr::tools {
+namespace psdr::paper_scenes {
 namespace {
 
 constexpr int kResolution = 128;
@@ -122,4 +122,4 @@ Json benchDocument(const std::string& paper, const std::vector<BenchDerivative>&
         {"version", 1}, {"scene", "scene.json"}, {"paper", paper}, {"derivatives", list}, {"optimize", optimize}};
 }
 
-}  // namespace psdr::tools
+}  // namespace psdr::paper_scenes

@@ -5,11 +5,14 @@
 #include <initializer_list>
 #include <nlohmann/json.hpp>
 #include <string>
+#include <string_view>
 #include <psdr/core/math.h>
 
 namespace psdr {
 
+// A JSON document from a file or from text; errors name `source` (the file, or what the text is).
 nlohmann::json parseJsonFile(const std::filesystem::path& path);
+nlohmann::json parseJsonText(std::string_view text, const std::string& source);
 
 class JsonReader {
 public:

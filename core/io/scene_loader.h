@@ -6,6 +6,7 @@
 #include <map>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <psdr/core/scene.h>
 
 namespace psdr {
@@ -25,5 +26,10 @@ Scene loadScene(const std::filesystem::path& path, const SceneLoadOptions& optio
 // Whether loadScene reads `path` as Mitsuba XML (a .xml file, in any case).
 bool isMitsubaScene(const std::filesystem::path& path);
 Scene loadSceneJson(const std::filesystem::path& path);
+// Scene JSON held in memory (docs/scene-format.md). Relative file names in it (meshes, textures)
+// are taken from `directory`; errors name the scene "<in-memory scene>".
+Scene loadSceneJsonText(std::string_view json, const std::filesystem::path& directory = std::filesystem::current_path(),
+                        const SceneLoadOptions& options = {});
+inline const std::string kInMemoryScene = "<in-memory scene>";
 
 }  // namespace psdr

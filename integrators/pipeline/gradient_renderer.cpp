@@ -35,7 +35,7 @@ PassStatistics differentiate(const DifferentiableScene& ds, const GradientOption
     // Reparameterised when selected and something moves (otherwise the interior term is the whole
     // derivative and there is no visibility to reparameterise).
     std::optional<ReparamEstimator> reparam;
-    if (options.visibility == VisibilityMethod::Reparam && ds.parameters().movesGeometry()) reparam.emplace(ds, options);
+    if (options.visibility == VisibilityMethod::Reparam && ds.parameters().movesGeometry()) reparam.emplace(ds, options, options.reparam);
     PassStatistics stats;
     if (interior || reservoirs.next) {
         const InteriorEstimator material(ctx);

@@ -56,6 +56,12 @@ PixelStatistics derivativeStatistics(const DifferentiableScene& s, const Gradien
 // not, so the spread across runs is an honest error).
 std::vector<PixelStatistics> statisticsOverRuns(int runs, uint64_t seed0, const std::function<Image(uint64_t seed)>& run);
 
+// Mean and standard error over `runs` independent runs of a scalar estimate (seeds 100, 101, ...).
+struct Estimate {
+    double mean = 0.0, standardError = 0.0;
+};
+Estimate overSeeds(int runs, const std::function<double(uint64_t seed)>& sample);
+
 // A DifferentiableScene from a JSON scene written into dir.
 std::unique_ptr<DifferentiableScene> differentiableScene(const TempDir& dir, const nlohmann::json& scene,
                                                          const std::vector<std::string>& parameters);

@@ -5,6 +5,8 @@
 
 #include <cmath>
 #include <cstdio>
+#include <functional>
+#include <psdr/core/io/scene_loader.h>
 #include <psdr/core/error.h>
 #include <psdr/apps/optimize/checkpoint.h>
 #include <psdr/apps/optimize/optimization_loop.h>
@@ -48,6 +50,44 @@ TEST(OptimizeLoop, ResolutionOverrideAndTargetSceneReference) {
     EXPECT_EQ(byScene.target(0).height(), 12);
     EXPECT_EQ(byScene.scene().scene().cameras[0].width(), 16);
     EXPECT_EQ(*byScene.parameterError(), *byImage.parameterError());
+}
+
+// The scene and the targets in memory (a research program's own data): the same run as from the
+// config's files, step for step, and clear errors for targets that do not fit or a config that
+// still names files for them.
+TEST(OptimizeLoop, InMemorySceneAndTargetsRunAsTheFiles) {
+    TempDir dir;
+    nlohmann::json config = writeCanvasProblem(dir);
+    config["iterations"] = 4;
+    OptimizationLoop fromFiles(readOptimizationConfig(dir.write("config.json", config.dump(2))));
+    std::vector<Image> targets{fromFiles.target(0)};
+    const Scene scene = loadScene(dir.path() / "scene.json");
+
+    for (const char* key : {"scene", "target_scene", "target_spp"}) config.erase(key);
+    OptimizationLoop inMemory(parseOptimizationConfig(config.dump(), dir.path()), scene, targets);
+    EXPECT_EQ(*inMemory.parameterError(), *fromFiles.parameterError());
+    while (!fromFiles.finished()) {
+        const IterationRecord a = fromFiles.step(), b = inMemory.step();
+        EXPECT_EQ(a.loss, b.loss) << "iteration " << a.iteration;
+    }
+    EXPECT_TRUE(inMemory.finished());
+    EXPECT_EQ(inMemory.scene().parameterValues(), fromFiles.scene().parameterValues());
+
+    const auto error = [&](const std::function<void()>& make) {
+        try {
+            make();
+        } catch (const Error& e) {
+            return std::string(e.what());
+        }
+        return std::string("no error");
+    };
+    EXPECT_EQ(error([&] { OptimizationLoop(parseOptimizationConfig(config.dump(), dir.path()), scene, {targets[0], targets[0]}); }),
+              "<in-memory config>: targets: 2 image(s) for 1 camera(s)");
+    EXPECT_EQ(error([&] { OptimizationLoop(parseOptimizationConfig(config.dump(), dir.path()), scene, {Image(4, 4)}); }),
+              "<in-memory config>: targets[0]: image is 4x4 but camera 0 of the scene is 32x32");
+    config["scene"] = "scene.json";
+    EXPECT_EQ(error([&] { (void)parseOptimizationConfig(config.dump(), dir.path()); }),
+              "<in-memory config>: scene: the scene and the targets are given in memory: leave this out");
 }
 
 // With the image and its derivative from the same paths, the L2 gradient's expectation is

@@ -13,32 +13,6 @@
 namespace psdr::test {
 namespace {
 
-using nlohmann::json;
-
-json boxOverLitFloor() {
-    json scene = floorUnderLight();
-    scene["shapes"].push_back({{"name", "box"}, {"type", "cube"}, {"size", 0.2}, {"material", "floor"},
-                               {"transform", {{"translate", {0.3, 0.2, 0.3}}}}});
-    return scene;
-}
-
-struct Estimate {
-    double mean = 0.0, standardError = 0.0;
-};
-
-// Mean and standard error over `runs` independent seeds.
-template <class Sample>
-Estimate overSeeds(int runs, const Sample& sample) {
-    double sum = 0.0, squares = 0.0;
-    for (int r = 0; r < runs; ++r) {
-        const double v = sample(uint64_t(100 + r));
-        sum += v;
-        squares += v * v;
-    }
-    const double mean = sum / runs;
-    return {mean, std::sqrt(std::max(0.0, squares / runs - mean * mean) / (runs - 1))};
-}
-
 TEST(GradientDefaults, ShapeTranslationAgreesWithCentralDifferencesOfTheLoss) {
     TempDir dir;
     auto s = differentiableScene(dir, boxOverLitFloor(), {"box.translate"});

@@ -1,5 +1,5 @@
 // `--boundary reparam` (Loubet et al. 2019) against central finite differences on the scenes of
-// tests/boundary: the emissive square over an emissive background (primary visibility: all the
+// tests/integrators/boundary: the emissive square over an emissive background (primary visibility: all the
 // derivative is at the square's silhouette) and the occluder seen only through its shadow on a
 // floor (secondary visibility). The references are central differences of forward renders with
 // common random numbers, averaged over independent seeds so that their noise is known.
@@ -17,7 +17,7 @@ namespace {
 
 using nlohmann::json;
 
-// A 1×1 emissive square at depth 1 in front of a 6×6 emissive background (tests/boundary).
+// A 1×1 emissive square at depth 1 in front of a 6×6 emissive background (tests/integrators/boundary).
 json primaryScene() {
     return {{"camera", {{"eye", {0.1, 0.05, 5}}, {"target", {0.1, 0.05, 0}}, {"fov_y_deg", 30}, {"width", kSize}, {"height", kSize}}},
             {"shapes",
