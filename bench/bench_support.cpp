@@ -67,7 +67,8 @@ Reference cachedReference(const std::filesystem::path& file, const std::function
     if (std::filesystem::exists(file) && std::filesystem::exists(errorFile)) {
         const nlohmann::json errors = readJson(errorFile);
         if (errors.contains("relative_mse"))
-            return {readImage(file), errors.at("relative_error").get<double>(), errors.at("relative_mse").get<double>()};
+            return {readImage(file), errors.at("relative_error").get<double>(),
+                    errors.at("relative_mse").get<double>()};
     }
     std::fprintf(stderr, "psdr-bench: building reference %s\n", file.filename().c_str());
     const Image a = half(1000001), b = half(1000002);
@@ -78,11 +79,14 @@ Reference cachedReference(const std::filesystem::path& file, const std::function
     reference.relativeError = errors.relL2;
     reference.relativeMse = errors.relMse;
     writeImage(mean, file);
-    writeTextFile(errorFile, nlohmann::json{{"relative_error", errors.relL2}, {"relative_mse", errors.relMse}}.dump() + "\n");
+    writeTextFile(errorFile,
+                  nlohmann::json{{"relative_error", errors.relL2}, {"relative_mse", errors.relMse}}.dump() + "\n");
     return reference;
 }
 
-int unitsFitting(double budget, double secondsPerUnit) { return std::max(1, int(std::lround(budget / secondsPerUnit))); }
+int unitsFitting(double budget, double secondsPerUnit) {
+    return std::max(1, int(std::lround(budget / secondsPerUnit)));
+}
 
 bool selected(const std::vector<std::string>& only, const std::string& suite) {
     return only.empty() || std::find(only.begin(), only.end(), suite) != only.end();

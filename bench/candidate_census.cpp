@@ -52,18 +52,22 @@ void reportCandidateCensus(const std::filesystem::path& paperScenes, int resolut
         for (const auto& entry : std::filesystem::directory_iterator(paperScenes))
             if (std::filesystem::exists(entry.path() / "bench.json")) folders.push_back(entry.path());
     std::sort(folders.begin(), folders.end());
-    std::string table = "## Light candidates\n\nThe fraction of RIS candidates (drawn from p_c, " +
-                        std::to_string(kCensusCandidates) + " per pixel centre, " + std::to_string(resolution) +
-                        "² pixels, first camera) that land on a light with a non-zero unshadowed contribution, and "
-                        "on one that is also visible.\n\n| scene | candidates | contributing | visible and contributing |\n"
-                        "|---|---|---|---|\n";
+    std::string table =
+        "## Light candidates\n\nThe fraction of RIS candidates (drawn from p_c, " + std::to_string(kCensusCandidates) +
+        " per pixel centre, " + std::to_string(resolution) +
+        "² pixels, first camera) that land on a light with a non-zero unshadowed contribution, and "
+        "on one that is also visible.\n\n| scene | candidates | contributing | visible and contributing |\n"
+        "|---|---|---|---|\n";
     for (const std::filesystem::path& folder : folders) {
         const nlohmann::json bench = readJson(folder / "bench.json");
         const auto scene = loadBenchScene(folder / bench.at("scene").get<std::string>(), resolution, {});
         const CandidateCensus census = countCandidates(*scene, kCensusCandidates, 1);
         const std::string name = folder.filename().string();
-        report.record({{"kind", "candidate_census"}, {"scene", name}, {"resolution", resolution},
-                       {"candidates", census.drawn}, {"contributing_fraction", census.contributingFraction()},
+        report.record({{"kind", "candidate_census"},
+                       {"scene", name},
+                       {"resolution", resolution},
+                       {"candidates", census.drawn},
+                       {"contributing_fraction", census.contributingFraction()},
                        {"visible_fraction", census.visibleFraction()}});
         char row[160];
         std::snprintf(row, sizeof row, "| %s | %llu | %.3f | %.3f |\n", name.c_str(), (unsigned long long)census.drawn,

@@ -5,11 +5,11 @@
 #include <cmath>
 #include <cstdio>
 
-#include "bench/equal_time.h"
 #include <psdr/core/atomic_file.h>
 #include <psdr/core/resources.h>
 #include <psdr/core/svg_plot.h>
 #include <psdr/integrators/pipeline/frame_sequence.h>
+#include "bench/equal_time.h"
 
 namespace psdr::bench {
 namespace {
@@ -18,7 +18,8 @@ constexpr GradientTerms kInterior{.interior = true};
 constexpr GradientTerms kAllTerms = GradientTerms::all();
 constexpr int kCandidates = 4;
 // Series colours of the error-against-time plots (the anchor is drawn solid, the others dashed).
-const char* const kPlotColours[] = {"#1f77b4", "#d62728", "#2ca02c", "#9467bd", "#ff7f0e", "#8c564b", "#e377c2", "#17becf"};
+const char* const kPlotColours[] = {"#1f77b4", "#d62728", "#2ca02c", "#9467bd",
+                                    "#ff7f0e", "#8c564b", "#e377c2", "#17becf"};
 
 // A derivative-image estimator: the sum of one or more timed parts. Fig. 7's "ReSTIR on some terms"
 // is such a sum (a RIS part for some terms, a ReSTIR part for the others), because GradientOptions
@@ -36,7 +37,7 @@ struct Suite {
     GradientTerms terms;                 // of the reference
     int referenceSpp;                    // quick mode; times SuiteSettings::referenceScale
     std::vector<Variant> variants;
-    std::string anchor;                  // the variant the others are compared with
+    std::string anchor;  // the variant the others are compared with
     Quantity quantity = Quantity::Derivative;
 };
 
@@ -66,14 +67,22 @@ std::vector<Suite> suites() {
     const GradientTerms boundaries{.primary = true, .pixel = true, .secondary = true};
     const GradientTerms secondary{.secondary = true};
     return {
-        {"fig9_tree", "Fig. 9: full derivative (all terms) of a tree's shadow", "tree", kAllTerms, 4096,
+        {"fig9_tree",
+         "Fig. 9: full derivative (all terms) of a tree's shadow",
+         "tree",
+         kAllTerms,
+         4096,
          {{"pt", {options(Method::PT, 1, kAllTerms)}},
           {"ris", {options(Method::RIS, 1, kAllTerms)}},
           {"restir", {options(Method::ReSTIR, 1, kAllTerms)}},
           {"restir_no_edge_guide", {withEdgeGuide(options(Method::ReSTIR, 1, kAllTerms), false)}},
           {"restir_edge_guide_eps0.5", {withEdgeGuide(options(Method::ReSTIR, 1, kAllTerms), true, 0.5f)}}},
          "restir"},
-        {"fig7_knot", "Fig. 7: ReSTIR applied to some terms (all terms estimated)", "knot", kAllTerms, 4096,
+        {"fig7_knot",
+         "Fig. 7: ReSTIR applied to some terms (all terms estimated)",
+         "knot",
+         kAllTerms,
+         4096,
          {{"ris", {options(Method::RIS, 1, kAllTerms)}},
           {"b1_restir_interior", {options(Method::ReSTIR, 1, kInterior), options(Method::RIS, 1, boundaries)}},
           {"b2_restir_interior_primary_pixel",
@@ -81,7 +90,11 @@ std::vector<Suite> suites() {
           {"b3_restir_all", {withEdgeGuide(options(Method::ReSTIR, 1, kAllTerms), false)}},
           {"b4_restir_all_edge_guide", {withEdgeGuide(options(Method::ReSTIR, 1, kAllTerms), true)}}},
          "b4_restir_all_edge_guide"},
-        {"fig8_pig", "Fig. 8: interior derivative, antithetic sampling", "pig", kInterior, 1024,
+        {"fig8_pig",
+         "Fig. 8: interior derivative, antithetic sampling",
+         "pig",
+         kInterior,
+         1024,
          {{"ris_anti0", {options(Method::RIS, 4, kInterior)}},
           {"ris_anti2", {antithetic(options(Method::RIS, 4, kInterior), 2, true)}},
           {"ris_anti4", {antithetic(options(Method::RIS, 4, kInterior), 4, true)}},
@@ -107,7 +120,8 @@ std::vector<Suite> componentSuites() {
                      scene,
                      t,
                      1024,
-                     {{"pt", {options(Method::PT, 1, t)}}, {"ris", {options(Method::RIS, 1, t)}},
+                     {{"pt", {options(Method::PT, 1, t)}},
+                      {"ris", {options(Method::RIS, 1, t)}},
                       {"restir", {options(Method::ReSTIR, 1, t)}}},
                      "restir"};
     };
@@ -130,10 +144,17 @@ std::vector<Suite> forwardSuites() {
     const GradientOptions restir = options(Method::ReSTIR, 1, kInterior);
     std::vector<Suite> all;
     for (const char* scene : {"knot", "key", "tree", "oxalis"})
-        all.push_back({std::string("forward_") + scene, std::string("Forward image of the ") + scene, scene, kInterior, 4096,
-                       {{"pt", {options(Method::PT, 1, kInterior)}}, {"ris", {options(Method::RIS, 1, kInterior)}},
-                        {"restir", {restir}}, {"restir_pairwise", {withReuseWeights(restir, ReuseWeights::Pairwise)}}},
-                       "restir", Quantity::Forward});
+        all.push_back({std::string("forward_") + scene,
+                       std::string("Forward image of the ") + scene,
+                       scene,
+                       kInterior,
+                       4096,
+                       {{"pt", {options(Method::PT, 1, kInterior)}},
+                        {"ris", {options(Method::RIS, 1, kInterior)}},
+                        {"restir", {restir}},
+                        {"restir_pairwise", {withReuseWeights(restir, ReuseWeights::Pairwise)}}},
+                       "restir",
+                       Quantity::Forward});
     return all;
 }
 
@@ -163,9 +184,13 @@ Run runPart(DifferentiableScene& scene, ad::ParamIndex k, const GradientOptions&
     sequence.onFrame = [&] {
         if (++done == sequence.burnIn) warmup = timer.seconds();
     };
-    const SequenceResult r = quantity == Quantity::Forward ? renderSequence(scene, o, sequence)
-                                                           : derivativeSequence(scene, k, o, sequence);
-    return {r.last, r.mean, timer.seconds() / shape.frames, warmup, r.storeSeconds / shape.frames,
+    const SequenceResult r =
+        quantity == Quantity::Forward ? renderSequence(scene, o, sequence) : derivativeSequence(scene, k, o, sequence);
+    return {r.last,
+            r.mean,
+            timer.seconds() / shape.frames,
+            warmup,
+            r.storeSeconds / shape.frames,
             r.reuseSeconds / shape.frames};
 }
 
@@ -205,7 +230,8 @@ Reference suiteReference(DifferentiableScene& scene, ad::ParamIndex k, const Sui
 
 // Whether a variant has a ReSTIR part, the only kind that runs burn-in frames.
 bool keepsHistory(const Variant& v) {
-    return std::any_of(v.parts.begin(), v.parts.end(), [](const GradientOptions& o) { return o.method == Method::ReSTIR; });
+    return std::any_of(v.parts.begin(), v.parts.end(),
+                       [](const GradientOptions& o) { return o.method == Method::ReSTIR; });
 }
 
 // One rung of a ladder: means over the seeds.
@@ -261,13 +287,25 @@ Rung measureRung(const SuiteRun& run, const Variant& v, int scale, Sequence shap
         rung.last.relMse += last.relMse / s.seeds;
         rung.mean.relL2 += frameMean.relL2 / s.seeds;
         rung.mean.relMse += frameMean.relMse / s.seeds;
-        run.report.record({{"suite", run.suite.name}, {"kind", kind}, {"scene", run.suite.sceneDir},
-                           {"parameter", run.parameter}, {"variant", v.name}, {"spp", v.parts.front().spp * scale},
-                           {"seed", seed}, {"time_s", r.seconds}, {"warmup_s", r.warmupSeconds},
-                           {"store_s", r.storeSeconds}, {"reuse_thread_s", r.reuseSeconds}, {"rel_error", last.relL2},
-                           {"rel_mse", last.relMse}, {"mean_rel_error", frameMean.relL2},
-                           {"mean_rel_mse", frameMean.relMse}, {"mse_epsilon", run.reference.mseEpsilon()},
-                           {"frames", shape.frames}, {"burn_in", keepsHistory(v) ? shape.burnIn : 0}, {"resolution", s.resolution},
+        run.report.record({{"suite", run.suite.name},
+                           {"kind", kind},
+                           {"scene", run.suite.sceneDir},
+                           {"parameter", run.parameter},
+                           {"variant", v.name},
+                           {"spp", v.parts.front().spp * scale},
+                           {"seed", seed},
+                           {"time_s", r.seconds},
+                           {"warmup_s", r.warmupSeconds},
+                           {"store_s", r.storeSeconds},
+                           {"reuse_thread_s", r.reuseSeconds},
+                           {"rel_error", last.relL2},
+                           {"rel_mse", last.relMse},
+                           {"mean_rel_error", frameMean.relL2},
+                           {"mean_rel_mse", frameMean.relMse},
+                           {"mse_epsilon", run.reference.mseEpsilon()},
+                           {"frames", shape.frames},
+                           {"burn_in", keepsHistory(v) ? shape.burnIn : 0},
+                           {"resolution", s.resolution},
                            {"reference_rel_error", run.reference.relativeError},
                            {"reference_rel_mse", run.reference.relativeMse}});
     }
@@ -292,7 +330,8 @@ constexpr int kSteadyBurnIn = int(2.0f * RestirOptions{}.confidenceCap);
 int steadyScale(const SuiteSettings& s) { return s.anchorLadder[s.anchorLadder.size() / 2]; }
 
 Rung measureSteadyState(const SuiteRun& run, const Variant& anchor) {
-    Rung steady = measureRung(run, anchor, steadyScale(run.settings), {run.settings.frames, kSteadyBurnIn}, "steady_state");
+    Rung steady =
+        measureRung(run, anchor, steadyScale(run.settings), {run.settings.frames, kSteadyBurnIn}, "steady_state");
     steady.seconds -= steady.warmupSeconds / run.settings.frames;
     return steady;
 }
@@ -301,7 +340,8 @@ Rung measureSteadyState(const SuiteRun& run, const Variant& anchor) {
 // the settings' fractions of `time`, so that the ladder brackets the common time; at least two.
 std::vector<int> matchedScales(const SuiteRun& run, const Variant& v, double time) {
     const SuiteSettings& s = run.settings;
-    const double pilot = runVariant(run.scene, run.k, v, run.suite.quantity, 1, 99, {s.frames, s.burnIn}, s.resolution).seconds;
+    const double pilot =
+        runVariant(run.scene, run.k, v, run.suite.quantity, 1, 99, {s.frames, s.burnIn}, s.resolution).seconds;
     std::vector<int> scales;
     for (double fraction : s.matchedFractions) {
         const int scale = unitsFitting(fraction * time, pilot);
@@ -335,7 +375,8 @@ Costs costsAtTime(const VariantResult& r, double seconds) {
 
 Costs costsOf(const Rung& rung) {
     Costs costs;
-    for (size_t m = 0; m < kMeasureCount; ++m) costs[m] = {kMeasures[m].of(rung) * kMeasures[m].of(rung) * rung.seconds, false};
+    for (size_t m = 0; m < kMeasureCount; ++m)
+        costs[m] = {kMeasures[m].of(rung) * kMeasures[m].of(rung) * rung.seconds, false};
     return costs;
 }
 
@@ -364,7 +405,8 @@ nlohmann::json costRatioRecord(const Costs& costs, const Costs& over) {
 
 nlohmann::json valueRecord(const Costs& costs, double seconds) {
     nlohmann::json record;
-    for (size_t m = 0; m < kMeasureCount; ++m) record[kMeasures[m].name] = kMeasures[m].value(std::sqrt(costs[m].value / seconds));
+    for (size_t m = 0; m < kMeasureCount; ++m)
+        record[kMeasures[m].name] = kMeasures[m].value(std::sqrt(costs[m].value / seconds));
     return record;
 }
 
@@ -382,27 +424,38 @@ std::string equalTimeTable(const Suite& suite, const std::vector<VariantResult>&
     const std::vector<LadderPoint> anchorLadder = results[anchor].ladder(kMeasures[0]);
     const Interpolated anchorError = errorAtTime(anchorLadder, time);
     const Costs anchorCosts = costsAtTime(results[anchor], time);
-    std::string table = "Common time " + number("%.4f", time) + " s per frame. Errors at the common time and their " +
-                        "error² × time over " + suite.anchor + "'s, each as " + measureOrder() +
-                        " († extrapolated).\n\n| variant | spp ladder | s/frame | warm-up s | relL2 | errors at common time | "
-                        "error² × time / " + suite.anchor + " | time to " + suite.anchor +
-                        "'s relL2 / common time |\n|---|---|---|---|---|---|---|---|\n";
+    std::string table =
+        "Common time " + number("%.4f", time) + " s per frame. Errors at the common time and their " +
+        "error² × time over " + suite.anchor + "'s, each as " + measureOrder() +
+        " († extrapolated).\n\n| variant | spp ladder | s/frame | warm-up s | relL2 | errors at common time | "
+        "error² × time / " +
+        suite.anchor + " | time to " + suite.anchor + "'s relL2 / common time |\n|---|---|---|---|---|---|---|---|\n";
     for (size_t i = 0; i < results.size(); ++i) {
         const std::vector<LadderPoint> ladder = results[i].ladder(kMeasures[0]);
         const Interpolated e = errorAtTime(ladder, time);
         const Costs costs = costsAtTime(results[i], time);
-        if (i != anchor) summaryRatios += (summaryRatios.empty() ? "" : "; ") + suite.variants[i].name + " " + costRatios(costs, anchorCosts);
+        if (i != anchor)
+            summaryRatios +=
+                (summaryRatios.empty() ? "" : "; ") + suite.variants[i].name + " " + costRatios(costs, anchorCosts);
         const Interpolated t = timeForError(ladder, anchorError.value);
-        table += "| " + suite.variants[i].name + " | " + joined(results[i].spp, [](int n) { return std::to_string(n); }) +
-                 " | " + joined(results[i].rungs, [](const Rung& r) { return number("%.3f", r.seconds); }) + " | " +
+        table += "| " + suite.variants[i].name + " | " +
+                 joined(results[i].spp, [](int n) { return std::to_string(n); }) + " | " +
+                 joined(results[i].rungs, [](const Rung& r) { return number("%.3f", r.seconds); }) + " | " +
                  joined(results[i].rungs, [](const Rung& r) { return number("%.3f", r.warmupSeconds); }) + " | " +
                  joined(ladder, [](const LadderPoint& p) { return number("%.4f", p.error); }) + " | " +
-                 measureValues(costs, time) + " | " + costRatios(costs, anchorCosts) + " | " + number("%.2f", t.value / time) +
-                 (t.extrapolated ? "†" : "") + " |\n";
-        report.record({{"suite", suite.name}, {"variant", suite.variants[i].name}, {"kind", "equal_time"},
-                       {"common_time_s", time}, {"error_at_common_time", e.value}, {"extrapolated", e.extrapolated},
-                       {"errors_at_common_time", valueRecord(costs, time)}, {"error_ratio_to_anchor", e.value / anchorError.value}, {"anchor", suite.anchor},
-                       {"cost_ratio_to_anchor", costRatioRecord(costs, anchorCosts)}, {"time_to_anchor_error_s", t.value}});
+                 measureValues(costs, time) + " | " + costRatios(costs, anchorCosts) + " | " +
+                 number("%.2f", t.value / time) + (t.extrapolated ? "†" : "") + " |\n";
+        report.record({{"suite", suite.name},
+                       {"variant", suite.variants[i].name},
+                       {"kind", "equal_time"},
+                       {"common_time_s", time},
+                       {"error_at_common_time", e.value},
+                       {"extrapolated", e.extrapolated},
+                       {"errors_at_common_time", valueRecord(costs, time)},
+                       {"error_ratio_to_anchor", e.value / anchorError.value},
+                       {"anchor", suite.anchor},
+                       {"cost_ratio_to_anchor", costRatioRecord(costs, anchorCosts)},
+                       {"time_to_anchor_error_s", t.value}});
     }
     return table;
 }
@@ -411,29 +464,39 @@ std::string equalTimeTable(const Suite& suite, const std::vector<VariantResult>&
 std::string steadyStateTable(const Suite& suite, const std::vector<VariantResult>& results, const Rung& steady,
                              int steadySpp, Report& report, std::string& summaryRatios) {
     const Costs steadyCosts = costsOf(steady);
-    std::string table = "**Steady state**: " + suite.anchor + " at " + std::to_string(steadySpp) + " spp after " +
-                        std::to_string(kSteadyBurnIn) +
-                        " burn-in frames (warm-up " + number("%.3f", steady.warmupSeconds) + " s), " +
-                        number("%.4f", steady.seconds) + " s per frame after it; errors " + measureValues(steadyCosts, steady.seconds) +
-                        ". Each variant's error² × time at that time over the steady anchor's:\n\n| variant | error² × time / steady " +
-                        suite.anchor + " |\n|---|---|\n";
+    std::string table =
+        "**Steady state**: " + suite.anchor + " at " + std::to_string(steadySpp) + " spp after " +
+        std::to_string(kSteadyBurnIn) + " burn-in frames (warm-up " + number("%.3f", steady.warmupSeconds) + " s), " +
+        number("%.4f", steady.seconds) + " s per frame after it; errors " + measureValues(steadyCosts, steady.seconds) +
+        ". Each variant's error² × time at that time over the steady anchor's:\n\n| variant | error² × time / steady " +
+        suite.anchor + " |\n|---|---|\n";
     nlohmann::json ratios;
     for (size_t i = 0; i < results.size(); ++i) {
         const Costs costs = costsAtTime(results[i], steady.seconds);
         const std::string cell = costRatios(costs, steadyCosts);
         table += "| " + suite.variants[i].name + " | " + cell + " |\n";
-        if (suite.variants[i].name != suite.anchor) summaryRatios += (summaryRatios.empty() ? "" : "; ") + suite.variants[i].name + " " + cell;
+        if (suite.variants[i].name != suite.anchor)
+            summaryRatios += (summaryRatios.empty() ? "" : "; ") + suite.variants[i].name + " " + cell;
         ratios[suite.variants[i].name] = costRatioRecord(costs, steadyCosts);
     }
-    report.record({{"suite", suite.name}, {"variant", suite.anchor}, {"kind", "steady_state_summary"},
-                   {"spp", steadySpp}, {"burn_in", kSteadyBurnIn}, {"time_s", steady.seconds}, {"warmup_s", steady.warmupSeconds},
-                   {"rel_error", steady.last.relL2}, {"rel_mse", steady.last.relMse}, {"mean_rel_error", steady.mean.relL2},
-                   {"mean_rel_mse", steady.mean.relMse}, {"cost_ratio_to_steady", ratios}});
+    report.record({{"suite", suite.name},
+                   {"variant", suite.anchor},
+                   {"kind", "steady_state_summary"},
+                   {"spp", steadySpp},
+                   {"burn_in", kSteadyBurnIn},
+                   {"time_s", steady.seconds},
+                   {"warmup_s", steady.warmupSeconds},
+                   {"rel_error", steady.last.relL2},
+                   {"rel_mse", steady.last.relMse},
+                   {"mean_rel_error", steady.mean.relL2},
+                   {"mean_rel_mse", steady.mean.relMse},
+                   {"cost_ratio_to_steady", ratios}});
     return table;
 }
 
 void runSuite(const Suite& suite, const SuiteSettings& s, const std::filesystem::path& dir, Report& report) {
-    const std::filesystem::path sceneDir = std::filesystem::path(PSDR_SOURCE_DIR) / "data/scenes/paper" / suite.sceneDir;
+    const std::filesystem::path sceneDir =
+        std::filesystem::path(PSDR_SOURCE_DIR) / "data/scenes/paper" / suite.sceneDir;
     if (!std::filesystem::exists(sceneDir / "bench.json")) {
         std::fprintf(stderr, "psdr-bench: %s skipped: %s missing\n", suite.name.c_str(), sceneDir.c_str());
         report.markdown += "## " + suite.figure + "\n\nSkipped: " + sceneDir.string() + " is missing.\n\n";
@@ -457,31 +520,34 @@ void runSuite(const Suite& suite, const SuiteSettings& s, const std::filesystem:
     results[anchor] = measureVariant(run, suite.variants[anchor], s.anchorLadder);
     const double time = std::sqrt(results[anchor].rungs.front().seconds * results[anchor].rungs.back().seconds);
     for (size_t i = 0; i < suite.variants.size(); ++i)
-        if (i != anchor) results[i] = measureVariant(run, suite.variants[i], matchedScales(run, suite.variants[i], time));
+        if (i != anchor)
+            results[i] = measureVariant(run, suite.variants[i], matchedScales(run, suite.variants[i], time));
     const Rung steady = measureSteadyState(run, suite.variants[anchor]);
     // Error against time per variant, log-log, with the common time marked by the anchor's point.
     std::vector<Series> series;
     for (size_t i = 0; i < suite.variants.size(); ++i) {
         Series line{suite.variants[i].name, kPlotColours[i % std::size(kPlotColours)], {}, {}, i != anchor};
-        for (const LadderPoint& p : results[i].ladder(kMeasures[0])) line.x.push_back(p.seconds), line.y.push_back(p.error);
+        for (const LadderPoint& p : results[i].ladder(kMeasures[0]))
+            line.x.push_back(p.seconds), line.y.push_back(p.error);
         series.push_back(std::move(line));
     }
     writeTextFile(dir / (suite.name + ".svg"),
                   plotSvg({suite.figure, "seconds per frame", "relative error", true, true}, series));
     const std::string quantity = suite.quantity == Quantity::Forward ? "the image I" : "dI/d`" + parameter + "`";
     std::string commonRatios, steadyRatios;
-    const std::string tables = equalTimeTable(suite, results, anchor, time, report, commonRatios) + "\n" +
-                               steadyStateTable(suite, results, steady, suite.variants[anchor].parts.front().spp * steadyScale(s), report,
-                                                steadyRatios);
+    const std::string tables =
+        equalTimeTable(suite, results, anchor, time, report, commonRatios) + "\n" +
+        steadyStateTable(suite, results, steady, suite.variants[anchor].parts.front().spp * steadyScale(s), report,
+                         steadyRatios);
     report.summary += "| " + suite.name + " | " + suite.anchor + " | " + commonRatios + " | " + steadyRatios + " |\n";
-    report.markdown += "## " + suite.figure + "\n\nScene `" + suite.sceneDir + "`, " + quantity + ", " +
-                       std::to_string(s.resolution) + "² pixels; reference PT at " + std::to_string(suite.referenceSpp * s.referenceScale) +
-                       " spp (relL2 " + number("%.4f", reference.relativeError) + ", relMSE " +
-                       number("%.3g", reference.relativeMse) + "); relMSE ε = " + number("%.3g", reference.mseEpsilon()) +
-                       " = (0.1 · mean |I_ref|)²; errors are means over " + std::to_string(s.seeds) + " seeds, " +
-                       std::to_string(s.frames) + " frames a run (after " + std::to_string(s.burnIn) +
-                       " burn-in frames for ReSTIR); suite time " + number("%.0f", timer.seconds()) + " s.\n\n" + tables +
-                       "\n![error against time](" + suite.name + ".svg)\n\n";
+    report.markdown +=
+        "## " + suite.figure + "\n\nScene `" + suite.sceneDir + "`, " + quantity + ", " + std::to_string(s.resolution) +
+        "² pixels; reference PT at " + std::to_string(suite.referenceSpp * s.referenceScale) + " spp (relL2 " +
+        number("%.4f", reference.relativeError) + ", relMSE " + number("%.3g", reference.relativeMse) +
+        "); relMSE ε = " + number("%.3g", reference.mseEpsilon()) + " = (0.1 · mean |I_ref|)²; errors are means over " +
+        std::to_string(s.seeds) + " seeds, " + std::to_string(s.frames) + " frames a run (after " +
+        std::to_string(s.burnIn) + " burn-in frames for ReSTIR); suite time " + number("%.0f", timer.seconds()) +
+        " s.\n\n" + tables + "\n![error against time](" + suite.name + ".svg)\n\n";
     std::fprintf(stderr, "psdr-bench: %s done in %.0f s\n", suite.name.c_str(), timer.seconds());
 }
 
@@ -499,7 +565,8 @@ std::vector<std::pair<std::string, Suite>> allSuites() {
 void runImageSuites(const SuiteSettings& settings, const std::filesystem::path& dir, Report& report,
                     const std::vector<std::string>& only) {
     for (const auto& [group, suite] : allSuites())
-        if (selected(only, suite.name) || (!group.empty() && selected(only, group))) runSuite(suite, settings, dir, report);
+        if (selected(only, suite.name) || (!group.empty() && selected(only, group)))
+            runSuite(suite, settings, dir, report);
 }
 
 std::string imageMeasureOrder() { return measureOrder(); }

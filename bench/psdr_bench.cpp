@@ -19,14 +19,17 @@ namespace {
 
 int runBench(const std::string& mode, const std::filesystem::path& dir, const std::vector<std::string>& only) {
     const bool quick = mode == "quick";
-    const bench::SuiteSettings images = quick ? bench::SuiteSettings{64, 6, 2, 2, 1, {1, 2, 4}, {0.5, 1.0, 2.0}}
-                                              : bench::SuiteSettings{128, 16, 4, 4, 4, {1, 2, 4, 8}, {0.35, 0.7, 1.4, 2.8}};
-    const bench::InverseSettings inverse = quick ? bench::InverseSettings{64, 1.0, 2} : bench::InverseSettings{128, 2.0, 3};
+    const bench::SuiteSettings images =
+        quick ? bench::SuiteSettings{64, 6, 2, 2, 1, {1, 2, 4}, {0.5, 1.0, 2.0}}
+              : bench::SuiteSettings{128, 16, 4, 4, 4, {1, 2, 4, 8}, {0.35, 0.7, 1.4, 2.8}};
+    const bench::InverseSettings inverse =
+        quick ? bench::InverseSettings{64, 1.0, 2} : bench::InverseSettings{128, 2.0, 3};
     std::filesystem::create_directories(dir);
     Timer total;
     bench::Report report;
     if (bench::selected(only, "candidates"))
-        bench::reportCandidateCensus(std::filesystem::path(PSDR_SOURCE_DIR) / "data/scenes/paper", images.resolution, report);
+        bench::reportCandidateCensus(std::filesystem::path(PSDR_SOURCE_DIR) / "data/scenes/paper", images.resolution,
+                                     report);
     bench::runImageSuites(images, dir, report, only);
     // The inverse-rendering comparisons take longer than the rest of the quick suite together: in
     // quick mode they run only when named.
@@ -35,12 +38,16 @@ int runBench(const std::string& mode, const std::filesystem::path& dir, const st
     char footer[128];
     std::snprintf(footer, sizeof footer, "Total bench time %.1f s.\n", total.seconds());
     const std::string summary =
-        report.summary.empty() ? ""
-                               : "## Summary\n\nEach variant's error² × time over the anchor's (> 1: the anchor needs less "
-                                 "time for the same error), as " + bench::imageMeasureOrder() + " (relL2 and relMSE of the "
-                                 "last frame, then of the mean over the frames; † extrapolated): at the suite's common time, "
-                                 "and at the time per frame of the anchor at steady state.\n\n| suite | anchor | at the "
-                                 "common time | against the anchor at steady state |\n|---|---|---|---|\n" + report.summary + "\n";
+        report.summary.empty()
+            ? ""
+            : "## Summary\n\nEach variant's error² × time over the anchor's (> 1: the anchor needs less "
+              "time for the same error), as " +
+                  bench::imageMeasureOrder() +
+                  " (relL2 and relMSE of the "
+                  "last frame, then of the mean over the frames; † extrapolated): at the suite's common time, "
+                  "and at the time per frame of the anchor at steady state.\n\n| suite | anchor | at the "
+                  "common time | against the anchor at steady state |\n|---|---|---|---|\n" +
+                  report.summary + "\n";
     const std::string text = "# psdr-bench " + mode + "\n\n" + summary + report.markdown + footer;
     writeTextFile(dir / "report.md", text);
     std::printf("%s", text.c_str());
@@ -56,8 +63,10 @@ int main(int argc, char** argv) {
     std::string out = "bench-out";
     std::vector<std::string> only;
     for (const char* mode : {"quick", "full"}) {
-        CLI::App* sub = app.add_subcommand(mode, std::string(mode) == "quick" ? "A few minutes on 2 cores" : "The full suite");
-        sub->add_option("--out", out, "Output directory (results.jsonl, report.md, cached references)")->capture_default_str();
+        CLI::App* sub =
+            app.add_subcommand(mode, std::string(mode) == "quick" ? "A few minutes on 2 cores" : "The full suite");
+        sub->add_option("--out", out, "Output directory (results.jsonl, report.md, cached references)")
+            ->capture_default_str();
         std::vector<std::string> suites = psdr::bench::imageSuiteNames();
         suites.push_back("candidates");
         for (const std::string& name : psdr::bench::inverseSuiteNames()) suites.push_back(name);

@@ -22,8 +22,8 @@ size_t boundaryChunks(const DifferentiableScene& scene, const GradientOptions& o
 // secondary boundary reuses previousEdges and, with RIS or ReSTIR, writes this pass's edge
 // reservoirs to nextEdges (slot = sample index) and builds their k-d tree. `adjoint`, when given,
 // guides the secondary boundary's choice of shadow edges.
-PassStatistics sampleBoundaries(const DifferentiableScene& scene, const GradientOptions& options, ReservoirPass reservoirs,
-                                const Image* adjoint,
+PassStatistics sampleBoundaries(const DifferentiableScene& scene, const GradientOptions& options,
+                                ReservoirPass reservoirs, const Image* adjoint,
                                 const std::function<void(size_t chunk, const BoundarySample& sample)>& visit);
 
 // Where a boundary sample's motion lands: each of its pixels, weighted by ±Δf/pdf.

@@ -6,11 +6,18 @@
 
 namespace psdr {
 
-SecondaryBoundarySampler::SecondaryBoundarySampler(const PathSampler& paths, const PassContext& pass, const Camera& camera,
-                                                   const ShadowEdgeSampler& edges, const EdgeReservoirStore* previous,
-                                                   const Image* adjoint, int sampleCount)
-    : paths_(paths), pass_(pass), camera_(camera), edges_(edges), previous_(previous), adjoint_(adjoint),
-      view_(cameraKey(pass.camera)), sampleCount_(sampleCount) {}
+SecondaryBoundarySampler::SecondaryBoundarySampler(const PathSampler& paths, const PassContext& pass,
+                                                   const Camera& camera, const ShadowEdgeSampler& edges,
+                                                   const EdgeReservoirStore* previous, const Image* adjoint,
+                                                   int sampleCount)
+    : paths_(paths),
+      pass_(pass),
+      camera_(camera),
+      edges_(edges),
+      previous_(previous),
+      adjoint_(adjoint),
+      view_(cameraKey(pass.camera)),
+      sampleCount_(sampleCount) {}
 
 SecondaryBoundarySampler::Candidate SecondaryBoundarySampler::evaluate(const MeshEdge& edge, const Vec3& xB,
                                                                        const LightSample& y,
@@ -19,8 +26,8 @@ SecondaryBoundarySampler::Candidate SecondaryBoundarySampler::evaluate(const Mes
     c.path = connectSecondaryPath(paths_.scene, paths_.tracer, camera_, edge, xB, y, paths_.lights.resolve(y), count);
     if (!c.path.valid) return c;
     // Eq. 24: p̂ = |F_bnd| = |∂L/∂I[q] · f · J^B| (without ∂L/∂I for derivative images).
-    c.target = adjoint_ ? std::abs(glm::dot((*adjoint_)[size_t(c.path.pixel)], c.path.value))
-                        : targetFunction(c.path.value);
+    c.target =
+        adjoint_ ? std::abs(glm::dot((*adjoint_)[size_t(c.path.pixel)], c.path.value)) : targetFunction(c.path.value);
     if (!std::isfinite(c.target)) c.target = 0.0f;
     return c;
 }
@@ -101,8 +108,8 @@ std::optional<BoundarySample> SecondaryBoundarySampler::sample(uint32_t i, PassS
 }
 
 Reservoir<LightSample> SecondaryBoundarySampler::reuse(const ShadowEdgePoint& point,
-                                                       const Reservoir<LightSample>& current,
-                                                       Rng& rng, PassStatistics& count) const {
+                                                       const Reservoir<LightSample>& current, Rng& rng,
+                                                       PassStatistics& count) const {
     constexpr int kMax = NeighbourSet::kMax;
     const NeighbourOptions& options = paths_.restir.neighbours;
     uint32_t slots[kMax];

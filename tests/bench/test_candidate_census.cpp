@@ -17,7 +17,10 @@ constexpr int kPerPixel = 64;  // 8×8 pixels: 4096 candidates, a fraction's sta
 json light(const std::string& name, double x, bool facingDown) {
     json transform = {{"translate", {x, 0.2, 1.0}}};
     if (facingDown) transform["rotate"] = {{"axis", {1, 0, 0}}, {"angle_deg", 180}};
-    return {{"name", name}, {"type", "rectangle"}, {"size", {0.5, 0.5}}, {"emitter", {{"radiance", {4, 4, 4}}}},
+    return {{"name", name},
+            {"type", "rectangle"},
+            {"size", {0.5, 0.5}},
+            {"emitter", {{"radiance", {4, 4, 4}}}},
             {"transform", transform}};
 }
 
@@ -26,8 +29,14 @@ json light(const std::string& name, double x, bool facingDown) {
 // one facing the floor with a slab just below it that hides it from every floor point in view.
 json floorUnderThreeLights() {
     json scene = test::floorUnderLight();
-    scene["shapes"] = {scene["shapes"][0], light("seen", 0.3, true), light("away", -1.0, false), light("screened", 1.6, true),
-                       {{"name", "slab"}, {"type", "rectangle"}, {"size", {0.8, 0.8}}, {"material", "floor"},
+    scene["shapes"] = {scene["shapes"][0],
+                       light("seen", 0.3, true),
+                       light("away", -1.0, false),
+                       light("screened", 1.6, true),
+                       {{"name", "slab"},
+                        {"type", "rectangle"},
+                        {"size", {0.8, 0.8}},
+                        {"material", "floor"},
                         {"transform", {{"translate", {1.6, 0.2, 0.98}}}}}};
     return scene;
 }
