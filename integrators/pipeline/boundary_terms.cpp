@@ -71,7 +71,6 @@ PassStatistics sampleBoundaries(const DifferentiableScene& scene, const Gradient
         const std::lock_guard lock(mutex);
         total += count;
     });
-    if (storeEdges) reservoirs.nextEdges->update(scene.scene());
     return total;
 }
 

@@ -20,8 +20,9 @@ size_t boundaryChunks(const DifferentiableScene& scene, const GradientOptions& o
 // with deterministic keys, and hands each to visit(chunk, sample) on the worker that drew it, the
 // samples of one chunk in order. The primary and pixel boundaries reuse reservoirs.previous; the
 // secondary boundary reuses previousEdges and, with RIS or ReSTIR, writes this pass's edge
-// reservoirs to nextEdges (slot = sample index) and builds their k-d tree. `adjoint`, when given,
-// guides the secondary boundary's choice of shadow edges.
+// reservoirs to nextEdges (slot = sample index; their positions and k-d tree are made by
+// EdgeReservoirStore::update, which ReservoirHistory::update runs before they are reused).
+// `adjoint`, when given, guides the secondary boundary's choice of shadow edges.
 PassStatistics sampleBoundaries(const DifferentiableScene& scene, const GradientOptions& options, ReservoirPass reservoirs,
                                 const Image* adjoint,
                                 const std::function<void(size_t chunk, const BoundarySample& sample)>& visit);

@@ -1,5 +1,7 @@
 #include "integrators/secondary_boundary/secondary_boundary_sampler.h"
 
+#include <algorithm>
+
 #include "core/image.h"
 #include "core/resources.h"
 #include "reservoir/spatiotemporal_reuse.h"
@@ -55,12 +57,7 @@ std::optional<BoundarySample> SecondaryBoundarySampler::sample(uint32_t i, PassS
         }
         r.finalize();
         const float meanWeight = r.M > 0.0f ? r.wSum / r.M : 0.0f;
-        if (pass_.method == Method::ReSTIR && previous_) {
-            const LightSample before = r.y;
-            r = reuse(*point, r, rng, count);
-            if (r.W > 0.0f && (r.y.triangle != before.triangle || r.y.coords != before.coords))
-                chosen = evaluate(edge, point->position, r.y, count);
-        }
+        if (pass_.method == Method::ReSTIR && previous_) r = reuse(*point, r, rng, count, chosen);
         weight = r.W;
         if (reservoir) {
             *reservoir = EdgeReservoir{.valid = true,
@@ -100,9 +97,15 @@ std::optional<BoundarySample> SecondaryBoundarySampler::sample(uint32_t i, PassS
     return b;
 }
 
+namespace {
+
+bool sameSample(const LightSample& a, const LightSample& b) { return a.triangle == b.triangle && a.coords == b.coords; }
+
+}  // namespace
+
 Reservoir<LightSample> SecondaryBoundarySampler::reuse(const ShadowEdgePoint& point,
-                                                       const Reservoir<LightSample>& current,
-                                                       Rng& rng, PassStatistics& count) const {
+                                                       const Reservoir<LightSample>& current, Rng& rng,
+                                                       PassStatistics& count, Candidate& chosen) const {
     constexpr int kMax = NeighbourSet::kMax;
     const NeighbourOptions& options = paths_.restir.neighbours;
     uint32_t slots[kMax];
@@ -126,15 +129,29 @@ Reservoir<LightSample> SecondaryBoundarySampler::reuse(const ShadowEdgePoint& po
         edges[i + 1] = k ? &edges_.edge(*k) : nullptr;
         positions[i + 1] = r.position;
     }
-    // p̂(y; p^B_i) = |F_bnd| at input i's edge point, visibility included (Eq. 24).
+    // p̂(y; p^B_i) = |F_bnd| at input i's edge point, visibility included (Eq. 24). The paths
+    // evaluated at the current edge point are kept: the selected neighbour sample's is among them.
+    LightSample evaluatedY[kMax + 1];
+    Candidate evaluated[kMax + 1];
+    int evaluatedCount = 0;
     auto target = [&](const LightSample& y, size_t i) {
-        return edges[i] ? evaluate(*edges[i], positions[i], y, count).target : 0.0f;
+        if (!edges[i]) return 0.0f;
+        const Candidate c = evaluate(*edges[i], positions[i], y, count);
+        if (i == 0 && evaluatedCount <= kMax) evaluatedY[evaluatedCount] = y, evaluated[evaluatedCount++] = c;
+        return c.target;
     };
     float uniforms[kMax + 1];
     for (int i = 0; i <= n; ++i) uniforms[i] = rng.next();
-    return reuseReservoirs<LightSample>(paths_.restir.weights, std::span(inputs, size_t(n + 1)),
-                                        paths_.restir.confidenceCap * float(pass_.ris.candidates), target,
-                                        [&](size_t i) { return uniforms[i]; });
+    const Reservoir<LightSample> s = reuseReservoirs<LightSample>(
+        paths_.restir.weights, std::span(inputs, size_t(n + 1)), paths_.restir.confidenceCap * float(pass_.ris.candidates),
+        target, [&](size_t i) { return uniforms[i]; });
+    if (s.W > 0.0f && !sameSample(s.y, current.y)) {
+        const LightSample* found = std::find_if(evaluatedY, evaluatedY + evaluatedCount,
+                                                [&](const LightSample& y) { return sameSample(y, s.y); });
+        chosen = found != evaluatedY + evaluatedCount ? evaluated[found - evaluatedY]
+                                                      : evaluate(edges_.edge(point.edge), point.position, s.y, count);
+    }
+    return s;
 }
 
 }  // namespace psdr

@@ -30,8 +30,10 @@ private:
         float target = 0.0f;
     };
     Candidate evaluate(const MeshEdge& edge, const Vec3& xB, const LightSample& y, PassStatistics& count) const;
+    // Algorithm 3 over the previous step's edge reservoirs near p^B; `chosen` (the current
+    // sample's path on entry) receives the path of the selected sample.
     Reservoir<LightSample> reuse(const ShadowEdgePoint& point, const Reservoir<LightSample>& current, Rng& rng,
-                                 PassStatistics& count) const;
+                                 PassStatistics& count, Candidate& chosen) const;
 
     const PathSampler& paths_;
     const PassContext& pass_;
