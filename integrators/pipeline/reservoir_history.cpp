@@ -70,7 +70,7 @@ void ReservoirHistory::update(const Scene& scene, const RayTracer* madeOn) {
     interior_.update(scene, madeOn);
     size_t total = 0;
     for (const EdgeReservoirStore& view : keptEdges_) total += view.size();
-    edges_ = EdgeReservoirStore(total);
+    edges_.reset(total);  // keeps its memory, as the interior store does
     size_t slot = 0;
     for (const EdgeReservoirStore& view : keptEdges_)
         for (const EdgeReservoir& r : view.reservoirs()) edges_[slot++] = r;
