@@ -2,18 +2,18 @@
 // gradient buffers and the differentiable helpers (texture, intersection, geometry term).
 #pragma once
 
-#include "ad/backward.h"
-#include "ad/float_math.h"
-#include "ad/geometry_term.h"
-#include "ad/gradient.h"
-#include "ad/intersect.h"
-#include "ad/leaf.h"
-#include "ad/packet.h"
-#include "ad/param.h"
-#include "ad/pinhole_term.h"
-#include "ad/tape.h"
-#include "ad/texture.h"
-#include "ad/traits.h"
-#include "ad/triangle.h"
-#include "ad/var.h"
-#include "ad/vector.h"
+#include <psdr/ad/backward.h>
+#include <psdr/ad/float_math.h>
+#include <psdr/ad/geometry_term.h>
+#include <psdr/ad/gradient.h>
+#include <psdr/ad/intersect.h>
+#include <psdr/ad/leaf.h>
+#include <psdr/ad/packet.h>
+#include <psdr/ad/param.h>
+#include <psdr/ad/pinhole_term.h>
+#include <psdr/ad/tape.h>
+#include <psdr/ad/texture.h>
+#include <psdr/ad/traits.h>
+#include <psdr/ad/triangle.h>
+#include <psdr/ad/var.h>
+#include <psdr/ad/vector.h>

@@ -4,10 +4,10 @@
 
 #include <type_traits>
 
-#include "ad/gradient.h"
-#include "ad/packet.h"
-#include "ad/tape.h"
-#include "ad/var.h"
+#include <psdr/ad/gradient.h>
+#include <psdr/ad/packet.h>
+#include <psdr/ad/tape.h>
+#include <psdr/ad/var.h>
 
 namespace psdr::ad {
 

@@ -4,7 +4,7 @@
 
 #include <cmath>
 
-#include "ad/packet.h"
+#include <psdr/ad/packet.h>
 
 namespace psdr::ad {
 

@@ -3,8 +3,8 @@
 // of each normal: given an area normal instead of a unit one it includes that area factor.
 #pragma once
 
-#include "ad/triangle.h"
-#include "ad/vector.h"
+#include <psdr/ad/triangle.h>
+#include <psdr/ad/vector.h>
 
 namespace psdr::ad {
 

@@ -1,5 +1,5 @@
 // Gradient buffers: resize, clear and the once-per-iteration reduction.
-#include "ad/gradient.h"
+#include <psdr/ad/gradient.h>
 
 #include <algorithm>
 #include <stdexcept>

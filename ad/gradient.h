@@ -7,7 +7,7 @@
 #include <span>
 #include <vector>
 
-#include "ad/param.h"
+#include <psdr/ad/param.h>
 
 namespace psdr::ad {
 

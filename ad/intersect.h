@@ -2,8 +2,8 @@
 // differentiable in the ray origin, direction and the three vertices.
 #pragma once
 
-#include "ad/traits.h"
-#include "ad/vector.h"
+#include <psdr/ad/traits.h>
+#include <psdr/ad/vector.h>
 
 namespace psdr::ad {
 

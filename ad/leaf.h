@@ -2,11 +2,11 @@
 // a parameter array generically (plain value for float T, leaf for taped T, per-lane for packets).
 #pragma once
 
-#include "ad/packet.h"
-#include "ad/param.h"
-#include "ad/traits.h"
-#include "ad/var.h"
-#include "ad/vector.h"
+#include <psdr/ad/packet.h>
+#include <psdr/ad/param.h>
+#include <psdr/ad/traits.h>
+#include <psdr/ad/var.h>
+#include <psdr/ad/vector.h>
 
 namespace psdr::ad {
 

@@ -3,8 +3,8 @@
 // film sample up to a constant; written without a square root).
 #pragma once
 
-#include "ad/traits.h"
-#include "ad/vector.h"
+#include <psdr/ad/traits.h>
+#include <psdr/ad/vector.h>
 
 namespace psdr::ad {
 

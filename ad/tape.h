@@ -12,10 +12,10 @@
 
 #include <immintrin.h>
 
-#include "ad/float_math.h"
-#include "ad/gradient.h"
-#include "ad/packet.h"
-#include "ad/param.h"
+#include <psdr/ad/float_math.h>
+#include <psdr/ad/gradient.h>
+#include <psdr/ad/packet.h>
+#include <psdr/ad/param.h>
 
 namespace psdr::ad {
 

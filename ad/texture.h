@@ -2,11 +2,11 @@
 // texels (the adjoint is scattered to the four texels) and in uv.
 #pragma once
 
-#include "ad/leaf.h"
-#include "ad/packet.h"
-#include "ad/param.h"
-#include "ad/traits.h"
-#include "ad/vector.h"
+#include <psdr/ad/leaf.h>
+#include <psdr/ad/packet.h>
+#include <psdr/ad/param.h>
+#include <psdr/ad/traits.h>
+#include <psdr/ad/vector.h>
 
 namespace psdr::ad {
 

@@ -4,8 +4,8 @@
 
 #include <type_traits>
 
-#include "ad/packet.h"
-#include "ad/var.h"
+#include <psdr/ad/packet.h>
+#include <psdr/ad/var.h>
 
 namespace psdr::ad {
 

@@ -2,8 +2,8 @@
 // area normal, straight from the three vertices (one node per component, no edge-vector nodes).
 #pragma once
 
-#include "ad/traits.h"
-#include "ad/vector.h"
+#include <psdr/ad/traits.h>
+#include <psdr/ad/vector.h>
 
 namespace psdr::ad {
 

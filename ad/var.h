@@ -6,9 +6,9 @@
 #include <cstdint>
 #include <type_traits>
 
-#include "ad/float_math.h"
-#include "ad/packet.h"
-#include "ad/tape.h"
+#include <psdr/ad/float_math.h>
+#include <psdr/ad/packet.h>
+#include <psdr/ad/tape.h>
 
 namespace psdr::ad {
 

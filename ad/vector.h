@@ -7,10 +7,10 @@
 #include <glm/vec2.hpp>
 #include <glm/vec3.hpp>
 
-#include "ad/float_math.h"
-#include "ad/packet.h"
-#include "ad/traits.h"
-#include "ad/var.h"
+#include <psdr/ad/float_math.h>
+#include <psdr/ad/packet.h>
+#include <psdr/ad/traits.h>
+#include <psdr/ad/var.h>
 
 namespace psdr::ad {
 

@@ -1,4 +1,4 @@
-#include "apps/cli_parse.h"
+#include <psdr/apps/cli_parse.h>
 
 #include <cctype>
 #include <cfloat>
@@ -6,9 +6,9 @@
 #include <cmath>
 #include <cstdio>
 #include <sstream>
-#include "core/camera.h"
-#include "core/error.h"
-#include "core/suggest.h"
+#include <psdr/core/camera.h>
+#include <psdr/core/error.h>
+#include <psdr/core/suggest.h>
 
 namespace psdr::cli {
 namespace {

@@ -6,7 +6,7 @@
 #include <cmath>
 #include <string>
 #include <vector>
-#include "core/math.h"
+#include <psdr/core/math.h>
 
 namespace psdr::cli {
 

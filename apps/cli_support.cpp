@@ -1,15 +1,15 @@
-#include "apps/cli_support.h"
+#include <psdr/apps/cli_support.h>
 
 #include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <set>
-#include "apps/cli_parse.h"
-#include "core/atomic_file.h"
-#include "core/error.h"
-#include "core/resources.h"
-#include "core/scene_loader.h"
-#include "geometry/ray_tracer.h"
+#include <psdr/apps/cli_parse.h>
+#include <psdr/core/atomic_file.h>
+#include <psdr/core/error.h>
+#include <psdr/core/resources.h>
+#include <psdr/core/io/scene_loader.h>
+#include <psdr/geometry/ray_tracer.h>
 
 namespace psdr::cli {
 

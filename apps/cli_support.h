@@ -2,9 +2,9 @@
 #pragma once
 #include <nlohmann/json.hpp>
 #include <string>
-#include "apps/commands.h"
-#include "core/scene_loader.h"
-#include "integrators/pipeline/frame_sequence.h"
+#include <psdr/apps/commands.h>
+#include <psdr/core/io/scene_loader.h>
+#include <psdr/integrators/pipeline/frame_sequence.h>
 
 namespace psdr::cli {
 

@@ -5,15 +5,15 @@
 #include <cstdio>
 #include <filesystem>
 
-#include "apps/cli_support.h"
-#include "core/colormap.h"
-#include "core/error.h"
-#include "core/parallel.h"
-#include "core/progress.h"
-#include "core/resources.h"
-#include "core/suggest.h"
-#include "integrators/pipeline/central_difference.h"
-#include "integrators/pipeline/frame_sequence.h"
+#include <psdr/apps/cli_support.h>
+#include <psdr/core/colormap.h>
+#include <psdr/core/error.h>
+#include <psdr/core/parallel.h>
+#include <psdr/core/progress.h>
+#include <psdr/core/resources.h>
+#include <psdr/core/suggest.h>
+#include <psdr/integrators/pipeline/central_difference.h>
+#include <psdr/integrators/pipeline/frame_sequence.h>
 
 namespace psdr::cli {
 namespace {

@@ -7,9 +7,9 @@
 #include <cstdlib>
 #include <filesystem>
 
-#include "apps/cli_parse.h"
-#include "apps/commands.h"
-#include "core/error.h"
+#include <psdr/apps/cli_parse.h>
+#include <psdr/apps/commands.h>
+#include <psdr/core/error.h>
 
 #ifndef PSDR_VERSION
 #define PSDR_VERSION "0.0.0"

@@ -11,13 +11,13 @@
 #include <csignal>
 #include <cstdio>
 #include <cstring>
-#include "apps/cli_support.h"
-#include "apps/commands.h"
-#include "apps/optimize_report.h"
-#include "core/error.h"
-#include "core/parallel.h"
-#include "core/progress.h"
-#include "integrators/optimize/checkpoint.h"
+#include <psdr/apps/cli_support.h>
+#include <psdr/apps/commands.h>
+#include <psdr/apps/optimize/optimize_report.h>
+#include <psdr/core/error.h>
+#include <psdr/core/parallel.h>
+#include <psdr/core/progress.h>
+#include <psdr/apps/optimize/checkpoint.h>
 
 namespace psdr::cli {
 namespace {

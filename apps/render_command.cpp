@@ -1,8 +1,8 @@
 // psdr-restir render: forward rendering of a scene to an image (or F frames with temporal reuse).
-#include "apps/cli_support.h"
-#include "core/parallel.h"
-#include "core/progress.h"
-#include "core/resources.h"
+#include <psdr/apps/cli_support.h>
+#include <psdr/core/parallel.h>
+#include <psdr/core/progress.h>
+#include <psdr/core/resources.h>
 
 namespace psdr::cli {
 

@@ -5,9 +5,9 @@
 #include <cstdio>
 #include <fstream>
 
-#include "core/atomic_file.h"
-#include "core/error.h"
-#include "core/scene_loader.h"
+#include <psdr/core/atomic_file.h>
+#include <psdr/core/error.h>
+#include <psdr/core/io/scene_loader.h>
 
 namespace psdr::bench {
 

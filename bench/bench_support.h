@@ -10,7 +10,7 @@
 #include <string>
 #include <vector>
 
-#include "integrators/pipeline/differentiable_scene.h"
+#include <psdr/geometry/differentiable_scene.h>
 
 namespace psdr::bench {
 

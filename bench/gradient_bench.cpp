@@ -5,14 +5,14 @@
 #include <benchmark/benchmark.h>
 
 
-#include "core/loss.h"
-#include "core/parallel.h"
-#include "core/resources.h"
-#include "core/scene_loader.h"
-#include "integrators/forward/forward_renderer.h"
-#include "integrators/interior/interior_estimator.h"
-#include "integrators/pipeline/tape_sink.h"
-#include "integrators/pipeline/gradient_renderer.h"
+#include <psdr/core/loss.h>
+#include <psdr/core/parallel.h>
+#include <psdr/core/resources.h>
+#include <psdr/core/io/scene_loader.h>
+#include <psdr/integrators/forward/forward_renderer.h>
+#include <psdr/integrators/interior/interior_estimator.h>
+#include <psdr/integrators/pipeline/tape_sink.h>
+#include <psdr/integrators/pipeline/gradient_renderer.h>
 
 namespace psdr {
 namespace {

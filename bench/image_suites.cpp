@@ -5,10 +5,10 @@
 #include <cstdio>
 
 #include "bench/equal_time.h"
-#include "core/atomic_file.h"
-#include "core/resources.h"
-#include "core/svg_plot.h"
-#include "integrators/pipeline/frame_sequence.h"
+#include <psdr/core/atomic_file.h>
+#include <psdr/core/resources.h>
+#include <psdr/core/svg_plot.h>
+#include <psdr/integrators/pipeline/frame_sequence.h>
 
 namespace psdr::bench {
 namespace {

@@ -5,8 +5,8 @@
 #include <cstdio>
 #include <map>
 
-#include "core/resources.h"
-#include "integrators/optimize/optimization_loop.h"
+#include <psdr/core/resources.h>
+#include <psdr/apps/optimize/optimization_loop.h>
 
 namespace psdr::bench {
 namespace {

@@ -7,9 +7,9 @@
 #include <cstdio>
 #include <filesystem>
 
-#include "core/atomic_file.h"
-#include "core/error.h"
-#include "core/resources.h"
+#include <psdr/core/atomic_file.h>
+#include <psdr/core/error.h>
+#include <psdr/core/resources.h>
 #include "bench/image_suites.h"
 #include "bench/inverse_suite.h"
 

@@ -5,13 +5,13 @@
 #include <embree3/rtcore.h>
 
 #include <cstring>
-#include "core/light_sampler.h"
-#include "core/parallel.h"
-#include "core/resources.h"
-#include "core/scene_loader.h"
-#include "core/surface_point.h"
-#include "geometry/ray_tracer.h"
-#include "integrators/forward/forward_renderer.h"
+#include <psdr/core/light_sampler.h>
+#include <psdr/core/parallel.h>
+#include <psdr/core/resources.h>
+#include <psdr/core/io/scene_loader.h>
+#include <psdr/core/surface_point.h>
+#include <psdr/geometry/ray_tracer.h>
+#include <psdr/integrators/forward/forward_renderer.h>
 
 namespace psdr {
 namespace {

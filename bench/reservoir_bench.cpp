@@ -6,9 +6,9 @@
 #include <benchmark/benchmark.h>
 
 #include <filesystem>
-#include "core/scene_loader.h"
-#include "integrators/pipeline/gradient_renderer.h"
-#include "reservoir/spatiotemporal_reuse.h"
+#include <psdr/core/io/scene_loader.h>
+#include <psdr/integrators/pipeline/gradient_renderer.h>
+#include <psdr/reservoir/spatiotemporal_reuse.h>
 
 namespace psdr {
 namespace {

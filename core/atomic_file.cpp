@@ -1,4 +1,4 @@
-#include "core/atomic_file.h"
+#include <psdr/core/atomic_file.h>
 
 #include <fcntl.h>
 #include <unistd.h>
@@ -6,7 +6,7 @@
 #include <cerrno>
 #include <cstring>
 #include <string>
-#include "core/error.h"
+#include <psdr/core/error.h>
 
 namespace psdr {
 namespace {

@@ -1,4 +1,4 @@
-#include "core/camera.h"
+#include <psdr/core/camera.h>
 
 namespace psdr {
 

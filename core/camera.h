@@ -2,7 +2,7 @@
 // at the top row, pixel value = box-filtered average of radiance over the pixel square.
 #pragma once
 #include <optional>
-#include "core/math.h"
+#include <psdr/core/math.h>
 
 namespace psdr {
 

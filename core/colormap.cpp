@@ -1,4 +1,4 @@
-#include "core/colormap.h"
+#include <psdr/core/colormap.h>
 
 #include <algorithm>
 #include <array>

@@ -4,7 +4,7 @@
 // white → blue → dark blue for negative, saturating at scale (docs/cli.md).
 #pragma once
 #include <string>
-#include "core/image.h"
+#include <psdr/core/image.h>
 
 namespace psdr {
 

@@ -1,4 +1,4 @@
-#include "core/distribution.h"
+#include <psdr/core/distribution.h>
 
 #include <algorithm>
 

@@ -3,7 +3,7 @@
 #pragma once
 #include <span>
 #include <vector>
-#include "core/math.h"
+#include <psdr/core/math.h>
 
 namespace psdr {
 

@@ -7,8 +7,8 @@
 #include <cmath>
 #include <concepts>
 #include <type_traits>
-#include "ad/var.h"
-#include "core/math.h"
+#include <psdr/ad/var.h>
+#include <psdr/core/math.h>
 
 namespace psdr {
 

@@ -1,4 +1,4 @@
-#include "core/envmap.h"
+#include <psdr/core/envmap.h>
 
 #include <algorithm>
 #include <cmath>

@@ -3,8 +3,8 @@
 // image centre column looks along −z, u increasing towards +x; `rotate` turns the map about +y.
 #pragma once
 #include <memory>
-#include "core/distribution.h"
-#include "core/image.h"
+#include <psdr/core/distribution.h>
+#include <psdr/core/image.h>
 
 namespace psdr {
 

@@ -1,4 +1,4 @@
-#include "core/error.h"
+#include <psdr/core/error.h>
 
 namespace psdr {
 

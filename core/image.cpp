@@ -1,4 +1,4 @@
-#include "core/image.h"
+#include <psdr/core/image.h>
 
 #include <OpenImageIO/filesystem.h>
 #include <OpenImageIO/imageio.h>
@@ -14,9 +14,9 @@
 #include <optional>
 #include <random>
 #include <string>
-#include "core/atomic_file.h"
-#include "core/error.h"
-#include "core/input_file.h"
+#include <psdr/core/atomic_file.h>
+#include <psdr/core/error.h>
+#include <psdr/core/input_file.h>
 
 namespace psdr {
 

@@ -5,7 +5,7 @@
 #include <span>
 #include <string>
 #include <vector>
-#include "core/math.h"
+#include <psdr/core/math.h>
 
 namespace psdr {
 

@@ -1,4 +1,4 @@
-#include "core/input_file.h"
+#include <psdr/core/input_file.h>
 
 #include <fcntl.h>
 #include <sys/stat.h>
@@ -6,7 +6,7 @@
 
 #include <cerrno>
 #include <cstring>
-#include "core/error.h"
+#include <psdr/core/error.h>
 
 namespace psdr {
 namespace {

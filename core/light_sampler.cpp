@@ -1,4 +1,4 @@
-#include "core/light_sampler.h"
+#include <psdr/core/light_sampler.h>
 
 #include <algorithm>
 

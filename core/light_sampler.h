@@ -4,8 +4,8 @@
 #pragma once
 #include <cstdint>
 #include <limits>
-#include "core/distribution.h"
-#include "core/scene.h"
+#include <psdr/core/distribution.h>
+#include <psdr/core/scene.h>
 
 namespace psdr {
 

@@ -1,7 +1,7 @@
-#include "core/loss.h"
+#include <psdr/core/loss.h>
 
 #include <cmath>
-#include "core/error.h"
+#include <psdr/core/error.h>
 
 namespace psdr {
 

@@ -2,7 +2,7 @@
 // and L1 = mean of w·|I − T| over pixels and channels, with optional per-pixel weights w.
 #pragma once
 #include <string>
-#include "core/image.h"
+#include <psdr/core/image.h>
 
 namespace psdr {
 

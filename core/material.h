@@ -3,8 +3,8 @@
 #pragma once
 #include <concepts>
 #include <string>
-#include "ad/vector.h"
-#include "core/texture.h"
+#include <psdr/ad/vector.h>
+#include <psdr/core/texture.h>
 
 namespace psdr {
 

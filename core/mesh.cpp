@@ -1,9 +1,9 @@
-#include "core/mesh.h"
+#include <psdr/core/mesh.h>
 
 #include <algorithm>
 #include <map>
 #include <sstream>
-#include "core/error.h"
+#include <psdr/core/error.h>
 
 namespace psdr {
 

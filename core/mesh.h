@@ -5,9 +5,9 @@
 #include <optional>
 #include <string>
 #include <vector>
-#include "ad/vector.h"
-#include "core/math.h"
-#include "core/transform.h"
+#include <psdr/ad/vector.h>
+#include <psdr/core/math.h>
+#include <psdr/core/transform.h>
 
 namespace psdr {
 

@@ -1,11 +1,11 @@
-#include "core/parameters.h"
+#include <psdr/core/parameters.h>
 
 #include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <sstream>
-#include "core/error.h"
-#include "core/suggest.h"
+#include <psdr/core/error.h>
+#include <psdr/core/suggest.h>
 
 namespace psdr {
 namespace {

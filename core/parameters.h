@@ -5,8 +5,8 @@
 #include <span>
 #include <string>
 #include <vector>
-#include "ad/param.h"
-#include "core/scene.h"
+#include <psdr/ad/param.h>
+#include <psdr/core/scene.h>
 
 namespace psdr {
 
@@ -56,7 +56,7 @@ public:
     void checkValue(ad::ParamIndex index, float value, const std::string& source) const;
     // Writes values into the scene; call Scene::updateGeometry() (and refit, rebuild light
     // tables) afterwards when movesGeometry(). DifferentiableScene::setParameterValues
-    // (integrators/pipeline/differentiable_scene.h) does all of it.
+    // (geometry/differentiable_scene.h) does all of it.
     void setValues(Scene& scene, std::span<const float> values) const;
 
     // One scalar for `grad`: NAME, NAME.x|y|z|r|g|b, NAME[i].c for vertices and texels, NAME[i]

@@ -8,7 +8,7 @@
 #include <mutex>
 #include <string>
 #include <thread>
-#include "core/resources.h"
+#include <psdr/core/resources.h>
 
 namespace psdr {
 

@@ -1,4 +1,4 @@
-#include "core/resources.h"
+#include <psdr/core/resources.h>
 
 #include <sys/resource.h>
 
@@ -6,7 +6,7 @@
 #include <ctime>
 #include <fstream>
 #include <limits>
-#include "core/error.h"
+#include <psdr/core/error.h>
 
 namespace psdr {
 

@@ -1,6 +1,6 @@
-#include "core/scene.h"
+#include <psdr/core/scene.h>
 
-#include "core/error.h"
+#include <psdr/core/error.h>
 
 namespace psdr {
 

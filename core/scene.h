@@ -7,11 +7,11 @@
 #include <memory>
 #include <string>
 #include <vector>
-#include "core/camera.h"
-#include "core/emitter.h"
-#include "core/envmap.h"
-#include "core/material.h"
-#include "core/mesh.h"
+#include <psdr/core/camera.h>
+#include <psdr/core/emitter.h>
+#include <psdr/core/envmap.h>
+#include <psdr/core/material.h>
+#include <psdr/core/mesh.h>
 
 namespace psdr {
 

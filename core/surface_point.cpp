@@ -1,4 +1,4 @@
-#include "core/surface_point.h"
+#include <psdr/core/surface_point.h>
 
 namespace psdr {
 

@@ -1,7 +1,7 @@
 // A surface point resolved on the current geometry from its material coordinates
 // (global triangle id, barycentrics): position, normals, uv, and what is there.
 #pragma once
-#include "core/scene.h"
+#include <psdr/core/scene.h>
 
 namespace psdr {
 

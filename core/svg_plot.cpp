@@ -1,4 +1,4 @@
-#include "core/svg_plot.h"
+#include <psdr/core/svg_plot.h>
 
 #include <algorithm>
 #include <cmath>

@@ -1,4 +1,4 @@
-#include "core/texture.h"
+#include <psdr/core/texture.h>
 
 #include <algorithm>
 #include <cmath>

@@ -4,7 +4,7 @@
 #include <memory>
 #include <optional>
 #include <string>
-#include "core/image.h"
+#include <psdr/core/image.h>
 
 namespace psdr {
 

@@ -1,4 +1,4 @@
-#include "core/transform.h"
+#include <psdr/core/transform.h>
 
 namespace psdr {
 

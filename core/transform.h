@@ -2,7 +2,7 @@
 // angle. The T/R/S parts are kept so that translate/rotate/scale can be scene parameters.
 #pragma once
 #include <optional>
-#include "core/math.h"
+#include <psdr/core/math.h>
 
 namespace psdr {
 

@@ -9,12 +9,12 @@
 #include <stdexcept>
 #include <string_view>
 
-#include "core/error.h"
-#include "core/gltf_loader.h"
-#include "core/mesh_io.h"
-#include "core/mitsuba_loader.h"
-#include "core/scene_loader.h"
-#include "integrators/optimize/optimization_config.h"
+#include <psdr/core/error.h>
+#include <psdr/core/io/gltf_loader.h>
+#include <psdr/core/io/mesh_io.h>
+#include <psdr/core/io/mitsuba_loader.h>
+#include <psdr/core/io/scene_loader.h>
+#include <psdr/apps/optimize/optimization_config.h>
 
 namespace psdr::fuzz {
 namespace {

@@ -1,4 +1,4 @@
-#include "geometry/differentiable_geometry.h"
+#include <psdr/geometry/differentiable_geometry.h>
 
 namespace psdr {
 

@@ -8,8 +8,8 @@
 #include <vector>
 #include <glm/gtc/matrix_access.hpp>
 
-#include "ad/ad.h"
-#include "core/parameters.h"
+#include <psdr/ad/ad.h>
+#include <psdr/core/parameters.h>
 
 namespace psdr {
 

@@ -1,8 +1,8 @@
 // The camera projection on the scalar type T: the film point s(x) of a world point, so that film
 // velocities of moving points (boundary terms, docs/derivations.md §3) come out of the tape.
 #pragma once
-#include "ad/ad.h"
-#include "core/camera.h"
+#include <psdr/ad/ad.h>
+#include <psdr/core/camera.h>
 
 namespace psdr {
 

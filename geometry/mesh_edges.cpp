@@ -1,4 +1,4 @@
-#include "geometry/mesh_edges.h"
+#include <psdr/geometry/mesh_edges.h>
 
 #include <algorithm>
 #include <map>

@@ -5,7 +5,7 @@
 #pragma once
 #include <cstdint>
 #include <vector>
-#include "core/scene.h"
+#include <psdr/core/scene.h>
 
 namespace psdr {
 

@@ -1,4 +1,4 @@
-#include "geometry/ray_tracer.h"
+#include <psdr/geometry/ray_tracer.h>
 
 #include <embree3/rtcore.h>
 
@@ -7,7 +7,7 @@
 #include <cstring>
 #include <limits>
 #include <string>
-#include "core/error.h"
+#include <psdr/core/error.h>
 
 namespace psdr {
 

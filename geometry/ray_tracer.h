@@ -7,7 +7,7 @@
 #include <optional>
 #include <string>
 #include <vector>
-#include "core/scene.h"
+#include <psdr/core/scene.h>
 
 namespace psdr {
 

@@ -1,4 +1,4 @@
-#include "geometry/silhouette.h"
+#include <psdr/geometry/silhouette.h>
 
 #include <algorithm>
 

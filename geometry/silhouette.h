@@ -7,9 +7,9 @@
 #include <optional>
 #include <span>
 #include <vector>
-#include "core/distribution.h"
-#include "core/scene.h"
-#include "geometry/mesh_edges.h"
+#include <psdr/core/distribution.h>
+#include <psdr/core/scene.h>
+#include <psdr/geometry/mesh_edges.h>
 
 namespace psdr {
 

@@ -1,4 +1,4 @@
-#include "reservoir/edge_reservoir_store.h"
+#include <psdr/reservoir/edge_reservoir_store.h>
 
 namespace psdr {
 

@@ -6,8 +6,8 @@
 #pragma once
 #include <span>
 #include <vector>
-#include "core/light_sampler.h"
-#include "reservoir/point_index.h"
+#include <psdr/core/light_sampler.h>
+#include <psdr/reservoir/point_index.h>
 
 namespace psdr {
 

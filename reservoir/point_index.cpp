@@ -1,4 +1,4 @@
-#include "reservoir/point_index.h"
+#include <psdr/reservoir/point_index.h>
 
 #include <nanoflann.hpp>
 

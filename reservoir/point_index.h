@@ -4,7 +4,7 @@
 #include <memory>
 #include <span>
 #include <vector>
-#include "core/math.h"
+#include <psdr/core/math.h>
 
 namespace psdr {
 

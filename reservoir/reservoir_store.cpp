@@ -1,4 +1,4 @@
-#include "reservoir/reservoir_store.h"
+#include <psdr/reservoir/reservoir_store.h>
 
 #include <algorithm>
 

@@ -7,10 +7,10 @@
 #include <memory>
 #include <span>
 #include <vector>
-#include "core/light_sampler.h"
-#include "core/surface_point.h"
-#include "geometry/ray_tracer.h"
-#include "reservoir/point_index.h"
+#include <psdr/core/light_sampler.h>
+#include <psdr/core/surface_point.h>
+#include <psdr/geometry/ray_tracer.h>
+#include <psdr/reservoir/point_index.h>
 
 namespace psdr {
 

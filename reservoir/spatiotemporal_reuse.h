@@ -7,7 +7,7 @@
 #pragma once
 #include <algorithm>
 #include <span>
-#include "reservoir/reservoir.h"
+#include <psdr/reservoir/reservoir.h>
 
 namespace psdr {
 

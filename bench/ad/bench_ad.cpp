@@ -16,8 +16,8 @@
 #include <random>
 #include <vector>
 
-#include "ad/ad.h"
-#include "core/resources.h"
+#include <psdr/ad/ad.h>
+#include <psdr/core/resources.h>
 
 namespace psdr::ad {
 namespace {

@@ -13,10 +13,10 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 
-#include "core/progress.h"
-#include "core/scene_loader.h"
-#include "integrators/pipeline/frame_sequence.h"
-#include "integrators/pipeline/central_difference.h"
+#include <psdr/core/progress.h>
+#include <psdr/core/io/scene_loader.h>
+#include <psdr/integrators/pipeline/frame_sequence.h>
+#include <psdr/integrators/pipeline/central_difference.h>
 
 namespace {
 

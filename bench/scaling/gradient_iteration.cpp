@@ -4,8 +4,8 @@
 
 #include <algorithm>
 
-#include "core/loss.h"
-#include "core/resources.h"
+#include <psdr/core/loss.h>
+#include <psdr/core/resources.h>
 
 namespace psdr::scaling {
 namespace {

@@ -1,13 +1,13 @@
-// One gradient iteration as an optimisation step runs it (integrators/optimize/optimization_loop.cpp,
+// One gradient iteration as an optimisation step runs it (apps/optimize/optimization_loop.cpp,
 // without the parameter update): the sampling pass, the loss, the backward pass with the terms
 // the parameters need and, for ReSTIR, the update of the interior and edge stores that the next
 // iteration reuses. Timed in parts, so ReSTIR's overhead can be told from the rest.
 #pragma once
 #include <vector>
 
-#include "integrators/pipeline/differentiable_scene.h"
-#include "integrators/pipeline/gradient_renderer.h"
-#include "integrators/pipeline/reservoir_history.h"
+#include <psdr/geometry/differentiable_scene.h>
+#include <psdr/integrators/pipeline/gradient_renderer.h>
+#include <psdr/integrators/pipeline/reservoir_history.h>
 
 namespace psdr::scaling {
 

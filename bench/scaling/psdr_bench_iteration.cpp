@@ -8,7 +8,7 @@
 
 #include "bench/scaling/gradient_iteration.h"
 #include "bench/scaling/scaling_scene.h"
-#include "core/parallel.h"
+#include <psdr/core/parallel.h>
 
 namespace psdr::scaling {
 namespace {

@@ -17,10 +17,10 @@
 #include "bench/scaling/fit.h"
 #include "bench/scaling/gradient_iteration.h"
 #include "bench/scaling/scaling_scene.h"
-#include "core/atomic_file.h"
-#include "core/parallel.h"
-#include "core/resources.h"
-#include "core/svg_plot.h"
+#include <psdr/core/atomic_file.h>
+#include <psdr/core/parallel.h>
+#include <psdr/core/resources.h>
+#include <psdr/core/svg_plot.h>
 
 namespace psdr::scaling {
 namespace {

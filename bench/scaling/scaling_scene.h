@@ -3,7 +3,7 @@
 // from an angle by a square camera. Only the quantity being scaled changes between scenes of a
 // ladder, so time differences are due to it.
 #pragma once
-#include "core/scene.h"
+#include <psdr/core/scene.h>
 
 namespace psdr::scaling {
 

@@ -4,10 +4,10 @@
 // term the parameter needs (the boundary terms too, when it moves geometry).
 #include <cstdio>
 
-#include "core/error.h"
-#include "core/loss.h"
-#include "core/scene_loader.h"
-#include "integrators/pipeline/gradient_renderer.h"
+#include <psdr/core/error.h>
+#include <psdr/core/loss.h>
+#include <psdr/core/io/scene_loader.h>
+#include <psdr/integrators/pipeline/gradient_renderer.h>
 
 int main(int argc, char** argv) {
     if (argc != 3) {

@@ -2,11 +2,11 @@
 // program against the installed psdr-restir library.
 #include <cstdio>
 
-#include "core/error.h"
-#include "core/light_sampler.h"
-#include "core/scene_loader.h"
-#include "geometry/ray_tracer.h"
-#include "integrators/forward/forward_renderer.h"
+#include <psdr/core/error.h>
+#include <psdr/core/light_sampler.h>
+#include <psdr/core/io/scene_loader.h>
+#include <psdr/geometry/ray_tracer.h>
+#include <psdr/integrators/forward/forward_renderer.h>
 
 int main(int argc, char** argv) {
     if (argc != 2) {

@@ -8,9 +8,9 @@
 // point x_B(θ) intersected with the moving emitter triangle and mapped to reference coordinates.
 #pragma once
 #include <optional>
-#include "geometry/differentiable_geometry.h"
-#include "geometry/film_projection.h"
-#include "integrators/interior/material_contribution.h"
+#include <psdr/geometry/differentiable_geometry.h>
+#include <psdr/geometry/film_projection.h>
+#include <psdr/integrators/interior/material_contribution.h>
 
 namespace psdr {
 

@@ -1,4 +1,4 @@
-#include "integrators/forward/direct_lighting.h"
+#include <psdr/integrators/forward/direct_lighting.h>
 
 namespace psdr {
 namespace {

@@ -2,9 +2,9 @@
 // point x1 seen from direction wo and a light vertex y, the unshadowed value L_e·f_s·G (Eq. 2 / 14
 // without visibility), the shadow ray that decides V, and the source density p_c(y).
 #pragma once
-#include "core/light_sampler.h"
-#include "core/surface_point.h"
-#include "geometry/ray_tracer.h"
+#include <psdr/core/light_sampler.h>
+#include <psdr/core/surface_point.h>
+#include <psdr/geometry/ray_tracer.h>
 
 namespace psdr {
 

@@ -1,4 +1,4 @@
-#include "integrators/forward/direct_ris.h"
+#include <psdr/integrators/forward/direct_ris.h>
 
 namespace psdr {
 

@@ -2,9 +2,9 @@
 // p̂ = L_e·f_s·G·V (Eq. 14), or without V (Eq. 17) testing only the chosen sample. The estimate
 // is f(y)·W (Eq. 6); PathSampler (path_sample.h) uses it for the light vertex.
 #pragma once
-#include "core/rng.h"
-#include "integrators/forward/direct_lighting.h"
-#include "reservoir/reservoir.h"
+#include <psdr/core/rng.h>
+#include <psdr/integrators/forward/direct_lighting.h>
+#include <psdr/reservoir/reservoir.h>
 
 namespace psdr {
 

@@ -1,9 +1,9 @@
-#include "integrators/forward/forward_renderer.h"
+#include <psdr/integrators/forward/forward_renderer.h>
 
-#include "core/error.h"
-#include "core/parallel.h"
-#include "core/progress.h"
-#include "core/resources.h"
+#include <psdr/core/error.h>
+#include <psdr/core/parallel.h>
+#include <psdr/core/progress.h>
+#include <psdr/core/resources.h>
 
 namespace psdr {
 

@@ -5,8 +5,8 @@
 #include <cstdint>
 #include <functional>
 #include <string>
-#include "core/image.h"
-#include "integrators/forward/path_sample.h"
+#include <psdr/core/image.h>
+#include <psdr/integrators/forward/path_sample.h>
 
 namespace psdr {
 

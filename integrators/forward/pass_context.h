@@ -5,7 +5,7 @@
 #pragma once
 #include <cstdint>
 
-#include "integrators/forward/direct_ris.h"
+#include <psdr/integrators/forward/direct_ris.h>
 
 namespace psdr {
 

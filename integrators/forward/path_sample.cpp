@@ -1,13 +1,13 @@
-#include "integrators/forward/path_sample.h"
+#include <psdr/integrators/forward/path_sample.h>
 
 #include <mutex>
 
-#include "core/error.h"
-#include "core/parallel.h"
-#include "core/progress.h"
-#include "core/resources.h"
-#include "core/surface_point.h"
-#include "reservoir/spatiotemporal_reuse.h"
+#include <psdr/core/error.h>
+#include <psdr/core/parallel.h>
+#include <psdr/core/progress.h>
+#include <psdr/core/resources.h>
+#include <psdr/core/surface_point.h>
+#include <psdr/reservoir/spatiotemporal_reuse.h>
 
 namespace psdr {
 

@@ -5,10 +5,10 @@
 #pragma once
 #include <functional>
 
-#include "core/rng.h"
-#include "integrators/forward/pass_context.h"
-#include "reservoir/reservoir_store.h"
-#include "reservoir/spatiotemporal_reuse.h"
+#include <psdr/core/rng.h>
+#include <psdr/integrators/forward/pass_context.h>
+#include <psdr/reservoir/reservoir_store.h>
+#include <psdr/reservoir/spatiotemporal_reuse.h>
 
 namespace psdr {
 

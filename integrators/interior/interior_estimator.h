@@ -4,7 +4,7 @@
 // paths differ only in their weight (1/p_c or r.W, Eq. 15), which the path carries.
 #pragma once
 
-#include "integrators/interior/material_contribution.h"
+#include <psdr/integrators/interior/material_contribution.h>
 
 namespace psdr {
 

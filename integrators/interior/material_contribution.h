@@ -7,11 +7,11 @@
 #pragma once
 #include <array>
 
-#include "core/light_sampler.h"
-#include "core/surface_point.h"
-#include "geometry/differentiable_geometry.h"
-#include "integrators/forward/direct_lighting.h"
-#include "integrators/forward/path_sample.h"
+#include <psdr/core/light_sampler.h>
+#include <psdr/core/surface_point.h>
+#include <psdr/geometry/differentiable_geometry.h>
+#include <psdr/integrators/forward/direct_lighting.h>
+#include <psdr/integrators/forward/path_sample.h>
 
 namespace psdr {
 

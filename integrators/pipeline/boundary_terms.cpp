@@ -1,10 +1,10 @@
-#include "integrators/pipeline/boundary_terms.h"
+#include <psdr/integrators/pipeline/boundary_terms.h>
 
 #include <mutex>
-#include "core/parallel.h"
-#include "integrators/pixel_boundary/pixel_boundary_sampler.h"
-#include "integrators/primary_boundary/primary_boundary_sampler.h"
-#include "integrators/secondary_boundary/secondary_boundary_sampler.h"
+#include <psdr/core/parallel.h>
+#include <psdr/integrators/pixel_boundary/pixel_boundary_sampler.h>
+#include <psdr/integrators/primary_boundary/primary_boundary_sampler.h>
+#include <psdr/integrators/secondary_boundary/secondary_boundary_sampler.h>
 
 namespace psdr {
 namespace {

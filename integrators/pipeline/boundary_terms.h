@@ -5,11 +5,11 @@
 // contribution on the tape and sweeps it with its detached weight.
 #pragma once
 #include <functional>
-#include "integrators/pipeline/differentiable_scene.h"
-#include "integrators/boundary/boundary_sample.h"
-#include "integrators/pipeline/gradient_renderer.h"
-#include "integrators/pipeline/tape_sink.h"
-#include "reservoir/edge_reservoir_store.h"
+#include <psdr/geometry/differentiable_scene.h>
+#include <psdr/integrators/boundary/boundary_sample.h>
+#include <psdr/integrators/pipeline/gradient_renderer.h>
+#include <psdr/integrators/pipeline/tape_sink.h>
+#include <psdr/reservoir/edge_reservoir_store.h>
 
 namespace psdr {
 

@@ -3,7 +3,7 @@
 // cancels). The reference of `grad --fd`, the tests and the reparam benchmark.
 #pragma once
 
-#include "integrators/pipeline/gradient_renderer.h"
+#include <psdr/integrators/pipeline/gradient_renderer.h>
 
 namespace psdr {
 

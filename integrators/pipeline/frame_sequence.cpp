@@ -1,10 +1,10 @@
-#include "integrators/pipeline/frame_sequence.h"
+#include <psdr/integrators/pipeline/frame_sequence.h>
 
 #include <charconv>
 #include <cmath>
-#include "core/error.h"
-#include "core/resources.h"
-#include "integrators/pipeline/reservoir_history.h"
+#include <psdr/core/error.h>
+#include <psdr/core/resources.h>
+#include <psdr/integrators/pipeline/reservoir_history.h>
 
 namespace psdr {
 

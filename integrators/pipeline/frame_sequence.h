@@ -5,7 +5,7 @@
 #include <functional>
 #include <optional>
 #include <string>
-#include "integrators/pipeline/gradient_renderer.h"
+#include <psdr/integrators/pipeline/gradient_renderer.h>
 
 namespace psdr {
 

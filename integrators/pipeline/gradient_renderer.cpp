@@ -1,11 +1,11 @@
-#include "integrators/pipeline/gradient_renderer.h"
+#include <psdr/integrators/pipeline/gradient_renderer.h>
 
-#include "core/error.h"
-#include "core/resources.h"
-#include "integrators/interior/interior_estimator.h"
-#include "integrators/pipeline/boundary_terms.h"
-#include "integrators/pipeline/tape_sink.h"
-#include "integrators/reparam/reparam_estimator.h"
+#include <psdr/core/error.h>
+#include <psdr/core/resources.h>
+#include <psdr/integrators/interior/interior_estimator.h>
+#include <psdr/integrators/pipeline/boundary_terms.h>
+#include <psdr/integrators/pipeline/tape_sink.h>
+#include <psdr/integrators/reparam/reparam_estimator.h>
 
 namespace psdr {
 

@@ -6,10 +6,10 @@
 #pragma once
 #include <optional>
 #include <vector>
-#include "integrators/forward/forward_renderer.h"
-#include "integrators/pipeline/differentiable_scene.h"
-#include "integrators/reparam/reparam_options.h"
-#include "integrators/secondary_boundary/shadow_edge_sampler.h"
+#include <psdr/integrators/forward/forward_renderer.h>
+#include <psdr/geometry/differentiable_scene.h>
+#include <psdr/integrators/reparam/reparam_options.h>
+#include <psdr/integrators/secondary_boundary/shadow_edge_sampler.h>
 
 namespace psdr {
 

@@ -1,7 +1,7 @@
 #pragma once
 #include <utility>
 #include <vector>
-#include "ad/ad.h"
+#include <psdr/ad/ad.h>
 
 namespace psdr {
 

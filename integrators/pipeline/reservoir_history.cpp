@@ -1,8 +1,8 @@
-#include "integrators/pipeline/reservoir_history.h"
+#include <psdr/integrators/pipeline/reservoir_history.h>
 
 #include <algorithm>
-#include "core/error.h"
-#include "core/resources.h"
+#include <psdr/core/error.h>
+#include <psdr/core/resources.h>
 
 namespace psdr {
 

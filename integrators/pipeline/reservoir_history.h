@@ -10,7 +10,7 @@
 #pragma once
 #include <span>
 #include <vector>
-#include "integrators/pipeline/gradient_renderer.h"
+#include <psdr/integrators/pipeline/gradient_renderer.h>
 
 namespace psdr {
 

@@ -13,9 +13,9 @@
 #include <optional>
 #include <span>
 #include <vector>
-#include "ad/ad.h"
-#include "core/image.h"
-#include "integrators/pipeline/ordered_gradients.h"
+#include <psdr/ad/ad.h>
+#include <psdr/core/image.h>
+#include <psdr/integrators/pipeline/ordered_gradients.h>
 
 namespace psdr {
 

@@ -1,4 +1,4 @@
-#include "integrators/pixel_boundary/pixel_boundary_sampler.h"
+#include <psdr/integrators/pixel_boundary/pixel_boundary_sampler.h>
 
 #include <algorithm>
 #include <cmath>

@@ -4,7 +4,7 @@
 // included, where the neighbour is outside and receives nothing); the visible surface is the same
 // on both sides, and its motion is the material point's own film motion.
 #pragma once
-#include "integrators/boundary/boundary_sample.h"
+#include <psdr/integrators/boundary/boundary_sample.h>
 
 namespace psdr {
 

@@ -1,4 +1,4 @@
-#include "integrators/primary_boundary/primary_boundary_sampler.h"
+#include <psdr/integrators/primary_boundary/primary_boundary_sampler.h>
 
 #include <cmath>
 

@@ -5,8 +5,8 @@
 // and the velocity is the silhouette's film motion relative to the background's material
 // (docs/derivations.md §3.1).
 #pragma once
-#include "geometry/silhouette.h"
-#include "integrators/boundary/boundary_sample.h"
+#include <psdr/geometry/silhouette.h>
+#include <psdr/integrators/boundary/boundary_sample.h>
 
 namespace psdr {
 

@@ -1,4 +1,4 @@
-#include "integrators/reparam/occluder_selection.h"
+#include <psdr/integrators/reparam/occluder_selection.h>
 
 namespace psdr {
 

@@ -6,7 +6,7 @@
 #include <cstdint>
 #include <span>
 
-#include "core/math.h"
+#include <psdr/core/math.h>
 
 namespace psdr {
 

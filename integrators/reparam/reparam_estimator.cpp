@@ -1,13 +1,13 @@
-#include "integrators/reparam/reparam_estimator.h"
+#include <psdr/integrators/reparam/reparam_estimator.h>
 
 #include <algorithm>
 #include <cmath>
 
-#include "core/error.h"
-#include "geometry/film_projection.h"
-#include "geometry/mesh_edges.h"
-#include "integrators/reparam/occluder_selection.h"
-#include "integrators/reparam/von_mises_fisher.h"
+#include <psdr/core/error.h>
+#include <psdr/geometry/film_projection.h>
+#include <psdr/geometry/mesh_edges.h>
+#include <psdr/integrators/reparam/occluder_selection.h>
+#include <psdr/integrators/reparam/von_mises_fisher.h>
 
 namespace psdr {
 namespace {

@@ -19,12 +19,12 @@
 #include <span>
 #include <vector>
 
-#include "core/distribution.h"
-#include "core/rng.h"
-#include "integrators/interior/material_contribution.h"
-#include "integrators/pipeline/differentiable_scene.h"
-#include "integrators/pipeline/gradient_renderer.h"
-#include "integrators/reparam/rotation.h"
+#include <psdr/core/distribution.h>
+#include <psdr/core/rng.h>
+#include <psdr/integrators/interior/material_contribution.h>
+#include <psdr/geometry/differentiable_scene.h>
+#include <psdr/integrators/pipeline/gradient_renderer.h>
+#include <psdr/integrators/reparam/rotation.h>
 
 namespace psdr {
 

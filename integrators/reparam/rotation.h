@@ -19,7 +19,7 @@
 
 #include <cfloat>
 
-#include "ad/ad.h"
+#include <psdr/ad/ad.h>
 
 namespace psdr {
 

@@ -9,8 +9,8 @@
 #include <cmath>
 #include <vector>
 
-#include "ad/ad.h"
-#include "core/math.h"
+#include <psdr/ad/ad.h>
+#include <psdr/core/math.h>
 
 namespace psdr {
 

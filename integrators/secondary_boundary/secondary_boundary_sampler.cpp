@@ -1,10 +1,10 @@
-#include "integrators/secondary_boundary/secondary_boundary_sampler.h"
+#include <psdr/integrators/secondary_boundary/secondary_boundary_sampler.h>
 
 #include <algorithm>
 
-#include "core/image.h"
-#include "core/resources.h"
-#include "reservoir/spatiotemporal_reuse.h"
+#include <psdr/core/image.h>
+#include <psdr/core/resources.h>
+#include <psdr/reservoir/spatiotemporal_reuse.h>
 
 namespace psdr {
 

@@ -5,10 +5,10 @@
 // Each sample gives a BoundarySample whose weight is F_bnd·r.W / (p(p^B)·N_snd) (Eq. 25; PT:
 // 1/p_c instead of r.W) and, with RIS, its edge reservoir for the next step.
 #pragma once
-#include "integrators/boundary/boundary_sample.h"
-#include "integrators/forward/path_sample.h"
-#include "integrators/secondary_boundary/secondary_path.h"
-#include "integrators/secondary_boundary/shadow_edge_sampler.h"
+#include <psdr/integrators/boundary/boundary_sample.h>
+#include <psdr/integrators/forward/path_sample.h>
+#include <psdr/integrators/secondary_boundary/secondary_path.h>
+#include <psdr/integrators/secondary_boundary/shadow_edge_sampler.h>
 
 namespace psdr {
 

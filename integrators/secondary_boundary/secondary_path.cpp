@@ -1,8 +1,8 @@
-#include "integrators/secondary_boundary/secondary_path.h"
+#include <psdr/integrators/secondary_boundary/secondary_path.h>
 
 #include <cmath>
-#include "core/surface_point.h"
-#include "integrators/secondary_boundary/boundary_jacobian.h"
+#include <psdr/core/surface_point.h>
+#include <psdr/integrators/secondary_boundary/boundary_jacobian.h>
 
 namespace psdr {
 

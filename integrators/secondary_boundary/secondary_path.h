@@ -5,10 +5,10 @@
 // (camera importance of docs/derivations.md §1), with the boundary normal n_∂ on the emitter
 // pointing to the side that the edge's faces shadow from x1 (f jumps from f to 0 across it).
 #pragma once
-#include "core/light_sampler.h"
-#include "geometry/mesh_edges.h"
-#include "geometry/ray_tracer.h"
-#include "integrators/forward/direct_lighting.h"
+#include <psdr/core/light_sampler.h>
+#include <psdr/geometry/mesh_edges.h>
+#include <psdr/geometry/ray_tracer.h>
+#include <psdr/integrators/forward/direct_lighting.h>
 
 namespace psdr {
 

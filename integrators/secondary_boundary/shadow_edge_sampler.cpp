@@ -1,7 +1,7 @@
-#include "integrators/secondary_boundary/shadow_edge_sampler.h"
+#include <psdr/integrators/secondary_boundary/shadow_edge_sampler.h>
 
 #include <array>
-#include "core/error.h"
+#include <psdr/core/error.h>
 
 namespace psdr {
 namespace {

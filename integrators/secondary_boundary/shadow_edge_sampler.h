@@ -16,9 +16,9 @@
 #include <span>
 #include <unordered_map>
 #include <vector>
-#include "core/distribution.h"
-#include "geometry/mesh_edges.h"
-#include "reservoir/edge_reservoir_store.h"
+#include <psdr/core/distribution.h>
+#include <psdr/geometry/mesh_edges.h>
+#include <psdr/reservoir/edge_reservoir_store.h>
 
 namespace psdr {
 

@@ -6,7 +6,7 @@
 #include <functional>
 #include <vector>
 
-#include "ad/ad.h"
+#include <psdr/ad/ad.h>
 
 namespace psdr::ad::test {
 

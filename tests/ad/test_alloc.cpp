@@ -7,7 +7,7 @@
 #include <new>
 #include <vector>
 
-#include "ad/ad.h"
+#include <psdr/ad/ad.h>
 
 namespace {
 std::atomic<long> g_news{0};

@@ -12,7 +12,7 @@
 #include <cfloat>
 #include <cmath>
 
-#include "ad/ad.h"
+#include <psdr/ad/ad.h>
 #include "ad_test_util.h"
 
 namespace psdr::ad {

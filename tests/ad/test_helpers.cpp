@@ -6,7 +6,7 @@
 #include <cmath>
 #include <numbers>
 
-#include "ad/ad.h"
+#include <psdr/ad/ad.h>
 #include "ad_test_util.h"
 
 namespace psdr::ad {

@@ -5,7 +5,7 @@
 #include <cmath>
 #include <limits>
 
-#include "ad/ad.h"
+#include <psdr/ad/ad.h>
 #include "ad_test_util.h"
 
 namespace psdr::ad {

@@ -7,7 +7,7 @@
 #include <cstring>
 #include <random>
 
-#include "ad/ad.h"
+#include <psdr/ad/ad.h>
 
 namespace psdr::ad {
 namespace {

@@ -10,7 +10,7 @@
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
 
-#include "ad/ad.h"
+#include <psdr/ad/ad.h>
 
 namespace psdr::ad {
 namespace {

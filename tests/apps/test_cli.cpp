@@ -12,8 +12,8 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 
-#include "../support/cli_runner.h"
-#include "../support/test_scene.h"
+#include "tests/support/cli_runner.h"
+#include "tests/support/test_scene.h"
 
 namespace psdr::test {
 namespace {

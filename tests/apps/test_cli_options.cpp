@@ -8,9 +8,9 @@
 #include <nlohmann/json.hpp>
 #include <regex>
 
-#include "../support/cli_runner.h"
-#include "../support/test_scene.h"
-#include "core/image.h"
+#include "tests/support/cli_runner.h"
+#include "tests/support/test_scene.h"
+#include <psdr/core/image.h>
 
 namespace psdr::test {
 namespace {

@@ -6,8 +6,8 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 
-#include "../support/cli_runner.h"
-#include "core/colormap.h"
+#include "tests/support/cli_runner.h"
+#include <psdr/core/colormap.h>
 
 namespace psdr::test {
 namespace {

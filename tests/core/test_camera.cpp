@@ -1,7 +1,7 @@
 // The camera convention of the scene contract, and the inverse projection.
 #include <gtest/gtest.h>
 
-#include "core/camera.h"
+#include <psdr/core/camera.h>
 
 namespace psdr {
 namespace {

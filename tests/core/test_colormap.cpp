@@ -2,7 +2,7 @@
 // of a one-sided map for an image of one sign, and the mapping under a fixed scale.
 #include <gtest/gtest.h>
 
-#include "core/colormap.h"
+#include <psdr/core/colormap.h>
 
 namespace psdr {
 namespace {

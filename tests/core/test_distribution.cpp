@@ -1,8 +1,8 @@
 // Piecewise-constant distributions: sample frequencies and densities match the weights.
 #include <gtest/gtest.h>
 
-#include "core/distribution.h"
-#include "core/rng.h"
+#include <psdr/core/distribution.h>
+#include <psdr/core/rng.h>
 
 namespace psdr {
 namespace {

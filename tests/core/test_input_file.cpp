@@ -9,8 +9,8 @@
 #include <functional>
 #include <string>
 
-#include "core/error.h"
-#include "core/input_file.h"
+#include <psdr/core/error.h>
+#include <psdr/core/input_file.h>
 
 namespace psdr {
 namespace {

@@ -5,7 +5,7 @@
 #include <cmath>
 #include <thread>
 
-#include "core/resources.h"
+#include <psdr/core/resources.h>
 
 namespace psdr {
 namespace {

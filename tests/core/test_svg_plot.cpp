@@ -3,7 +3,7 @@
 
 #include <string>
 
-#include "core/svg_plot.h"
+#include <psdr/core/svg_plot.h>
 
 namespace psdr {
 namespace {

@@ -2,8 +2,8 @@
 // point; occlusion respects the segment ends; moving vertices and refitting moves the hits.
 #include <gtest/gtest.h>
 
-#include "../support/test_scene.h"
-#include "core/surface_point.h"
+#include "tests/support/test_scene.h"
+#include <psdr/core/surface_point.h>
 
 namespace psdr::test {
 namespace {

@@ -6,9 +6,9 @@
 #include <string>
 #include <vector>
 
-#include "../support/test_scene.h"
-#include "core/loss.h"
-#include "integrators/pipeline/frame_sequence.h"
+#include "tests/support/test_scene.h"
+#include <psdr/core/loss.h>
+#include <psdr/integrators/pipeline/frame_sequence.h>
 
 namespace psdr::test {
 

@@ -6,8 +6,8 @@
 
 #include <cstring>
 
-#include "../support/scenes.h"
-#include "core/parallel.h"
+#include "tests/support/scenes.h"
+#include <psdr/core/parallel.h>
 #include "stress_util.h"
 
 namespace psdr::test {

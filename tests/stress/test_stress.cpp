@@ -9,9 +9,9 @@
 #include <limits>
 #include <span>
 
-#include "../support/scenes.h"
-#include "core/error.h"
-#include "reservoir/spatiotemporal_reuse.h"
+#include "tests/support/scenes.h"
+#include <psdr/core/error.h>
+#include <psdr/reservoir/spatiotemporal_reuse.h>
 #include "stress_util.h"
 
 namespace psdr::test {

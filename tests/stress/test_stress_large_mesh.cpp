@@ -2,8 +2,8 @@
 // and differentiates (its vertices) with finite results by every estimator.
 #include <gtest/gtest.h>
 
-#include "../support/scenes.h"
-#include "core/resources.h"
+#include "tests/support/scenes.h"
+#include <psdr/core/resources.h>
 #include "stress_util.h"
 
 namespace psdr::test {

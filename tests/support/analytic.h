@@ -5,7 +5,7 @@
 #include <cmath>
 #include <vector>
 
-#include "core/camera.h"
+#include <psdr/core/camera.h>
 
 namespace psdr::test {
 

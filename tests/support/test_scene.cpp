@@ -6,8 +6,8 @@
 #include <cmath>
 #include <fstream>
 
-#include "integrators/interior/interior_estimator.h"
-#include "integrators/pipeline/tape_sink.h"
+#include <psdr/integrators/interior/interior_estimator.h>
+#include <psdr/integrators/pipeline/tape_sink.h>
 
 namespace psdr::test {
 

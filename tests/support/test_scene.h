@@ -7,11 +7,11 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
-#include "core/light_sampler.h"
-#include "core/scene_loader.h"
-#include "geometry/ray_tracer.h"
-#include "integrators/forward/forward_renderer.h"
-#include "integrators/pipeline/gradient_renderer.h"
+#include <psdr/core/light_sampler.h>
+#include <psdr/core/io/scene_loader.h>
+#include <psdr/geometry/ray_tracer.h>
+#include <psdr/integrators/forward/forward_renderer.h>
+#include <psdr/integrators/pipeline/gradient_renderer.h>
 
 namespace psdr::test {
 

@@ -1,0 +1,29 @@
+// Loading a scene from disk: scene JSON version 1 (docs/scene-format.md), a whole glTF file or a
+// Mitsuba 3 XML file (docs/mitsuba.md), chosen by extension. The result is finalized and ready to
+// render.
+#pragma once
+#include <filesystem>
+#include <map>
+#include <optional>
+#include <string>
+#include <psdr/core/scene.h>
+
+namespace psdr {
+
+// What the command line changes in a scene as it loads it (render, grad and optimize
+// --resolution and -D name=value).
+struct SceneLoadOptions {
+    // Values of the Mitsuba XML <default> parameters (each name must be declared by the file, by a
+    // <default> or a $name it uses); refused for other formats.
+    std::map<std::string, std::string> defines;
+    // Film size of every camera. The field of view is kept: the vertical one for JSON and glTF,
+    // the one along fov_axis for Mitsuba, as Mitsuba itself does for another film size.
+    std::optional<glm::ivec2> resolution;
+};
+
+Scene loadScene(const std::filesystem::path& path, const SceneLoadOptions& options = {});
+// Whether loadScene reads `path` as Mitsuba XML (a .xml file, in any case).
+bool isMitsubaScene(const std::filesystem::path& path);
+Scene loadSceneJson(const std::filesystem::path& path);
+
+}  // namespace psdr
