@@ -19,7 +19,7 @@ void checkOutputs(const CommonArgs& args, const std::vector<std::pair<std::strin
 // (precisionWarnings in geometry/ray_tracer.h).
 void warnAboutPrecision(const Scene& scene, const std::string& file);
 
-// Warnings for options that change nothing (issue 28, usability 5), one line each:
+// Warnings for options that change nothing, one line each:
 // "psdr-restir: warning: --candidates: does nothing with --method pt (…)".
 void warnAboutIdleOptions(const CommonArgs& args);
 void warnIdle(const std::string& option, const std::string& why);

@@ -2,6 +2,7 @@
 
 #include <bit>
 #include <cstring>
+#include <nlohmann/json.hpp>
 #include <psdr/core/atomic_file.h>
 #include <psdr/core/content_hash.h>
 #include <psdr/core/error.h>
@@ -109,7 +110,7 @@ void writeCheckpoint(const Checkpoint& c, const std::filesystem::path& path) {
     }
     nlohmann::json edgeViews = nlohmann::json::array();
     for (const std::vector<EdgeReservoir>& view : c.edgeReservoirs) edgeViews.push_back(blob<EdgeReservoirFields>(view));
-    const nlohmann::json j = {{"config", c.config},
+    const nlohmann::json j = {{"config", nlohmann::json::parse(c.config)},
                               {"inputs", c.inputs},
                               {"iteration", c.iteration},
                               {"burned_in", c.burnedIn},
@@ -146,8 +147,8 @@ Checkpoint readCheckpoint(const std::filesystem::path& path) {
             corrupted(file, "its contents do not match its checksum");
         const nlohmann::json j = nlohmann::json::from_cbor(body.get_binary());
         Checkpoint c;
-        c.config = j.at("config");
-        c.inputs = j.at("inputs");
+        c.config = j.at("config").dump();
+        c.inputs = j.at("inputs").get<std::map<std::string, std::string>>();
         c.iteration = j.at("iteration").get<int>();
         c.burnedIn = j.at("burned_in").get<bool>();
         c.seconds = j.at("seconds").get<double>();

@@ -1,4 +1,4 @@
-// The Laplacian smoothing penalty of a vertex parameter (issue 8, shape optimisation aids):
+// The Laplacian smoothing penalty of a vertex parameter (a shape optimisation aid):
 //   R(x) = (w / N) Σ_i ‖δ_i‖²,   δ_i = x_i − Σ_j ŵ_ij x_j,   ŵ_ij = w_ij / Σ_k w_ik,
 // over the one-rings of the start mesh's OpenMesh halfedge adjacency, with uniform (w_ij = 1) or
 // cotangent (w_ij = ½(cot α_ij + cot β_ij), clamped at 0) weights. The weights are those of the

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <cstdio>
 #include <limits>
+#include <nlohmann/json.hpp>
 #include <psdr/core/atomic_file.h>
 #include <psdr/core/content_hash.h>
 #include <psdr/core/error.h>
@@ -128,12 +129,32 @@ OptimizationLoop::~OptimizationLoop() = default;
 
 OptimizationLoop::OptimizationLoop(OptimizationConfig config, const std::filesystem::path& targetCache)
     : config_(std::move(config)) {
-    const std::string file = config_.file.string();
     requireFile(config_, "scene", config_.scene);
     Scene scene = loadConfigScene(config_, config_.scene);
     inputs_ = {{"scene", fileHash(config_.scene)}, {"scene_content", sceneHash(scene)}};
     if (!config_.targetScene.empty()) inputs_["target_scene"] = fileHash(config_.targetScene);
+    prepare(std::move(scene));
+    loadTargets(targetCache);
+    hashTargetsAndReferences();
+}
 
+OptimizationLoop::OptimizationLoop(OptimizationConfig config, Scene scene, std::vector<Image> targets)
+    : config_(std::move(config)) {
+    const std::string file = config_.file.string();
+    if (!config_.targetScene.empty() || !config_.targets.empty())
+        fail(file, config_.targets.empty() ? "target_scene" : "targets", "the targets are given in memory: leave this out");
+    inputs_ = {{"scene_content", sceneHash(scene)}};
+    prepare(std::move(scene));
+    const size_t views = scene_->scene().cameras.size();
+    if (targets.size() != views)
+        fail(file, "targets", std::to_string(targets.size()) + " image(s) for " + std::to_string(views) + " camera(s)");
+    targets_ = std::move(targets);
+    checkViews(config_, "targets", scene_->scene(), targets_);
+    hashTargetsAndReferences();
+}
+
+void OptimizationLoop::prepare(Scene scene) {
+    const std::string file = config_.file.string();
     std::vector<std::string> names;
     for (size_t i = 0; i < config_.parameters.size(); ++i) {
         const std::string field = "parameters[" + std::to_string(i) + "].name";
@@ -195,8 +216,11 @@ OptimizationLoop::OptimizationLoop(OptimizationConfig config, const std::filesys
             values = ref.values;
         }
     }
+}
 
-    // Targets: one image per camera, from files or rendered from the target scene.
+void OptimizationLoop::loadTargets(const std::filesystem::path& targetCache) {
+    // One image per camera, from files or rendered from the target scene.
+    const std::string file = config_.file.string();
     const size_t views = scene_->scene().cameras.size();
     if (!config_.targets.empty()) {
         if (config_.targets.size() != views)
@@ -241,7 +265,9 @@ OptimizationLoop::OptimizationLoop(OptimizationConfig config, const std::filesys
             }
         }
     }
+}
 
+void OptimizationLoop::hashTargetsAndReferences() {
     ContentHash targets, references;
     for (const Image& image : targets_) hashImage(targets, image);
     for (const std::vector<float>& values : references_) references.values(values);
@@ -458,11 +484,15 @@ Checkpoint OptimizationLoop::checkpoint() const {
     return c;
 }
 
-void OptimizationLoop::checkInputs(const nlohmann::json& saved) const {
+void OptimizationLoop::checkInputs(const std::map<std::string, std::string>& saved) const {
     const std::string file = config_.file.string();
     const char* again = "; --resume needs the inputs the checkpoint was made with (restore them, or start again with --overwrite)";
     auto changed = [&](const char* key) {
-        return !saved.is_object() || saved.value(key, std::string()) != inputs_.value(key, std::string());
+        const auto hash = [key](const std::map<std::string, std::string>& hashes) {
+            const auto at = hashes.find(key);
+            return at == hashes.end() ? std::string() : at->second;
+        };
+        return hash(saved) != hash(inputs_);
     };
     if (changed("scene")) fail(file, "scene", config_.scene.string() + " changed since the checkpoint was written" + again);
     if (changed("scene_content"))

@@ -11,6 +11,7 @@
 // loop's state is its parameters, optimiser moments, iteration count and stores (see checkpoint.h).
 #pragma once
 #include <filesystem>
+#include <map>
 #include <memory>
 #include <optional>
 #include <string>
@@ -44,6 +45,10 @@ public:
     // rerun with the same target scene text, spp, candidates and seed reuses them). Throws
     // psdr::Error naming the config file and field.
     OptimizationLoop(OptimizationConfig config, const std::filesystem::path& targetCache = {});
+    // The same with the scene and the targets (one image per camera) given in memory: the config's
+    // scene, targets and target_scene are not read (the last two must be empty), and a reference
+    // may not be "target_scene". parseOptimizationConfig makes a config from JSON text.
+    OptimizationLoop(OptimizationConfig config, Scene scene, std::vector<Image> targets);
     ~OptimizationLoop();
 
     const OptimizationConfig& config() const { return config_; }
@@ -78,7 +83,7 @@ public:
 
     // Hashes of what the run reads besides the config: the scene file, the loaded scene (which
     // covers the files it refers to), the target scene file, the target images and the references.
-    const nlohmann::json& inputHashes() const { return inputs_; }
+    const std::map<std::string, std::string>& inputHashes() const { return inputs_; }
 
     Checkpoint checkpoint() const;
     // Continues from a checkpoint of the same config and inputs; throws psdr::Error naming the
@@ -89,6 +94,11 @@ private:
     bool reuses() const { return config_.render.method == Method::ReSTIR; }
     GradientOptions viewOptions(size_t view, uint64_t frame) const;
     std::vector<size_t> batchViews(int iteration) const;
+    // The constructors' steps: the parameters, optimiser, shape aids and references for `scene`;
+    // the targets of the config's files or target scene; the hashes of both for --resume.
+    void prepare(Scene scene);
+    void loadTargets(const std::filesystem::path& targetCache);
+    void hashTargetsAndReferences();
     void burnIn();
     // Re-evaluates both stores on the current geometry (Algorithm 7: updateReservoirs); `moved`:
     // the parameters changed since the reservoirs were made.
@@ -100,7 +110,7 @@ private:
     // Checks the triangles of every vertex parameter and warns when their state changed.
     void watchTriangles(std::span<const float> theta);
     // Fails naming the first input whose hash differs from the checkpoint's.
-    void checkInputs(const nlohmann::json& saved) const;
+    void checkInputs(const std::map<std::string, std::string>& saved) const;
 
     // A Laplacian penalty on one vertex parameter.
     struct VertexRegularizer {
@@ -125,7 +135,7 @@ private:
     };
 
     OptimizationConfig config_;
-    nlohmann::json inputs_;
+    std::map<std::string, std::string> inputs_;
     std::unique_ptr<DifferentiableScene> scene_;
     std::vector<Image> targets_;
     std::vector<std::vector<float>> references_;  // per parameter (empty when none), flat like its values

@@ -6,6 +6,7 @@
 #include <cctype>
 #include <fstream>
 #include <sstream>
+#include <nlohmann/json.hpp>
 #include <psdr/core/atomic_file.h>
 #include <psdr/core/io/scene_loader.h>
 #include <psdr/core/svg_plot.h>
@@ -148,7 +149,7 @@ bool parseRow(const std::string& line, std::vector<double>& fields) {
 OptimizationReport::OptimizationReport(std::filesystem::path outdir, const OptimizationLoop& loop)
     : outdir_(std::move(outdir)), loop_(loop) {
     std::filesystem::create_directories(outdir_ / "snapshots");
-    writeTextFile(outdir_ / "config.json", loop_.config().json.dump(2) + "\n");
+    writeTextFile(outdir_ / "config.json", nlohmann::json::parse(loop_.config().json).dump(2) + "\n");
     for (const ParameterConfig& p : loop_.config().parameters)
         if (const Image reference = loop_.referenceImage(p.name); !reference.empty()) {
             std::filesystem::create_directories(outdir_ / "reference");
@@ -421,7 +422,7 @@ void OptimizationReport::writeIndex(bool running) const {
                 "  show();\n"
                 "})();\n</script>\n";
     }
-    html << "<h2>Config</h2>\n<pre>" << xmlEscaped(config.json.dump(2)) << "</pre>\n</body></html>\n";
+    html << "<h2>Config</h2>\n<pre>" << xmlEscaped(nlohmann::json::parse(config.json).dump(2)) << "</pre>\n</body></html>\n";
     writeTextFile(outdir_ / "index.html", html.str());
 }
 

@@ -29,14 +29,14 @@ int main(int argc, char** argv) {
     }
     try {
         fs::create_directories(out);
-        for (const psdr::tools::PaperScene& scene : psdr::tools::paperScenes()) {
+        for (const psdr::paper_scenes::PaperScene& scene : psdr::paper_scenes::paperScenes()) {
             const fs::path folder = out / scene.name;
             fs::remove_all(folder);  // no stale files from an earlier version of the scene
             fs::create_directories(folder);
             scene.write({folder, assets});
             std::printf("%s\n", folder.string().c_str());
         }
-        psdr::writeTextFile(out / "SOURCES.md", psdr::tools::paperScenesSources());
+        psdr::writeTextFile(out / "SOURCES.md", psdr::paper_scenes::paperScenesSources());
     } catch (const std::exception& e) {
         std::fprintf(stderr, "psdr-make-scenes: error: %s\n", e.what());
         return 1;

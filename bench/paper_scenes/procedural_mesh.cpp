@@ -5,7 +5,7 @@
 #include <numbers>
 #include "reproducible_output.h"
 
-namespace psdr::tools {
+namespace psdr::paper_scenes {
 namespace {
 
 constexpr double kTwoPi = 2.0 * std::numbers::pi;
@@ -190,4 +190,4 @@ void writeObj(const Mesh& mesh, const std::filesystem::path& path, const std::st
     writeTextFile(path, text);
 }
 
-}  // namespace psdr::tools
+}  // namespace psdr::paper_scenes

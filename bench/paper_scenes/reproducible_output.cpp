@@ -4,7 +4,7 @@
 #include <cstdio>
 #include <psdr/core/error.h>
 
-namespace psdr::tools {
+namespace psdr::paper_scenes {
 namespace {
 
 constexpr size_t kLineWidth = 100;
@@ -65,4 +65,4 @@ std::string layoutJson(const Json& value) {
     return out + "\n";
 }
 
-}  // namespace psdr::tools
+}  // namespace psdr::paper_scenes

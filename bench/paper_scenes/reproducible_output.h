@@ -6,7 +6,7 @@
 #include <string>
 #include <psdr/core/atomic_file.h>  // writeTextFile, for the generators
 
-namespace psdr::tools {
+namespace psdr::paper_scenes {
 
 using Json = nlohmann::ordered_json;  // keeps fields in the order a generator adds them
 
@@ -17,4 +17,4 @@ std::string formatNumber(double value);
 // otherwise its members go one per line.
 std::string layoutJson(const Json& value);
 
-}  // namespace psdr::tools
+}  // namespace psdr::paper_scenes

@@ -7,7 +7,7 @@
 #include <glm/glm.hpp>
 #include "reproducible_output.h"
 
-namespace psdr::tools {
+namespace psdr::paper_scenes {
 
 using glm::dvec2;
 using glm::dvec3;
@@ -49,4 +49,4 @@ struct BenchDerivative {
 Json benchDocument(const std::string& paper, const std::vector<BenchDerivative>& derivatives,
                    const std::vector<std::string>& optimize);
 
-}  // namespace psdr::tools
+}  // namespace psdr::paper_scenes

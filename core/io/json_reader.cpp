@@ -60,16 +60,17 @@ private:
 
 }  // namespace
 
-nlohmann::json parseJsonFile(const std::filesystem::path& path) {
-    const std::string text = readInputFile(path);
+nlohmann::json parseJsonFile(const std::filesystem::path& path) { return parseJsonText(readInputFile(path), path.string()); }
+
+nlohmann::json parseJsonText(std::string_view text, const std::string& source) {
     try {
-        return nlohmann::json::parse(text, DuplicateKeyCheck(path.string()));
+        return nlohmann::json::parse(text, DuplicateKeyCheck(source));
     } catch (const nlohmann::json::exception& e) {
         // e.what() is "[json.exception.parse_error.101] parse error at line 3, column 5: ...";
         // keep what follows the bracketed id.
         const std::string what = e.what();
         const size_t at = what.find("] ");
-        psdr::fail(path.string(), "", "malformed JSON: " + (at == std::string::npos ? what : what.substr(at + 2)));
+        psdr::fail(source, "", "malformed JSON: " + (at == std::string::npos ? what : what.substr(at + 2)));
     }
 }
 

@@ -21,6 +21,9 @@ class SceneJsonLoader {
 public:
     explicit SceneJsonLoader(const std::filesystem::path& path)
         : path_(path), dir_(path.parent_path()), document_(parseJsonFile(path)) {}
+    // Scene JSON text named `source` in errors, its relative file names taken from `directory`.
+    SceneJsonLoader(std::string_view text, const std::string& source, const std::filesystem::path& directory)
+        : path_(source), dir_(directory), document_(parseJsonText(text, source)) {}
 
     Scene load() {
         const JsonReader root(document_, path_.string(), "");
@@ -224,9 +227,22 @@ std::string lowerExtension(const std::filesystem::path& path) {
     return ext;
 }
 
+void applyResolution(Scene& scene, const SceneLoadOptions& options) {
+    if (options.resolution)
+        for (Camera& camera : scene.cameras) camera = camera.withFilmSize(options.resolution->x, options.resolution->y);
+}
+
 }  // namespace
 
 Scene loadSceneJson(const std::filesystem::path& path) { return SceneJsonLoader(path).load(); }
+
+Scene loadSceneJsonText(std::string_view json, const std::filesystem::path& directory, const SceneLoadOptions& options) {
+    if (!options.defines.empty())
+        fail(kInMemoryScene, "-D", "only Mitsuba XML scenes have <default> parameters to set (this is a JSON scene)");
+    Scene scene = SceneJsonLoader(json, kInMemoryScene, directory).load();
+    applyResolution(scene, options);
+    return scene;
+}
 
 bool isMitsubaScene(const std::filesystem::path& path) { return lowerExtension(path) == ".xml"; }
 
@@ -240,8 +256,7 @@ Scene loadScene(const std::filesystem::path& path, const SceneLoadOptions& optio
         fail(path.string(), "-D", "only Mitsuba XML scenes have <default> parameters to set (this is a " +
                                       std::string(json ? "JSON" : "glTF") + " scene)");
     Scene scene = json ? loadSceneJson(path) : loadGltfScene(path);
-    if (options.resolution)
-        for (Camera& camera : scene.cameras) camera = camera.withFilmSize(options.resolution->x, options.resolution->y);
+    applyResolution(scene, options);
     return scene;
 }
 

@@ -127,4 +127,15 @@ PixelStatistics pixelStatistics(const LoadedScene& s, const RenderOptions& optio
     return moments.statistics();
 }
 
+Estimate overSeeds(int runs, const std::function<double(uint64_t seed)>& sample) {
+    double sum = 0.0, squares = 0.0;
+    for (int r = 0; r < runs; ++r) {
+        const double v = sample(uint64_t(100 + r));
+        sum += v;
+        squares += v * v;
+    }
+    const double mean = sum / runs;
+    return {mean, std::sqrt(std::max(0.0, squares / runs - mean * mean) / (runs - 1))};
+}
+
 }  // namespace psdr::test

@@ -1,6 +1,6 @@
 // What the tests of `--boundary reparam` share: the reparameterised derivative image against
 // central finite differences of forward renders with common random numbers, averaged over
-// independent seeds so that both noises are known, and the shadow scene of tests/boundary.
+// independent seeds so that both noises are known, and the shadow scene of tests/integrators/boundary.
 #pragma once
 #include <gtest/gtest.h>
 
