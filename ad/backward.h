@@ -12,7 +12,8 @@
 namespace psdr::ad {
 
 // Sweep only: afterwards derivative(i) / Tape::adjoint are valid until the tape is cleared.
-template <class V> PSDR_AD_INLINE void backward(const Var<V>& out, const std::type_identity_t<Var<V>>& seed) {
+template <class V>
+PSDR_AD_INLINE void backward(const Var<V>& out, const std::type_identity_t<Var<V>>& seed) {
     Tape<V>::local().backward(out.node, seed.val);
 }
 
@@ -28,11 +29,14 @@ PSDR_AD_INLINE void backward(const Var<V>& out, const std::type_identity_t<Var<V
 // even if their values are NaN or inf.
 template <Pack V>
 PSDR_AD_INLINE void backward(const Var<V>& out, const std::type_identity_t<Var<V>>& seed, mask_of<V> active,
-                     GradientBuffer& g) {
+                             GradientBuffer& g) {
     backward(out, Var<V>(select(active, seed.val, V{})), g);
 }
 
 // d(out)/d(param) of the last sweep: float for scalar tapes, one value per lane for packets.
-template <class V> PSDR_AD_INLINE V derivative(ParamIndex param) { return Tape<V>::local().derivative(param); }
+template <class V>
+PSDR_AD_INLINE V derivative(ParamIndex param) {
+    return Tape<V>::local().derivative(param);
+}
 
 }  // namespace psdr::ad

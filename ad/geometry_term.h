@@ -13,7 +13,8 @@ namespace detail {
 //   ∂G/∂nx = gA d,  ∂G/∂ny = gB d,  ∂G/∂y = -∂G/∂x = gA nx + gB ny - 4 G d / r²,
 // with A = nx·d, B = ny·d, gA = sign(A) |B| / r⁴, gB = sign(B) |A| / r⁴ (sign(0) = 0, as abs).
 // Coincident points (d·d = 0) give G = 0 with zero derivative rather than NaN.
-template <class V> struct GeometryTerm {
+template <class V>
+struct GeometryTerm {
     Vec3<V> d;
     V r2, A, B, G;
 
@@ -40,7 +41,10 @@ template <class V> struct GeometryTerm {
     }
 };
 
-template <class T> PSDR_AD_INLINE bool any_active(const Vec3<T>& v) { return (v.x.node | v.y.node | v.z.node) != 0; }
+template <class T>
+PSDR_AD_INLINE bool any_active(const Vec3<T>& v) {
+    return (v.x.node | v.y.node | v.z.node) != 0;
+}
 }  // namespace detail
 
 // Taped: one node with up to 12 edges (x, nx, y, ny).
@@ -68,7 +72,8 @@ PSDR_AD_INLINE T geometry_term(const Vec3<T>& x, const Vec3<T>& nx, const Vec3<T
 // that composition. With q = gB d = ∂G/∂ny, e1 = v1 − v0, e2 = v2 − v0 and the weights
 // w = (1 − b1 − b2, b1, b2): ∂/∂v0 = w0 ∂G/∂y + (e1 − e2) × q, ∂/∂v1 = b1 ∂G/∂y + e2 × q,
 // ∂/∂v2 = b2 ∂G/∂y + q × e1, and ∂/∂x = −∂G/∂y, ∂/∂nx = gA d.
-template <class V> struct TriangleGeometryTerm {
+template <class V>
+struct TriangleGeometryTerm {
     V G;
     Vec3<V> dx, dnx, dv0, dv1, dv2;  // ∂G/∂x, ∂G/∂nx, ∂G/∂v0, ∂G/∂v1, ∂G/∂v2
 

@@ -13,7 +13,7 @@ namespace psdr::ad {
 
 // alignas(64): neighbouring buffers in a per-thread array never share a cache line.
 class alignas(64) GradientBuffer {
-  public:
+public:
     GradientBuffer() = default;
     explicit GradientBuffer(std::size_t params) { resize(params); }
 
@@ -31,14 +31,14 @@ class alignas(64) GradientBuffer {
     // Zeroes every entry; keeps the storage (no allocation in the next iteration).
     void clear();
 
-  private:
+private:
     std::vector<double> data_;
 };
 
 // A fixed array of buffers, one per worker slot (e.g. tbb::this_task_arena::current_thread_index()).
 // tbb::enumerable_thread_specific<GradientBuffer> works as well; this class needs no TBB.
 class ThreadGradients {
-  public:
+public:
     ThreadGradients(std::size_t threads, std::size_t params);
 
     GradientBuffer& local(std::size_t slot) { return buffers_[slot]; }
@@ -48,7 +48,7 @@ class ThreadGradients {
     // total = sum of all slots (total must hold params() entries); then clears every slot.
     void reduce(std::span<double> total);
 
-  private:
+private:
     std::vector<GradientBuffer> buffers_;
     std::size_t params_;
 };

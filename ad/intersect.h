@@ -9,14 +9,15 @@ namespace psdr::ad {
 
 // Hit point = o + t d = (1 - b1 - b2) v0 + b1 v1 + b2 v2. `hit` is false for parallel rays
 // (|det| <= 1e-12), misses and t <= 0; the numbers are still finite for parallel rays (0).
-template <class T> struct TriangleHit {
+template <class T>
+struct TriangleHit {
     T t, b1, b2;
     mask_t<T> hit;
 };
 
 template <class T>
 PSDR_AD_INLINE TriangleHit<T> intersect_triangle(const Vec3<T>& o, const Vec3<T>& d, const Vec3<T>& v0,
-                                         const Vec3<T>& v1, const Vec3<T>& v2) {
+                                                 const Vec3<T>& v1, const Vec3<T>& v2) {
     const Vec3<T> e1 = v1 - v0, e2 = v2 - v0;
     const Vec3<T> p = cross(d, e2);
     const T det = dot(e1, p);

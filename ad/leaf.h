@@ -17,24 +17,30 @@ PSDR_AD_INLINE Var<float> param(float value, ParamIndex i) {
 
 // Packet leaf: lane l belongs to parameter index[l] (kNoParam lanes are constants). Lanes that
 // name the same parameter all scatter into it.
-template <Pack V> PSDR_AD_INLINE Var<V> param(V value, index_of<V> index) {
+template <Pack V>
+PSDR_AD_INLINE Var<V> param(V value, index_of<V> index) {
     if (all(index == -1)) return Var<V>(value);
     return Var<V>(value, Tape<V>::local().leaf(index));
 }
-template <Pack V> PSDR_AD_INLINE Var<V> param(V value, ParamIndex i) {
+template <Pack V>
+PSDR_AD_INLINE Var<V> param(V value, ParamIndex i) {
     return param(value, index_of<V>{} + std::int32_t(i));
 }
 
 // One parameter read as any scalar type T (float: the plain value; packets: every lane).
-template <class T> PSDR_AD_INLINE T param(float value, ParamIndex i) {
+template <class T>
+PSDR_AD_INLINE T param(float value, ParamIndex i) {
     if constexpr (!is_taped<T>) return T(value);
-    else if constexpr (lanes_of<T> == 1) return param(value, i);
-    else return param(splat<value_t<T>>(value), i);
+    else if constexpr (lanes_of<T> == 1)
+        return param(value, i);
+    else
+        return param(splat<value_t<T>>(value), i);
 }
 
 // Three consecutive parameters base, base + 1, base + 2 with the values v[0], v[1], v[2] (an RGB
 // radiance, a translation) as one leaf record for all three; kNoParam gives constants.
-template <class T> PSDR_AD_INLINE Vec3<T> param_vec3(const float* v, ParamIndex base) {
+template <class T>
+PSDR_AD_INLINE Vec3<T> param_vec3(const float* v, ParamIndex base) {
     using V = value_t<T>;
     const Vec3<V> c(splat<V>(v[0]), splat<V>(v[1]), splat<V>(v[2]));
     if constexpr (!is_taped<T>) {
@@ -51,7 +57,7 @@ template <class T> PSDR_AD_INLINE Vec3<T> param_vec3(const float* v, ParamIndex 
 // active = false read nothing and yield a constant 0.
 template <class T>
 PSDR_AD_INLINE T gather_param(const float* values, index_t<T> offset, ParamIndex base,
-                      mask_t<T> active = true_mask<mask_t<T>>()) {
+                              mask_t<T> active = true_mask<mask_t<T>>()) {
     using V = value_t<T>;
     if constexpr (!Pack<V>) {
         const float v = active ? values[offset] : 0.f;

@@ -24,7 +24,8 @@ PSDR_AD_INLINE T pinhole_term(const Vec3<T>& x, const Vec3<T>& n, const glm::vec
         const V one = splat<V>(1.f);
         const V sA = select(A > 0.f, one, select(A < 0.f, -one, V{})) / D3, k = 3.f * g / D;
         return T::record_n(g, x.x.edge(-fma(sA, vn.x, k * f.x)), x.y.edge(-fma(sA, vn.y, k * f.y)),
-                           x.z.edge(-fma(sA, vn.z, k * f.z)), n.x.edge(sA * t.x), n.y.edge(sA * t.y), n.z.edge(sA * t.z));
+                           x.z.edge(-fma(sA, vn.z, k * f.z)), n.x.edge(sA * t.x), n.y.edge(sA * t.y),
+                           n.z.edge(sA * t.z));
     } else {
         const Vec3<T> t = Vec3<T>(eye) - x;
         const T depth = -dot(Vec3<T>(forward), t);

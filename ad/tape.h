@@ -45,8 +45,9 @@ namespace psdr::ad {
 // sink for constant ones) and only its distinct partials. It takes max(partials, links) entries:
 // partials and links each from the record's first entry, the kind on the last link. The sweep
 // applies the record's three adjoints to each parent through that Jacobian.
-template <class V> class Tape {
-  public:
+template <class V>
+class Tape {
+public:
     static constexpr int W = lanes_v<V>;
     using Index = index_of<V>;
 
@@ -97,10 +98,12 @@ template <class V> class Tape {
     // constants have id 0 and land in the sink). At least one id must be non-zero. Variadic, not
     // array arguments: the ids and partials stay in registers (an array would be built on the
     // stack and reloaded, which GCC's SLP vectoriser turns into store-forwarding stalls).
-    template <class... E> PSDR_AD_INLINE std::uint32_t push(const E&... e) {
+    template <class... E>
+    PSDR_AD_INLINE std::uint32_t push(const E&... e) {
         constexpr std::size_t N = sizeof...(E);
         const std::size_t n = n_edges_;
-        if (n + N > edge_cap_) [[unlikely]] grow_edges(N);
+        if (n + N > edge_cap_) [[unlikely]]
+            grow_edges(N);
         V* const p = partial_ + n;
         std::int32_t* const l = link_ + n;
         std::size_t k = 0;
@@ -113,7 +116,8 @@ template <class V> class Tape {
 
     // A vector record of kind K, written in place: the caller stores its partials at p and its
     // links (handles) at l, then commit() sets the kind and allocates the three output slots.
-    template <std::int32_t K> struct Record {
+    template <std::int32_t K>
+    struct Record {
         V* p;
         std::int32_t* l;
         Tape& tape;
@@ -127,9 +131,11 @@ template <class V> class Tape {
             return handle(std::int32_t(first));
         }
     };
-    template <std::int32_t K> PSDR_AD_INLINE Record<K> record() {
+    template <std::int32_t K>
+    PSDR_AD_INLINE Record<K> record() {
         const std::size_t n = n_edges_;
-        if (n + Record<K>::kEntries > edge_cap_) [[unlikely]] grow_edges(Record<K>::kEntries);
+        if (n + Record<K>::kEntries > edge_cap_) [[unlikely]]
+            grow_edges(Record<K>::kEntries);
         return {partial_ + n, link_ + n, *this};
     }
 
@@ -140,10 +146,12 @@ template <class V> class Tape {
     // A record of N leaves for the consecutive parameters first, first + 1, ... of each lane (a
     // -1 lane names none of them), e.g. a vertex position: one capacity check and one record for
     // all N. Returns the id of the first; leaf i has id first − i.
-    template <int N> PSDR_AD_INLINE std::uint32_t leaves(Index first) {
+    template <int N>
+    PSDR_AD_INLINE std::uint32_t leaves(Index first) {
         static_assert(N == 1 || N == 3, "psdr::ad::Tape: leaf records hold one or three leaves");
         const std::size_t k = n_leaves_, r = n_leaf_records_;
-        if (k + N > leaf_cap_) [[unlikely]] grow_leaves(N);  // records never outnumber leaves
+        if (k + N > leaf_cap_) [[unlikely]]
+            grow_leaves(N);  // records never outnumber leaves
         leaf_first_[r] = first;
         leaf_count_[r] = N;
         n_leaves_ = k + N;
@@ -151,14 +159,17 @@ template <class V> class Tape {
         return handle(-std::int32_t(k + 1));
     }
     // The handle of leaf i of a leaves<N> record whose first handle is `first`.
-    static constexpr std::uint32_t leaf_handle(std::uint32_t first, int i) { return first - std::uint32_t(i) * kIdStep; }
+    static constexpr std::uint32_t leaf_handle(std::uint32_t first, int i) {
+        return first - std::uint32_t(i) * kIdStep;
+    }
 
     // Reverse sweep from node `out` seeded with `seed`. A zero adjoint lane contributes exactly
     // zero (never 0 * inf), so untaken branches and masked-off lanes cannot poison the result.
     // Nodes recorded after `out` have zero adjoints and contribute nothing.
     void backward(std::uint32_t out, V seed) {
         const std::size_t n = n_leaves_ + n_nodes_ + 1;
-        if (n > adj_cap_) [[unlikely]] grow_adjoints(n);
+        if (n > adj_cap_) [[unlikely]]
+            grow_adjoints(n);
         std::memset(static_cast<void*>(adj_), 0, n * sizeof(V));
         swept_leaves_ = n_leaves_;
         swept_records_ = n_leaf_records_;
@@ -182,15 +193,18 @@ template <class V> class Tape {
             const V a = base[node];
             if constexpr (W == 1) {
                 if (a == 0.f) e -= arity;
-                else spread<false>(base, partial, link, e, arity, a, true);
+                else
+                    spread<false>(base, partial, link, e, arity, a, true);
             } else {
                 // Usually every lane or none is live: a predicted branch then keeps the mask off
                 // the chain of dependent adjoint updates.
                 const auto live = a != 0.f;
                 const unsigned bits = lane_bits<W>(live);
                 if (bits == (1u << W) - 1) spread<false>(base, partial, link, e, arity, a, live);
-                else if (bits == 0) e -= arity;
-                else spread<true>(base, partial, link, e, arity, a, live);
+                else if (bits == 0)
+                    e -= arity;
+                else
+                    spread<true>(base, partial, link, e, arity, a, live);
             }
         }
     }
@@ -219,7 +233,8 @@ template <class V> class Tape {
     // After backward: visit(param, adjoint) for every leaf adjoint (per lane), in leaf order.
     // Lanes that read the same parameter are visited once each; zero adjoints (masked lanes) are
     // skipped.
-    template <class Visit> PSDR_AD_INLINE void for_each_adjoint(Visit&& visit) const {
+    template <class Visit>
+    PSDR_AD_INLINE void for_each_adjoint(Visit&& visit) const {
         for_each_leaf([&visit](const Index& first, std::int32_t i, const V& a) {
             if constexpr (W == 1) {
                 if (a != 0.f) visit(ParamIndex(first + i), float(a));
@@ -271,12 +286,13 @@ template <class V> class Tape {
         }
     }
 
-  private:
+private:
     static thread_local Tape tls_;
 
     // visit(first, count, a) for each leaf record of the last sweep, in recording order: its first
     // parameter (per lane), its number of leaves, and a, where a[-i] is the adjoint of its leaf i.
-    template <class Visit> PSDR_AD_INLINE void for_each_leaf_record(Visit&& visit) const {
+    template <class Visit>
+    PSDR_AD_INLINE void for_each_leaf_record(Visit&& visit) const {
         const V* a = adj_ + swept_leaves_ - 1;
         for (std::size_t r = 0; r < swept_records_; ++r) {
             const std::int32_t n = leaf_count_[r];
@@ -286,7 +302,8 @@ template <class V> class Tape {
     }
     // visit(first, i, adjoint) for leaf i of each leaf record, in leaf order. A record holds one
     // or three leaves: two shapes, not a loop over the count (which costs twice the instructions).
-    template <class Visit> PSDR_AD_INLINE void for_each_leaf(Visit&& visit) const {
+    template <class Visit>
+    PSDR_AD_INLINE void for_each_leaf(Visit&& visit) const {
         for_each_leaf_record([&visit](const Index& first, std::int32_t n, const V* a) {
             visit(first, 0, a[0]);
             if (n == 3) visit(first, 1, a[-1]), visit(first, 2, a[-2]);
@@ -368,7 +385,9 @@ template <class V> class Tape {
             }
         }
         switch (kind) {
-            case kWeighted4: madd3(base, l + 9, p[3], ax, ay, az); [[fallthrough]];
+            case kWeighted4:
+                madd3(base, l + 9, p[3], ax, ay, az);
+                [[fallthrough]];
             case kWeighted3:
                 for (int j = 0; j < 3; ++j) madd3(base, l + 3 * j, p[j], ax, ay, az);
                 break;
@@ -397,7 +416,8 @@ template <class V> class Tape {
             --e;
             V* const t = parent_slot(base, link[e]);
             if constexpr (Masked) *t = fma(select(live, partial[e], V{}), a, *t);
-            else *t = fma(partial[e], a, *t);
+            else
+                *t = fma(partial[e], a, *t);
         }
     }
 
@@ -421,7 +441,8 @@ template <class V> class Tape {
         (void)&owner;
     }
 
-    template <class E> static E* regrow(E* p, std::size_t used, std::size_t n) {
+    template <class E>
+    static E* regrow(E* p, std::size_t used, std::size_t n) {
         E* q = new E[n];
         if (used) std::copy(p, p + used, q);
         delete[] p;
@@ -474,7 +495,7 @@ template <class V> class Tape {
     // compiler keeps them in registers from one recorded operation to the next.
     V* partial_ = nullptr;
     std::int32_t* link_ = nullptr;
-    Index* leaf_first_ = nullptr;       // per leaf record
+    Index* leaf_first_ = nullptr;  // per leaf record
     std::int32_t* leaf_count_ = nullptr;
     V* adj_ = nullptr;
     std::size_t n_edges_ = 0, n_nodes_ = 0, edge_cap_ = 0;
@@ -482,6 +503,7 @@ template <class V> class Tape {
     std::size_t adj_cap_ = 0, swept_leaves_ = 0, swept_records_ = 0, swept_nodes_ = 0;
 };
 
-template <class V> constinit thread_local Tape<V> Tape<V>::tls_{};
+template <class V>
+constinit thread_local Tape<V> Tape<V>::tls_{};
 
 }  // namespace psdr::ad

@@ -21,24 +21,27 @@ struct TextureRef {
 
 namespace detail {
 // floor(s) as a texel index wrapped into [0, n); NaN and huge inputs end up clamped in range.
-template <class V> PSDR_AD_INLINE index_of<V> wrap_index(V s0, int n) {
+template <class V>
+PSDR_AD_INLINE index_of<V> wrap_index(V s0, int n) {
     using I = index_of<V>;
     const V q = floor(s0 * (1.f / float(n)));
     I i = to_int(s0 - q * float(n));
     // Compares, not i ± n: NaN and huge inputs convert to INT_MIN, where i − n would overflow.
-    i = select(i == n, I{}, i);               // s0 − q·n rounded up to n
-    i = select(i == -1, I{} + (n - 1), i);    // or down to −1
+    i = select(i == n, I{}, i);             // s0 − q·n rounded up to n
+    i = select(i == -1, I{} + (n - 1), i);  // or down to −1
     return select(i < 0, I{}, select(i >= n, I{} + (n - 1), i));
 }
 }  // namespace detail
 
 // The four texels a bilinear lookup at uv reads (offsets of their red channel) and their
 // weights: the lookup is w00·t00 + w10·t10 + w01·t01 + w11·t11, with the cell fractions fx, fy.
-template <class V> struct BilinearFootprint {
+template <class V>
+struct BilinearFootprint {
     index_of<V> k00, k10, k01, k11;
     V fx, fy, w00, w10, w01, w11;
 };
-template <class V> PSDR_AD_INLINE BilinearFootprint<V> bilinear_footprint(const TextureRef& tex, V u, V v) {
+template <class V>
+PSDR_AD_INLINE BilinearFootprint<V> bilinear_footprint(const TextureRef& tex, V u, V v) {
     using I = index_of<V>;
     const V s = u * float(tex.width) - 0.5f;
     const V t = v * float(tex.height) - 0.5f;
@@ -61,8 +64,7 @@ template <class V> PSDR_AD_INLINE BilinearFootprint<V> bilinear_footprint(const 
 // one node per channel with edges to its four texels and to uv (partials = the finite-difference
 // slopes of the cell).
 template <class T>
-PSDR_AD_INLINE Vec3<T> bilinear(const TextureRef& tex, const Vec2<T>& uv,
-                        mask_t<T> active = true_mask<mask_t<T>>()) {
+PSDR_AD_INLINE Vec3<T> bilinear(const TextureRef& tex, const Vec2<T>& uv, mask_t<T> active = true_mask<mask_t<T>>()) {
     using V = value_t<T>;
     const BilinearFootprint<V> f = bilinear_footprint(tex, value(uv.x), value(uv.y));
     const V &fx = f.fx, &fy = f.fy, &w00 = f.w00, &w10 = f.w10, &w01 = f.w01, &w11 = f.w11;

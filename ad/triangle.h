@@ -11,8 +11,8 @@ namespace psdr::ad {
 // Taped: one weighted record (the weights are the partials of the unfused expression, shared by
 // the three components).
 template <class T>
-PSDR_AD_INLINE Vec3<T> barycentric(const Vec3<T>& v0, const Vec3<T>& v1, const Vec3<T>& v2,
-                                   const value_t<T>& b1, const value_t<T>& b2) {
+PSDR_AD_INLINE Vec3<T> barycentric(const Vec3<T>& v0, const Vec3<T>& v1, const Vec3<T>& v2, const value_t<T>& b1,
+                                   const value_t<T>& b2) {
     using V = value_t<T>;
     const V w0 = 1.f - b1 - b2;
     if constexpr (is_taped<T>) {

@@ -12,7 +12,8 @@
 
 namespace psdr::ad {
 
-template <class V> struct Var {
+template <class V>
+struct Var {
     using Mask = mask_of<V>;
 
     V val{};                 // primal value (W lanes for packets)
@@ -20,9 +21,7 @@ template <class V> struct Var {
 
     Var() = default;
     Var(float c) : val(splat<V>(c)) {}
-    Var(V c)
-        requires Pack<V>
-        : val(c) {}
+    Var(V c) requires Pack<V> : val(c) {}
     Var(V v, std::uint32_t n) : val(v), node(n) {}
 
     bool active() const { return node != 0; }
@@ -48,7 +47,8 @@ template <class V> struct Var {
         return Var(r, Tape<V>::local().push(x.edge(dx), y.edge(dy)));
     }
     // n-ary node (fused operations): record_n(r, a.edge(da), b.edge(db), ...).
-    template <class... E> PSDR_AD_INLINE static Var record_n(V r, const E&... e) {
+    template <class... E>
+    PSDR_AD_INLINE static Var record_n(V r, const E&... e) {
         if (!(e.id | ...)) return Var(r, 0);
         return Var(r, Tape<V>::local().push(e...));
     }
@@ -163,8 +163,7 @@ template <class V> struct Var {
     // sign(x), with 0 at x = 0.
     PSDR_AD_INLINE friend Var abs(const Var& x) {
         const V one = splat<V>(1.f);
-        return record(ad::abs(x.val), x,
-                      ad::select(x.val > 0.f, one, ad::select(x.val < 0.f, -one, V{})));
+        return record(ad::abs(x.val), x, ad::select(x.val > 0.f, one, ad::select(x.val < 0.f, -one, V{})));
     }
     // Piecewise constant: detached.
     PSDR_AD_INLINE friend Var floor(const Var& x) { return Var(ad::floor(x.val), 0); }

@@ -14,15 +14,15 @@
 
 namespace psdr::ad {
 
-template <class T> struct Vec2 {
+template <class T>
+struct Vec2 {
     T x{}, y{};
 
     Vec2() = default;
     Vec2(T x_, T y_) : x(x_), y(y_) {}
     Vec2(const glm::vec2& v) : x(v.x), y(v.y) {}
     template <class U>
-        requires(!std::is_same_v<T, U> && std::is_convertible_v<U, T>)
-    Vec2(const Vec2<U>& v) : x(v.x), y(v.y) {}
+    requires(!std::is_same_v<T, U> && std::is_convertible_v<U, T>) Vec2(const Vec2<U>& v) : x(v.x), y(v.y) {}
 
     PSDR_AD_INLINE friend Vec2 operator+(const Vec2& a, const Vec2& b) { return {a.x + b.x, a.y + b.y}; }
     PSDR_AD_INLINE friend Vec2 operator-(const Vec2& a, const Vec2& b) { return {a.x - b.x, a.y - b.y}; }
@@ -30,15 +30,15 @@ template <class T> struct Vec2 {
     PSDR_AD_INLINE friend Vec2 operator*(const T& s, const Vec2& a) { return {s * a.x, s * a.y}; }
 };
 
-template <class T> struct Vec3 {
+template <class T>
+struct Vec3 {
     T x{}, y{}, z{};
 
     Vec3() = default;
     Vec3(T x_, T y_, T z_) : x(x_), y(y_), z(z_) {}
     Vec3(const glm::vec3& v) : x(v.x), y(v.y), z(v.z) {}
     template <class U>
-        requires(!std::is_same_v<T, U> && std::is_convertible_v<U, T>)
-    Vec3(const Vec3<U>& v) : x(v.x), y(v.y), z(v.z) {}
+    requires(!std::is_same_v<T, U> && std::is_convertible_v<U, T>) Vec3(const Vec3<U>& v) : x(v.x), y(v.y), z(v.z) {}
 
     T& operator[](int i) { return i == 0 ? x : i == 1 ? y : z; }
     const T& operator[](int i) const { return i == 0 ? x : i == 1 ? y : z; }
@@ -61,19 +61,25 @@ template <class T> struct Vec3 {
 
 namespace detail {
 // The three output slots of a vector record as a Vec3.
-template <class T> PSDR_AD_INLINE Vec3<T> record_outputs(const Vec3<value_t<T>>& r, std::uint32_t first) {
+template <class T>
+PSDR_AD_INLINE Vec3<T> record_outputs(const Vec3<value_t<T>>& r, std::uint32_t first) {
     constexpr std::uint32_t step = Tape<value_t<T>>::kIdStep;
     return {T(r.x, first), T(r.y, first + step), T(r.z, first + 2 * step)};
 }
 // The links of a vector parent: one per component (0, the sink, for constant ones).
-template <class T> PSDR_AD_INLINE void put_links(std::int32_t* l, const Vec3<T>& v) {
+template <class T>
+PSDR_AD_INLINE void put_links(std::int32_t* l, const Vec3<T>& v) {
     l[0] = std::int32_t(v.x.node), l[1] = std::int32_t(v.y.node), l[2] = std::int32_t(v.z.node);
 }
-template <class T> PSDR_AD_INLINE std::uint32_t ids(const Vec3<T>& v) { return v.x.node | v.y.node | v.z.node; }
+template <class T>
+PSDR_AD_INLINE std::uint32_t ids(const Vec3<T>& v) {
+    return v.x.node | v.y.node | v.z.node;
+}
 }  // namespace detail
 
 // a * s + b, component-wise.
-template <class T> PSDR_AD_INLINE Vec3<T> fma(const Vec3<T>& a, const T& s, const Vec3<T>& b) {
+template <class T>
+PSDR_AD_INLINE Vec3<T> fma(const Vec3<T>& a, const T& s, const Vec3<T>& b) {
     return {fma(a.x, s, b.x), fma(a.y, s, b.y), fma(a.z, s, b.z)};
 }
 // dot and length are fused on taped types: one node whose edges carry the exact local partials
@@ -81,19 +87,24 @@ template <class T> PSDR_AD_INLINE Vec3<T> fma(const Vec3<T>& a, const T& s, cons
 // (ad/tape.h), whose three results share their partials.
 // The primal values are computed with the same float operations as the untaped code, so float,
 // Real and RealP agree bit for bit.
-template <class T> PSDR_AD_INLINE T dot(const Vec3<T>& a, const Vec3<T>& b) {
+template <class T>
+PSDR_AD_INLINE T dot(const Vec3<T>& a, const Vec3<T>& b) {
     if constexpr (is_taped<T>) {
         using V = value_t<T>;
         const V r = fma(a.x.val, b.x.val, fma(a.y.val, b.y.val, a.z.val * b.z.val));
         // A constant side (channel weights, a fixed direction) gets no edges.
-        if (!(b.x.node | b.y.node | b.z.node)) return T::record_n(r, a.x.edge(b.x.val), a.y.edge(b.y.val), a.z.edge(b.z.val));
-        if (!(a.x.node | a.y.node | a.z.node)) return T::record_n(r, b.x.edge(a.x.val), b.y.edge(a.y.val), b.z.edge(a.z.val));
-        return T::record_n(r, a.x.edge(b.x.val), a.y.edge(b.y.val), a.z.edge(b.z.val), b.x.edge(a.x.val), b.y.edge(a.y.val), b.z.edge(a.z.val));
+        if (!(b.x.node | b.y.node | b.z.node))
+            return T::record_n(r, a.x.edge(b.x.val), a.y.edge(b.y.val), a.z.edge(b.z.val));
+        if (!(a.x.node | a.y.node | a.z.node))
+            return T::record_n(r, b.x.edge(a.x.val), b.y.edge(a.y.val), b.z.edge(a.z.val));
+        return T::record_n(r, a.x.edge(b.x.val), a.y.edge(b.y.val), a.z.edge(b.z.val), b.x.edge(a.x.val),
+                           b.y.edge(a.y.val), b.z.edge(a.z.val));
     } else {
         return fma(a.x, b.x, fma(a.y, b.y, a.z * b.z));
     }
 }
-template <class T> PSDR_AD_INLINE Vec3<T> cross(const Vec3<T>& a, const Vec3<T>& b) {
+template <class T>
+PSDR_AD_INLINE Vec3<T> cross(const Vec3<T>& a, const Vec3<T>& b) {
     if constexpr (is_taped<T>) {
         using V = value_t<T>;
         const Vec3<V> va = value(a), vb = value(b);
@@ -107,9 +118,13 @@ template <class T> PSDR_AD_INLINE Vec3<T> cross(const Vec3<T>& a, const Vec3<T>&
         return {a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x};
     }
 }
-template <class T> PSDR_AD_INLINE T squared_length(const Vec3<T>& v) { return dot(v, v); }
+template <class T>
+PSDR_AD_INLINE T squared_length(const Vec3<T>& v) {
+    return dot(v, v);
+}
 // Subgradient at the zero vector: 0 (sqrt's convention). Taped: one node, partials v / |v|.
-template <class T> PSDR_AD_INLINE T length(const Vec3<T>& v) {
+template <class T>
+PSDR_AD_INLINE T length(const Vec3<T>& v) {
     if constexpr (is_taped<T>) {
         using V = value_t<T>;
         const V x = v.x.val, y = v.y.val, z = v.z.val;
@@ -127,7 +142,8 @@ template <class T> PSDR_AD_INLINE T length(const Vec3<T>& v) {
 // derivative instead of inf/NaN. 1/sqrt rather than rsqrt: the rsqrt partial -|v|^-3/2 would
 // overflow float for |v| < ~1e-13, while the exact Jacobian (I - n n^T)/|v| is at most |v|^-1.
 // Taped: one normalize record (partials n̂ and 1/|v|, from which the sweep applies that Jacobian).
-template <class T> PSDR_AD_INLINE Vec3<T> normalize(const Vec3<T>& v) {
+template <class T>
+PSDR_AD_INLINE Vec3<T> normalize(const Vec3<T>& v) {
     if constexpr (is_taped<T>) {
         using V = value_t<T>;
         const V x = v.x.val, y = v.y.val, z = v.z.val;
@@ -146,21 +162,34 @@ template <class T> PSDR_AD_INLINE Vec3<T> normalize(const Vec3<T>& v) {
         return v * inv;
     }
 }
-template <class T> PSDR_AD_INLINE Vec3<T> lerp(const Vec3<T>& a, const Vec3<T>& b, const T& t) {
+template <class T>
+PSDR_AD_INLINE Vec3<T> lerp(const Vec3<T>& a, const Vec3<T>& b, const T& t) {
     return a + (b - a) * t;
 }
-template <class T> PSDR_AD_INLINE T lerp(const T& a, const T& b, const T& t) { return fma(t, b - a, a); }
+template <class T>
+PSDR_AD_INLINE T lerp(const T& a, const T& b, const T& t) {
+    return fma(t, b - a, a);
+}
 
-template <class T> PSDR_AD_INLINE Vec3<value_t<T>> value(const Vec3<T>& v) {
+template <class T>
+PSDR_AD_INLINE Vec3<value_t<T>> value(const Vec3<T>& v) {
     return {value(v.x), value(v.y), value(v.z)};
 }
-template <class T> PSDR_AD_INLINE Vec2<value_t<T>> value(const Vec2<T>& v) { return {value(v.x), value(v.y)}; }
-template <class T> PSDR_AD_INLINE Vec3<T> detach(const Vec3<T>& v) {
+template <class T>
+PSDR_AD_INLINE Vec2<value_t<T>> value(const Vec2<T>& v) {
+    return {value(v.x), value(v.y)};
+}
+template <class T>
+PSDR_AD_INLINE Vec3<T> detach(const Vec3<T>& v) {
     return {detach(v.x), detach(v.y), detach(v.z)};
 }
-template <class T> PSDR_AD_INLINE Vec2<T> detach(const Vec2<T>& v) { return {detach(v.x), detach(v.y)}; }
+template <class T>
+PSDR_AD_INLINE Vec2<T> detach(const Vec2<T>& v) {
+    return {detach(v.x), detach(v.y)};
+}
 
-template <class T> PSDR_AD_INLINE Vec3<T> select(const mask_t<T>& m, const Vec3<T>& a, const Vec3<T>& b) {
+template <class T>
+PSDR_AD_INLINE Vec3<T> select(const mask_t<T>& m, const Vec3<T>& a, const Vec3<T>& b) {
     return {select(m, a.x, b.x), select(m, a.y, b.y), select(m, a.z, b.z)};
 }
 

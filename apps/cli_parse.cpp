@@ -71,8 +71,8 @@ std::string extrasMessage(CLI::App& app, CLI::App& command, const std::string& m
                (top ? "" : command.get_name() + " ") + "--help)";
     }
     if (top)
-        return "unknown command '" + first + "'" + didYouMean(first, commandNames(app)) + " (commands: " +
-               nameList(commandNames(app)) + ")";
+        return "unknown command '" + first + "'" + didYouMean(first, commandNames(app)) +
+               " (commands: " + nameList(commandNames(app)) + ")";
     return where + "unexpected argument '" + first + "' (see psdr-restir " + command.get_name() + " --help)";
 }
 
@@ -80,7 +80,7 @@ std::string extrasMessage(CLI::App& app, CLI::App& command, const std::string& m
 
 CLI::Validator wholeNumber(long long lo, long long hi) {
     const std::string range = hi == INT_MAX ? "at least " + std::to_string(lo)
-                                              : "in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]";
+                                            : "in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]";
     return CLI::Validator(
         [lo, hi, range](std::string& input) {
             long long value = 0;
@@ -91,13 +91,15 @@ CLI::Validator wholeNumber(long long lo, long long hi) {
             if (value < lo || value > hi) return "must be " + range + got(input);
             return std::string();
         },
-        hi == INT_MAX ? "INT >= " + std::to_string(lo) : "INT in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
+        hi == INT_MAX ? "INT >= " + std::to_string(lo)
+                      : "INT in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
 }
 
 CLI::Validator finiteNumber(double lo, double hi, bool aboveLo) {
-    const std::string range = aboveLo && lo == 0.0 && hi == HUGE_VAL ? "positive"
-                              : hi == HUGE_VAL ? (aboveLo ? "above " : "at least ") + numberText(lo)
-                                               : "in " + std::string(aboveLo ? "(" : "[") + numberText(lo) + ", " + numberText(hi) + "]";
+    const std::string range =
+        aboveLo && lo == 0.0 && hi == HUGE_VAL ? "positive"
+        : hi == HUGE_VAL                       ? (aboveLo ? "above " : "at least ") + numberText(lo)
+                         : "in " + std::string(aboveLo ? "(" : "[") + numberText(lo) + ", " + numberText(hi) + "]";
     return CLI::Validator(
         [lo, hi, aboveLo, range](std::string& input) {
             char* end = nullptr;
@@ -122,8 +124,9 @@ CLI::Validator oneOf(std::vector<std::string> names) {
 }
 
 CLI::Validator zeroOrOne() {
-    return CLI::Validator([](std::string& input) { return input == "0" || input == "1" ? std::string() : "must be 0 or 1" + got(input); },
-                          "{0, 1}");
+    return CLI::Validator(
+        [](std::string& input) { return input == "0" || input == "1" ? std::string() : "must be 0 or 1" + got(input); },
+        "{0, 1}");
 }
 
 CLI::Validator unsignedNumber() {
@@ -198,7 +201,9 @@ int reportParseError(CLI::App& app, const CLI::ParseError& error) {
         // "Could not convert: --seed = abc"
         const std::string what = message.substr(19);
         const size_t equals = what.find(" = ");
-        message = where + (equals == std::string::npos ? what : what.substr(0, equals) + ": cannot read '" + what.substr(equals + 3) + "'");
+        message = where + (equals == std::string::npos
+                               ? what
+                               : what.substr(0, equals) + ": cannot read '" + what.substr(equals + 3) + "'");
     } else if (dynamic_cast<const CLI::ArgumentMismatch*>(&error)) {
         // "--spp: 1 required INT:INT in [1, 1048576] missing"
         message = where + message.substr(0, message.find(':')) + ": needs a value";

@@ -1,11 +1,11 @@
 // Option checks and parse-error reporting for the CLI11 command line, in the project's wording:
 // every usage error is one line "psdr-restir: error: …" with exit status 1 (docs/cli.md).
 #pragma once
-#include <CLI/CLI.hpp>
 #include <climits>
 #include <cmath>
 #include <string>
 #include <vector>
+#include <CLI/CLI.hpp>
 #include <psdr/core/math.h>
 
 namespace psdr::cli {

@@ -7,8 +7,8 @@
 #include <psdr/apps/cli_parse.h>
 #include <psdr/core/atomic_file.h>
 #include <psdr/core/error.h>
-#include <psdr/core/resources.h>
 #include <psdr/core/io/scene_loader.h>
+#include <psdr/core/resources.h>
 #include <psdr/geometry/ray_tracer.h>
 
 namespace psdr::cli {
@@ -38,8 +38,10 @@ void checkOutputs(const CommonArgs& args, const std::vector<std::pair<std::strin
     outputs.insert(outputs.end(), extra.begin(), extra.end());
     for (size_t i = 0; i < outputs.size(); ++i)
         for (size_t j = 0; j < i; ++j)
-            if (std::filesystem::weakly_canonical(outputs[i].second) == std::filesystem::weakly_canonical(outputs[j].second))
-                fail(outputs[i].second, outputs[i].first, "is also the file of " + outputs[j].first + " (one would overwrite the other)");
+            if (std::filesystem::weakly_canonical(outputs[i].second) ==
+                std::filesystem::weakly_canonical(outputs[j].second))
+                fail(outputs[i].second, outputs[i].first,
+                     "is also the file of " + outputs[j].first + " (one would overwrite the other)");
 }
 
 void warnAboutPrecision(const Scene& scene, const std::string& file) {
@@ -52,22 +54,30 @@ void warnIdle(const std::string& option, const std::string& why) {
 }
 
 void warnAboutIdleOptions(const CommonArgs& args) {
-    auto given = [&](const char* option) { return std::find(args.given.begin(), args.given.end(), option) != args.given.end(); };
+    auto given = [&](const char* option) {
+        return std::find(args.given.begin(), args.given.end(), option) != args.given.end();
+    };
     if (!args.animate.empty() && args.frames == 1)
-        warnIdle("--animate", "does nothing with one frame (the parameter moves after each frame but the last; give --frames 2 or more)");
+        warnIdle(
+            "--animate",
+            "does nothing with one frame (the parameter moves after each frame but the last; give --frames 2 or more)");
     if (args.method == "pt")
         for (const char* option : {"--candidates", "--target-visibility"})
             if (given(option))
-                warnIdle(option, "does nothing with --method pt (one light sample per camera ray; RIS and ReSTIR use it)");
+                warnIdle(option,
+                         "does nothing with --method pt (one light sample per camera ray; RIS and ReSTIR use it)");
     if (args.method != "restir") {
-        for (const char* option : {"--neighbours", "--radius", "--normal-threshold", "--confidence-cap", "--reuse-weights"})
+        for (const char* option :
+             {"--neighbours", "--radius", "--normal-threshold", "--confidence-cap", "--reuse-weights"})
             if (given(option)) warnIdle(option, "does nothing with --method " + args.method + " (a ReSTIR option)");
         if (args.burnIn > 0)
-            warnIdle("--burn-in", "does nothing with --method " + args.method + " (nothing is reused from frame to frame; burn-in frames only take time)");
+            warnIdle("--burn-in", "does nothing with --method " + args.method +
+                                      " (nothing is reused from frame to frame; burn-in frames only take time)");
     }
 }
 
-void warnAboutUnlitViews(const DifferentiableScene& differentiable, const std::vector<int>& cameras, const std::string& file) {
+void warnAboutUnlitViews(const DifferentiableScene& differentiable, const std::vector<int>& cameras,
+                         const std::string& file) {
     // A cheap test, without occlusion, so that it never warns about a scene that is lit: 32 × 32
     // camera rays. A ray that meets the front of an emitter shows light; otherwise some emitter
     // triangle's front half-space must reach the bounding box of the shapes the rays hit, else
@@ -97,14 +107,17 @@ void warnAboutUnlitViews(const DifferentiableScene& differentiable, const std::v
                 hitAny = true;
                 const TriangleRef ref = scene.locate(hit->triangle);
                 const Shape& shape = scene.shapes[ref.shape];
-                if (bright(shape.emitter) && glm::dot(shape.mesh.areaNormal(ref.local), direction) < 0.0f) emitterSeen = true;
+                if (bright(shape.emitter) && glm::dot(shape.mesh.areaNormal(ref.local), direction) < 0.0f)
+                    emitterSeen = true;
                 if (hitShapes.insert(ref.shape).second)
                     for (const Vec3& p : shape.mesh.positions) seen.extend(p);
             }
         if (emitterSeen) continue;
         const std::string view = scene.cameras.size() > 1 ? "camera " + std::to_string(c) : "the camera";
         if (!hitAny) {
-            std::fprintf(stderr, "psdr-restir: warning: %s: %s sees no surface and the scene has no environment map: the image is black\n",
+            std::fprintf(stderr,
+                         "psdr-restir: warning: %s: %s sees no surface and the scene has no environment map: the image "
+                         "is black\n",
                          file.c_str(), view.c_str());
             continue;
         }
@@ -122,7 +135,9 @@ void warnAboutUnlitViews(const DifferentiableScene& differentiable, const std::v
             }
         }
         if (!lit)
-            std::fprintf(stderr, "psdr-restir: warning: %s: every emitter faces away from what %s sees: the image shows no reflected light\n",
+            std::fprintf(stderr,
+                         "psdr-restir: warning: %s: every emitter faces away from what %s sees: the image shows no "
+                         "reflected light\n",
                          file.c_str(), view.c_str());
     }
 }
@@ -167,7 +182,8 @@ std::unique_ptr<DifferentiableScene> loadDifferentiableScene(const CommonArgs& a
         const std::string animated = parameterBlockOf(parseAnimation(args.animate).selector);
         if (std::find(names.begin(), names.end(), animated) == names.end()) names.push_back(animated);
     }
-    auto scene = std::make_unique<DifferentiableScene>(loadScene(args.scene, sceneLoadOptions(args.resolution, args.defines)), names);
+    auto scene = std::make_unique<DifferentiableScene>(
+        loadScene(args.scene, sceneLoadOptions(args.resolution, args.defines)), names);
     warnAboutPrecision(scene->scene(), args.scene);
     if (size_t(args.camera) >= scene->scene().cameras.size())
         fail(args.scene, "--camera", "the scene has " + std::to_string(scene->scene().cameras.size()) + " camera(s)");

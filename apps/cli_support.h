@@ -1,7 +1,7 @@
 // Small pieces the subcommands share: output-path checks before any work, and the --stats JSON.
 #pragma once
-#include <nlohmann/json.hpp>
 #include <string>
+#include <nlohmann/json.hpp>
 #include <psdr/apps/commands.h>
 #include <psdr/core/io/scene_loader.h>
 #include <psdr/integrators/pipeline/frame_sequence.h>

@@ -30,14 +30,14 @@ struct RenderArgs : CommonArgs {};
 struct GradArgs : CommonArgs {
     std::string param, terms = "default";
     int primarySamples = 0, pixelSamples = 0, secondarySamples = 0;  // 0: pixel count × spp
-    double edgeEpsilon = 0.1;                  // ε of Eq. 27 (fraction of samples by length)
-    bool noEdgeGuide = false;                  // secondary edges by length only
+    double edgeEpsilon = 0.1;                                        // ε of Eq. 27 (fraction of samples by length)
+    bool noEdgeGuide = false;                                        // secondary edges by length only
     int antithetic = 0;
-    bool independentNeighbours = false;        // antithetic paths search their own neighbours
-    double fd = 0.0;  // > 0: central finite differences with this step instead of AD
-    std::string boundary = "edge";             // edge | reparam (Loubet et al. 2019)
-    int reparamRays = 4;                       // auxiliary rays per reparameterised integral
-    float reparamKappa = 1000.0f;              // vMF concentration of the convolution (§4.2)
+    bool independentNeighbours = false;  // antithetic paths search their own neighbours
+    double fd = 0.0;                     // > 0: central finite differences with this step instead of AD
+    std::string boundary = "edge";       // edge | reparam (Loubet et al. 2019)
+    int reparamRays = 4;                 // auxiliary rays per reparameterised integral
+    float reparamKappa = 1000.0f;        // vMF concentration of the convolution (§4.2)
     // The false-colour picture (docs/cli.md): its range (0: the robust scale of the image), the
     // map (auto: one-sided for an image of one sign) and the dimmed forward image underneath.
     double scale = 0.0;

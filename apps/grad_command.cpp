@@ -57,12 +57,13 @@ void warnAboutTerms(const GradArgs& args, const GradientTerms& terms, const Para
         return;
     }
     // With --boundary reparam the interior estimator carries the visibility derivatives too.
-    const GradientTerms needed = args.boundary == "reparam" ? GradientTerms{.interior = true} : neededGradientTerms(parameters);
+    const GradientTerms needed =
+        args.boundary == "reparam" ? GradientTerms{.interior = true} : neededGradientTerms(parameters);
     const bool zero = !((terms.interior && needed.interior) || (terms.primary && needed.primary) ||
                         (terms.pixel && needed.pixel) || (terms.secondary && needed.secondary));
     if (zero)
-        warnIdle("--terms", termNames(terms) + ": none of these terms depends on " + parameterBlockOf(args.param) + " (it needs " +
-                                termNames(needed) + "): the derivative image is zero");
+        warnIdle("--terms", termNames(terms) + ": none of these terms depends on " + parameterBlockOf(args.param) +
+                                " (it needs " + termNames(needed) + "): the derivative image is zero");
 }
 
 // An 8-bit output (.png, .jpg) of a derivative holds its false-colour picture, so that negative
@@ -89,9 +90,12 @@ PictureScale pictureScale(const GradArgs& args, const Image& derivative) {
 std::string describe(const PictureScale& p) {
     const std::string s = colourBarLabel(p.scale), minus = colourBarLabel(-p.scale);
     switch (p.map) {
-        case ColourMap::Positive: return "one-sided: white 0 … dark red " + s;
-        case ColourMap::Negative: return "one-sided: dark blue " + minus + " … white 0";
-        default: return "diverging: blue " + minus + " … white 0 … red " + s;
+        case ColourMap::Positive:
+            return "one-sided: white 0 … dark red " + s;
+        case ColourMap::Negative:
+            return "one-sided: dark blue " + minus + " … white 0";
+        default:
+            return "diverging: blue " + minus + " … white 0 … red " + s;
     }
 }
 
@@ -99,7 +103,8 @@ std::string describe(const PictureScale& p) {
 
 int runGrad(const GradArgs& args) {
     if (isPicture(args.output)) checkOutputs(args);
-    else checkOutputs(args, {{"the false-colour PNG beside -o", picturePathBeside(args.output).string()}});
+    else
+        checkOutputs(args, {{"the false-colour PNG beside -o", picturePathBeside(args.output).string()}});
     GradientOptions options(renderOptions(args));  // the passes sample like a render
     options.primarySamples = args.primarySamples;
     options.antithetic = args.antithetic;
@@ -161,8 +166,11 @@ int runGrad(const GradArgs& args) {
     }
     std::fprintf(stderr, "psdr-restir: wrote %s (false colour, %s)\n", wrote.c_str(), describe(picture).c_str());
     writeStats(args, secondsLoad, frames,
-               {{"param", args.param}, {"estimator", args.fd > 0.0 ? "finite_differences" : "pipeline"},
-                {"fd_step", args.fd}, {"png_scale", picture.scale}, {"png_colormap", colourMapName(picture.map)}});
+               {{"param", args.param},
+                {"estimator", args.fd > 0.0 ? "finite_differences" : "pipeline"},
+                {"fd_step", args.fd},
+                {"png_scale", picture.scale},
+                {"png_colormap", colourMapName(picture.map)}});
     return 0;
 }
 

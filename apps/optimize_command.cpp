@@ -14,11 +14,11 @@
 #include <nlohmann/json.hpp>
 #include <psdr/apps/cli_support.h>
 #include <psdr/apps/commands.h>
+#include <psdr/apps/optimize/checkpoint.h>
 #include <psdr/apps/optimize/optimize_report.h>
 #include <psdr/core/error.h>
 #include <psdr/core/parallel.h>
 #include <psdr/core/progress.h>
-#include <psdr/apps/optimize/checkpoint.h>
 
 namespace psdr::cli {
 namespace {
@@ -50,8 +50,8 @@ constexpr int kInterruptedStatus = 130;
 
 // What a run writes into OUTDIR (docs/optimize.md, Outputs). --overwrite removes these and the
 // temporary files of an interrupted write; targets/ is a cache checked by its key, and kept.
-constexpr const char* kRunOutputs[] = {"loss.csv",  "loss.svg",   "snapshots",   "params.json",    "parameters.csv",
-                                       "plots",     "reference",  "index.html",  "checkpoint.cbor", "config.json"};
+constexpr const char* kRunOutputs[] = {"loss.csv", "loss.svg",  "snapshots",  "params.json",     "parameters.csv",
+                                       "plots",    "reference", "index.html", "checkpoint.cbor", "config.json"};
 constexpr const char* kLockFile = ".lock";
 constexpr const char* kTargetCache = "targets";
 
@@ -76,8 +76,9 @@ public:
         if (fd_ < 0) fail(lock.string(), "", std::string("cannot create the lock file (") + std::strerror(errno) + ")");
         if (::flock(fd_, LOCK_EX | LOCK_NB) != 0)
             fail(dir.string(), option,
-                 errno == EWOULDBLOCK ? "another psdr-restir optimize is writing to this directory (it holds " + lock.string() + ")"
-                                      : std::string("cannot lock ") + lock.string() + " (" + std::strerror(errno) + ")");
+                 errno == EWOULDBLOCK
+                     ? "another psdr-restir optimize is writing to this directory (it holds " + lock.string() + ")"
+                     : std::string("cannot lock ") + lock.string() + " (" + std::strerror(errno) + ")");
     }
     ~LockedOutputDirectory() { ::close(fd_); }
     LockedOutputDirectory(const LockedOutputDirectory&) = delete;
@@ -112,12 +113,15 @@ void prepareOutputDirectory(const OptimizeArgs& args, const LockedOutputDirector
     const std::vector<std::string> entries = dir.entries();
     if (entries.empty() || args.resume) return;
     if (!args.overwrite)
-        fail(args.output, "-o", "is not empty (it holds '" + entries.front() +
-                                    "'); continue that run with --resume or replace its outputs with --overwrite");
+        fail(args.output, "-o",
+             "is not empty (it holds '" + entries.front() +
+                 "'); continue that run with --resume or replace its outputs with --overwrite");
     for (const std::string& name : entries)
         if (name != kTargetCache && !isRunOutput(name))
-            fail(args.output, "--overwrite", "holds '" + name + "', which psdr-restir optimize does not write; "
-                                             "--overwrite removes only a previous run's outputs (choose another directory)");
+            fail(args.output, "--overwrite",
+                 "holds '" + name +
+                     "', which psdr-restir optimize does not write; "
+                     "--overwrite removes only a previous run's outputs (choose another directory)");
     for (const std::string& name : entries)
         if (name != kTargetCache) std::filesystem::remove_all(std::filesystem::path(args.output) / name);
 }
@@ -155,8 +159,9 @@ int runOptimize(const OptimizeArgs& args) {
     std::error_code error;
     const std::filesystem::path configDir = config.file.has_parent_path() ? config.file.parent_path() : ".";
     if (std::filesystem::equivalent(outdir, configDir, error))
-        fail(args.output, "-o", "is the config's own directory; the run would write its config.json and outputs among the "
-                                "inputs (choose another directory)");
+        fail(args.output, "-o",
+             "is the config's own directory; the run would write its config.json and outputs among the "
+             "inputs (choose another directory)");
     LockedOutputDirectory lock(outdir, "-o");
     std::optional<OptimizationLoop> started;
     std::optional<Checkpoint> saved;
@@ -191,16 +196,19 @@ int runOptimize(const OptimizeArgs& args) {
         const int done = loop.iteration();
         progress.unitDone();
         if (terminal)
-            std::fprintf(stderr, "\rpsdr-restir optimize: iteration %d/%d  loss %.4g  %.3f s/iteration  ends about %s   ", done,
-                         c.iterations, r.loss, r.seconds - before, ProgressLog::finishClock(progress.secondsLeft()).c_str());
+            std::fprintf(
+                stderr, "\rpsdr-restir optimize: iteration %d/%d  loss %.4g  %.3f s/iteration  ends about %s   ", done,
+                c.iterations, r.loss, r.seconds - before, ProgressLog::finishClock(progress.secondsLeft()).c_str());
         if (done % c.snapshotEvery == 0 || loop.finished()) report.snapshot();
         const bool interrupted = stop.requested() && !loop.finished();
         if ((c.checkpointEvery > 0 && done % c.checkpointEvery == 0) || loop.finished() || interrupted)
             writeCheckpoint(loop.checkpoint(), checkpointFile);
         if (interrupted) {
             report.writeIndex(false);
-            std::fprintf(stderr, "%spsdr-restir optimize: interrupted after iteration %d; checkpoint %s (continue with --resume)\n",
-                         terminal ? "\n" : "", done, checkpointFile.string().c_str());
+            std::fprintf(
+                stderr,
+                "%spsdr-restir optimize: interrupted after iteration %d; checkpoint %s (continue with --resume)\n",
+                terminal ? "\n" : "", done, checkpointFile.string().c_str());
             return kInterruptedStatus;
         }
     }
@@ -209,9 +217,10 @@ int runOptimize(const OptimizeArgs& args) {
     const IterationRecord& last = loop.history().back();
     std::string summary = "loss " + std::to_string(last.loss);
     if (const auto error = loop.parameterError()) summary += ", parameter RMSE " + std::to_string(*error);
-    if (loop.skippedGradients() > 0) summary += ", " + std::to_string(loop.skippedGradients()) + " non-finite gradient entries skipped";
-    std::fprintf(stderr, "psdr-restir optimize: %d iterations in %.2f s (%s); report: %s\n", loop.iteration(), last.seconds,
-                 summary.c_str(), (outdir / "index.html").string().c_str());
+    if (loop.skippedGradients() > 0)
+        summary += ", " + std::to_string(loop.skippedGradients()) + " non-finite gradient entries skipped";
+    std::fprintf(stderr, "psdr-restir optimize: %d iterations in %.2f s (%s); report: %s\n", loop.iteration(),
+                 last.seconds, summary.c_str(), (outdir / "index.html").string().c_str());
     return 0;
 }
 

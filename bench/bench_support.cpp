@@ -55,7 +55,9 @@ Reference cachedReference(const std::filesystem::path& file, const std::function
     return reference;
 }
 
-int unitsFitting(double budget, double secondsPerUnit) { return std::max(1, int(std::lround(budget / secondsPerUnit))); }
+int unitsFitting(double budget, double secondsPerUnit) {
+    return std::max(1, int(std::lround(budget / secondsPerUnit)));
+}
 
 bool selected(const std::vector<std::string>& only, const std::string& suite) {
     return only.empty() || std::find(only.begin(), only.end(), suite) != only.end();

@@ -10,7 +10,8 @@ constexpr double kMonteCarloSlope = -0.5;  // d log(error) / d log(time)
 
 // log y at log x on the piecewise-linear curve through (log x_i, log y_i), x sorted ascending;
 // beyond the ends, the line of slope `outsideSlope` through the nearest point.
-Interpolated interpolateLogLog(const std::vector<double>& x, const std::vector<double>& y, double at, double outsideSlope) {
+Interpolated interpolateLogLog(const std::vector<double>& x, const std::vector<double>& y, double at,
+                               double outsideSlope) {
     const double lx = std::log(at);
     if (at <= x.front() || at >= x.back()) {
         const size_t end = at <= x.front() ? 0 : x.size() - 1;
@@ -23,7 +24,8 @@ Interpolated interpolateLogLog(const std::vector<double>& x, const std::vector<d
 }
 
 void sortBy(std::vector<LadderPoint>& ladder, double LadderPoint::*key) {
-    std::sort(ladder.begin(), ladder.end(), [key](const LadderPoint& a, const LadderPoint& b) { return a.*key < b.*key; });
+    std::sort(ladder.begin(), ladder.end(),
+              [key](const LadderPoint& a, const LadderPoint& b) { return a.*key < b.*key; });
 }
 
 std::vector<double> column(const std::vector<LadderPoint>& ladder, double LadderPoint::*key) {

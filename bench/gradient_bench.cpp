@@ -4,15 +4,14 @@
 // the tape's cost on the renderer's own path contribution (taped + swept over primal).
 #include <benchmark/benchmark.h>
 
-
+#include <psdr/core/io/scene_loader.h>
 #include <psdr/core/loss.h>
 #include <psdr/core/parallel.h>
 #include <psdr/core/resources.h>
-#include <psdr/core/io/scene_loader.h>
 #include <psdr/integrators/forward/forward_renderer.h>
 #include <psdr/integrators/interior/interior_estimator.h>
-#include <psdr/integrators/pipeline/tape_sink.h>
 #include <psdr/integrators/pipeline/gradient_renderer.h>
+#include <psdr/integrators/pipeline/tape_sink.h>
 
 namespace psdr {
 namespace {
@@ -117,7 +116,6 @@ void BM_ContributionRatios(benchmark::State& state) {
 
 }  // namespace
 }  // namespace psdr
-
 
 // Runs in this order, so peak_rss_mb after 256 spp shows any growth over 1 and 16 spp.
 BENCHMARK(psdr::BM_DifferentiableOverSampling)

@@ -4,11 +4,11 @@
 #include <cmath>
 #include <cstdio>
 
-#include "bench/equal_time.h"
 #include <psdr/core/atomic_file.h>
 #include <psdr/core/resources.h>
 #include <psdr/core/svg_plot.h>
 #include <psdr/integrators/pipeline/frame_sequence.h>
+#include "bench/equal_time.h"
 
 namespace psdr::bench {
 namespace {
@@ -17,7 +17,8 @@ constexpr GradientTerms kInterior{.interior = true};
 constexpr GradientTerms kAllTerms = GradientTerms::all();
 constexpr int kCandidates = 4;
 // Series colours of the error-against-time plots (the anchor is drawn solid, the others dashed).
-const char* const kPlotColours[] = {"#1f77b4", "#d62728", "#2ca02c", "#9467bd", "#ff7f0e", "#8c564b", "#e377c2", "#17becf"};
+const char* const kPlotColours[] = {"#1f77b4", "#d62728", "#2ca02c", "#9467bd",
+                                    "#ff7f0e", "#8c564b", "#e377c2", "#17becf"};
 
 // A derivative-image estimator: the sum of one or more timed parts. Fig. 7's "ReSTIR on some terms"
 // is such a sum (a RIS part for some terms, a ReSTIR part for the others), because GradientOptions
@@ -35,7 +36,7 @@ struct Suite {
     GradientTerms terms;                 // of the reference
     int referenceSpp;                    // quick mode; times SuiteSettings::referenceScale
     std::vector<Variant> variants;
-    std::string anchor;                  // the variant the others are compared with
+    std::string anchor;  // the variant the others are compared with
     Quantity quantity = Quantity::Derivative;
 };
 
@@ -65,14 +66,22 @@ std::vector<Suite> suites() {
     const GradientTerms boundaries{.primary = true, .pixel = true, .secondary = true};
     const GradientTerms secondary{.secondary = true};
     return {
-        {"fig9_tree", "Fig. 9: full derivative (all terms) of a tree's shadow", "tree", kAllTerms, 4096,
+        {"fig9_tree",
+         "Fig. 9: full derivative (all terms) of a tree's shadow",
+         "tree",
+         kAllTerms,
+         4096,
          {{"pt", {options(Method::PT, 1, kAllTerms)}},
           {"ris", {options(Method::RIS, 1, kAllTerms)}},
           {"restir", {options(Method::ReSTIR, 1, kAllTerms)}},
           {"restir_no_edge_guide", {withEdgeGuide(options(Method::ReSTIR, 1, kAllTerms), false)}},
           {"restir_edge_guide_eps0.5", {withEdgeGuide(options(Method::ReSTIR, 1, kAllTerms), true, 0.5f)}}},
          "restir"},
-        {"fig7_knot", "Fig. 7: ReSTIR applied to some terms (all terms estimated)", "knot", kAllTerms, 4096,
+        {"fig7_knot",
+         "Fig. 7: ReSTIR applied to some terms (all terms estimated)",
+         "knot",
+         kAllTerms,
+         4096,
          {{"ris", {options(Method::RIS, 1, kAllTerms)}},
           {"b1_restir_interior", {options(Method::ReSTIR, 1, kInterior), options(Method::RIS, 1, boundaries)}},
           {"b2_restir_interior_primary_pixel",
@@ -80,7 +89,11 @@ std::vector<Suite> suites() {
           {"b3_restir_all", {withEdgeGuide(options(Method::ReSTIR, 1, kAllTerms), false)}},
           {"b4_restir_all_edge_guide", {withEdgeGuide(options(Method::ReSTIR, 1, kAllTerms), true)}}},
          "b4_restir_all_edge_guide"},
-        {"fig8_pig", "Fig. 8: interior derivative, antithetic sampling", "pig", kInterior, 1024,
+        {"fig8_pig",
+         "Fig. 8: interior derivative, antithetic sampling",
+         "pig",
+         kInterior,
+         1024,
          {{"ris_anti0", {options(Method::RIS, 4, kInterior)}},
           {"ris_anti2", {antithetic(options(Method::RIS, 4, kInterior), 2, true)}},
           {"ris_anti4", {antithetic(options(Method::RIS, 4, kInterior), 4, true)}},
@@ -106,7 +119,8 @@ std::vector<Suite> componentSuites() {
                      scene,
                      t,
                      1024,
-                     {{"pt", {options(Method::PT, 1, t)}}, {"ris", {options(Method::RIS, 1, t)}},
+                     {{"pt", {options(Method::PT, 1, t)}},
+                      {"ris", {options(Method::RIS, 1, t)}},
                       {"restir", {options(Method::ReSTIR, 1, t)}}},
                      "restir"};
     };
@@ -129,10 +143,17 @@ std::vector<Suite> forwardSuites() {
     const GradientOptions restir = options(Method::ReSTIR, 1, kInterior);
     std::vector<Suite> all;
     for (const char* scene : {"knot", "key", "tree", "oxalis"})
-        all.push_back({std::string("forward_") + scene, std::string("Forward image of the ") + scene, scene, kInterior, 4096,
-                       {{"pt", {options(Method::PT, 1, kInterior)}}, {"ris", {options(Method::RIS, 1, kInterior)}},
-                        {"restir", {restir}}, {"restir_pairwise", {withReuseWeights(restir, ReuseWeights::Pairwise)}}},
-                       "restir", Quantity::Forward});
+        all.push_back({std::string("forward_") + scene,
+                       std::string("Forward image of the ") + scene,
+                       scene,
+                       kInterior,
+                       4096,
+                       {{"pt", {options(Method::PT, 1, kInterior)}},
+                        {"ris", {options(Method::RIS, 1, kInterior)}},
+                        {"restir", {restir}},
+                        {"restir_pairwise", {withReuseWeights(restir, ReuseWeights::Pairwise)}}},
+                       "restir",
+                       Quantity::Forward});
     return all;
 }
 
@@ -153,7 +174,8 @@ Run runPart(DifferentiableScene& scene, ad::ParamIndex k, const GradientOptions&
         SequenceOptions sequence;
         sequence.frames = s.frames;
         sequence.burnIn = s.burnIn;
-        const SequenceResult r = forward ? renderSequence(scene, o, sequence) : derivativeSequence(scene, k, o, sequence);
+        const SequenceResult r =
+            forward ? renderSequence(scene, o, sequence) : derivativeSequence(scene, k, o, sequence);
         return {r.last, r.seconds / s.frames, r.storeSeconds / s.frames, r.reuseSeconds / s.frames};
     }
     Timer timer;
@@ -217,11 +239,20 @@ VariantResult measureVariant(const SuiteRun& run, const Variant& v, const std::v
             const double error = relativeError(r.image, run.reference.image);
             mean.seconds += r.seconds / s.seeds;
             mean.error += error / s.seeds;
-            run.report.record({{"suite", run.suite.name}, {"scene", run.suite.sceneDir}, {"parameter", run.parameter},
-                               {"variant", v.name}, {"spp", v.parts.front().spp * scale}, {"seed", seed},
-                               {"time_s", r.seconds}, {"store_s", r.storeSeconds}, {"reuse_thread_s", r.reuseSeconds},
-                               {"rel_error", error}, {"frames", s.frames}, {"burn_in", s.burnIn},
-                               {"resolution", s.resolution}, {"reference_rel_error", run.reference.relativeError}});
+            run.report.record({{"suite", run.suite.name},
+                               {"scene", run.suite.sceneDir},
+                               {"parameter", run.parameter},
+                               {"variant", v.name},
+                               {"spp", v.parts.front().spp * scale},
+                               {"seed", seed},
+                               {"time_s", r.seconds},
+                               {"store_s", r.storeSeconds},
+                               {"reuse_thread_s", r.reuseSeconds},
+                               {"rel_error", error},
+                               {"frames", s.frames},
+                               {"burn_in", s.burnIn},
+                               {"resolution", s.resolution},
+                               {"reference_rel_error", run.reference.relativeError}});
         }
         result.spp.push_back(v.parts.front().spp * scale);
         result.ladder.push_back(mean);
@@ -260,24 +291,34 @@ std::string number(const char* format, double value) {
 std::string equalTimeTable(const Suite& suite, const std::vector<VariantResult>& results, size_t anchor, double time,
                            Report& report) {
     const Interpolated anchorError = errorAtTime(results[anchor].ladder, time);
-    std::string table = "Common time " + number("%.4f", time) + " s per frame.\n\n"
-                        "| variant | spp ladder | s/frame | rel. error | error at common time | error / " + suite.anchor +
-                        " | time to " + suite.anchor + "'s error / common time |\n|---|---|---|---|---|---|---|\n";
+    std::string table = "Common time " + number("%.4f", time) +
+                        " s per frame.\n\n"
+                        "| variant | spp ladder | s/frame | rel. error | error at common time | error / " +
+                        suite.anchor + " | time to " + suite.anchor +
+                        "'s error / common time |\n|---|---|---|---|---|---|---|\n";
     std::string ratios;
     for (size_t i = 0; i < results.size(); ++i) {
         const std::vector<LadderPoint>& ladder = results[i].ladder;
         const Interpolated e = errorAtTime(ladder, time);
-        if (i != anchor) ratios += (ratios.empty() ? "" : ", ") + suite.variants[i].name + " " + number("%.2f", e.value / anchorError.value);
+        if (i != anchor)
+            ratios += (ratios.empty() ? "" : ", ") + suite.variants[i].name + " " +
+                      number("%.2f", e.value / anchorError.value);
         const Interpolated t = timeForError(ladder, anchorError.value);
         const char* mark = e.extrapolated ? " (extrap.)" : "";
-        table += "| " + suite.variants[i].name + " | " + joined(results[i].spp, [](int n) { return std::to_string(n); }) +
-                 " | " + joined(ladder, [](const LadderPoint& p) { return number("%.3f", p.seconds); }) + " | " +
+        table += "| " + suite.variants[i].name + " | " +
+                 joined(results[i].spp, [](int n) { return std::to_string(n); }) + " | " +
+                 joined(ladder, [](const LadderPoint& p) { return number("%.3f", p.seconds); }) + " | " +
                  joined(ladder, [](const LadderPoint& p) { return number("%.4f", p.error); }) + " | " +
                  number("%.4f", e.value) + mark + " | " + number("%.2f", e.value / anchorError.value) + " | " +
                  number("%.2f", t.value / time) + (t.extrapolated ? " (extrap.)" : "") + " |\n";
-        report.record({{"suite", suite.name}, {"variant", suite.variants[i].name}, {"kind", "equal_time"},
-                       {"common_time_s", time}, {"error_at_common_time", e.value}, {"extrapolated", e.extrapolated},
-                       {"error_ratio_to_anchor", e.value / anchorError.value}, {"anchor", suite.anchor},
+        report.record({{"suite", suite.name},
+                       {"variant", suite.variants[i].name},
+                       {"kind", "equal_time"},
+                       {"common_time_s", time},
+                       {"error_at_common_time", e.value},
+                       {"extrapolated", e.extrapolated},
+                       {"error_ratio_to_anchor", e.value / anchorError.value},
+                       {"anchor", suite.anchor},
                        {"time_to_anchor_error_s", t.value}});
     }
     report.summary += "| " + suite.name + " | " + suite.anchor + " | " + ratios + " |\n";
@@ -285,7 +326,8 @@ std::string equalTimeTable(const Suite& suite, const std::vector<VariantResult>&
 }
 
 void runSuite(const Suite& suite, const SuiteSettings& s, const std::filesystem::path& dir, Report& report) {
-    const std::filesystem::path sceneDir = std::filesystem::path(PSDR_SOURCE_DIR) / "data/scenes/paper" / suite.sceneDir;
+    const std::filesystem::path sceneDir =
+        std::filesystem::path(PSDR_SOURCE_DIR) / "data/scenes/paper" / suite.sceneDir;
     if (!std::filesystem::exists(sceneDir / "bench.json")) {
         std::fprintf(stderr, "psdr-bench: %s skipped: %s missing\n", suite.name.c_str(), sceneDir.c_str());
         report.markdown += "## " + suite.figure + "\n\nSkipped: " + sceneDir.string() + " is missing.\n\n";
@@ -309,7 +351,8 @@ void runSuite(const Suite& suite, const SuiteSettings& s, const std::filesystem:
     results[anchor] = measureVariant(run, suite.variants[anchor], s.anchorLadder);
     const double time = std::sqrt(results[anchor].ladder.front().seconds * results[anchor].ladder.back().seconds);
     for (size_t i = 0; i < suite.variants.size(); ++i)
-        if (i != anchor) results[i] = measureVariant(run, suite.variants[i], matchedScales(run, suite.variants[i], time));
+        if (i != anchor)
+            results[i] = measureVariant(run, suite.variants[i], matchedScales(run, suite.variants[i], time));
     // Error against time per variant, log-log, with the common time marked by the anchor's point.
     std::vector<Series> series;
     for (size_t i = 0; i < suite.variants.size(); ++i) {
@@ -320,12 +363,12 @@ void runSuite(const Suite& suite, const SuiteSettings& s, const std::filesystem:
     writeTextFile(dir / (suite.name + ".svg"),
                   plotSvg({suite.figure, "seconds per frame", "relative error", true, true}, series));
     const std::string quantity = suite.quantity == Quantity::Forward ? "the image I" : "dI/d`" + parameter + "`";
-    report.markdown += "## " + suite.figure + "\n\nScene `" + suite.sceneDir + "`, " + quantity + ", " +
-                       std::to_string(s.resolution) + "² pixels; reference PT at " + std::to_string(suite.referenceSpp * s.referenceScale) +
-                       " spp (relative error " + number("%.4f", reference.relativeError) + "); errors are means over " +
-                       std::to_string(s.seeds) + " seeds; suite time " + number("%.0f", timer.seconds()) + " s.\n\n" +
-                       equalTimeTable(suite, results, anchor, time, report) + "\n![error against time](" + suite.name +
-                       ".svg)\n\n";
+    report.markdown +=
+        "## " + suite.figure + "\n\nScene `" + suite.sceneDir + "`, " + quantity + ", " + std::to_string(s.resolution) +
+        "² pixels; reference PT at " + std::to_string(suite.referenceSpp * s.referenceScale) + " spp (relative error " +
+        number("%.4f", reference.relativeError) + "); errors are means over " + std::to_string(s.seeds) +
+        " seeds; suite time " + number("%.0f", timer.seconds()) + " s.\n\n" +
+        equalTimeTable(suite, results, anchor, time, report) + "\n![error against time](" + suite.name + ".svg)\n\n";
     std::fprintf(stderr, "psdr-bench: %s done in %.0f s\n", suite.name.c_str(), timer.seconds());
 }
 
@@ -343,7 +386,8 @@ std::vector<std::pair<std::string, Suite>> allSuites() {
 void runImageSuites(const SuiteSettings& settings, const std::filesystem::path& dir, Report& report,
                     const std::vector<std::string>& only) {
     for (const auto& [group, suite] : allSuites())
-        if (selected(only, suite.name) || (!group.empty() && selected(only, group))) runSuite(suite, settings, dir, report);
+        if (selected(only, suite.name) || (!group.empty() && selected(only, group)))
+            runSuite(suite, settings, dir, report);
 }
 
 std::vector<std::string> imageSuiteNames() {

@@ -14,9 +14,9 @@ namespace psdr::bench {
 
 struct SuiteSettings {
     int resolution, frames, burnIn, seeds;
-    int referenceScale;       // multiplies each suite's reference spp
-    std::vector<int> anchorLadder;          // spp multipliers of the anchor variant's base spp
-    std::vector<double> matchedFractions;   // the other variants' ladders: these fractions of the common time
+    int referenceScale;                    // multiplies each suite's reference spp
+    std::vector<int> anchorLadder;         // spp multipliers of the anchor variant's base spp
+    std::vector<double> matchedFractions;  // the other variants' ladders: these fractions of the common time
 };
 
 // Runs the suites named in `only` (all when empty): forward_<knot|key|tree|oxalis> ("equal_time"

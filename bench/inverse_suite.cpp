@@ -5,8 +5,8 @@
 #include <cstdio>
 #include <map>
 
-#include <psdr/core/resources.h>
 #include <psdr/apps/optimize/optimization_loop.h>
+#include <psdr/core/resources.h>
 
 namespace psdr::bench {
 namespace {
@@ -53,14 +53,17 @@ void runComparison(const Comparison& c, const InverseSettings& s, const std::fil
     config.resolution = glm::ivec2(s.resolution);
     const int iterations = std::max(1, int(std::lround(config.iterations * s.iterationScale)));
     // Targets depend on the seed; each seed's are rendered once and shared by the three methods.
-    auto cache = [&](int seed) { return dir / ("inverse_" + c.scene + "_" + std::to_string(s.resolution)) / std::to_string(seed); };
+    auto cache = [&](int seed) {
+        return dir / ("inverse_" + c.scene + "_" + std::to_string(s.resolution)) / std::to_string(seed);
+    };
 
     std::map<Method, std::vector<Run>> runs;
     std::map<Method, int> spp;
     auto runSeeds = [&](Method method, int samples) {
         spp[method] = samples;
         for (int seed = 1; seed <= s.seeds; ++seed) {
-            const Run& r = runs[method].emplace_back(optimize(config, method, samples, iterations, uint64_t(seed), cache(seed)));
+            const Run& r =
+                runs[method].emplace_back(optimize(config, method, samples, iterations, uint64_t(seed), cache(seed)));
             std::fprintf(stderr, "psdr-bench: %s seed %d %s (%d spp) %.1f s, error %.4f\n", c.suite.c_str(), seed,
                          methodName(method).c_str(), samples, r.seconds, r.error);
         }
@@ -80,9 +83,15 @@ void runComparison(const Comparison& c, const InverseSettings& s, const std::fil
         for (size_t i = 0; i < list.size(); ++i) {
             meanError[method] += list[i].error / double(list.size());
             meanSeconds[method] += list[i].seconds / double(list.size());
-            report.record({{"suite", c.suite}, {"scene", c.scene}, {"method", methodName(method)}, {"seed", i + 1},
-                           {"spp", spp[method]}, {"iterations", iterations}, {"resolution", s.resolution},
-                           {"seconds", list[i].seconds}, {"start_param_error", list[i].startError},
+            report.record({{"suite", c.suite},
+                           {"scene", c.scene},
+                           {"method", methodName(method)},
+                           {"seed", i + 1},
+                           {"spp", spp[method]},
+                           {"iterations", iterations},
+                           {"resolution", s.resolution},
+                           {"seconds", list[i].seconds},
+                           {"start_param_error", list[i].startError},
                            {"param_error", list[i].error}});
         }
     }
@@ -90,7 +99,8 @@ void runComparison(const Comparison& c, const InverseSettings& s, const std::fil
         char line[320];
         std::snprintf(line, sizeof line, "| %s | %s | %d | %d | %.1f | %.4f | %.4f | %.2f |\n", c.figure.c_str(),
                       methodName(method).c_str(), spp[method], iterations, meanSeconds[method],
-                      runs[method].front().startError, meanError[method], meanError[method] / meanError[Method::ReSTIR]);
+                      runs[method].front().startError, meanError[method],
+                      meanError[method] / meanError[Method::ReSTIR]);
         table += line;
     }
 }
@@ -118,13 +128,14 @@ void runInverseSuites(const InverseSettings& s, const std::filesystem::path& dir
             any = true;
         }
     if (!any) return;
-    report.markdown += "## Inverse rendering at equal time (paper §8.2)\n\n"
-                       "Each `data/scenes/paper/<scene>/optimize.json` run as written with ReSTIR (1 spp, 4 candidates, "
-                       "its burn-in), and with PT and RIS at the spp that make a run take about as long (calibrated "
-                       "from a 1-spp run), same optimiser, learning rate and iterations. Error: RMSE of the "
-                       "parameters against the target scene's after the last iteration, mean over " +
-                       std::to_string(s.seeds) + " seeds (each seed its own targets); " + std::to_string(s.resolution) +
-                       "² views.\n\n" + table + "\n";
+    report.markdown +=
+        "## Inverse rendering at equal time (paper §8.2)\n\n"
+        "Each `data/scenes/paper/<scene>/optimize.json` run as written with ReSTIR (1 spp, 4 candidates, "
+        "its burn-in), and with PT and RIS at the spp that make a run take about as long (calibrated "
+        "from a 1-spp run), same optimiser, learning rate and iterations. Error: RMSE of the "
+        "parameters against the target scene's after the last iteration, mean over " +
+        std::to_string(s.seeds) + " seeds (each seed its own targets); " + std::to_string(s.resolution) +
+        "² views.\n\n" + table + "\n";
 }
 
 }  // namespace psdr::bench

@@ -13,8 +13,8 @@
 namespace psdr::bench {
 
 struct InverseSettings {
-    int resolution;          // film size of every view (square)
-    double iterationScale;   // multiplies each config's iterations
+    int resolution;         // film size of every view (square)
+    double iterationScale;  // multiplies each config's iterations
     int seeds;
 };
 

@@ -18,9 +18,11 @@ namespace {
 
 int runBench(const std::string& mode, const std::filesystem::path& dir, const std::vector<std::string>& only) {
     const bool quick = mode == "quick";
-    const bench::SuiteSettings images = quick ? bench::SuiteSettings{64, 6, 2, 2, 1, {1, 2, 4}, {0.5, 1.0, 2.0}}
-                                              : bench::SuiteSettings{128, 16, 4, 4, 4, {1, 2, 4, 8}, {0.35, 0.7, 1.4, 2.8}};
-    const bench::InverseSettings inverse = quick ? bench::InverseSettings{64, 1.0, 2} : bench::InverseSettings{128, 2.0, 3};
+    const bench::SuiteSettings images =
+        quick ? bench::SuiteSettings{64, 6, 2, 2, 1, {1, 2, 4}, {0.5, 1.0, 2.0}}
+              : bench::SuiteSettings{128, 16, 4, 4, 4, {1, 2, 4, 8}, {0.35, 0.7, 1.4, 2.8}};
+    const bench::InverseSettings inverse =
+        quick ? bench::InverseSettings{64, 1.0, 2} : bench::InverseSettings{128, 2.0, 3};
     std::filesystem::create_directories(dir);
     Timer total;
     bench::Report report;
@@ -35,7 +37,8 @@ int runBench(const std::string& mode, const std::filesystem::path& dir, const st
         report.summary.empty() ? ""
                                : "## Summary\n\nEach variant's error at the suite's common time over the anchor's "
                                  "(> 1: the anchor has the lower error).\n\n| suite | anchor | error / anchor's |\n"
-                                 "|---|---|---|\n" + report.summary + "\n";
+                                 "|---|---|---|\n" +
+                                     report.summary + "\n";
     const std::string text = "# psdr-bench " + mode + "\n\n" + summary + report.markdown + footer;
     writeTextFile(dir / "report.md", text);
     std::printf("%s", text.c_str());
@@ -51,8 +54,10 @@ int main(int argc, char** argv) {
     std::string out = "bench-out";
     std::vector<std::string> only;
     for (const char* mode : {"quick", "full"}) {
-        CLI::App* sub = app.add_subcommand(mode, std::string(mode) == "quick" ? "A few minutes on 2 cores" : "The full suite");
-        sub->add_option("--out", out, "Output directory (results.jsonl, report.md, cached references)")->capture_default_str();
+        CLI::App* sub =
+            app.add_subcommand(mode, std::string(mode) == "quick" ? "A few minutes on 2 cores" : "The full suite");
+        sub->add_option("--out", out, "Output directory (results.jsonl, report.md, cached references)")
+            ->capture_default_str();
         std::vector<std::string> suites = psdr::bench::imageSuiteNames();
         for (const std::string& name : psdr::bench::inverseSuiteNames()) suites.push_back(name);
         sub->add_option("--only", only, "Run only these suites")->check(CLI::IsMember(suites));

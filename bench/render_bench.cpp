@@ -5,10 +5,10 @@
 #include <embree3/rtcore.h>
 
 #include <cstring>
+#include <psdr/core/io/scene_loader.h>
 #include <psdr/core/light_sampler.h>
 #include <psdr/core/parallel.h>
 #include <psdr/core/resources.h>
-#include <psdr/core/io/scene_loader.h>
 #include <psdr/core/surface_point.h>
 #include <psdr/geometry/ray_tracer.h>
 #include <psdr/integrators/forward/forward_renderer.h>
@@ -85,10 +85,10 @@ struct RawEmbree {
             const TriangleMesh& m = s.shapes[i].mesh;
             RTCGeometry g = rtcNewGeometry(device, RTC_GEOMETRY_TYPE_TRIANGLE);
             auto* v = static_cast<float*>(rtcSetNewGeometryBuffer(g, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3,
-                                                                   sizeof(Vec3), m.positions.size() + 1));
+                                                                  sizeof(Vec3), m.positions.size() + 1));
             std::memcpy(v, m.positions.data(), m.positions.size() * sizeof(Vec3));
             auto* t = static_cast<unsigned*>(rtcSetNewGeometryBuffer(g, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3,
-                                                                      sizeof(glm::uvec3), m.triangles.size()));
+                                                                     sizeof(glm::uvec3), m.triangles.size()));
             std::memcpy(t, m.triangles.data(), m.triangles.size() * sizeof(glm::uvec3));
             rtcCommitGeometry(g);
             rtcAttachGeometry(scene, g);
@@ -137,7 +137,8 @@ void BM_RendererVersusRawEmbree(benchmark::State& state) {
     const double n = double(state.iterations());
     state.counters["raw_rays_per_s"] = rayCount * n / rawSeconds;
     state.counters["render_rays_per_s"] = double(renderRays) / renderSeconds;
-    state.counters["render_over_raw_time_per_ray"] = (renderSeconds / double(renderRays)) / (rawSeconds / (rayCount * n));
+    state.counters["render_over_raw_time_per_ray"] =
+        (renderSeconds / double(renderRays)) / (rawSeconds / (rayCount * n));
 }
 
 // Time per candidate of streaming RIS with visibility in the target (Eq. 14): a camera ray, then

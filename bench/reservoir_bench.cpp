@@ -34,7 +34,8 @@ void BM_PointIndexQuery(benchmark::State& state) {
     const std::vector<Vec3> queries = randomPoints(4096, 2);
     uint32_t out[kNeighbours];
     size_t i = 0;
-    for (auto _ : state) benchmark::DoNotOptimize(index.nearest(queries[i++ % queries.size()], kNeighbours, kRadius, out));
+    for (auto _ : state)
+        benchmark::DoNotOptimize(index.nearest(queries[i++ % queries.size()], kNeighbours, kRadius, out));
     state.SetItemsProcessed(state.iterations());
 }
 
@@ -117,18 +118,21 @@ void BM_EdgeReservoirStoreNeighbours(benchmark::State& state) {
     uint32_t out[kNeighbours];
     size_t i = 0;
     for (auto _ : state)
-        benchmark::DoNotOptimize(s->store.neighbours(s->store[i++ % s->store.size()].position, kNeighbours, radius, out));
+        benchmark::DoNotOptimize(
+            s->store.neighbours(s->store[i++ % s->store.size()].position, kNeighbours, radius, out));
     state.SetItemsProcessed(state.iterations());
 }
 
 // Algorithm 3 over the current reservoir and k neighbours with a constant target: the merge alone.
 void BM_SpatiotemporalReuseMerge(benchmark::State& state) {
     const int k = int(state.range(0));
-    std::vector<ReuseCandidate<LightSample>> inputs(size_t(k + 1), ReuseCandidate<LightSample>{LightSample{}, 0.5f, 4.0f});
+    std::vector<ReuseCandidate<LightSample>> inputs(size_t(k + 1),
+                                                    ReuseCandidate<LightSample>{LightSample{}, 0.5f, 4.0f});
     Rng rng(3, 0, 0, 0, 0);
     const auto target = [](const LightSample&, size_t) { return 1.0f; };
     for (auto _ : state)
-        benchmark::DoNotOptimize(spatiotemporalReuse<LightSample>(inputs, 80.0f, target, [&](size_t) { return rng.next(); }).W);
+        benchmark::DoNotOptimize(
+            spatiotemporalReuse<LightSample>(inputs, 80.0f, target, [&](size_t) { return rng.next(); }).W);
     state.SetItemsProcessed(state.iterations());
 }
 

@@ -14,7 +14,9 @@ public:
     Camera() = default;
     Camera(Vec3 eye, Vec3 target, Vec3 up, float fovYDegrees, int width, int height);
     // The same view on a film of another size (the vertical field of view is kept).
-    Camera withFilmSize(int width, int height) const { return Camera(eye_, eye_ + forward_, up_, fovYDegrees_, width, height); }
+    Camera withFilmSize(int width, int height) const {
+        return Camera(eye_, eye_ + forward_, up_, fovYDegrees_, width, height);
+    }
 
     int width() const { return width_; }
     int height() const { return height_; }

@@ -9,8 +9,10 @@ namespace psdr {
 namespace {
 
 // sRGB control points (ColorBrewer YlOrRd and Blues, starting at white), evenly spaced in t.
-constexpr std::array<std::array<float, 3>, 5> kWarm = {{{255, 255, 255}, {254, 217, 118}, {253, 141, 60}, {227, 26, 28}, {128, 0, 38}}};
-constexpr std::array<std::array<float, 3>, 5> kCool = {{{255, 255, 255}, {198, 219, 239}, {107, 174, 214}, {33, 113, 181}, {8, 48, 107}}};
+constexpr std::array<std::array<float, 3>, 5> kWarm = {
+    {{255, 255, 255}, {254, 217, 118}, {253, 141, 60}, {227, 26, 28}, {128, 0, 38}}};
+constexpr std::array<std::array<float, 3>, 5> kCool = {
+    {{255, 255, 255}, {198, 219, 239}, {107, 174, 214}, {33, 113, 181}, {8, 48, 107}}};
 
 // t in [0, 1] along a one-sided ramp, interpolated in sRGB and returned linear.
 Color ramp(const std::array<std::array<float, 3>, 5>& points, float t) {
@@ -53,7 +55,8 @@ void drawText(Image& image, const std::string& text, int x, int y, int font) {
                 for (int col = 0; col < 3 * font; ++col)
                     if (glyph->rows[size_t(row / font)] & (4 >> (col / font))) {
                         const int px = x + col, py = y + row;
-                        if (px >= 0 && px < image.width() && py >= 0 && py < image.height()) image(px, py) = Color(0.0f);
+                        if (px >= 0 && px < image.width() && py >= 0 && py < image.height())
+                            image(px, py) = Color(0.0f);
                     }
         x += 4 * font;
     }
@@ -70,9 +73,12 @@ Color dimmed(const Color& forward) {
 
 const char* colourMapName(ColourMap map) {
     switch (map) {
-        case ColourMap::Positive: return "positive";
-        case ColourMap::Negative: return "negative";
-        default: return "diverging";
+        case ColourMap::Positive:
+            return "positive";
+        case ColourMap::Negative:
+            return "negative";
+        default:
+            return "diverging";
     }
 }
 
@@ -104,8 +110,10 @@ Color falseColour(float v, float scale, ColourMap map) {
     const float t = v / scale;
     if (!(scale > 0.0f) || !std::isfinite(t)) return Color(1.0f);
     switch (map) {
-        case ColourMap::Positive: return ramp(kWarm, t);
-        case ColourMap::Negative: return ramp(kCool, -t);
+        case ColourMap::Positive:
+            return ramp(kWarm, t);
+        case ColourMap::Negative:
+            return ramp(kCool, -t);
         default: {
             const Color red(0.8f, 0.02f, 0.02f), blue(0.02f, 0.1f, 0.8f);
             return glm::mix(Color(1.0f), t > 0.0f ? red : blue, std::min(std::abs(t), 1.0f));
@@ -152,7 +160,8 @@ Image derivativePicture(const Image& image, float scale, ColourMap map, const Im
         }
 
     // The ramp from the lowest to the highest value of the map, ticks at its ends and middle.
-    const double lo = map == ColourMap::Positive ? 0.0 : -double(scale), hi = map == ColourMap::Negative ? 0.0 : double(scale);
+    const double lo = map == ColourMap::Positive ? 0.0 : -double(scale),
+                 hi = map == ColourMap::Negative ? 0.0 : double(scale);
     for (int x = bar.x0; x <= bar.x1; ++x) {
         const double v = lo + (hi - lo) * double(x - bar.x0) / double(bar.x1 - bar.x0);
         const Color colour = falseColour(float(v), scale, map);
@@ -164,7 +173,8 @@ Image derivativePicture(const Image& image, float scale, ColourMap map, const Im
     for (int i = 0; i < 3; ++i) {
         const int tickLeft = xs[i] - (i == 2 ? bar.font - 1 : 0);  // the right tick ends at the ramp's last column
         for (int y = 0; y < 2 * bar.font; ++y)
-            for (int dx = 0; dx < bar.font; ++dx) out(std::min(tickLeft + dx, bar.width - 1), tickTop + y) = Color(0.0f);
+            for (int dx = 0; dx < bar.font; ++dx)
+                out(std::min(tickLeft + dx, bar.width - 1), tickTop + y) = Color(0.0f);
         // Left label starts at the left end, right label ends at the right end, middle is centred.
         const std::string label = colourBarLabel(scale > 0.0f ? values[i] : 0.0);
         const int w = textWidth(label, bar.font);

@@ -28,12 +28,13 @@ Color falseColour(float v, float scale, ColourMap map);
 // on the right) so that three numbers fit.
 struct ColourBarLayout {
     static constexpr int kMinBarWidth = 128;
-    int width = 0;      // of the whole picture
-    int height = 0;     // of the bar (the picture is image height + this)
-    int font = 1;       // pixel size of the 3×5 digits
-    int rampTop = 0;    // first row of the colour ramp, counted from the top of the bar
+    int width = 0;    // of the whole picture
+    int height = 0;   // of the bar (the picture is image height + this)
+    int font = 1;     // pixel size of the 3×5 digits
+    int rampTop = 0;  // first row of the colour ramp, counted from the top of the bar
     int rampHeight = 0;
-    int x0 = 0, x1 = 0;  // first and last column of the ramp (the lowest and the highest value; (x0 + x1) / 2 the middle one)
+    int x0 = 0,
+        x1 = 0;  // first and last column of the ramp (the lowest and the highest value; (x0 + x1) / 2 the middle one)
 };
 ColourBarLayout colourBarLayout(int imageWidth);
 

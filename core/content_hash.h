@@ -18,17 +18,19 @@ public:
         for (size_t i = 0; i < size; ++i) state_ = (state_ ^ p[i]) * 0x100000001b3ull;
     }
     template <class T>
-        requires std::is_trivially_copyable_v<T>
+    requires std::is_trivially_copyable_v<T>
     void value(const T& v) { bytes(&v, sizeof(T)); }
     // The count first, so that ["ab", "c"] and ["a", "bc"] differ.
     template <class T>
-        requires std::is_trivially_copyable_v<T>
+    requires std::is_trivially_copyable_v<T>
     void values(std::span<const T> v) {
         value(v.size());
         bytes(v.data(), v.size_bytes());
     }
     template <class T>
-    void values(const std::vector<T>& v) { values(std::span<const T>(v)); }
+    void values(const std::vector<T>& v) {
+        values(std::span<const T>(v));
+    }
     void text(std::string_view s) {
         value(s.size());
         bytes(s.data(), s.size());

@@ -26,8 +26,7 @@ size_t Distribution1D::sample(float u, float* remapped) const {
     return i;
 }
 
-Distribution2D::Distribution2D(std::span<const float> weights, int width, int height)
-    : width_(width), height_(height) {
+Distribution2D::Distribution2D(std::span<const float> weights, int width, int height) : width_(width), height_(height) {
     std::vector<float> rowSums(height);
     rows_.reserve(height);
     for (int y = 0; y < height; ++y) {

@@ -16,7 +16,8 @@ namespace psdr {
 template <class T>
 float scalarValue(const T& x) {
     if constexpr (std::is_same_v<T, float>) return x;
-    else return value(x);
+    else
+        return value(x);
 }
 
 // 3t² − 2t³ of t clamped to [0, 1], on float or an AD type (whose value() ADL finds).
@@ -53,7 +54,8 @@ struct AreaEmitter {
     T lobe(const T& cosTheta) const {
         if (lambertian()) return T(1.0f);
         if constexpr (std::is_same_v<T, float>) return std::pow(cosTheta, exponent);
-        else return pow(cosTheta, T(exponent));
+        else
+            return pow(cosTheta, T(exponent));
     }
 
     // L_e / L towards a direction making cos θ with the geometric normal: cos^exponent θ · w(u, v)

@@ -26,13 +26,9 @@ Color Image::mean() const {
     return pixels_.empty() ? Color(0.0f) : Color(sum / double(pixels_.size()));
 }
 
-float srgbToLinear(float v) {
-    return v <= 0.04045f ? v / 12.92f : std::pow((v + 0.055f) / 1.055f, 2.4f);
-}
+float srgbToLinear(float v) { return v <= 0.04045f ? v / 12.92f : std::pow((v + 0.055f) / 1.055f, 2.4f); }
 
-float linearToSrgb(float v) {
-    return v <= 0.0031308f ? 12.92f * v : 1.055f * std::pow(v, 1.0f / 2.4f) - 0.055f;
-}
+float linearToSrgb(float v) { return v <= 0.0031308f ? 12.92f * v : 1.055f * std::pow(v, 1.0f / 2.4f) - 0.055f; }
 
 namespace {
 
@@ -60,8 +56,9 @@ Image readPixels(OIIO::ImageInput& input, const std::string& name, const std::st
         Color c = channels >= 3 ? Color(p[0], p[1], p[2]) : Color(p[0]);
         if (!isFloat) c = Color(srgbToLinear(c.x), srgbToLinear(c.y), srgbToLinear(c.z));
         if (!isFinite(c))
-            fail(name, (field.empty() ? "" : field + " ") + "pixel (" + std::to_string(i % width) + ", " +
-                           std::to_string(i / width) + ")",
+            fail(name,
+                 (field.empty() ? "" : field + " ") + "pixel (" + std::to_string(i % width) + ", " +
+                     std::to_string(i / width) + ")",
                  "non-finite value");
         image[i] = c;
     }
@@ -97,7 +94,8 @@ std::string withStderrCaptured(const Read& read) {
     std::string text;
     std::rewind(capture);
     char buffer[512];
-    for (size_t n; text.size() < 4096 && (n = std::fread(buffer, 1, sizeof(buffer), capture)) > 0;) text.append(buffer, n);
+    for (size_t n; text.size() < 4096 && (n = std::fread(buffer, 1, sizeof(buffer), capture)) > 0;)
+        text.append(buffer, n);
     std::fclose(capture);
     if (thrown) std::rethrow_exception(thrown);
     return oneLine(text);
@@ -107,15 +105,18 @@ bool startsWith(std::span<const unsigned char> bytes, std::initializer_list<unsi
     return bytes.size() >= magic.size() && std::equal(magic.begin(), magic.end(), bytes.begin());
 }
 
-bool isPng(std::span<const unsigned char> bytes) { return startsWith(bytes, {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'}); }
+bool isPng(std::span<const unsigned char> bytes) {
+    return startsWith(bytes, {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'});
+}
 
 // Whether every chunk of a PNG, up to IEND, lies inside `png`. Then libpng never reads past the
 // end: OpenImageIO 2.4's PNG read callback leaks its error message when it does (it longjmps
 // past the std::string), which LeakSanitizer reports.
 bool pngChunksFit(std::span<const unsigned char> png) {
-    size_t at = 8;  // after the signature
+    size_t at = 8;                   // after the signature
     while (png.size() - at >= 12) {  // length, type, CRC
-        const size_t length = size_t(png[at]) << 24 | size_t(png[at + 1]) << 16 | size_t(png[at + 2]) << 8 | png[at + 3];
+        const size_t length =
+            size_t(png[at]) << 24 | size_t(png[at + 1]) << 16 | size_t(png[at + 2]) << 8 | png[at + 3];
         if (length > png.size() - at - 12) return false;
         if (std::equal(png.begin() + at + 4, png.begin() + at + 8, "IEND")) return true;
         at += 12 + length;
@@ -142,7 +143,8 @@ Image readImage(const std::filesystem::path& path) {
     const std::string printed = withStderrCaptured([&] {
         auto input = OIIO::ImageInput::open(name);
         if (input) image = readPixels(*input, name, "");
-        else error = oneLine(OIIO::geterror());
+        else
+            error = oneLine(OIIO::geterror());
     });
     if (!image) fail(name, "", "cannot read image (" + (error.empty() ? printed : error) + ")");
     return std::move(*image);
@@ -150,15 +152,15 @@ Image readImage(const std::filesystem::path& path) {
 
 Image decodeImage(std::span<const unsigned char> encoded, const std::string& name, const std::string& field) {
     // The format comes from the magic bytes, so OpenImageIO never guesses (nor looks for a file).
-    const char* format = isPng(encoded)                            ? "png"
-                         : startsWith(encoded, {0xff, 0xd8, 0xff}) ? "jpeg"
-                                                                   : nullptr;
+    const char* format = isPng(encoded) ? "png" : startsWith(encoded, {0xff, 0xd8, 0xff}) ? "jpeg" : nullptr;
     if (!format) fail(name, field, "image is neither PNG nor JPEG");
-    if (format == std::string("png") && !pngChunksFit(encoded)) fail(name, field, "PNG chunks run past the end of the image data");
+    if (format == std::string("png") && !pngChunksFit(encoded))
+        fail(name, field, "PNG chunks run past the end of the image data");
     OIIO::Filesystem::IOMemReader memory(encoded.data(), encoded.size());  // outlives the reader, which closes it
     auto input = OIIO::ImageInput::create(format);
     if (!input || !input->supports("ioproxy"))
-        fail(name, field, std::string("OpenImageIO cannot read ") + format + " from memory (" + oneLine(OIIO::geterror()) + ")");
+        fail(name, field,
+             std::string("OpenImageIO cannot read ") + format + " from memory (" + oneLine(OIIO::geterror()) + ")");
     OIIO::ImageSpec config, spec;
     config.attribute("oiio:UnassociatedAlpha", 1);  // glTF colour is not premultiplied
     bool opened = false;
@@ -195,7 +197,8 @@ void writeImage(const Image& image, const std::filesystem::path& path) {
     bool ok = output->set_ioproxy(&memory);
     if (linear) {
         OIIO::ImageSpec spec(w, h, 3, OIIO::TypeDesc::FLOAT);
-        ok = ok && output->open(path.string(), spec) && output->write_image(OIIO::TypeDesc::FLOAT, image.pixels().data());
+        ok = ok && output->open(path.string(), spec) &&
+             output->write_image(OIIO::TypeDesc::FLOAT, image.pixels().data());
     } else {
         std::vector<unsigned char> bytes(size_t(w) * h * 3);
         for (size_t i = 0; i < image.pixelCount(); ++i)

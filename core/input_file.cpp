@@ -12,7 +12,9 @@ namespace psdr {
 namespace {
 
 [[noreturn]] void failOpening(const std::string& name) {
-    fail(name, "", errno == ENOENT ? std::string("file not found") : "cannot read file (" + std::string(std::strerror(errno)) + ")");
+    fail(name, "",
+         errno == ENOENT ? std::string("file not found")
+                         : "cannot read file (" + std::string(std::strerror(errno)) + ")");
 }
 
 std::string sizeText(uint64_t bytes) {
@@ -23,10 +25,10 @@ std::string sizeText(uint64_t bytes) {
 
 void checkStatus(const struct stat& status, const std::string& name, uint64_t limit) {
     if (!S_ISREG(status.st_mode)) {
-        const char* kind = S_ISFIFO(status.st_mode)  ? "a FIFO"
-                           : S_ISCHR(status.st_mode) ? "a character device"
-                           : S_ISBLK(status.st_mode) ? "a block device"
-                           : S_ISDIR(status.st_mode) ? "a directory"
+        const char* kind = S_ISFIFO(status.st_mode)   ? "a FIFO"
+                           : S_ISCHR(status.st_mode)  ? "a character device"
+                           : S_ISBLK(status.st_mode)  ? "a block device"
+                           : S_ISDIR(status.st_mode)  ? "a directory"
                            : S_ISSOCK(status.st_mode) ? "a socket"
                                                       : "a special file";
         fail(name, "", std::string("not a regular file (") + kind + ")");

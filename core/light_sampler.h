@@ -22,9 +22,9 @@ struct LightSample {
 // A light sample resolved on the current geometry.
 struct LightVertex {
     bool atInfinity = false;
-    Vec3 position{0.0f};     // on the emitter (finite lights)
-    Vec3 direction{0.0f};    // towards the sky (environment)
-    Vec3 normal{0.0f};       // unit geometric normal of the emitter triangle
+    Vec3 position{0.0f};   // on the emitter (finite lights)
+    Vec3 direction{0.0f};  // towards the sky (environment)
+    Vec3 normal{0.0f};     // unit geometric normal of the emitter triangle
     const AreaEmitter* emitter = nullptr;
 };
 
@@ -45,10 +45,10 @@ public:
 
 private:
     const Scene* scene_ = nullptr;
-    std::vector<uint32_t> triangles_;       // global ids of emitter triangles
-    std::vector<float> areaPdf_;            // per emitter triangle: P(triangle) / area
-    std::vector<Vec3> normals_;             // per emitter triangle: unit geometric normal
-    std::vector<int32_t> slotOfTriangle_;   // global id -> index in triangles_, or -1
+    std::vector<uint32_t> triangles_;      // global ids of emitter triangles
+    std::vector<float> areaPdf_;           // per emitter triangle: P(triangle) / area
+    std::vector<Vec3> normals_;            // per emitter triangle: unit geometric normal
+    std::vector<int32_t> slotOfTriangle_;  // global id -> index in triangles_, or -1
     Distribution1D distribution_;
     float environmentProbability_ = 0.0f;
 };

@@ -13,8 +13,9 @@ LossType parseLoss(const std::string& name) {
 
 LossResult evaluateLoss(LossType type, const Image& image, const Image& target, const Image& weights) {
     if (image.width() != target.width() || image.height() != target.height())
-        fail("", "target", "target is " + std::to_string(target.width()) + "x" + std::to_string(target.height()) +
-                               " but the rendering is " + std::to_string(image.width()) + "x" + std::to_string(image.height()));
+        fail("", "target",
+             "target is " + std::to_string(target.width()) + "x" + std::to_string(target.height()) +
+                 " but the rendering is " + std::to_string(image.width()) + "x" + std::to_string(image.height()));
     if (!weights.empty() && (weights.width() != image.width() || weights.height() != image.height()))
         fail("", "weights", "weight image size differs from the rendering");
     LossResult result;

@@ -30,7 +30,8 @@ void TriangleMesh::enableDisplacement() {
     // together and the surface does not crack.
     std::map<std::tuple<float, float, float>, Vec3> normals;
     for (const glm::uvec3& t : triangles) {
-        const Vec3 n = glm::cross(objectPositions[t[1]] - objectPositions[t[0]], objectPositions[t[2]] - objectPositions[t[0]]);
+        const Vec3 n =
+            glm::cross(objectPositions[t[1]] - objectPositions[t[0]], objectPositions[t[2]] - objectPositions[t[0]]);
         for (int c = 0; c < 3; ++c) {
             const Vec3& p = objectPositions[t[c]];
             normals[{p.x, p.y, p.z}] += n;
@@ -89,7 +90,8 @@ TriangleMesh makeDisk(float radius, int segments) {
         const float phi = 2.0f * kPi * float(i) / float(segments);
         mesh.objectPositions.push_back(Vec3(radius * std::cos(phi), radius * std::sin(phi), 0.0f));
     }
-    for (int i = 0; i < segments; ++i) mesh.triangles.push_back({0u, unsigned(1 + i), unsigned(1 + (i + 1) % segments)});
+    for (int i = 0; i < segments; ++i)
+        mesh.triangles.push_back({0u, unsigned(1 + i), unsigned(1 + (i + 1) % segments)});
     for (const glm::uvec3& t : mesh.triangles)
         for (int c = 0; c < 3; ++c) {
             const Vec3 p = mesh.objectPositions[t[c]] / radius;
@@ -116,11 +118,11 @@ TriangleMesh makeCube(float size) {
 TriangleMesh makeSphere(float radius, int subdivisions) {
     // Subdivided icosahedron projected to the sphere; midpoints shared so the mesh stays welded.
     const float t = (1.0f + std::sqrt(5.0f)) / 2.0f;
-    std::vector<Vec3> v = {{-1, t, 0}, {1, t, 0}, {-1, -t, 0}, {1, -t, 0}, {0, -1, t}, {0, 1, t},
-                           {0, -1, -t}, {0, 1, -t}, {t, 0, -1}, {t, 0, 1}, {-t, 0, -1}, {-t, 0, 1}};
-    std::vector<glm::uvec3> f = {{0, 11, 5}, {0, 5, 1}, {0, 1, 7}, {0, 7, 10}, {0, 10, 11}, {1, 5, 9}, {5, 11, 4},
-                                 {11, 10, 2}, {10, 7, 6}, {7, 1, 8}, {3, 9, 4}, {3, 4, 2}, {3, 2, 6}, {3, 6, 8},
-                                 {3, 8, 9}, {4, 9, 5}, {2, 4, 11}, {6, 2, 10}, {8, 6, 7}, {9, 8, 1}};
+    std::vector<Vec3> v = {{-1, t, 0},  {1, t, 0},  {-1, -t, 0}, {1, -t, 0}, {0, -1, t},  {0, 1, t},
+                           {0, -1, -t}, {0, 1, -t}, {t, 0, -1},  {t, 0, 1},  {-t, 0, -1}, {-t, 0, 1}};
+    std::vector<glm::uvec3> f = {{0, 11, 5},  {0, 5, 1},  {0, 1, 7},  {0, 7, 10}, {0, 10, 11}, {1, 5, 9}, {5, 11, 4},
+                                 {11, 10, 2}, {10, 7, 6}, {7, 1, 8},  {3, 9, 4},  {3, 4, 2},   {3, 2, 6}, {3, 6, 8},
+                                 {3, 8, 9},   {4, 9, 5},  {2, 4, 11}, {6, 2, 10}, {8, 6, 7},   {9, 8, 1}};
     for (Vec3& p : v) p = glm::normalize(p);
     for (int s = 0; s < subdivisions; ++s) {
         std::map<std::pair<unsigned, unsigned>, unsigned> midpoint;
@@ -144,7 +146,8 @@ TriangleMesh makeSphere(float radius, int subdivisions) {
         for (int c = 0; c < 3; ++c) {
             mesh.cornerNormals.push_back(v[tri[c]]);
             const Vec3& p = v[tri[c]];
-            mesh.cornerUVs.push_back(Vec2(0.5f + std::atan2(p.x, -p.z) / (2 * kPi), std::acos(std::clamp(p.y, -1.0f, 1.0f)) / kPi));
+            mesh.cornerUVs.push_back(
+                Vec2(0.5f + std::atan2(p.x, -p.z) / (2 * kPi), std::acos(std::clamp(p.y, -1.0f, 1.0f)) / kPi));
         }
     return mesh;
 }

@@ -19,7 +19,7 @@ struct TriangleMesh {
     bool useVertexNormals = false;    // shade with cornerNormals instead of the geometric normal
 
     Transform transform;
-    std::vector<Vec3> positions;      // world space, = transform(objectPositions)
+    std::vector<Vec3> positions;  // world space, = transform(objectPositions)
 
     // Displacement along the start normals (the `<shape>.displacement` parameter): once enabled,
     // objectPositions = base + height·direction, recomputed by updateWorldPositions().

@@ -15,7 +15,8 @@ struct ThreadLimit::Impl {
 
 ThreadLimit::ThreadLimit(int threads) : impl_(std::make_unique<Impl>()) {
     if (threads > 0)
-        impl_->control = std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism, size_t(threads));
+        impl_->control =
+            std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism, size_t(threads));
 }
 
 ThreadLimit::~ThreadLimit() = default;
@@ -39,7 +40,8 @@ void parallelForTiles(int width, int height, int tileSize, const std::function<v
 }
 
 void parallelFor(size_t count, const std::function<void(size_t, size_t)>& body) {
-    tbb::parallel_for(tbb::blocked_range<size_t>(0, count), [&](const tbb::blocked_range<size_t>& r) { body(r.begin(), r.end()); });
+    tbb::parallel_for(tbb::blocked_range<size_t>(0, count),
+                      [&](const tbb::blocked_range<size_t>& r) { body(r.begin(), r.end()); });
 }
 
 }  // namespace psdr

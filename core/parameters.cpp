@@ -14,9 +14,12 @@ struct KindName {
     const char* suffix;
     ParameterKind kind;
 };
-constexpr KindName kKinds[] = {{"albedo", ParameterKind::Albedo},       {"radiance", ParameterKind::Radiance},
-                               {"vertices", ParameterKind::Vertices},   {"translate", ParameterKind::Translate},
-                               {"rotate", ParameterKind::Rotate},       {"scale", ParameterKind::Scale},
+constexpr KindName kKinds[] = {{"albedo", ParameterKind::Albedo},
+                               {"radiance", ParameterKind::Radiance},
+                               {"vertices", ParameterKind::Vertices},
+                               {"translate", ParameterKind::Translate},
+                               {"rotate", ParameterKind::Rotate},
+                               {"scale", ParameterKind::Scale},
                                {"displacement", ParameterKind::Displacement}};
 
 std::vector<std::string> kindNames() {
@@ -34,16 +37,23 @@ std::vector<std::string> namesOf(const Items& items) {
 
 // "no shape named 'cwo' (did you mean 'cow'?) (shapes: cow, floor, light)".
 std::string noneNamed(const char* what, const std::string& name, const std::vector<std::string>& existing) {
-    return std::string("no ") + what + " named '" + name + "'" + didYouMean(name, existing) + " (" + what + "s: " +
-           (existing.empty() ? std::string("none") : nameList(existing)) + ")";
+    return std::string("no ") + what + " named '" + name + "'" + didYouMean(name, existing) + " (" + what +
+           "s: " + (existing.empty() ? std::string("none") : nameList(existing)) + ")";
 }
 
 int componentIndex(char c) {
     switch (c) {
-        case 'x': case 'r': return 0;
-        case 'y': case 'g': return 1;
-        case 'z': case 'b': return 2;
-        default: return -1;
+        case 'x':
+        case 'r':
+            return 0;
+        case 'y':
+        case 'g':
+            return 1;
+        case 'z':
+        case 'b':
+            return 2;
+        default:
+            return -1;
     }
 }
 
@@ -55,7 +65,8 @@ std::string parameterBlockOf(const std::string& selector) {
         const std::string suffix = std::string(".") + k.suffix;
         for (size_t at = selector.find(suffix); at != std::string::npos; at = selector.find(suffix, at + 1)) {
             const size_t after = at + suffix.size();
-            if (after == selector.size() || selector[after] == '[' || selector[after] == '.') end = std::max(end, after);
+            if (after == selector.size() || selector[after] == '[' || selector[after] == '.')
+                end = std::max(end, after);
         }
     }
     if (end > 0) return selector.substr(0, end);
@@ -63,7 +74,8 @@ std::string parameterBlockOf(const std::string& selector) {
     // the error names ("box.translte.x": unknown parameter 'translte').
     if (const size_t open = selector.find('['); open != std::string::npos) return selector.substr(0, open);
     const size_t last = selector.rfind('.');
-    if (last != std::string::npos && last + 2 == selector.size() && selector.find('.') < last) return selector.substr(0, last);
+    if (last != std::string::npos && last + 2 == selector.size() && selector.find('.') < last)
+        return selector.substr(0, last);
     return selector;
 }
 
@@ -71,17 +83,21 @@ ParameterSet::ParameterSet(const Scene& scene, const std::vector<std::string>& n
     for (const std::string& name : names) {
         const std::string block = parameterBlockOf(name);
         const size_t dot = block.rfind('.');
-        if (dot == std::string::npos) fail(source, name, "expected <material>.albedo or <shape>.<radiance|vertices|translate|rotate|scale|displacement>");
+        if (dot == std::string::npos)
+            fail(source, name,
+                 "expected <material>.albedo or <shape>.<radiance|vertices|translate|rotate|scale|displacement>");
         const std::string owner = block.substr(0, dot), what = block.substr(dot + 1);
         const KindName* kind = nullptr;
         for (const KindName& k : kKinds)
             if (what == k.suffix) kind = &k;
         if (!kind)
-            fail(source, name, "unknown parameter '" + what + "'" + didYouMean(what, kindNames()) +
-                                   " (albedo, radiance, vertices, translate, rotate, scale, displacement)");
+            fail(source, name,
+                 "unknown parameter '" + what + "'" + didYouMean(what, kindNames()) +
+                     " (albedo, radiance, vertices, translate, rotate, scale, displacement)");
         if (block != name)
-            fail(source, name, "selects part of " + block + "; a parameter is optimised whole (give '" + block +
-                                   "': single components and elements cannot be chosen)");
+            fail(source, name,
+                 "selects part of " + block + "; a parameter is optimised whole (give '" + block +
+                     "': single components and elements cannot be chosen)");
         if (find(name)) fail(source, name, "parameter given twice");
 
         Parameter p{name, kind->kind, -1, ad::ParamIndex(size_), 0};
@@ -99,17 +115,29 @@ ParameterSet::ParameterSet(const Scene& scene, const std::vector<std::string>& n
                     if (shape.emitter < 0) fail(source, name, "shape '" + owner + "' is not an emitter");
                     p.count = 3;
                     break;
-                case ParameterKind::Vertices: p.count = uint32_t(3 * shape.mesh.objectPositions.size()); break;
-                case ParameterKind::Displacement: p.count = uint32_t(shape.mesh.objectPositions.size()); break;
-                case ParameterKind::Rotate: p.count = 1; break;
-                default: p.count = 3; break;
+                case ParameterKind::Vertices:
+                    p.count = uint32_t(3 * shape.mesh.objectPositions.size());
+                    break;
+                case ParameterKind::Displacement:
+                    p.count = uint32_t(shape.mesh.objectPositions.size());
+                    break;
+                case ParameterKind::Rotate:
+                    p.count = 1;
+                    break;
+                default:
+                    p.count = 3;
+                    break;
             }
-            if ((p.kind == ParameterKind::Translate || p.kind == ParameterKind::Rotate || p.kind == ParameterKind::Scale) &&
+            if ((p.kind == ParameterKind::Translate || p.kind == ParameterKind::Rotate ||
+                 p.kind == ParameterKind::Scale) &&
                 shape.mesh.transform.matrix)
-                fail(source, name, "shape '" + owner + "' has a matrix transform; give it translate/rotate/scale to optimise them");
+                fail(source, name,
+                     "shape '" + owner + "' has a matrix transform; give it translate/rotate/scale to optimise them");
         }
-        const ParameterKind other = p.kind == ParameterKind::Vertices ? ParameterKind::Displacement : ParameterKind::Vertices;
-        if ((p.kind == ParameterKind::Vertices || p.kind == ParameterKind::Displacement) && base(other, p.target) != ad::kNoParam)
+        const ParameterKind other =
+            p.kind == ParameterKind::Vertices ? ParameterKind::Displacement : ParameterKind::Vertices;
+        if ((p.kind == ParameterKind::Vertices || p.kind == ParameterKind::Displacement) &&
+            base(other, p.target) != ad::kNoParam)
             fail(source, name, "a shape's vertices and displacement cannot both be parameters");
         size_ += p.count;
         parameters_.push_back(std::move(p));
@@ -150,17 +178,22 @@ static std::span<float> storage(Scene& scene, const Parameter& p) {
             std::vector<Color>& texels = albedo.image()->pixels();
             return std::span<float>(reinterpret_cast<float*>(texels.data()), 3 * texels.size());
         }
-        case ParameterKind::Radiance: return floats(scene.emitters[size_t(scene.shapes[size_t(p.target)].emitter)].radiance);
+        case ParameterKind::Radiance:
+            return floats(scene.emitters[size_t(scene.shapes[size_t(p.target)].emitter)].radiance);
         case ParameterKind::Vertices: {
             std::vector<Vec3>& v = scene.shapes[size_t(p.target)].mesh.objectPositions;
             return std::span<float>(reinterpret_cast<float*>(v.data()), 3 * v.size());
         }
-        case ParameterKind::Translate: return floats(scene.shapes[size_t(p.target)].mesh.transform.translate);
-        case ParameterKind::Rotate: return floats(scene.shapes[size_t(p.target)].mesh.transform.angleDegrees);
-        case ParameterKind::Scale: return floats(scene.shapes[size_t(p.target)].mesh.transform.scale);
+        case ParameterKind::Translate:
+            return floats(scene.shapes[size_t(p.target)].mesh.transform.translate);
+        case ParameterKind::Rotate:
+            return floats(scene.shapes[size_t(p.target)].mesh.transform.angleDegrees);
+        case ParameterKind::Scale:
+            return floats(scene.shapes[size_t(p.target)].mesh.transform.scale);
         case ParameterKind::Displacement: {
             TriangleMesh& mesh = scene.shapes[size_t(p.target)].mesh;
-            if (!mesh.displacement) fail(scene.source, p.name, "displacement is not enabled on this shape (DifferentiableScene does it)");
+            if (!mesh.displacement)
+                fail(scene.source, p.name, "displacement is not enabled on this shape (DifferentiableScene does it)");
             return mesh.displacement->heights;
         }
     }
@@ -214,15 +247,20 @@ ad::ParamIndex ParameterSet::scalarIndex(const std::string& selector) const {
     if (!rest.empty()) {
         const std::string c = rest.substr(1);
         if (rest[0] != '.' || c.size() != 1 || componentIndex(c[0]) < 0)
-            fail("--param", selector, "'" + (rest[0] == '.' ? c : rest) + "' is not a component of " + p->name + " (" +
-                                          (p->count == 1 ? std::string("it is a single number") : colour ? "r, g or b" : "x, y or z") + ")");
+            fail("--param", selector,
+                 "'" + (rest[0] == '.' ? c : rest) + "' is not a component of " + p->name + " (" +
+                     (p->count == 1 ? std::string("it is a single number")
+                      : colour      ? "r, g or b"
+                                    : "x, y or z") +
+                     ")");
         component = componentIndex(c[0]);
     }
     const bool perVertex = p->kind == ParameterKind::Vertices || p->kind == ParameterKind::Displacement;
     const long elements = p->kind == ParameterKind::Displacement ? long(p->count) : long(p->count / 3);
     const bool array = perVertex || p->count > 3;
-    const std::string range = "i in [0, " + std::to_string(elements - 1) + "]" +
-                              (p->kind == ParameterKind::Albedo ? " (" + std::to_string(elements) + " texels, row-major)" : "");
+    const std::string range =
+        "i in [0, " + std::to_string(elements - 1) + "]" +
+        (p->kind == ParameterKind::Albedo ? " (" + std::to_string(elements) + " texels, row-major)" : "");
     if (array && element >= elements)
         fail("--param", selector, "element index " + std::to_string(element) + " out of range: " + range);
     if (p->kind == ParameterKind::Displacement) {
@@ -235,8 +273,9 @@ ad::ParamIndex ParameterSet::scalarIndex(const std::string& selector) const {
     }
     const char* letters = colour ? "rgb" : "xyz";
     if (component < 0)
-        fail("--param", selector, "pick one component: " + p->name + (array ? "[i]" : "") + "." + letters[0] + "|" + letters[1] +
-                                      "|" + letters[2]);
+        fail("--param", selector,
+             "pick one component: " + p->name + (array ? "[i]" : "") + "." + letters[0] + "|" + letters[1] + "|" +
+                 letters[2]);
     if (array && element < 0)
         fail("--param", selector, "pick an element: " + p->name + "[i]." + letters[component] + " with " + range);
     if (!array && element >= 0) fail("--param", selector, p->name + " has no elements");

@@ -11,21 +11,21 @@
 namespace psdr {
 
 enum class ParameterKind {
-    Albedo,       // <material>.albedo: 3 scalars (constant) or 3 per texel (texture, row-major RGB)
-    Radiance,     // <shape>.radiance: emitter radiance, 3 scalars
-    Vertices,     // <shape>.vertices: object-space vertex positions, 3 per vertex
-    Translate,    // <shape>.translate: 3 scalars
-    Rotate,       // <shape>.rotate: the angle about the transform's axis, in degrees, 1 scalar
-    Scale,        // <shape>.scale: 3 scalars
-    Displacement, // <shape>.displacement: 1 height per vertex along its start normal (object space)
+    Albedo,        // <material>.albedo: 3 scalars (constant) or 3 per texel (texture, row-major RGB)
+    Radiance,      // <shape>.radiance: emitter radiance, 3 scalars
+    Vertices,      // <shape>.vertices: object-space vertex positions, 3 per vertex
+    Translate,     // <shape>.translate: 3 scalars
+    Rotate,        // <shape>.rotate: the angle about the transform's axis, in degrees, 1 scalar
+    Scale,         // <shape>.scale: 3 scalars
+    Displacement,  // <shape>.displacement: 1 height per vertex along its start normal (object space)
 };
 
 struct Parameter {
     std::string name;
     ParameterKind kind;
-    int target;            // material index (Albedo) or shape index (all others)
-    ad::ParamIndex base;   // first global index
-    uint32_t count;        // number of scalars
+    int target;           // material index (Albedo) or shape index (all others)
+    ad::ParamIndex base;  // first global index
+    uint32_t count;       // number of scalars
 
     bool movesGeometry() const { return kind != ParameterKind::Albedo && kind != ParameterKind::Radiance; }
 };
@@ -45,7 +45,7 @@ public:
     const std::vector<Parameter>& parameters() const { return parameters_; }
     uint32_t size() const { return size_; }
     bool empty() const { return parameters_.empty(); }
-    bool movesGeometry() const;   // any parameter that moves vertices (needs boundary terms)
+    bool movesGeometry() const;  // any parameter that moves vertices (needs boundary terms)
     const Parameter* find(const std::string& name) const;
     // The block that holds global scalar `index` (which must be below size()).
     const Parameter& owner(ad::ParamIndex index) const;

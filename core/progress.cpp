@@ -21,8 +21,10 @@ std::atomic<ProgressLog*> gActiveLog{nullptr};
 std::string duration(double seconds) {
     char text[32];
     if (seconds < 60.0) std::snprintf(text, sizeof(text), "%.1f s", seconds);
-    else if (seconds < 3600.0) std::snprintf(text, sizeof(text), "%d min %02d s", int(seconds / 60.0), int(seconds) % 60);
-    else std::snprintf(text, sizeof(text), "%d h %02d min", int(seconds / 3600.0), int(seconds / 60.0) % 60);
+    else if (seconds < 3600.0)
+        std::snprintf(text, sizeof(text), "%d min %02d s", int(seconds / 60.0), int(seconds) % 60);
+    else
+        std::snprintf(text, sizeof(text), "%d h %02d min", int(seconds / 3600.0), int(seconds / 60.0) % 60);
     return text;
 }
 
@@ -38,8 +40,12 @@ double progressLogInterval() {
 }
 
 ProgressLog::ProgressLog(std::string label, size_t units, std::string unitName, int passesPerUnit, bool clock)
-    : label_(std::move(label)), unitName_(std::move(unitName)), units_(std::max<size_t>(units, 1)),
-      passesPerUnit_(std::max(passesPerUnit, 1)), clock_(clock), previous_(gActiveLog.exchange(this)) {
+    : label_(std::move(label)),
+      unitName_(std::move(unitName)),
+      units_(std::max<size_t>(units, 1)),
+      passesPerUnit_(std::max(passesPerUnit, 1)),
+      clock_(clock),
+      previous_(gActiveLog.exchange(this)) {
     if (!stderrIsTerminal()) thread_ = std::thread([this] { run(); });
 }
 
@@ -100,7 +106,9 @@ std::string ProgressLog::line() const {
         done = unitsDone_;
     }
     std::string text = "psdr-restir " + label_ + ": " + std::to_string(int(f * 100.0)) + "%";
-    if (units_ > 1) text += " (" + unitName_ + " " + std::to_string(std::min(done + 1, units_)) + " of " + std::to_string(units_) + ")";
+    if (units_ > 1)
+        text +=
+            " (" + unitName_ + " " + std::to_string(std::min(done + 1, units_)) + " of " + std::to_string(units_) + ")";
     text += ", " + duration(timer_.seconds()) + " elapsed";
     if (left >= 0.0) {
         text += ", about " + duration(left) + " left";
@@ -147,8 +155,8 @@ void Progress::advance(size_t steps) {
             // A pass outside any command's log (rendering an optimisation's targets): its own lines.
             lastLog_ = std::floor(t / logInterval_) * logInterval_;
             const double left = fraction > 0.0 ? t * (1.0 - fraction) / fraction : 0.0;
-            std::fprintf(stderr, "psdr-restir %s: %d%%, %s elapsed, about %s left\n", label_.c_str(), int(fraction * 100.0),
-                         duration(t).c_str(), duration(left).c_str());
+            std::fprintf(stderr, "psdr-restir %s: %d%%, %s elapsed, about %s left\n", label_.c_str(),
+                         int(fraction * 100.0), duration(t).c_str(), duration(left).c_str());
         }
         return;
     }

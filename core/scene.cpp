@@ -16,10 +16,12 @@ void Scene::updateGeometry() {
 void Scene::finalize() {
     if (cameras.empty()) fail(source, "camera", "the scene has no camera");
     if (shapes.empty() && !envmap) fail(source, "shapes", "the scene is empty (no shapes)");
-    if (emitters.empty() && !envmap) fail(source, "", "the scene has no emitter (add an emitter to a shape or an envmap)");
+    if (emitters.empty() && !envmap)
+        fail(source, "", "the scene has no emitter (add an emitter to a shape or an envmap)");
     for (size_t c = 0; c < cameras.size(); ++c) {
         const std::string field = "cameras[" + std::to_string(c) + "]";
-        if (const std::string problem = coordinateProblem(cameras[c].eye()); !problem.empty()) fail(source, field, "the eye " + problem);
+        if (const std::string problem = coordinateProblem(cameras[c].eye()); !problem.empty())
+            fail(source, field, "the eye " + problem);
         if (!isFinite(cameras[c].forward()) || !isFinite(cameras[c].up()))
             fail(source, field, "the view direction is not finite (a singular camera transform?)");
     }
@@ -30,7 +32,8 @@ void Scene::finalize() {
         const TriangleMesh& mesh = shapes[s].mesh;
         if (mesh.triangles.empty()) fail(source, "shapes." + shapes[s].name, "mesh has no triangles");
         for (const glm::uvec3& t : mesh.triangles)
-            if (t.x >= mesh.objectPositions.size() || t.y >= mesh.objectPositions.size() || t.z >= mesh.objectPositions.size())
+            if (t.x >= mesh.objectPositions.size() || t.y >= mesh.objectPositions.size() ||
+                t.z >= mesh.objectPositions.size())
                 fail(source, "shapes." + shapes[s].name, "triangle index out of range");
         shapeTriangleOffset_.push_back(uint32_t(triangleShape_.size()));
         triangleShape_.insert(triangleShape_.end(), mesh.triangles.size(), s);

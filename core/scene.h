@@ -30,7 +30,10 @@ struct TriangleRef {
 
 struct Bounds {
     Vec3 lower{std::numeric_limits<float>::max()}, upper{-std::numeric_limits<float>::max()};
-    void extend(const Vec3& p) { lower = glm::min(lower, p); upper = glm::max(upper, p); }
+    void extend(const Vec3& p) {
+        lower = glm::min(lower, p);
+        upper = glm::max(upper, p);
+    }
     Vec3 centre() const { return 0.5f * (lower + upper); }
     float radius() const { return 0.5f * glm::length(upper - lower); }
 };

@@ -65,11 +65,20 @@ std::string xmlEscaped(const std::string& text) {
     std::string out;
     for (char c : text) {
         switch (c) {
-            case '<': out += "&lt;"; break;
-            case '>': out += "&gt;"; break;
-            case '&': out += "&amp;"; break;
-            case '"': out += "&quot;"; break;
-            default: out += c;
+            case '<':
+                out += "&lt;";
+                break;
+            case '>':
+                out += "&gt;";
+                break;
+            case '&':
+                out += "&amp;";
+                break;
+            case '"':
+                out += "&quot;";
+                break;
+            default:
+                out += c;
         }
     }
     return out;
@@ -77,7 +86,8 @@ std::string xmlEscaped(const std::string& text) {
 
 std::string plotSvg(const PlotAxes& axes, const std::vector<Series>& series) {
     std::vector<double> xs, ys;
-    for (const Series& s : series) xs.insert(xs.end(), s.x.begin(), s.x.end()), ys.insert(ys.end(), s.y.begin(), s.y.end());
+    for (const Series& s : series)
+        xs.insert(xs.end(), s.x.begin(), s.x.end()), ys.insert(ys.end(), s.y.begin(), s.y.end());
     const Axis ax = axisFor(axes.logX, xs), ay = axisFor(axes.logY, ys, axes.yFromZero);
     const double plotRight = kWidth - kRight, plotBottom = kHeight - kBottom;
     const auto px = [&](double v) { return kLeft + (plotRight - kLeft) * ax.unit(v); };
@@ -86,10 +96,11 @@ std::string plotSvg(const PlotAxes& axes, const std::vector<Series>& series) {
     std::ostringstream svg;
     svg << "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" << kWidth << "\" height=\"" << kHeight
         << "\" font-family=\"sans-serif\" font-size=\"12\">\n";
-    svg << "<title>" << xmlEscaped(axes.title.empty() ? axes.yLabel + " against " + axes.xLabel : axes.title) << "</title>\n";
+    svg << "<title>" << xmlEscaped(axes.title.empty() ? axes.yLabel + " against " + axes.xLabel : axes.title)
+        << "</title>\n";
     svg << "<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n";
-    svg << "<text x=\"" << (kLeft + plotRight) / 2 << "\" y=\"20\" text-anchor=\"middle\" font-size=\"14\">" << xmlEscaped(axes.title)
-        << "</text>\n";
+    svg << "<text x=\"" << (kLeft + plotRight) / 2 << "\" y=\"20\" text-anchor=\"middle\" font-size=\"14\">"
+        << xmlEscaped(axes.title) << "</text>\n";
     for (double t : ax.ticks())
         svg << "<line x1=\"" << px(t) << "\" y1=\"" << kTop << "\" x2=\"" << px(t) << "\" y2=\"" << plotBottom
             << "\" stroke=\"#ddd\"/><text x=\"" << px(t) << "\" y=\"" << plotBottom + 16 << "\" text-anchor=\"middle\">"
@@ -100,8 +111,8 @@ std::string plotSvg(const PlotAxes& axes, const std::vector<Series>& series) {
             << tickLabel(t) << "</text>\n";
     svg << "<rect x=\"" << kLeft << "\" y=\"" << kTop << "\" width=\"" << plotRight - kLeft << "\" height=\""
         << plotBottom - kTop << "\" fill=\"none\" stroke=\"black\"/>\n";
-    svg << "<text x=\"" << (kLeft + plotRight) / 2 << "\" y=\"" << kHeight - 8 << "\" text-anchor=\"middle\">" << xmlEscaped(axes.xLabel)
-        << "</text>\n";
+    svg << "<text x=\"" << (kLeft + plotRight) / 2 << "\" y=\"" << kHeight - 8 << "\" text-anchor=\"middle\">"
+        << xmlEscaped(axes.xLabel) << "</text>\n";
     const double midY = (kTop + plotBottom) / 2;
     svg << "<text x=\"18\" y=\"" << midY << "\" text-anchor=\"middle\" transform=\"rotate(-90 18 " << midY << ")\">"
         << xmlEscaped(axes.yLabel) << "</text>\n";
@@ -112,11 +123,12 @@ std::string plotSvg(const PlotAxes& axes, const std::vector<Series>& series) {
         for (size_t k = 0; k < s.x.size(); ++k) svg << px(s.x[k]) << "," << py(s.y[k]) << " ";
         svg << "\"/>\n";
         for (size_t k = 0; s.markers && k < s.x.size(); ++k)
-            svg << "<circle cx=\"" << px(s.x[k]) << "\" cy=\"" << py(s.y[k]) << "\" r=\"3\" fill=\"" << s.colour << "\"/>\n";
+            svg << "<circle cx=\"" << px(s.x[k]) << "\" cy=\"" << py(s.y[k]) << "\" r=\"3\" fill=\"" << s.colour
+                << "\"/>\n";
         const double legendY = kTop + 14 + 18 * double(i);
-        svg << "<line x1=\"" << plotRight + 10 << "\" y1=\"" << legendY - 4 << "\" x2=\"" << plotRight + 30 << "\" y2=\""
-            << legendY - 4 << "\" stroke=\"" << s.colour << dash << "\" stroke-width=\"2\"/><text x=\"" << plotRight + 36
-            << "\" y=\"" << legendY << "\">" << xmlEscaped(s.label) << "</text>\n";
+        svg << "<line x1=\"" << plotRight + 10 << "\" y1=\"" << legendY - 4 << "\" x2=\"" << plotRight + 30
+            << "\" y2=\"" << legendY - 4 << "\" stroke=\"" << s.colour << dash << "\" stroke-width=\"2\"/><text x=\""
+            << plotRight + 36 << "\" y=\"" << legendY << "\">" << xmlEscaped(s.label) << "</text>\n";
     }
     svg << "</svg>\n";
     return svg.str();

@@ -26,8 +26,8 @@ std::optional<std::string> negativeTexel(const Image& image) {
         if (lowest < 0.0f) {
             char value[32];
             std::snprintf(value, sizeof(value), "%g", double(lowest));
-            return "pixel (" + std::to_string(i % size_t(image.width())) + ", " + std::to_string(i / size_t(image.width())) +
-                   ") is negative (" + value + ")";
+            return "pixel (" + std::to_string(i % size_t(image.width())) + ", " +
+                   std::to_string(i / size_t(image.width())) + ") is negative (" + value + ")";
         }
     }
     return std::nullopt;

@@ -9,8 +9,8 @@
 namespace psdr {
 
 struct BilinearFootprint {
-    int x0, y0, x1, y1;   // the four texels, already wrapped
-    float fx, fy;         // weights of x1 and y1
+    int x0, y0, x1, y1;  // the four texels, already wrapped
+    float fx, fy;        // weights of x1 and y1
 };
 
 BilinearFootprint bilinearFootprint(int width, int height, Vec2 uv);

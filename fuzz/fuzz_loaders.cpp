@@ -9,12 +9,12 @@
 #include <stdexcept>
 #include <string_view>
 
+#include <psdr/apps/optimize/optimization_config.h>
 #include <psdr/core/error.h>
 #include <psdr/core/io/gltf_loader.h>
 #include <psdr/core/io/mesh_io.h>
 #include <psdr/core/io/mitsuba_loader.h>
 #include <psdr/core/io/scene_loader.h>
-#include <psdr/apps/optimize/optimization_config.h>
 
 namespace psdr::fuzz {
 namespace {
@@ -42,7 +42,8 @@ const std::filesystem::path& scratchDirectory() {
 
 std::filesystem::path writeInput(const std::string& name, std::span<const uint8_t> data) {
     const std::filesystem::path path = scratchDirectory() / name;
-    std::ofstream(path, std::ios::binary | std::ios::trunc).write(reinterpret_cast<const char*>(data.data()), std::streamsize(data.size()));
+    std::ofstream(path, std::ios::binary | std::ios::trunc)
+        .write(reinterpret_cast<const char*>(data.data()), std::streamsize(data.size()));
     return path;
 }
 
@@ -112,7 +113,8 @@ void load(Loader loader, std::span<const uint8_t> data) {
             rejectingCleanly([&] {
                 // --resume compares a checkpoint's config with the new one: here an accepted config with itself.
                 const OptimizationConfig config = readOptimizationConfig(path);
-                if (fieldChangedForResume(config.json, config.json)) throw std::logic_error("a config differs from itself");
+                if (fieldChangedForResume(config.json, config.json))
+                    throw std::logic_error("a config differs from itself");
             });
             return;
         }

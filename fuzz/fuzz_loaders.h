@@ -10,10 +10,10 @@
 namespace psdr::fuzz {
 
 enum class Loader {
-    SceneJson,   // loadSceneJson on scene.json
-    MitsubaXml,  // loadMitsubaScene on scene.xml
-    Mesh,        // readMeshFile on mesh.ply/.off/.stl/.obj, the extension chosen from the content
-    Gltf,        // loadGltfScene and readGltfMesh on scene.glb ("glTF" magic) or scene.gltf
+    SceneJson,       // loadSceneJson on scene.json
+    MitsubaXml,      // loadMitsubaScene on scene.xml
+    Mesh,            // readMeshFile on mesh.ply/.off/.stl/.obj, the extension chosen from the content
+    Gltf,            // loadGltfScene and readGltfMesh on scene.glb ("glTF" magic) or scene.gltf
     OptimizeConfig,  // readOptimizationConfig on config.json
 };
 

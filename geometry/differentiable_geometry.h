@@ -28,7 +28,8 @@ public:
         const glm::uvec3& t = mesh.triangles[ref.local];
         const Binding& b = bindings_[ref.shape];
         if (!ad::is_taped<T> || !b.active)
-            return {ad::Vec3<T>(mesh.positions[t[0]]), ad::Vec3<T>(mesh.positions[t[1]]), ad::Vec3<T>(mesh.positions[t[2]])};
+            return {ad::Vec3<T>(mesh.positions[t[0]]), ad::Vec3<T>(mesh.positions[t[1]]),
+                    ad::Vec3<T>(mesh.positions[t[2]])};
         return {vertex<T>(mesh, b, t[0]), vertex<T>(mesh, b, t[1]), vertex<T>(mesh, b, t[2])};
     }
 

@@ -27,7 +27,8 @@ void DifferentiableScene::keepPreviousGeometry() {
 }
 
 void DifferentiableScene::setParameterValues(std::span<const float> values) {
-    if (values.size() != parameters_.size()) fail("", "parameters", "expected " + std::to_string(parameters_.size()) + " values");
+    if (values.size() != parameters_.size())
+        fail("", "parameters", "expected " + std::to_string(parameters_.size()) + " values");
     for (size_t i = 0; i < values.size(); ++i) parameters_.checkValue(ad::ParamIndex(i), values[i], "parameters");
     if (previousTracer_) previousTracer_->updateGeometry();  // still the old positions
     parameters_.setValues(scene_, values);

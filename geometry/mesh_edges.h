@@ -13,8 +13,8 @@ namespace psdr {
 struct MeshEdge {
     static constexpr uint32_t kNone = UINT32_MAX;
     uint32_t shape;
-    uint32_t v0, v1;                             // vertex indices (of the shape's mesh)
-    uint32_t face0, face1 = kNone;               // local triangle indices; face1 absent on boundary edges
+    uint32_t v0, v1;                                // vertex indices (of the shape's mesh)
+    uint32_t face0, face1 = kNone;                  // local triangle indices; face1 absent on boundary edges
     uint32_t opposite0 = kNone, opposite1 = kNone;  // third vertex of face0 / face1
 
     bool isBoundary() const { return face1 == kNone; }

@@ -160,7 +160,8 @@ std::vector<std::string> precisionWarnings(const Scene& scene) {
         return std::string(out);
     };
     const double offset = RayTracer::epsilonFor(scene), radius = scene.bounds().radius();
-    const std::string offsetText = "the ray offset " + text(offset) + " (1e-5 of the scene radius " + text(radius) + ")";
+    const std::string offsetText =
+        "the ray offset " + text(offset) + " (1e-5 of the scene radius " + text(radius) + ")";
     std::vector<std::string> warnings;
     float farthest = 0.0f;
     auto reach = [&](const Vec3& p) { farthest = std::max({farthest, std::abs(p.x), std::abs(p.y), std::abs(p.z)}); };
@@ -168,8 +169,9 @@ std::vector<std::string> precisionWarnings(const Scene& scene) {
     for (const Camera& camera : scene.cameras) reach(camera.eye());
     const double spacing = double(farthest) * std::numeric_limits<float>::epsilon();
     if (spacing > offset)
-        warnings.push_back("coordinates reach " + text(farthest) + ", where floats are " + text(spacing) + " apart, coarser than " +
-                           offsetText + ": rays hit the surfaces they leave and the image comes out too dark; move the "
+        warnings.push_back("coordinates reach " + text(farthest) + ", where floats are " + text(spacing) +
+                           " apart, coarser than " + offsetText +
+                           ": rays hit the surfaces they leave and the image comes out too dark; move the "
                            "scene near the origin");
     double smallest = std::numeric_limits<double>::max();
     for (const AreaEmitter& emitter : scene.emitters) {

@@ -22,7 +22,8 @@ bool clipToFilm(Vec2 a, Vec2 b, float w, float h, float& t0, float& t1) {
         }
         const float r = q[i] / p[i];
         if (p[i] < 0.0f) t0 = std::max(t0, r);
-        else t1 = std::min(t1, r);
+        else
+            t1 = std::min(t1, r);
     }
     return t0 < t1;
 }
@@ -85,7 +86,8 @@ std::optional<SilhouetteSample> SilhouetteSampler::sample(float u0, float u1) co
     const TriangleMesh& mesh = scene_.shapes[edges_[p.edge].shape].mesh;
     const Vec3 xa = glm::mix(mesh.positions[edges_[p.edge].v0], mesh.positions[edges_[p.edge].v1], p.ua);
     const Vec3 xb = glm::mix(mesh.positions[edges_[p.edge].v0], mesh.positions[edges_[p.edge].v1], p.ub);
-    const float za = glm::dot(xa - camera_.eye(), camera_.forward()), zb = glm::dot(xb - camera_.eye(), camera_.forward());
+    const float za = glm::dot(xa - camera_.eye(), camera_.forward()),
+                zb = glm::dot(xb - camera_.eye(), camera_.forward());
     const float s = u1 * za / ((1.0f - u1) * zb + u1 * za);
     const float length = glm::length(p.b - p.a);
     return SilhouetteSample{p.edge, p.ua + s * (p.ub - p.ua), film, p.occluderSide,

@@ -35,8 +35,8 @@ public:
 private:
     struct Projected {
         uint32_t edge;
-        Vec2 a, b;        // clipped film segment
-        float ua, ub;     // 3D edge parameters of its ends
+        Vec2 a, b;     // clipped film segment
+        float ua, ub;  // 3D edge parameters of its ends
         Vec2 occluderSide;
     };
     const Scene& scene_;

@@ -17,12 +17,12 @@ struct EdgeReservoir {
     float u = 0.0f;                      // p^B = (1 − u)·v0 + u·v1
     LightSample y{};
     float W = 0.0f, M = 0.0f;
-    float meanWeight = 0.0f;             // w_sum/M of its own streaming RIS: the edge guide of Eq. 27
-    float edgePdf = 0.0f;                // p(p^B) it was drawn with (per unit length)
-    bool reachedReceiver = false;        // p1 found (the path may still miss the camera)
-    uint32_t receiverTriangle = 0;       // p1 as a material point
+    float meanWeight = 0.0f;        // w_sum/M of its own streaming RIS: the edge guide of Eq. 27
+    float edgePdf = 0.0f;           // p(p^B) it was drawn with (per unit length)
+    bool reachedReceiver = false;   // p1 found (the path may still miss the camera)
+    uint32_t receiverTriangle = 0;  // p1 as a material point
     Vec2 receiverBary{0.0f};
-    Vec3 position{0.0f};                 // p^B on the current geometry, set by update()
+    Vec3 position{0.0f};  // p^B on the current geometry, set by update()
 };
 
 class EdgeReservoirStore {

@@ -9,9 +9,9 @@ template <class Sample>
 struct Reservoir {
     Sample y{};
     float wSum = 0.0f;
-    float M = 0.0f;       // number of candidates (confidence); float so merges can weight it
-    float W = 0.0f;       // unbiased contribution weight of y: w_sum / (p̂(y) · M)
-    float targetY = 0.0f; // p̂(y) at this reservoir's shading point, kept to finish W
+    float M = 0.0f;        // number of candidates (confidence); float so merges can weight it
+    float W = 0.0f;        // unbiased contribution weight of y: w_sum / (p̂(y) · M)
+    float targetY = 0.0f;  // p̂(y) at this reservoir's shading point, kept to finish W
 
     // UpdateReservoir (Alg. 1, lines 1-8); u is the uniform random number for the selection.
     bool update(const Sample& x, float w, float targetX, float u) {

@@ -18,12 +18,12 @@ struct StoredReservoir {
     bool valid = false;
     uint32_t triangle = 0;  // r.p as a material point
     Vec2 bary{0.0f};
-    float side = 1.0f;      // +1 when the viewer was on the front of the triangle, −1 behind
+    float side = 1.0f;  // +1 when the viewer was on the front of the triangle, −1 behind
     LightSample y{};
     float W = 0.0f, M = 0.0f;
     // Derived from the material coordinates by update():
     Vec3 position{0.0f};
-    Vec3 normal{0.0f};      // unit, facing the viewer that created the reservoir
+    Vec3 normal{0.0f};  // unit, facing the viewer that created the reservoir
     // Where it was made (its target's domain, §3.2): the shading point and unit geometric normal
     // on the geometry of that pass; update() leaves them.
     Vec3 domainPosition{0.0f};
@@ -31,9 +31,9 @@ struct StoredReservoir {
 };
 
 struct NeighbourOptions {
-    int count = 4;                  // k nearest previous reservoirs
-    float radius = 0.05f;           // in units of the scene's bounding radius
-    float normalThreshold = 0.9f;   // reject neighbours with n·n_i below this (§4.3)
+    int count = 4;                 // k nearest previous reservoirs
+    float radius = 0.05f;          // in units of the scene's bounding radius
+    float normalThreshold = 0.9f;  // reject neighbours with n·n_i below this (§4.3)
 };
 
 class ReservoirStore {

@@ -55,7 +55,9 @@ Reservoir<Sample> spatiotemporalReuse(std::span<const ReuseCandidate<Sample>> in
         const ReuseCandidate<Sample>& r = inputs[i];
         const float M = reuseConfidence(r.M, i, confidenceCap);
         totalM += M;
-        const float targetAtCurrent = !(r.W > 0.0f) ? 0.0f : r.targetAtCurrent >= 0.0f ? r.targetAtCurrent : target(r.y, size_t(0));
+        const float targetAtCurrent = !(r.W > 0.0f)               ? 0.0f
+                                      : r.targetAtCurrent >= 0.0f ? r.targetAtCurrent
+                                                                  : target(r.y, size_t(0));
         const float w = targetAtCurrent * r.W * M;
         s.wSum += w;
         if (w > 0.0f && uniform(i) * s.wSum < w) {
@@ -106,7 +108,7 @@ Reservoir<Sample> pairwiseReuse(std::span<const ReuseCandidate<Sample>> inputs, 
     const float current = r0.W > 0.0f ? r0.targetAtCurrent : 0.0f;  // p̂_0(y_0)
     for (size_t i = 1; i < n; ++i) {
         ownTarget[i] = inputs[i].W > 0.0f ? target(inputs[i].y, i) : 0.0f;  // p̂_i(y_i)
-        currentAtNeighbour[i] = current > 0.0f ? target(r0.y, i) : 0.0f;   // p̂_i(y_0)
+        currentAtNeighbour[i] = current > 0.0f ? target(r0.y, i) : 0.0f;    // p̂_i(y_0)
     }
     auto ratio = [](float numerator, float denominator) { return denominator > 0.0f ? numerator / denominator : 0.0f; };
 
@@ -121,7 +123,8 @@ Reservoir<Sample> pairwiseReuse(std::span<const ReuseCandidate<Sample>> inputs, 
                 m += c[j] / neighbourConfidence * ratio(a * current, c[j] * currentAtNeighbour[j] + a * current);
             }
         } else if (ownTarget[i] > 0.0f) {
-            targetAtCurrent = inputs[i].targetAtCurrent >= 0.0f ? inputs[i].targetAtCurrent : target(inputs[i].y, size_t(0));
+            targetAtCurrent =
+                inputs[i].targetAtCurrent >= 0.0f ? inputs[i].targetAtCurrent : target(inputs[i].y, size_t(0));
             const float a = c[0] * c[i] / neighbourConfidence;
             m = c[i] / neighbourConfidence * ratio(c[i] * ownTarget[i], c[i] * ownTarget[i] + a * targetAtCurrent);
         }

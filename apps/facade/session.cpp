@@ -14,7 +14,8 @@ const Parameter& selected(const ParameterSet& parameters, std::string_view name)
     std::string list;
     for (const std::string& n : names) list += (list.empty() ? "" : ", ") + n;
     fail("", std::string(name),
-         "not a selected parameter" + didYouMean(std::string(name), names) + " (selected: " + (list.empty() ? "none" : list) + ")");
+         "not a selected parameter" + didYouMean(std::string(name), names) +
+             " (selected: " + (list.empty() ? "none" : list) + ")");
 }
 
 }  // namespace
@@ -101,9 +102,11 @@ Image Session::render(const GradientOptions& options) {
 ParameterGradients Session::backward(const Image& lossGradient, const GradientOptions& options) {
     if (!rendered_) fail("", "backward", "needs a render() first: it differentiates the samples of the last render");
     const GradientOptions pass = passOptions(options);
-    ReservoirPass reservoirs = options.method == Method::ReSTIR && history_.viewCount() ? history_.pass(0) : ReservoirPass{};
+    ReservoirPass reservoirs =
+        options.method == Method::ReSTIR && history_.viewCount() ? history_.pass(0) : ReservoirPass{};
     reservoirs.choices = &choices_;
-    return ParameterGradients(scene_->parameters(), GradientRenderer(*scene_).backward(lossGradient, pass, reservoirs).gradient);
+    return ParameterGradients(scene_->parameters(),
+                              GradientRenderer(*scene_).backward(lossGradient, pass, reservoirs).gradient);
 }
 
 Image Session::derivative(const std::string& scalar, const GradientOptions& options) const {

@@ -91,9 +91,9 @@ private:
     ReservoirHistory history_;   // ReSTIR's reservoirs between steps (empty until a ReSTIR pass)
     int historyCamera_ = -1;     // the camera and spp the history was made for
     int historySpp_ = 0;
-    bool pending_ = false;       // the last ReSTIR pass's reservoirs are not in the history yet
-    PathChoices choices_;        // the last render's samples, replayed by backward()
-    uint64_t frame_ = 0;         // passes so far: the random stream of the next one
+    bool pending_ = false;  // the last ReSTIR pass's reservoirs are not in the history yet
+    PathChoices choices_;   // the last render's samples, replayed by backward()
+    uint64_t frame_ = 0;    // passes so far: the random stream of the next one
     bool rendered_ = false;
 };
 

@@ -58,7 +58,9 @@ struct ByteReader {
 // Field lists: R is the record, const when writing.
 struct ValueFields {
     template <class Archive, class R>
-    void operator()(Archive& a, R& value) const { a(value); }
+    void operator()(Archive& a, R& value) const {
+        a(value);
+    }
 };
 
 struct StoredReservoirFields {
@@ -102,14 +104,15 @@ std::vector<T> unblob(const nlohmann::json& j, const std::string& file) {
 void writeCheckpoint(const Checkpoint& c, const std::filesystem::path& path) {
     nlohmann::json history = nlohmann::json::array();
     for (const IterationRecord& r : c.history) {
-        nlohmann::json row = {{"iteration", r.iteration}, {"loss", r.loss}, {"seconds", r.seconds},
-                              {"regularization", r.regularization}, {"flipped", r.triangles.flipped},
-                              {"degenerate", r.triangles.degenerate}};
+        nlohmann::json row = {{"iteration", r.iteration},       {"loss", r.loss},
+                              {"seconds", r.seconds},           {"regularization", r.regularization},
+                              {"flipped", r.triangles.flipped}, {"degenerate", r.triangles.degenerate}};
         if (r.paramError) row["param_error"] = *r.paramError;
         history.push_back(row);
     }
     nlohmann::json edgeViews = nlohmann::json::array();
-    for (const std::vector<EdgeReservoir>& view : c.edgeReservoirs) edgeViews.push_back(blob<EdgeReservoirFields>(view));
+    for (const std::vector<EdgeReservoir>& view : c.edgeReservoirs)
+        edgeViews.push_back(blob<EdgeReservoirFields>(view));
     const nlohmann::json j = {{"config", nlohmann::json::parse(c.config)},
                               {"inputs", c.inputs},
                               {"iteration", c.iteration},
@@ -127,8 +130,10 @@ void writeCheckpoint(const Checkpoint& c, const std::filesystem::path& path) {
                               {"history", history}};
     std::vector<uint8_t> body = nlohmann::json::to_cbor(j);
     const std::string sum = checksum(body);
-    const std::vector<uint8_t> bytes = nlohmann::json::to_cbor(
-        {{"format", "psdr-restir checkpoint"}, {"version", kFormatVersion}, {"checksum", sum}, {"body", nlohmann::json::binary(std::move(body))}});
+    const std::vector<uint8_t> bytes = nlohmann::json::to_cbor({{"format", "psdr-restir checkpoint"},
+                                                                {"version", kFormatVersion},
+                                                                {"checksum", sum},
+                                                                {"body", nlohmann::json::binary(std::move(body))}});
     writeTextFile(path, std::string(bytes.begin(), bytes.end()));
 }
 
@@ -159,11 +164,16 @@ Checkpoint readCheckpoint(const std::filesystem::path& path) {
         c.optimizer.v = unblob<double>(j.at("adam_v"), file);
         c.optimizer.step = j.at("optimizer_step").get<uint64_t>();
         c.reservoirs = unblob<StoredReservoir, StoredReservoirFields>(j.at("reservoirs"), file);
-        if (c.reservoirs.size() != j.at("reservoir_count").get<size_t>()) corrupted(file, "the reservoir count does not match");
-        for (const nlohmann::json& view : j.at("edge_reservoirs")) c.edgeReservoirs.push_back(unblob<EdgeReservoir, EdgeReservoirFields>(view, file));
+        if (c.reservoirs.size() != j.at("reservoir_count").get<size_t>())
+            corrupted(file, "the reservoir count does not match");
+        for (const nlohmann::json& view : j.at("edge_reservoirs"))
+            c.edgeReservoirs.push_back(unblob<EdgeReservoir, EdgeReservoirFields>(view, file));
         for (const nlohmann::json& row : j.at("history")) {
-            IterationRecord r{row.at("iteration").get<int>(), row.at("loss").get<double>(), row.at("seconds").get<double>(),
-                              std::nullopt, row.at("regularization").get<double>(),
+            IterationRecord r{row.at("iteration").get<int>(),
+                              row.at("loss").get<double>(),
+                              row.at("seconds").get<double>(),
+                              std::nullopt,
+                              row.at("regularization").get<double>(),
                               TriangleIssues{row.at("flipped").get<size_t>(), row.at("degenerate").get<size_t>()}};
             if (row.contains("param_error")) r.paramError = row.at("param_error").get<double>();
             c.history.push_back(r);

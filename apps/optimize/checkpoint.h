@@ -13,9 +13,9 @@
 namespace psdr {
 
 struct Checkpoint {
-    std::string config;                    // the config it was made with (JSON text)
+    std::string config;                         // the config it was made with (JSON text)
     std::map<std::string, std::string> inputs;  // hashes of the run's inputs (OptimizationLoop::inputHashes)
-    int iteration = 0;                     // iterations completed
+    int iteration = 0;                          // iterations completed
     bool burnedIn = false;
     double seconds = 0.0;
     uint64_t skippedGradients = 0;

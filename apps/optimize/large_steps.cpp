@@ -25,7 +25,8 @@ LargeStepsPreconditioner::LargeStepsPreconditioner(const MeshLaplacian& adjacenc
     Eigen::SparseMatrix<double> system(n, n);
     system.setFromTriplets(entries.begin(), entries.end());
     factorization_->llt.compute(system);
-    if (factorization_->llt.info() != Eigen::Success) fail("", "large_steps", "the system I + λL could not be factorised");
+    if (factorization_->llt.info() != Eigen::Success)
+        fail("", "large_steps", "the system I + λL could not be factorised");
 }
 
 LargeStepsPreconditioner::LargeStepsPreconditioner(LargeStepsPreconditioner&&) noexcept = default;

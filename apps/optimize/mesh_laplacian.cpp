@@ -37,14 +37,16 @@ double halfCotangent(const HalfedgeMesh& mesh, std::span<const float> xyz, Halfe
 
 }  // namespace
 
-MeshLaplacian::MeshLaplacian(std::span<const Vec3> positions, std::span<const glm::uvec3> triangles, LaplacianWeights weights) {
+MeshLaplacian::MeshLaplacian(std::span<const Vec3> positions, std::span<const glm::uvec3> triangles,
+                             LaplacianWeights weights) {
     const std::span<const float> xyz(reinterpret_cast<const float*>(positions.data()), 3 * positions.size());
     HalfedgeMesh mesh;
     for (const Vec3& p : positions) mesh.add_vertex(HalfedgeMesh::Point(p.x, p.y, p.z));
     {
         const QuietOpenMesh quiet;
         for (const glm::uvec3& t : triangles) {
-            const bool added = mesh.add_face(mesh.vertex_handle(t[0]), mesh.vertex_handle(t[1]), mesh.vertex_handle(t[2])).is_valid();
+            const bool added =
+                mesh.add_face(mesh.vertex_handle(t[0]), mesh.vertex_handle(t[1]), mesh.vertex_handle(t[2])).is_valid();
             skippedFaces_ += added ? 0 : 1;
         }
     }
@@ -55,14 +57,16 @@ MeshLaplacian::MeshLaplacian(std::span<const Vec3> positions, std::span<const gl
         for (const auto h : mesh.voh_range(v)) {
             const double w = weights == LaplacianWeights::Uniform
                                  ? 1.0
-                                 : std::max(0.0, halfCotangent(mesh, xyz, h) + halfCotangent(mesh, xyz, mesh.opposite_halfedge_handle(h)));
+                                 : std::max(0.0, halfCotangent(mesh, xyz, h) +
+                                                     halfCotangent(mesh, xyz, mesh.opposite_halfedge_handle(h)));
             neighbour_.push_back(uint32_t(mesh.to_vertex_handle(h).idx()));
             weight_.push_back(w);
             sum += w;
         }
         // A one-ring without a positive cotangent weight (degenerate or all obtuse) falls back to uniform.
         const size_t count = neighbour_.size() - begin;
-        for (size_t k = begin; k < neighbour_.size(); ++k) weight_[k] = sum > 0.0 ? weight_[k] / sum : 1.0 / double(count);
+        for (size_t k = begin; k < neighbour_.size(); ++k)
+            weight_[k] = sum > 0.0 ? weight_[k] / sum : 1.0 / double(count);
         rowStart_.push_back(uint32_t(neighbour_.size()));
     }
 }
@@ -95,7 +99,8 @@ double MeshLaplacian::addGradient(std::span<const float> xyz, double weight, std
             const double d = delta[3 * i + c];
             sum += d * d;
             gradient[3 * i + c] += scale * d;
-            for (uint32_t k = rowStart_[i]; k < rowStart_[i + 1]; ++k) gradient[3 * size_t(neighbour_[k]) + c] -= scale * weight_[k] * d;
+            for (uint32_t k = rowStart_[i]; k < rowStart_[i + 1]; ++k)
+                gradient[3 * size_t(neighbour_[k]) + c] -= scale * weight_[k] * d;
         }
     }
     return weight * sum / double(vertexCount());

@@ -9,9 +9,12 @@ namespace psdr {
 
 double LearningRateSchedule::scale(int iteration) const {
     switch (type) {
-        case Type::Constant: return 1.0;
-        case Type::Step: return std::pow(factor, double(iteration / every));
-        case Type::Exponential: return std::pow(factor, double(iteration) / double(every));
+        case Type::Constant:
+            return 1.0;
+        case Type::Step:
+            return std::pow(factor, double(iteration / every));
+        case Type::Exponential:
+            return std::pow(factor, double(iteration) / double(every));
     }
     return 1.0;
 }
@@ -31,7 +34,8 @@ LaplacianConfig readLaplacian(const JsonReader& r) {
     if (r.has("weights")) {
         const std::string weights = r["weights"].string();
         if (weights == "cotangent") l.weights = LaplacianWeights::Cotangent;
-        else if (weights != "uniform") r["weights"].fail("unknown weights '" + weights + "' (uniform or cotangent)");
+        else if (weights != "uniform")
+            r["weights"].fail("unknown weights '" + weights + "' (uniform or cotangent)");
     }
     return l;
 }
@@ -63,8 +67,10 @@ LearningRateSchedule readSchedule(const JsonReader& r) {
         return s;
     }
     if (type == "step") s.type = LearningRateSchedule::Type::Step;
-    else if (type == "exponential") s.type = LearningRateSchedule::Type::Exponential;
-    else r["type"].fail("unknown schedule '" + type + "' (constant, step or exponential)");
+    else if (type == "exponential")
+        s.type = LearningRateSchedule::Type::Exponential;
+    else
+        r["type"].fail("unknown schedule '" + type + "' (constant, step or exponential)");
     s.factor = r["factor"].positive();
     if (s.type == LearningRateSchedule::Type::Step || r.has("every")) s.every = r["every"].integer(1, INT_MAX);
     return s;
@@ -149,16 +155,42 @@ OptimizationConfig readConfig(const nlohmann::json& document, const std::filesys
     c.file = file;
     c.json = document.dump();
     const JsonReader root(document, file.string(), "");
-    root.allowOnly({"scene", "target_scene", "targets", "target_spp", "parameters", "reference", "optimizer", "schedule",
-                    "loss", "iterations", "method", "spp", "candidates", "target_visibility", "restir", "burn_in", "batch",
-                    "seed", "checkpoint_every", "snapshot_every", "terms", "primary_samples", "pixel_samples",
-                    "secondary_samples", "edge_epsilon", "decorrelate_loss", "resolution", "defines", "comment"});
+    root.allowOnly({"scene",
+                    "target_scene",
+                    "targets",
+                    "target_spp",
+                    "parameters",
+                    "reference",
+                    "optimizer",
+                    "schedule",
+                    "loss",
+                    "iterations",
+                    "method",
+                    "spp",
+                    "candidates",
+                    "target_visibility",
+                    "restir",
+                    "burn_in",
+                    "batch",
+                    "seed",
+                    "checkpoint_every",
+                    "snapshot_every",
+                    "terms",
+                    "primary_samples",
+                    "pixel_samples",
+                    "secondary_samples",
+                    "edge_epsilon",
+                    "decorrelate_loss",
+                    "resolution",
+                    "defines",
+                    "comment"});
     if (sceneInMemory) {
         for (const char* given : {"scene", "target_scene", "targets"})
             if (root.has(given)) root[given].fail("the scene and the targets are given in memory: leave this out");
     } else {
         c.scene = resolve(directory, root["scene"]);
-        if (root.has("target_scene") == root.has("targets")) root.fail("give exactly one of \"target_scene\" or \"targets\"");
+        if (root.has("target_scene") == root.has("targets"))
+            root.fail("give exactly one of \"target_scene\" or \"targets\"");
     }
     if (root.has("target_scene")) c.targetScene = resolve(directory, root["target_scene"]);
     if (root.has("targets")) {
@@ -190,7 +222,8 @@ OptimizationConfig readConfig(const nlohmann::json& document, const std::filesys
     for (size_t i = 0; i < parameters.size(); ++i) {
         c.parameters.push_back(readParameter(parameters[i]));
         for (size_t j = 0; j < i; ++j)
-            if (c.parameters[j].name == c.parameters[i].name) parameters[i]["name"].fail("'" + c.parameters[i].name + "' is listed twice");
+            if (c.parameters[j].name == c.parameters[i].name)
+                parameters[i]["name"].fail("'" + c.parameters[i].name + "' is listed twice");
     }
     if (root.has("reference")) {
         const JsonReader reference = root["reference"];
@@ -218,7 +251,8 @@ OptimizationConfig readConfig(const nlohmann::json& document, const std::filesys
     if (root.has("method")) {
         const JsonReader method = root["method"];
         const std::string name = method.string();
-        if (name != "pt" && name != "ris" && name != "restir") method.fail("unknown method '" + name + "' (pt, ris or restir)");
+        if (name != "pt" && name != "ris" && name != "restir")
+            method.fail("unknown method '" + name + "' (pt, ris or restir)");
         c.render.method = parseMethod(name);
     }
     c.render.spp = root.has("spp") ? root["spp"].integer(1, 1 << 16) : 4;
@@ -236,7 +270,8 @@ OptimizationConfig readConfig(const nlohmann::json& document, const std::filesys
     if (root.has("secondary_samples")) c.render.secondarySamples = root["secondary_samples"].integer(0, 1 << 30);
     if (root.has("edge_epsilon")) {
         const double e = root["edge_epsilon"].number();
-        if (!(e > 0.0 && e < 1.0)) root["edge_epsilon"].fail("must lie in (0, 1): the fraction of edge samples drawn by length");
+        if (!(e > 0.0 && e < 1.0))
+            root["edge_epsilon"].fail("must lie in (0, 1): the fraction of edge samples drawn by length");
         c.render.edgeGuide.epsilon = float(e);
     }
     if (root.has("decorrelate_loss")) c.decorrelateLoss = root["decorrelate_loss"].boolean();

@@ -7,8 +7,8 @@
 #include <string>
 #include <string_view>
 #include <vector>
-#include <psdr/core/loss.h>
 #include <psdr/apps/optimize/mesh_laplacian.h>
+#include <psdr/core/loss.h>
 #include <psdr/integrators/pipeline/gradient_renderer.h>
 
 namespace psdr {
@@ -20,9 +20,9 @@ struct LaplacianConfig {
 };
 
 struct ParameterConfig {
-    std::string name;               // e.g. "canvas.albedo"
-    double lr = 0.0;                // > 0
-    std::optional<float> min, max;  // bounds after every step (albedo defaults to [0, 1])
+    std::string name;                          // e.g. "canvas.albedo"
+    double lr = 0.0;                           // > 0
+    std::optional<float> min, max;             // bounds after every step (albedo defaults to [0, 1])
     std::optional<LaplacianConfig> laplacian;  // <shape>.vertices only (checked by the loop)
     std::optional<double> largeStepsLambda;    // λ of the (I + λL)⁻¹ preconditioner, <shape>.vertices only
 };
@@ -31,7 +31,7 @@ struct ParameterConfig {
 struct LearningRateSchedule {
     enum class Type { Constant, Step, Exponential };
     Type type = Type::Constant;
-    int every = 1;          // step: lr · factor^floor(t / every); exponential: lr · factor^(t / every)
+    int every = 1;  // step: lr · factor^floor(t / every); exponential: lr · factor^(t / every)
     double factor = 1.0;
     double scale(int iteration) const;
 };
@@ -52,24 +52,24 @@ struct ParameterReference {
 };
 
 struct OptimizationConfig {
-    std::filesystem::path file;    // the config itself, named in every message
-    std::string json;              // as read (JSON text): echoed by the report, compared on --resume
-    std::filesystem::path scene;   // paths are resolved against the config's directory
-    std::filesystem::path targetScene;              // either this ...
-    std::vector<std::filesystem::path> targets;     // ... or one image per camera
-    std::optional<glm::ivec2> resolution;           // film size of every view of both scenes
-    std::map<std::string, std::string> defines;     // <default> values of the scenes that are Mitsuba XML
+    std::filesystem::path file;                  // the config itself, named in every message
+    std::string json;                            // as read (JSON text): echoed by the report, compared on --resume
+    std::filesystem::path scene;                 // paths are resolved against the config's directory
+    std::filesystem::path targetScene;           // either this ...
+    std::vector<std::filesystem::path> targets;  // ... or one image per camera
+    std::optional<glm::ivec2> resolution;        // film size of every view of both scenes
+    std::map<std::string, std::string> defines;  // <default> values of the scenes that are Mitsuba XML
     std::vector<ParameterConfig> parameters;
     std::vector<ParameterReference> references;
     OptimizerConfig optimizer;
     LearningRateSchedule schedule;
     LossType loss = LossType::L2;
     int iterations = 100;
-    GradientOptions render;        // method, spp, candidates, target visibility, ReSTIR, seed
-    int targetSpp = 256;           // target_scene renders (RIS)
-    int burnIn = 0;                // sampling-only passes over every view before iteration 0
-    int batch = 1;                 // views per iteration
-    int checkpointEvery = 0;       // 0: only at the end and on SIGINT/SIGTERM
+    GradientOptions render;   // method, spp, candidates, target visibility, ReSTIR, seed
+    int targetSpp = 256;      // target_scene renders (RIS)
+    int burnIn = 0;           // sampling-only passes over every view before iteration 0
+    int batch = 1;            // views per iteration
+    int checkpointEvery = 0;  // 0: only at the end and on SIGINT/SIGTERM
     int snapshotEvery = 10;
     // "terms"; default: what the parameters need (docs/derivations.md §4)
     std::optional<GradientTerms> terms;

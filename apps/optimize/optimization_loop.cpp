@@ -4,22 +4,22 @@
 #include <cstdio>
 #include <limits>
 #include <nlohmann/json.hpp>
+#include <psdr/apps/optimize/checkpoint.h>
 #include <psdr/core/atomic_file.h>
 #include <psdr/core/content_hash.h>
 #include <psdr/core/error.h>
 #include <psdr/core/input_file.h>
 #include <psdr/core/io/json_reader.h>
+#include <psdr/core/io/scene_loader.h>
 #include <psdr/core/resources.h>
 #include <psdr/core/rng.h>
-#include <psdr/core/io/scene_loader.h>
-#include <psdr/apps/optimize/checkpoint.h>
 #include <psdr/integrators/pipeline/gradient_renderer.h>
 
 namespace psdr {
 namespace {
 
 // Random-number purposes of the loop, apart from those of core/rng.h.
-constexpr uint64_t kPurposeBatch = 0x6261746368ull;    // "batch": which views an iteration uses
+constexpr uint64_t kPurposeBatch = 0x6261746368ull;      // "batch": which views an iteration uses
 constexpr uint64_t kTargetSeedSalt = 0x746172676574ull;  // "target": targets are independent of the loop
 // Snapshot renders and the independent loss renders use frames of their own, far from the loop's.
 constexpr uint64_t kSnapshotFrame = uint64_t(1) << 62;
@@ -58,14 +58,16 @@ void hashImage(ContentHash& hash, const Image& image) {
 std::string sceneHash(const Scene& scene) {
     ContentHash hash;
     for (const Camera& camera : scene.cameras) {
-        hash.value(camera.eye()), hash.value(camera.forward()), hash.value(camera.up()), hash.value(camera.fovYDegrees());
+        hash.value(camera.eye()), hash.value(camera.forward()), hash.value(camera.up()),
+            hash.value(camera.fovYDegrees());
         hash.value(camera.width()), hash.value(camera.height());
     }
     for (const Shape& shape : scene.shapes) {
         const TriangleMesh& mesh = shape.mesh;
         hash.text(shape.name);
         hash.value(shape.material), hash.value(shape.emitter);
-        hash.values(mesh.objectPositions), hash.values(mesh.triangles), hash.values(mesh.cornerUVs), hash.values(mesh.cornerNormals);
+        hash.values(mesh.objectPositions), hash.values(mesh.triangles), hash.values(mesh.cornerUVs),
+            hash.values(mesh.cornerNormals);
         hash.value(mesh.useVertexNormals);
         hash.values(mesh.positions);  // world space: covers every form of transform
     }
@@ -75,7 +77,8 @@ std::string sceneHash(const Scene& scene) {
         if (!material.albedo.isConstant()) hashImage(hash, *material.albedo.image());
     }
     for (const AreaEmitter& emitter : scene.emitters)
-        hash.value(emitter.radiance), hash.value(emitter.exponent), hash.value(emitter.mesh), hash.value(emitter.smoothWidth);
+        hash.value(emitter.radiance), hash.value(emitter.exponent), hash.value(emitter.mesh),
+            hash.value(emitter.smoothWidth);
     if (scene.envmap) {
         hashImage(hash, scene.envmap->image());
         hash.value(scene.envmap->scale()), hash.value(scene.envmap->rotateDegrees());
@@ -83,7 +86,8 @@ std::string sceneHash(const Scene& scene) {
     return hash.hex();
 }
 
-void checkViews(const OptimizationConfig& c, const std::string& field, const Scene& scene, const std::vector<Image>& images) {
+void checkViews(const OptimizationConfig& c, const std::string& field, const Scene& scene,
+                const std::vector<Image>& images) {
     for (size_t v = 0; v < images.size(); ++v) {
         const Camera& camera = scene.cameras[v];
         if (images[v].width() != camera.width() || images[v].height() != camera.height())
@@ -97,8 +101,9 @@ void checkViews(const OptimizationConfig& c, const std::string& field, const Sce
 // config's defines when it is Mitsuba XML.
 Scene loadConfigScene(const OptimizationConfig& c, const std::filesystem::path& path) {
     if (!c.defines.empty() && !isMitsubaScene(c.scene) && !isMitsubaScene(c.targetScene))
-        fail(c.file.string(), "defines", "only Mitsuba XML scenes have <default> parameters to set (-D or \"defines\"), and no "
-                                         "scene of the config is XML");
+        fail(c.file.string(), "defines",
+             "only Mitsuba XML scenes have <default> parameters to set (-D or \"defines\"), and no "
+             "scene of the config is XML");
     SceneLoadOptions options;
     if (isMitsubaScene(path)) options.defines = c.defines;
     options.resolution = c.resolution;
@@ -118,8 +123,9 @@ std::vector<float> targetSceneValues(const OptimizationConfig& c, const std::str
         fail(c.file.string(), field, std::string("in the target scene: ") + e.what());
     }
     if (set.size() != p.count)
-        fail(c.file.string(), field, "the target scene's '" + p.name + "' has " + std::to_string(set.size()) +
-                                         " scalars, the scene's " + std::to_string(p.count));
+        fail(c.file.string(), field,
+             "the target scene's '" + p.name + "' has " + std::to_string(set.size()) + " scalars, the scene's " +
+                 std::to_string(p.count));
     return set.values(target);
 }
 
@@ -142,7 +148,8 @@ OptimizationLoop::OptimizationLoop(OptimizationConfig config, Scene scene, std::
     : config_(std::move(config)) {
     const std::string file = config_.file.string();
     if (!config_.targetScene.empty() || !config_.targets.empty())
-        fail(file, config_.targets.empty() ? "target_scene" : "targets", "the targets are given in memory: leave this out");
+        fail(file, config_.targets.empty() ? "target_scene" : "targets",
+             "the targets are given in memory: leave this out");
     inputs_ = {{"scene_content", sceneHash(scene)}};
     prepare(std::move(scene));
     const size_t views = scene_->scene().cameras.size();
@@ -167,16 +174,20 @@ void OptimizationLoop::prepare(Scene scene) {
         names.push_back(name);
     }
     if (config_.batch > int(scene.cameras.size()))
-        fail(file, "batch", "must not exceed the number of views (" + std::to_string(scene.cameras.size()) + " camera(s) in the scene)");
+        fail(file, "batch",
+             "must not exceed the number of views (" + std::to_string(scene.cameras.size()) +
+                 " camera(s) in the scene)");
     scene_ = std::make_unique<DifferentiableScene>(std::move(scene), names);
     if (config_.render.method == Method::ReSTIR) scene_->keepPreviousGeometry();
-    config_.render.restir.weights = resolveReuseWeights(config_.render.restir.weights, scene_->parameters().movesGeometry());
+    config_.render.restir.weights =
+        resolveReuseWeights(config_.render.restir.weights, scene_->parameters().movesGeometry());
     const ParameterSet& set = scene_->parameters();
     config_.render.terms = config_.terms.value_or(neededGradientTerms(set));
 
     // Learning rates and bounds per scalar.
     std::vector<double> rates(set.size());
-    std::vector<float> lower(set.size(), std::numeric_limits<float>::lowest()), upper(set.size(), std::numeric_limits<float>::max());
+    std::vector<float> lower(set.size(), std::numeric_limits<float>::lowest()),
+        upper(set.size(), std::numeric_limits<float>::max());
     references_.resize(config_.parameters.size());
     for (const ParameterConfig& pc : config_.parameters) {
         const Parameter& p = *set.find(pc.name);
@@ -205,14 +216,17 @@ void OptimizationLoop::prepare(Scene scene) {
             const Image image = readFieldImage(config_, field, ref.image);
             const Image& texture = *albedo.image();
             if (image.width() != texture.width() || image.height() != texture.height())
-                fail(file, field, "image is " + sizeText(image.width(), image.height()) + " but the texture is " +
-                                      sizeText(texture.width(), texture.height()));
+                fail(file, field,
+                     "image is " + sizeText(image.width(), image.height()) + " but the texture is " +
+                         sizeText(texture.width(), texture.height()));
             for (const Color& c : image.pixels()) values.insert(values.end(), {c.x, c.y, c.z});
         } else if (ref.values.size() == 1) {
             values.assign(p.count, ref.values[0]);
         } else {
             if (ref.values.size() != p.count)
-                fail(file, field, "expected " + std::to_string(p.count) + " numbers (got " + std::to_string(ref.values.size()) + ")");
+                fail(
+                    file, field,
+                    "expected " + std::to_string(p.count) + " numbers (got " + std::to_string(ref.values.size()) + ")");
             values = ref.values;
         }
     }
@@ -224,18 +238,20 @@ void OptimizationLoop::loadTargets(const std::filesystem::path& targetCache) {
     const size_t views = scene_->scene().cameras.size();
     if (!config_.targets.empty()) {
         if (config_.targets.size() != views)
-            fail(file, "targets", std::to_string(config_.targets.size()) + " image(s) for " + std::to_string(views) + " camera(s)");
+            fail(file, "targets",
+                 std::to_string(config_.targets.size()) + " image(s) for " + std::to_string(views) + " camera(s)");
         for (size_t v = 0; v < views; ++v)
             targets_.push_back(readFieldImage(config_, "targets[" + std::to_string(v) + "]", config_.targets[v]));
         checkViews(config_, "targets", scene_->scene(), targets_);
     } else {
         requireFile(config_, "target_scene", config_.targetScene);
-        nlohmann::json key = {{"target_scene", readInputFile(config_.targetScene)},
-                                    {"target_spp", config_.targetSpp},
-                                    {"candidates", config_.render.ris.candidates},
-                                    {"seed", config_.render.seed},
-                                    {"resolution", config_.resolution ? nlohmann::json{config_.resolution->x, config_.resolution->y}
-                                                                      : nlohmann::json()}};
+        nlohmann::json key = {
+            {"target_scene", readInputFile(config_.targetScene)},
+            {"target_spp", config_.targetSpp},
+            {"candidates", config_.render.ris.candidates},
+            {"seed", config_.render.seed},
+            {"resolution",
+             config_.resolution ? nlohmann::json{config_.resolution->x, config_.resolution->y} : nlohmann::json()}};
         if (!config_.defines.empty()) key["defines"] = config_.defines;
         const std::filesystem::path dir = targetCache / "targets", keyFile = dir / "key.json";
         auto viewFile = [&](size_t v) { return dir / ("view" + std::to_string(v) + ".exr"); };
@@ -246,8 +262,9 @@ void OptimizationLoop::loadTargets(const std::filesystem::path& targetCache) {
         } else {
             const DifferentiableScene target(loadConfigScene(config_, config_.targetScene), {});
             if (target.scene().cameras.size() != views)
-                fail(file, "target_scene", "has " + std::to_string(target.scene().cameras.size()) + " camera(s), the scene " +
-                                               std::to_string(views));
+                fail(file, "target_scene",
+                     "has " + std::to_string(target.scene().cameras.size()) + " camera(s), the scene " +
+                         std::to_string(views));
             GradientOptions options = config_.render;
             options.method = Method::RIS;
             options.spp = config_.targetSpp;
@@ -282,7 +299,8 @@ void OptimizationLoop::prepareVertexParameters() {
         const ParameterConfig& pc = config_.parameters[i];
         const Parameter& p = *scene_->parameters().find(pc.name);
         if (p.kind != ParameterKind::Vertices) {
-            for (const auto& [field, given] : {std::pair("laplacian", pc.laplacian.has_value()), std::pair("large_steps", pc.largeStepsLambda.has_value())})
+            for (const auto& [field, given] : {std::pair("laplacian", pc.laplacian.has_value()),
+                                               std::pair("large_steps", pc.largeStepsLambda.has_value())})
                 if (given)
                     fail(config_.file.string(), "parameters[" + std::to_string(i) + "]." + field,
                          "only <shape>.vertices parameters have a mesh to smooth (got '" + pc.name + "')");
@@ -292,11 +310,12 @@ void OptimizationLoop::prepareVertexParameters() {
         watched_.push_back({i, p.base, p.count, TriangleGuard(mesh.objectPositions, mesh.triangles), {}});
         if (pc.largeStepsLambda)
             preconditioners_.push_back({p.base, p.count,
-                                        LargeStepsPreconditioner(MeshLaplacian(mesh.objectPositions, mesh.triangles, LaplacianWeights::Uniform),
+                                        LargeStepsPreconditioner(MeshLaplacian(mesh.objectPositions, mesh.triangles,
+                                                                               LaplacianWeights::Uniform),
                                                                  *pc.largeStepsLambda)});
         if (!pc.laplacian) continue;
-        regularizers_.push_back(
-            {p.base, p.count, pc.laplacian->weight, MeshLaplacian(mesh.objectPositions, mesh.triangles, pc.laplacian->weights)});
+        regularizers_.push_back({p.base, p.count, pc.laplacian->weight,
+                                 MeshLaplacian(mesh.objectPositions, mesh.triangles, pc.laplacian->weights)});
         if (const size_t skipped = regularizers_.back().laplacian.skippedFaces())
             notes_.push_back(pc.name + ": " + std::to_string(skipped) +
                              " non-manifold or degenerate face(s) take no part in its Laplacian");
@@ -327,7 +346,8 @@ std::vector<size_t> OptimizationLoop::batchViews(int iteration) const {
 
 void OptimizationLoop::updateReservoirs(bool moved) {
     // After a parameter update the reservoirs' targets stay on the geometry they were made on.
-    reservoirs_.update(scene_->scene(), moved && scene_->parameters().movesGeometry() ? &scene_->previousTracer() : nullptr);
+    reservoirs_.update(scene_->scene(),
+                       moved && scene_->parameters().movesGeometry() ? &scene_->previousTracer() : nullptr);
 }
 
 void OptimizationLoop::burnIn() {
@@ -357,8 +377,9 @@ IterationRecord OptimizationLoop::step() {
         const RenderResult image = renderer.render(options, pass);
         const LossResult loss = evaluateLoss(
             config_.loss,
-            config_.decorrelateLoss ? renderer.render(viewOptions(views[i], kLossFrame + options.frame), reservoirs_.reuseOnly()).image
-                                    : image.image,
+            config_.decorrelateLoss
+                ? renderer.render(viewOptions(views[i], kLossFrame + options.frame), reservoirs_.reuseOnly()).image
+                : image.image,
             targets_[views[i]]);
         // The sampling pass's paths are replayed from their choices; the boundary terms reuse from
         // the same previous store, so they differentiate the same state.
@@ -399,7 +420,8 @@ void OptimizationLoop::precondition(std::vector<double>& gradient) const {
 double OptimizationLoop::regularization() const {
     const std::vector<float> theta = scene_->parameterValues();
     double sum = 0.0;
-    for (const VertexRegularizer& r : regularizers_) sum += r.laplacian.penalty(std::span(theta).subspan(r.base, r.count), r.weight);
+    for (const VertexRegularizer& r : regularizers_)
+        sum += r.laplacian.penalty(std::span(theta).subspan(r.base, r.count), r.weight);
     return sum;
 }
 
@@ -409,13 +431,15 @@ void OptimizationLoop::watchTriangles(std::span<const float> theta) {
         if (issues == w.reported) continue;
         w.reported = issues;
         const char* name = config_.parameters[w.parameter].name.c_str();
-        std::fprintf(stderr, "psdr-restir: warning: %s: parameters[%zu]: after iteration %d, ", config_.file.string().c_str(), w.parameter,
-                     iteration_);
+        std::fprintf(stderr, "psdr-restir: warning: %s: parameters[%zu]: after iteration %d, ",
+                     config_.file.string().c_str(), w.parameter, iteration_);
         if (issues.any())
-            std::fprintf(stderr,
-                         "%zu of %zu triangles of %s are flipped (normal reversed since the start) and %zu degenerate (area "
-                         "below %g of the start); continuing\n",
-                         issues.flipped, w.guard.triangleCount(), name, issues.degenerate, TriangleGuard::kDegenerateAreaFraction);
+            std::fprintf(
+                stderr,
+                "%zu of %zu triangles of %s are flipped (normal reversed since the start) and %zu degenerate (area "
+                "below %g of the start); continuing\n",
+                issues.flipped, w.guard.triangleCount(), name, issues.degenerate,
+                TriangleGuard::kDegenerateAreaFraction);
         else
             std::fprintf(stderr, "no triangle of %s is flipped or degenerate any more\n", name);
     }
@@ -486,7 +510,8 @@ Checkpoint OptimizationLoop::checkpoint() const {
 
 void OptimizationLoop::checkInputs(const std::map<std::string, std::string>& saved) const {
     const std::string file = config_.file.string();
-    const char* again = "; --resume needs the inputs the checkpoint was made with (restore them, or start again with --overwrite)";
+    const char* again =
+        "; --resume needs the inputs the checkpoint was made with (restore them, or start again with --overwrite)";
     auto changed = [&](const char* key) {
         const auto hash = [key](const std::map<std::string, std::string>& hashes) {
             const auto at = hashes.find(key);
@@ -494,21 +519,27 @@ void OptimizationLoop::checkInputs(const std::map<std::string, std::string>& sav
         };
         return hash(saved) != hash(inputs_);
     };
-    if (changed("scene")) fail(file, "scene", config_.scene.string() + " changed since the checkpoint was written" + again);
+    if (changed("scene"))
+        fail(file, "scene", config_.scene.string() + " changed since the checkpoint was written" + again);
     if (changed("scene_content"))
-        fail(file, "scene", "a file the scene refers to (mesh, texture, environment map, include) changed since the checkpoint "
-                            "was written" + std::string(again));
+        fail(file, "scene",
+             "a file the scene refers to (mesh, texture, environment map, include) changed since the checkpoint "
+             "was written" +
+                 std::string(again));
     if (changed("target_scene"))
         fail(file, "target_scene", config_.targetScene.string() + " changed since the checkpoint was written" + again);
-    if (changed("targets")) fail(file, "targets", "the target images differ from the checkpoint's" + std::string(again));
-    if (changed("reference")) fail(file, "reference", "the reference values differ from the checkpoint's" + std::string(again));
+    if (changed("targets"))
+        fail(file, "targets", "the target images differ from the checkpoint's" + std::string(again));
+    if (changed("reference"))
+        fail(file, "reference", "the reference values differ from the checkpoint's" + std::string(again));
 }
 
 void OptimizationLoop::restore(const Checkpoint& c) {
     const std::string file = config_.file.string();
     if (const auto field = fieldChangedForResume(c.config, config_.json))
-        fail(file, *field, "differs from the checkpoint's config (--resume may change only iterations, checkpoint_every "
-                           "and snapshot_every)");
+        fail(file, *field,
+             "differs from the checkpoint's config (--resume may change only iterations, checkpoint_every "
+             "and snapshot_every)");
     checkInputs(c.inputs);
     if (c.parameters.size() != scene_->parameters().size() || c.reservoirs.size() != reservoirs_.slotCount() ||
         (!c.edgeReservoirs.empty() && c.edgeReservoirs.size() != reservoirs_.viewCount()))

@@ -1,9 +1,9 @@
 #include <psdr/apps/optimize/optimize_report.h>
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <cstdio>
-#include <cctype>
 #include <fstream>
 #include <sstream>
 #include <nlohmann/json.hpp>
@@ -41,25 +41,33 @@ const Image* textureOf(const DifferentiableScene& scene, const Parameter& p) {
     return albedo.isConstant() ? nullptr : albedo.image().get();
 }
 
-
 // The names of a parameter's scalars in parameters.csv and in its plot.
 std::vector<std::string> componentNames(const Parameter& p) {
     switch (p.kind) {
         case ParameterKind::Albedo:
-        case ParameterKind::Radiance: return {"r", "g", "b"};
-        case ParameterKind::Rotate: return {"angle"};
-        default: return {"x", "y", "z"};
+        case ParameterKind::Radiance:
+            return {"r", "g", "b"};
+        case ParameterKind::Rotate:
+            return {"angle"};
+        default:
+            return {"x", "y", "z"};
     }
 }
 
 const char* quantityName(ParameterKind kind) {
     switch (kind) {
-        case ParameterKind::Albedo: return "albedo";
-        case ParameterKind::Radiance: return "radiance";
-        case ParameterKind::Translate: return "translation";
-        case ParameterKind::Rotate: return "angle (degrees)";
-        case ParameterKind::Scale: return "scale factor";
-        default: return "value";
+        case ParameterKind::Albedo:
+            return "albedo";
+        case ParameterKind::Radiance:
+            return "radiance";
+        case ParameterKind::Translate:
+            return "translation";
+        case ParameterKind::Rotate:
+            return "angle (degrees)";
+        case ParameterKind::Scale:
+            return "scale factor";
+        default:
+            return "value";
     }
 }
 
@@ -70,9 +78,12 @@ bool isPlotted(const DifferentiableScene& scene, const Parameter& p) {
         case ParameterKind::Radiance:
         case ParameterKind::Translate:
         case ParameterKind::Rotate:
-        case ParameterKind::Scale: return true;
-        case ParameterKind::Albedo: return textureOf(scene, p) == nullptr;
-        default: return false;
+        case ParameterKind::Scale:
+            return true;
+        case ParameterKind::Albedo:
+            return textureOf(scene, p) == nullptr;
+        default:
+            return false;
     }
 }
 
@@ -81,7 +92,8 @@ bool isPlotted(const DifferentiableScene& scene, const Parameter& p) {
 // into `target`; the loop has already checked every reference against the scene.
 std::vector<float> referenceOf(const OptimizationLoop& loop, const Parameter& p, std::optional<Scene>& target) {
     const std::vector<ParameterReference>& references = loop.config().references;
-    const auto ref = std::find_if(references.begin(), references.end(), [&](const ParameterReference& r) { return r.name == p.name; });
+    const auto ref = std::find_if(references.begin(), references.end(),
+                                  [&](const ParameterReference& r) { return r.name == p.name; });
     if (ref == references.end()) return {};
     if (const Image image = loop.referenceImage(p.name); !image.empty()) {
         std::vector<float> values;
@@ -228,7 +240,8 @@ void OptimizationReport::writePlots() const {
         if (!t.reference.empty()) {
             Series e{p.name, kColours[errors.size() % std::size(kColours)], {}, {}, false, markers};
             for (const Row& r : rows_)
-                if (const double v = r.errors[errorColumn]; v > 0.0 && std::isfinite(v)) e.x.push_back(r.iteration), e.y.push_back(v);
+                if (const double v = r.errors[errorColumn]; v > 0.0 && std::isfinite(v))
+                    e.x.push_back(r.iteration), e.y.push_back(v);
             errors.push_back(e);
             ++errorColumn;
         }
@@ -243,26 +256,33 @@ void OptimizationReport::writePlots() const {
         }
         // The true values, dashed, across the same iterations.
         for (size_t c = 0; c < t.reference.size() && !rows_.empty(); ++c)
-            series.push_back({names[c] + " (true)", series[c].colour, {double(rows_.front().iteration), double(rows_.back().iteration)},
-                              {double(t.reference[c]), double(t.reference[c])}, true, false});
+            series.push_back({names[c] + " (true)",
+                              series[c].colour,
+                              {double(rows_.front().iteration), double(rows_.back().iteration)},
+                              {double(t.reference[c]), double(t.reference[c])},
+                              true,
+                              false});
         PlotAxes axes{p.name + " over the iterations", "iteration", quantityName(p.kind), false, false};
         axes.yFromZero = false;
         writeTextFile(outdir_ / plotFile(p), plotSvg(axes, series));
     }
     if (!errors.empty())
-        writeTextFile(outdir_ / kErrorPlot,
-                      plotSvg({"error of each parameter (RMSE against its true value)", "iteration", "RMSE", false, true}, errors));
+        writeTextFile(outdir_ / kErrorPlot, plotSvg({"error of each parameter (RMSE against its true value)",
+                                                     "iteration", "RMSE", false, true},
+                                                    errors));
 }
 
 void OptimizationReport::writeLossFiles() {
     const bool withError = !loop_.config().references.empty(), withShape = loop_.hasVertexParameters();
     std::ostringstream csv;
-    csv << "iteration,loss,seconds" << (withError ? ",param_error" : "") << (withShape ? ",regularization,flipped,degenerate" : "")
-        << '\n';
+    csv << "iteration,loss,seconds" << (withError ? ",param_error" : "")
+        << (withShape ? ",regularization,flipped,degenerate" : "") << '\n';
     for (const IterationRecord& r : loop_.history()) {
         csv << r.iteration << ',' << number(r.loss, "%.9g") << ',' << number(r.seconds, "%.6f");
         if (withError) csv << ',' << number(r.paramError.value_or(NAN), "%.9g");
-        if (withShape) csv << ',' << number(r.regularization, "%.9g") << ',' << r.triangles.flipped << ',' << r.triangles.degenerate;
+        if (withShape)
+            csv << ',' << number(r.regularization, "%.9g") << ',' << r.triangles.flipped << ','
+                << r.triangles.degenerate;
         csv << '\n';
     }
     writeTextFile(outdir_ / "loss.csv", csv.str());
@@ -288,12 +308,14 @@ void OptimizationReport::snapshot() {
             writeImage(*texture, dir / (p.name + ".png"));
             writeImage(*texture, dir / (p.name + ".exr"));
             params[p.name] = {{"texture", "snapshots/" + std::string(name) + "/" + p.name + ".exr"},
-                              {"width", texture->width()}, {"height", texture->height()}};
+                              {"width", texture->width()},
+                              {"height", texture->height()}};
         } else {
             params[p.name] = std::vector<float>(theta.begin() + p.base, theta.begin() + p.base + p.count);
         }
     }
-    writeTextFile(outdir_ / "params.json", nlohmann::json{{"iteration", loop_.iteration()}, {"parameters", params}}.dump(2) + "\n");
+    writeTextFile(outdir_ / "params.json",
+                  nlohmann::json{{"iteration", loop_.iteration()}, {"parameters", params}}.dump(2) + "\n");
     latest_ = "snapshots/" + std::string(name);
     writePlots();
     writeIndex(!loop_.finished());
@@ -306,14 +328,17 @@ void OptimizationReport::writeIndex(bool running) const {
     html << "<!DOCTYPE html>\n<html><head><meta charset=\"utf-8\"><title>psdr-restir optimize</title>\n";
     if (running) html << "<meta http-equiv=\"refresh\" content=\"5\">\n";
     html << "<style>body{font-family:sans-serif;margin:1.5em}img.px{image-rendering:pixelated}"
-            "td,th{padding:0 1em 0.5em 0;vertical-align:top;text-align:left}pre{background:#f4f4f4;padding:1em;white-space:pre-wrap}"
+            "td,th{padding:0 1em 0.5em "
+            "0;vertical-align:top;text-align:left}pre{background:#f4f4f4;padding:1em;white-space:pre-wrap}"
             ".plots img{margin:0 1em 1em 0}</style></head><body>\n";
-    html << "<h1>psdr-restir optimize</h1>\n<p>" << xmlEscaped(config.file.string()) << ": iteration " << loop_.iteration()
-         << " of " << config.iterations << (running ? " (running)" : "") << ", method " << methodName(config.render.method)
-         << ", " << number(loop_.history().empty() ? 0.0 : loop_.history().back().seconds, "%.2f") << " s";
+    html << "<h1>psdr-restir optimize</h1>\n<p>" << xmlEscaped(config.file.string()) << ": iteration "
+         << loop_.iteration() << " of " << config.iterations << (running ? " (running)" : "") << ", method "
+         << methodName(config.render.method) << ", "
+         << number(loop_.history().empty() ? 0.0 : loop_.history().back().seconds, "%.2f") << " s";
     if (!loop_.history().empty()) html << ", last loss " << number(loop_.history().back().loss);
     if (const auto error = loop_.parameterError()) html << ", parameter RMSE " << number(*error);
-    if (loop_.skippedGradients() > 0) html << ", " << loop_.skippedGradients() << " non-finite gradient entries skipped";
+    if (loop_.skippedGradients() > 0)
+        html << ", " << loop_.skippedGradients() << " non-finite gradient entries skipped";
     html << ". Data: <a href=\"loss.csv\">loss.csv</a>, <a href=\"params.json\">params.json</a>";
     if (std::filesystem::exists(outdir_ / "parameters.csv")) html << ", <a href=\"parameters.csv\">parameters.csv</a>";
     html << ".</p>\n<img src=\"loss.svg\" alt=\"loss plot\">\n";
@@ -328,17 +353,20 @@ void OptimizationReport::writeIndex(bool running) const {
         html << "<tr><td>" << xmlEscaped(p.name) << "</td>";
         if (t.plotted) {
             const size_t n = p.count;
-            html << "<td>" << valuesText(std::span(first.values).subspan(column, n)) << " (iteration " << first.iteration << ")</td><td>"
-                 << valuesText(std::span(now.values).subspan(column, n)) << "</td><td>";
+            html << "<td>" << valuesText(std::span(first.values).subspan(column, n)) << " (iteration "
+                 << first.iteration << ")</td><td>" << valuesText(std::span(now.values).subspan(column, n))
+                 << "</td><td>";
             if (!t.reference.empty()) html << valuesText(std::vector<double>(t.reference.begin(), t.reference.end()));
             html << "</td>";
             column += n;
         } else {
             const Image* texture = textureOf(loop_.scene(), p);
-            const std::string what = texture ? "texture " + std::to_string(texture->width()) + "×" + std::to_string(texture->height())
-                                             : std::to_string(p.count / (p.kind == ParameterKind::Vertices ? 3 : 1)) +
-                                                   (p.kind == ParameterKind::Vertices ? " vertices" : " heights");
-            html << "<td colspan=\"2\">" << what << " (see the snapshots)</td><td>" << (t.reference.empty() ? "" : "known") << "</td>";
+            const std::string what =
+                texture ? "texture " + std::to_string(texture->width()) + "×" + std::to_string(texture->height())
+                        : std::to_string(p.count / (p.kind == ParameterKind::Vertices ? 3 : 1)) +
+                              (p.kind == ParameterKind::Vertices ? " vertices" : " heights");
+            html << "<td colspan=\"2\">" << what << " (see the snapshots)</td><td>"
+                 << (t.reference.empty() ? "" : "known") << "</td>";
         }
         if (t.reference.empty()) {
             html << "<td>no reference</td></tr>\n";
@@ -366,9 +394,11 @@ void OptimizationReport::writeIndex(bool running) const {
             if (textureOf(loop_.scene(), p)) files.push_back(p.name + ".png");
         for (const auto& entry : std::filesystem::directory_iterator(outdir_ / "snapshots")) {
             const std::string name = entry.path().filename().string();
-            const bool complete = std::all_of(files.begin(), files.end(),
-                                              [&](const std::string& f) { return std::filesystem::is_regular_file(entry.path() / f); });
-            if (entry.is_directory() && name.size() == 6 && std::all_of(name.begin(), name.end(), ::isdigit) && complete)
+            const bool complete = std::all_of(files.begin(), files.end(), [&](const std::string& f) {
+                return std::filesystem::is_regular_file(entry.path() / f);
+            });
+            if (entry.is_directory() && name.size() == 6 && std::all_of(name.begin(), name.end(), ::isdigit) &&
+                complete)
                 snapshots.push_back(name);
         }
         std::sort(snapshots.begin(), snapshots.end());
@@ -378,21 +408,23 @@ void OptimizationReport::writeIndex(bool running) const {
         const int width = loop_.target(0).width();
         const int zoom = std::clamp(960 / (3 * width + 4), 1, 12);
         html << "<h2>Snapshots: rendered | target | |difference|</h2>\n"
-             << "<p><label>snapshot <input type=\"range\" id=\"snapshot\" min=\"0\" max=\"" << snapshots.size() - 1 << "\" value=\"" << snapshots.size() - 1 << "\"></label> <span id=\"snapshot-label\">"
-             << shown << "</span> &nbsp; <label>zoom <input type=\"range\" id=\"zoom\" min=\"1\" max=\"12\" value=\"" << zoom
+             << "<p><label>snapshot <input type=\"range\" id=\"snapshot\" min=\"0\" max=\"" << snapshots.size() - 1
+             << "\" value=\"" << snapshots.size() - 1 << "\"></label> <span id=\"snapshot-label\">" << shown
+             << "</span> &nbsp; <label>zoom <input type=\"range\" id=\"zoom\" min=\"1\" max=\"12\" value=\"" << zoom
              << "\"></label></p>\n<table><tr>";
         for (size_t v = 0; v < loop_.viewCount(); ++v) {
             const int w = 3 * loop_.target(v).width() + 4;
-            html << "<td>view " << v << "<br><img class=\"px\" data-file=\"view" << v << ".png\" data-width=\"" << w << "\" width=\""
-                 << zoom * w << "\" src=\"" << shown << "/view" << v << ".png\" alt=\"view " << v << "\"></td>";
+            html << "<td>view " << v << "<br><img class=\"px\" data-file=\"view" << v << ".png\" data-width=\"" << w
+                 << "\" width=\"" << zoom * w << "\" src=\"" << shown << "/view" << v << ".png\" alt=\"view " << v
+                 << "\"></td>";
             if (v % 2 == 1 && v + 1 < loop_.viewCount()) html << "</tr><tr>";
         }
         html << "</tr></table>\n<table><tr>";
         for (const Parameter& p : parameters) {
             if (!textureOf(loop_.scene(), p)) continue;
             const std::string file = urlPath(p.name + ".png");
-            html << "<td>" << xmlEscaped(p.name) << "<br><img class=\"px\" width=\"256\" data-file=\"" << file << "\" src=\""
-                 << shown << "/" << file << "\" alt=\"" << xmlEscaped(p.name) << "\"></td>";
+            html << "<td>" << xmlEscaped(p.name) << "<br><img class=\"px\" width=\"256\" data-file=\"" << file
+                 << "\" src=\"" << shown << "/" << file << "\" alt=\"" << xmlEscaped(p.name) << "\"></td>";
             if (!loop_.referenceImage(p.name).empty())
                 html << "<td>true<br><img class=\"px\" width=\"256\" src=\"reference/" << file << "\" alt=\"true "
                      << xmlEscaped(p.name) << "\"></td>";
@@ -406,12 +438,15 @@ void OptimizationReport::writeIndex(bool running) const {
                 "  const slider = document.getElementById('snapshot'), zoom = document.getElementById('zoom');\n"
                 "  const label = document.getElementById('snapshot-label');\n"
                 "  const state = new URLSearchParams(location.hash.slice(1));\n"
-                "  if (state.has('snapshot') && state.get('snapshot') !== 'latest') slider.value = state.get('snapshot');\n"
+                "  if (state.has('snapshot') && state.get('snapshot') !== 'latest') slider.value = "
+                "state.get('snapshot');\n"
                 "  if (state.has('zoom')) zoom.value = state.get('zoom');\n"
                 "  function show() {\n"
                 "    const i = Number(slider.value), dir = 'snapshots/' + snapshots[i];\n"
-                "    label.textContent = 'iteration ' + Number(snapshots[i]) + ' (' + (i + 1) + ' of ' + snapshots.length + ')';\n"
-                "    for (const img of document.querySelectorAll('img[data-file]')) img.src = dir + '/' + img.dataset.file;\n"
+                "    label.textContent = 'iteration ' + Number(snapshots[i]) + ' (' + (i + 1) + ' of ' + "
+                "snapshots.length + ')';\n"
+                "    for (const img of document.querySelectorAll('img[data-file]')) img.src = dir + '/' + "
+                "img.dataset.file;\n"
                 "    for (const img of document.querySelectorAll('img[data-width]'))\n"
                 "      img.width = Number(img.dataset.width) * Number(zoom.value);\n"
                 "    const at = i === snapshots.length - 1 ? 'latest' : String(i);\n"
@@ -422,7 +457,8 @@ void OptimizationReport::writeIndex(bool running) const {
                 "  show();\n"
                 "})();\n</script>\n";
     }
-    html << "<h2>Config</h2>\n<pre>" << xmlEscaped(nlohmann::json::parse(config.json).dump(2)) << "</pre>\n</body></html>\n";
+    html << "<h2>Config</h2>\n<pre>" << xmlEscaped(nlohmann::json::parse(config.json).dump(2))
+         << "</pre>\n</body></html>\n";
     writeTextFile(outdir_ / "index.html", html.str());
 }
 

@@ -29,9 +29,9 @@ private:
     // A parameter the report follows: plotted values (translate, rotate, scale, radiance, a constant
     // albedo; not meshes or textures, which the snapshots show) and its reference, when known.
     struct Tracked {
-        size_t parameter;                // index into the scene's parameters
+        size_t parameter;  // index into the scene's parameters
         bool plotted;
-        std::vector<float> reference;    // flat like the values; empty when unknown
+        std::vector<float> reference;  // flat like the values; empty when unknown
     };
     // One row of parameters.csv: the state at the start of an iteration.
     struct Row {

@@ -43,8 +43,9 @@ size_t Optimizer::step(std::span<float> theta, std::span<const double> gradient,
 
 void Optimizer::setState(OptimizerState state) {
     if (state.m.size() != learningRates_.size() || state.v.size() != learningRates_.size())
-        fail("", "optimizer", "saved optimiser state has " + std::to_string(state.m.size()) + " scalars, expected " +
-                                  std::to_string(learningRates_.size()));
+        fail("", "optimizer",
+             "saved optimiser state has " + std::to_string(state.m.size()) + " scalars, expected " +
+                 std::to_string(learningRates_.size()));
     state_ = std::move(state);
 }
 

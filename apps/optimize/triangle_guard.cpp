@@ -27,7 +27,8 @@ TriangleIssues TriangleGuard::check(std::span<const float> xyz) const {
         const double startLength = glm::length(start);
         if (startLength == 0.0) continue;
         if (!(glm::length(now) >= kDegenerateAreaFraction * startLength)) ++issues.degenerate;
-        else if (glm::dot(now, start) < 0.0) ++issues.flipped;
+        else if (glm::dot(now, start) < 0.0)
+            ++issues.flipped;
     }
     return issues;
 }

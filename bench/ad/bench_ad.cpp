@@ -44,8 +44,7 @@ struct Scene {
                 recv_tris.insert(recv_tris.end(), {a, c, b, b, c, d});
             }
         emit_base = ParamIndex(params.size());
-        params.insert(params.end(), {-0.25f, -0.25f, 2.f, -0.25f, 0.25f, 2.f, 0.25f, -0.25f, 2.f,
-                                     0.25f, 0.25f, 2.f});
+        params.insert(params.end(), {-0.25f, -0.25f, 2.f, -0.25f, 0.25f, 2.f, 0.25f, -0.25f, 2.f, 0.25f, 0.25f, 2.f});
         emit_tris = {0, 1, 2, 1, 3, 2};  // area normals (0, 0, -0.25): towards the receiver
         radiance = ParamIndex(params.size());
         params.insert(params.end(), {10.f, 9.f, 8.f});
@@ -98,7 +97,8 @@ struct Samples {
     }
 };
 
-template <class T> T lanes(const float* a) {
+template <class T>
+T lanes(const float* a) {
     if constexpr (lanes_of<T> == 1) return T(a[0]);
     else {
         value_t<T> v;
@@ -106,7 +106,8 @@ template <class T> T lanes(const float* a) {
         return T(v);
     }
 }
-template <class T> index_t<T> index_lanes(const std::int32_t* a) {
+template <class T>
+index_t<T> index_lanes(const std::int32_t* a) {
     if constexpr (lanes_of<T> == 1) return a[0];
     else {
         index_t<T> v;
@@ -116,7 +117,8 @@ template <class T> index_t<T> index_lanes(const std::int32_t* a) {
 }
 // The three vertex ids of triangle `tri`, read once per triangle (positions and uvs use them);
 // packets load each lane's three index words at once (as floats, bit for bit).
-template <class T> PSDR_AD_INLINE std::array<index_t<T>, 3> triangle_vertices(const std::vector<std::int32_t>& tris, index_t<T> tri) {
+template <class T>
+PSDR_AD_INLINE std::array<index_t<T>, 3> triangle_vertices(const std::vector<std::int32_t>& tris, index_t<T> tri) {
     if constexpr (lanes_of<T> == 1) {
         return {tris[std::size_t(tri * 3)], tris[std::size_t(tri * 3 + 1)], tris[std::size_t(tri * 3 + 2)]};
     } else {
@@ -127,7 +129,8 @@ template <class T> PSDR_AD_INLINE std::array<index_t<T>, 3> triangle_vertices(co
     }
 }
 // The (constant) uv of receiver vertex v; packets load each lane's pair at once.
-template <class T> PSDR_AD_INLINE Vec2<T> vertex_uv(const Scene& s, index_t<T> v) {
+template <class T>
+PSDR_AD_INLINE Vec2<T> vertex_uv(const Scene& s, index_t<T> v) {
     if constexpr (lanes_of<T> == 1) {
         return {T(s.recv_uv[std::size_t(v * 2)]), T(s.recv_uv[std::size_t(v * 2 + 1)])};
     } else {
@@ -137,13 +140,15 @@ template <class T> PSDR_AD_INLINE Vec2<T> vertex_uv(const Scene& s, index_t<T> v
     }
 }
 // The position of vertex v (positions are parameters from `base`).
-template <class T> PSDR_AD_INLINE Vec3<T> vertex(const Scene& s, ParamIndex base, index_t<T> v) {
+template <class T>
+PSDR_AD_INLINE Vec3<T> vertex(const Scene& s, ParamIndex base, index_t<T> v) {
     return gather_param_vec3<T>(s.params.data() + base, v * 3, base);
 }
 
 // The path contribution, written once: L_e(y) * albedo(uv)/pi * G(x, y) * |J_y| per unit
 // reference area of the emitter, projected on the channel weights of dL/dI.
-template <class T> T contribution(const Scene& s, const Samples& in, int i) {
+template <class T>
+T contribution(const Scene& s, const Samples& in, int i) {
     const index_t<T> rt = index_lanes<T>(&in.recv_tri[i]), et = index_lanes<T>(&in.emit_tri[i]);
     const T b1 = lanes<T>(&in.b1[i]), b2 = lanes<T>(&in.b2[i]);
     const T c1 = lanes<T>(&in.c1[i]), c2 = lanes<T>(&in.c2[i]);
@@ -199,7 +204,8 @@ void hand_gradient(const Scene& s, const Samples& in, int i, float seed, Gradien
     const float weight[4] = {f.w00, f.w10, f.w01, f.w11};
     const float* texel = s.params.data() + s.texels;
     const float* Le = s.params.data() + s.radiance;
-    const float channel[3] = {0.3f / std::numbers::pi_v<float>, 0.5f / std::numbers::pi_v<float>, 0.2f / std::numbers::pi_v<float>};
+    const float channel[3] = {0.3f / std::numbers::pi_v<float>, 0.5f / std::numbers::pi_v<float>,
+                              0.2f / std::numbers::pi_v<float>};
     float albedo[3], rgb = 0.f;
     for (int c = 0; c < 3; ++c) {
         albedo[c] = 0.f;
@@ -250,7 +256,8 @@ struct Fixture {
             run_grad(*this, *in);
             const GradientBuffer tape = grad;
             using Run = void (*)(Fixture&, const Samples&);
-            for (const auto& [run, name] : {std::pair<Run, const char*>{run_hand, "hand-written"}, {run_packet, "packet"}}) {
+            for (const auto& [run, name] :
+                 {std::pair<Run, const char*>{run_hand, "hand-written"}, {run_packet, "packet"}}) {
                 grad.clear();
                 run(*this, *in);
                 double largest = 0, worst = 0;
@@ -259,8 +266,10 @@ struct Fixture {
                     worst = std::max(worst, std::abs(grad[ParamIndex(k)] - tape[ParamIndex(k)]));
                 }
                 if (!(worst <= 1e-5 * largest) || largest == 0) {
-                    std::fprintf(stderr, "psdr-bench-ad: the %s gradient differs from the tape's by %g (largest entry %g, %s order)\n",
-                                 name, worst, largest, in == &random ? "random" : "pixel");
+                    std::fprintf(
+                        stderr,
+                        "psdr-bench-ad: the %s gradient differs from the tape's by %g (largest entry %g, %s order)\n",
+                        name, worst, largest, in == &random ? "random" : "pixel");
                     std::exit(1);
                 }
             }

@@ -14,8 +14,7 @@ int main(int argc, char** argv) {
     fs::path out, assets = PSDR_ASSET_DATA_DIR;
     for (int i = 1; i < argc; ++i) {
         const std::string arg = argv[i];
-        if (arg == "--assets" && i + 1 < argc)
-            assets = argv[++i];
+        if (arg == "--assets" && i + 1 < argc) assets = argv[++i];
         else if (out.empty() && arg[0] != '-')
             out = arg;
         else {

@@ -8,7 +8,7 @@
 namespace psdr::paper_scenes {
 
 struct SceneFolder {
-    std::filesystem::path path;        // where the scene's files go
+    std::filesystem::path path;    // where the scene's files go
     std::filesystem::path assets;  // data/assets, for the meshes and maps that are copied
 };
 

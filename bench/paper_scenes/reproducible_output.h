@@ -2,8 +2,8 @@
 // fixed number formatting, a fixed JSON layout, '\n' line ends, no timestamps.
 #pragma once
 #include <filesystem>
-#include <nlohmann/json.hpp>
 #include <string>
+#include <nlohmann/json.hpp>
 #include <psdr/core/atomic_file.h>  // writeTextFile, for the generators
 
 namespace psdr::paper_scenes {

@@ -13,10 +13,10 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 
-#include <psdr/core/progress.h>
 #include <psdr/core/io/scene_loader.h>
-#include <psdr/integrators/pipeline/frame_sequence.h>
+#include <psdr/core/progress.h>
 #include <psdr/integrators/pipeline/central_difference.h>
+#include <psdr/integrators/pipeline/frame_sequence.h>
 
 namespace {
 
@@ -24,13 +24,24 @@ using namespace psdr;
 using nlohmann::json;
 
 json shadowScene(const json& occluder) {
-    return {{"camera", {{"eye", {0.0, 0.0, 0.45}}, {"target", {0.0, 0.0, 0.0}}, {"up", {0, 1, 0}}, {"fov_y_deg", 90},
-                        {"width", 32}, {"height", 32}}},
-            {"materials", {{"floor", {{"type", "diffuse"}, {"albedo", 0.5}}}, {"black", {{"type", "diffuse"}, {"albedo", 0.0}}}}},
-            {"shapes",
-             {{{"name", "floor"}, {"type", "rectangle"}, {"size", {6, 6}}, {"material", "floor"}}, occluder,
-              {{"name", "light"}, {"type", "rectangle"}, {"size", {1.0, 1.0}}, {"emitter", {{"radiance", {4.0, 4.0, 4.0}}}},
-               {"transform", {{"translate", {0.0, 0.0, 1.5}}, {"rotate", {{"axis", {1, 0, 0}}, {"angle_deg", 180}}}}}}}}};
+    return {
+        {"camera",
+         {{"eye", {0.0, 0.0, 0.45}},
+          {"target", {0.0, 0.0, 0.0}},
+          {"up", {0, 1, 0}},
+          {"fov_y_deg", 90},
+          {"width", 32},
+          {"height", 32}}},
+        {"materials",
+         {{"floor", {{"type", "diffuse"}, {"albedo", 0.5}}}, {"black", {{"type", "diffuse"}, {"albedo", 0.0}}}}},
+        {"shapes",
+         {{{"name", "floor"}, {"type", "rectangle"}, {"size", {6, 6}}, {"material", "floor"}},
+          occluder,
+          {{"name", "light"},
+           {"type", "rectangle"},
+           {"size", {1.0, 1.0}},
+           {"emitter", {{"radiance", {4.0, 4.0, 4.0}}}},
+           {"transform", {{"translate", {0.0, 0.0, 1.5}}, {"rotate", {{"axis", {1, 0, 0}}, {"angle_deg", 180}}}}}}}}};
 }
 
 struct Estimate {
@@ -74,13 +85,22 @@ int main(int argc, char** argv) {
     const std::filesystem::path out = argv[1];
     const double budget = argc > 2 ? std::atof(argv[2]) : 20.0;
     std::filesystem::create_directories(out);
-    const json square = {{"name", "occluder"}, {"type", "rectangle"}, {"size", {0.4, 0.4}}, {"material", "black"},
-                         {"transform", {{"translate", {0.05, -0.02, 0.6}}, {"rotate", {{"axis", {0, 0, 1}}, {"angle_deg", 20}}}}}};
-    const json sphere = {{"name", "occluder"}, {"type", "sphere"}, {"radius", 0.15}, {"subdivisions", 7}, {"material", "black"},
-                         {"transform", {{"translate", {0.05, -0.02, 0.75}}}}};  // above the camera
+    const json square = {
+        {"name", "occluder"},
+        {"type", "rectangle"},
+        {"size", {0.4, 0.4}},
+        {"material", "black"},
+        {"transform", {{"translate", {0.05, -0.02, 0.6}}, {"rotate", {{"axis", {0, 0, 1}}, {"angle_deg", 20}}}}}};
+    const json sphere = {
+        {"name", "occluder"},  {"type", "sphere"},
+        {"radius", 0.15},      {"subdivisions", 7},
+        {"material", "black"}, {"transform", {{"translate", {0.05, -0.02, 0.75}}}}};  // above the camera
     std::ofstream results(out / "results.jsonl");
-    std::printf("| scene | method | visibility | s/run | runs | bias (noise part) | error at equal time |\n|---|---|---|---|---|---|---|\n");
-    for (const auto& [name, occluder] : {std::pair{"square (4 edges)", square}, std::pair{"sphere (327680 triangles)", sphere}}) {
+    std::printf(
+        "| scene | method | visibility | s/run | runs | bias (noise part) | error at equal time "
+        "|\n|---|---|---|---|---|---|---|\n");
+    for (const auto& [name, occluder] :
+         {std::pair{"square (4 edges)", square}, std::pair{"sphere (327680 triangles)", sphere}}) {
         const std::filesystem::path file = out / (std::string(name).substr(0, 6) + ".json");
         std::ofstream(file) << shadowScene(occluder).dump();
         DifferentiableScene scene(loadScene(file), {"occluder.translate"});
@@ -105,8 +125,8 @@ int main(int argc, char** argv) {
             refSquares += refMean[i] * refMean[i];
             refNoise += std::sqrt(std::max(0.0, ref.sum2[i] / ref.runs - refMean[i] * refMean[i]) / ref.runs);
         }
-        std::printf("| %s | reference: central differences, PT %d spp, %d runs | | | | noise %.3f | |\n", name, kReferenceSpp,
-                    ref.runs, refNoise / refAbs);
+        std::printf("| %s | reference: central differences, PT %d spp, %d runs | | | | noise %.3f | |\n", name,
+                    kReferenceSpp, ref.runs, refNoise / refAbs);
         for (const Method method : {Method::PT, Method::ReSTIR})
             for (const VisibilityMethod visibility : {VisibilityMethod::Edge, VisibilityMethod::Reparam}) {
                 GradientOptions o;
@@ -129,12 +149,18 @@ int main(int argc, char** argv) {
                 for (size_t i = 0; i < n; ++i) biasSquares += std::pow(e.sum[i] / e.runs - refMean[i], 2);
                 const double equalTime = std::sqrt((variance * perRun / budget + biasSquares) / refSquares);
                 const char* vis = visibility == VisibilityMethod::Edge ? "edge" : "reparam";
-                std::printf("| %s | %s | %s | %.3f | %d | %.3f (%.3f) | %.3f |\n", name, methodName(method).c_str(), vis, perRun,
-                            e.runs, bias / refAbs, noise / refAbs, equalTime);
+                std::printf("| %s | %s | %s | %.3f | %d | %.3f (%.3f) | %.3f |\n", name, methodName(method).c_str(),
+                            vis, perRun, e.runs, bias / refAbs, noise / refAbs, equalTime);
                 std::fflush(stdout);
-                results << json{{"scene", name}, {"method", methodName(method)}, {"visibility", vis}, {"seconds_per_run", perRun},
-                                {"runs", e.runs}, {"relative_bias", bias / refAbs}, {"bias_noise_part", noise / refAbs},
-                                {"relative_error_equal_time", equalTime}, {"budget_s", budget}}
+                results << json{{"scene", name},
+                                {"method", methodName(method)},
+                                {"visibility", vis},
+                                {"seconds_per_run", perRun},
+                                {"runs", e.runs},
+                                {"relative_bias", bias / refAbs},
+                                {"bias_noise_part", noise / refAbs},
+                                {"relative_error_equal_time", equalTime},
+                                {"budget_s", budget}}
                                .dump()
                         << "\n";
             }

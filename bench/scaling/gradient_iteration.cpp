@@ -22,7 +22,8 @@ GradientIteration::GradientIteration(const DifferentiableScene& scene, const Gra
     : scene_(scene), options_(options) {
     const Camera& camera = scene.scene().cameras.at(size_t(options.camera));
     target_ = Image(camera.width(), camera.height(), Color(0.1f));
-    if (options.method == Method::ReSTIR) reservoirs_ = ReservoirHistory::forCamera(scene.scene(), options.camera, options.spp);
+    if (options.method == Method::ReSTIR)
+        reservoirs_ = ReservoirHistory::forCamera(scene.scene(), options.camera, options.spp);
 }
 
 IterationTime GradientIteration::run() {
@@ -57,7 +58,8 @@ double median(std::vector<double> values) {
     return n == 0 ? 0.0 : n % 2 ? values[n / 2] : 0.5 * (values[n / 2 - 1] + values[n / 2]);
 }
 
-IterationTime medianIteration(const DifferentiableScene& scene, const GradientOptions& options, int warmUp, int repeats) {
+IterationTime medianIteration(const DifferentiableScene& scene, const GradientOptions& options, int warmUp,
+                              int repeats) {
     GradientIteration iteration(scene, options);
     for (int i = 0; i < warmUp; ++i) iteration.run();
     std::vector<double> sampling, backward, store, reuse, cpu;

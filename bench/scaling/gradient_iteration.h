@@ -38,7 +38,8 @@ private:
 
 // The part-wise median over `repeats` timed iterations after `warmUp` untimed ones (which also
 // fill ReSTIR's stores, so every timed iteration reuses).
-IterationTime medianIteration(const DifferentiableScene& scene, const GradientOptions& options, int warmUp, int repeats);
+IterationTime medianIteration(const DifferentiableScene& scene, const GradientOptions& options, int warmUp,
+                              int repeats);
 
 double median(std::vector<double> values);
 

@@ -6,9 +6,9 @@
 #include <cstdio>
 #include <optional>
 
+#include <psdr/core/parallel.h>
 #include "bench/scaling/gradient_iteration.h"
 #include "bench/scaling/scaling_scene.h"
-#include <psdr/core/parallel.h>
 
 namespace psdr::scaling {
 namespace {
@@ -60,7 +60,8 @@ int main(int argc, char** argv) {
     app.add_option("--term", c.term, "interior | primary | pixel | secondary | all | needed")->capture_default_str();
     app.add_option("--spp", c.spp)->capture_default_str();
     app.add_option("--candidates", c.candidates)->capture_default_str();
-    app.add_option("--warm-up", c.warmUp, "Untimed iterations first (they fill ReSTIR's stores)")->capture_default_str();
+    app.add_option("--warm-up", c.warmUp, "Untimed iterations first (they fill ReSTIR's stores)")
+        ->capture_default_str();
     app.add_option("--iterations", c.iterations)->capture_default_str();
     app.add_option("--threads", c.threads, "0: all")->capture_default_str();
     CLI11_PARSE(app, argc, argv);

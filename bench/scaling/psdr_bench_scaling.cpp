@@ -14,13 +14,13 @@
 #include <optional>
 #include <span>
 
-#include "bench/scaling/fit.h"
-#include "bench/scaling/gradient_iteration.h"
-#include "bench/scaling/scaling_scene.h"
 #include <psdr/core/atomic_file.h>
 #include <psdr/core/parallel.h>
 #include <psdr/core/resources.h>
 #include <psdr/core/svg_plot.h>
+#include "bench/scaling/fit.h"
+#include "bench/scaling/gradient_iteration.h"
+#include "bench/scaling/scaling_scene.h"
 
 namespace psdr::scaling {
 namespace {
@@ -92,11 +92,22 @@ struct Point {
 };
 
 json toJson(const Point& p, const Settings& s) {
-    return {{"ladder", p.ladder}, {"work", p.work}, {"method", methodName(p.method)}, {"x", p.x},
-            {"resolution", p.size.resolution}, {"emitter_triangles", p.size.emitterTriangles},
-            {"mesh_triangles", p.size.meshTriangles}, {"candidates", p.candidates}, {"threads", p.threads},
-            {"spp", s.spp}, {"seconds", p.time.total()}, {"sampling_s", p.time.sampling}, {"backward_s", p.time.backward},
-            {"store_s", p.time.store}, {"reuse_thread_s", p.time.reuseThread}, {"cpu_s", p.time.cpu}};
+    return {{"ladder", p.ladder},
+            {"work", p.work},
+            {"method", methodName(p.method)},
+            {"x", p.x},
+            {"resolution", p.size.resolution},
+            {"emitter_triangles", p.size.emitterTriangles},
+            {"mesh_triangles", p.size.meshTriangles},
+            {"candidates", p.candidates},
+            {"threads", p.threads},
+            {"spp", s.spp},
+            {"seconds", p.time.total()},
+            {"sampling_s", p.time.sampling},
+            {"backward_s", p.time.backward},
+            {"store_s", p.time.store},
+            {"reuse_thread_s", p.time.reuseThread},
+            {"cpu_s", p.time.cpu}};
 }
 
 // "lights" for all terms, "lights_interior" for the interior alone.
@@ -155,11 +166,13 @@ void runLadders(Runner& runner, const Settings& s) {
     }
     const Method candidateMethods[] = {Method::RIS, Method::ReSTIR};
     for (const Work* work : {&kAllTerms, &kInterior})
-        for (int m : s.candidateLadder) runner.measure(ladderName("candidates", *work), *work, m, s.base, candidateMethods, m);
+        for (int m : s.candidateLadder)
+            runner.measure(ladderName("candidates", *work), *work, m, s.base, candidateMethods, m);
     for (int r : s.termResolutions) {
         SceneSize size = s.base;
         size.resolution = r;
-        for (const Work& work : kSingleTerms) runner.measure("terms", work, double(r) * r, size, kMethods, s.candidates);
+        for (const Work& work : kSingleTerms)
+            runner.measure("terms", work, double(r) * r, size, kMethods, s.candidates);
     }
     for (int threads : {1, 2}) {
         const ThreadLimit limit(threads);
@@ -206,7 +219,8 @@ std::vector<Fit> fitLadders(const std::vector<Point>& points) {
 const char* colourOf(Method m) { return m == Method::PT ? "#7f7f7f" : m == Method::RIS ? "#1f5fbf" : "#d9730d"; }
 
 // One series per method and ladder; a second ladder (the interior-only variant) is drawn dashed.
-std::string ladderPlot(const std::vector<Point>& points, const std::vector<std::string>& ladders, const PlotAxes& axes) {
+std::string ladderPlot(const std::vector<Point>& points, const std::vector<std::string>& ladders,
+                       const PlotAxes& axes) {
     std::vector<Series> series;
     for (const std::string& ladder : ladders)
         for (Method m : kMethods) {
@@ -231,7 +245,8 @@ std::string ladderTable(const std::vector<Point>& points, const std::string& lad
     std::map<double, std::map<Method, const Point*>> rows;
     for (const Point& p : points)
         if (p.ladder == ladder) rows[p.x][p.method] = &p;
-    std::string md = "| " + xName + " | PT ms | RIS ms | ReSTIR ms | PT CPU ms | RIS CPU ms | ReSTIR CPU ms |\n"
+    std::string md = "| " + xName +
+                     " | PT ms | RIS ms | ReSTIR ms | PT CPU ms | RIS CPU ms | ReSTIR CPU ms |\n"
                      "|---|---|---|---|---|---|---|\n";
     for (const auto& [x, byMethod] : rows) {
         md += "| " + format("%g", x);
@@ -245,16 +260,17 @@ std::string ladderTable(const std::vector<Point>& points, const std::string& lad
 
 std::string fitTable(const std::vector<Fit>& fits, const Settings& s) {
     const double samples = double(s.base.resolution) * s.base.resolution * s.spp;
-    std::string md = "| ladder | method | clock | log-log slope | time ratio last/first | linear fit: ms at x = 0 | "
-                     "per unit of x | R² |\n|---|---|---|---|---|---|---|---|\n";
+    std::string md =
+        "| ladder | method | clock | log-log slope | time ratio last/first | linear fit: ms at x = 0 | "
+        "per unit of x | R² |\n|---|---|---|---|---|---|---|---|\n";
     for (const Fit& f : fits) {
         // Per candidate, the slope is per camera sample (the base film × spp); otherwise per unit.
         const std::string perUnit = f.ladder.starts_with("candidates")
                                         ? format("%.1f ns per candidate·sample", 1e9 * f.line.slope / samples)
                                         : format("%.3g ms", 1e3 * f.line.slope);
         md += "| " + f.ladder + " | " + methodName(f.method) + " | " + clockName(f.cpu) + " | " +
-              format("%.3f", f.logLogSlope) + " | " + format("%.2f", f.ratio) + " | " + format("%.1f", 1e3 * f.line.intercept) +
-              " | " + perUnit + " | " + format("%.4f", f.line.r2) + " |\n";
+              format("%.3f", f.logLogSlope) + " | " + format("%.2f", f.ratio) + " | " +
+              format("%.1f", 1e3 * f.line.intercept) + " | " + perUnit + " | " + format("%.4f", f.line.r2) + " |\n";
     }
     return md;
 }
@@ -263,24 +279,28 @@ std::string fitTable(const std::vector<Fit>& fits, const Settings& s) {
 std::string overheadTable(const std::vector<Point>& points, json& out) {
     const std::vector<const Point*> restir = select(points, "threads", Method::ReSTIR);
     const std::vector<const Point*> ris = select(points, "threads", Method::RIS);
-    std::string md = "| threads | ReSTIR ms | sampling | backward | store update | reuse (thread s / threads) | "
-                     "store + reuse share | RIS ms | (ReSTIR − RIS) / ReSTIR |\n|---|---|---|---|---|---|---|---|---|\n";
+    std::string md =
+        "| threads | ReSTIR ms | sampling | backward | store update | reuse (thread s / threads) | "
+        "store + reuse share | RIS ms | (ReSTIR − RIS) / ReSTIR |\n|---|---|---|---|---|---|---|---|---|\n";
     for (size_t i = 0; i < restir.size() && i < ris.size(); ++i) {
         const IterationTime& t = restir[i]->time;
         const double reuse = t.reuseThread / restir[i]->threads, share = (t.store + reuse) / t.total();
         const double overRis = (t.total() - ris[i]->time.total()) / t.total();
-        out.push_back({{"threads", restir[i]->threads}, {"store_and_reuse_share", share}, {"restir_minus_ris_share", overRis}});
+        out.push_back(
+            {{"threads", restir[i]->threads}, {"store_and_reuse_share", share}, {"restir_minus_ris_share", overRis}});
         md += "| " + std::to_string(restir[i]->threads) + " | " + format("%.1f", 1e3 * t.total()) + " | " +
               format("%.1f", 1e3 * t.sampling) + " | " + format("%.1f", 1e3 * t.backward) + " | " +
-              format("%.1f", 1e3 * t.store) + " | " + format("%.1f", 1e3 * reuse) + " | " + format("%.1f %%", 100 * share) +
-              " | " + format("%.1f", 1e3 * ris[i]->time.total()) + " | " + format("%.1f %%", 100 * overRis) + " |\n";
+              format("%.1f", 1e3 * t.store) + " | " + format("%.1f", 1e3 * reuse) + " | " +
+              format("%.1f %%", 100 * share) + " | " + format("%.1f", 1e3 * ris[i]->time.total()) + " | " +
+              format("%.1f %%", 100 * overRis) + " |\n";
     }
     return md;
 }
 
 std::string threadTable(const std::vector<Point>& points, json& out) {
-    std::string md = "| method | 1 thread ms | 2 threads ms | speed-up | 1 thread CPU ms | 2 threads CPU ms | CPU ratio |\n"
-                     "|---|---|---|---|---|---|---|\n";
+    std::string md =
+        "| method | 1 thread ms | 2 threads ms | speed-up | 1 thread CPU ms | 2 threads CPU ms | CPU ratio |\n"
+        "|---|---|---|---|---|---|---|\n";
     for (Method m : kMethods) {
         const std::vector<const Point*> ps = select(points, "threads", m);
         if (ps.size() != 2) continue;
@@ -299,8 +319,9 @@ std::string termTable(const std::vector<Point>& points) {
     std::map<std::pair<double, Method>, std::vector<const Point*>> rows;
     for (const Point& p : points)
         if (p.ladder == "terms") rows[{p.x, p.method}].push_back(&p);
-    std::string md = "| pixels | method | interior | primary | pixel | secondary | sum | all terms in one pass |\n"
-                     "|---|---|---|---|---|---|---|---|\n";
+    std::string md =
+        "| pixels | method | interior | primary | pixel | secondary | sum | all terms in one pass |\n"
+        "|---|---|---|---|---|---|---|---|\n";
     for (const auto& [key, terms] : rows) {
         const auto& [pixels, method] = key;
         double sum = 0.0;
@@ -322,44 +343,64 @@ struct LadderView {
 
 const LadderView kViews[] = {
     {{"image"}, "pixels", {"Time per gradient iteration vs image size", "pixels", "ms per iteration", true, true}},
-    {{"lights", "lights_interior"}, "emitter triangles",
+    {{"lights", "lights_interior"},
+     "emitter triangles",
      {"Time per gradient iteration vs emitter triangles", "emitter triangles", "ms per iteration", true, true}},
-    {{"mesh"}, "occluder triangles",
+    {{"mesh"},
+     "occluder triangles",
      {"Time per gradient iteration vs occluder triangles", "occluder triangles", "ms per iteration", true, true}},
-    {{"candidates", "candidates_interior"}, "RIS candidates M",
+    {{"candidates", "candidates_interior"},
+     "RIS candidates M",
      {"Time per gradient iteration vs RIS candidates M", "candidates M", "ms per iteration", false, false}},
 };
 
 void writeReport(const std::filesystem::path& out, const std::string& mode, const Settings& s,
                  const std::vector<Point>& points, double loadBefore, double loadAfter, double seconds) {
     std::filesystem::create_directories(out);
-    json j = {{"mode", mode}, {"spp", s.spp}, {"base_candidates", s.candidates}, {"repeats", s.repeats},
-              {"base", {{"resolution", s.base.resolution}, {"emitter_triangles", s.base.emitterTriangles},
-                        {"mesh_triangles", s.base.meshTriangles}}},
-              {"parameters", kAllTerms.parameters}, {"load_average_before", loadBefore}, {"load_average_after", loadAfter},
-              {"wall_seconds", seconds}, {"points", json::array()}, {"fits", json::array()},
-              {"restir_overhead", json::array()}, {"thread_scaling", json::array()}};
+    json j = {{"mode", mode},
+              {"spp", s.spp},
+              {"base_candidates", s.candidates},
+              {"repeats", s.repeats},
+              {"base",
+               {{"resolution", s.base.resolution},
+                {"emitter_triangles", s.base.emitterTriangles},
+                {"mesh_triangles", s.base.meshTriangles}}},
+              {"parameters", kAllTerms.parameters},
+              {"load_average_before", loadBefore},
+              {"load_average_after", loadAfter},
+              {"wall_seconds", seconds},
+              {"points", json::array()},
+              {"fits", json::array()},
+              {"restir_overhead", json::array()},
+              {"thread_scaling", json::array()}};
     for (const Point& p : points) j["points"].push_back(toJson(p, s));
     const std::vector<Fit> fits = fitLadders(points);
     for (const Fit& f : fits)
-        j["fits"].push_back({{"ladder", f.ladder}, {"method", methodName(f.method)}, {"loglog_slope", f.logLogSlope},
-                             {"intercept_s", f.line.intercept}, {"slope_s_per_x", f.line.slope}, {"r2", f.line.r2},
-                             {"ratio_last_first", f.ratio}, {"clock", clockName(f.cpu)}});
+        j["fits"].push_back({{"ladder", f.ladder},
+                             {"method", methodName(f.method)},
+                             {"loglog_slope", f.logLogSlope},
+                             {"intercept_s", f.line.intercept},
+                             {"slope_s_per_x", f.line.slope},
+                             {"r2", f.line.r2},
+                             {"ratio_last_first", f.ratio},
+                             {"clock", clockName(f.cpu)}});
 
     std::string md = "# psdr-bench-scaling " + mode + "\n\n" + format("%g spp, ", s.spp) +
-                     format("base %g², ", s.base.resolution) + format("%g emitter triangles, ", s.base.emitterTriangles) +
+                     format("base %g², ", s.base.resolution) +
+                     format("%g emitter triangles, ", s.base.emitterTriangles) +
                      format("%g occluder triangles, ", s.base.meshTriangles) + format("M = %g; ", s.candidates) +
                      format("median of %g iterations; ", s.repeats) + format("load average %.1f before, ", loadBefore) +
                      format("%.1f after; ", loadAfter) + format("%.0f s.\n\n", seconds);
     for (const LadderView& v : kViews) {
         const std::string& name = v.ladders.front();
         md += "## " + name + "\n\n![" + name + "](" + name + ".svg)\n\n";
-        for (const std::string& ladder : v.ladders) md += ladder + ":\n\n" + ladderTable(points, ladder, v.xName) + "\n";
+        for (const std::string& ladder : v.ladders)
+            md += ladder + ":\n\n" + ladderTable(points, ladder, v.xName) + "\n";
         writeTextFile(out / (name + ".svg"), ladderPlot(points, v.ladders, v.axes));
     }
     md += "## Fits\n\n" + fitTable(fits, s) + "\n## ReSTIR overhead\n\n" + overheadTable(points, j["restir_overhead"]) +
-          "\nBackward ms per term alone (base scene at each pixel count):\n\n" + termTable(points) + "\n## Threads\n\n" +
-          threadTable(points, j["thread_scaling"]);
+          "\nBackward ms per term alone (base scene at each pixel count):\n\n" + termTable(points) +
+          "\n## Threads\n\n" + threadTable(points, j["thread_scaling"]);
     writeTextFile(out / "scaling.md", md);
     writeTextFile(out / "scaling.json", j.dump(2) + "\n");
 }
@@ -380,7 +421,8 @@ int runBench(bool full, const std::filesystem::path& out) {
 }  // namespace psdr::scaling
 
 int main(int argc, char** argv) {
-    CLI::App app{"psdr-bench-scaling: time per gradient iteration against image size, lights, mesh size, RIS candidates"};
+    CLI::App app{
+        "psdr-bench-scaling: time per gradient iteration against image size, lights, mesh size, RIS candidates"};
     bool quick = false, full = false;
     std::filesystem::path out = "out/scaling";
     app.add_flag("--quick", quick, "A few minutes on 2 cores (the default)");

@@ -13,10 +13,6 @@
 #include <cctype>
 #include <cmath>
 #include <cstring>
-#include <glm/gtc/constants.hpp>
-#include <glm/gtc/matrix_transform.hpp>
-#include <glm/gtc/quaternion.hpp>
-#include <glm/gtc/type_ptr.hpp>
 #include <map>
 #include <optional>
 #include <set>
@@ -25,6 +21,10 @@
 #include <string_view>
 #include <unordered_map>
 #include <vector>
+#include <glm/gtc/constants.hpp>
+#include <glm/gtc/matrix_transform.hpp>
+#include <glm/gtc/quaternion.hpp>
+#include <glm/gtc/type_ptr.hpp>
 
 #include <psdr/core/error.h>
 #include <psdr/core/image.h>
@@ -45,9 +45,10 @@ std::string lowerExtension(const std::filesystem::path& path) {
 // (data: or a file) keeps its encoded bytes in Image::image for linearImage. An image in a
 // bufferView keeps none: tinygltf passes its bytes without checking the bufferView against its
 // buffer, so they are taken from the buffer once bufferViewBytes has checked it.
-bool keepEncodedImage(tinygltf::Image* image, const int, std::string*, std::string*, int, int, const unsigned char* bytes,
-                      int size, void* keep) {
-    if (*static_cast<const bool*>(keep) && image->bufferView < 0 && bytes && size > 0) image->image.assign(bytes, bytes + size);
+bool keepEncodedImage(tinygltf::Image* image, const int, std::string*, std::string*, int, int,
+                      const unsigned char* bytes, int size, void* keep) {
+    if (*static_cast<const bool*>(keep) && image->bufferView < 0 && bytes && size > 0)
+        image->image.assign(bytes, bytes + size);
     return true;
 }
 
@@ -78,7 +79,8 @@ size_t jsonNesting(std::string_view text) {
         const char c = text[i];
         if (inString) {
             if (c == '\\') ++i;
-            else if (c == '"') inString = false;
+            else if (c == '"')
+                inString = false;
         } else if (c == '"') {
             inString = true;
         } else if (c == '[' || c == '{') {
@@ -96,7 +98,8 @@ tinygltf::Model loadModel(const std::filesystem::path& path, bool keepImages) {
     const std::string bytes = readInputFile(path);
     tinygltf::TinyGLTF gltf;
     gltf.SetImageLoader(keepEncodedImage, &keepImages);
-    gltf.SetFsCallbacks({inputFileExists, tinygltf::ExpandFilePath, readGltfResource, tinygltf::WriteWholeFile, nullptr});
+    gltf.SetFsCallbacks(
+        {inputFileExists, tinygltf::ExpandFilePath, readGltfResource, tinygltf::WriteWholeFile, nullptr});
     tinygltf::Model model;
     std::string error, warning;
     const bool binary = lowerExtension(path) == ".glb";
@@ -112,9 +115,10 @@ tinygltf::Model loadModel(const std::filesystem::path& path, bool keepImages) {
     if (jsonNesting(json) > kMaxNesting)
         fail(file, "", "JSON arrays and objects nest more than " + std::to_string(kMaxNesting) + " deep");
     const bool ok =
-        binary ? gltf.LoadBinaryFromMemory(&model, &error, &warning, reinterpret_cast<const unsigned char*>(bytes.data()),
-                                           unsigned(bytes.size()), directory)
-               : gltf.LoadASCIIFromString(&model, &error, &warning, bytes.data(), unsigned(bytes.size()), directory);
+        binary
+            ? gltf.LoadBinaryFromMemory(&model, &error, &warning, reinterpret_cast<const unsigned char*>(bytes.data()),
+                                        unsigned(bytes.size()), directory)
+            : gltf.LoadASCIIFromString(&model, &error, &warning, bytes.data(), unsigned(bytes.size()), directory);
     if (!ok) {
         // tinygltf's messages can span lines; the contract wants one.
         std::replace(error.begin(), error.end(), '\n', ' ');
@@ -139,7 +143,8 @@ std::span<const unsigned char> bufferViewBytes(const tinygltf::Model& model, int
                                                const std::string& field) {
     if (index < 0 || size_t(index) >= model.bufferViews.size()) fail(file, field, "bufferView does not exist");
     const tinygltf::BufferView& view = model.bufferViews[index];
-    if (view.buffer < 0 || size_t(view.buffer) >= model.buffers.size()) fail(file, field, "bufferView refers to a missing buffer");
+    if (view.buffer < 0 || size_t(view.buffer) >= model.buffers.size())
+        fail(file, field, "bufferView refers to a missing buffer");
     const std::vector<unsigned char>& buffer = model.buffers[view.buffer].data;
     if (view.byteOffset > buffer.size() || view.byteLength > buffer.size() - view.byteOffset)
         fail(file, field, "bufferView extends past the end of its buffer");
@@ -189,7 +194,8 @@ float component(const AccessorView& view, size_t i, int c, bool normalize) {
     const unsigned char* p = view.data + i * view.stride;
     normalize = normalize || view.normalized;
     switch (view.componentType) {
-        case TINYGLTF_COMPONENT_TYPE_FLOAT: return load<float>(p + 4 * c);
+        case TINYGLTF_COMPONENT_TYPE_FLOAT:
+            return load<float>(p + 4 * c);
         case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE: {
             const float v = float(load<uint8_t>(p + c));
             return normalize ? v / 255.0f : v;
@@ -206,18 +212,19 @@ float component(const AccessorView& view, size_t i, int c, bool normalize) {
             const float v = float(load<int16_t>(p + 2 * c));
             return normalize ? std::max(v / 32767.0f, -1.0f) : v;
         }
-        default: return std::nanf("");  // rejected by the callers' finiteness checks
+        default:
+            return std::nanf("");  // rejected by the callers' finiteness checks
     }
 }
 
 template <int N>
-std::vector<glm::vec<N, float>> readVectors(const tinygltf::Model& model, int index, bool normalize, const std::string& file,
-                                            const std::string& attribute) {
+std::vector<glm::vec<N, float>> readVectors(const tinygltf::Model& model, int index, bool normalize,
+                                            const std::string& file, const std::string& attribute) {
     const AccessorView view = viewAccessor(model, index, file);
     const std::string field = "accessors[" + std::to_string(index) + "]";
     if (view.components != N) fail(file, field, attribute + " must have " + std::to_string(N) + " components");
-    if (view.componentType == TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT || view.componentType == TINYGLTF_COMPONENT_TYPE_INT ||
-        view.componentType == TINYGLTF_COMPONENT_TYPE_DOUBLE)
+    if (view.componentType == TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT ||
+        view.componentType == TINYGLTF_COMPONENT_TYPE_INT || view.componentType == TINYGLTF_COMPONENT_TYPE_DOUBLE)
         fail(file, field, attribute + " has an unsupported component type");
     std::vector<glm::vec<N, float>> values(view.count);
     for (size_t i = 0; i < view.count; ++i)
@@ -229,7 +236,8 @@ std::vector<glm::vec<N, float>> readVectors(const tinygltf::Model& model, int in
     return values;
 }
 
-std::vector<uint32_t> readIndices(const tinygltf::Model& model, int index, size_t vertexCount, const std::string& file) {
+std::vector<uint32_t> readIndices(const tinygltf::Model& model, int index, size_t vertexCount,
+                                  const std::string& file) {
     const AccessorView view = viewAccessor(model, index, file);
     const std::string field = "accessors[" + std::to_string(index) + "]";
     if (view.components != 1) fail(file, field, "indices must be scalars");
@@ -237,14 +245,22 @@ std::vector<uint32_t> readIndices(const tinygltf::Model& model, int index, size_
     for (size_t i = 0; i < view.count; ++i) {
         const unsigned char* p = view.data + i * view.stride;
         switch (view.componentType) {
-            case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE: indices[i] = load<uint8_t>(p); break;
-            case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT: indices[i] = load<uint16_t>(p); break;
-            case TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT: indices[i] = load<uint32_t>(p); break;
-            default: fail(file, field, "indices must be unsigned byte, short or int");
+            case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE:
+                indices[i] = load<uint8_t>(p);
+                break;
+            case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT:
+                indices[i] = load<uint16_t>(p);
+                break;
+            case TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT:
+                indices[i] = load<uint32_t>(p);
+                break;
+            default:
+                fail(file, field, "indices must be unsigned byte, short or int");
         }
         if (indices[i] >= vertexCount)
-            fail(file, field, "index " + std::to_string(indices[i]) + " out of range (" + std::to_string(vertexCount) +
-                                  " vertices)");
+            fail(
+                file, field,
+                "index " + std::to_string(indices[i]) + " out of range (" + std::to_string(vertexCount) + " vertices)");
     }
     return indices;
 }
@@ -254,9 +270,11 @@ std::vector<uint32_t> readIndices(const tinygltf::Model& model, int index, size_
 DMat4 localTransform(const tinygltf::Node& node) {
     if (node.matrix.size() == 16) return glm::make_mat4(node.matrix.data());  // column-major, as GLM
     DMat4 m(1.0);
-    if (node.translation.size() == 3) m = glm::translate(m, glm::dvec3(node.translation[0], node.translation[1], node.translation[2]));
+    if (node.translation.size() == 3)
+        m = glm::translate(m, glm::dvec3(node.translation[0], node.translation[1], node.translation[2]));
     if (node.rotation.size() == 4)  // glTF stores (x, y, z, w)
-        m = m * glm::mat4_cast(glm::normalize(glm::dquat(node.rotation[3], node.rotation[0], node.rotation[1], node.rotation[2])));
+        m = m * glm::mat4_cast(
+                    glm::normalize(glm::dquat(node.rotation[3], node.rotation[0], node.rotation[1], node.rotation[2])));
     if (node.scale.size() == 3) m = glm::scale(m, glm::dvec3(node.scale[0], node.scale[1], node.scale[2]));
     return m;
 }
@@ -294,8 +312,11 @@ std::vector<NodeInstance> sceneNodes(const tinygltf::Model& model, const std::st
         const NodeInstance next = pending.back();
         pending.pop_back();
         const int n = next.node;
-        if (n < 0 || size_t(n) >= model.nodes.size()) fail(file, "nodes", "node " + std::to_string(n) + " does not exist");
-        if (reached[n]) fail(file, "nodes[" + std::to_string(n) + "]", "node is reached twice: the hierarchy has a cycle or a node with two parents");
+        if (n < 0 || size_t(n) >= model.nodes.size())
+            fail(file, "nodes", "node " + std::to_string(n) + " does not exist");
+        if (reached[n])
+            fail(file, "nodes[" + std::to_string(n) + "]",
+                 "node is reached twice: the hierarchy has a cycle or a node with two parents");
         reached[n] = true;
         const DMat4 toWorld = next.toWorld * localTransform(model.nodes[n]);
         instances.push_back({n, toWorld});
@@ -388,7 +409,8 @@ bool readTrianglePrimitive(const tinygltf::Model& model, const tinygltf::Primiti
     }
     // Corners whose normal was zero take their triangle's geometric normal.
     for (size_t c = 0; c < mesh.cornerNormals.size(); ++c)
-        if (mesh.cornerNormals[c] == Vec3(0.0f)) mesh.cornerNormals[c] = unitNormal(mesh.objectPositions, mesh.triangles[c / 3]);
+        if (mesh.cornerNormals[c] == Vec3(0.0f))
+            mesh.cornerNormals[c] = unitNormal(mesh.objectPositions, mesh.triangles[c / 3]);
     weldEqualPositions(mesh);
     return true;
 }
@@ -405,11 +427,11 @@ std::shared_ptr<Image> linearImage(const tinygltf::Model& model, int textureInde
     const tinygltf::Image& src = model.images[source];
     const std::string imageField = "images[" + std::to_string(source) + "]";
     std::span<const unsigned char> encoded = src.image;
-    if (src.bufferView >= 0)
-        encoded = bufferViewBytes(model, src.bufferView, file, imageField + ".bufferView");
+    if (src.bufferView >= 0) encoded = bufferViewBytes(model, src.bufferView, file, imageField + ".bufferView");
     else if (encoded.empty())
-        fail(file, imageField, src.uri.rfind("data:", 0) == 0 || src.uri.empty() ? "image has no data"
-                                                                               : "image file '" + src.uri + "' could not be read");
+        fail(file, imageField,
+             src.uri.rfind("data:", 0) == 0 || src.uri.empty() ? "image has no data"
+                                                               : "image file '" + src.uri + "' could not be read");
     return std::make_shared<Image>(decodeImage(encoded, file, imageField));
 }
 
@@ -427,8 +449,8 @@ public:
         const tinygltf::PbrMetallicRoughness& pbr = model_.materials[m].pbrMetallicRoughness;
         const Color factor = toColor(pbr.baseColorFactor, Color(1.0f));
         if (pbr.baseColorTexture.index < 0) return Texture(factor);
-        std::shared_ptr<Image> image =
-            decoded(pbr.baseColorTexture.index, "materials[" + std::to_string(m) + "].pbrMetallicRoughness.baseColorTexture");
+        std::shared_ptr<Image> image = decoded(
+            pbr.baseColorTexture.index, "materials[" + std::to_string(m) + "].pbrMetallicRoughness.baseColorTexture");
         if (factor != Color(1.0f)) {
             image = std::make_shared<Image>(*image);
             for (Color& texel : image->pixels()) texel *= factor;
@@ -445,7 +467,8 @@ public:
         if (strength != material.extensions.end() && strength->second.Has("emissiveStrength"))
             radiance *= float(strength->second.Get("emissiveStrength").GetNumberAsDouble());
         if (radiance != Color(0.0f) && material.emissiveTexture.index >= 0)
-            radiance *= decoded(material.emissiveTexture.index, "materials[" + std::to_string(m) + "].emissiveTexture")->mean();
+            radiance *=
+                decoded(material.emissiveTexture.index, "materials[" + std::to_string(m) + "].emissiveTexture")->mean();
         if (!isFinite(radiance) || radiance.x < 0.0f || radiance.y < 0.0f || radiance.z < 0.0f)
             fail(file_, "materials[" + std::to_string(m) + "]", "emission must be finite and non-negative");
         return radiance;
@@ -521,13 +544,15 @@ Scene loadGltfScene(const std::filesystem::path& path, const GltfLoadOptions& op
             const int material = primitive.material;
             if (material >= int(model.materials.size())) fail(file, field + ".material", "material does not exist");
             // The uv set the base colour texture reads; TEXCOORD_0 otherwise.
-            const int uvSet = material >= 0 ? model.materials[material].pbrMetallicRoughness.baseColorTexture.texCoord : 0;
+            const int uvSet =
+                material >= 0 ? model.materials[material].pbrMetallicRoughness.baseColorTexture.texCoord : 0;
 
             Shape shape;
             if (!readTrianglePrimitive(model, primitive, instance.toWorld, uvSet, file, field, shape.mesh)) continue;
             if (shape.mesh.triangles.empty()) continue;
-            shape.name = uniqueName((gltfMesh.name.empty() ? std::to_string(node.mesh) : gltfMesh.name) + "_" + std::to_string(p),
-                                    shapeNames);
+            shape.name = uniqueName(
+                (gltfMesh.name.empty() ? std::to_string(node.mesh) : gltfMesh.name) + "_" + std::to_string(p),
+                shapeNames);
             if (material >= 0) {
                 shape.material = material;
                 if (!emission[material]) emission[material] = table.emission(material);
@@ -586,16 +611,19 @@ TriangleMesh readGltfMesh(const std::filesystem::path& path) {
 
     // Corner attributes are all or nothing per mesh: parts without them get (0,0) uvs and their
     // geometric normals.
-    const bool anyUVs = std::any_of(parts.begin(), parts.end(), [](const TriangleMesh& m) { return !m.cornerUVs.empty(); });
+    const bool anyUVs =
+        std::any_of(parts.begin(), parts.end(), [](const TriangleMesh& m) { return !m.cornerUVs.empty(); });
     const bool anyNormals =
         std::any_of(parts.begin(), parts.end(), [](const TriangleMesh& m) { return !m.cornerNormals.empty(); });
     TriangleMesh merged;
     for (TriangleMesh& part : parts) {
         if (anyUVs && part.cornerUVs.empty()) part.cornerUVs.assign(3 * part.triangleCount(), Vec2(0.0f));
         if (anyNormals && part.cornerNormals.empty())
-            for (const glm::uvec3& t : part.triangles) part.cornerNormals.insert(part.cornerNormals.end(), 3, unitNormal(part.objectPositions, t));
+            for (const glm::uvec3& t : part.triangles)
+                part.cornerNormals.insert(part.cornerNormals.end(), 3, unitNormal(part.objectPositions, t));
         const uint32_t offset = uint32_t(merged.objectPositions.size());
-        merged.objectPositions.insert(merged.objectPositions.end(), part.objectPositions.begin(), part.objectPositions.end());
+        merged.objectPositions.insert(merged.objectPositions.end(), part.objectPositions.begin(),
+                                      part.objectPositions.end());
         for (const glm::uvec3& t : part.triangles) merged.triangles.push_back(t + glm::uvec3(offset));
         merged.cornerUVs.insert(merged.cornerUVs.end(), part.cornerUVs.begin(), part.cornerUVs.end());
         merged.cornerNormals.insert(merged.cornerNormals.end(), part.cornerNormals.begin(), part.cornerNormals.end());

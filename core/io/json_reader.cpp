@@ -17,8 +17,12 @@ public:
     bool operator()(int, nlohmann::json::parse_event_t event, const nlohmann::json& parsed) {
         using Event = nlohmann::json::parse_event_t;
         switch (event) {
-            case Event::object_start: open_.push_back({true, {}, {}, 0}); break;
-            case Event::array_start: open_.push_back({false, {}, {}, 0}); break;
+            case Event::object_start:
+                open_.push_back({true, {}, {}, 0});
+                break;
+            case Event::array_start:
+                open_.push_back({false, {}, {}, 0});
+                break;
             case Event::key: {
                 Frame& frame = open_.back();
                 frame.key = parsed.get<std::string>();
@@ -31,7 +35,9 @@ public:
                 open_.pop_back();
                 elementDone();
                 break;
-            case Event::value: elementDone(); break;
+            case Event::value:
+                elementDone();
+                break;
         }
         return true;
     }
@@ -40,8 +46,8 @@ private:
     struct Frame {
         bool object;
         std::set<std::string> keys;
-        std::string key;   // objects: the member being read
-        size_t index;      // arrays: the element being read
+        std::string key;  // objects: the member being read
+        size_t index;     // arrays: the element being read
     };
 
     void elementDone() {
@@ -60,7 +66,9 @@ private:
 
 }  // namespace
 
-nlohmann::json parseJsonFile(const std::filesystem::path& path) { return parseJsonText(readInputFile(path), path.string()); }
+nlohmann::json parseJsonFile(const std::filesystem::path& path) {
+    return parseJsonText(readInputFile(path), path.string());
+}
 
 nlohmann::json parseJsonText(std::string_view text, const std::string& source) {
     try {
@@ -138,7 +146,8 @@ double JsonReader::nonNegative() const {
 int JsonReader::integer(int lo, int hi) const {
     const double v = number();
     if (v != std::floor(v)) fail("expected an integer (got " + value_->dump() + ")");
-    if (v < lo || v > hi) fail("must be in [" + std::to_string(lo) + ", " + std::to_string(hi) + "] (got " + value_->dump() + ")");
+    if (v < lo || v > hi)
+        fail("must be in [" + std::to_string(lo) + ", " + std::to_string(hi) + "] (got " + value_->dump() + ")");
     return int(v);
 }
 
@@ -158,7 +167,8 @@ Vec3 JsonReader::vec3() const {
 }
 
 Vec3 JsonReader::color() const {
-    if (!value_->is_number() && (!value_->is_array() || value_->size() != 3)) fail("expected an RGB array of 3 numbers");
+    if (!value_->is_number() && (!value_->is_array() || value_->size() != 3))
+        fail("expected an RGB array of 3 numbers");
     auto channel = [](const JsonReader& c) {
         c.nonNegative();
         return c.single();

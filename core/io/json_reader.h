@@ -3,9 +3,9 @@
 #pragma once
 #include <filesystem>
 #include <initializer_list>
-#include <nlohmann/json.hpp>
 #include <string>
 #include <string_view>
+#include <nlohmann/json.hpp>
 #include <psdr/core/math.h>
 
 namespace psdr {
@@ -39,15 +39,15 @@ public:
     void allowOnly(std::initializer_list<const char*> allowed) const;
 
     std::string string() const;
-    double number() const;                     // finite
-    float single() const;                      // finite as a float (|v| < 3.4e38)
-    double positive() const;                   // finite and > 0
-    double nonNegative() const;                // finite and >= 0
-    int integer(int lo, int hi) const;         // integral, in [lo, hi]
+    double number() const;              // finite
+    float single() const;               // finite as a float (|v| < 3.4e38)
+    double positive() const;            // finite and > 0
+    double nonNegative() const;         // finite and >= 0
+    int integer(int lo, int hi) const;  // integral, in [lo, hi]
     bool boolean() const;
     Vec2 vec2() const;
     Vec3 vec3() const;
-    Vec3 color() const;                        // 3 non-negative numbers finite as floats (or one, replicated)
+    Vec3 color() const;  // 3 non-negative numbers finite as floats (or one, replicated)
 
     [[noreturn]] void fail(const std::string& problem) const;
 

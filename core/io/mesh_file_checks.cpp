@@ -63,14 +63,16 @@ void checkObjFile(const std::filesystem::path& path) {
         std::istringstream words(line);
         std::string keyword;
         if (!(words >> keyword)) continue;
-        const std::vector<std::string> rest{std::istream_iterator<std::string>(words), std::istream_iterator<std::string>()};
+        const std::vector<std::string> rest{std::istream_iterator<std::string>(words),
+                                            std::istream_iterator<std::string>()};
         auto numbers = [&](size_t n) {
             return rest.size() >= n && std::all_of(rest.begin(), rest.begin() + std::ptrdiff_t(n), isFiniteNumber);
         };
         if (keyword == "v" || keyword == "vt" || keyword == "vn") {
             const int kind = keyword == "v" ? 0 : keyword == "vt" ? 1 : 2;
             if (!numbers(kind == 1 ? 2 : 3))
-                fail(file, where, std::string("a ") + kKinds[kind] + " needs " + (kind == 1 ? "2" : "3") + " finite numbers");
+                fail(file, where,
+                     std::string("a ") + kKinds[kind] + " needs " + (kind == 1 ? "2" : "3") + " finite numbers");
             ++count[kind];
         } else if (keyword == "mtllib") {
             // The rest of the line, trimmed, after the OBJ's directory, as OpenMesh joins them.
@@ -96,12 +98,15 @@ void checkObjFile(const std::filesystem::path& path) {
             int firstPattern = 0;  // which of vt, vn the first corner has (bits 1, 2)
             for (size_t c = 0; c < rest.size(); ++c) {
                 const std::string& corner = rest[c];
-                const auto bad = [&](const std::string& problem) { fail(file, where, "face corner '" + corner + "': " + problem); };
+                const auto bad = [&](const std::string& problem) {
+                    fail(file, where, "face corner '" + corner + "': " + problem);
+                };
                 int pattern = 0;
                 size_t start = 0;
                 for (int part = 0; part < 3 && start != std::string::npos; ++part) {  // OpenMesh ignores a 4th
                     const size_t end = corner.find('/', start);
-                    const std::string index = corner.substr(start, end == std::string::npos ? std::string::npos : end - start);
+                    const std::string index =
+                        corner.substr(start, end == std::string::npos ? std::string::npos : end - start);
                     start = end == std::string::npos ? end : end + 1;
                     if (index.empty() && part > 0) continue;  // v//vn, v/
                     const std::optional<long long> i = parseInteger(index);
@@ -114,14 +119,16 @@ void checkObjFile(const std::filesystem::path& path) {
                     pattern |= 1 << part;
                 }
                 if (c == 0) firstPattern = pattern;
-                else if (pattern != firstPattern) bad("texture coordinates or normals on some corners of the face only");
+                else if (pattern != firstPattern)
+                    bad("texture coordinates or normals on some corners of the face only");
             }
         }
     }
     for (int kind = 0; kind < 3; ++kind)
         if (largest[kind] > count[kind])
             fail(file, "line " + std::to_string(largestLine[kind]),
-                 "a face refers to " + std::string(kKinds[kind]) + " " + std::to_string(largest[kind]) + " of " + std::to_string(count[kind]));
+                 "a face refers to " + std::string(kKinds[kind]) + " " + std::to_string(largest[kind]) + " of " +
+                     std::to_string(count[kind]));
 }
 
 // OFF, as Debian's OpenMesh 9.0 reads it: the whole first line is the header and only its magic
@@ -149,7 +156,8 @@ void checkOffFile(const std::filesystem::path& path) {
     };
     // The word as a count or index below `below`: digits only, as an unsigned int reads them.
     auto unsignedBelow = [](const std::string& word, long long below) -> std::optional<long long> {
-        const std::optional<long long> value = word.find_first_not_of("0123456789") == std::string::npos ? parseInteger(word) : std::nullopt;
+        const std::optional<long long> value =
+            word.find_first_not_of("0123456789") == std::string::npos ? parseInteger(word) : std::nullopt;
         return value && *value < below ? value : std::nullopt;
     };
     if (!std::getline(in, line)) return;  // OpenMesh rejects an empty file itself
@@ -159,7 +167,8 @@ void checkOffFile(const std::filesystem::path& path) {
     headerWords >> magic;
     if (magic.find("OFF") == std::string::npos) return;  // not OFF: OpenMesh rejects it itself
     static const std::regex kHeader("(ST)?C?N?OFF");
-    if (!std::regex_match(magic, kHeader)) bad("unsupported OFF header '" + magic + "' (OFF, COFF, NOFF, CNOFF, STOFF, ...)");
+    if (!std::regex_match(magic, kHeader))
+        bad("unsupported OFF header '" + magic + "' (OFF, COFF, NOFF, CNOFF, STOFF, ...)");
     if (headerWords >> extra) {
         if (extra == "BINARY") bad("binary OFF files are not supported");
         bad("the counts go on the line after '" + magic + "' (OpenMesh ignores the rest of the header line)");
@@ -168,7 +177,9 @@ void checkOffFile(const std::filesystem::path& path) {
     const bool colours = magic.find('C') != std::string::npos;
     // OpenMesh reads a vertex's uvs after its colour, as far as it can tell the colour's items apart.
     if (uvs && colours) bad("texture coordinates with colours ('" + magic + "') are not supported");
-    if (!nextLine() || words.size() != 3 || !std::all_of(words.begin(), words.end(), [&](const std::string& w) { return unsignedBelow(w, 1ll << 32).has_value(); }))
+    if (!nextLine() || words.size() != 3 || !std::all_of(words.begin(), words.end(), [&](const std::string& w) {
+            return unsignedBelow(w, 1ll << 32).has_value();
+        }))
         bad("expected a line of three non-negative integers: the vertex, face and edge counts");
     const long long vertices = *parseInteger(words[0]), faces = *parseInteger(words[1]);
     if (faces == 0) bad("the mesh has no faces");
@@ -176,9 +187,10 @@ void checkOffFile(const std::filesystem::path& path) {
     const size_t needed = (normals ? 6 : 3) + (uvs ? 2 : 0);
     for (long long v = 0; v < vertices; ++v) {
         if (!nextLine()) bad("the file ends before its " + std::to_string(vertices) + " vertices");
-        if (words.size() < needed || !std::all_of(words.begin(), words.begin() + std::ptrdiff_t(needed), isFiniteNumber))
-            bad("a vertex needs " + std::to_string(needed) + " finite numbers (" + (normals ? "position, normal" : "position") +
-                (uvs ? ", texture coordinates" : "") + ")");
+        if (words.size() < needed ||
+            !std::all_of(words.begin(), words.begin() + std::ptrdiff_t(needed), isFiniteNumber))
+            bad("a vertex needs " + std::to_string(needed) + " finite numbers (" +
+                (normals ? "position, normal" : "position") + (uvs ? ", texture coordinates" : "") + ")");
     }
     // OpenMesh keeps adding faces after the end of the file until it has the announced count (a
     // header of 777777774 faces took minutes): the file must hold every face it announces.
@@ -191,7 +203,8 @@ void checkOffFile(const std::filesystem::path& path) {
         if (words.size() > corners + 1 && !colours)
             bad("values after a face's " + std::to_string(corners) + " indices (a face colour needs a COFF header)");
         for (size_t c = 1; c <= corners; ++c)
-            if (!unsignedBelow(words[c], vertices)) bad("face index '" + words[c] + "' is not a vertex (0 to " + std::to_string(vertices - 1) + ")");
+            if (!unsignedBelow(words[c], vertices))
+                bad("face index '" + words[c] + "' is not a vertex (0 to " + std::to_string(vertices - 1) + ")");
     }
 }
 
@@ -210,16 +223,18 @@ struct PlyType {
 };
 const std::map<std::string, PlyType>& plyTypes() {
     static const std::map<std::string, PlyType> types = {
-        {"char", {1, true, true}}, {"int8", {1, true, true}}, {"uchar", {1, true, false}}, {"uint8", {1, true, false}},
-        {"short", {2, true, true}}, {"int16", {2, true, true}}, {"ushort", {2, true, false}}, {"uint16", {2, true, false}},
-        {"int", {4, true, true}}, {"int32", {4, true, true}}, {"uint", {4, true, false}}, {"uint32", {4, true, false}},
-        {"float", {4, false, true}}, {"float32", {4, false, true}}, {"double", {8, false, true}}, {"float64", {8, false, true}}};
+        {"char", {1, true, true}},    {"int8", {1, true, true}},     {"uchar", {1, true, false}},
+        {"uint8", {1, true, false}},  {"short", {2, true, true}},    {"int16", {2, true, true}},
+        {"ushort", {2, true, false}}, {"uint16", {2, true, false}},  {"int", {4, true, true}},
+        {"int32", {4, true, true}},   {"uint", {4, true, false}},    {"uint32", {4, true, false}},
+        {"float", {4, false, true}},  {"float32", {4, false, true}}, {"double", {8, false, true}},
+        {"float64", {8, false, true}}};
     return types;
 }
 
 struct PlyProperty {
     std::string name;
-    PlyType type;                    // of the items, for a list
+    PlyType type;                      // of the items, for a list
     std::optional<PlyType> countType;  // set for a list
 };
 
@@ -242,20 +257,24 @@ bool isIndexList(const std::string& name) { return name == "vertex_indices" || n
 // rest of the body shifts), and ASCII colours, texture numbers and indices are read as integers.
 std::string plyPropertyProblem(const PlyElement& element, const PlyProperty& property, bool ascii) {
     static const std::set<std::string> vertexFloats = {"x", "y", "z", "nx", "ny", "nz", "u", "v", "s", "t"};
-    static const std::set<std::string> colours = {"red", "green", "blue", "alpha", "diffuse_red", "diffuse_green", "diffuse_blue"};
+    static const std::set<std::string> colours = {"red",         "green",         "blue",        "alpha",
+                                                  "diffuse_red", "diffuse_green", "diffuse_blue"};
     const bool face = element.name == "face", vertex = element.name == "vertex";
     if (property.countType) {
         if (!property.countType->integer) return "the count type of a list must be an integer type";
         if (!face || (!isIndexList(property.name) && property.name != "texcoord"))
             return "OpenMesh reads no list but a face's vertex_indices and texcoord";
         if (isIndexList(property.name) && !property.type.integer) return "vertex indices must have an integer type";
-        if (property.name == "texcoord" && !ascii && property.type.integer) return "binary texcoord values must have a float type";
+        if (property.name == "texcoord" && !ascii && property.type.integer)
+            return "binary texcoord values must have a float type";
     }
     // OpenMesh drops every face property declared before the vertex indices.
-    if (face && element.properties.empty() && !isIndexList(property.name)) return "a face's first property must be its vertex_indices";
+    if (face && element.properties.empty() && !isIndexList(property.name))
+        return "a face's first property must be its vertex_indices";
     if (vertex && !ascii && vertexFloats.count(property.name) && property.type.integer)
         return "binary vertex coordinates, normals and texture coordinates must have a float type";
-    if ((vertex || face) && colours.count(property.name) && property.type.size == 8) return "colours must not be double";
+    if ((vertex || face) && colours.count(property.name) && property.type.size == 8)
+        return "colours must not be double";
     if (face && property.name == "texnumber" && !property.type.integer) return "texnumber must have an integer type";
     return "";
 }
@@ -279,11 +298,12 @@ PlyHeader readPlyHeader(const std::string& file, std::istream& in) {
     PlyHeader header;
     std::set<std::string> names;
     std::streamoff lastWordEnd = 3;  // where OpenMesh's stream stands after the header's last word so far
-    bool second = true;  // the line after 'ply' (blank lines are no words to OpenMesh)
+    bool second = true;              // the line after 'ply' (blank lines are no words to OpenMesh)
     while (true) {
         if (!nextLine()) fail(file, "", "PLY header has no end_header line");
         std::istringstream stream(line);
-        const std::vector<std::string> words{std::istream_iterator<std::string>(stream), std::istream_iterator<std::string>()};
+        const std::vector<std::string> words{std::istream_iterator<std::string>(stream),
+                                             std::istream_iterator<std::string>()};
         if (words.empty()) continue;
         const std::string& keyword = words[0];
         const size_t n = words.size();
@@ -324,7 +344,8 @@ PlyHeader readPlyHeader(const std::string& file, std::istream& in) {
             // OpenMesh loops over the items of an element even when they hold nothing.
             for (const PlyElement& element : header.elements)
                 if (element.count > 0 && element.properties.empty())
-                    fail(file, "element '" + element.name + "'", std::to_string(element.count) + " items but no properties");
+                    fail(file, "element '" + element.name + "'",
+                         std::to_string(element.count) + " items but no properties");
             header.bodyStart = lineStart + std::streamoff(raw.size()) + (in.eof() ? 0 : 1);
             if (!header.ascii) {
                 const std::streamoff gap = header.bodyStart - lastWordEnd;
@@ -342,14 +363,16 @@ PlyHeader readPlyHeader(const std::string& file, std::istream& in) {
             bad("unknown PLY header keyword '" + keyword + "'");
         }
         // OpenMesh reads the rest of a comment line with the line's newline; other lines word by word.
-        lastWordEnd = lineStart + std::streamoff(keyword == "comment" ? raw.size() + 1 : raw.find_last_not_of(" \t\r\v\f") + 1);
+        lastWordEnd =
+            lineStart + std::streamoff(keyword == "comment" ? raw.size() + 1 : raw.find_last_not_of(" \t\r\v\f") + 1);
         second = false;
     }
 }
 
 bool fitsPlyInteger(long long value, const PlyType& type) {
     const int bits = 8 * type.size;
-    return type.isSigned ? value >= -(1LL << (bits - 1)) && value < (1LL << (bits - 1)) : value >= 0 && value < (1LL << bits);
+    return type.isSigned ? value >= -(1LL << (bits - 1)) && value < (1LL << (bits - 1))
+                         : value >= 0 && value < (1LL << bits);
 }
 
 // One element per line, each property's values in order: a list as a count n and n values.
@@ -361,7 +384,8 @@ void checkPlyAsciiBody(const std::string& file, std::istream& in, const PlyHeade
     std::string line;
     for (skipFinished(); e < header.elements.size() && std::getline(in, line); skipFinished()) {
         std::istringstream stream(line);
-        const std::vector<std::string> tokens{std::istream_iterator<std::string>(stream), std::istream_iterator<std::string>()};
+        const std::vector<std::string> tokens{std::istream_iterator<std::string>(stream),
+                                              std::istream_iterator<std::string>()};
         if (tokens.empty()) continue;
         const PlyElement& element = header.elements[e];
         const std::string where = element.name + " " + std::to_string(record);
@@ -377,23 +401,28 @@ void checkPlyAsciiBody(const std::string& file, std::istream& in, const PlyHeade
             const std::string what = "property '" + property.name + "': ";
             if (!property.countType) {
                 if (!value(property.type))
-                    fail(file, where, what + (property.type.integer ? "missing or not an integer of its type"
-                                                                    : "missing, not a number or not finite"));
+                    fail(file, where,
+                         what + (property.type.integer ? "missing or not an integer of its type"
+                                                       : "missing, not a number or not finite"));
                 continue;
             }
             const std::optional<long long> count = t < tokens.size() ? parseInteger(tokens[t++]) : std::nullopt;
             // Fewer than 3 is no face, and none makes OpenMesh assert on a texcoord that follows.
-            if (count && isIndexList(property.name) && *count < 3) fail(file, where, "a face needs at least 3 vertices");
+            if (count && isIndexList(property.name) && *count < 3)
+                fail(file, where, "a face needs at least 3 vertices");
             bool ok = count && fitsPlyInteger(*count, *property.countType) && *count <= (long long)(tokens.size() - t);
             for (long long k = 0; ok && k < *count; ++k) ok = value(property.type);
-            if (!ok) fail(file, where, what + "expected a count n and n " + (property.type.integer ? "integers" : "finite numbers"));
+            if (!ok)
+                fail(file, where,
+                     what + "expected a count n and n " + (property.type.integer ? "integers" : "finite numbers"));
         }
         if (t != tokens.size()) fail(file, where, "more values than the element has properties");
         ++record;
     }
     if (e < header.elements.size())
-        fail(file, "", "file ends early: element '" + header.elements[e].name + "' has " + std::to_string(record) + " of " +
-                           std::to_string(header.elements[e].count) + " lines");
+        fail(file, "",
+             "file ends early: element '" + header.elements[e].name + "' has " + std::to_string(record) + " of " +
+                 std::to_string(header.elements[e].count) + " lines");
 }
 
 // Every list count non-negative and every value inside the file.
@@ -403,10 +432,13 @@ void checkPlyBinaryBody(const std::string& file, std::istream& in, const PlyHead
     in.seekg(header.bodyStart);
     // Skips the next bytes, or reads them into `into`.
     auto consume = [&](uint64_t bytes, const std::string& where, char* into = nullptr) {
-        if (bytes > left) fail(file, where, "the file ends early (" + std::to_string(left) + " bytes left, " + std::to_string(bytes) + " needed)");
+        if (bytes > left)
+            fail(file, where,
+                 "the file ends early (" + std::to_string(left) + " bytes left, " + std::to_string(bytes) + " needed)");
         left -= bytes;
         if (into) in.read(into, std::streamsize(bytes));
-        else in.ignore(std::streamsize(bytes));
+        else
+            in.ignore(std::streamsize(bytes));
     };
     for (const PlyElement& element : header.elements) {
         const bool anyList = std::any_of(element.properties.begin(), element.properties.end(),
@@ -428,7 +460,8 @@ void checkPlyBinaryBody(const std::string& file, std::istream& in, const PlyHead
                 unsigned char bytes[4] = {};
                 consume(countType.size, where, reinterpret_cast<char*>(bytes));
                 uint64_t u = 0;
-                for (int k = 0; k < countType.size; ++k) u |= uint64_t(bytes[header.bigEndian ? countType.size - 1 - k : k]) << (8 * k);
+                for (int k = 0; k < countType.size; ++k)
+                    u |= uint64_t(bytes[header.bigEndian ? countType.size - 1 - k : k]) << (8 * k);
                 const int bits = 8 * countType.size;
                 const bool negative = countType.isSigned && (u >> (bits - 1)) != 0;
                 if (negative) fail(file, where, "property '" + property.name + "': negative list count");
@@ -444,8 +477,7 @@ void checkPlyFile(const std::filesystem::path& path) {
     const std::string file = path.string();
     std::ifstream in(path, std::ios::binary);
     const PlyHeader header = readPlyHeader(file, in);
-    if (header.ascii)
-        checkPlyAsciiBody(file, in, header);
+    if (header.ascii) checkPlyAsciiBody(file, in, header);
     else
         checkPlyBinaryBody(file, in, header);
 }
@@ -468,7 +500,8 @@ void checkStlFile(const std::filesystem::path& path) {
             float facet[12];
             for (uint32_t f = 0; f < facets && in.read(reinterpret_cast<char*>(facet), 48) && in.ignore(2); ++f)
                 for (int k = 3; k < 12; ++k)  // the three vertices after the facet normal
-                    if (!std::isfinite(facet[k])) fail(file, "facet " + std::to_string(f), "vertex coordinate is not finite");
+                    if (!std::isfinite(facet[k]))
+                        fail(file, "facet " + std::to_string(f), "vertex coordinate is not finite");
             return;
         }
     }
@@ -483,7 +516,8 @@ void checkStlFile(const std::filesystem::path& path) {
             ++number;
             std::istringstream words(line);
             std::string word, x, y, z;
-            if (!read || !(words >> word >> x >> y >> z) || !isFiniteNumber(x) || !isFiniteNumber(y) || !isFiniteNumber(z))
+            if (!read || !(words >> word >> x >> y >> z) || !isFiniteNumber(x) || !isFiniteNumber(y) ||
+                !isFiniteNumber(z))
                 fail(file, "line " + std::to_string(number),
                      "expected 'vertex x y z' with finite numbers: the facet begun on line " + std::to_string(start) +
                          " (a line containing 'outer') needs three vertex lines after it");

@@ -4,9 +4,9 @@
 #include <OpenMesh/Core/IO/importer/BaseImporter.hh>
 
 #include <algorithm>
-#include <cstdint>
 #include <cctype>
 #include <cmath>
+#include <cstdint>
 #include <fstream>
 #include <optional>
 #include <string>
@@ -14,9 +14,9 @@
 #include <vector>
 
 #include <psdr/core/error.h>
-#include <psdr/core/io/mesh_file_checks.h>
-#include <psdr/core/io/gltf_loader.h>
 #include <psdr/core/input_file.h>
+#include <psdr/core/io/gltf_loader.h>
+#include <psdr/core/io/mesh_file_checks.h>
 
 namespace psdr {
 namespace {
@@ -104,9 +104,12 @@ public:
     size_t n_edges() const override { return 0; }
 
     // What the readers may report that a renderer does not use.
-    OpenMesh::HalfedgeHandle add_edge(OpenMesh::VertexHandle, OpenMesh::VertexHandle) override { return OpenMesh::HalfedgeHandle(); }
+    OpenMesh::HalfedgeHandle add_edge(OpenMesh::VertexHandle, OpenMesh::VertexHandle) override {
+        return OpenMesh::HalfedgeHandle();
+    }
     OpenMesh::FaceHandle add_face(OpenMesh::HalfedgeHandle) override { return OpenMesh::FaceHandle(); }
-    void add_face_texcoords(OpenMesh::FaceHandle, OpenMesh::VertexHandle, const std::vector<OpenMesh::Vec3f>&) override {}
+    void add_face_texcoords(OpenMesh::FaceHandle, OpenMesh::VertexHandle,
+                            const std::vector<OpenMesh::Vec3f>&) override {}
     void set_face_texindex(OpenMesh::FaceHandle, int) override {}
     void set_halfedge(OpenMesh::VertexHandle, OpenMesh::HalfedgeHandle) override {}
     void set_color(OpenMesh::VertexHandle, const OpenMesh::Vec3uc&) override {}
@@ -164,8 +167,9 @@ TriangleMesh readWithOpenMesh(const std::filesystem::path& path, const std::stri
     if (!omio::IOManager().read(file, importer, options))
         fail(file, "", "OpenMesh could not read the mesh (malformed or unsupported " + ext + " file)");
     if (importer.facesWithBadIndex > 0)
-        fail(file, "", std::to_string(importer.facesWithBadIndex) + " face(s) refer to a vertex index out of range, e.g. " +
-                           importer.firstBadIndex);
+        fail(file, "",
+             std::to_string(importer.facesWithBadIndex) + " face(s) refer to a vertex index out of range, e.g. " +
+                 importer.firstBadIndex);
 
     TriangleMesh mesh;
     mesh.objectPositions = std::move(importer.positions);
@@ -208,8 +212,9 @@ TriangleMesh readWithOpenMesh(const std::filesystem::path& path, const std::stri
         }
     }
     if (mesh.triangles.empty())
-        fail(file, "", importer.faces.empty() ? "the mesh has no faces"
-                                              : "the mesh has no triangles (every face repeats a vertex)");
+        fail(file, "",
+             importer.faces.empty() ? "the mesh has no faces"
+                                    : "the mesh has no triangles (every face repeats a vertex)");
 
     if (anyUV) {
         mesh.cornerUVs.reserve(corners.size());

@@ -17,15 +17,15 @@
 namespace psdr {
 namespace {
 
+using mitsuba::fail;
 using mitsuba::Object;
 using mitsuba::Property;
-using mitsuba::fail;
 using mitsuba::warn;
 
-constexpr float kDefaultReflectance = 0.5f;  // Mitsuba's diffuse default, and the documented grey
-constexpr int kDiskSegments = 128;            // polygon area within 0.04% of the disk's
-constexpr int kSphereSubdivisions = 4;        // 5120 triangles, area within 0.2% of the sphere's
-constexpr int kMaxBsdfNesting = 16;          // wrappers inside wrappers; deeper means a ref cycle
+constexpr float kDefaultReflectance = 0.5f;                     // Mitsuba's diffuse default, and the documented grey
+constexpr int kDiskSegments = 128;                              // polygon area within 0.04% of the disk's
+constexpr int kSphereSubdivisions = 4;                          // 5120 triangles, area within 0.2% of the sphere's
+constexpr int kMaxBsdfNesting = 16;                             // wrappers inside wrappers; deeper means a ref cycle
 constexpr int kConstantEnvWidth = 32, kConstantEnvHeight = 16;  // enough rows for sinθ sampling
 
 // BSDFs we can only approximate: the property whose value becomes the diffuse albedo
@@ -35,11 +35,16 @@ struct Approximation {
     const char* albedo;
 };
 constexpr Approximation kApproximations[] = {
-    {"plastic", "diffuse_reflectance"},    {"roughplastic", "diffuse_reflectance"},
-    {"principled", "base_color"},          {"principledthin", "base_color"},
-    {"conductor", "specular_reflectance"}, {"roughconductor", "specular_reflectance"},
-    {"dielectric", nullptr},               {"roughdielectric", nullptr},
-    {"thindielectric", nullptr},           {"hair", nullptr},
+    {"plastic", "diffuse_reflectance"},
+    {"roughplastic", "diffuse_reflectance"},
+    {"principled", "base_color"},
+    {"principledthin", "base_color"},
+    {"conductor", "specular_reflectance"},
+    {"roughconductor", "specular_reflectance"},
+    {"dielectric", nullptr},
+    {"roughdielectric", nullptr},
+    {"thindielectric", nullptr},
+    {"hair", nullptr},
 };
 bool isOneOf(const std::string& s, std::initializer_list<const char*> names) {
     return std::any_of(names.begin(), names.end(), [&](const char* n) { return s == n; });
@@ -67,7 +72,8 @@ Transform toTransform(const Mat4& m) {
     t.axis = t.angleDegrees > 0.0f ? glm::axis(q) : Vec3(0, 0, 1);
     // Shears and projective rows do not decompose: keep those as matrices.
     const Mat4 back = t.toWorld();
-    const float tolerance = 1e-5f * std::max({1.0f, std::abs(scale.x), std::abs(scale.y), std::abs(scale.z), glm::length(t.translate)});
+    const float tolerance =
+        1e-5f * std::max({1.0f, std::abs(scale.x), std::abs(scale.y), std::abs(scale.z), glm::length(t.translate)});
     for (int c = 0; c < 4; ++c)
         for (int r = 0; r < 4; ++r)
             if (!(std::abs(back[c][r] - m[c][r]) <= tolerance)) {
@@ -170,7 +176,8 @@ private:
         for (const auto& filter : film.children)
             if (filter->tag == "rfilter" && filter->type != "box")
                 warn(filter->where, filter->describe() + " rendered with a box pixel filter");
-        film.ignore({"pixel_format", "component_format", "file_format", "banner", "high_quality_edges", "sample_border"});
+        film.ignore(
+            {"pixel_format", "component_format", "file_format", "banner", "high_quality_edges", "sample_border"});
         film.warnUnused();
     }
 
@@ -196,9 +203,12 @@ private:
         const double t = std::tan(glm::radians(fov) / 2.0);
         double tanY = 0.0;
         if (axis == "x") tanY = t / aspect;
-        else if (axis == "y") tanY = t;
-        else if (axis == "diagonal") tanY = t / std::sqrt(1.0 + double(aspect) * aspect);
-        else fail(s.find("fov_axis")->where, "fov_axis '" + axis + "' is not one of x, y, diagonal, smaller, larger");
+        else if (axis == "y")
+            tanY = t;
+        else if (axis == "diagonal")
+            tanY = t / std::sqrt(1.0 + double(aspect) * aspect);
+        else
+            fail(s.find("fov_axis")->where, "fov_axis '" + axis + "' is not one of x, y, diagonal, smaller, larger");
         return float(glm::degrees(2.0 * std::atan(tanY)));
     }
 
@@ -209,9 +219,10 @@ private:
         shape.mesh = readGeometry(s);
         if (s.boolean("flip_normals", false)) flipNormals(shape.mesh);
         shape.mesh.transform = toTransform(s.transform("to_world"));
-        shape.name = uniqueName(shapeNames_, !s.id.empty() ? s.id
-                                             : s.find("filename") ? std::filesystem::path(s.string("filename")).stem().string()
-                                                                  : s.type);
+        shape.name =
+            uniqueName(shapeNames_, !s.id.empty()        ? s.id
+                                    : s.find("filename") ? std::filesystem::path(s.string("filename")).stem().string()
+                                                         : s.type);
 
         const std::vector<const Object*> bsdfs = s.nested("bsdf"), emitters = s.nested("emitter");
         if (bsdfs.size() > 1) fail(s.where, s.describe() + " has more than one <bsdf>");
@@ -235,7 +246,8 @@ private:
     TriangleMesh readGeometry(const Object& s) {
         if (s.type == "obj" || s.type == "ply") {
             const Property* filename = s.find("filename");
-            if (!filename || filename->kind != Property::Kind::String) fail(s.where, s.describe() + " needs a <string name=\"filename\">");
+            if (!filename || filename->kind != Property::Kind::String)
+                fail(s.where, s.describe() + " needs a <string name=\"filename\">");
             TriangleMesh mesh = readMeshFile(mitsuba::resolveFile(document_, *filename));
             // Mitsuba shades with the file's normals unless face_normals is set.
             mesh.useVertexNormals = !mesh.cornerNormals.empty() && !s.boolean("face_normals", false);
@@ -315,7 +327,8 @@ private:
 
     std::optional<Texture> diffuseAlbedo(const Object& b, int depth = 0) {
         if (b.tag != "bsdf") fail(b.where, b.describe() + " is not a <bsdf>");
-        if (depth > kMaxBsdfNesting) fail(b.where, b.describe() + " is nested too deeply (do references form a cycle?)");
+        if (depth > kMaxBsdfNesting)
+            fail(b.where, b.describe() + " is nested too deeply (do references form a cycle?)");
         if (b.type == "diffuse") {
             Texture albedo = textureProperty(b, "reflectance");
             b.warnUnused();
@@ -328,7 +341,8 @@ private:
             const std::vector<const Object*> nested = b.nested("bsdf");
             if (nested.empty()) fail(b.where, b.describe() + " needs a nested <bsdf>");
             if (wrapper) warn(b.where, b.describe() + " approximated by its first nested BSDF");
-            else if (nested.size() > 1) warn(b.where, b.describe() + " with a separate back-side BSDF: the front one is used on both sides");
+            else if (nested.size() > 1)
+                warn(b.where, b.describe() + " with a separate back-side BSDF: the front one is used on both sides");
             return diffuseAlbedo(*nested[0], depth + 1);
         }
         for (const Approximation& a : kApproximations) {
@@ -354,7 +368,8 @@ private:
 
     // A colour property; spectra become linear sRGB, clamped to [0, 1] when `bounded` (reflectances)
     // and to ≥ 0 otherwise (radiance), as Mitsuba's RGB variants do.
-    static Color colorProperty(const Object& owner, const std::string& name, std::optional<Color> fallback, bool bounded) {
+    static Color colorProperty(const Object& owner, const std::string& name, std::optional<Color> fallback,
+                               bool bounded) {
         const Property* p = owner.find(name);
         if (!p) {
             if (fallback) return *fallback;
@@ -365,35 +380,42 @@ private:
             case Property::Kind::Integer:
                 if (p->number < 0.0) fail(p->where, "'" + name + "' must not be negative");
                 return Color(float(p->number));
-            case Property::Kind::Color: return p->vector;
+            case Property::Kind::Color:
+                return p->vector;
             case Property::Kind::Spectrum: {
                 const Color c = mitsuba::spectrumToLinearSrgb(p->spectrum);
-                const Color clamped = glm::clamp(c, Color(0.0f), Color(bounded ? 1.0f : std::numeric_limits<float>::max()));
+                const Color clamped =
+                    glm::clamp(c, Color(0.0f), Color(bounded ? 1.0f : std::numeric_limits<float>::max()));
                 if (clamped != c) warn(p->where, "spectrum of '" + name + "' is out of the sRGB gamut; clamped");
                 return clamped;
             }
             case Property::Kind::Object:
                 fail(p->where, "'" + name + "' of " + owner.describe() + " cannot be a texture here");
-            default: fail(p->where, "'" + name + "' of " + owner.describe() + " must be an <rgb>, <spectrum> or <float>");
+            default:
+                fail(p->where, "'" + name + "' of " + owner.describe() + " must be an <rgb>, <spectrum> or <float>");
         }
     }
 
     Texture bitmap(const Object& t) {
-        if (t.tag != "texture" || t.type != "bitmap") fail(t.where, t.describe() + " is not supported (only <texture type=\"bitmap\">)");
+        if (t.tag != "texture" || t.type != "bitmap")
+            fail(t.where, t.describe() + " is not supported (only <texture type=\"bitmap\">)");
         auto& image = images_[&t];
         if (!image) {
             const Property* filename = t.find("filename");
-            if (!filename || filename->kind != Property::Kind::String) fail(t.where, t.describe() + " needs a <string name=\"filename\">");
+            if (!filename || filename->kind != Property::Kind::String)
+                fail(t.where, t.describe() + " needs a <string name=\"filename\">");
             const std::filesystem::path path = mitsuba::resolveFile(document_, *filename);
             image = std::make_shared<Image>(readImage(path));
             if (const auto negative = negativeTexel(*image))
-                fail(filename->where, path.filename().string() + ": " + *negative + "; a reflectance must not be negative");
+                fail(filename->where,
+                     path.filename().string() + ": " + *negative + "; a reflectance must not be negative");
             // raw="true" keeps 8-bit values as they are: undo the sRGB decoding readImage did.
             std::string ext = path.extension().string();
             std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
             if (t.boolean("raw", false) && !isOneOf(ext, {".exr", ".hdr", ".pfm"}))
                 for (Color& c : image->pixels()) c = Color(linearToSrgb(c.x), linearToSrgb(c.y), linearToSrgb(c.z));
-            if (t.string("filter_type", "bilinear") != "bilinear") warn(t.where, "filter_type ignored: textures are bilinear");
+            if (t.string("filter_type", "bilinear") != "bilinear")
+                warn(t.where, "filter_type ignored: textures are bilinear");
             if (t.string("wrap_mode", "repeat") != "repeat") warn(t.where, "wrap_mode ignored: textures repeat");
             t.warnUnused();
         }
@@ -412,13 +434,15 @@ private:
             fail(e.where, "emitter type '" + e.type + "' is not supported (area, envmap, constant)");
         if (scene_.envmap) fail(e.where, "only one environment emitter (envmap or constant) is supported");
         if (e.type == "constant") {
-            auto image = std::make_shared<Image>(kConstantEnvWidth, kConstantEnvHeight, colorProperty(e, "radiance", std::nullopt, false));
+            auto image = std::make_shared<Image>(kConstantEnvWidth, kConstantEnvHeight,
+                                                 colorProperty(e, "radiance", std::nullopt, false));
             e.warnUnused();
             scene_.envmap = std::make_shared<EnvironmentMap>(std::move(image), 1.0f, 0.0f);
             return;
         }
         const Property* filename = e.find("filename");
-        if (!filename || filename->kind != Property::Kind::String) fail(e.where, e.describe() + " needs a <string name=\"filename\">");
+        if (!filename || filename->kind != Property::Kind::String)
+            fail(e.where, e.describe() + " needs a <string name=\"filename\">");
         auto image = std::make_shared<Image>(readImage(mitsuba::resolveFile(document_, *filename)));
         const float scale = float(e.number("scale", 1.0));
         if (scale < 0.0f) fail(e.find("scale")->where, "scale must not be negative");
@@ -434,8 +458,8 @@ private:
         const Mat3 r(toWorld);
         const Vec3 x = r[0], y = r[1], z = r[2];
         const bool aboutY = glm::length(y - Vec3(0, 1, 0)) < 1e-4f && std::abs(glm::length(x) - 1.0f) < 1e-4f &&
-                            std::abs(glm::length(z) - 1.0f) < 1e-4f &&
-                            std::abs(glm::dot(x, z)) < 1e-4f && std::abs(x.y) < 1e-4f && glm::determinant(r) > 0.0f;
+                            std::abs(glm::length(z) - 1.0f) < 1e-4f && std::abs(glm::dot(x, z)) < 1e-4f &&
+                            std::abs(x.y) < 1e-4f && glm::determinant(r) > 0.0f;
         if (!aboutY) fail(e.where, "the envmap's to_world must be a rotation about +y (our maps turn about +y only)");
         return glm::degrees(std::atan2(-x.z, x.x)) + 180.0f;
     }

@@ -108,7 +108,8 @@ void Object::ignore(std::initializer_list<const char*> names) const {
 
 void Object::warnUnused() const {
     for (const auto& [name, property] : properties)
-        if (!property.used) warn(property.where, "property '" + name + "' of " + describe() + " is not supported; ignored");
+        if (!property.used)
+            warn(property.where, "property '" + name + "' of " + describe() + " is not supported; ignored");
 }
 
 std::filesystem::path resolveFile(const Document& document, const Property& filename) {
@@ -244,9 +245,10 @@ private:
         const std::vector<std::string> known(declared_.begin(), declared_.end());
         for (const auto& [name, value] : parameters_)
             if (!declared_.contains(name) && !used_.contains(name))
-                psdr::fail(path.string(), "-D", "'" + name + "' is not a parameter of the scene" + didYouMean(name, known) +
-                                                    (known.empty() ? " (it declares no <default> parameters)"
-                                                                   : " (its <default> parameters: " + nameList(known) + ")"));
+                psdr::fail(path.string(), "-D",
+                           "'" + name + "' is not a parameter of the scene" + didYouMean(name, known) +
+                               (known.empty() ? " (it declares no <default> parameters)"
+                                              : " (its <default> parameters: " + nameList(known) + ")"));
     }
 
     void parseFile(const std::filesystem::path& path, Object& into, const std::optional<Location>& includedFrom) {
@@ -262,7 +264,8 @@ private:
         const pugi::xml_parse_result result = xml.load_buffer(file.text.data(), file.text.size());
         if (!result) fail({name, file.line(result.offset)}, std::string("malformed XML: ") + result.description());
         const pugi::xml_node root = xml.document_element();
-        if (std::string(root.name()) != "scene") fail(at(root, file), "the root element must be <scene>, not <" + std::string(root.name()) + ">");
+        if (std::string(root.name()) != "scene")
+            fail(at(root, file), "the root element must be <scene>, not <" + std::string(root.name()) + ">");
         checkAttributes(root, file, {"version"});
         const std::string version = attribute(root, file, "version");
         int major = 0;
@@ -276,9 +279,12 @@ private:
         includeStack_.pop_back();
     }
 
-    Location at(const pugi::xml_node& node, const SourceFile& file) const { return {file.path, file.line(node.offset_debug())}; }
+    Location at(const pugi::xml_node& node, const SourceFile& file) const {
+        return {file.path, file.line(node.offset_debug())};
+    }
 
-    void checkAttributes(const pugi::xml_node& node, const SourceFile& file, std::initializer_list<const char*> allowed) const {
+    void checkAttributes(const pugi::xml_node& node, const SourceFile& file,
+                         std::initializer_list<const char*> allowed) const {
         for (const pugi::xml_attribute& a : node.attributes())
             if (std::none_of(allowed.begin(), allowed.end(), [&](const char* s) { return std::string(s) == a.name(); }))
                 fail(at(node, file), "unexpected attribute '" + std::string(a.name()) + "' on <" + node.name() + ">");
@@ -308,7 +314,8 @@ private:
             used_.insert(name);
             const auto it = parameters_.find(name);
             if (it == parameters_.end())
-                fail(where, "undefined parameter '$" + name + "' (define it with <default name=\"" + name + "\" value=\"...\"/>)");
+                fail(where, "undefined parameter '$" + name + "' (define it with <default name=\"" + name +
+                                "\" value=\"...\"/>)");
             out += it->second;
             i = j - 1;
         }
@@ -343,7 +350,8 @@ private:
                 include(child, into, file);
             } else if (tag == "path") {
                 checkAttributes(child, file, {"value"});
-                document_.searchPaths.push_back(std::filesystem::path(file.path).parent_path() / attribute(child, file, "value"));
+                document_.searchPaths.push_back(std::filesystem::path(file.path).parent_path() /
+                                                attribute(child, file, "value"));
             } else if (tag == "ref") {
                 checkAttributes(child, file, {"id", "name"});
                 // A placeholder until the whole file is read: Mitsuba allows references to later ids.
@@ -376,16 +384,18 @@ private:
     }
 
     static bool isObjectTag(const std::string& tag) {
-        static const char* const tags[] = {"bsdf", "shape", "emitter", "sensor", "film", "sampler", "integrator",
-                                           "texture", "rfilter", "medium", "phase", "volume"};
+        static const char* const tags[] = {"bsdf",       "shape",   "emitter", "sensor", "film",  "sampler",
+                                           "integrator", "texture", "rfilter", "medium", "phase", "volume"};
         return std::any_of(std::begin(tags), std::end(tags), [&](const char* t) { return tag == t; });
     }
 
-    void addProperty(Object& into, const std::string& name, Property p, const pugi::xml_node& node, const SourceFile& file) {
+    void addProperty(Object& into, const std::string& name, Property p, const pugi::xml_node& node,
+                     const SourceFile& file) {
         p.where = at(node, file);
         for (const auto& [key, existing] : into.properties)
             if (key == name)
-                fail(p.where, "property '" + name + "' is given twice (first at line " + std::to_string(existing.where.line) + ")");
+                fail(p.where, "property '" + name + "' is given twice (first at line " +
+                                  std::to_string(existing.where.line) + ")");
         into.properties.emplace_back(name, std::move(p));
     }
 
@@ -398,7 +408,8 @@ private:
             if (!std::filesystem::exists(path)) path = document_.directory / name;
         }
         if (!std::filesystem::exists(path)) fail(where, "included file not found: " + name.string());
-        if (std::find(includeStack_.begin(), includeStack_.end(), std::filesystem::weakly_canonical(path)) != includeStack_.end())
+        if (std::find(includeStack_.begin(), includeStack_.end(), std::filesystem::weakly_canonical(path)) !=
+            includeStack_.end())
             fail(where, "recursive include of " + path.string());
         document_.searchPaths.push_back(path.parent_path());
         parseFile(path, into, where);
@@ -406,7 +417,8 @@ private:
 
     // Calls visit on each slot of `object` that holds an object: its children and its object
     // properties (a <ref> placeholder until resolveReferences).
-    template <class O, class Visit> static void forEachObjectSlot(O& object, const Visit& visit) {
+    template <class O, class Visit>
+    static void forEachObjectSlot(O& object, const Visit& visit) {
         for (auto& child : object.children) visit(child);
         for (auto& [name, property] : object.properties)
             if (property.kind == Property::Kind::Object) visit(property.object);
@@ -459,8 +471,8 @@ private:
         if (!object->id.empty()) {
             const auto [it, inserted] = objects_.try_emplace(object->id, object);
             if (!inserted)
-                fail(object->where, "id '" + object->id + "' is defined twice (first at " + it->second->where.file + " line " +
-                                        std::to_string(it->second->where.line) + ")");
+                fail(object->where, "id '" + object->id + "' is defined twice (first at " + it->second->where.file +
+                                        " line " + std::to_string(it->second->where.line) + ")");
         }
         return object;
     }
@@ -499,14 +511,16 @@ private:
             if (v.size() != 1 && v.size() != 3) fail(where, "<rgb> needs 1 or 3 numbers");
             p.kind = Property::Kind::Color;
             p.vector = v.size() == 1 ? Vec3(float(v[0])) : Vec3(float(v[0]), float(v[1]), float(v[2]));
-            if (p.vector.x < 0.0f || p.vector.y < 0.0f || p.vector.z < 0.0f) fail(where, "<rgb> values must not be negative");
+            if (p.vector.x < 0.0f || p.vector.y < 0.0f || p.vector.z < 0.0f)
+                fail(where, "<rgb> values must not be negative");
         } else if (tag == "spectrum") {
             checkAttributes(node, file, {"name", "value", "filename"});
             p = parseSpectrum(node, file);
         } else if (tag == "point" || tag == "vector") {
             checkAttributes(node, file, {"name", "value", "x", "y", "z"});
             p.kind = Property::Kind::Vector;
-            p.vector = node.attribute("value") ? parseVec3(attribute(node, file, "value"), where) : xyz(node, file, 0.0f);
+            p.vector =
+                node.attribute("value") ? parseVec3(attribute(node, file, "value"), where) : xyz(node, file, 0.0f);
         } else if (tag == "transform") {
             checkAttributes(node, file, {"name"});
             p.kind = Property::Kind::Transform;
@@ -540,7 +554,8 @@ private:
             for (std::string line; std::getline(in, line);) {
                 const std::vector<std::string> tokens = splitList(line.substr(0, line.find('#')));
                 if (tokens.empty()) continue;
-                if (tokens.size() != 2) fail({path.string(), 0}, "expected 'wavelength value' per line, got '" + line + "'");
+                if (tokens.size() != 2)
+                    fail({path.string(), 0}, "expected 'wavelength value' per line, got '" + line + "'");
                 pairs.emplace_back(parseNumber(tokens[0], where), parseNumber(tokens[1], where));
             }
         } else {
@@ -555,7 +570,8 @@ private:
             for (const std::string& token : tokens) {
                 const size_t colon = token.find(':');
                 if (colon == std::string::npos) fail(where, "expected wavelength:value pairs, got '" + token + "'");
-                pairs.emplace_back(parseNumber(token.substr(0, colon), where), parseNumber(token.substr(colon + 1), where));
+                pairs.emplace_back(parseNumber(token.substr(0, colon), where),
+                                   parseNumber(token.substr(colon + 1), where));
             }
         }
         if (pairs.size() < 2) fail(where, "a <spectrum> list needs at least two wavelength:value pairs");
@@ -578,7 +594,8 @@ private:
             Mat4 step(1.0f);
             if (tag == "translate") {
                 checkAttributes(op, file, {"value", "x", "y", "z"});
-                const Vec3 t = op.attribute("value") ? parseVec3(attribute(op, file, "value"), where) : xyz(op, file, 0.0f);
+                const Vec3 t =
+                    op.attribute("value") ? parseVec3(attribute(op, file, "value"), where) : xyz(op, file, 0.0f);
                 step[3] = Vec4(t, 1.0f);
             } else if (tag == "rotate") {
                 checkAttributes(op, file, {"value", "axis", "x", "y", "z", "angle"});
@@ -609,9 +626,11 @@ private:
             } else if (tag == "lookat") {
                 checkAttributes(op, file, {"origin", "target", "up"});
                 const Vec3 up = op.attribute("up") ? parseVec3(attribute(op, file, "up"), where) : Vec3(0, 1, 0);
-                step = lookAt(parseVec3(attribute(op, file, "origin"), where), parseVec3(attribute(op, file, "target"), where), up, where);
+                step = lookAt(parseVec3(attribute(op, file, "origin"), where),
+                              parseVec3(attribute(op, file, "target"), where), up, where);
             } else {
-                fail(where, "unknown transform operation <" + tag + "> (supported: translate, rotate, scale, matrix, lookat)");
+                fail(where,
+                     "unknown transform operation <" + tag + "> (supported: translate, rotate, scale, matrix, lookat)");
             }
             m = step * m;
         }

@@ -10,8 +10,8 @@
 #include <optional>
 #include <string>
 #include <vector>
-#include <psdr/core/math.h>
 #include <psdr/core/io/mitsuba_spectrum.h>
+#include <psdr/core/math.h>
 
 namespace psdr::mitsuba {
 
@@ -59,7 +59,7 @@ struct Object {
     bool boolean(const std::string& name, std::optional<bool> fallback = {}) const;
     std::string string(const std::string& name, std::optional<std::string> fallback = {}) const;
     Vec3 vector(const std::string& name, std::optional<Vec3> fallback = {}) const;  // point or vector
-    Mat4 transform(const std::string& name) const;                                    // identity if absent
+    Mat4 transform(const std::string& name) const;                                  // identity if absent
 
     // Nested objects with this tag, unnamed (children) or named (object properties): Mitsuba
     // treats a shape's <bsdf> and <ref name="bsdf" id="..."/> alike.
@@ -76,7 +76,7 @@ struct Object {
 // bad numbers, undefined $parameters, unknown references, missing or recursive includes.
 struct Document {
     std::shared_ptr<const Object> scene;
-    std::filesystem::path directory;                // the main file's directory
+    std::filesystem::path directory;                 // the main file's directory
     std::vector<std::filesystem::path> searchPaths;  // each included file's directory and each <path value>
 };
 // `defines` (-D name=value) take the place of the <default> values of their names; a name the

@@ -1,13 +1,13 @@
 // Scene JSON version 1: see docs/scene-format.md for every field.
 #include <algorithm>
 #include <cfloat>
-#include <sstream>
 #include <map>
 #include <set>
+#include <sstream>
 
 #include <psdr/core/error.h>
-#include <psdr/core/io/gltf_loader.h>
 #include <psdr/core/input_file.h>
+#include <psdr/core/io/gltf_loader.h>
 #include <psdr/core/io/json_reader.h>
 #include <psdr/core/io/mesh_io.h>
 #include <psdr/core/io/mitsuba_loader.h>
@@ -15,7 +15,6 @@
 
 namespace psdr {
 namespace {
-
 
 class SceneJsonLoader {
 public:
@@ -73,7 +72,8 @@ private:
         if (fov >= 180.0f) c["fov_y_deg"].fail("must be below 180 degrees");
         const int width = c["width"].integer(1, kMaxFilmSide), height = c["height"].integer(1, kMaxFilmSide);
         if (glm::length(target - eye) == 0.0f) c["target"].fail("target equals eye");
-        if (glm::length(glm::cross(glm::normalize(target - eye), up)) < 1e-6f) c["up"].fail("up is parallel to the view direction");
+        if (glm::length(glm::cross(glm::normalize(target - eye), up)) < 1e-6f)
+            c["up"].fail("up is parallel to the view direction");
         return Camera(eye, target, up, fov, width, height);
     }
 
@@ -111,7 +111,8 @@ private:
         Transform transform;
         t.allowOnly({"matrix", "translate", "rotate", "scale"});
         if (t.has("matrix")) {
-            if (t.has("translate") || t.has("rotate") || t.has("scale")) t.fail("give either \"matrix\" or translate/rotate/scale");
+            if (t.has("translate") || t.has("rotate") || t.has("scale"))
+                t.fail("give either \"matrix\" or translate/rotate/scale");
             const JsonReader m = t["matrix"];
             if (!m.isArray() || m.size() != 16) m.fail("expected 16 numbers (row-major 4x4)");
             Mat4 matrix;
@@ -133,12 +134,14 @@ private:
         if (t.has("scale")) {
             const JsonReader s = t["scale"];
             transform.scale = s.isNumber() ? Vec3(float(s.number())) : s.vec3();
-            if (transform.scale.x == 0.0f || transform.scale.y == 0.0f || transform.scale.z == 0.0f) s.fail("scale must not be zero");
+            if (transform.scale.x == 0.0f || transform.scale.y == 0.0f || transform.scale.z == 0.0f)
+                s.fail("scale must not be zero");
             // The transform is inverted (normals): its determinant must be a normal float.
             const double determinant = std::abs(double(transform.scale.x) * transform.scale.y * transform.scale.z);
             if (!(determinant >= double(FLT_MIN) && determinant <= double(FLT_MAX))) {
                 std::ostringstream text;
-                text << "the product of the scale factors (" << determinant << ") is beyond the float range: the transform is singular";
+                text << "the product of the scale factors (" << determinant
+                     << ") is beyond the float range: the transform is singular";
                 s.fail(text.str());
             }
         }
@@ -164,7 +167,8 @@ private:
             TriangleMesh mesh = readMeshFile(resolve(s["file"]));
             if (s.has("vertex_normals")) {
                 mesh.useVertexNormals = s["vertex_normals"].boolean();
-                if (mesh.useVertexNormals && mesh.cornerNormals.empty()) s["vertex_normals"].fail("the mesh file has no normals");
+                if (mesh.useVertexNormals && mesh.cornerNormals.empty())
+                    s["vertex_normals"].fail("the mesh file has no normals");
             }
             return mesh;
         }
@@ -172,16 +176,18 @@ private:
     }
 
     void readShape(const JsonReader& s, size_t index) {
-        s.allowOnly({"name", "type", "size", "radius", "segments", "subdivisions", "file", "vertex_normals",
-                     "material", "emitter", "transform"});
+        s.allowOnly({"name", "type", "size", "radius", "segments", "subdivisions", "file", "vertex_normals", "material",
+                     "emitter", "transform"});
         Shape shape;
         shape.name = s.has("name") ? s["name"].string() : "shape" + std::to_string(index);
-        if (shape.name.empty() || shape.name.find('.') != std::string::npos) s["name"].fail("names must be non-empty and contain no '.'");
+        if (shape.name.empty() || shape.name.find('.') != std::string::npos)
+            s["name"].fail("names must be non-empty and contain no '.'");
         if (!names_.insert(shape.name).second) s["name"].fail("duplicate shape name '" + shape.name + "'");
         shape.mesh = readGeometry(s, s["type"].string());
         if (s.has("transform")) shape.mesh.transform = readTransform(s["transform"]);
         shape.mesh.updateWorldPositions();
-        checkWorldPositions(shape.mesh.positions, path_.string(), s.has("transform") ? s["transform"].path() : s.path());
+        checkWorldPositions(shape.mesh.positions, path_.string(),
+                            s.has("transform") ? s["transform"].path() : s.path());
         if (s.has("material")) {
             const std::string name = s["material"].string();
             shape.material = scene_.findMaterial(name);
@@ -236,7 +242,8 @@ void applyResolution(Scene& scene, const SceneLoadOptions& options) {
 
 Scene loadSceneJson(const std::filesystem::path& path) { return SceneJsonLoader(path).load(); }
 
-Scene loadSceneJsonText(std::string_view json, const std::filesystem::path& directory, const SceneLoadOptions& options) {
+Scene loadSceneJsonText(std::string_view json, const std::filesystem::path& directory,
+                        const SceneLoadOptions& options) {
     if (!options.defines.empty())
         fail(kInMemoryScene, "-D", "only Mitsuba XML scenes have <default> parameters to set (this is a JSON scene)");
     Scene scene = SceneJsonLoader(json, kInMemoryScene, directory).load();
@@ -251,10 +258,12 @@ Scene loadScene(const std::filesystem::path& path, const SceneLoadOptions& optio
     const std::string ext = lowerExtension(path);
     const bool json = ext == ".json", gltf = ext == ".gltf" || ext == ".glb";
     if (isMitsubaScene(path)) return loadMitsubaScene(path, options);
-    if (!json && !gltf) fail(path.string(), "", "unknown scene format '" + ext + "' (expected .json, .gltf, .glb or .xml)");
+    if (!json && !gltf)
+        fail(path.string(), "", "unknown scene format '" + ext + "' (expected .json, .gltf, .glb or .xml)");
     if (!options.defines.empty())
-        fail(path.string(), "-D", "only Mitsuba XML scenes have <default> parameters to set (this is a " +
-                                      std::string(json ? "JSON" : "glTF") + " scene)");
+        fail(path.string(), "-D",
+             "only Mitsuba XML scenes have <default> parameters to set (this is a " +
+                 std::string(json ? "JSON" : "glTF") + " scene)");
     Scene scene = json ? loadSceneJson(path) : loadGltfScene(path);
     applyResolution(scene, options);
     return scene;

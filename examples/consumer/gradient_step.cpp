@@ -23,7 +23,7 @@ int main(int argc, char** argv) {
         const psdr::LossResult loss = psdr::evaluateLoss(psdr::LossType::L2, image, target);
         const psdr::ParameterGradients gradient = session.backward(loss.gradient, options);
 
-        std::span<float> theta = session.parameter(argv[2]);                          // one SGD step
+        std::span<float> theta = session.parameter(argv[2]);  // one SGD step
         const std::span<const double> dL = gradient[argv[2]];
         double norm = 0.0;
         for (size_t i = 0; i < theta.size(); ++i) {

@@ -15,10 +15,10 @@
 namespace psdr {
 
 struct BoundarySample {
-    int pixels[2] = {-1, -1};     // pixel indices affected (y·W + x), −1 when absent
+    int pixels[2] = {-1, -1};  // pixel indices affected (y·W + x), −1 when absent
     float signs[2] = {1.0f, 1.0f};
-    Color radiance{0.0f};         // f on the visible side, divided by (pdf · sample count)
-    Vec2 normal{0.0f};            // unit film normal n of the discontinuity
+    Color radiance{0.0f};  // f on the visible side, divided by (pdf · sample count)
+    Vec2 normal{0.0f};     // unit film normal n of the discontinuity
     // The moving discontinuity: an edge point x_B = (1 − u)·v0 + u·v1 of a shape (primary
     // boundary), or none (pixel borders are fixed in film space).
     bool onEdge = false;
@@ -61,8 +61,8 @@ private:
         const auto emitter = geometry.triangle<T>(emitterTriangle);
         const TriangleHit<T> hit = intersect_triangle(x1, xB - x1, emitter[0], emitter[1], emitter[2]);
         const auto reference = geometry.triangle<float>(emitterTriangle);
-        const ad::Vec3<T> p0 = ad::Vec3<T>(reference[0]) * (1.0f - hit.b1 - hit.b2) + ad::Vec3<T>(reference[1]) * hit.b1 +
-                               ad::Vec3<T>(reference[2]) * hit.b2;
+        const ad::Vec3<T> p0 = ad::Vec3<T>(reference[0]) * (1.0f - hit.b1 - hit.b2) +
+                               ad::Vec3<T>(reference[1]) * hit.b1 + ad::Vec3<T>(reference[2]) * hit.b2;
         return dot(ad::Vec3<T>(emitterNormal), p0);
     }
 };

@@ -37,10 +37,12 @@ struct PassStatistics {
 // tape) multiplies the scalar factors first, so that the tape records one node per factor and a
 // single colour product; the two orders round differently, and each path keeps its own.
 template <class C, class S, class G, class... Gs>
-C unshadowedContribution(const C& radiance, const C& albedo, const S& emission, const G& geometry, const Gs&... factors) {
+C unshadowedContribution(const C& radiance, const C& albedo, const S& emission, const G& geometry,
+                         const Gs&... factors) {
     const C fs = DiffuseMaterial::eval(albedo);
     if constexpr (std::is_same_v<C, Color>) return radiance * emission * fs * (geometry * ... * factors);
-    else return radiance * fs * ((emission * geometry) * ... * factors);
+    else
+        return radiance * fs * ((emission * geometry) * ... * factors);
 }
 
 // Both surfaces one-sided for emission; the receiver diffuse and two-sided, lit only from the

@@ -17,10 +17,10 @@ struct PassContext {
     Method method = Method::RIS;
     RisOptions ris;
     int spp = 16;
-    int antithetic = 0;     // 0, or 2 / 4 camera rays mirrored about the pixel centre sharing random numbers (§6)
+    int antithetic = 0;  // 0, or 2 / 4 camera rays mirrored about the pixel centre sharing random numbers (§6)
     uint64_t seed = 1;
-    uint64_t frame = 0;     // part of every random-number key (successive frames differ)
-    int camera = 0;         // index into Scene::cameras, part of every key
+    uint64_t frame = 0;  // part of every random-number key (successive frames differ)
+    int camera = 0;      // index into Scene::cameras, part of every key
     bool showProgress = true;
 
     // The same samples: everything but the progress display agrees.

@@ -18,8 +18,8 @@ std::optional<ReuseWeights> parseReuseWeights(const std::string& name) {
     return std::nullopt;
 }
 
-PathSample PathSampler::sample(const Camera& camera, Vec2 film, Method strategy, const RisOptions& ris,
-                               Rng& lightRng, PassStatistics& count, const NeighbourSet* forced) const {
+PathSample PathSampler::sample(const Camera& camera, Vec2 film, Method strategy, const RisOptions& ris, Rng& lightRng,
+                               PassStatistics& count, const NeighbourSet* forced) const {
     PathSample path;
     path.film = film;
     path.direction = camera.direction(film.x, film.y);
@@ -99,8 +99,8 @@ NeighbourSet PathSampler::neighboursAt(const Camera& camera, Vec2 film, PassStat
 }
 
 Reservoir<LightSample> PathSampler::reuse(const SurfacePoint& x1, const Vec3& wo, const NeighbourSet& neighbours,
-                                          const Reservoir<LightSample>& current, const RisOptions& ris,
-                                          Rng& lightRng, PassStatistics& count, Color& chosen) const {
+                                          const Reservoir<LightSample>& current, const RisOptions& ris, Rng& lightRng,
+                                          PassStatistics& count, Color& chosen) const {
     constexpr int kMaxNeighbours = NeighbourSet::kMax;
     const uint32_t* slots = neighbours.slots;
     const int n = neighbours.count;
@@ -138,9 +138,9 @@ Reservoir<LightSample> PathSampler::reuse(const SurfacePoint& x1, const Vec3& wo
     };
     float uniforms[kMaxNeighbours + 1];
     for (int i = 0; i <= n; ++i) uniforms[i] = lightRng.next();
-    const Reservoir<LightSample> s = reuseReservoirs<LightSample>(
-        restir.weights, std::span(inputs, size_t(n + 1)), restir.confidenceCap * float(ris.candidates), target,
-        [&](size_t i) { return uniforms[i]; });
+    const Reservoir<LightSample> s = reuseReservoirs<LightSample>(restir.weights, std::span(inputs, size_t(n + 1)),
+                                                                  restir.confidenceCap * float(ris.candidates), target,
+                                                                  [&](size_t i) { return uniforms[i]; });
     chosen = s.W > 0.0f ? unshadowedContribution(x1, wo, lights.resolve(s.y), tracer, scene).value : Color(0.0f);
     count.reuseNanoseconds += uint64_t(timer.seconds() * 1e9);
     return s;
@@ -152,10 +152,14 @@ namespace {
 // centre (m = 1) and, for four rays, the two mirror images across the pixel's axes (Fig. 4a).
 Vec2 mirrored(Vec2 u, int member) {
     switch (member) {
-        case 1: return Vec2(1.0f - u.x, 1.0f - u.y);
-        case 2: return Vec2(1.0f - u.x, u.y);
-        case 3: return Vec2(u.x, 1.0f - u.y);
-        default: return u;
+        case 1:
+            return Vec2(1.0f - u.x, 1.0f - u.y);
+        case 2:
+            return Vec2(1.0f - u.x, u.y);
+        case 3:
+            return Vec2(u.x, 1.0f - u.y);
+        default:
+            return u;
     }
 }
 
@@ -191,17 +195,19 @@ PassStatistics samplePaths(const PathSampler& sampler, const PassContext& pass, 
                     for (int s = 0; s < pass.spp; ++s) {
                         // Antithetic groups (§6): the members of a group share every random number and
                         // mirror the film offset about the pixel centre.
-                        const int group = antithetic > 1 ? s / antithetic : s, member = antithetic > 1 ? s % antithetic : 0;
+                        const int group = antithetic > 1 ? s / antithetic : s,
+                                  member = antithetic > 1 ? s % antithetic : 0;
                         Rng cameraRng(pass.seed, kPurposeCamera, pass.frame, pixel, uint64_t(group));
                         Rng lightRng(pass.seed, kPurposeLight, pass.frame, pixel, uint64_t(group));
                         const Vec2 u(cameraRng.next(), cameraRng.next());
                         const Vec2 film = Vec2(float(x), float(y)) + mirrored(u, member);
                         // With ReSTIR all members reuse the neighbours Q* of one member picked at random.
-                        const bool share = antithetic > 1 && pass.method == Method::ReSTIR &&
-                                           sampler.previous && sampler.restir.shareAntitheticNeighbours;
+                        const bool share = antithetic > 1 && pass.method == Method::ReSTIR && sampler.previous &&
+                                           sampler.restir.shareAntitheticNeighbours;
                         if (share && member == 0) {
                             const int chosen = std::min(int(cameraRng.next() * float(antithetic)), antithetic - 1);
-                            shared = sampler.neighboursAt(camera, Vec2(float(x), float(y)) + mirrored(u, chosen), count);
+                            shared =
+                                sampler.neighboursAt(camera, Vec2(float(x), float(y)) + mirrored(u, chosen), count);
                         }
                         PathSample path = sampler.sample(camera, film, pass.method, pass.ris, lightRng, count,
                                                          share ? &shared : nullptr);
@@ -228,13 +234,16 @@ void replayPaths(const Camera& camera, const PathChoices& choices, int spp,
     const int width = camera.width();
     if (choices.size() != size_t(width) * size_t(camera.height()) * size_t(spp))
         fail("", "choices", "the stored path choices do not fit this pass's film and spp");
-    parallelForTiles(width, camera.height(), kSampleTile, [&](const Tile& tile) {
-        for (int y = tile.y0; y < tile.y1; ++y)
-            for (int x = tile.x0; x < tile.x1; ++x) {
-                const size_t first = (size_t(y) * size_t(width) + size_t(x)) * size_t(spp);
-                for (int s = 0; s < spp; ++s) visit(x, y, s, choices[first + size_t(s)].path());
-            }
-    }, [] {});
+    parallelForTiles(
+        width, camera.height(), kSampleTile,
+        [&](const Tile& tile) {
+            for (int y = tile.y0; y < tile.y1; ++y)
+                for (int x = tile.x0; x < tile.x1; ++x) {
+                    const size_t first = (size_t(y) * size_t(width) + size_t(x)) * size_t(spp);
+                    for (int s = 0; s < spp; ++s) visit(x, y, s, choices[first + size_t(s)].path());
+                }
+        },
+        [] {});
 }
 
 }  // namespace psdr

@@ -13,12 +13,12 @@
 namespace psdr {
 
 struct PathSample {
-    Vec2 film{0.0f};            // film point of the camera ray
-    Vec3 direction{0.0f};       // unit camera ray direction
+    Vec2 film{0.0f};       // film point of the camera ray
+    Vec3 direction{0.0f};  // unit camera ray direction
     bool hit = false;
-    uint32_t triangle = 0;      // p1 = (triangle, bary) when hit
+    uint32_t triangle = 0;  // p1 = (triangle, bary) when hit
     Vec2 bary{0.0f};
-    bool lit = false;           // a light vertex with non-zero contribution was chosen (and is visible)
+    bool lit = false;  // a light vertex with non-zero contribution was chosen (and is visible)
     LightSample y{};
     float weight = 0.0f;        // 1 / p_c(y) for PT, r.W for RIS (detached)
     Color emitted{0.0f};        // radiance of p1 itself towards the camera (or the envmap on a miss)
@@ -33,8 +33,8 @@ std::optional<ReuseWeights> parseReuseWeights(const std::string& name);
 
 struct RestirOptions {
     NeighbourOptions neighbours;
-    float confidenceCap = 20.0f;  // cap on a reused reservoir's M, in multiples of the candidate count
-    bool shareAntitheticNeighbours = true;  // one neighbour set Q* for all antithetic paths (Eq. 28-29)
+    float confidenceCap = 20.0f;                // cap on a reused reservoir's M, in multiples of the candidate count
+    bool shareAntitheticNeighbours = true;      // one neighbour set Q* for all antithetic paths (Eq. 28-29)
     ReuseWeights weights = ReuseWeights::Auto;  // how reused reservoirs are weighted
 };
 
@@ -55,8 +55,8 @@ struct PathSampler {
     // The camera sample at film point (sx, sy) and its light vertex, with random numbers from
     // lightRng (so the same key replays the same path).
     // `forced`, when given, replaces the path's own neighbour search (antithetic Q*).
-    PathSample sample(const Camera& camera, Vec2 film, Method strategy, const RisOptions& ris,
-                      Rng& lightRng, PassStatistics& count, const NeighbourSet* forced = nullptr) const;
+    PathSample sample(const Camera& camera, Vec2 film, Method strategy, const RisOptions& ris, Rng& lightRng,
+                      PassStatistics& count, const NeighbourSet* forced = nullptr) const;
 
     // PickNeighbors at the shading point seen through a film point (empty on a miss).
     NeighbourSet neighboursAt(const Camera& camera, Vec2 film, PassStatistics& count) const;
@@ -81,8 +81,13 @@ struct PathChoice {
     bool hit = false, lit = false;
 
     static PathChoice of(const PathSample& path) {
-        return {.direction = path.direction, .bary = path.bary, .triangle = path.triangle, .y = path.y,
-                .weight = path.weight, .hit = path.hit, .lit = path.lit};
+        return {.direction = path.direction,
+                .bary = path.bary,
+                .triangle = path.triangle,
+                .y = path.y,
+                .weight = path.weight,
+                .hit = path.hit,
+                .lit = path.lit};
     }
     // The path with these choices (its radiance and reservoir are not kept).
     PathSample path() const {

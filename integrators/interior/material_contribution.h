@@ -32,7 +32,8 @@ struct ContributionContext {
         const Texture& texture = material.albedo;
         if (texture.isConstant()) return ad::param_vec3<T>(&texture.constant().x, base);
         const Image& image = *texture.image();
-        const ad::TextureRef ref{reinterpret_cast<const float*>(image.pixels().data()), image.width(), image.height(), base};
+        const ad::TextureRef ref{reinterpret_cast<const float*>(image.pixels().data()), image.width(), image.height(),
+                                 base};
         return bilinear(ref, uv);
     }
 
@@ -110,13 +111,14 @@ ad::Vec3<T> materialContribution(const ContributionContext& ctx, const PathSampl
     const DiffuseMaterial& material = scene.materials[size_t(shape1.material)];
     const ad::Vec3<T> albedo = ctx.albedo<T>(material, shape1.material, shape1.mesh.uv(ref1.local, path.bary));
     const bool shadingNormals = shape1.mesh.useVertexNormals;  // fixed in derivatives (docs/gradients.md)
-    const ad::Vec3<T> n1 = shadingNormals ? ad::Vec3<T>(resolveSurfacePoint(scene, path.triangle, path.bary).shadingNormal)
-                                          : frame1.normal;
+    const ad::Vec3<T> n1 = shadingNormals
+                               ? ad::Vec3<T>(resolveSurfacePoint(scene, path.triangle, path.bary).shadingNormal)
+                               : frame1.normal;
     if (path.y.isEnvironment()) {
         const psdr::Vec3 w = scene.envmap->uvToDirection(path.y.coords);
         const T cos1 = abs(dot(n1, ad::Vec3<T>(w)));
-        return f + unshadowedContribution(ad::Vec3<T>(scene.envmap->eval(w)), albedo, T(1.0f), cos1, frame1.areaJacobian,
-                                          camera, T(path.weight));
+        return f + unshadowedContribution(ad::Vec3<T>(scene.envmap->eval(w)), albedo, T(1.0f), cos1,
+                                          frame1.areaJacobian, camera, T(path.weight));
     }
     // cos0·cos1/r²·A0(θ)/A0(θ0) of the light point x0 in one fused node, straight from its
     // triangle's vertices (cos0 > 0 on lit paths: emitters are one-sided).

@@ -36,8 +36,8 @@ size_t boundaryChunks(const DifferentiableScene& scene, const GradientOptions& o
     return BoundarySampleCounts(options, terms, scene.scene().cameras.at(size_t(options.camera))).chunks();
 }
 
-PassStatistics sampleBoundaries(const DifferentiableScene& scene, const GradientOptions& options, ReservoirPass reservoirs,
-                                const Image* adjoint,
+PassStatistics sampleBoundaries(const DifferentiableScene& scene, const GradientOptions& options,
+                                ReservoirPass reservoirs, const Image* adjoint,
                                 const std::function<void(size_t chunk, const BoundarySample& sample)>& visit) {
     PassStatistics total;
     if (boundaryChunks(scene, options) == 0) return total;
@@ -53,7 +53,8 @@ PassStatistics sampleBoundaries(const DifferentiableScene& scene, const Gradient
     const PrimaryBoundarySampler primary(paths, options, camera, silhouettes, int(counts.primary));
     const PixelBoundarySampler pixel(paths, options, camera, int(counts.pixel));
     const SecondaryBoundarySampler secondary(paths, options, camera, shadowEdges,
-                                             reuseEdges ? reservoirs.previousEdges : nullptr, adjoint, int(counts.secondary));
+                                             reuseEdges ? reservoirs.previousEdges : nullptr, adjoint,
+                                             int(counts.secondary));
     const bool storeEdges = reservoirs.nextEdges && options.method != Method::PT;
     if (reservoirs.nextEdges) reservoirs.nextEdges->reset(storeEdges ? counts.secondary : 0);
     std::mutex mutex;
@@ -64,8 +65,11 @@ PassStatistics sampleBoundaries(const DifferentiableScene& scene, const Gradient
             for (size_t i = chunk * kChunk; i < std::min(samples, (chunk + 1) * kChunk); ++i) {
                 std::optional<BoundarySample> b;
                 if (i < first) b = primary.sample(uint32_t(i), count);
-                else if (i < second) b = pixel.sample(uint32_t(i - first), count);
-                else b = secondary.sample(uint32_t(i - second), count, storeEdges ? &(*reservoirs.nextEdges)[i - second] : nullptr);
+                else if (i < second)
+                    b = pixel.sample(uint32_t(i - first), count);
+                else
+                    b = secondary.sample(uint32_t(i - second), count,
+                                         storeEdges ? &(*reservoirs.nextEdges)[i - second] : nullptr);
                 if (b) visit(chunk, *b);
             }
         const std::lock_guard lock(mutex);

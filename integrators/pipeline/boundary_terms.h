@@ -23,8 +23,8 @@ size_t boundaryChunks(const DifferentiableScene& scene, const GradientOptions& o
 // reservoirs to nextEdges (slot = sample index; their positions and k-d tree are made by
 // EdgeReservoirStore::update, which ReservoirHistory::update runs before they are reused).
 // `adjoint`, when given, guides the secondary boundary's choice of shadow edges.
-PassStatistics sampleBoundaries(const DifferentiableScene& scene, const GradientOptions& options, ReservoirPass reservoirs,
-                                const Image* adjoint,
+PassStatistics sampleBoundaries(const DifferentiableScene& scene, const GradientOptions& options,
+                                ReservoirPass reservoirs, const Image* adjoint,
                                 const std::function<void(size_t chunk, const BoundarySample& sample)>& visit);
 
 // Where a boundary sample's motion lands: each of its pixels, weighted by ±Δf/pdf.

@@ -43,7 +43,8 @@ SequenceResult runSequence(DifferentiableScene& scene, Options options, const Se
     const bool geometryMoves = animated && scene.parameters().owner(*animated).movesGeometry();
     options.restir.weights = resolveReuseWeights(options.restir.weights, geometryMoves);
 
-    ReservoirHistory history = reuse ? ReservoirHistory::forCamera(scene.scene(), options.camera, options.spp) : ReservoirHistory();
+    ReservoirHistory history =
+        reuse ? ReservoirHistory::forCamera(scene.scene(), options.camera, options.spp) : ReservoirHistory();
     SequenceResult result;
     std::vector<glm::dvec3> sum;
     Timer timer;
@@ -83,14 +84,18 @@ SequenceResult runSequence(DifferentiableScene& scene, Options options, const Se
 }
 
 // The frame's reservoir state: write for the next frame when it is carried, else only read.
-ReservoirPass framePass(ReservoirHistory& history, bool carried) { return carried ? history.pass(0) : history.reuseOnly(); }
+ReservoirPass framePass(ReservoirHistory& history, bool carried) {
+    return carried ? history.pass(0) : history.reuseOnly();
+}
 
 }  // namespace
 
-SequenceResult renderSequence(DifferentiableScene& scene, const RenderOptions& options, const SequenceOptions& sequence) {
-    return runSequence(scene, options, sequence, [&](const RenderOptions& o, ReservoirHistory& history, bool carried, bool) {
-        return GradientRenderer(scene).render(o, framePass(history, carried));
-    });
+SequenceResult renderSequence(DifferentiableScene& scene, const RenderOptions& options,
+                              const SequenceOptions& sequence) {
+    return runSequence(scene, options, sequence,
+                       [&](const RenderOptions& o, ReservoirHistory& history, bool carried, bool) {
+                           return GradientRenderer(scene).render(o, framePass(history, carried));
+                       });
 }
 
 SequenceResult derivativeSequence(DifferentiableScene& scene, ad::ParamIndex k, const GradientOptions& options,

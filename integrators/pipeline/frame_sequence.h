@@ -26,15 +26,16 @@ struct SequenceOptions {
 struct SequenceResult {
     Image last, mean;
     uint64_t rays = 0;
-    double seconds = 0.0;        // all frames, burn-in included
-    double storeSeconds = 0.0;   // store update and k-d tree rebuild between frames
-    double reuseSeconds = 0.0;   // thread time in neighbour search and merging
-    uint64_t nonFinite = 0;      // samples dropped because their value was not finite
+    double seconds = 0.0;       // all frames, burn-in included
+    double storeSeconds = 0.0;  // store update and k-d tree rebuild between frames
+    double reuseSeconds = 0.0;  // thread time in neighbour search and merging
+    uint64_t nonFinite = 0;     // samples dropped because their value was not finite
     int frames = 0;
 };
 
 // Forward frames (each frame's random numbers differ: the frame index is part of every key).
-SequenceResult renderSequence(DifferentiableScene& scene, const RenderOptions& options, const SequenceOptions& sequence);
+SequenceResult renderSequence(DifferentiableScene& scene, const RenderOptions& options,
+                              const SequenceOptions& sequence);
 // Derivative images dI/dθ_k of successive frames (interior term).
 SequenceResult derivativeSequence(DifferentiableScene& scene, ad::ParamIndex k, const GradientOptions& options,
                                   const SequenceOptions& sequence);

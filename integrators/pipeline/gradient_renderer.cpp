@@ -11,11 +11,16 @@ namespace psdr {
 
 bool selectGradientTerm(GradientTerms& terms, const std::string& name) {
     if (name == "interior") terms.interior = true;
-    else if (name == "primary") terms.primary = true;
-    else if (name == "pixel") terms.pixel = true;
-    else if (name == "secondary") terms.secondary = true;
-    else if (name == "all") terms = GradientTerms::all();
-    else return false;
+    else if (name == "primary")
+        terms.primary = true;
+    else if (name == "pixel")
+        terms.pixel = true;
+    else if (name == "secondary")
+        terms.secondary = true;
+    else if (name == "all")
+        terms = GradientTerms::all();
+    else
+        return false;
     return true;
 }
 
@@ -35,14 +40,16 @@ PassStatistics differentiate(const DifferentiableScene& ds, const GradientOption
     // Reparameterised when selected and something moves (otherwise the interior term is the whole
     // derivative and there is no visibility to reparameterise).
     std::optional<ReparamEstimator> reparam;
-    if (options.visibility == VisibilityMethod::Reparam && ds.parameters().movesGeometry()) reparam.emplace(ds, options, options.reparam);
+    if (options.visibility == VisibilityMethod::Reparam && ds.parameters().movesGeometry())
+        reparam.emplace(ds, options, options.reparam);
     PassStatistics stats;
     if (interior || reservoirs.next) {
         const InteriorEstimator material(ctx);
         const size_t tilesX = size_t((camera.width() + kSampleTile - 1) / kSampleTile);
         const size_t tiles = tilesX * size_t((camera.height() + kSampleTile - 1) / kSampleTile);
         const float perSample = 1.0f / float(options.spp);
-        if (reservoirs.next) reservoirs.next->reset(size_t(camera.width()) * size_t(camera.height()) * size_t(options.spp));
+        if (reservoirs.next)
+            reservoirs.next->reset(size_t(camera.width()) * size_t(camera.height()) * size_t(options.spp));
         sink.beginPass(tiles, true);
         const auto visit = [&](int x, int y, int s, const PathSample& path) {
             const int pixel = y * camera.width() + x;
@@ -52,14 +59,15 @@ PassStatistics differentiate(const DifferentiableScene& ds, const GradientOption
             const SampleFootprint at{{pixel, -1}, {Color(perSample), Color(0.0f)}};
             const size_t tile = size_t(y / kSampleTile) * tilesX + size_t(x / kSampleTile);
             if (reparam) sink(tile, at, *reparam, sample);
-            else if (material.contributes(path)) sink(tile, at, material, sample);
+            else if (material.contributes(path))
+                sink(tile, at, material, sample);
         };
         // The sampling pass's own paths when it handed them over (and none are to be stored).
         if (reservoirs.choices && !reservoirs.next && reservoirs.choices->madeFor(options))
             replayPaths(camera, *reservoirs.choices, options.spp, visit);
         else
-            stats = samplePaths(PathSampler{scene, ds.tracer(), ds.lights(), reservoirs.previous, options.restir}, options,
-                                label, visit);
+            stats = samplePaths(PathSampler{scene, ds.tracer(), ds.lights(), reservoirs.previous, options.restir},
+                                options, label, visit);
         sink.endPass();
     }
     if (reparam) {
@@ -68,9 +76,8 @@ PassStatistics differentiate(const DifferentiableScene& ds, const GradientOption
     }
     const BoundaryEstimator boundary(ctx);
     sink.beginPass(boundaryChunks(ds, options));
-    stats += sampleBoundaries(ds, options, reservoirs, sink.adjoint(), [&](size_t chunk, const BoundarySample& b) {
-        sink(chunk, footprint(b), boundary, b);
-    });
+    stats += sampleBoundaries(ds, options, reservoirs, sink.adjoint(),
+                              [&](size_t chunk, const BoundarySample& b) { sink(chunk, footprint(b), boundary, b); });
     sink.endPass();
     return stats;
 }
@@ -105,7 +112,7 @@ GradientResult GradientRenderer::backward(const Image& adjoint, const GradientOp
 }
 
 RenderResult GradientRenderer::derivativeImage(ad::ParamIndex k, const GradientOptions& options,
-                                              ReservoirPass reservoirs) const {
+                                               ReservoirPass reservoirs) const {
     const Camera& camera = scene_.scene().cameras.at(size_t(options.camera));
     requireMemory(filmBytes(camera, options.spp, reservoirs.next != nullptr), scene_.scene().source, "camera",
                   filmDescription(camera, options.spp));

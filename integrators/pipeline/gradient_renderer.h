@@ -6,8 +6,8 @@
 #pragma once
 #include <optional>
 #include <vector>
-#include <psdr/integrators/forward/forward_renderer.h>
 #include <psdr/geometry/differentiable_scene.h>
+#include <psdr/integrators/forward/forward_renderer.h>
 #include <psdr/integrators/reparam/reparam_options.h>
 #include <psdr/integrators/secondary_boundary/shadow_edge_sampler.h>
 
@@ -17,11 +17,13 @@ namespace psdr {
 // GradientTerms{.interior = true, .secondary = true}.
 struct GradientTerms {
     bool interior = false;
-    bool primary = false;   // primary boundary: silhouettes against their background (§5.1)
-    bool pixel = false;     // pixel boundary: material crossing pixel borders (§6)
-    bool secondary = false; // secondary boundary: shadow edges on emitters (§5.2)
+    bool primary = false;    // primary boundary: silhouettes against their background (§5.1)
+    bool pixel = false;      // pixel boundary: material crossing pixel borders (§6)
+    bool secondary = false;  // secondary boundary: shadow edges on emitters (§5.2)
 
-    static constexpr GradientTerms all() { return {.interior = true, .primary = true, .pixel = true, .secondary = true}; }
+    static constexpr GradientTerms all() {
+        return {.interior = true, .primary = true, .pixel = true, .secondary = true};
+    }
     bool anyBoundary() const { return primary || pixel || secondary; }
     bool operator==(const GradientTerms&) const = default;
 };
@@ -43,7 +45,8 @@ enum class VisibilityMethod { Edge, Reparam };
 struct GradientOptions : RenderOptions {
     GradientOptions() = default;
     // Implicit: every forward-render option set is a gradient option set with the default terms.
-    GradientOptions(const RenderOptions& render, std::optional<GradientTerms> t = {}) : RenderOptions(render), terms(t) {}
+    GradientOptions(const RenderOptions& render, std::optional<GradientTerms> t = {})
+        : RenderOptions(render), terms(t) {}
     // Unset (the default): the terms the parameters need, so that the estimate is the whole
     // derivative. Set it to estimate a chosen subset.
     std::optional<GradientTerms> terms;
@@ -77,7 +80,7 @@ struct ReservoirPass {
 struct GradientResult {
     std::vector<double> gradient;  // dL/dθ, one entry per parameter scalar
     uint64_t rays = 0;
-    uint64_t nonFinite = 0;        // paths dropped because their value or gradient was not finite
+    uint64_t nonFinite = 0;  // paths dropped because their value or gradient was not finite
     double seconds = 0.0;
 };
 

@@ -55,5 +55,4 @@ private:
     std::vector<Slot> slots_;
 };
 
-
 }  // namespace psdr

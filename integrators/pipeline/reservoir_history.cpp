@@ -25,8 +25,9 @@ std::vector<size_t> checkedSlots(const Scene& scene, std::span<const Camera> cam
         bytes += 2.0 * double(slots.back()) * double(sizeof(StoredReservoir));
         film = std::max(film, filmBytes(camera, spp, false));
     }
-    const std::string what = cameras.size() == 1 ? filmDescription(cameras[0], spp)
-                                                 : std::to_string(cameras.size()) + " films at " + std::to_string(spp) + " spp";
+    const std::string what = cameras.size() == 1
+                                 ? filmDescription(cameras[0], spp)
+                                 : std::to_string(cameras.size()) + " films at " + std::to_string(spp) + " spp";
     requireMemory(bytes + film, scene.source, "camera", what + " with its ReSTIR reservoirs");
     return slots;
 }
@@ -41,13 +42,16 @@ ReservoirHistory ReservoirHistory::forCameras(const Scene& scene, int spp) {
     return ReservoirHistory(checkedSlots(scene, scene.cameras, spp));
 }
 
-RenderResult ReservoirHistory::samplingPass(const GradientRenderer& renderer, const GradientOptions& options, size_t view) {
+RenderResult ReservoirHistory::samplingPass(const GradientRenderer& renderer, const GradientOptions& options,
+                                            size_t view) {
     RenderResult result = renderer.render(options, pass(view));
-    if (options.termsFor(renderer.scene().parameters()).secondary) result.rays += fillEdgeReservoirs(renderer, options, view);
+    if (options.termsFor(renderer.scene().parameters()).secondary)
+        result.rays += fillEdgeReservoirs(renderer, options, view);
     return result;
 }
 
-uint64_t ReservoirHistory::fillEdgeReservoirs(const GradientRenderer& renderer, const GradientOptions& options, size_t view) {
+uint64_t ReservoirHistory::fillEdgeReservoirs(const GradientRenderer& renderer, const GradientOptions& options,
+                                              size_t view) {
     GradientOptions edgesOnly = options;
     edgesOnly.terms = GradientTerms{.secondary = true};
     return renderer.derivativeImage(0, edgesOnly, {.previousEdges = &edges_, .nextEdges = &pendingEdges_[view]}).rays;
@@ -56,8 +60,9 @@ uint64_t ReservoirHistory::fillEdgeReservoirs(const GradientRenderer& renderer, 
 void ReservoirHistory::keep(size_t view) {
     const ReservoirStore& pass = pendingInterior_[view];
     if (pass.size() != offsets_[view + 1] - offsets_[view])
-        fail("", "reservoirs", "a pass wrote " + std::to_string(pass.size()) + " reservoirs for view " + std::to_string(view) +
-                                   ", which holds " + std::to_string(offsets_[view + 1] - offsets_[view]));
+        fail("", "reservoirs",
+             "a pass wrote " + std::to_string(pass.size()) + " reservoirs for view " + std::to_string(view) +
+                 ", which holds " + std::to_string(offsets_[view + 1] - offsets_[view]));
     if (viewCount() == 1)
         std::swap(interior_, pendingInterior_[view]);  // the view is the whole store; the pass resets its buffer
     else

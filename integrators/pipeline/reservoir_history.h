@@ -35,7 +35,9 @@ public:
     // The state of a pass of `view`: reuse from the history, write this pass's reservoirs for
     // keep(view). reuseOnly() reads the history and writes nothing (snapshots, a decorrelated loss).
     ReservoirPass pass(size_t view) { return {&interior_, &edges_, &pendingInterior_[view], &pendingEdges_[view]}; }
-    ReservoirPass reuseOnly() const { return viewCount() ? ReservoirPass{&interior_, &edges_, nullptr, nullptr} : ReservoirPass{}; }
+    ReservoirPass reuseOnly() const {
+        return viewCount() ? ReservoirPass{&interior_, &edges_, nullptr, nullptr} : ReservoirPass{};
+    }
 
     // A sampling-only pass of `view` (burn-in, §7): the image with reuse, and the view's edge
     // reservoirs when the secondary term is estimated (fillEdgeReservoirs).
@@ -54,12 +56,13 @@ public:
     // The kept state, for checkpoints; restore() sets it back (sizes must be the history's).
     std::span<const StoredReservoir> interiorReservoirs() const { return interior_.reservoirs(); }
     const std::vector<EdgeReservoirStore>& keptEdges() const { return keptEdges_; }
-    void restore(std::span<const StoredReservoir> interior, const std::vector<std::vector<EdgeReservoir>>& edgesPerView);
+    void restore(std::span<const StoredReservoir> interior,
+                 const std::vector<std::vector<EdgeReservoir>>& edgesPerView);
 
 private:
-    ReservoirStore interior_;                 // all views, view v in [offsets_[v], offsets_[v + 1])
+    ReservoirStore interior_;  // all views, view v in [offsets_[v], offsets_[v + 1])
     std::vector<size_t> offsets_;
-    EdgeReservoirStore edges_;                // the views' kept edge reservoirs, joined
+    EdgeReservoirStore edges_;  // the views' kept edge reservoirs, joined
     std::vector<EdgeReservoirStore> keptEdges_;
     std::vector<ReservoirStore> pendingInterior_;  // what the last pass of each view wrote
     std::vector<EdgeReservoirStore> pendingEdges_;

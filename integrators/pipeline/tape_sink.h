@@ -36,7 +36,7 @@ concept TapedEstimator = requires(const E& estimator, const S& sample) {
 // parameter read. Returns false and visits nothing when some adjoint is not finite (1/r³
 // overflowing as r → 0), so that one sample cannot poison dL/dθ.
 template <class E, class S, class Visit>
-    requires TapedEstimator<E, S>
+requires TapedEstimator<E, S>
 bool sweepGradient(const E& estimator, const S& sample, const Color& seed, Visit&& visit) {
     ad::begin_path<ad::Real>();
     const ad::Vec3<ad::Real> f = estimator.record(sample);
@@ -50,8 +50,7 @@ bool sweepGradient(const E& estimator, const S& sample, const Color& seed, Visit
 // ∂f/∂θ_k of the recorded contribution, per colour channel: one sweep each, or one for all when
 // the channels are one node (a boundary sample's motion).
 template <class E, class S>
-    requires TapedEstimator<E, S>
-Color sweepDerivative(const E& estimator, const S& sample, ad::ParamIndex k) {
+requires TapedEstimator<E, S> Color sweepDerivative(const E& estimator, const S& sample, ad::ParamIndex k) {
     ad::begin_path<ad::Real>();
     const ad::Vec3<ad::Real> f = estimator.record(sample);
     const auto derivative = [k](const ad::Real& channel) {
@@ -116,8 +115,8 @@ private:
 // per-pixel channel sums are ordered like gradient entries (entry 3·pixel + channel).
 class DerivativeSink : public OrderedPass {
 public:
-    DerivativeSink(ad::ParamIndex k, int width, int height) : k_(k), width_(width), height_(height),
-        sums_(size_t(width) * size_t(height) * 3, 0.0) {}
+    DerivativeSink(ad::ParamIndex k, int width, int height)
+        : k_(k), width_(width), height_(height), sums_(size_t(width) * size_t(height) * 3, 0.0) {}
     static const Image* adjoint() { return nullptr; }
 
     void beginPass(size_t buckets, bool ownPixels = false) {
@@ -139,7 +138,8 @@ public:
                     const size_t i = 3 * size_t(at.pixels[j]) + size_t(c);
                     const double value = double(d[c]) * double(at.weights[j][c]);
                     if (pass_) pass_->add(t, bucket, ad::ParamIndex(i), value);
-                    else sums_[i] += value;
+                    else
+                        sums_[i] += value;
                 }
     }
 
@@ -150,7 +150,8 @@ public:
 
     Image image() const {
         Image image(width_, height_);
-        for (size_t i = 0; i < image.pixelCount(); ++i) image[i] = Color(sums_[3 * i], sums_[3 * i + 1], sums_[3 * i + 2]);
+        for (size_t i = 0; i < image.pixelCount(); ++i)
+            image[i] = Color(sums_[3 * i], sums_[3 * i + 1], sums_[3 * i + 2]);
         return image;
     }
 

@@ -6,7 +6,11 @@ namespace psdr {
 
 PrimaryBoundarySampler::PrimaryBoundarySampler(const PathSampler& paths, const PassContext& pass, const Camera& camera,
                                                const SilhouetteSampler& silhouettes, int sampleCount)
-    : paths_(paths), pass_(pass), camera_(camera), silhouettes_(silhouettes), view_(cameraKey(pass.camera)),
+    : paths_(paths),
+      pass_(pass),
+      camera_(camera),
+      silhouettes_(silhouettes),
+      view_(cameraKey(pass.camera)),
       sampleCount_(sampleCount) {}
 
 std::optional<BoundarySample> PrimaryBoundarySampler::sample(uint32_t i, PassStatistics& count) const {

@@ -82,7 +82,8 @@ ReparamEstimator::ReparamEstimator(const DifferentiableScene& scene, const Rende
         const TriangleMesh& mesh = s.shapes[i].mesh;
         std::vector<float> areas(mesh.triangles.size());
         for (size_t t = 0; t < areas.size(); ++t)
-            areas[t] = glm::length(glm::cross(mesh.vertex(t, 1) - mesh.vertex(t, 0), mesh.vertex(t, 2) - mesh.vertex(t, 0)));
+            areas[t] =
+                glm::length(glm::cross(mesh.vertex(t, 1) - mesh.vertex(t, 0), mesh.vertex(t, 2) - mesh.vertex(t, 0)));
         emitterArea_[i] = Distribution1D(areas);
         Vec3 lo(INFINITY), hi(-INFINITY);
         for (const Vec3& p : mesh.positions) lo = glm::min(lo, p), hi = glm::max(hi, p);
@@ -95,7 +96,8 @@ ReparamEstimator::ReparamEstimator(const DifferentiableScene& scene, const Rende
         if (!e.isBoundary() || s.emitters[size_t(s.shapes[e.shape].emitter)].smooth()) continue;
         const TriangleMesh& mesh = s.shapes[e.shape].mesh;
         const Vec3 a = mesh.positions[e.v0], b = mesh.positions[e.v1], c = mesh.positions[e.opposite0];
-        const Vec3 n = glm::cross(mesh.vertex(e.face0, 1) - mesh.vertex(e.face0, 0), mesh.vertex(e.face0, 2) - mesh.vertex(e.face0, 0));
+        const Vec3 n = glm::cross(mesh.vertex(e.face0, 1) - mesh.vertex(e.face0, 0),
+                                  mesh.vertex(e.face0, 2) - mesh.vertex(e.face0, 0));
         Vec3 outward = glm::normalize(glm::cross(b - a, n));
         if (glm::dot(outward, c - a) > 0.0f) outward = -outward;
         outline_.push_back({e.shape, e.v0, e.v1, e.face0, outward});
@@ -121,7 +123,8 @@ Rotation<Real> ReparamEstimator::pixelRotation(int x, int y, Rng& rng) const {
     rays_.fetch_add(uint64_t(n), std::memory_order_relaxed);
     const int chosen = selectOccluder(camera_.eye(), std::span(hits, size_t(count)));
     if (chosen < 0) return identity();
-    return following(constant(camera_.eye()), scene_.geometry().position<Real>(hits[chosen].triangle, hits[chosen].bary));
+    return following(constant(camera_.eye()),
+                     scene_.geometry().position<Real>(hits[chosen].triangle, hits[chosen].bary));
 }
 
 ad::Vec3<Real> ReparamEstimator::pixelBorderFlux(int x, int y, const Rotation<Real>& pixel, Rng& rng) const {
@@ -143,7 +146,8 @@ ad::Vec3<Real> ReparamEstimator::pixelBorderFlux(int x, int y, const Rotation<Re
         rays_.fetch_add(count.rays, std::memory_order_relaxed);
         if (L == Color(0.0f) || !isFinite(L)) continue;
         // v_R·n: the film motion of the rotated border ray along n.
-        const ad::Vec2<Real> moved = projectToFilm(camera_, constant(camera_.eye()) + pixel(constant(camera_.direction(film.x, film.y))));
+        const ad::Vec2<Real> moved =
+            projectToFilm(camera_, constant(camera_.eye()) + pixel(constant(camera_.direction(film.x, film.y))));
         const Real motion = moved.x * normal.x + moved.y * normal.y;
         flux += constant(L) * ((motion - value(motion)) * (paired ? -2.0f : -4.0f));
     }
@@ -169,14 +173,15 @@ ReparamEstimator::EmitterFrame ReparamEstimator::emitterFrame(const Shading& x1,
         const uint32_t local = uint32_t(emitterArea_[shape].sample((float(i) + rng.next()) / float(n), &remapped));
         const Vec2 bary = uniformTriangleBarycentrics(remapped, rng.next());
         const uint32_t triangle = s.globalTriangle(shape, local);
-        const std::optional<Hit> hit = scene_.tracer().intersect(scene_.tracer().segment(x1.origin, s.shapes[shape].mesh.point(local, bary)));
+        const std::optional<Hit> hit =
+            scene_.tracer().intersect(scene_.tracer().segment(x1.origin, s.shapes[shape].mesh.point(local, bary)));
         hits[i] = hit ? auxiliaryHit(s, hit->triangle, hit->bary) : auxiliaryHit(s, triangle, bary);
         reached += !hit;
     }
     rays_.fetch_add(uint64_t(n), std::memory_order_relaxed);
     const AuxiliaryHit& chosen = hits[selectOccluder(x1.origin, std::span(hits, size_t(n)))];
-    return {following(x1.position, scene_.geometry().position<Real>(chosen.triangle, chosen.bary)), float(reached) / float(n),
-            std::nullopt};
+    return {following(x1.position, scene_.geometry().position<Real>(chosen.triangle, chosen.bary)),
+            float(reached) / float(n), std::nullopt};
 }
 
 ReparamEstimator::EmitterFrame ReparamEstimator::kernelFrame(const Shading& x1, uint32_t shape, const Vec3& mean,
@@ -187,7 +192,8 @@ ReparamEstimator::EmitterFrame ReparamEstimator::kernelFrame(const Shading& x1, 
     AuxiliaryHit hits[kMaxAuxiliaryRays];
     int count = 0, reached = 0;
     for (int i = 0; i < n; ++i) {
-        const std::optional<Hit> hit = scene_.tracer().intersect(Ray{x1.origin, sampleVonMisesFisher(mean, kappa, stratified(i, strata, rng))});
+        const std::optional<Hit> hit =
+            scene_.tracer().intersect(Ray{x1.origin, sampleVonMisesFisher(mean, kappa, stratified(i, strata, rng))});
         if (!hit) continue;
         hits[count++] = auxiliaryHit(scene_.scene(), hit->triangle, hit->bary);
         reached += hits[count - 1].object == shape;
@@ -195,7 +201,8 @@ ReparamEstimator::EmitterFrame ReparamEstimator::kernelFrame(const Shading& x1, 
     rays_.fetch_add(uint64_t(n), std::memory_order_relaxed);
     const int chosen = selectOccluder(x1.origin, std::span(hits, size_t(count)));
     const Rotation<Real> rotation =
-        chosen < 0 ? identity() : following(x1.position, scene_.geometry().position<Real>(hits[chosen].triangle, hits[chosen].bary));
+        chosen < 0 ? identity()
+                   : following(x1.position, scene_.geometry().position<Real>(hits[chosen].triangle, hits[chosen].bary));
     return {rotation, float(reached) / float(n), mean};
 }
 
@@ -235,7 +242,8 @@ ad::Vec3<Real> ReparamEstimator::emitterIntegrand(const Shading& x1, const Emitt
     const Scene& scene = scene_.scene();
     const TriangleRef ref = scene.locate(triangle);
     const V3 w = frame.rotation(constant(wi));
-    const V3 origin = fixedScene ? detach(x1.position) : x1.position, normal = fixedScene ? detach(x1.normal) : x1.normal;
+    const V3 origin = fixedScene ? detach(x1.position) : x1.position,
+             normal = fixedScene ? detach(x1.normal) : x1.normal;
     const RayPoint x0 = intersectOnTape(scene_.geometry(), triangle, origin, w, fixedScene);
     const Real cos0 = -dot(x0.normal, w), cos1 = abs(dot(normal, w));
     const AreaEmitter& e = scene.emitters[size_t(scene.shapes[ref.shape].emitter)];
@@ -286,9 +294,11 @@ ad::Vec3<Real> ReparamEstimator::outlineFlux(const Shading& x1, const std::optio
     const Scene& s = scene_.scene();
     const TriangleMesh& mesh = s.shapes[e.shape].mesh;
     const Vec3 a = mesh.positions[e.v0], b = mesh.positions[e.v1], xb = a + (b - a) * u;
-    const Vec3 normal = glm::normalize(glm::cross(mesh.vertex(e.face, 1) - mesh.vertex(e.face, 0), mesh.vertex(e.face, 2) - mesh.vertex(e.face, 0)));
+    const Vec3 normal = glm::normalize(
+        glm::cross(mesh.vertex(e.face, 1) - mesh.vertex(e.face, 0), mesh.vertex(e.face, 2) - mesh.vertex(e.face, 0)));
     const AreaEmitter* emitter = &s.emitters[size_t(s.shapes[e.shape].emitter)];
-    const LightContribution c = unshadowedContribution(x1.point, x1.wo, LightVertex{false, xb, Vec3(0.0f), normal, emitter}, scene_.tracer(), s);
+    const LightContribution c = unshadowedContribution(
+        x1.point, x1.wo, LightVertex{false, xb, Vec3(0.0f), normal, emitter}, scene_.tracer(), s);
     bool visible = false;
     if (c.value != Color(0.0f)) {
         rays_.fetch_add(1, std::memory_order_relaxed);
@@ -315,10 +325,13 @@ ad::Vec3<Real> ReparamEstimator::outlineFlux(const Shading& x1, const std::optio
         const V3 va = g.vertex<Real>(e.shape, e.v0), vb = g.vertex<Real>(e.shape, e.v1);
         for (const EmitterFrame& frame : frames.all()) {
             const V3 ray = frame.rotation(constant(towardsOutline));
-            const Real motion = dot(constant(e.outward), intersectOnTape(g, face, x1.position, ray).position - (va + (vb - va) * Real(u)));
-            const Real motionR = dot(constant(e.outward), intersectOnTape(g, face, detach(x1.position), ray, true).position - constant(xb));
-            out += constant(c.value) * (((motion - value(motion)) * (visible ? 1.0f : 0.0f) - (motionR - value(motionR)) * alpha) *
-                                        float(-outlineTotal_ / frames.count));
+            const Real motion = dot(constant(e.outward),
+                                    intersectOnTape(g, face, x1.position, ray).position - (va + (vb - va) * Real(u)));
+            const Real motionR = dot(constant(e.outward),
+                                     intersectOnTape(g, face, detach(x1.position), ray, true).position - constant(xb));
+            out += constant(c.value) *
+                   (((motion - value(motion)) * (visible ? 1.0f : 0.0f) - (motionR - value(motionR)) * alpha) *
+                    float(-outlineTotal_ / frames.count));
         }
     }
     if (alpha > 0.0f) {
@@ -331,7 +344,9 @@ ad::Vec3<Real> ReparamEstimator::outlineFlux(const Shading& x1, const std::optio
         const float r2 = glm::dot(toLight, toLight);
         const Vec3 wi = toLight / std::sqrt(r2);
         const SurfacePoint y = resolveSurfacePoint(s, s.globalTriangle(e.shape, local), bary);
-        const LightContribution cv = unshadowedContribution(x1.point, x1.wo, LightVertex{false, y.position, Vec3(0.0f), y.geometricNormal, emitter}, scene_.tracer(), s);
+        const LightContribution cv = unshadowedContribution(
+            x1.point, x1.wo, LightVertex{false, y.position, Vec3(0.0f), y.geometricNormal, emitter}, scene_.tracer(),
+            s);
         if (cv.value != Color(0.0f)) {
             const float weight = float(emitterArea_[e.shape].total() * 0.5 * outlineTotal_ / outlineOfShape_[e.shape]) *
                                  -glm::dot(y.geometricNormal, wi) / r2;
@@ -370,18 +385,23 @@ ad::Vec3<Real> ReparamEstimator::record(const CameraSample& sample) const {
         if (shape1.material >= 0) {
             const SurfacePoint p = resolveSurfacePoint(scene, path.triangle, path.bary);
             const Vec3 wo = -path.direction;
-            const Vec3 origin = p.position + std::copysign(scene_.tracer().epsilon(), glm::dot(p.geometricNormal, wo)) * p.geometricNormal;
-            const Shading x{p, wo, origin, x1.position,
-                            shape1.mesh.useVertexNormals ? constant(p.shadingNormal) : x1.normal,  // fixed (docs/gradients.md)
-                            ctx_.albedo<Real>(scene.materials[size_t(shape1.material)], shape1.material,
-                                              shape1.mesh.uv(ref1.local, x1.bary))};
+            const Vec3 origin = p.position + std::copysign(scene_.tracer().epsilon(), glm::dot(p.geometricNormal, wo)) *
+                                                 p.geometricNormal;
+            const Shading x{
+                p,
+                wo,
+                origin,
+                x1.position,
+                shape1.mesh.useVertexNormals ? constant(p.shadingNormal) : x1.normal,  // fixed (docs/gradients.md)
+                ctx_.albedo<Real>(scene.materials[size_t(shape1.material)], shape1.material,
+                                  shape1.mesh.uv(ref1.local, x1.bary))};
             std::optional<EmitterFrames> light;
             uint32_t lightShape = 0;
             if (path.lit && path.y.isEnvironment()) {
                 // Environment light: the direction is not reparameterised (its occluders are missed).
                 const Vec3 w = scene.envmap->uvToDirection(path.y.coords);
-                f += unshadowedContribution(constant(scene.envmap->eval(w)), x.albedo, Real(1.0f), abs(dot(x.normal, constant(w))),
-                                            Real(path.weight));
+                f += unshadowedContribution(constant(scene.envmap->eval(w)), x.albedo, Real(1.0f),
+                                            abs(dot(x.normal, constant(w))), Real(path.weight));
             } else if (path.lit) {
                 const LightVertex vertex = scene_.lights().resolve(path.y);
                 const Vec3 toLight = vertex.position - p.position;
@@ -391,7 +411,8 @@ ad::Vec3<Real> ReparamEstimator::record(const CameraSample& sample) const {
                 light = framesFor(x, lightShape, wi, rng);
                 // 1/p(ω_i) = weight · cos θ0 / r² (the path's weight is per unit area).
                 const float weight = path.weight * -glm::dot(vertex.normal, wi) / r2 / float(light->count);
-                for (const EmitterFrame& frame : light->all()) f += lightSampleIntegrand(x, frame, wi, path.y.triangle, weight);
+                for (const EmitterFrame& frame : light->all())
+                    f += lightSampleIntegrand(x, frame, wi, path.y.triangle, weight);
             }
             out += outlineFlux(x, light, lightShape, rng);
         }

@@ -21,9 +21,9 @@
 
 #include <psdr/core/distribution.h>
 #include <psdr/core/rng.h>
-#include <psdr/integrators/interior/material_contribution.h>
 #include <psdr/geometry/differentiable_scene.h>
 #include <psdr/integrators/forward/forward_renderer.h>
+#include <psdr/integrators/interior/material_contribution.h>
 #include <psdr/integrators/reparam/reparam_options.h>
 #include <psdr/integrators/reparam/rotation.h>
 
@@ -65,7 +65,7 @@ private:
     // What the emitter terms read of the shading point, on the tape.
     struct Shading {
         const SurfacePoint& point;
-        Vec3 wo, origin;  // towards the camera; the offset origin of rays leaving the point
+        Vec3 wo, origin;                              // towards the camera; the offset origin of rays leaving the point
         ad::Vec3<ad::Real> position, normal, albedo;  // x1(θ), n1, the albedo at x1(θ)
     };
 
@@ -79,8 +79,8 @@ private:
     ad::Vec3<ad::Real> emitterIntegrand(const Shading& x1, const EmitterFrame& frame, const Vec3& wi, uint32_t triangle,
                                         float weight, bool fixedScene = false) const;
     // emitterIntegrand of the light sample and, convolved, of its mirrored partner (averaged).
-    ad::Vec3<ad::Real> lightSampleIntegrand(const Shading& x1, const EmitterFrame& frame, const Vec3& wi, uint32_t triangle,
-                                            float weight) const;
+    ad::Vec3<ad::Real> lightSampleIntegrand(const Shading& x1, const EmitterFrame& frame, const Vec3& wi,
+                                            uint32_t triangle, float weight) const;
     ad::Vec3<ad::Real> outlineFlux(const Shading& x1, const std::optional<EmitterFrames>& light, uint32_t lightShape,
                                    Rng& rng) const;
 
@@ -89,9 +89,9 @@ private:
     ContributionContext ctx_;
     const RenderOptions& pass_;
     const ReparamOptions& reparam_;
-    PathSampler borderPaths_;                // the radiance at a pixel-border point (no reuse)
-    std::vector<Distribution1D> emitterArea_;  // per shape: its triangles by area (emitters only)
-    std::vector<double> outlineOfShape_;       // per shape: the length of its outline
+    PathSampler borderPaths_;                     // the radiance at a pixel-border point (no reuse)
+    std::vector<Distribution1D> emitterArea_;     // per shape: its triangles by area (emitters only)
+    std::vector<double> outlineOfShape_;          // per shape: the length of its outline
     std::vector<std::pair<Vec3, float>> bounds_;  // per shape: bounding sphere (centre, radius), emitters only
     std::vector<OutlineEdge> outline_;
     Distribution1D outlineLength_;

@@ -4,10 +4,10 @@
 namespace psdr {
 
 struct ReparamOptions {
-    int auxiliaryRays = 4;       // rays per integral that look for the occluder (§4.3, §6 (1))
-    float pixelFootprint = 2.0f; // side, in pixels, of the square around the pixel centre they cover
-    bool controlVariates = true; // §5, Eq. 25-26 for the emitter integral: α·∂W with α from the auxiliary rays
-    bool pairedBorders = true;   // pixel-border flux by antithetic pairs of points on opposite sides
+    int auxiliaryRays = 4;        // rays per integral that look for the occluder (§4.3, §6 (1))
+    float pixelFootprint = 2.0f;  // side, in pixels, of the square around the pixel centre they cover
+    bool controlVariates = true;  // §5, Eq. 25-26 for the emitter integral: α·∂W with α from the auxiliary rays
+    bool pairedBorders = true;    // pixel-border flux by antithetic pairs of points on opposite sides
     // The emitter integral has "large support" (§4.2) when the emitter's bounding sphere, seen from
     // the shading point, has an angular radius above this (radians; π/4 by default: the angular
     // speed of a plane occluder's points seen from below, ∝ cos²φ, halves from φ = 0 to 45°, so one

@@ -63,7 +63,7 @@ inline Vec3 sampleVonMisesFisher(const Vec3& mean, float kappa, Vec2 u) {
 inline float vmfHemisphereCorrection(float cosMeanNormal, float kappa, int steps = 256) {
     const double c = cosMeanNormal, sinMeanNormal = std::sqrt(std::max(0.0, 1.0 - c * c));
     const double uLow = vmfRadialCdf(kappa, c * c / (1.0 + sinMeanNormal));  // d at θ = asin|c|
-    const double uHigh = vmfRadialCdf(kappa, 1.0 + sinMeanNormal);            // d at θ = π − asin|c|
+    const double uHigh = vmfRadialCdf(kappa, 1.0 + sinMeanNormal);           // d at θ = π − asin|c|
     double band = 0, weights = 0;  // Σ fraction · du/dt and Σ du/dt: the band's mean fraction
     for (int i = 0; i < steps; ++i) {
         const double t = (i + 0.5) / steps, weight = std::sin(M_PI * t);
@@ -98,7 +98,8 @@ public:
         const V cell = min(floor(value(x)), splat<V>(last - 1.f));
         index_t<T> i;
         if constexpr (Pack<V>) i = to_int(cell);
-        else i = std::int32_t(cell);
+        else
+            i = std::int32_t(cell);
         const T below = gather_param<T>(values_.data(), i, kNoParam);
         const T above = gather_param<T>(values_.data(), i + 1, kNoParam);
         return lerp(below, above, x - T(cell));

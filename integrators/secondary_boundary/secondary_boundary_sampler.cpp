@@ -8,11 +8,18 @@
 
 namespace psdr {
 
-SecondaryBoundarySampler::SecondaryBoundarySampler(const PathSampler& paths, const PassContext& pass, const Camera& camera,
-                                                   const ShadowEdgeSampler& edges, const EdgeReservoirStore* previous,
-                                                   const Image* adjoint, int sampleCount)
-    : paths_(paths), pass_(pass), camera_(camera), edges_(edges), previous_(previous), adjoint_(adjoint),
-      view_(cameraKey(pass.camera)), sampleCount_(sampleCount) {}
+SecondaryBoundarySampler::SecondaryBoundarySampler(const PathSampler& paths, const PassContext& pass,
+                                                   const Camera& camera, const ShadowEdgeSampler& edges,
+                                                   const EdgeReservoirStore* previous, const Image* adjoint,
+                                                   int sampleCount)
+    : paths_(paths),
+      pass_(pass),
+      camera_(camera),
+      edges_(edges),
+      previous_(previous),
+      adjoint_(adjoint),
+      view_(cameraKey(pass.camera)),
+      sampleCount_(sampleCount) {}
 
 SecondaryBoundarySampler::Candidate SecondaryBoundarySampler::evaluate(const MeshEdge& edge, const Vec3& xB,
                                                                        const LightSample& y,
@@ -21,8 +28,8 @@ SecondaryBoundarySampler::Candidate SecondaryBoundarySampler::evaluate(const Mes
     c.path = connectSecondaryPath(paths_.scene, paths_.tracer, camera_, edge, xB, y, paths_.lights.resolve(y), count);
     if (!c.path.valid) return c;
     // Eq. 24: p̂ = |F_bnd| = |∂L/∂I[q] · f · J^B| (without ∂L/∂I for derivative images).
-    c.target = adjoint_ ? std::abs(glm::dot((*adjoint_)[size_t(c.path.pixel)], c.path.value))
-                        : targetFunction(c.path.value);
+    c.target =
+        adjoint_ ? std::abs(glm::dot((*adjoint_)[size_t(c.path.pixel)], c.path.value)) : targetFunction(c.path.value);
     if (!std::isfinite(c.target)) c.target = 0.0f;
     return c;
 }
@@ -143,8 +150,8 @@ Reservoir<LightSample> SecondaryBoundarySampler::reuse(const ShadowEdgePoint& po
     float uniforms[kMax + 1];
     for (int i = 0; i <= n; ++i) uniforms[i] = rng.next();
     const Reservoir<LightSample> s = reuseReservoirs<LightSample>(
-        paths_.restir.weights, std::span(inputs, size_t(n + 1)), paths_.restir.confidenceCap * float(pass_.ris.candidates),
-        target, [&](size_t i) { return uniforms[i]; });
+        paths_.restir.weights, std::span(inputs, size_t(n + 1)),
+        paths_.restir.confidenceCap * float(pass_.ris.candidates), target, [&](size_t i) { return uniforms[i]; });
     if (s.W > 0.0f && !sameSample(s.y, current.y)) {
         const LightSample* found = std::find_if(evaluatedY, evaluatedY + evaluatedCount,
                                                 [&](const LightSample& y) { return sameSample(y, s.y); });

@@ -7,8 +7,8 @@
 namespace psdr {
 
 SecondaryPath connectSecondaryPath(const Scene& scene, const RayTracer& tracer, const Camera& camera,
-                                   const MeshEdge& edge, const Vec3& xB, const LightSample& y,
-                                   const LightVertex& light, PassStatistics& count) {
+                                   const MeshEdge& edge, const Vec3& xB, const LightSample& y, const LightVertex& light,
+                                   PassStatistics& count) {
     SecondaryPath path;
     if (light.atInfinity || !light.emitter) return path;  // environment light has no secondary term yet
     const TriangleMesh& mesh = scene.shapes[edge.shape].mesh;
@@ -42,7 +42,8 @@ SecondaryPath connectSecondaryPath(const Scene& scene, const RayTracer& tracer, 
 
     // S.3: the camera centre x2, the pixel x1 lands in, and W_e G(x1↔x2) (docs/derivations.md §1).
     const std::optional<Vec2> film = camera.project(x1.position);
-    if (!film || film->x < 0.0f || film->y < 0.0f || film->x >= float(camera.width()) || film->y >= float(camera.height()))
+    if (!film || film->x < 0.0f || film->y < 0.0f || film->x >= float(camera.width()) ||
+        film->y >= float(camera.height()))
         return path;
     const Vec3 toEye = camera.eye() - x1.position;
     const float eyeDistance = glm::length(toEye);

@@ -16,16 +16,16 @@ struct SecondaryPath {
     bool reachedReceiver = false;  // x1 was found (kept in edge reservoirs for Algorithm 8)
     uint32_t receiverTriangle = 0;
     Vec2 receiverBary{0.0f};
-    bool valid = false;            // a boundary path with a pixel and a non-zero value
-    int pixel = -1;                // y·W + x
-    Color value{0.0f};             // f · J^B
-    Vec3 normal{0.0f};             // n_∂: unit, tangent to the emitter, towards the shadowed side
+    bool valid = false;  // a boundary path with a pixel and a non-zero value
+    int pixel = -1;      // y·W + x
+    Color value{0.0f};   // f · J^B
+    Vec3 normal{0.0f};   // n_∂: unit, tangent to the emitter, towards the shadowed side
     uint32_t emitterTriangle = 0;
 };
 
 // x_B = edge point on `edge` (at position xB); y = the light vertex. Counts the rays it traces.
 SecondaryPath connectSecondaryPath(const Scene& scene, const RayTracer& tracer, const Camera& camera,
-                                   const MeshEdge& edge, const Vec3& xB, const LightSample& y,
-                                   const LightVertex& light, PassStatistics& count);
+                                   const MeshEdge& edge, const Vec3& xB, const LightSample& y, const LightVertex& light,
+                                   PassStatistics& count);
 
 }  // namespace psdr

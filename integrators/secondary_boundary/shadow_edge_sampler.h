@@ -23,10 +23,10 @@
 namespace psdr {
 
 struct ShadowEdgePoint {
-    uint32_t edge;     // index into the sampler's edge list
-    float u;           // x_B = (1 − u)·v0 + u·v1
+    uint32_t edge;  // index into the sampler's edge list
+    float u;        // x_B = (1 − u)·v0 + u·v1
     Vec3 position;
-    float pdf;         // p(p^B) per unit length
+    float pdf;  // p(p^B) per unit length
 };
 
 // ε of Eq. 27 is given as the fraction of edge samples its term draws (by length alone), and
@@ -35,8 +35,8 @@ struct ShadowEdgePoint {
 // mesh with a large total length of hidden edges take most samples back from the few edges that
 // matter.
 struct EdgeGuideOptions {
-    bool enabled = true;    // Eq. 27 when a previous edge store exists; length alone otherwise
-    float epsilon = 0.1f;   // the fraction f in (0, 1) of edge samples drawn by length
+    bool enabled = true;   // Eq. 27 when a previous edge store exists; length alone otherwise
+    float epsilon = 0.1f;  // the fraction f in (0, 1) of edge samples drawn by length
 };
 
 class ShadowEdgeSampler {

@@ -32,7 +32,8 @@ void operator delete(void* p, std::size_t, std::align_val_t) noexcept { std::fre
 namespace psdr::ad {
 namespace {
 
-template <class T> T path(const std::vector<float>& tex, float u, float v, float k) {
+template <class T>
+T path(const std::vector<float>& tex, float u, float v, float k) {
     const Vec3<T> a(param<T>(1.f + k, 0), param<T>(0.5f, 1), param<T>(0.25f, 2));
     const Vec3<T> n = normalize(cross(a, Vec3<T>(0.f, 0.f, 1.f)) + Vec3<T>(0.f, 0.f, 0.1f));
     const Vec3<T> c = bilinear(TextureRef{tex.data(), 16, 16, 3}, Vec2<T>(T(u), T(v)));

@@ -22,9 +22,7 @@ constexpr double kH = 1e-6;
 constexpr double kTol = 2e-5;
 
 // ---- unfused references on primitive Var operations (the pre-fusion implementations)
-Real dot_u(const Vec3<Real>& a, const Vec3<Real>& b) {
-    return fma(a.x, b.x, fma(a.y, b.y, a.z * b.z));
-}
+Real dot_u(const Vec3<Real>& a, const Vec3<Real>& b) { return fma(a.x, b.x, fma(a.y, b.y, a.z * b.z)); }
 Vec3<Real> cross_u(const Vec3<Real>& a, const Vec3<Real>& b) {
     return {a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x};
 }
@@ -73,14 +71,14 @@ using Fn = std::function<std::vector<Real>(const std::vector<Real>&)>;
 
 // Fused vs unfused: values bit-identical (unless `values_exact` is false), gradients within
 // 8 ulp of the row's largest entry.
-void expect_same_as_unfused(const Fn& fused, const Fn& unfused, const std::vector<float>& x,
-                            bool values_exact = true) {
+void expect_same_as_unfused(const Fn& fused, const Fn& unfused, const std::vector<float>& x, bool values_exact = true) {
     std::vector<float> vf, vu;
     const test::Matrix Jf = test::ad_jacobian(fused, x, &vf), Ju = test::ad_jacobian(unfused, x, &vu);
     ASSERT_EQ(Jf.size(), Ju.size());
     for (std::size_t j = 0; j < Jf.size(); ++j) {
         if (values_exact) EXPECT_EQ(vf[j], vu[j]) << "output " << j;
-        else EXPECT_NEAR(vf[j], vu[j], 1e-6 * std::max(1.f, std::abs(vu[j])));
+        else
+            EXPECT_NEAR(vf[j], vu[j], 1e-6 * std::max(1.f, std::abs(vu[j])));
         double scale = 0;
         for (double g : Ju[j]) scale = std::max(scale, std::abs(g));
         const double ulp = std::ldexp(1.0, std::ilogb(std::max(scale, 1e-30)) - 23);
@@ -98,22 +96,38 @@ TEST(AdFused, DotCrossLengthNormalizeMatchFiniteDifferencesAndUnfused) {
     };
     const Fn unfused = [](const std::vector<Real>& in) {
         const Vec3<Real> a = v3(in, 0), b = v3(in, 3), c = cross_u(a, b), n = normalize_u(a);
-        return std::vector{dot_u(a, b), dot_u(a, a), c.x, c.y, c.z, length_u(b), n.x, n.y, n.z,
-                           a.x * b.y + a.z};  // fma rounds once: value compared with a tolerance
+        return std::vector{dot_u(a, b), dot_u(a, a),    c.x, c.y, c.z, length_u(b), n.x, n.y,
+                           n.z,         a.x * b.y + a.z};  // fma rounds once: value compared with a tolerance
     };
-    auto F = test::fd_jacobian([](const std::vector<double>& in) {
-        const double a[3] = {in[0], in[1], in[2]}, b[3] = {in[3], in[4], in[5]};
-        const double la = std::sqrt(a[0] * a[0] + a[1] * a[1] + a[2] * a[2]);
-        return std::vector<double>{a[0] * b[0] + a[1] * b[1] + a[2] * b[2], a[0] * a[0] + a[1] * a[1] + a[2] * a[2],
-                                   a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0],
-                                   std::sqrt(b[0] * b[0] + b[1] * b[1] + b[2] * b[2]), a[0] / la, a[1] / la,
-                                   a[2] / la, a[0] * b[1] + a[2]};
-    }, kAB, kH);
+    auto F = test::fd_jacobian(
+        [](const std::vector<double>& in) {
+            const double a[3] = {in[0], in[1], in[2]}, b[3] = {in[3], in[4], in[5]};
+            const double la = std::sqrt(a[0] * a[0] + a[1] * a[1] + a[2] * a[2]);
+            return std::vector<double>{a[0] * b[0] + a[1] * b[1] + a[2] * b[2],
+                                       a[0] * a[0] + a[1] * a[1] + a[2] * a[2],
+                                       a[1] * b[2] - a[2] * b[1],
+                                       a[2] * b[0] - a[0] * b[2],
+                                       a[0] * b[1] - a[1] * b[0],
+                                       std::sqrt(b[0] * b[0] + b[1] * b[1] + b[2] * b[2]),
+                                       a[0] / la,
+                                       a[1] / la,
+                                       a[2] / la,
+                                       a[0] * b[1] + a[2]};
+        },
+        kAB, kH);
     EXPECT_LE(test::max_rel_error(test::ad_jacobian(fused, kAB), F), kTol);
     expect_same_as_unfused(fused, unfused, kAB, /*values_exact=*/false);
     // Without the fma output the values are bit-identical.
-    const Fn fused9 = [&](const std::vector<Real>& in) { auto r = fused(in); r.pop_back(); return r; };
-    const Fn unfused9 = [&](const std::vector<Real>& in) { auto r = unfused(in); r.pop_back(); return r; };
+    const Fn fused9 = [&](const std::vector<Real>& in) {
+        auto r = fused(in);
+        r.pop_back();
+        return r;
+    };
+    const Fn unfused9 = [&](const std::vector<Real>& in) {
+        auto r = unfused(in);
+        r.pop_back();
+        return r;
+    };
     expect_same_as_unfused(fused9, unfused9, kAB);
 }
 
@@ -202,16 +216,18 @@ TEST(AdFused, GeometryTermMatchesFiniteDifferencesAndUnfused) {
         return std::vector{gterm_u(v3(in, 0), v3(in, 3), v3(in, 6), v3(in, 9))};
     };
     for (const auto& x : points) {
-        auto F = test::fd_jacobian([](const std::vector<double>& in) {
-            double d[3], r2 = 0, A = 0, B = 0;
-            for (int k = 0; k < 3; ++k) {
-                d[k] = in[6 + k] - in[k];
-                r2 += d[k] * d[k];
-                A += in[3 + k] * d[k];
-                B += in[9 + k] * d[k];
-            }
-            return std::vector<double>{std::abs(A) * std::abs(B) / (r2 * r2)};
-        }, x, kH);
+        auto F = test::fd_jacobian(
+            [](const std::vector<double>& in) {
+                double d[3], r2 = 0, A = 0, B = 0;
+                for (int k = 0; k < 3; ++k) {
+                    d[k] = in[6 + k] - in[k];
+                    r2 += d[k] * d[k];
+                    A += in[3 + k] * d[k];
+                    B += in[9 + k] * d[k];
+                }
+                return std::vector<double>{std::abs(A) * std::abs(B) / (r2 * r2)};
+            },
+            x, kH);
         EXPECT_LE(test::max_rel_error(test::ad_jacobian(f, x), F), kTol);
         expect_same_as_unfused(f, u, x);
     }
@@ -238,19 +254,21 @@ TEST(AdFused, TrianglePointAndAreaNormalMatchFiniteDifferencesAndUnfused) {
             return std::vector{p.x, p.y, p.z, n.x, n.y, n.z};
         };
         for (const auto& x : triangles) {
-            auto F = test::fd_jacobian([=](const std::vector<double>& in) {
-                std::vector<double> r(6);
-                double e1[3], e2[3];
-                for (int k = 0; k < 3; ++k) {
-                    r[k] = in[k] * (1.0 - b1 - b2) + in[3 + k] * b1 + in[6 + k] * b2;
-                    e1[k] = in[3 + k] - in[k];
-                    e2[k] = in[6 + k] - in[k];
-                }
-                r[3] = e1[1] * e2[2] - e1[2] * e2[1];
-                r[4] = e1[2] * e2[0] - e1[0] * e2[2];
-                r[5] = e1[0] * e2[1] - e1[1] * e2[0];
-                return r;
-            }, x, kH);
+            auto F = test::fd_jacobian(
+                [=](const std::vector<double>& in) {
+                    std::vector<double> r(6);
+                    double e1[3], e2[3];
+                    for (int k = 0; k < 3; ++k) {
+                        r[k] = in[k] * (1.0 - b1 - b2) + in[3 + k] * b1 + in[6 + k] * b2;
+                        e1[k] = in[3 + k] - in[k];
+                        e2[k] = in[6 + k] - in[k];
+                    }
+                    r[3] = e1[1] * e2[2] - e1[2] * e2[1];
+                    r[4] = e1[2] * e2[0] - e1[0] * e2[2];
+                    r[5] = e1[0] * e2[1] - e1[1] * e2[0];
+                    return r;
+                },
+                x, kH);
             EXPECT_LE(test::max_rel_error(test::ad_jacobian(f, x), F), kTol);
             expect_same_as_unfused(f, u, x);
         }
@@ -261,10 +279,11 @@ TEST(AdFused, TrianglePointAndAreaNormalMatchFiniteDifferencesAndUnfused) {
 // the composition geometry_term(x, nx, barycentric(...), area_normal(...)) of fused nodes (values
 // bit-identical, gradients within 8 ulp of the largest entry).
 TEST(AdFused, TriangleGeometryTermMatchesFiniteDifferencesAndComposition) {
-    const std::vector<std::vector<float>> inputs = {  // x, nx, v0, v1, v2
+    const std::vector<std::vector<float>> inputs = {
+        // x, nx, v0, v1, v2
         {0.1f, -0.2f, 0.f, 0.f, 0.28f, 0.96f, -0.25f, -0.25f, 2.f, -0.25f, 0.25f, 2.1f, 0.3f, -0.2f, 1.9f},
         {0.4f, 0.1f, 0.2f, 0.6f, 0.f, -0.8f, 1.f, 2.f, -1.f, 1.5f, 2.f, -1.2f, 1.f, 2.5f, -0.8f},  // back side
-        {0.f, 0.f, 0.f, 0.f, 0.f, 1.f, 0.f, 0.f, 1.f, 1.f, 0.f, 1.f, 0.f, 1.f, 1.f},  // parallel planes
+        {0.f, 0.f, 0.f, 0.f, 0.f, 1.f, 0.f, 0.f, 1.f, 1.f, 0.f, 1.f, 0.f, 1.f, 1.f},               // parallel planes
     };
     for (auto [b1, b2] : {std::pair{0.2f, 0.3f}, {0.f, 1.f}, {0.6f, 0.1f}}) {
         const Fn f = [=](const std::vector<Real>& in) {
@@ -272,23 +291,26 @@ TEST(AdFused, TriangleGeometryTermMatchesFiniteDifferencesAndComposition) {
         };
         const Fn composed = [=](const std::vector<Real>& in) {
             const Vec3<Real> v0 = v3(in, 6), v1 = v3(in, 9), v2 = v3(in, 12);
-            return std::vector{geometry_term(v3(in, 0), v3(in, 3), barycentric(v0, v1, v2, b1, b2), area_normal(v0, v1, v2))};
+            return std::vector{
+                geometry_term(v3(in, 0), v3(in, 3), barycentric(v0, v1, v2, b1, b2), area_normal(v0, v1, v2))};
         };
         for (const auto& x : inputs) {
-            auto F = test::fd_jacobian([=](const std::vector<double>& in) {
-                double e1[3], e2[3], d[3], r2 = 0, A = 0;
-                for (int k = 0; k < 3; ++k) {
-                    e1[k] = in[9 + k] - in[6 + k];
-                    e2[k] = in[12 + k] - in[6 + k];
-                    d[k] = in[6 + k] * (1.0 - b1 - b2) + in[9 + k] * b1 + in[12 + k] * b2 - in[k];
-                    r2 += d[k] * d[k];
-                    A += in[3 + k] * d[k];
-                }
-                const double ny[3] = {e1[1] * e2[2] - e1[2] * e2[1], e1[2] * e2[0] - e1[0] * e2[2],
-                                      e1[0] * e2[1] - e1[1] * e2[0]};
-                const double B = ny[0] * d[0] + ny[1] * d[1] + ny[2] * d[2];
-                return std::vector<double>{std::abs(A) * std::abs(B) / (r2 * r2)};
-            }, x, kH);
+            auto F = test::fd_jacobian(
+                [=](const std::vector<double>& in) {
+                    double e1[3], e2[3], d[3], r2 = 0, A = 0;
+                    for (int k = 0; k < 3; ++k) {
+                        e1[k] = in[9 + k] - in[6 + k];
+                        e2[k] = in[12 + k] - in[6 + k];
+                        d[k] = in[6 + k] * (1.0 - b1 - b2) + in[9 + k] * b1 + in[12 + k] * b2 - in[k];
+                        r2 += d[k] * d[k];
+                        A += in[3 + k] * d[k];
+                    }
+                    const double ny[3] = {e1[1] * e2[2] - e1[2] * e2[1], e1[2] * e2[0] - e1[0] * e2[2],
+                                          e1[0] * e2[1] - e1[1] * e2[0]};
+                    const double B = ny[0] * d[0] + ny[1] * d[1] + ny[2] * d[2];
+                    return std::vector<double>{std::abs(A) * std::abs(B) / (r2 * r2)};
+                },
+                x, kH);
             EXPECT_LE(test::max_rel_error(test::ad_jacobian(f, x), F), kTol);
             expect_same_as_unfused(f, composed, x);
         }
@@ -298,7 +320,8 @@ TEST(AdFused, TriangleGeometryTermMatchesFiniteDifferencesAndComposition) {
         return std::vector{geometry_term(v3(in, 0), v3(in, 3), v3(in, 6), v3(in, 9), v3(in, 12), 0.f, 0.f)};
     };
     std::vector<float> vals;
-    for (const auto& row : test::ad_jacobian(f, {1.f, 2.f, 3.f, 0.f, 0.f, 1.f, 1.f, 2.f, 3.f, 2.f, 2.f, 3.f, 1.f, 3.f, 3.f}, &vals))
+    for (const auto& row :
+         test::ad_jacobian(f, {1.f, 2.f, 3.f, 0.f, 0.f, 1.f, 1.f, 2.f, 3.f, 2.f, 2.f, 3.f, 1.f, 3.f, 3.f}, &vals))
         for (double g : row) EXPECT_EQ(g, 0.0);
     EXPECT_EQ(vals[0], 0.f);
 }
@@ -307,7 +330,9 @@ TEST(AdFused, TriangleGeometryTermMatchesFiniteDifferencesAndComposition) {
 // with primitive taped operations (values bit-identical, gradients within 8 ulp), tape size.
 TEST(AdFused, PinholeTermMatchesFiniteDifferencesAndUnfused) {
     const glm::vec3 eye(0.3f, -0.2f, 4.f), forward(0.f, 0.28f, -0.96f);
-    const Fn f = [&](const std::vector<Real>& in) { return std::vector{pinhole_term(v3(in, 0), v3(in, 3), eye, forward)}; };
+    const Fn f = [&](const std::vector<Real>& in) {
+        return std::vector{pinhole_term(v3(in, 0), v3(in, 3), eye, forward)};
+    };
     const Fn u = [&](const std::vector<Real>& in) {
         const Vec3<Real> t = Vec3<Real>(eye) - v3(in, 0);
         const Real depth = -dot_u(Vec3<Real>(forward), t);
@@ -316,24 +341,27 @@ TEST(AdFused, PinholeTermMatchesFiniteDifferencesAndUnfused) {
     const std::vector<std::vector<float>> inputs = {
         {0.1f, 0.5f, 0.2f, 0.f, 0.6f, 0.8f},
         {-0.7f, 0.4f, -1.f, 0.36f, -0.48f, -0.8f},  // facing away: |n·t|
-        {1.2f, -0.3f, 0.9f, 2.f, 0.5f, 1.f},         // an area normal (scales the factor)
+        {1.2f, -0.3f, 0.9f, 2.f, 0.5f, 1.f},        // an area normal (scales the factor)
     };
     for (const auto& x : inputs) {
-        auto F = test::fd_jacobian([&](const std::vector<double>& in) {
-            double t[3], A = 0, D = 0;
-            for (int k = 0; k < 3; ++k) {
-                t[k] = double(eye[k]) - in[k];
-                A += in[3 + k] * t[k];
-                D -= double(forward[k]) * t[k];
-            }
-            return std::vector<double>{std::abs(A) / (D * D * D)};
-        }, x, kH);
+        auto F = test::fd_jacobian(
+            [&](const std::vector<double>& in) {
+                double t[3], A = 0, D = 0;
+                for (int k = 0; k < 3; ++k) {
+                    t[k] = double(eye[k]) - in[k];
+                    A += in[3 + k] * t[k];
+                    D -= double(forward[k]) * t[k];
+                }
+                return std::vector<double>{std::abs(A) / (D * D * D)};
+            },
+            x, kH);
         EXPECT_LE(test::max_rel_error(test::ad_jacobian(f, x), F), kTol);
         expect_same_as_unfused(f, u, x);
     }
     expect_same_as_unfused(f, u, {0.f, 0.f, 0.f, 1.f, 0.f, 0.f});  // n ⊥ t: the abs subgradient 0
     begin_path<Real>();
-    (void)pinhole_term(Vec3<Real>(param(0.1f, 0), param(0.5f, 1), param(0.2f, 2)), Vec3<Real>(0.f, 0.6f, 0.8f), eye, forward);
+    (void)pinhole_term(Vec3<Real>(param(0.1f, 0), param(0.5f, 1), param(0.2f, 2)), Vec3<Real>(0.f, 0.6f, 0.8f), eye,
+                       forward);
     EXPECT_EQ(Tape<float>::local().node_count(), 1u);
     EXPECT_EQ(Tape<float>::local().edge_count(), 6u);  // those to the constant normal in the sink
 }

@@ -52,8 +52,7 @@ TEST(AdTexture, HandDerivedWeightsAndWrap) {
     EXPECT_EQ(g.count_nonzero(), 4u);  // red and blue texels get nothing
     const float* t = tex.data();
     auto T = [&](int x, int y, int ch) { return t[3 * (y * W + x) + ch]; };
-    const float expect = 0.1875f * T(1, 2, 1) + 0.0625f * T(2, 2, 1) + 0.5625f * T(1, 3, 1) +
-                         0.1875f * T(2, 3, 1);
+    const float expect = 0.1875f * T(1, 2, 1) + 0.0625f * T(2, 2, 1) + 0.5625f * T(1, 3, 1) + 0.1875f * T(2, 3, 1);
     EXPECT_NEAR(c.y.val, expect, 1e-6f);
 
     // Near the top-left corner the footprint wraps to the last column and row.
@@ -74,20 +73,24 @@ TEST(AdTexture, CentralDifferencesInTexelsAndUv) {
         std::vector<float> x = tex;
         x.push_back(u);
         x.push_back(v);
-        auto J = test::ad_jacobian([&](const std::vector<Real>& in) {
-            std::vector<float> vals(tex.size());
-            // Texels are parameters 0..3WH-1 (base 0); uv are the last two inputs.
-            const TextureRef ref{tex.data(), W, H, 0};
-            Vec2<Real> uv(in[tex.size()], in[tex.size() + 1]);
-            Vec3<Real> c = bilinear(ref, uv);
-            return std::vector{c.x, c.y, c.z};
-        }, x);
-        auto F = test::fd_jacobian([&](const std::vector<double>& in) {
-            std::vector<double> t(in.begin(), in.begin() + long(tex.size()));
-            const double uu = in[tex.size()], vv = in[tex.size() + 1];
-            return std::vector{bilinear_d(t, W, H, uu, vv, 0), bilinear_d(t, W, H, uu, vv, 1),
-                               bilinear_d(t, W, H, uu, vv, 2)};
-        }, x, kH);
+        auto J = test::ad_jacobian(
+            [&](const std::vector<Real>& in) {
+                std::vector<float> vals(tex.size());
+                // Texels are parameters 0..3WH-1 (base 0); uv are the last two inputs.
+                const TextureRef ref{tex.data(), W, H, 0};
+                Vec2<Real> uv(in[tex.size()], in[tex.size() + 1]);
+                Vec3<Real> c = bilinear(ref, uv);
+                return std::vector{c.x, c.y, c.z};
+            },
+            x);
+        auto F = test::fd_jacobian(
+            [&](const std::vector<double>& in) {
+                std::vector<double> t(in.begin(), in.begin() + long(tex.size()));
+                const double uu = in[tex.size()], vv = in[tex.size() + 1];
+                return std::vector{bilinear_d(t, W, H, uu, vv, 0), bilinear_d(t, W, H, uu, vv, 1),
+                                   bilinear_d(t, W, H, uu, vv, 2)};
+            },
+            x, kH);
         EXPECT_LE(test::max_rel_error(J, F), kTol) << u << "," << v;
     }
 }
@@ -155,8 +158,8 @@ std::vector<Real> intersect_ad(const std::vector<Real>& in) {
     return {h.t, h.b1, h.b2, p.x, p.y, p.z};
 }
 
-const std::vector<float> kRay = {0.2f, 0.3f, 2.f, 0.05f, -0.1f, -1.f,  // origin, direction
-                                 -0.5f, -0.4f, 0.1f, 1.f, -0.2f, -0.2f, 0.1f, 1.1f, 0.3f};
+const std::vector<float> kRay = {0.2f,  0.3f,  2.f,  0.05f, -0.1f, -1.f,  // origin, direction
+                                 -0.5f, -0.4f, 0.1f, 1.f,   -0.2f, -0.2f, 0.1f, 1.1f, 0.3f};
 
 TEST(AdIntersect, CentralDifferences) {
     std::vector<float> vals;
@@ -193,12 +196,14 @@ TEST(AdIntersect, HandDerivedGradients) {
 // gradient in the vertices as o + t d when (b1, b2) are the AD barycentrics.
 TEST(AdIntersect, BarycentricHitPointAgrees) {
     auto J1 = test::ad_jacobian(intersect_ad, kRay);
-    auto J2 = test::ad_jacobian([](const std::vector<Real>& in) {
-        auto V = [&](int k) { return Vec3<Real>(in[k], in[k + 1], in[k + 2]); };
-        const TriangleHit<Real> h = intersect_triangle(V(0), V(3), V(6), V(9), V(12));
-        const Vec3<Real> p = V(6) + (V(9) - V(6)) * h.b1 + (V(12) - V(6)) * h.b2;
-        return std::vector{h.t, h.b1, h.b2, p.x, p.y, p.z};
-    }, kRay);
+    auto J2 = test::ad_jacobian(
+        [](const std::vector<Real>& in) {
+            auto V = [&](int k) { return Vec3<Real>(in[k], in[k + 1], in[k + 2]); };
+            const TriangleHit<Real> h = intersect_triangle(V(0), V(3), V(6), V(9), V(12));
+            const Vec3<Real> p = V(6) + (V(9) - V(6)) * h.b1 + (V(12) - V(6)) * h.b2;
+            return std::vector{h.t, h.b1, h.b2, p.x, p.y, p.z};
+        },
+        kRay);
     EXPECT_LE(test::max_rel_error(J1, J2), 1e-5);
 }
 
@@ -218,20 +223,20 @@ TEST(AdIntersect, HitMaskAndParallelRay) {
 
 // G = |nx.d| |ny.d| / |d|^4, d = y - x.
 std::vector<double> gterm_d(const std::vector<double>& in) {
-    const D3 x{in[0], in[1], in[2]}, nx{in[3], in[4], in[5]}, y{in[6], in[7], in[8]},
-        ny{in[9], in[10], in[11]};
+    const D3 x{in[0], in[1], in[2]}, nx{in[3], in[4], in[5]}, y{in[6], in[7], in[8]}, ny{in[9], in[10], in[11]};
     const D3 d = sub(y, x);
     const double r2 = dt(d, d);
     return {std::abs(dt(nx, d)) * std::abs(dt(ny, d)) / (r2 * r2)};
 }
 
 TEST(AdGeometryTerm, CentralDifferences) {
-    const std::vector<float> x = {0.1f, -0.2f, 0.f, 0.f, 0.28f, 0.96f,
-                                  0.5f, 0.3f, 1.7f, 0.6f, 0.f, -0.8f};
-    auto J = test::ad_jacobian([](const std::vector<Real>& in) {
-        auto V = [&](int k) { return Vec3<Real>(in[k], in[k + 1], in[k + 2]); };
-        return std::vector{geometry_term(V(0), V(3), V(6), V(9))};
-    }, x);
+    const std::vector<float> x = {0.1f, -0.2f, 0.f, 0.f, 0.28f, 0.96f, 0.5f, 0.3f, 1.7f, 0.6f, 0.f, -0.8f};
+    auto J = test::ad_jacobian(
+        [](const std::vector<Real>& in) {
+            auto V = [&](int k) { return Vec3<Real>(in[k], in[k + 1], in[k + 2]); };
+            return std::vector{geometry_term(V(0), V(3), V(6), V(9))};
+        },
+        x);
     EXPECT_LE(test::max_rel_error(J, test::fd_jacobian(gterm_d, x, kH)), kTol);
 }
 
@@ -240,8 +245,7 @@ TEST(AdGeometryTerm, HandDerivedFacingPatches) {
     const float h = 1.5f;
     begin_path<Real>();
     const Vec3<Real> y(param(0.f, 0), param(0.f, 1), param(h, 2));
-    const Real G = geometry_term(Vec3<Real>(0.f, 0.f, 0.f), Vec3<Real>(0.f, 0.f, 1.f), y,
-                                 Vec3<Real>(0.f, 0.f, -1.f));
+    const Real G = geometry_term(Vec3<Real>(0.f, 0.f, 0.f), Vec3<Real>(0.f, 0.f, 1.f), y, Vec3<Real>(0.f, 0.f, -1.f));
     backward(G, 1.f);
     EXPECT_FLOAT_EQ(G.val, 1.f / (h * h));
     EXPECT_FLOAT_EQ(derivative<float>(2), -2.f / (h * h * h));
@@ -250,8 +254,7 @@ TEST(AdGeometryTerm, HandDerivedFacingPatches) {
     // Coincident points: G = 0, derivative 0, not NaN.
     begin_path<Real>();
     const Vec3<Real> z(param(0.f, 0), param(0.f, 1), param(0.f, 2));
-    const Real G0 = geometry_term(Vec3<Real>(0.f, 0.f, 0.f), Vec3<Real>(0.f, 0.f, 1.f), z,
-                                  Vec3<Real>(0.f, 0.f, -1.f));
+    const Real G0 = geometry_term(Vec3<Real>(0.f, 0.f, 0.f), Vec3<Real>(0.f, 0.f, 1.f), z, Vec3<Real>(0.f, 0.f, -1.f));
     backward(G0, 1.f);
     EXPECT_EQ(G0.val, 0.f);
     EXPECT_EQ(derivative<float>(2), 0.f);

@@ -27,42 +27,30 @@ struct Unary {
 TEST(AdOps, UnaryMatchCentralDifferences) {
     const Unary ops[] = {
         {"neg", [](Real x) { return -x; }, [](double x) { return -x; }, {-2.f, 0.3f}},
-        {"sqrt", [](Real x) { return sqrt(x); }, [](double x) { return std::sqrt(x); },
-         {1e-3f, 0.25f, 3.f, 1e4f}},
-        {"safe_sqrt", [](Real x) { return safe_sqrt(x); }, [](double x) { return std::sqrt(x); },
-         {1e-3f, 2.f}},
-        {"rsqrt", [](Real x) { return rsqrt(x); }, [](double x) { return 1 / std::sqrt(x); },
-         {0.01f, 1.f, 7.f}},
-        {"exp", [](Real x) { return exp(x); }, [](double x) { return std::exp(x); },
-         {-3.f, 0.f, 2.5f}},
-        {"log", [](Real x) { return log(x); }, [](double x) { return std::log(x); },
-         {0.01f, 1.f, 40.f}},
-        {"sin", [](Real x) { return sin(x); }, [](double x) { return std::sin(x); },
-         {-2.f, 0.f, 1.3f}},
-        {"cos", [](Real x) { return cos(x); }, [](double x) { return std::cos(x); },
-         {-2.f, 0.f, 1.3f}},
-        {"acos", [](Real x) { return acos(x); }, [](double x) { return std::acos(x); },
-         {-0.9f, 0.f, 0.5f, 0.99f}},
+        {"sqrt", [](Real x) { return sqrt(x); }, [](double x) { return std::sqrt(x); }, {1e-3f, 0.25f, 3.f, 1e4f}},
+        {"safe_sqrt", [](Real x) { return safe_sqrt(x); }, [](double x) { return std::sqrt(x); }, {1e-3f, 2.f}},
+        {"rsqrt", [](Real x) { return rsqrt(x); }, [](double x) { return 1 / std::sqrt(x); }, {0.01f, 1.f, 7.f}},
+        {"exp", [](Real x) { return exp(x); }, [](double x) { return std::exp(x); }, {-3.f, 0.f, 2.5f}},
+        {"log", [](Real x) { return log(x); }, [](double x) { return std::log(x); }, {0.01f, 1.f, 40.f}},
+        {"sin", [](Real x) { return sin(x); }, [](double x) { return std::sin(x); }, {-2.f, 0.f, 1.3f}},
+        {"cos", [](Real x) { return cos(x); }, [](double x) { return std::cos(x); }, {-2.f, 0.f, 1.3f}},
+        {"acos", [](Real x) { return acos(x); }, [](double x) { return std::acos(x); }, {-0.9f, 0.f, 0.5f, 0.99f}},
         {"abs", [](Real x) { return abs(x); }, [](double x) { return std::abs(x); }, {-1.5f, 2.f}},
         {"recip", [](Real x) { return 1.f / x; }, [](double x) { return 1 / x; }, {-0.5f, 3.f}},
         {"square", [](Real x) { return x * x; }, [](double x) { return x * x; }, {-0.5f, 3.f}},
-        {"pow_c", [](Real x) { return pow(x, 2.5f); }, [](double x) { return std::pow(x, 2.5); },
-         {0.2f, 3.f}},
-        {"exp_pow", [](Real x) { return pow(2.f, x); }, [](double x) { return std::pow(2.0, x); },
-         {-1.f, 3.f}},
+        {"pow_c", [](Real x) { return pow(x, 2.5f); }, [](double x) { return std::pow(x, 2.5); }, {0.2f, 3.f}},
+        {"exp_pow", [](Real x) { return pow(2.f, x); }, [](double x) { return std::pow(2.0, x); }, {-1.f, 3.f}},
     };
     for (const Unary& op : ops) {
         for (float x : op.points) {
             std::vector<float> v;
-            auto J = test::ad_jacobian([&](const std::vector<Real>& in) { return std::vector{op.ad(in[0])}; },
-                                       {x}, &v);
+            auto J = test::ad_jacobian([&](const std::vector<Real>& in) { return std::vector{op.ad(in[0])}; }, {x}, &v);
             // Relative step for large arguments so that x +- h stays representable-accurate.
-            const double h = kH * std::max(1.0, std::abs(double(x))) *
-                             std::min(1.0, std::abs(double(x)) + 1e-3);
-            auto F = test::fd_jacobian([&](const std::vector<double>& in) { return std::vector{op.ref(in[0])}; },
-                                       {x}, h);
-            EXPECT_LE(test::max_rel_error(J, F), kTol) << op.name << " at " << x << ": ad " << J[0][0]
-                                                       << " fd " << F[0][0];
+            const double h = kH * std::max(1.0, std::abs(double(x))) * std::min(1.0, std::abs(double(x)) + 1e-3);
+            auto F =
+                test::fd_jacobian([&](const std::vector<double>& in) { return std::vector{op.ref(in[0])}; }, {x}, h);
+            EXPECT_LE(test::max_rel_error(J, F), kTol)
+                << op.name << " at " << x << ": ad " << J[0][0] << " fd " << F[0][0];
             EXPECT_NEAR(v[0], op.ref(x), 1e-6 * std::max(1.0, std::abs(op.ref(x)))) << op.name;
         }
     }
@@ -77,25 +65,35 @@ struct Binary {
 
 TEST(AdOps, BinaryMatchCentralDifferences) {
     const Binary ops[] = {
-        {"add", [](Real a, Real b) { return a + b; }, [](double a, double b) { return a + b; },
-         {{1.f, 2.f}}},
-        {"sub", [](Real a, Real b) { return a - b; }, [](double a, double b) { return a - b; },
-         {{1.f, 2.f}}},
-        {"mul", [](Real a, Real b) { return a * b; }, [](double a, double b) { return a * b; },
-         {{1.5f, -2.f}}},
-        {"div", [](Real a, Real b) { return a / b; }, [](double a, double b) { return a / b; },
+        {"add", [](Real a, Real b) { return a + b; }, [](double a, double b) { return a + b; }, {{1.f, 2.f}}},
+        {"sub", [](Real a, Real b) { return a - b; }, [](double a, double b) { return a - b; }, {{1.f, 2.f}}},
+        {"mul", [](Real a, Real b) { return a * b; }, [](double a, double b) { return a * b; }, {{1.5f, -2.f}}},
+        {"div",
+         [](Real a, Real b) { return a / b; },
+         [](double a, double b) { return a / b; },
          {{1.5f, -2.f}, {0.1f, 7.f}}},
-        {"pow", [](Real a, Real b) { return pow(a, b); },
-         [](double a, double b) { return std::pow(a, b); }, {{1.5f, 2.2f}, {0.3f, -0.5f}}},
-        {"atan2", [](Real a, Real b) { return atan2(a, b); },
-         [](double a, double b) { return std::atan2(a, b); }, {{1.f, 2.f}, {-0.3f, -0.7f}}},
-        {"min", [](Real a, Real b) { return min(a, b); },
-         [](double a, double b) { return std::min(a, b); }, {{1.f, 2.f}, {3.f, -1.f}}},
-        {"max", [](Real a, Real b) { return max(a, b); },
-         [](double a, double b) { return std::max(a, b); }, {{1.f, 2.f}, {3.f, -1.f}}},
-        {"select", [](Real a, Real b) { return select(a > b, a * b, a - b); },
-         [](double a, double b) { return a > b ? a * b : a - b; }, {{1.f, 2.f}, {3.f, -1.f}}},
-        {"compound", [](Real a, Real b) {
+        {"pow",
+         [](Real a, Real b) { return pow(a, b); },
+         [](double a, double b) { return std::pow(a, b); },
+         {{1.5f, 2.2f}, {0.3f, -0.5f}}},
+        {"atan2",
+         [](Real a, Real b) { return atan2(a, b); },
+         [](double a, double b) { return std::atan2(a, b); },
+         {{1.f, 2.f}, {-0.3f, -0.7f}}},
+        {"min",
+         [](Real a, Real b) { return min(a, b); },
+         [](double a, double b) { return std::min(a, b); },
+         {{1.f, 2.f}, {3.f, -1.f}}},
+        {"max",
+         [](Real a, Real b) { return max(a, b); },
+         [](double a, double b) { return std::max(a, b); },
+         {{1.f, 2.f}, {3.f, -1.f}}},
+        {"select",
+         [](Real a, Real b) { return select(a > b, a * b, a - b); },
+         [](double a, double b) { return a > b ? a * b : a - b; },
+         {{1.f, 2.f}, {3.f, -1.f}}},
+        {"compound",
+         [](Real a, Real b) {
              Real r = a;
              r += b;
              r *= a;
@@ -103,14 +101,15 @@ TEST(AdOps, BinaryMatchCentralDifferences) {
              r /= b;
              return r;
          },
-         [](double a, double b) { return ((a + b) * a - b) / b; }, {{1.f, 2.f}}},
+         [](double a, double b) { return ((a + b) * a - b) / b; },
+         {{1.f, 2.f}}},
     };
     for (const Binary& op : ops) {
         for (auto [a, b] : op.points) {
-            auto J = test::ad_jacobian(
-                [&](const std::vector<Real>& in) { return std::vector{op.ad(in[0], in[1])}; }, {a, b});
-            auto F = test::fd_jacobian(
-                [&](const std::vector<double>& in) { return std::vector{op.ref(in[0], in[1])}; }, {a, b}, kH);
+            auto J = test::ad_jacobian([&](const std::vector<Real>& in) { return std::vector{op.ad(in[0], in[1])}; },
+                                       {a, b});
+            auto F = test::fd_jacobian([&](const std::vector<double>& in) { return std::vector{op.ref(in[0], in[1])}; },
+                                       {a, b}, kH);
             EXPECT_LE(test::max_rel_error(J, F), kTol) << op.name << " at " << a << "," << b;
         }
     }
@@ -118,12 +117,16 @@ TEST(AdOps, BinaryMatchCentralDifferences) {
 
 TEST(AdOps, TernaryFmaAndClamp) {
     for (auto x : std::vector<std::vector<float>>{{1.5f, -2.f, 0.25f}, {0.1f, 3.f, -4.f}}) {
-        auto J = test::ad_jacobian([](const std::vector<Real>& in) {
-            return std::vector{fma(in[0], in[1], in[2]), clamp(in[0] * 3.f, in[1], in[2] + 2.f)};
-        }, x);
-        auto F = test::fd_jacobian([](const std::vector<double>& in) {
-            return std::vector{in[0] * in[1] + in[2], std::clamp(in[0] * 3, in[1], in[2] + 2)};
-        }, x, kH);
+        auto J = test::ad_jacobian(
+            [](const std::vector<Real>& in) {
+                return std::vector{fma(in[0], in[1], in[2]), clamp(in[0] * 3.f, in[1], in[2] + 2.f)};
+            },
+            x);
+        auto F = test::fd_jacobian(
+            [](const std::vector<double>& in) {
+                return std::vector{in[0] * in[1] + in[2], std::clamp(in[0] * 3, in[1], in[2] + 2)};
+            },
+            x, kH);
         EXPECT_LE(test::max_rel_error(J, F), kTol);
     }
     // fma with one, two and three active operands records one node each, always with 3 edges
@@ -151,7 +154,8 @@ TEST(AdOps, TernaryFmaAndClamp) {
 }
 
 // Value and derivative of f at x, with x the only parameter.
-template <class F> std::pair<float, float> eval(F f, float x) {
+template <class F>
+std::pair<float, float> eval(F f, float x) {
     Tape<float>::local().clear();
     Real y = f(param(x, 0));
     backward(y, 1.f);

@@ -22,7 +22,8 @@ std::int64_t ulp_distance(float a, float b) {
     return std::abs(ordered(a) - ordered(b));
 }
 
-template <class T> T from_lanes(const float* a) {
+template <class T>
+T from_lanes(const float* a) {
     if constexpr (lanes_of<T> == 1) return T(a[0]);
     else {
         value_t<T> v;
@@ -30,7 +31,8 @@ template <class T> T from_lanes(const float* a) {
         return T(v);
     }
 }
-template <class T> index_t<T> index_from_lanes(const std::int32_t* a) {
+template <class T>
+index_t<T> index_from_lanes(const std::int32_t* a) {
     if constexpr (lanes_of<T> == 1) return a[0];
     else {
         index_t<T> v;
@@ -38,7 +40,8 @@ template <class T> index_t<T> index_from_lanes(const std::int32_t* a) {
         return v;
     }
 }
-template <class T> mask_t<T> mask_from_lanes(const bool* a) {
+template <class T>
+mask_t<T> mask_from_lanes(const bool* a) {
     if constexpr (lanes_of<T> == 1) return a[0];
     else {
         mask_t<T> m;
@@ -102,8 +105,8 @@ T smooth_contribution(const std::vector<float>& params, const Lanes& in, int lan
     const Vec2<T> uv(from_lanes<T>(in.u + lane0), from_lanes<T>(in.v + lane0));
     const Vec3<T> albedo = bilinear(TextureRef{params.data() + kTexture, kTexW, kTexH, kTexture}, uv);
     const T c = dot(n, d) * rsqrt(r2) / sqrt(dot(n, n));
-    return (albedo.x + albedo.y * exp(-c) + albedo.z * acos(c * 0.5f)) * pow(r2, -1.5f) +
-           atan2(x.y, x.x) * sin(x.z) + log(r2);
+    return (albedo.x + albedo.y * exp(-c) + albedo.z * acos(c * 0.5f)) * pow(r2, -1.5f) + atan2(x.y, x.x) * sin(x.z) +
+           log(r2);
 }
 
 std::vector<float> make_params() {
@@ -123,7 +126,8 @@ std::vector<float> make_params() {
     return p;
 }
 
-template <class V> class AdPacket : public ::testing::Test {};
+template <class V>
+class AdPacket : public ::testing::Test {};
 using Widths = ::testing::Types<PackF<4>, PackF<8>, FloatP>;
 TYPED_TEST_SUITE(AdPacket, Widths);
 
@@ -189,8 +193,7 @@ void compare_lanes(bool smooth, double& worst_value_ulp, double& worst_grad_ulp)
                 worst_grad_ulp = std::max(worst_grad_ulp, std::abs(double(ds[i]) - dp[i][l]) / ulp);
         }
         // The packet's scatter equals the sum of the scalar scatters.
-        for (ParamIndex i = 0; i < kParams; ++i)
-            ASSERT_NEAR(gp[i], gs[i], 1e-6 * std::max(1.0, std::abs(gs[i]))) << i;
+        for (ParamIndex i = 0; i < kParams; ++i) ASSERT_NEAR(gp[i], gs[i], 1e-6 * std::max(1.0, std::abs(gs[i]))) << i;
         ASSERT_EQ(gp.count_nonzero(), gs.count_nonzero());
     }
 }
@@ -280,7 +283,8 @@ TYPED_TEST(AdPacket, ScatterEqualsLaneSumsForEveryLaneLayout) {
 }
 
 // Even lanes on, odd lanes off: x[l] = on_x(l) or off_x.
-template <class F> void alternate_lanes(int W, bool* on, float* x, F on_x, float off_x) {
+template <class F>
+void alternate_lanes(int W, bool* on, float* x, F on_x, float off_x) {
     for (int l = 0; l < W; ++l) {
         on[l] = l % 2 == 0;
         x[l] = on[l] ? on_x(l) : off_x;
@@ -294,7 +298,8 @@ TYPED_TEST(AdPacket, MaskedNanLanesScatterNothing) {
     constexpr int W = lanes_v<V>;
     float xs[16];
     bool on[16];
-    alternate_lanes(W, on, xs, [](int l) { return float(l + 1); }, 0.f);  // off lanes: 1/x = inf, sqrt'(0) guarded
+    alternate_lanes(
+        W, on, xs, [](int l) { return float(l + 1); }, 0.f);  // off lanes: 1/x = inf, sqrt'(0) guarded
     begin_path<T>();
     const T x = param(from_lanes<T>(xs).val, ParamIndex(0));
     const T inv = 1.f / x;
@@ -323,7 +328,8 @@ TYPED_TEST(AdPacket, MaskedNanLanesOfVectorRecordsScatterNothing) {
     constexpr int W = lanes_v<V>;
     float xs[16];
     bool on[16];
-    alternate_lanes(W, on, xs, [](int l) { return 0.5f * float(l + 1); }, INFINITY);
+    alternate_lanes(
+        W, on, xs, [](int l) { return 0.5f * float(l + 1); }, INFINITY);
     auto f = [](const auto& x) {
         using S = std::decay_t<decltype(x)>;
         const Vec3<S> v(x, S(1.f), S(2.f));
@@ -371,7 +377,8 @@ TYPED_TEST(AdPacket, MaskedGatherReadsActiveLanesOnly) {
 // gathers, with every lane active (the transposing load) and with some inactive (their offsets
 // point far outside). The last lane reads the array's last N floats: a load of more than N would
 // read past its end.
-template <int N, class V> void expect_gather_n_equals_gathers() {
+template <int N, class V>
+void expect_gather_n_equals_gathers() {
     constexpr int W = lanes_v<V>;
     std::vector<float> values(N * 20);
     for (std::size_t i = 0; i < values.size(); ++i) values[i] = 0.5f * float(i) - 7.f;
@@ -450,7 +457,8 @@ TYPED_TEST(AdPacket, InactiveLanesOfALeafRecordNameNoParameter) {
             EXPECT_EQ(derivative<V>(ParamIndex(k))[l], 0.f) << l << " " << k;
             EXPECT_EQ(derivative<V>(ParamIndex(offset[l] + k))[l], active[l] ? float(k + 1) : 0.f) << l << " " << k;
         }
-    Tape<V>::local().for_each_adjoint([](ParamIndex p, float) { EXPECT_GE(p, 3u) << "a lane without parameter named " << p; });
+    Tape<V>::local().for_each_adjoint(
+        [](ParamIndex p, float) { EXPECT_GE(p, 3u) << "a lane without parameter named " << p; });
     for (int k = 0; k < 3; ++k) EXPECT_EQ(g[ParamIndex(k)], 0.0) << k;
 }
 

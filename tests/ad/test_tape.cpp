@@ -62,7 +62,7 @@ TEST(AdTape, RepeatedReadsOfOneParameterSum) {
     auto& tape = Tape<float>::local();
     tape.clear();
     Real a = param(3.f, 5), b = param(3.f, 5), c = param(2.f, 6);  // param 5 read twice
-    Real f = a * b * c;                                             // = p5^2 p6
+    Real f = a * b * c;                                            // = p5^2 p6
     GradientBuffer g(8);
     backward(f, 0.5f, g);
     // derivative() reads the seeded sweep: 0.5 * d f / d p.
@@ -187,12 +187,12 @@ TEST(AdTape, ThreadGradientsReduceMatchesSerial) {
     for (int i = 0; i < kPaths; ++i) path(i, serial);
 
     ThreadGradients threads(std::size_t(tbb::this_task_arena::max_concurrency()), kParams);
-    tbb::parallel_for(0, kPaths, [&](int i) {
-        path(i, threads.local(std::size_t(tbb::this_task_arena::current_thread_index())));
-    });
+    tbb::parallel_for(
+        0, kPaths, [&](int i) { path(i, threads.local(std::size_t(tbb::this_task_arena::current_thread_index()))); });
     std::vector<double> total(kParams, -1.0);
     threads.reduce(total);
-    for (int p = 0; p < kParams; ++p) EXPECT_NEAR(total[p], serial[ParamIndex(p)], 1e-9 * std::abs(serial[ParamIndex(p)]));
+    for (int p = 0; p < kParams; ++p)
+        EXPECT_NEAR(total[p], serial[ParamIndex(p)], 1e-9 * std::abs(serial[ParamIndex(p)]));
     // Buffers are cleared by the reduction.
     for (std::size_t t = 0; t < threads.slots(); ++t) EXPECT_EQ(threads.local(t).count_nonzero(), 0u);
 
@@ -201,7 +201,8 @@ TEST(AdTape, ThreadGradientsReduceMatchesSerial) {
     tbb::parallel_for(0, kPaths, [&](int i) { path(i, ets.local()); });
     std::vector<double> total2(kParams, 0.0);
     for (const GradientBuffer& g : ets) g.accumulate_into(total2);
-    for (int p = 0; p < kParams; ++p) EXPECT_NEAR(total2[p], serial[ParamIndex(p)], 1e-9 * std::abs(serial[ParamIndex(p)]));
+    for (int p = 0; p < kParams; ++p)
+        EXPECT_NEAR(total2[p], serial[ParamIndex(p)], 1e-9 * std::abs(serial[ParamIndex(p)]));
 }
 
 }  // namespace

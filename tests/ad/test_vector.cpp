@@ -17,9 +17,7 @@ constexpr double kH = 1e-6;
 constexpr double kTol = 2e-5;
 
 using D3 = std::array<double, 3>;
-D3 cross_d(D3 a, D3 b) {
-    return {a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]};
-}
+D3 cross_d(D3 a, D3 b) { return {a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]}; }
 double dot_d(D3 a, D3 b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
 
 Vec3<Real> v3(const std::vector<Real>& in, int k) { return {in[k], in[k + 1], in[k + 2]}; }
@@ -28,19 +26,23 @@ D3 d3(const std::vector<double>& in, int k) { return {in[k], in[k + 1], in[k + 2
 const std::vector<float> kPoint = {0.3f, -1.2f, 0.7f, 2.f, 0.5f, -0.4f};
 
 TEST(AdVector, DotCrossLengthNormalizeLerp) {
-    auto J = test::ad_jacobian([](const std::vector<Real>& in) {
-        const Vec3<Real> a = v3(in, 0), b = v3(in, 3);
-        const Vec3<Real> c = cross(a, b), n = normalize(a), l = lerp(a, b, in[0]);
-        return std::vector{dot(a, b), c.x, c.y, c.z, length(b), n.x, n.y, n.z, l.x, l.y, l.z};
-    }, kPoint);
-    auto F = test::fd_jacobian([](const std::vector<double>& in) {
-        const D3 a = d3(in, 0), b = d3(in, 3), c = cross_d(a, b);
-        const double la = std::sqrt(dot_d(a, a));
-        std::vector<double> r = {dot_d(a, b), c[0], c[1], c[2], std::sqrt(dot_d(b, b))};
-        for (int k = 0; k < 3; ++k) r.push_back(a[k] / la);
-        for (int k = 0; k < 3; ++k) r.push_back(a[k] + (b[k] - a[k]) * in[0]);
-        return r;
-    }, kPoint, kH);
+    auto J = test::ad_jacobian(
+        [](const std::vector<Real>& in) {
+            const Vec3<Real> a = v3(in, 0), b = v3(in, 3);
+            const Vec3<Real> c = cross(a, b), n = normalize(a), l = lerp(a, b, in[0]);
+            return std::vector{dot(a, b), c.x, c.y, c.z, length(b), n.x, n.y, n.z, l.x, l.y, l.z};
+        },
+        kPoint);
+    auto F = test::fd_jacobian(
+        [](const std::vector<double>& in) {
+            const D3 a = d3(in, 0), b = d3(in, 3), c = cross_d(a, b);
+            const double la = std::sqrt(dot_d(a, a));
+            std::vector<double> r = {dot_d(a, b), c[0], c[1], c[2], std::sqrt(dot_d(b, b))};
+            for (int k = 0; k < 3; ++k) r.push_back(a[k] / la);
+            for (int k = 0; k < 3; ++k) r.push_back(a[k] + (b[k] - a[k]) * in[0]);
+            return r;
+        },
+        kPoint, kH);
     EXPECT_LE(test::max_rel_error(J, F), kTol);
 }
 
@@ -48,10 +50,12 @@ TEST(AdVector, DotCrossLengthNormalizeLerp) {
 TEST(AdVector, NormalizeSmallVectorHasExactFiniteJacobian) {
     const float s = 1e-15f;  // |v|^2 ~ 1e-30 is still a normal float
     const std::vector<float> x = {3 * s, -4 * s, 12 * s};
-    auto J = test::ad_jacobian([](const std::vector<Real>& in) {
-        const Vec3<Real> n = normalize(v3(in, 0));
-        return std::vector{n.x, n.y, n.z};
-    }, x);
+    auto J = test::ad_jacobian(
+        [](const std::vector<Real>& in) {
+            const Vec3<Real> n = normalize(v3(in, 0));
+            return std::vector{n.x, n.y, n.z};
+        },
+        x);
     const double len = 13e-15;
     const double n[3] = {3 / 13.0, -4 / 13.0, 12 / 13.0};
     for (int j = 0; j < 3; ++j)
@@ -66,10 +70,12 @@ TEST(AdVector, NormalizeSmallVectorHasExactFiniteJacobian) {
 TEST(AdVector, NormalizeTinyAndZeroVectors) {
     for (float s : {0.f, 1e-20f, -3e-25f}) {
         std::vector<float> vals;
-        auto J = test::ad_jacobian([](const std::vector<Real>& in) {
-            const Vec3<Real> n = normalize(v3(in, 0));
-            return std::vector{n.x, n.y, n.z};
-        }, {s, 2 * s, -s}, &vals);
+        auto J = test::ad_jacobian(
+            [](const std::vector<Real>& in) {
+                const Vec3<Real> n = normalize(v3(in, 0));
+                return std::vector{n.x, n.y, n.z};
+            },
+            {s, 2 * s, -s}, &vals);
         for (int j = 0; j < 3; ++j) {
             EXPECT_EQ(vals[j], 0.f) << s;
             for (int i = 0; i < 3; ++i) EXPECT_EQ(J[j][i], 0.0) << s;

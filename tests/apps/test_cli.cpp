@@ -38,15 +38,23 @@ TEST(Cli, BadInputGivesOneClearLineAndNoOutput) {
     const std::string good = kGoodScene;
     const std::vector<BadCase> cases = {
         {"malformed", "{\"camera\": ", "malformed JSON"},
-        {"unknown_shape", replaced(good, "\"type\": \"rectangle\", \"size\": [2,2]", "\"type\": \"torus\""), "unknown shape type 'torus'"},
-        {"missing_mesh", replaced(good, "\"type\": \"rectangle\", \"size\": [2,2]", "\"type\": \"mesh\", \"file\": \"nope.obj\""), "file not found"},
-        {"missing_texture", replaced(good, "\"albedo\": [0.8,0.8,0.8]", "\"albedo\": {\"texture\": \"nope.png\"}"), "file not found"},
+        {"unknown_shape", replaced(good, "\"type\": \"rectangle\", \"size\": [2,2]", "\"type\": \"torus\""),
+         "unknown shape type 'torus'"},
+        {"missing_mesh",
+         replaced(good, "\"type\": \"rectangle\", \"size\": [2,2]", "\"type\": \"mesh\", \"file\": \"nope.obj\""),
+         "file not found"},
+        {"missing_texture", replaced(good, "\"albedo\": [0.8,0.8,0.8]", "\"albedo\": {\"texture\": \"nope.png\"}"),
+         "file not found"},
         {"negative_size", replaced(good, "[2,2]", "[-2,2]"), "shapes[0].size"},
         {"nan", replaced(good, "[2,2]", "[NaN,2]"), "malformed JSON"},
         {"overflow", replaced(good, "[2,2]", "[1e999,2]"), "number overflow"},
-        {"empty", "{\"camera\": {\"eye\": [0,0,3], \"target\": [0,0,0], \"fov_y_deg\": 40, \"width\": 8, \"height\": 6}}", "empty"},
-        {"no_emitter", replaced(good, "\"emitter\": {\"radiance\": [10,10,10]}", "\"material\": \"white\""), "no emitter"},
-        {"unknown_material", replaced(good, "\"material\": \"white\"", "\"material\": \"black\""), "unknown material 'black'"},
+        {"empty",
+         "{\"camera\": {\"eye\": [0,0,3], \"target\": [0,0,0], \"fov_y_deg\": 40, \"width\": 8, \"height\": 6}}",
+         "empty"},
+        {"no_emitter", replaced(good, "\"emitter\": {\"radiance\": [10,10,10]}", "\"material\": \"white\""),
+         "no emitter"},
+        {"unknown_material", replaced(good, "\"material\": \"white\"", "\"material\": \"black\""),
+         "unknown material 'black'"},
         {"typo_field", replaced(good, "\"radiance\"", "\"radience\""), "radience: unknown field"},
         {"zero_width", replaced(good, "\"width\": 8", "\"width\": 0"), "camera.width"},
         {"duplicate_key", replaced(good, "\"width\": 8", "\"width\": 8, \"width\": 16"),
@@ -76,14 +84,15 @@ TEST(Cli, RenderWritesImageAndStats) {
     for (const char* ext : {".png", ".exr"}) {
         const auto out = dir.path() / (std::string("out") + ext);
         const auto stats = dir.path() / "stats.json";
-        const CommandResult r =
-            run("render " + scene.string() + " -o " + out.string() + " --spp 2 --method pt --stats " + stats.string(), dir);
+        const CommandResult r = run(
+            "render " + scene.string() + " -o " + out.string() + " --spp 2 --method pt --stats " + stats.string(), dir);
         ASSERT_EQ(r.exitCode, 0) << r.stderrText;
         const Image image = readImage(out);
         EXPECT_EQ(image.width(), 8);
         EXPECT_EQ(image.height(), 6);
         const nlohmann::json s = nlohmann::json::parse(std::ifstream(stats));
-        for (const char* key : {"seconds_load", "seconds_render", "seconds_per_frame", "frames", "spp", "rays", "peak_rss_mb"})
+        for (const char* key :
+             {"seconds_load", "seconds_render", "seconds_per_frame", "frames", "spp", "rays", "peak_rss_mb"})
             EXPECT_TRUE(s.contains(key)) << key;
         EXPECT_EQ(s["spp"], 2);
         // 48 pixels × 2 camera rays, plus at most one shadow ray each.
@@ -95,10 +104,14 @@ TEST(Cli, RenderWritesImageAndStats) {
 TEST(Cli, BadOptionsAreRejected) {
     TempDir dir;
     const auto scene = dir.write("good.json", kGoodScene);
-    EXPECT_NE(run("render " + scene.string() + " -o " + (dir.path() / "a.png").string() + " --method magic", dir).exitCode, 0);
+    EXPECT_NE(
+        run("render " + scene.string() + " -o " + (dir.path() / "a.png").string() + " --method magic", dir).exitCode,
+        0);
     EXPECT_NE(run("render " + scene.string() + " -o " + (dir.path() / "a.tiff").string(), dir).exitCode, 0);
     EXPECT_NE(run("render " + scene.string() + " -o /nonexistent/dir/a.png", dir).exitCode, 0);
-    EXPECT_NE(run("render " + (dir.path() / "missing.json").string() + " -o " + (dir.path() / "a.png").string(), dir).exitCode, 0);
+    EXPECT_NE(run("render " + (dir.path() / "missing.json").string() + " -o " + (dir.path() / "a.png").string(), dir)
+                  .exitCode,
+              0);
     EXPECT_FALSE(std::filesystem::exists(dir.path() / "a.png"));
     EXPECT_EQ(run("--version", dir).exitCode, 0);
 }
@@ -132,10 +145,11 @@ TEST(Cli, RestirFramesWriteLastFrameMeanAndStats) {
     TempDir dir;
     const auto scene = dir.write("good.json", kGoodScene);
     const auto last = dir.path() / "last.exr", mean = dir.path() / "mean.exr", stats = dir.path() / "s.json";
-    const CommandResult r = run("render " + scene.string() + " -o " + last.string() + " --mean-out " + mean.string() +
-                                    " --method restir --frames 5 --burn-in 2 --spp 2 --animate light.translate.z:0.01 --stats " +
-                                    stats.string(),
-                                dir);
+    const CommandResult r =
+        run("render " + scene.string() + " -o " + last.string() + " --mean-out " + mean.string() +
+                " --method restir --frames 5 --burn-in 2 --spp 2 --animate light.translate.z:0.01 --stats " +
+                stats.string(),
+            dir);
     ASSERT_EQ(r.exitCode, 0) << r.stderrText;
     EXPECT_EQ(readImage(last).width(), 8);
     EXPECT_GT(readImage(mean).mean().x, 0.0f);
@@ -144,8 +158,10 @@ TEST(Cli, RestirFramesWriteLastFrameMeanAndStats) {
     EXPECT_EQ(s["burn_in"], 2);
     EXPECT_GT(s["seconds_reuse_thread"].get<double>(), 0.0);
     EXPECT_NEAR(s["seconds_per_frame"].get<double>() * 7.0, s["seconds_render"].get<double>(), 1e-9);
-    EXPECT_NE(run("render " + scene.string() + " -o " + last.string() + " --animate light.translate.z", dir).exitCode, 0);
-    EXPECT_NE(run("render " + scene.string() + " -o " + last.string() + " --animate nothing.translate.z:1", dir).exitCode, 0);
+    EXPECT_NE(run("render " + scene.string() + " -o " + last.string() + " --animate light.translate.z", dir).exitCode,
+              0);
+    EXPECT_NE(
+        run("render " + scene.string() + " -o " + last.string() + " --animate nothing.translate.z:1", dir).exitCode, 0);
 }
 
 TEST(Cli, GradRejectsBadSelectorsAndTerms) {
@@ -179,7 +195,8 @@ TEST(Cli, GradRejectsBadSelectorsAndTerms) {
 TEST(Cli, GradTextureSelectorsGiveTheIndexRange) {
     TempDir dir;
     writeImage(Image(4, 2, Color(0.5f)), dir.path() / "tex.exr");
-    const auto scene = dir.write("tex.json", replaced(kGoodScene, "\"albedo\": [0.8,0.8,0.8]", "\"albedo\": {\"texture\": \"tex.exr\"}"));
+    const auto scene = dir.write(
+        "tex.json", replaced(kGoodScene, "\"albedo\": [0.8,0.8,0.8]", "\"albedo\": {\"texture\": \"tex.exr\"}"));
     const std::string base = "grad " + scene.string() + " -o " + (dir.path() / "d.exr").string() + " --spp 1 --param ";
     for (const auto& [selector, expected] : std::vector<std::pair<std::string, std::string>>{
              {"white.albedo.r", "pick an element: white.albedo[i].r with i in [0, 7] (8 texels, row-major)"},
@@ -239,7 +256,8 @@ TEST(Cli, OutputsMustBeDistinctFiles) {
     const std::string image = (dir.path() / "a.exr").string(), png = (dir.path() / "d.png").string();
     const std::vector<std::pair<std::string, std::string>> cases = {
         {"render " + scene + " -o " + image + " --stats " + image, "a.exr: --stats: is also the file of -o"},
-        {"render " + scene + " -o " + image + " --mean-out " + (dir.path() / "." / "a.exr").string(), "--mean-out: is also the file of -o"},
+        {"render " + scene + " -o " + image + " --mean-out " + (dir.path() / "." / "a.exr").string(),
+         "--mean-out: is also the file of -o"},
         {"grad " + scene + " -o " + (dir.path() / "d.exr").string() + " --param light.radiance.g --stats " + png,
          "the false-colour PNG beside -o: is also the file of --stats"},
     };
@@ -265,7 +283,10 @@ TEST(Cli, ScenesThatDefeatFloatPrecisionAreWarnedAbout) {
     nlohmann::json wide = nlohmann::json::parse(kGoodScene);
     wide["shapes"][0]["size"] = {1e6, 1e6};
     nlohmann::json box = nlohmann::json::parse(kGoodScene);
-    box["shapes"].push_back({{"name", "box"}, {"type", "cube"}, {"size", 1}, {"material", "white"},
+    box["shapes"].push_back({{"name", "box"},
+                             {"type", "cube"},
+                             {"size", 1},
+                             {"material", "white"},
                              {"transform", {{"translate", {1e6, 0, 0}}}}});
     const std::vector<std::pair<std::string, std::string>> cases = {
         {"far.json", "where floats are 0.119 apart, coarser than the ray offset"},
@@ -276,12 +297,15 @@ TEST(Cli, ScenesThatDefeatFloatPrecisionAreWarnedAbout) {
     dir.write("wide.json", wide.dump());
     dir.write("box.json", box.dump());
     for (const auto& [file, expected] : cases) {
-        const CommandResult r = run("render " + (dir.path() / file).string() + " -o " + (dir.path() / "o.exr").string() + " --spp 1", dir);
+        const CommandResult r =
+            run("render " + (dir.path() / file).string() + " -o " + (dir.path() / "o.exr").string() + " --spp 1", dir);
         EXPECT_EQ(r.exitCode, 0) << file << ": " << r.stderrText;
         EXPECT_NE(r.stderrText.find("psdr-restir: warning: "), std::string::npos) << file << ": " << r.stderrText;
         EXPECT_NE(r.stderrText.find(expected), std::string::npos) << file << ": " << r.stderrText;
     }
-    const CommandResult good = run("render " + dir.write("good.json", kGoodScene).string() + " -o " + (dir.path() / "o.exr").string() + " --spp 1", dir);
+    const CommandResult good = run(
+        "render " + dir.write("good.json", kGoodScene).string() + " -o " + (dir.path() / "o.exr").string() + " --spp 1",
+        dir);
     EXPECT_EQ(good.stderrText.find("warning"), std::string::npos) << good.stderrText;
 }
 
@@ -291,10 +315,14 @@ TEST(Cli, NegativeAlbedoTexelsAreRefused) {
     Image texture(4, 2, Color(0.5f));
     texture[6] = Color(0.5f, -0.25f, 0.5f);
     writeImage(texture, dir.path() / "neg.exr");
-    const auto scene = dir.write("neg.json", replaced(kGoodScene, "\"albedo\": [0.8,0.8,0.8]", "\"albedo\": {\"texture\": \"neg.exr\"}"));
-    const CommandResult r = run("render " + scene.string() + " -o " + (dir.path() / "o.exr").string() + " --spp 1", dir);
+    const auto scene = dir.write(
+        "neg.json", replaced(kGoodScene, "\"albedo\": [0.8,0.8,0.8]", "\"albedo\": {\"texture\": \"neg.exr\"}"));
+    const CommandResult r =
+        run("render " + scene.string() + " -o " + (dir.path() / "o.exr").string() + " --spp 1", dir);
     EXPECT_EQ(r.exitCode, 1);
-    EXPECT_NE(r.stderrText.find("neg.json: materials.white.albedo.texture: neg.exr: pixel (2, 1) is negative (-0.25); an albedo must not be negative"), std::string::npos)
+    EXPECT_NE(r.stderrText.find("neg.json: materials.white.albedo.texture: neg.exr: pixel (2, 1) is negative (-0.25); "
+                                "an albedo must not be negative"),
+              std::string::npos)
         << r.stderrText;
     EXPECT_FALSE(std::filesystem::exists(dir.path() / "o.exr"));
 }
@@ -319,14 +347,15 @@ TEST(Cli, DarkScenesRenderBlack) {
     writeImage(zeros, dir.path() / "zero.exr");
     writeImage(ones, dir.path() / "one.exr");
     const std::string good = kGoodScene;
-    const std::string floorOnly = replaced(
-        good, R"(,
+    const std::string floorOnly = replaced(good, R"(,
     {"name": "light", "type": "rectangle", "size": [0.5,0.5], "emitter": {"radiance": [10,10,10]},
      "transform": {"translate": [0,0,1], "rotate": {"axis": [1,0,0], "angle_deg": 180}}}
-  ])", "\n  ]");
+  ])",
+                                           "\n  ]");
     const std::vector<std::filesystem::path> scenes = {
         dir.write("zero_radiance.json", replaced(good, "[10,10,10]", "[0,0,0]")),
-        dir.write("zero_envmap.json", replaced(floorOnly, "\n  ]\n}", "\n  ],\n  \"envmap\": {\"file\": \"zero.exr\"}\n}")),
+        dir.write("zero_envmap.json",
+                  replaced(floorOnly, "\n  ]\n}", "\n  ],\n  \"envmap\": {\"file\": \"zero.exr\"}\n}")),
         dir.write("scale0_envmap.json",
                   replaced(floorOnly, "\n  ]\n}", "\n  ],\n  \"envmap\": {\"file\": \"one.exr\", \"scale\": 0}\n}")),
         dir.write("zero_radiance.xml", R"(<scene version="3.0.0">
@@ -354,10 +383,12 @@ TEST(Cli, DarkScenesRenderBlack) {
             for (size_t i = 0; i < image.pixelCount(); ++i) ASSERT_EQ(image[i], Color(0.0f)) << what << " pixel " << i;
             if (std::string(method) != "pt") continue;  // the derivative passes share the light sampler
             const CommandResult g =
-                run("grad " + scene.string() + " -o " + out.string() + " --param floor.translate.x --spp 2 --method pt", dir);
+                run("grad " + scene.string() + " -o " + out.string() + " --param floor.translate.x --spp 2 --method pt",
+                    dir);
             ASSERT_EQ(g.exitCode, 0) << what << ": " << g.stderrText;
             const Image derivative = readImage(out);
-            for (size_t i = 0; i < derivative.pixelCount(); ++i) ASSERT_EQ(derivative[i], Color(0.0f)) << what << " pixel " << i;
+            for (size_t i = 0; i < derivative.pixelCount(); ++i)
+                ASSERT_EQ(derivative[i], Color(0.0f)) << what << " pixel " << i;
         }
 }
 
@@ -368,24 +399,33 @@ TEST(Cli, AnimatingRadianceBelowZeroIsRefused) {
     const auto scene = dir.write("good.json", kGoodScene);
     const auto out = dir.path() / "out.exr";
     for (const char* step : {"-10", "-6"}) {
-        const CommandResult r =
-            run("render " + scene.string() + " -o " + out.string() + " --spp 1 --frames 3 --animate light.radiance.r:" + step, dir);
+        const CommandResult r = run("render " + scene.string() + " -o " + out.string() +
+                                        " --spp 1 --frames 3 --animate light.radiance.r:" + step,
+                                    dir);
         EXPECT_EQ(r.exitCode, 1) << step;
-        EXPECT_NE(r.stderrText.find("--animate: light.radiance: must not be negative"), std::string::npos) << r.stderrText;
+        EXPECT_NE(r.stderrText.find("--animate: light.radiance: must not be negative"), std::string::npos)
+            << r.stderrText;
         EXPECT_EQ(std::count(r.stderrText.begin(), r.stderrText.end(), '\n'), 1) << r.stderrText;
         EXPECT_FALSE(std::filesystem::exists(out)) << step;
     }
     // Down to exactly zero is a dark light, not an error.
-    EXPECT_EQ(run("render " + scene.string() + " -o " + out.string() + " --spp 1 --frames 3 --animate light.radiance.r:-5", dir).exitCode, 0);
+    EXPECT_EQ(
+        run("render " + scene.string() + " -o " + out.string() + " --spp 1 --frames 3 --animate light.radiance.r:-5",
+            dir)
+            .exitCode,
+        0);
 }
 
 // A write that fails part-way (a full disk) is an error: exit 1 naming the file, and neither the
 // truncated file nor a temporary one is left. The image is noisy enough to need several KiB.
-void expectFailedWritesLeaveNothing(const std::string& cli, const std::filesystem::path& outputDir, const TempDir& dir) {
-    const auto scene = dir.write("big.json", replaced(kGoodScene, "\"width\": 8, \"height\": 6", "\"width\": 96, \"height\": 64"));
+void expectFailedWritesLeaveNothing(const std::string& cli, const std::filesystem::path& outputDir,
+                                    const TempDir& dir) {
+    const auto scene =
+        dir.write("big.json", replaced(kGoodScene, "\"width\": 8, \"height\": 6", "\"width\": 96, \"height\": 64"));
     for (const char* name : {"n.png", "n.exr"}) {
         const auto out = outputDir / name;
-        const CommandResult r = runCli(cli, "render " + scene.string() + " -o " + out.string() + " --spp 1 --method pt", dir);
+        const CommandResult r =
+            runCli(cli, "render " + scene.string() + " -o " + out.string() + " --spp 1 --method pt", dir);
         EXPECT_EQ(r.exitCode, 1) << name << ": " << r.stderrText;
         EXPECT_NE(r.stderrText.find(out.string() + ": cannot write"), std::string::npos) << r.stderrText;
         EXPECT_EQ(std::count(r.stderrText.begin(), r.stderrText.end(), '\n'), 1) << r.stderrText;
@@ -430,13 +470,16 @@ TEST(Cli, SpecialFilesAreRefused) {
     const std::string good = kGoodScene;
     const std::vector<std::pair<std::filesystem::path, std::string>> cases = {
         {dir.path() / "fifo.json", "fifo.json: not a regular file (a FIFO)"},
-        {dir.write("texture.json", replaced(good, "\"albedo\": [0.8,0.8,0.8]", "\"albedo\": {\"texture\": \"fifo.png\"}")),
+        {dir.write("texture.json",
+                   replaced(good, "\"albedo\": [0.8,0.8,0.8]", "\"albedo\": {\"texture\": \"fifo.png\"}")),
          "fifo.png: not a regular file (a FIFO)"},
-        {dir.write("zero_texture.json", replaced(good, "\"albedo\": [0.8,0.8,0.8]", "\"albedo\": {\"texture\": \"zero.exr\"}")),
+        {dir.write("zero_texture.json",
+                   replaced(good, "\"albedo\": [0.8,0.8,0.8]", "\"albedo\": {\"texture\": \"zero.exr\"}")),
          "zero.exr: not a regular file (a character device)"},
         {dir.write("envmap.json", replaced(good, "\n  ]\n}", "\n  ],\n  \"envmap\": {\"file\": \"zero.exr\"}\n}")),
          "zero.exr: not a regular file (a character device)"},
-        {dir.write("mesh.json", replaced(good, "\"type\": \"rectangle\", \"size\": [2,2]", "\"type\": \"mesh\", \"file\": \"fifo.obj\"")),
+        {dir.write("mesh.json", replaced(good, "\"type\": \"rectangle\", \"size\": [2,2]",
+                                         "\"type\": \"mesh\", \"file\": \"fifo.obj\"")),
          "fifo.obj: not a regular file (a FIFO)"},
     };
     for (const auto& [scene, expected] : cases) {
@@ -455,7 +498,8 @@ TEST(Cli, CoordinatesBeyondRayTracingAreRefused) {
     TempDir dir;
     const std::string good = kGoodScene;
     const std::vector<BadCase> cases = {
-        {"translate", replaced(good, "\"translate\": [0,0,1]", "\"translate\": [0,1e20,1]"), "shapes[1].transform: vertex 0 lies at"},
+        {"translate", replaced(good, "\"translate\": [0,0,1]", "\"translate\": [0,1e20,1]"),
+         "shapes[1].transform: vertex 0 lies at"},
         {"scale", replaced(good, "\"translate\": [0,0,1]", "\"translate\": [0,0,1], \"scale\": 1e20"),
          "shapes[1].transform.scale: the product of the scale factors"},
         {"tiny_scale", replaced(good, "\"translate\": [0,0,1]", "\"translate\": [0,0,1], \"scale\": 1e-20"),
@@ -474,7 +518,8 @@ TEST(Cli, CoordinatesBeyondRayTracingAreRefused) {
     const auto scene = dir.write("good.json", good);
     const auto out = dir.path() / "out.exr";
     const CommandResult r =
-        run("render " + scene.string() + " -o " + out.string() + " --spp 1 --frames 2 --animate light.translate.y:1e20", dir);
+        run("render " + scene.string() + " -o " + out.string() + " --spp 1 --frames 2 --animate light.translate.y:1e20",
+            dir);
     EXPECT_EQ(r.exitCode, 1) << r.stderrText;
     EXPECT_NE(r.stderrText.find("shapes.light: vertex 0 lies at"), std::string::npos) << r.stderrText;
     EXPECT_FALSE(std::filesystem::exists(out));

@@ -5,12 +5,12 @@
 #include <gtest/gtest.h>
 
 #include <fstream>
-#include <nlohmann/json.hpp>
 #include <regex>
+#include <nlohmann/json.hpp>
 
+#include <psdr/core/image.h>
 #include "tests/support/cli_runner.h"
 #include "tests/support/test_scene.h"
-#include <psdr/core/image.h>
 
 namespace psdr::test {
 namespace {
@@ -58,7 +58,8 @@ void expectError(const CommandResult& r, const std::string& expected, const std:
 // A glTF scene (the Cameras sample, emissive so that it is lit): fixed at 256 pixels high before
 // --resolution.
 std::filesystem::path writeGltfScene(const TempDir& dir) {
-    nlohmann::json gltf = nlohmann::json::parse(std::ifstream(std::string(PSDR_SOURCE_DIR) + "/fuzz/corpus/gltf/Cameras.gltf"));
+    nlohmann::json gltf =
+        nlohmann::json::parse(std::ifstream(std::string(PSDR_SOURCE_DIR) + "/fuzz/corpus/gltf/Cameras.gltf"));
     gltf["materials"] = nlohmann::json::array({{{"emissiveFactor", {1, 1, 1}}}});
     for (auto& mesh : gltf["meshes"])
         for (auto& primitive : mesh["primitives"]) primitive["material"] = 0;
@@ -67,7 +68,8 @@ std::filesystem::path writeGltfScene(const TempDir& dir) {
 
 TEST(CliOptions, ResolutionSetsTheFilmOfEveryFormat) {
     TempDir dir;
-    const auto json = dir.write("scene.json", kScene), xml = dir.write("scene.xml", kXmlScene), gltf = writeGltfScene(dir);
+    const auto json = dir.write("scene.json", kScene), xml = dir.write("scene.xml", kXmlScene),
+               gltf = writeGltfScene(dir);
     const auto out = dir.path() / "out.exr", s = dir.path() / "s.json";
     const std::string tail = " -o " + out.string() + " --spp 1 --stats " + s.string();
     struct Case {
@@ -91,9 +93,11 @@ TEST(CliOptions, ResolutionSetsTheFilmOfEveryFormat) {
     EXPECT_EQ(readImage(out).height(), 3);
 
     const std::string render = "render " + json.string() + " -o " + out.string() + " --resolution ";
-    expectError(run(render + "0x5", dir), "render: --resolution: width and height must be in [1, 16384] (got '0x5')", "0x5");
+    expectError(run(render + "0x5", dir), "render: --resolution: width and height must be in [1, 16384] (got '0x5')",
+                "0x5");
     expectError(run(render + "16385x2", dir), "--resolution: width and height must be in [1, 16384]", "16385x2");
-    expectError(run(render + "abc", dir), "render: --resolution: expected WIDTHxHEIGHT, e.g. 640x480 (got 'abc')", "abc");
+    expectError(run(render + "abc", dir), "render: --resolution: expected WIDTHxHEIGHT, e.g. 640x480 (got 'abc')",
+                "abc");
     expectError(run(render + "5x", dir), "expected WIDTHxHEIGHT", "5x");
     expectError(run(render + "5x5x5", dir), "expected WIDTHxHEIGHT", "5x5x5");
 }
@@ -113,17 +117,22 @@ TEST(CliOptions, DefinesSetMitsubaDefaults) {
     ASSERT_EQ(run(render + "-D h=4 -D albedo=0.4", dir).exitCode, 0);
     EXPECT_GT(full, 0.0f);
     EXPECT_NEAR(readImage(out).mean().x, 0.5f * full, 1e-4f * full);
-    ASSERT_EQ(run("grad " + xml.string() + " -o " + out.string() + " --spp 1 -D h=3 --param light.radiance.g", dir).exitCode, 0);
+    ASSERT_EQ(
+        run("grad " + xml.string() + " -o " + out.string() + " --spp 1 -D h=3 --param light.radiance.g", dir).exitCode,
+        0);
     EXPECT_EQ(readImage(out).height(), 3);
 
     expectError(run(render + "-D h=4 -D ress=5", dir),
-                "scene.xml: -D: 'ress' is not a parameter of the scene (did you mean 'res'?) (its <default> parameters: albedo, res)",
+                "scene.xml: -D: 'ress' is not a parameter of the scene (did you mean 'res'?) (its <default> "
+                "parameters: albedo, res)",
                 "undeclared name");
     expectError(run(render + "-D h=4 -D h=5", dir), "-D: 'h' is given twice", "twice");
     expectError(run(render + "-D h", dir), "render: -D: expected NAME=VALUE (got 'h')", "no value");
-    expectError(run(render + "-D a-b=1", dir), "-D: a parameter name has only letters, digits and '_' (got 'a-b=1')", "bad name");
+    expectError(run(render + "-D a-b=1", dir), "-D: a parameter name has only letters, digits and '_' (got 'a-b=1')",
+                "bad name");
     expectError(run("render " + json.string() + " -o " + out.string() + " -D res=5", dir),
-                "scene.json: -D: only Mitsuba XML scenes have <default> parameters to set (this is a JSON scene)", "JSON scene");
+                "scene.json: -D: only Mitsuba XML scenes have <default> parameters to set (this is a JSON scene)",
+                "JSON scene");
     expectError(run("grad " + json.string() + " -o " + out.string() + " --param light.radiance.g -D res=5", dir),
                 "only Mitsuba XML scenes have <default> parameters", "grad on a JSON scene");
 }
@@ -148,19 +157,22 @@ TEST(CliOptions, OptimizeTakesResolutionAndDefines) {
     r = run(optimize + "--resume", dir);
     EXPECT_EQ(r.exitCode, 1) << r.stderrText;
 
-    expectError(run(optimize + "--overwrite -D h=4 -D hh=1", dir), "-D: 'hh' is not a parameter of the scene", "undeclared");
-    expectError(run(optimize + "--overwrite --resolution 0x1", dir), "optimize: --resolution: width and height must be in", "0x1");
+    expectError(run(optimize + "--overwrite -D h=4 -D hh=1", dir), "-D: 'hh' is not a parameter of the scene",
+                "undeclared");
+    expectError(run(optimize + "--overwrite --resolution 0x1", dir),
+                "optimize: --resolution: width and height must be in", "0x1");
 
     // Target images must have the film size --resolution gives.
     const auto json = dir.write("scene.json", kScene);
-    ASSERT_EQ(run("render " + json.string() + " -o " + (dir.path() / "view.exr").string() + " --spp 1", dir).exitCode, 0);
+    ASSERT_EQ(run("render " + json.string() + " -o " + (dir.path() / "view.exr").string() + " --spp 1", dir).exitCode,
+              0);
     const auto images = dir.write("images.json", R"({"scene": "scene.json", "targets": ["view.exr"],
         "parameters": [{"name": "white.albedo", "lr": 0.01}], "iterations": 1, "spp": 1})");
     const std::string fromImages = "optimize " + images.string() + " -o " + (dir.path() / "run2").string() + " ";
-    expectError(run(fromImages + "--resolution 4x4", dir), "images.json: targets[0]: image is 8x6 but camera 0 of the scene is 4x4",
-                "targets at another size");
-    expectError(run(fromImages + "-D res=4", dir), "images.json: defines: only Mitsuba XML scenes have <default> parameters",
-                "-D without an XML scene");
+    expectError(run(fromImages + "--resolution 4x4", dir),
+                "images.json: targets[0]: image is 8x6 but camera 0 of the scene is 4x4", "targets at another size");
+    expectError(run(fromImages + "-D res=4", dir),
+                "images.json: defines: only Mitsuba XML scenes have <default> parameters", "-D without an XML scene");
 }
 
 TEST(CliOptions, OptionsThatDoNothingAreWarnedAbout) {
@@ -176,9 +188,11 @@ TEST(CliOptions, OptionsThatDoNothingAreWarnedAbout) {
         {render + "--method ris --neighbours 2", "--neighbours: does nothing with --method ris (a ReSTIR option)"},
         {render + "--method ris --frames 2 --burn-in 1", "--burn-in: does nothing with --method ris"},
         {grad + "--param white.albedo.r --terms primary",
-         "--terms: primary: none of these terms depends on white.albedo (it needs interior): the derivative image is zero"},
+         "--terms: primary: none of these terms depends on white.albedo (it needs interior): the derivative image is "
+         "zero"},
         {grad + "--param light.radiance.g --terms pixel,secondary", "none of these terms depends on light.radiance"},
-        {grad + "--param light.translate.x --terms interior --boundary reparam --fd 0.01", "--terms: does nothing with --fd"},
+        {grad + "--param light.translate.x --terms interior --boundary reparam --fd 0.01",
+         "--terms: does nothing with --fd"},
         {grad + "--param light.translate.x --terms primary --boundary reparam",
          "--terms: primary: none of these terms depends on light.translate (it needs interior)"},
     };
@@ -193,7 +207,8 @@ TEST(CliOptions, OptionsThatDoNothingAreWarnedAbout) {
          {render, render + "--method ris --candidates 4 --target-visibility 0",
           render + "--method restir --frames 2 --burn-in 1 --neighbours 2 --animate light.translate.z:0.01",
           render + "--method pt", grad + "--param white.albedo.r --terms interior",
-          grad + "--param light.translate.x --terms primary,pixel", grad + "--param light.translate.x --boundary reparam"}) {
+          grad + "--param light.translate.x --terms primary,pixel",
+          grad + "--param light.translate.x --boundary reparam"}) {
         const CommandResult r = run(arguments, dir);
         EXPECT_EQ(r.exitCode, 0) << arguments << ": " << r.stderrText;
         EXPECT_EQ(r.stderrText.find("warning"), std::string::npos) << arguments << ": " << r.stderrText;
@@ -205,9 +220,15 @@ TEST(CliOptions, EmittersFacingAwayAreWarnedAbout) {
     const std::string out = (dir.path() / "out.exr").string();
     const std::string light = R"("transform": {"translate": [0,0,1], "rotate": {"axis": [1,0,0], "angle_deg": 180}})";
     // Beside the view, facing away from the floor (+y): the image is black.
-    const auto away = dir.write("away.json", replaced(kScene, light, R"("transform": {"translate": [0,2,0.5], "rotate": {"axis": [1,0,0], "angle_deg": -90}})"));
+    const auto away =
+        dir.write("away.json",
+                  replaced(kScene, light,
+                           R"("transform": {"translate": [0,2,0.5], "rotate": {"axis": [1,0,0], "angle_deg": -90}})"));
     // The same light turned towards the floor: lit.
-    const auto towards = dir.write("towards.json", replaced(kScene, light, R"("transform": {"translate": [0,2,0.5], "rotate": {"axis": [1,0,0], "angle_deg": 90}})"));
+    const auto towards =
+        dir.write("towards.json",
+                  replaced(kScene, light,
+                           R"("transform": {"translate": [0,2,0.5], "rotate": {"axis": [1,0,0], "angle_deg": 90}})"));
     // Facing up, at the camera: the camera sees the light itself, which is not black.
     const auto seen = dir.write("seen.json", replaced(kScene, light, R"("transform": {"translate": [0,0,1]})"));
     // Looking away from everything.
@@ -215,8 +236,9 @@ TEST(CliOptions, EmittersFacingAwayAreWarnedAbout) {
 
     CommandResult r = run("render " + away.string() + " -o " + out + " --spp 4", dir);
     EXPECT_EQ(r.exitCode, 0) << r.stderrText;
-    EXPECT_EQ(r.stderrText, "psdr-restir: warning: " + away.string() +
-                                ": every emitter faces away from what the camera sees: the image shows no reflected light\n");
+    EXPECT_EQ(r.stderrText,
+              "psdr-restir: warning: " + away.string() +
+                  ": every emitter faces away from what the camera sees: the image shows no reflected light\n");
     EXPECT_EQ(readImage(out).mean().x, 0.0f);
     r = run("grad " + away.string() + " -o " + out + " --spp 1 --param white.albedo.r", dir);
     EXPECT_NE(r.stderrText.find("every emitter faces away"), std::string::npos) << r.stderrText;
@@ -236,11 +258,13 @@ TEST(CliOptions, EmittersFacingAwayAreWarnedAbout) {
 // comes from PSDR_PROGRESS_INTERVAL, the tests' hook, so that a run of a second shows several.
 TEST(CliOptions, ProgressLinesInLogs) {
     TempDir dir;
-    const auto scene = dir.write("scene.json", replaced(replaced(kScene, "\"width\": 8", "\"width\": 96"), "\"height\": 6", "\"height\": 96"));
+    const auto scene = dir.write(
+        "scene.json", replaced(replaced(kScene, "\"width\": 8", "\"width\": 96"), "\"height\": 6", "\"height\": 96"));
     const std::string out = (dir.path() / "out.exr").string();
     const std::string fast = std::string("PSDR_PROGRESS_INTERVAL=0.05 ") + PSDR_CLI;
     const std::regex line(R"(psdr-restir render: \d+% \(frame \d of 3\), \d+\.\d s elapsed(, about \d+\.\d s left)?)");
-    CommandResult r = runCli(fast, "render " + scene.string() + " -o " + out + " --spp 64 --frames 3 --method ris", dir);
+    CommandResult r =
+        runCli(fast, "render " + scene.string() + " -o " + out + " --spp 64 --frames 3 --method ris", dir);
     ASSERT_EQ(r.exitCode, 0) << r.stderrText;
     std::istringstream in(r.stderrText);
     size_t count = 0, estimates = 0;
@@ -258,7 +282,8 @@ TEST(CliOptions, ProgressLinesInLogs) {
     r = runCli(fast, "grad " + scene.string() + " -o " + out + " --spp 32 --param light.translate.x", dir);
     ASSERT_EQ(r.exitCode, 0) << r.stderrText;
     EXPECT_NE(r.stderrText.find("psdr-restir grad: "), std::string::npos) << r.stderrText;
-    ASSERT_EQ(run("render " + scene.string() + " -o " + (dir.path() / "view.exr").string() + " --spp 4", dir).exitCode, 0);
+    ASSERT_EQ(run("render " + scene.string() + " -o " + (dir.path() / "view.exr").string() + " --spp 4", dir).exitCode,
+              0);
     const auto config = dir.write("config.json", R"({"scene": "scene.json", "targets": ["view.exr"],
         "parameters": [{"name": "white.albedo", "lr": 0.01}], "iterations": 40, "spp": 4})");
     r = runCli(fast, "optimize " + config.string() + " -o " + (dir.path() / "run").string(), dir);
@@ -276,18 +301,23 @@ TEST(CliOptions, SmallDefects) {
     const auto scene = dir.write("scene.json", kScene);
     const std::string render = "render " + scene.string() + " -o " + (dir.path() / "out.exr").string() + " ";
     expectError(run(render + "--seed -1", dir), "render: --seed: must not be negative (got '-1')", "--seed -1");
-    expectError(run(render + "--seed 18446744073709551616", dir), "--seed: must be at most 18446744073709551615", "--seed 2^64");
+    expectError(run(render + "--seed 18446744073709551616", dir), "--seed: must be at most 18446744073709551615",
+                "--seed 2^64");
     EXPECT_EQ(run(render + "--seed 18446744073709551615 --spp 1", dir).exitCode, 0);
-    expectError(run(render + "--target-visibility 2", dir), "render: --target-visibility: must be 0 or 1 (got '2')", "2");
-    expectError(run(render + "--target-visibility true", dir), "--target-visibility: must be 0 or 1 (got 'true')", "true");
+    expectError(run(render + "--target-visibility 2", dir), "render: --target-visibility: must be 0 or 1 (got '2')",
+                "2");
+    expectError(run(render + "--target-visibility true", dir), "--target-visibility: must be 0 or 1 (got 'true')",
+                "true");
 
     // A truncated PNG texture: our one line, not libpng's "libpng error: …" before it.
-    std::ifstream png(std::string(PSDR_SOURCE_DIR) + "/data/assets/gltf/BoxTextured/glTF/CesiumLogoFlat.png", std::ios::binary);
+    std::ifstream png(std::string(PSDR_SOURCE_DIR) + "/data/assets/gltf/BoxTextured/glTF/CesiumLogoFlat.png",
+                      std::ios::binary);
     const std::string bytes((std::istreambuf_iterator<char>(png)), std::istreambuf_iterator<char>());
     ASSERT_GT(bytes.size(), 1500u);
     for (const size_t cut : {size_t(200), size_t(1500)}) {
         dir.write("cut.png", bytes.substr(0, cut));
-        const auto textured = dir.write("textured.json", replaced(kScene, "\"albedo\": [0.8,0.8,0.8]", "\"albedo\": {\"texture\": \"cut.png\"}"));
+        const auto textured = dir.write(
+            "textured.json", replaced(kScene, "\"albedo\": [0.8,0.8,0.8]", "\"albedo\": {\"texture\": \"cut.png\"}"));
         const CommandResult r = run("render " + textured.string() + " -o " + (dir.path() / "out.exr").string(), dir);
         expectError(r, "cut.png: cannot", "PNG cut at " + std::to_string(cut));
         EXPECT_EQ(r.stderrText.find("libpng"), std::string::npos) << r.stderrText;

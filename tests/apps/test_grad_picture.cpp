@@ -6,8 +6,8 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 
-#include "tests/support/cli_runner.h"
 #include <psdr/core/colormap.h>
+#include "tests/support/cli_runner.h"
 
 namespace psdr::test {
 namespace {
@@ -17,11 +17,20 @@ CommandResult run(const std::string& arguments, const TempDir& dir) { return run
 // A floor under a small light, 16×12.
 std::string writeScene(const TempDir& dir) {
     const nlohmann::json scene = {
-        {"camera", {{"eye", {0, 0, 3}}, {"target", {0, 0, 0}}, {"up", {0, 1, 0}}, {"fov_y_deg", 40}, {"width", 16}, {"height", 12}}},
+        {"camera",
+         {{"eye", {0, 0, 3}},
+          {"target", {0, 0, 0}},
+          {"up", {0, 1, 0}},
+          {"fov_y_deg", 40},
+          {"width", 16},
+          {"height", 12}}},
         {"materials", {{"white", {{"type", "diffuse"}, {"albedo", {0.8, 0.8, 0.8}}}}}},
         {"shapes",
          {{{"name", "floor"}, {"type", "rectangle"}, {"size", {2, 2}}, {"material", "white"}},
-          {{"name", "light"}, {"type", "rectangle"}, {"size", {0.5, 0.5}}, {"emitter", {{"radiance", {10, 10, 10}}}},
+          {{"name", "light"},
+           {"type", "rectangle"},
+           {"size", {0.5, 0.5}},
+           {"emitter", {{"radiance", {10, 10, 10}}}},
            {"transform", {{"translate", {0.3, 0, 1}}, {"rotate", {{"axis", {1, 0, 0}}, {"angle_deg", 180}}}}}}}}};
     return dir.write("scene.json", scene.dump()).string();
 }
@@ -31,7 +40,8 @@ nlohmann::json readJson(const std::filesystem::path& path) { return nlohmann::js
 // An 8-bit sRGB pixel read back against the linear colour expected.
 void expectPixel(const Image& png, int x, int y, const Color& expected, const std::string& what) {
     for (int k = 0; k < 3; ++k)
-        EXPECT_NEAR(linearToSrgb(png(x, y)[k]), linearToSrgb(expected[k]), 0.6f / 255.0f) << what << " (" << x << ", " << y << ")";
+        EXPECT_NEAR(linearToSrgb(png(x, y)[k]), linearToSrgb(expected[k]), 0.6f / 255.0f)
+            << what << " (" << x << ", " << y << ")";
 }
 
 TEST(GradPicture, PngOutputIsTheFalseColourPictureWithItsBar) {
@@ -43,7 +53,8 @@ TEST(GradPicture, PngOutputIsTheFalseColourPictureWithItsBar) {
                                 dir);
     ASSERT_EQ(r.exitCode, 0) << r.stderrText;
     EXPECT_FALSE(std::filesystem::exists(dir.path() / "d.exr"));
-    EXPECT_NE(r.stderrText.find("wrote " + png.string() + " (false colour, one-sided: white 0"), std::string::npos) << r.stderrText;
+    EXPECT_NE(r.stderrText.find("wrote " + png.string() + " (false colour, one-sided: white 0"), std::string::npos)
+        << r.stderrText;
     const nlohmann::json s = readJson(stats);
     EXPECT_EQ(s["png_colormap"], "positive");  // dI/dL ≥ 0 everywhere
     const float scale = s["png_scale"].get<float>();
@@ -66,8 +77,8 @@ TEST(GradPicture, ScaleFixesTheRange) {
     const auto exr = dir.path() / "d.exr";
     for (const float scale : {0.25f, 1.0f}) {
         const auto stats = dir.path() / "s.json";
-        const CommandResult r =
-            run(common + "-o " + exr.string() + " --stats " + stats.string() + " --scale " + std::to_string(scale), dir);
+        const CommandResult r = run(
+            common + "-o " + exr.string() + " --stats " + stats.string() + " --scale " + std::to_string(scale), dir);
         ASSERT_EQ(r.exitCode, 0) << r.stderrText;
         const nlohmann::json s = readJson(stats);
         EXPECT_FLOAT_EQ(s["png_scale"].get<float>(), scale);
@@ -126,15 +137,18 @@ TEST(GradPicture, BadScalesAreRefused) {
     const std::string scene = writeScene(dir);
     const auto out = dir.path() / "d.png";
     for (const char* bad : {"0", "-1", "nan", "inf", "abc"}) {
-        const CommandResult r = run("grad " + scene + " --param light.radiance.g -o " + out.string() + " --scale " + bad, dir);
+        const CommandResult r =
+            run("grad " + scene + " --param light.radiance.g -o " + out.string() + " --scale " + bad, dir);
         EXPECT_EQ(r.exitCode, 1) << bad;
         EXPECT_EQ(r.stderrText.rfind("psdr-restir: error: grad: --scale: ", 0), 0u) << bad << ": " << r.stderrText;
         EXPECT_EQ(std::count(r.stderrText.begin(), r.stderrText.end(), '\n'), 1) << r.stderrText;
         EXPECT_FALSE(std::filesystem::exists(out)) << bad;
     }
-    const CommandResult r = run("grad " + scene + " --param light.radiance.g -o " + out.string() + " --colormap rainbow", dir);
+    const CommandResult r =
+        run("grad " + scene + " --param light.radiance.g -o " + out.string() + " --colormap rainbow", dir);
     EXPECT_EQ(r.exitCode, 1);
-    EXPECT_NE(r.stderrText.find("--colormap: unknown value 'rainbow' (auto, diverging)"), std::string::npos) << r.stderrText;
+    EXPECT_NE(r.stderrText.find("--colormap: unknown value 'rainbow' (auto, diverging)"), std::string::npos)
+        << r.stderrText;
 }
 
 }  // namespace

@@ -49,7 +49,8 @@ TEST(EqualTime, OutsideTheLadderTheMonteCarloRateIsAssumedAndFlagged) {
 
 TEST(EqualTime, AMonteCarloLadderIsReproducedEverywhere) {
     const std::vector<LadderPoint> ladder = monteCarloLadder(0.3, {0.05, 0.1, 0.2, 0.4});
-    for (double t : {0.01, 0.05, 0.07, 0.13, 0.4, 3.0}) EXPECT_NEAR(errorAtTime(ladder, t).value, 0.3 / std::sqrt(t), 1e-12) << t;
+    for (double t : {0.01, 0.05, 0.07, 0.13, 0.4, 3.0})
+        EXPECT_NEAR(errorAtTime(ladder, t).value, 0.3 / std::sqrt(t), 1e-12) << t;
 }
 
 TEST(EqualTime, TimeForErrorInvertsErrorAtTime) {

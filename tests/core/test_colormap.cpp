@@ -43,7 +43,8 @@ TEST(Colormap, TheMapsEndsAndTheScale) {
     expectColour(falseColour(1.0f, 1.0f, ColourMap::Positive),
                  Color(srgbToLinear(128 / 255.0f), 0.0f, srgbToLinear(38 / 255.0f)), "positive end");
     expectColour(falseColour(-1.0f, 1.0f, ColourMap::Negative),
-                 Color(srgbToLinear(8 / 255.0f), srgbToLinear(48 / 255.0f), srgbToLinear(107 / 255.0f)), "negative end");
+                 Color(srgbToLinear(8 / 255.0f), srgbToLinear(48 / 255.0f), srgbToLinear(107 / 255.0f)),
+                 "negative end");
     expectColour(falseColour(1.0f, 0.0f, ColourMap::Diverging), Color(1.0f), "no scale");
 }
 

@@ -32,8 +32,8 @@ TEST(SvgPlot, LinearAxisStartsAtZeroAndMarkersAreOptional) {
     b.label = "b", b.dashed = true, b.markers = false;
     const std::string svg = plotSvg({"", "x", "y", false, true}, {a, b});
     EXPECT_EQ(count(svg, "<polyline"), 2);
-    EXPECT_EQ(count(svg, "<circle"), 3);             // a's only
-    EXPECT_EQ(count(svg, "stroke-dasharray"), 2);    // b's curve and its legend line
+    EXPECT_EQ(count(svg, "<circle"), 3);                     // a's only
+    EXPECT_EQ(count(svg, "stroke-dasharray"), 2);            // b's curve and its legend line
     EXPECT_NE(svg.find("points=\"70,"), std::string::npos);  // x = 0 at the left edge
 }
 
@@ -41,7 +41,8 @@ TEST(SvgPlot, LinearAxisStartsAtZeroAndMarkersAreOptional) {
 // escaped, and a linear axis can fit the data instead of starting at 0.
 TEST(SvgPlot, TitlesEscapingAndAFittedAxis) {
     const Series a{"a<b", "#000", {0.0, 1.0}, {10.0, 11.0}};
-    EXPECT_NE(plotSvg({"x & y", "iteration", "value", false, false}, {a}).find("<title>x &amp; y</title>"), std::string::npos);
+    EXPECT_NE(plotSvg({"x & y", "iteration", "value", false, false}, {a}).find("<title>x &amp; y</title>"),
+              std::string::npos);
     const std::string untitled = plotSvg({"", "iteration", "value", false, false}, {a});
     EXPECT_NE(untitled.find("<title>value against iteration</title>"), std::string::npos) << untitled;
     EXPECT_NE(untitled.find(">a&lt;b</text>"), std::string::npos);

@@ -2,8 +2,8 @@
 // point; occlusion respects the segment ends; moving vertices and refitting moves the hits.
 #include <gtest/gtest.h>
 
-#include "tests/support/test_scene.h"
 #include <psdr/core/surface_point.h>
+#include "tests/support/test_scene.h"
 
 namespace psdr::test {
 namespace {
@@ -15,8 +15,12 @@ json twoQuads() {
             {"materials", {{"white", {{"type", "diffuse"}, {"albedo", 0.5}}}}},
             {"shapes",
              {{{"name", "back"}, {"type", "rectangle"}, {"size", {4, 4}}, {"material", "white"}},
-              {{"name", "front"}, {"type", "rectangle"}, {"size", {1, 1}}, {"material", "white"},
-               {"emitter", {{"radiance", 1}}}, {"transform", {{"translate", {0.5, 0.5, 1}}}}}}}};
+              {{"name", "front"},
+               {"type", "rectangle"},
+               {"size", {1, 1}},
+               {"material", "white"},
+               {"emitter", {{"radiance", 1}}},
+               {"transform", {{"translate", {0.5, 0.5, 1}}}}}}}};
 }
 
 TEST(RayTracer, HitsAreMaterialPoints) {

@@ -10,10 +10,10 @@
 
 #include <psdr/reservoir/spatiotemporal_reuse.h>
 
+#include <psdr/integrators/pipeline/frame_sequence.h>
 #include "tests/support/analytic.h"
 #include "tests/support/scenes.h"
 #include "tests/support/test_scene.h"
-#include <psdr/integrators/pipeline/frame_sequence.h>
 
 namespace psdr::test {
 namespace {
@@ -56,8 +56,10 @@ void expectAgreesWithPT(DifferentiableScene& s, const RenderOptions& restir, int
         }
     EXPECT_LT(z.maxAbsZ, 5.0);
     EXPECT_LT(z.meanZ2(), 1.6);
-    std::printf("[ measured ] mean per-pixel standard error of one run: ReSTIR (%d frames x %d spp, M=%d) %.4g, PT (64 spp) %.4g\n",
-                frames, restir.spp, restir.ris.candidates, errorReused / (3.0 * reused.size()), errorPT / (3.0 * pt.size()));
+    std::printf(
+        "[ measured ] mean per-pixel standard error of one run: ReSTIR (%d frames x %d spp, M=%d) %.4g, PT (64 spp) "
+        "%.4g\n",
+        frames, restir.spp, restir.ris.candidates, errorReused / (3.0 * reused.size()), errorPT / (3.0 * pt.size()));
 }
 
 // Algorithm 3's Z counts the input that produced s.y even when p̂ on the current geometry says it
@@ -66,8 +68,9 @@ void expectAgreesWithPT(DifferentiableScene& s, const RenderOptions& restir, int
 // (Z + M_j)/Z: fireflies behind a moving shadow (measured: max pixel 5.6 vs 0.34 without motion).
 TEST(Restir, ZCountsTheInputThatProducedTheSample) {
     const ReuseCandidate<int> inputs[2] = {{0, 0.0f, 4.0f, 0.0f}, {7, 1.0f, 4.0f}};  // current found nothing
-    auto target = [](int y, size_t i) { return y == 7 && i == 0 ? 2.0f : 0.0f; };  // neighbour 1 now occluded
-    const Reservoir<int> s = spatiotemporalReuse<int>(std::span(inputs, 2), 100.0f, target, [](size_t) { return 0.5f; });
+    auto target = [](int y, size_t i) { return y == 7 && i == 0 ? 2.0f : 0.0f; };    // neighbour 1 now occluded
+    const Reservoir<int> s =
+        spatiotemporalReuse<int>(std::span(inputs, 2), 100.0f, target, [](size_t) { return 0.5f; });
     ASSERT_EQ(s.y, 7);
     // w_sum = p̂(7; p0)·W·M = 8, Z = 4 + 4: W = 8 / (8 · 2).
     EXPECT_FLOAT_EQ(s.W, 0.5f);
@@ -111,8 +114,8 @@ struct DiscreteReuse {
             float u[4];
             for (float& v : u) v = uniform(rng);
             const auto target = [](int y, size_t i) { return kTargets[i][y]; };
-            const Reservoir<int> s = reuseReservoirs<int>(weights, std::span<const ReuseCandidate<int>>(inputs, 4), 100.0f,
-                                                          target, [&](size_t i) { return u[i]; });
+            const Reservoir<int> s = reuseReservoirs<int>(weights, std::span<const ReuseCandidate<int>>(inputs, 4),
+                                                          100.0f, target, [&](size_t i) { return u[i]; });
             const double e = s.W > 0.0f ? double(f(s.y)) * s.W : 0.0;
             sum += e;
             sum2 += e * e;
@@ -241,8 +244,12 @@ TEST(Restir, WideReuseAcrossAShadowBoundaryStaysUnbiased) {
     TempDir dir;
     json scene = floorUnderLight();
     scene["shapes"][1]["transform"]["translate"] = {-0.6, 0.2, 1.0};
-    scene["shapes"].push_back({{"name", "wall"}, {"type", "rectangle"}, {"size", {0.6, 4}}, {"material", "floor"},
-                               {"transform", {{"translate", {0.2, 0.0, 0.3}}, {"rotate", {{"axis", {0, 1, 0}}, {"angle_deg", 90}}}}}});
+    scene["shapes"].push_back(
+        {{"name", "wall"},
+         {"type", "rectangle"},
+         {"size", {0.6, 4}},
+         {"material", "floor"},
+         {"transform", {{"translate", {0.2, 0.0, 0.3}}, {"rotate", {{"axis", {0, 1, 0}}, {"angle_deg", 90}}}}}});
     const auto s = differentiableScene(dir, scene, {});
     RenderOptions wide = restirOptions();
     wide.restir.neighbours.count = 8;
@@ -277,7 +284,8 @@ TEST(Restir, StoredReservoirsFollowMovingGeometry) {
         if (!r.valid) continue;
         EXPECT_NEAR(glm::distance(r.position, before[i] + floorShift), 0.0f, 1e-5f) << i;
         if (r.W > 0.0f) {
-            EXPECT_NEAR(glm::distance(s->lights().resolve(r.y).position, lightsBefore[i] + lightShift), 0.0f, 1e-5f) << i;
+            EXPECT_NEAR(glm::distance(s->lights().resolve(r.y).position, lightsBefore[i] + lightShift), 0.0f, 1e-5f)
+                << i;
             ++checkedLights;
         }
     }
@@ -287,11 +295,17 @@ TEST(Restir, StoredReservoirsFollowMovingGeometry) {
 TEST(Restir, NeighboursAcrossACreaseAreRejectedByNormal) {
     TempDir dir;
     // Looking at a cube's edge: two faces with perpendicular normals meet at x = 0.5.
-    const json scene = {{"camera", {{"eye", {2.0, 0.3, 2.0}}, {"target", {0.5, 0.0, 0.5}}, {"fov_y_deg", 30}, {"width", 16}, {"height", 16}}},
-                        {"materials", {{"white", {{"type", "diffuse"}, {"albedo", 0.5}}}}},
-                        {"shapes", {{{"name", "cube"}, {"type", "cube"}, {"size", 1.0}, {"material", "white"}},
-                                    {{"name", "light"}, {"type", "rectangle"}, {"size", {1, 1}}, {"emitter", {{"radiance", 5}}},
-                                     {"transform", {{"translate", {1.5, 2.0, 1.5}}, {"rotate", {{"axis", {1, 0, 0}}, {"angle_deg", 135}}}}}}}}};
+    const json scene = {
+        {"camera",
+         {{"eye", {2.0, 0.3, 2.0}}, {"target", {0.5, 0.0, 0.5}}, {"fov_y_deg", 30}, {"width", 16}, {"height", 16}}},
+        {"materials", {{"white", {{"type", "diffuse"}, {"albedo", 0.5}}}}},
+        {"shapes",
+         {{{"name", "cube"}, {"type", "cube"}, {"size", 1.0}, {"material", "white"}},
+          {{"name", "light"},
+           {"type", "rectangle"},
+           {"size", {1, 1}},
+           {"emitter", {{"radiance", 5}}},
+           {"transform", {{"translate", {1.5, 2.0, 1.5}}, {"rotate", {{"axis", {1, 0, 0}}, {"angle_deg", 135}}}}}}}}};
     const auto s = differentiableScene(dir, scene, {});
     ReservoirStore store;
     GradientRenderer(*s).render(restirOptions(4), {.next = &store});
@@ -333,7 +347,8 @@ TEST(Restir, InteriorDerivativeWithReuseMatchesClosedForm) {
             for (int c = 0; c < 3; ++c) {
                 const double ref = pixelAverage(s->scene().cameras[0], x, y, [&](glm::dvec3 p) {
                     return albedo[c] / M_PI *
-                           (lambertIrradiance(p, polygon(1.0001), radiance[c]) - lambertIrradiance(p, polygon(0.9999), radiance[c])) /
+                           (lambertIrradiance(p, polygon(1.0001), radiance[c]) -
+                            lambertIrradiance(p, polygon(0.9999), radiance[c])) /
                            2e-4;
                 });
                 z.add(stats[size_t(y * 8 + x)].mean[c], stats[size_t(y * 8 + x)].standardError[c], ref);

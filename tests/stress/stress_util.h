@@ -6,9 +6,9 @@
 #include <string>
 #include <vector>
 
-#include "tests/support/test_scene.h"
 #include <psdr/core/loss.h>
 #include <psdr/integrators/pipeline/frame_sequence.h>
+#include "tests/support/test_scene.h"
 
 namespace psdr::test {
 
@@ -19,8 +19,8 @@ inline bool allFinite(const Image& image) {
 }
 
 struct EstimatorRun {
-    Image pt, ris, restir;       // forward images (ReSTIR: last of 3 frames)
-    uint64_t nonFinite = 0;      // samples and paths dropped over all passes
+    Image pt, ris, restir;   // forward images (ReSTIR: last of 3 frames)
+    uint64_t nonFinite = 0;  // samples and paths dropped over all passes
 };
 
 inline RenderOptions stressOptions(Method method, int spp = 4) {
@@ -55,10 +55,12 @@ inline EstimatorRun runAllEstimators(DifferentiableScene& s, int spp = 4) {
         }
         const RenderResult image = renderer.render(gradientOptions);
         const Image black(image.image.width(), image.image.height(), Color(0.0f));
-        const GradientResult g = renderer.backward(evaluateLoss(LossType::L2, image.image, black).gradient, gradientOptions);
+        const GradientResult g =
+            renderer.backward(evaluateLoss(LossType::L2, image.image, black).gradient, gradientOptions);
         for (double v : g.gradient) EXPECT_TRUE(std::isfinite(v));
         run.nonFinite += g.nonFinite;
-        for (ad::ParamIndex k = 0; k < s.parameters().size(); k += std::max<ad::ParamIndex>(1, s.parameters().size() / 4)) {
+        for (ad::ParamIndex k = 0; k < s.parameters().size();
+             k += std::max<ad::ParamIndex>(1, s.parameters().size() / 4)) {
             const RenderResult d = renderer.derivativeImage(k, gradientOptions);
             EXPECT_TRUE(allFinite(d.image)) << "parameter " << k;
             run.nonFinite += d.nonFinite;

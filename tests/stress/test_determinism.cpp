@@ -6,9 +6,9 @@
 
 #include <cstring>
 
-#include "tests/support/scenes.h"
 #include <psdr/core/parallel.h>
 #include "stress_util.h"
+#include "tests/support/scenes.h"
 
 namespace psdr::test {
 namespace {
@@ -47,7 +47,9 @@ TEST(Determinism, ImagesAndGradientsAreBitIdenticalAtOneAndTwoThreads) {
         SCOPED_TRACE(methodName(method));
         const Outputs one = run(*s, method, 1), two = run(*s, method, 2);
         ASSERT_EQ(one.image.pixelCount(), two.image.pixelCount());
-        EXPECT_EQ(std::memcmp(one.image.pixels().data(), two.image.pixels().data(), one.image.pixelCount() * sizeof(Color)), 0);
+        EXPECT_EQ(
+            std::memcmp(one.image.pixels().data(), two.image.pixels().data(), one.image.pixelCount() * sizeof(Color)),
+            0);
         ASSERT_EQ(one.gradient.size(), two.gradient.size());
         size_t differing = 0, nonZero = 0;
         for (size_t i = 0; i < one.gradient.size(); ++i) {

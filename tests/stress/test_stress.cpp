@@ -9,10 +9,10 @@
 #include <limits>
 #include <span>
 
-#include "tests/support/scenes.h"
 #include <psdr/core/error.h>
 #include <psdr/reservoir/spatiotemporal_reuse.h>
 #include "stress_util.h"
+#include "tests/support/scenes.h"
 
 namespace psdr::test {
 namespace {
@@ -20,7 +20,11 @@ namespace {
 using nlohmann::json;
 
 json lightAbove(json transform, json size = {1, 1}, json radiance = {5, 4, 3}) {
-    return {{"name", "light"}, {"type", "rectangle"}, {"size", size}, {"emitter", {{"radiance", radiance}}}, {"transform", transform}};
+    return {{"name", "light"},
+            {"type", "rectangle"},
+            {"size", size},
+            {"emitter", {{"radiance", radiance}}},
+            {"transform", transform}};
 }
 
 const json kFacingDown = {{"axis", {1, 0, 0}}, {"angle_deg", 180}};
@@ -31,16 +35,18 @@ const json kFacingDown = {{"axis", {1, 0, 0}}, {"angle_deg", 180}};
 TEST(Stress, DegenerateAndSliverTriangles) {
     TempDir dir;
     const std::string degenerate =
-        "v 2 0 0\nv 3 0 0\nv 4 0 0\n"        // 4-6: collinear
-        "v 0.5 0.5 0\nv 0.5 0.5 0\nv 1 1 0\n"  // 7-9: 7 and 8 coincide
-        "v -1 -1 0\n"                         // 10: a face of three copies of it
+        "v 2 0 0\nv 3 0 0\nv 4 0 0\n"                   // 4-6: collinear
+        "v 0.5 0.5 0\nv 0.5 0.5 0\nv 1 1 0\n"           // 7-9: 7 and 8 coincide
+        "v -1 -1 0\n"                                   // 10: a face of three copies of it
         "v -2 -0.5 0\nv 2 -0.5 0\nv -2 -0.4999999 0\n"  // 11-13: sliver
         "f 4 5 6\nf 7 8 9\nf 10 10 10\nf 11 12 13\n";
     dir.write("floor.obj", "v -2 -2 0\nv 2 -2 0\nv 2 2 0\nv -2 2 0\n" + degenerate + "f 1 2 3\nf 1 3 4\n");
-    dir.write("light.obj", "v -0.5 -0.5 1\nv -0.5 0.5 1\nv 0.5 0.5 1\nv 0.5 -0.5 1\n" + degenerate + "f 1 2 3\nf 1 3 4\n");
+    dir.write("light.obj",
+              "v -0.5 -0.5 1\nv -0.5 0.5 1\nv 0.5 0.5 1\nv 0.5 -0.5 1\n" + degenerate + "f 1 2 3\nf 1 3 4\n");
     json scene = floorUnderLight();
-    scene["shapes"] = {{{"name", "floor"}, {"type", "mesh"}, {"file", "floor.obj"}, {"material", "floor"}},
-                       {{"name", "light"}, {"type", "mesh"}, {"file", "light.obj"}, {"emitter", {{"radiance", {5, 4, 3}}}}}};
+    scene["shapes"] = {
+        {{"name", "floor"}, {"type", "mesh"}, {"file", "floor.obj"}, {"material", "floor"}},
+        {{"name", "light"}, {"type", "mesh"}, {"file", "light.obj"}, {"emitter", {{"radiance", {5, 4, 3}}}}}};
     auto s = differentiableScene(dir, scene, {"floor.vertices", "light.vertices", "floor.albedo", "light.radiance"});
     const EstimatorRun run = runAllEstimators(*s);
     EXPECT_GT(imageMean(run.pt), 0.0);
@@ -67,8 +73,10 @@ TEST(Stress, EmittersTouchingAndIntersectingReceivers) {
 TEST(Stress, GrazingAngles) {
     TempDir dir;
     json scene = floorUnderLight();
-    scene["shapes"][1] = lightAbove({{"translate", {0.3, 0.2, 0.25}}, {"rotate", {{"axis", {0, 1, 0}}, {"angle_deg", 90}}}}, {0.5, 0.5});
-    scene["camera"] = {{"eye", {-1.5, 0.2, 0.01}}, {"target", {0.3, 0.2, 0}}, {"fov_y_deg", 30}, {"width", 8}, {"height", 8}};
+    scene["shapes"][1] =
+        lightAbove({{"translate", {0.3, 0.2, 0.25}}, {"rotate", {{"axis", {0, 1, 0}}, {"angle_deg", 90}}}}, {0.5, 0.5});
+    scene["camera"] = {
+        {"eye", {-1.5, 0.2, 0.01}}, {"target", {0.3, 0.2, 0}}, {"fov_y_deg", 30}, {"width", 8}, {"height", 8}};
     auto s = differentiableScene(dir, scene, {"light.translate", "light.rotate", "floor.albedo", "light.radiance"});
     runAllEstimators(*s);
 }
@@ -92,7 +100,8 @@ TEST(Stress, RadianceOverSixteenDecades) {
         for (size_t k : {0, 2})
             for (size_t i = 0; i < byScale[1].pixelCount(); ++i)
                 for (int c = 0; c < 3; ++c)
-                    EXPECT_NEAR(byScale[k][i][c] / scales[k], byScale[1][i][c], 1e-4 * byScale[1][i][c]) << "pixel " << i;
+                    EXPECT_NEAR(byScale[k][i][c] / scales[k], byScale[1][i][c], 1e-4 * byScale[1][i][c])
+                        << "pixel " << i;
 }
 
 // A radiance whose products overflow float: those samples are dropped and counted, the image
@@ -159,7 +168,8 @@ TEST(Stress, TextureWithZeros) {
         for (int x = 0; x < 4; ++x)
             if ((x + y) % 2) texture(x, y) = Color(0.5f);
     writeImage(texture, dir.path() / "checker.exr");
-    auto s = differentiableScene(dir, floorUnderLight({{"texture", "checker.exr"}}), {"floor.albedo", "light.radiance"});
+    auto s =
+        differentiableScene(dir, floorUnderLight({{"texture", "checker.exr"}}), {"floor.albedo", "light.radiance"});
     runAllEstimators(*s);
 }
 
@@ -201,7 +211,8 @@ TEST(Stress, NeighbourQueriesWithNoNeighbour) {
     EXPECT_EQ(empty.neighbours(Vec3(0.0f), Vec3(0, 0, 1), options, 1.0f, out), 0);
 
     ReservoirStore one(1);
-    one[0] = StoredReservoir{.valid = true, .triangle = 0, .bary = Vec2(0.1f, 0.1f), .side = 1.0f, .W = 1.0f, .M = 1.0f};
+    one[0] =
+        StoredReservoir{.valid = true, .triangle = 0, .bary = Vec2(0.1f, 0.1f), .side = 1.0f, .W = 1.0f, .M = 1.0f};
     one.update(s->scene);
     const Vec3 p = one[0].position, n = one[0].normal;
     EXPECT_EQ(one.neighbours(p, n, options, 1.0f, out), 1);
@@ -227,7 +238,8 @@ TEST(Stress, ReservoirsWithZeroWeightOrConfidence) {
     EXPECT_EQ(zeros.M, 4.0f);
 
     auto merged = [](std::vector<ReuseCandidate<int>> inputs, auto target) {
-        return spatiotemporalReuse<int>(std::span<const ReuseCandidate<int>>(inputs), 20.0f, target, [](size_t) { return 0.5f; });
+        return spatiotemporalReuse<int>(std::span<const ReuseCandidate<int>>(inputs), 20.0f, target,
+                                        [](size_t) { return 0.5f; });
     };
     const auto positive = [](int, size_t) { return 1.0f; };
     // All weights zero; all confidences zero.
@@ -246,7 +258,8 @@ TEST(Stress, ReservoirsWithZeroWeightOrConfidence) {
     // confidence return the current reservoir, and a neighbour whose own target is now 0 gets
     // weight 0 (no division by its p̂).
     auto pairwise = [](std::vector<ReuseCandidate<int>> inputs, auto target) {
-        return pairwiseReuse<int>(std::span<const ReuseCandidate<int>>(inputs), 20.0f, target, [](size_t) { return 0.5f; });
+        return pairwiseReuse<int>(std::span<const ReuseCandidate<int>>(inputs), 20.0f, target,
+                                  [](size_t) { return 0.5f; });
     };
     EXPECT_EQ(pairwise({{1, 0.0f, 4.0f, 1.0f}, {2, 0.0f, 4.0f}}, positive).W, 0.0f);
     const Reservoir<int> alone = pairwise({{1, 0.5f, 4.0f, 1.0f}, {2, 1.0f, 0.0f}}, positive);

@@ -2,9 +2,9 @@
 // and differentiates (its vertices) with finite results by every estimator.
 #include <gtest/gtest.h>
 
-#include "tests/support/scenes.h"
 #include <psdr/core/resources.h>
 #include "stress_util.h"
+#include "tests/support/scenes.h"
 
 namespace psdr::test {
 namespace {
@@ -12,8 +12,12 @@ namespace {
 TEST(StressLargeMesh, MillionTriangleSphere) {
     TempDir dir;
     nlohmann::json scene = floorUnderLight();
-    scene["shapes"].push_back({{"name", "ball"}, {"type", "sphere"}, {"radius", 0.2}, {"subdivisions", 8},
-                               {"material", "floor"}, {"transform", {{"translate", {0.3, 0.2, 0.2}}}}});
+    scene["shapes"].push_back({{"name", "ball"},
+                               {"type", "sphere"},
+                               {"radius", 0.2},
+                               {"subdivisions", 8},
+                               {"material", "floor"},
+                               {"transform", {{"translate", {0.3, 0.2, 0.2}}}}});
     const Timer timer;
     auto s = differentiableScene(dir, scene, {"ball.vertices", "floor.albedo"});
     EXPECT_EQ(s->scene().shapes[2].mesh.triangles.size(), 1310720u);

@@ -88,14 +88,14 @@ PixelStatistics derivativeStatistics(const DifferentiableScene& s, const Gradien
         Rng cameraRng(options.seed, kPurposeCamera, options.frame, pixel, uint64_t(i));
         Rng lightRng(options.seed, kPurposeLight, options.frame, pixel, uint64_t(i));
         const Vec2 film(float(x) + cameraRng.next(), float(y) + cameraRng.next());
-        const PathSample path =
-            sampler.sample(camera, film, options.method, options.ris, lightRng, count);
+        const PathSample path = sampler.sample(camera, film, options.method, options.ris, lightRng, count);
         moments.add(interior.contributes(path) ? sweepDerivative(interior, path, k) : Color(0.0f));
     }
     return moments.statistics();
 }
 
-std::vector<PixelStatistics> statisticsOverRuns(int runs, uint64_t seed0, const std::function<Image(uint64_t seed)>& run) {
+std::vector<PixelStatistics> statisticsOverRuns(int runs, uint64_t seed0,
+                                                const std::function<Image(uint64_t seed)>& run) {
     std::vector<Moments> moments;
     for (int r = 0; r < runs; ++r) {
         const Image image = run(seed0 + uint64_t(r));

@@ -4,11 +4,11 @@
 #include <filesystem>
 #include <functional>
 #include <memory>
-#include <nlohmann/json.hpp>
 #include <string>
+#include <nlohmann/json.hpp>
 
-#include <psdr/core/light_sampler.h>
 #include <psdr/core/io/scene_loader.h>
+#include <psdr/core/light_sampler.h>
 #include <psdr/geometry/ray_tracer.h>
 #include <psdr/integrators/forward/forward_renderer.h>
 #include <psdr/integrators/pipeline/gradient_renderer.h>
@@ -54,7 +54,8 @@ PixelStatistics derivativeStatistics(const DifferentiableScene& s, const Gradien
 // Per-pixel mean and standard error over independent runs (seeds seed0, seed0+1, ...) of an image
 // function, e.g. the frame mean of a ReSTIR sequence (frames within a run are correlated, runs are
 // not, so the spread across runs is an honest error).
-std::vector<PixelStatistics> statisticsOverRuns(int runs, uint64_t seed0, const std::function<Image(uint64_t seed)>& run);
+std::vector<PixelStatistics> statisticsOverRuns(int runs, uint64_t seed0,
+                                                const std::function<Image(uint64_t seed)>& run);
 
 // Mean and standard error over `runs` independent runs of a scalar estimate (seeds 100, 101, ...).
 struct Estimate {

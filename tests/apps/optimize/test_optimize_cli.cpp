@@ -9,8 +9,8 @@
 #include <chrono>
 #include <fstream>
 #include <thread>
-#include "tests/support/cli_runner.h"
 #include "optimize_fixture.h"
+#include "tests/support/cli_runner.h"
 
 namespace psdr::test {
 namespace {
@@ -45,7 +45,8 @@ int stopWithSigterm(pid_t pid) {
 
 // Waits (at most 30 s) until loss.csv has `rows` iterations.
 void waitForRows(const std::filesystem::path& csv, size_t rows) {
-    for (int wait = 0; wait < 600 && lines(csv).size() < rows + 1; ++wait) std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    for (int wait = 0; wait < 600 && lines(csv).size() < rows + 1; ++wait)
+        std::this_thread::sleep_for(std::chrono::milliseconds(50));
 }
 
 std::string optimize(const TempDir& dir, const nlohmann::json& config, const std::string& name, const std::string& out,
@@ -84,33 +85,47 @@ TEST(OptimizeCli, BadConfigsGetOneClearLineAndNoOutput) {
     const std::vector<std::tuple<std::string, std::string, std::string>> cases = {
         {"malformed", "{\"scene\": ", "malformed JSON"},
         {"unknown_field", with([](auto& c) { c["iteratons"] = 5; }), "iteratons: unknown field"},
-        {"unknown_parameter", with(rename("canvas.colour")), "parameters[0].name: canvas.colour: unknown parameter 'colour'"},
-        {"unknown_material", with(rename("paint.albedo")), "parameters[0].name: paint.albedo: no material named 'paint'"},
+        {"unknown_parameter", with(rename("canvas.colour")),
+         "parameters[0].name: canvas.colour: unknown parameter 'colour'"},
+        {"unknown_material", with(rename("paint.albedo")),
+         "parameters[0].name: paint.albedo: no material named 'paint'"},
         {"component_selector", with(rename("canvas.albedo.r")),
          "parameters[0].name: canvas.albedo.r: selects part of canvas.albedo; a parameter is optimised whole"},
-        {"element_selector", with(rename("fill.translate[0]")), "parameters[0].name: fill.translate[0]: selects part of fill.translate"},
+        {"element_selector", with(rename("fill.translate[0]")),
+         "parameters[0].name: fill.translate[0]: selects part of fill.translate"},
         {"target_size", with(targets("small.exr")), "targets[0]: image is 16x16 but camera 0 of the scene is 32x32"},
         {"missing_target", with(targets("nope.exr")), "targets[0]: file not found"},
         {"negative_lr", with([](auto& c) { c["parameters"][0]["lr"] = -0.1; }), "parameters[0].lr: must be positive"},
         {"zero_iterations", with([](auto& c) { c["iterations"] = 0; }), "iterations: must be in [1, "},
-        {"unknown_term", with([](auto& c) { c["terms"] = {"interior", "sideways"}; }), "terms[1]: unknown term 'sideways'"},
+        {"unknown_term", with([](auto& c) {
+             c["terms"] = {"interior", "sideways"};
+         }),
+         "terms[1]: unknown term 'sideways'"},
         {"edge_epsilon", with([](auto& c) { c["edge_epsilon"] = 1.0; }), "edge_epsilon: must lie in (0, 1)"},
         {"reference_size", with([](auto& c) { c["reference"]["canvas.albedo"] = "small.exr"; }),
          "reference.canvas.albedo: image is 16x16 but the texture is 8x8"},
         {"unknown_method", with([](auto& c) { c["method"] = "magic"; }), "method: unknown method 'magic'"},
         {"resolution_shape", with([](auto& c) { c["resolution"] = {64}; }), "resolution: expected [width, height]"},
-        {"resolution_zero", with([](auto& c) { c["resolution"] = {64, 0}; }), "resolution[1]: must be in [1, "},
-        {"reuse_weights", with([](auto& c) { c["restir"] = {{"weights", "magic"}}; }),
+        {"resolution_zero", with([](auto& c) {
+             c["resolution"] = {64, 0};
+         }),
+         "resolution[1]: must be in [1, "},
+        {"reuse_weights", with([](auto& c) {
+             c["restir"] = {{"weights", "magic"}};
+         }),
          "restir.weights: unknown reuse weights 'magic' (auto, algorithm3 or pairwise)"},
-        {"reference_without_target_scene",
-         with([&](auto& c) {
+        {"reference_without_target_scene", with([&](auto& c) {
              targets("small.exr")(c);
              c["reference"]["canvas.albedo"] = "target_scene";
          }),
          "reference.canvas.albedo: \"target_scene\" needs a target scene"},
-        {"laplacian_weights", with([](auto& c) { c["parameters"][0]["laplacian"] = {{"weight", 1}, {"weights", "harmonic"}}; }),
+        {"laplacian_weights", with([](auto& c) {
+             c["parameters"][0]["laplacian"] = {{"weight", 1}, {"weights", "harmonic"}};
+         }),
          "parameters[0].laplacian.weights: unknown weights 'harmonic' (uniform or cotangent)"},
-        {"laplacian_on_texture", with([](auto& c) { c["parameters"][0]["laplacian"] = {{"weight", 1}}; }),
+        {"laplacian_on_texture", with([](auto& c) {
+             c["parameters"][0]["laplacian"] = {{"weight", 1}};
+         }),
          "parameters[0].laplacian: only <shape>.vertices parameters have a mesh to smooth (got 'canvas.albedo')"},
         {"bound_beyond_float", with([](auto& c) { c["parameters"][0]["max"] = 1e39; }),
          "parameters[0].max: number is out of the float range"},
@@ -125,8 +140,12 @@ TEST(OptimizeCli, BadConfigsGetOneClearLineAndNoOutput) {
         EXPECT_EQ(std::count(r.stderrText.begin(), r.stderrText.end(), '\n'), 1) << name << ": " << r.stderrText;
         EXPECT_FALSE(std::filesystem::exists(out)) << name;
     }
-    EXPECT_NE(run("optimize " + (dir.path() / "missing.json").string() + " -o " + (dir.path() / "o").string(), dir).exitCode, 0);
-    EXPECT_NE(run("optimize " + dir.write("ok.json", good.dump()).string() + " -o " + (dir.path() / "o").string() + " --resume", dir)
+    EXPECT_NE(
+        run("optimize " + (dir.path() / "missing.json").string() + " -o " + (dir.path() / "o").string(), dir).exitCode,
+        0);
+    EXPECT_NE(run("optimize " + dir.write("ok.json", good.dump()).string() + " -o " + (dir.path() / "o").string() +
+                      " --resume",
+                  dir)
                   .exitCode,
               0);  // nothing to resume from
 }
@@ -139,17 +158,19 @@ TEST(OptimizeCli, WritesLossCsvSnapshotsReportAndAnAtomicCheckpoint) {
     config["checkpoint_every"] = 2;
     const CommandResult r = run(optimize(dir, config, "config.json", "out"), dir);
     ASSERT_EQ(r.exitCode, 0) << r.stderrText;
-    EXPECT_NE(r.stderrText.find("report: " + (dir.path() / "out" / "index.html").string()), std::string::npos) << r.stderrText;
+    EXPECT_NE(r.stderrText.find("report: " + (dir.path() / "out" / "index.html").string()), std::string::npos)
+        << r.stderrText;
     const std::filesystem::path out = dir.path() / "out";
     const std::vector<std::string> csv = lines(out / "loss.csv");
     ASSERT_EQ(csv.size(), 7u);
     EXPECT_EQ(csv[0], "iteration,loss,seconds,param_error");
     EXPECT_EQ(csv[1].rfind("0,", 0), 0u);
     EXPECT_EQ(csv[6].rfind("5,", 0), 0u);
-    for (const char* file : {"index.html", "loss.svg", "params.json", "config.json", "checkpoint.cbor", "targets/view0.exr",
-                             "reference/canvas.albedo.png", "snapshots/000003/view0.png", "snapshots/000006/view0.png",
-                             "snapshots/000006/canvas.albedo.png", "snapshots/000006/canvas.albedo.exr", "snapshots/000000/view0.png",
-                             "parameters.csv", "plots/parameter_error.svg"})
+    for (const char* file :
+         {"index.html", "loss.svg", "params.json", "config.json", "checkpoint.cbor", "targets/view0.exr",
+          "reference/canvas.albedo.png", "snapshots/000003/view0.png", "snapshots/000006/view0.png",
+          "snapshots/000006/canvas.albedo.png", "snapshots/000006/canvas.albedo.exr", "snapshots/000000/view0.png",
+          "parameters.csv", "plots/parameter_error.svg"})
         EXPECT_TRUE(std::filesystem::exists(out / file)) << file;
     const Image view = readImage(out / "snapshots/000006/view0.png");
     EXPECT_EQ(view.width(), 3 * 32 + 4);  // rendered | target | difference
@@ -181,7 +202,8 @@ TEST(OptimizeCli, ResumeContinuesBitForBit) {
     const Image b = readImage(dir.path() / "split/snapshots/000008/canvas.albedo.exr");
     ASSERT_EQ(a.pixelCount(), b.pixelCount());
     for (size_t i = 0; i < a.pixelCount(); ++i) EXPECT_EQ(a[i], b[i]) << i;
-    const std::vector<std::string> csvA = lines(dir.path() / "full/loss.csv"), csvB = lines(dir.path() / "split/loss.csv");
+    const std::vector<std::string> csvA = lines(dir.path() / "full/loss.csv"),
+                                   csvB = lines(dir.path() / "split/loss.csv");
     ASSERT_EQ(csvA.size(), 9u);
     ASSERT_EQ(csvB.size(), 9u);
     auto withoutSeconds = [](const std::string& row) {  // iteration,loss,seconds,param_error
@@ -199,7 +221,8 @@ TEST(OptimizeCli, ResumeContinuesBitForBit) {
     changed["parameters"][0]["lr"] = 0.01;
     const CommandResult refused = run(optimize(dir, changed, "changed.json", "split", "--resume"), dir);
     EXPECT_EQ(refused.exitCode, 1);
-    EXPECT_NE(refused.stderrText.find("changed.json: parameters: differs from the checkpoint's config"), std::string::npos)
+    EXPECT_NE(refused.stderrText.find("changed.json: parameters: differs from the checkpoint's config"),
+              std::string::npos)
         << refused.stderrText;
 }
 
@@ -219,9 +242,10 @@ TEST(OptimizeCli, TheReportFollowsEveryParameter) {
     const std::filesystem::path out = dir.path() / "out";
     const std::vector<std::string> csv = lines(out / "parameters.csv");
     ASSERT_EQ(csv.size(), 5u);  // the header and iterations 0 to 3
-    EXPECT_EQ(csv[0],
-              "iteration,spot.radiance.r,spot.radiance.g,spot.radiance.b,fill.translate.x,fill.translate.y,fill.translate.z,"
-              "canvas.albedo.rmse,spot.radiance.rmse,fill.translate.rmse");
+    EXPECT_EQ(
+        csv[0],
+        "iteration,spot.radiance.r,spot.radiance.g,spot.radiance.b,fill.translate.x,fill.translate.y,fill.translate.z,"
+        "canvas.albedo.rmse,spot.radiance.rmse,fill.translate.rmse");
     // The start: radiance 150 against (160, 150, 140), RMSE sqrt(200 / 3); fill at its true place.
     EXPECT_EQ(csv[1].rfind("0,150,150,150,0,0,2.5,", 0), 0u) << csv[1];
     EXPECT_NE(csv[1].find(",8.16496581,0"), std::string::npos) << csv[1];
@@ -233,8 +257,10 @@ TEST(OptimizeCli, TheReportFollowsEveryParameter) {
     }
     std::ifstream in(out / "index.html");
     const std::string html((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-    for (const char* part : {"src=\"plots/spot.radiance.svg\"", "src=\"plots/parameter_error.svg\"", "id=\"snapshot\" min=\"0\" max=\"2\"",
-                             "const snapshots = [\"000000\", \"000002\", \"000003\"]", "<td>spot.radiance</td><td>150, 150, 150 (iteration 0)</td>"})
+    for (const char* part :
+         {"src=\"plots/spot.radiance.svg\"", "src=\"plots/parameter_error.svg\"", "id=\"snapshot\" min=\"0\" max=\"2\"",
+          "const snapshots = [\"000000\", \"000002\", \"000003\"]",
+          "<td>spot.radiance</td><td>150, 150, 150 (iteration 0)</td>"})
         EXPECT_NE(html.find(part), std::string::npos) << part;
 }
 
@@ -268,7 +294,8 @@ TEST(OptimizeCli, ASecondRunIntoALockedDirectoryFails) {
     for (const char* flags : {"--overwrite", "--resume", ""}) {
         const CommandResult second = run(optimize(dir, config, "short.json", "out", flags), dir);
         EXPECT_EQ(second.exitCode, 1) << flags;
-        EXPECT_NE(second.stderrText.find("another psdr-restir optimize is writing to this directory"), std::string::npos)
+        EXPECT_NE(second.stderrText.find("another psdr-restir optimize is writing to this directory"),
+                  std::string::npos)
             << flags << ": " << second.stderrText;
     }
     EXPECT_EQ(stopWithSigterm(pid), 130);
@@ -307,13 +334,15 @@ TEST(OptimizeCli, NonEmptyOutputNeedsResumeOrOverwrite) {
     dir.write("out/notes.txt", "mine");
     const CommandResult foreign = run(optimize(dir, config, "config.json", "out", "--overwrite"), dir);
     EXPECT_EQ(foreign.exitCode, 1);
-    EXPECT_NE(foreign.stderrText.find("holds 'notes.txt', which psdr-restir optimize does not write"), std::string::npos)
+    EXPECT_NE(foreign.stderrText.find("holds 'notes.txt', which psdr-restir optimize does not write"),
+              std::string::npos)
         << foreign.stderrText;
     EXPECT_TRUE(std::filesystem::exists(out / "notes.txt"));
     EXPECT_TRUE(std::filesystem::exists(out / "checkpoint.cbor"));
 
     const std::string original = config.dump(2);
-    const CommandResult own = run("optimize " + (dir.path() / "config.json").string() + " -o " + dir.path().string() + " --overwrite", dir);
+    const CommandResult own =
+        run("optimize " + (dir.path() / "config.json").string() + " -o " + dir.path().string() + " --overwrite", dir);
     EXPECT_EQ(own.exitCode, 1);
     EXPECT_NE(own.stderrText.find("-o: is the config's own directory"), std::string::npos) << own.stderrText;
     std::ifstream kept(dir.path() / "config.json");
@@ -340,7 +369,8 @@ TEST(OptimizeCli, ResumeRefusesChangedInputsAndACorruptedCheckpoint) {
     nlohmann::json brighter = canvasScene("start.exr");
     brighter["shapes"][2]["emitter"]["radiance"] = {151, 150, 150};
     dir.write("scene.json", brighter.dump(2));
-    expectRefused("config.json: scene: " + (dir.path() / "scene.json").string() + " changed since the checkpoint was written");
+    expectRefused("config.json: scene: " + (dir.path() / "scene.json").string() +
+                  " changed since the checkpoint was written");
     dir.write("scene.json", scene);
 
     writeImage(Image(8, 8, Color(0.25f)), dir.path() / "start.exr");

@@ -6,10 +6,10 @@
 #include <cmath>
 #include <cstdio>
 #include <functional>
-#include <psdr/core/io/scene_loader.h>
-#include <psdr/core/error.h>
 #include <psdr/apps/optimize/checkpoint.h>
 #include <psdr/apps/optimize/optimization_loop.h>
+#include <psdr/core/error.h>
+#include <psdr/core/io/scene_loader.h>
 #include "optimize_fixture.h"
 
 namespace psdr::test {
@@ -24,8 +24,8 @@ double recover(const std::string& method, int iterations, bool decorrelate) {
     OptimizationLoop loop(readOptimizationConfig(dir.write("config.json", config.dump(2))));
     EXPECT_NEAR(*loop.parameterError(), 0.23, 0.02);  // the grey start
     while (!loop.finished()) loop.step();
-    std::printf("%s%s: parameter RMSE %.4f after %d iterations\n", method.c_str(), decorrelate ? " (independent ∂L/∂I)" : "",
-                *loop.parameterError(), iterations);
+    std::printf("%s%s: parameter RMSE %.4f after %d iterations\n", method.c_str(),
+                decorrelate ? " (independent ∂L/∂I)" : "", *loop.parameterError(), iterations);
     return *loop.parameterError();
 }
 
@@ -81,10 +81,13 @@ TEST(OptimizeLoop, InMemorySceneAndTargetsRunAsTheFiles) {
         }
         return std::string("no error");
     };
-    EXPECT_EQ(error([&] { OptimizationLoop(parseOptimizationConfig(config.dump(), dir.path()), scene, {targets[0], targets[0]}); }),
+    EXPECT_EQ(error([&] {
+                  OptimizationLoop(parseOptimizationConfig(config.dump(), dir.path()), scene, {targets[0], targets[0]});
+              }),
               "<in-memory config>: targets: 2 image(s) for 1 camera(s)");
-    EXPECT_EQ(error([&] { OptimizationLoop(parseOptimizationConfig(config.dump(), dir.path()), scene, {Image(4, 4)}); }),
-              "<in-memory config>: targets[0]: image is 4x4 but camera 0 of the scene is 32x32");
+    EXPECT_EQ(
+        error([&] { OptimizationLoop(parseOptimizationConfig(config.dump(), dir.path()), scene, {Image(4, 4)}); }),
+        "<in-memory config>: targets[0]: image is 4x4 but camera 0 of the scene is 32x32");
     config["scene"] = "scene.json";
     EXPECT_EQ(error([&] { (void)parseOptimizationConfig(config.dump(), dir.path()); }),
               "<in-memory config>: scene: the scene and the targets are given in memory: leave this out");
@@ -100,14 +103,26 @@ TEST(OptimizeLoop, IndependentLossSamplesRemoveTheCorrelationBias) {
 // A floor, a square occluder above it and an area emitter, seen by a camera between occluder and
 // floor: only the shadow shows where the occluder is (paper Fig. 10 analogue).
 nlohmann::json shadowOnlyScene(double occluderX) {
-    return {{"camera", {{"eye", {0.0, 0.0, 0.45}}, {"target", {0.0, 0.0, 0.0}}, {"up", {0, 1, 0}}, {"fov_y_deg", 90},
-                        {"width", 16}, {"height", 16}}},
-            {"materials", {{"floor", {{"type", "diffuse"}, {"albedo", 0.5}}}, {"black", {{"type", "diffuse"}, {"albedo", 0.0}}}}},
+    return {{"camera",
+             {{"eye", {0.0, 0.0, 0.45}},
+              {"target", {0.0, 0.0, 0.0}},
+              {"up", {0, 1, 0}},
+              {"fov_y_deg", 90},
+              {"width", 16},
+              {"height", 16}}},
+            {"materials",
+             {{"floor", {{"type", "diffuse"}, {"albedo", 0.5}}}, {"black", {{"type", "diffuse"}, {"albedo", 0.0}}}}},
             {"shapes",
              {{{"name", "floor"}, {"type", "rectangle"}, {"size", {6, 6}}, {"material", "floor"}},
-              {{"name", "occluder"}, {"type", "rectangle"}, {"size", {0.4, 0.4}}, {"material", "black"},
+              {{"name", "occluder"},
+               {"type", "rectangle"},
+               {"size", {0.4, 0.4}},
+               {"material", "black"},
                {"transform", {{"translate", {occluderX, -0.02, 0.6}}}}},
-              {{"name", "light"}, {"type", "rectangle"}, {"size", {1, 1}}, {"emitter", {{"radiance", {4, 4, 4}}}},
+              {{"name", "light"},
+               {"type", "rectangle"},
+               {"size", {1, 1}},
+               {"emitter", {{"radiance", {4, 4, 4}}}},
                {"transform", {{"translate", {0, 0, 1.5}}, {"rotate", {{"axis", {1, 0, 0}}, {"angle_deg", 180}}}}}}}}};
 }
 
@@ -120,11 +135,19 @@ double recoverFromShadow(const std::string& method) {
     TempDir dir;
     dir.write("scene.json", shadowOnlyScene(-0.05).dump(2));
     dir.write("target.json", shadowOnlyScene(0.08).dump(2));
-    const nlohmann::json config = {{"scene", "scene.json"}, {"target_scene", "target.json"}, {"target_spp", 256},
+    const nlohmann::json config = {{"scene", "scene.json"},
+                                   {"target_scene", "target.json"},
+                                   {"target_spp", 256},
                                    {"parameters", {{{"name", "occluder.translate"}, {"lr", 0.004}}}},
                                    {"reference", {{"occluder.translate", {0.08, -0.02, 0.6}}}},
-                                   {"loss", "l2"}, {"iterations", 60}, {"method", method}, {"spp", 4},
-                                   {"secondary_samples", 8192}, {"candidates", 4}, {"burn_in", 4}, {"seed", 1},
+                                   {"loss", "l2"},
+                                   {"iterations", 60},
+                                   {"method", method},
+                                   {"spp", 4},
+                                   {"secondary_samples", 8192},
+                                   {"candidates", 4},
+                                   {"burn_in", 4},
+                                   {"seed", 1},
                                    {"snapshot_every", 1000}};
     OptimizationLoop loop(readOptimizationConfig(dir.write("config.json", config.dump(2))));
     EXPECT_NEAR(*loop.parameterError(), 0.075, 1e-3);
@@ -141,10 +164,18 @@ TEST(OptimizeLoop, ShapeResumeWithRestirIsExact) {
     TempDir dir;
     dir.write("scene.json", shadowOnlyScene(-0.05).dump(2));
     dir.write("target.json", shadowOnlyScene(0.08).dump(2));
-    nlohmann::json config = {{"scene", "scene.json"}, {"target_scene", "target.json"}, {"target_spp", 16},
-                             {"parameters", {{{"name", "occluder.translate"}, {"lr", 0.004}}}}, {"loss", "l2"},
-                             {"iterations", 6}, {"method", "restir"}, {"spp", 2}, {"candidates", 2}, {"burn_in", 2},
-                             {"seed", 3}, {"snapshot_every", 1000}};
+    nlohmann::json config = {{"scene", "scene.json"},
+                             {"target_scene", "target.json"},
+                             {"target_spp", 16},
+                             {"parameters", {{{"name", "occluder.translate"}, {"lr", 0.004}}}},
+                             {"loss", "l2"},
+                             {"iterations", 6},
+                             {"method", "restir"},
+                             {"spp", 2},
+                             {"candidates", 2},
+                             {"burn_in", 2},
+                             {"seed", 3},
+                             {"snapshot_every", 1000}};
     const std::filesystem::path file = dir.write("config.json", config.dump(2));
     OptimizationLoop whole(readOptimizationConfig(file));
     while (!whole.finished()) whole.step();
@@ -172,17 +203,30 @@ nlohmann::json blobScene(double stretchX) {
     nlohmann::json cameras = nlohmann::json::array();
     for (int v = 0; v < 3; ++v) {
         const double phi = 2.0 * M_PI * v / 3.0;
-        cameras.push_back({{"eye", {1.6 * std::cos(phi), 1.6 * std::sin(phi), 0.9}}, {"target", {0, 0, 0.3}}, {"up", {0, 0, 1}},
-                           {"fov_y_deg", 35}, {"width", 32}, {"height", 32}});
+        cameras.push_back({{"eye", {1.6 * std::cos(phi), 1.6 * std::sin(phi), 0.9}},
+                           {"target", {0, 0, 0.3}},
+                           {"up", {0, 0, 1}},
+                           {"fov_y_deg", 35},
+                           {"width", 32},
+                           {"height", 32}});
     }
-    return {{"cameras", cameras},
-            {"materials", {{"white", {{"type", "diffuse"}, {"albedo", 0.7}}}, {"floor", {{"type", "diffuse"}, {"albedo", 0.4}}}}},
-            {"shapes",
-             {{{"name", "floor"}, {"type", "rectangle"}, {"size", {6, 6}}, {"material", "floor"}},
-              {{"name", "blob"}, {"type", "sphere"}, {"radius", 0.25}, {"subdivisions", 2}, {"material", "white"},
-               {"transform", {{"translate", {0, 0, 0.3}}, {"scale", {stretchX, 1, 1}}}}},
-              {{"name", "light"}, {"type", "rectangle"}, {"size", {1, 1}}, {"emitter", {{"radiance", {6, 6, 6}}}},
-               {"transform", {{"translate", {0.4, 0.3, 2.0}}, {"rotate", {{"axis", {1, 0, 0}}, {"angle_deg", 180}}}}}}}}};
+    return {
+        {"cameras", cameras},
+        {"materials",
+         {{"white", {{"type", "diffuse"}, {"albedo", 0.7}}}, {"floor", {{"type", "diffuse"}, {"albedo", 0.4}}}}},
+        {"shapes",
+         {{{"name", "floor"}, {"type", "rectangle"}, {"size", {6, 6}}, {"material", "floor"}},
+          {{"name", "blob"},
+           {"type", "sphere"},
+           {"radius", 0.25},
+           {"subdivisions", 2},
+           {"material", "white"},
+           {"transform", {{"translate", {0, 0, 0.3}}, {"scale", {stretchX, 1, 1}}}}},
+          {{"name", "light"},
+           {"type", "rectangle"},
+           {"size", {1, 1}},
+           {"emitter", {{"radiance", {6, 6, 6}}}},
+           {"transform", {{"translate", {0.4, 0.3, 2.0}}, {"rotate", {{"axis", {1, 0, 0}}, {"angle_deg", 180}}}}}}}}};
 }
 
 TEST(OptimizeLoop, MultiViewVertexOptimisationApproachesTheTargetMesh) {
@@ -199,17 +243,25 @@ TEST(OptimizeLoop, MultiViewVertexOptimisationApproachesTheTargetMesh) {
     targetScene["shapes"][1]["transform"]["scale"] = {1.3, 1, 1};
     dir.write("scene.json", blobScene(1.0).dump(2));
     dir.write("target.json", targetScene.dump(2));
-    const nlohmann::json config = {{"scene", "scene.json"}, {"target_scene", "target.json"}, {"target_spp", 128},
-                                   {"parameters", {{{"name", "blob.vertices"}, {"lr", 0.002}, {"large_steps", {{"lambda", 10}}}}}},
-                                   {"reference", {{"blob.vertices", reference}}},
-                                   {"loss", "l2"}, {"iterations", 40}, {"method", "ris"}, {"spp", 4}, {"candidates", 4},
-                                   {"seed", 1}, {"snapshot_every", 1000}};
+    const nlohmann::json config = {
+        {"scene", "scene.json"},
+        {"target_scene", "target.json"},
+        {"target_spp", 128},
+        {"parameters", {{{"name", "blob.vertices"}, {"lr", 0.002}, {"large_steps", {{"lambda", 10}}}}}},
+        {"reference", {{"blob.vertices", reference}}},
+        {"loss", "l2"},
+        {"iterations", 40},
+        {"method", "ris"},
+        {"spp", 4},
+        {"candidates", 4},
+        {"seed", 1},
+        {"snapshot_every", 1000}};
     OptimizationLoop loop(readOptimizationConfig(dir.write("config.json", config.dump(2))));
     const double start = *loop.parameterError();
     while (!loop.finished()) loop.step();
     // Measured: 0.0250 -> 0.0119.
-    std::printf("multi-view vertex optimisation: per-vertex RMS distance to the target %.4f -> %.4f in 40 iterations\n", start,
-                *loop.parameterError());
+    std::printf("multi-view vertex optimisation: per-vertex RMS distance to the target %.4f -> %.4f in 40 iterations\n",
+                start, *loop.parameterError());
     EXPECT_LT(*loop.parameterError(), 0.6 * start);
 }
 
@@ -218,10 +270,10 @@ TEST(Optimizer, AdamStepsByTheLearningRateAndRespectsBounds) {
     std::vector<float> theta = {0.5f, 0.05f, 0.5f};
     const std::vector<double> g = {2.0, 1.0, std::nan("")};
     EXPECT_EQ(adam.step(theta, g, 1.0), 1u);
-    EXPECT_NEAR(theta[0], 0.4f, 1e-6f);   // the first Adam step is lr · sign(g)
-    EXPECT_EQ(theta[1], 0.0f);            // clamped at the lower bound
-    EXPECT_EQ(theta[2], 0.5f);            // the non-finite entry is not applied ...
-    EXPECT_EQ(adam.state().m[2], 0.0);    // ... and leaves its moments alone
+    EXPECT_NEAR(theta[0], 0.4f, 1e-6f);  // the first Adam step is lr · sign(g)
+    EXPECT_EQ(theta[1], 0.0f);           // clamped at the lower bound
+    EXPECT_EQ(theta[2], 0.5f);           // the non-finite entry is not applied ...
+    EXPECT_EQ(adam.state().m[2], 0.0);   // ... and leaves its moments alone
     Optimizer sgd(OptimizerConfig{OptimizerConfig::Type::SGD}, {0.1}, {-10.0f}, {10.0f});
     std::vector<float> x = {1.0f};
     sgd.step(x, std::vector<double>{3.0}, 0.5);
@@ -249,7 +301,8 @@ TEST(Checkpoint, SpecialFilesAreRefused) {
             readCheckpoint(path);
             ADD_FAILURE() << "no error for " << path;
         } catch (const Error& e) {
-            EXPECT_NE(std::string(e.what()).find(path.string() + ": not a regular file"), std::string::npos) << e.what();
+            EXPECT_NE(std::string(e.what()).find(path.string() + ": not a regular file"), std::string::npos)
+                << e.what();
         }
     }
 }

@@ -6,12 +6,12 @@
 
 #include <cmath>
 #include <cstdio>
-#include <psdr/core/error.h>
-#include <psdr/core/mesh.h>
 #include <psdr/apps/optimize/large_steps.h>
 #include <psdr/apps/optimize/mesh_laplacian.h>
 #include <psdr/apps/optimize/optimization_loop.h>
 #include <psdr/apps/optimize/triangle_guard.h>
+#include <psdr/core/error.h>
+#include <psdr/core/mesh.h>
 #include "optimize_fixture.h"
 
 namespace psdr::test {
@@ -56,7 +56,8 @@ TEST_P(Laplacian, GradientMatchesCentralDifferences) {
         x[k] = x0;
         worst = std::max(worst, std::abs((plus - minus) / (2.0 * h) - gradient[k]));
     }
-    std::printf("R = %.6g, max |dR/dx| = %.4g, max |FD - analytic| = %.3g over %zu coordinates\n", value, largest, worst, x.size());
+    std::printf("R = %.6g, max |dR/dx| = %.4g, max |FD - analytic| = %.3g over %zu coordinates\n", value, largest,
+                worst, x.size());
     EXPECT_GT(largest, 1e-3);
     EXPECT_LT(worst, 1e-9 * largest);
 }
@@ -91,7 +92,9 @@ TEST_P(Laplacian, NoisyMeshPenaltyDecreasesUnderGradientSteps) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Weights, Laplacian, testing::Values(LaplacianWeights::Uniform, LaplacianWeights::Cotangent),
-                         [](const auto& info) { return info.param == LaplacianWeights::Uniform ? "Uniform" : "Cotangent"; });
+                         [](const auto& info) {
+                             return info.param == LaplacianWeights::Uniform ? "Uniform" : "Cotangent";
+                         });
 
 TEST(LaplacianMesh, NonManifoldFacesAreSkippedNotFatal) {
     // Three triangles on the edge (0, 1): OpenMesh's halfedges take two of them.
@@ -122,7 +125,8 @@ TEST(LargeSteps, SolvesTheSystemAndSpreadsASpike) {
             residual = std::max(residual, std::abs(y[3 * i + c] + lambda * laplacian - g[3 * i + c]));
             if (c == 0) sum += y[3 * i];
         }
-    std::printf("spike 1 -> %.4f at its vertex, %.4f at a neighbour; residual %.2g\n", y[0], y[3 * adjacency.neighbours(0)[0]], residual);
+    std::printf("spike 1 -> %.4f at its vertex, %.4f at a neighbour; residual %.2g\n", y[0],
+                y[3 * adjacency.neighbours(0)[0]], residual);
     EXPECT_LT(residual, 1e-12);
     EXPECT_NEAR(sum, 1.0, 1e-12);
     EXPECT_LT(y[0], 0.2);
@@ -149,11 +153,20 @@ TEST(TriangleGuard, CountsFlippedAndDegenerateTriangles) {
 
 // A 3×3 grid floor whose centre vertex sits off-centre, lit from behind the camera.
 nlohmann::json gridScene() {
-    return {{"camera", {{"eye", {0, 0, 3}}, {"target", {0, 0, 0}}, {"up", {0, 1, 0}}, {"fov_y_deg", 50}, {"width", 16}, {"height", 16}}},
+    return {{"camera",
+             {{"eye", {0, 0, 3}},
+              {"target", {0, 0, 0}},
+              {"up", {0, 1, 0}},
+              {"fov_y_deg", 50},
+              {"width", 16},
+              {"height", 16}}},
             {"materials", {{"white", {{"type", "diffuse"}, {"albedo", {0.7, 0.7, 0.7}}}}}},
             {"shapes",
              {{{"name", "grid"}, {"type", "mesh"}, {"file", "grid.obj"}, {"material", "white"}},
-              {{"name", "light"}, {"type", "rectangle"}, {"size", {1, 1}}, {"emitter", {{"radiance", {16, 16, 16}}}},
+              {{"name", "light"},
+               {"type", "rectangle"},
+               {"size", {1, 1}},
+               {"emitter", {{"radiance", {16, 16, 16}}}},
                {"transform", {{"translate", {0, 0, 4}}, {"rotate", {{"axis", {1, 0, 0}}, {"angle_deg", 180}}}}}}}}};
 }
 
@@ -163,14 +176,14 @@ const char* const kGridObj =
 
 // A loop optimising grid.vertices (described by `parameter`, its name added here) against a target
 // rendered from the start scene, for `iterations` RIS iterations at 1 spp.
-std::unique_ptr<OptimizationLoop> gridLoop(const TempDir& dir, nlohmann::json parameter, const nlohmann::json& optimizer,
-                                           int iterations) {
+std::unique_ptr<OptimizationLoop> gridLoop(const TempDir& dir, nlohmann::json parameter,
+                                           const nlohmann::json& optimizer, int iterations) {
     dir.write("grid.obj", kGridObj);
     dir.write("scene.json", gridScene().dump(2));
     parameter["name"] = "grid.vertices";
-    const nlohmann::json config = {{"scene", "scene.json"}, {"target_scene", "scene.json"}, {"target_spp", 4},
-                                   {"parameters", {parameter}}, {"optimizer", optimizer},
-                                   {"iterations", iterations},  {"method", "ris"},         {"spp", 1}};
+    const nlohmann::json config = {
+        {"scene", "scene.json"},  {"target_scene", "scene.json"}, {"target_spp", 4}, {"parameters", {parameter}},
+        {"optimizer", optimizer}, {"iterations", iterations},     {"method", "ris"}, {"spp", 1}};
     return std::make_unique<OptimizationLoop>(readOptimizationConfig(dir.write("config.json", config.dump(2))));
 }
 
@@ -222,7 +235,8 @@ TEST(OptimizeShape, ShapeAidsOnANonVertexParameterAreErrors) {
             OptimizationLoop loop(readOptimizationConfig(dir.write("config.json", config.dump(2))));
             ADD_FAILURE() << field << " accepted";
         } catch (const Error& e) {
-            EXPECT_NE(std::string(e.what()).find("config.json: parameters[0]." + std::string(field) + ": only <shape>.vertices"),
+            EXPECT_NE(std::string(e.what()).find("config.json: parameters[0]." + std::string(field) +
+                                                 ": only <shape>.vertices"),
                       std::string::npos)
                 << e.what();
         }

@@ -6,13 +6,13 @@
 #include <cstdlib>
 #include <fstream>
 #include <iterator>
-#include <nlohmann/json.hpp>
 #include <regex>
 #include <set>
+#include <nlohmann/json.hpp>
 
-#include "tests/support/test_scene.h"
 #include <psdr/core/parameters.h>
 #include <psdr/integrators/pipeline/frame_sequence.h>
+#include "tests/support/test_scene.h"
 
 namespace psdr::test {
 namespace {

@@ -11,12 +11,12 @@
 #include <filesystem>
 #include <fstream>
 #include <functional>
-#include <nlohmann/json.hpp>
 #include <string>
+#include <nlohmann/json.hpp>
 
 #include <psdr/core/error.h>
-#include <psdr/core/io/gltf_loader.h>
 #include <psdr/core/image.h>
+#include <psdr/core/io/gltf_loader.h>
 #include <psdr/core/io/mesh_io.h>
 
 namespace fs = std::filesystem;
@@ -93,7 +93,9 @@ bool containsPoint(const std::vector<Vec3>& points, const Vec3& p, float toleran
     return false;
 }
 
-Color srgb8(int r, int g, int b) { return Color(srgbToLinear(r / 255.0f), srgbToLinear(g / 255.0f), srgbToLinear(b / 255.0f)); }
+Color srgb8(int r, int g, int b) {
+    return Color(srgbToLinear(r / 255.0f), srgbToLinear(g / 255.0f), srgbToLinear(b / 255.0f));
+}
 
 // A GLB's two chunks, to derive variants of the binary sample assets.
 struct Glb {
@@ -163,9 +165,7 @@ TEST_F(Gltf, BoxIsTheSameFromGltfGlbAndEmbedded) {
     }
 }
 
-TEST_F(Gltf, SceneWithoutEmissionIsRejected) {
-    expectError(kGltf / "Box/glTF/Box.gltf", "no emitter", loadScene);
-}
+TEST_F(Gltf, SceneWithoutEmissionIsRejected) { expectError(kGltf / "Box/glTF/Box.gltf", "no emitter", loadScene); }
 
 TEST_F(Gltf, BoxSceneHasFactorMaterialEmitterAndAutoFramedCamera) {
     const Scene scene = loadGltfScene(emissiveCopy(kGltf / "Box/glTF/Box.gltf"), GltfLoadOptions{64});
@@ -219,7 +219,8 @@ TEST_F(Gltf, BoxTexturedDecodesTheBaseColorTexture) {
         EXPECT_GE(uv.y, 0.0f);
         EXPECT_LE(uv.y, 1.0f);
     }
-    for (const char* other : {"BoxTextured/glTF-Binary/BoxTextured.glb", "BoxTextured/glTF-Embedded/BoxTextured.gltf"}) {
+    for (const char* other :
+         {"BoxTextured/glTF-Binary/BoxTextured.glb", "BoxTextured/glTF-Embedded/BoxTextured.gltf"}) {
         SCOPED_TRACE(other);
         const TriangleMesh same = readGltfMesh(kGltf / other);
         EXPECT_EQ(same.triangles, mesh.triangles);
@@ -332,31 +333,35 @@ TEST_F(Gltf, AccessorLayoutsModesAndMirroring) {
     append(indices, 8);
 
     auto write = [&](int lastIndex) {
-        json gltf = {
-            {"asset", {{"version", "2.0"}}},
-            {"extensionsUsed", {"KHR_materials_emissive_strength"}},
-            {"scene", 0},
-            {"scenes", {{{"nodes", {0}}}}},
-            {"nodes", {{{"mesh", 0}, {"scale", {-1.0, 1.0, 1.0}}, {"translation", {0.0, 0.0, -2.0}}}}},
-            {"meshes",
-             {{{"name", "quad"},
-               {"primitives",
-                {{{"attributes", {{"POSITION", 0}, {"TEXCOORD_0", 1}}}, {"indices", 2}, {"material", 0}},
-                 {{"attributes", {{"POSITION", 0}}}, {"mode", 0}},
-                 {{"attributes", {{"POSITION", 3}}}}}}}}},
-            {"materials",
-             {{{"name", "glow"},
-               {"emissiveFactor", {2.0, 1.0, 0.5}},
-               {"extensions", {{"KHR_materials_emissive_strength", {{"emissiveStrength", 3.0}}}}}}}},
-            {"buffers", {{{"uri", "quad.bin"}, {"byteLength", bin.size()}}}},
-            {"bufferViews",
-             {{{"buffer", 0}, {"byteOffset", 0}, {"byteLength", 64}, {"byteStride", 16}},
-              {{"buffer", 0}, {"byteOffset", 64}, {"byteLength", 6}}}},
-            {"accessors",
-             {{{"bufferView", 0}, {"componentType", 5126}, {"count", 4}, {"type", "VEC3"}},
-              {{"bufferView", 0}, {"byteOffset", 12}, {"componentType", 5123}, {"normalized", true}, {"count", 4}, {"type", "VEC2"}},
-              {{"bufferView", 1}, {"componentType", 5121}, {"count", 6}, {"type", "SCALAR"}},
-              {{"bufferView", 0}, {"componentType", 5126}, {"count", 3}, {"type", "VEC3"}}}}};
+        json gltf = {{"asset", {{"version", "2.0"}}},
+                     {"extensionsUsed", {"KHR_materials_emissive_strength"}},
+                     {"scene", 0},
+                     {"scenes", {{{"nodes", {0}}}}},
+                     {"nodes", {{{"mesh", 0}, {"scale", {-1.0, 1.0, 1.0}}, {"translation", {0.0, 0.0, -2.0}}}}},
+                     {"meshes",
+                      {{{"name", "quad"},
+                        {"primitives",
+                         {{{"attributes", {{"POSITION", 0}, {"TEXCOORD_0", 1}}}, {"indices", 2}, {"material", 0}},
+                          {{"attributes", {{"POSITION", 0}}}, {"mode", 0}},
+                          {{"attributes", {{"POSITION", 3}}}}}}}}},
+                     {"materials",
+                      {{{"name", "glow"},
+                        {"emissiveFactor", {2.0, 1.0, 0.5}},
+                        {"extensions", {{"KHR_materials_emissive_strength", {{"emissiveStrength", 3.0}}}}}}}},
+                     {"buffers", {{{"uri", "quad.bin"}, {"byteLength", bin.size()}}}},
+                     {"bufferViews",
+                      {{{"buffer", 0}, {"byteOffset", 0}, {"byteLength", 64}, {"byteStride", 16}},
+                       {{"buffer", 0}, {"byteOffset", 64}, {"byteLength", 6}}}},
+                     {"accessors",
+                      {{{"bufferView", 0}, {"componentType", 5126}, {"count", 4}, {"type", "VEC3"}},
+                       {{"bufferView", 0},
+                        {"byteOffset", 12},
+                        {"componentType", 5123},
+                        {"normalized", true},
+                        {"count", 4},
+                        {"type", "VEC2"}},
+                       {{"bufferView", 1}, {"componentType", 5121}, {"count", 6}, {"type", "SCALAR"}},
+                       {{"bufferView", 0}, {"componentType", 5126}, {"count", 3}, {"type", "VEC3"}}}}};
         bin[64 + 5] = char(lastIndex);
         std::ofstream(dir_ / "quad.bin", std::ios::binary) << bin;
         const fs::path path = dir_ / "quad.gltf";
@@ -421,7 +426,8 @@ TEST_F(Gltf, BadImagesNameTheFileAndTheImage) {
         return dir_ / name;
     };
     // The fuzz_gltf finding (fuzz/regressions/gltf/): the image's bufferView ends beyond the buffer.
-    const fs::path pastEnd = variant("past-end.glb", [&](Glb& g) { g.gltf["bufferViews"][view]["byteLength"] = g.bin.size(); });
+    const fs::path pastEnd =
+        variant("past-end.glb", [&](Glb& g) { g.gltf["bufferViews"][view]["byteLength"] = g.bin.size(); });
     expectError(pastEnd, "images[0].bufferView: bufferView extends past the end of its buffer", loadScene);
     EXPECT_EQ(readGltfMesh(pastEnd).triangleCount(), 12u);  // a mesh decodes no image
     // Chunks past the end of the data are refused before libpng reads them (OpenImageIO leaks then).
@@ -429,8 +435,8 @@ TEST_F(Gltf, BadImagesNameTheFileAndTheImage) {
                 "images[0]: PNG chunks run past the end of the image data", loadScene);
     expectError(variant("bad-ihdr.glb", [&](Glb& g) { g.bin.replace(offset + 16, 13, 13, 'x'); }),
                 "images[0]: cannot read png image (", loadScene);
-    expectError(variant("not-png.glb", [&](Glb& g) { g.bin[offset] = 'x'; }), "images[0]: image is neither PNG nor JPEG",
-                loadScene);
+    expectError(variant("not-png.glb", [&](Glb& g) { g.bin[offset] = 'x'; }),
+                "images[0]: image is neither PNG nor JPEG", loadScene);
     expectError(variant("huge.glb",
                         [&](Glb& g) {
                             // IHDR with width 20000; libpng checks the chunk's CRC, so it is recomputed.
@@ -509,7 +515,8 @@ TEST_F(Gltf, DeepNodeChainsLoadAndSecondParentsAreRefused) {
 
     gltf["nodes"][first]["children"].push_back(first + kDepth - 1);  // the last node gets a second parent
     std::ofstream(dir_ / "two_parents.gltf") << gltf.dump();
-    expectError(dir_ / "two_parents.gltf", "nodes[" + std::to_string(first + kDepth - 1) + "]: node is reached twice", loadScene);
+    expectError(dir_ / "two_parents.gltf", "nodes[" + std::to_string(first + kDepth - 1) + "]: node is reached twice",
+                loadScene);
 }
 
 // tinygltf converts extras by recursion: 100,000 nested arrays overflowed the stack.

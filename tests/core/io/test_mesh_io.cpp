@@ -79,12 +79,12 @@ TEST_F(MeshIO, ObjCountsMatchTheAssets) {
         size_t vertices, triangles;
         bool uvs, normals;
     };
-    for (const Expected& e : {Expected{"bunny/bunny.obj", 3301, 6598, false, true},
-                              Expected{"teapot/teapot.obj", 3644, 6320, false, false},
-                              Expected{"sphere/sphere.obj", 642, 1280, false, false},
-                              Expected{"torusknot/torusknot.obj", 880, 1760, false, false},
-                              Expected{"spot/spot_triangulated.obj", 2930, 5856, true, false},
-                              Expected{"cube/cube.obj", 26, 48, true, true}}) {
+    for (const Expected& e :
+         {Expected{"bunny/bunny.obj", 3301, 6598, false, true}, Expected{"teapot/teapot.obj", 3644, 6320, false, false},
+          Expected{"sphere/sphere.obj", 642, 1280, false, false},
+          Expected{"torusknot/torusknot.obj", 880, 1760, false, false},
+          Expected{"spot/spot_triangulated.obj", 2930, 5856, true, false},
+          Expected{"cube/cube.obj", 26, 48, true, true}}) {
         SCOPED_TRACE(e.file);
         const TriangleMesh mesh = readMeshFile(kMeshes / e.file);
         expectValid(mesh);
@@ -174,16 +174,19 @@ TEST_F(MeshIO, OffQuadIsTriangulated) {
 // The OFF variants the check lets through read as written: normals (N), texture coordinates (ST),
 // vertex and face colours (C), blank lines and CRLF line ends.
 TEST_F(MeshIO, OffVariantsReadAsWritten) {
-    const TriangleMesh normals = readMeshFile(write("n.off", "NOFF\r\n3 1 0\r\n0 0 0 0 0 1\r\n1 0 0 0 0 1\r\n\r\n0 1 0 0 0 1\r\n3 0 1 2\r\n"));
+    const TriangleMesh normals =
+        readMeshFile(write("n.off", "NOFF\r\n3 1 0\r\n0 0 0 0 0 1\r\n1 0 0 0 0 1\r\n\r\n0 1 0 0 0 1\r\n3 0 1 2\r\n"));
     ASSERT_EQ(normals.triangleCount(), 1u);
     expectNear(normals.objectPositions[2], Vec3(0, 1, 0));
     ASSERT_EQ(normals.cornerNormals.size(), 3u);
     expectNear(normals.cornerNormals[1], Vec3(0, 0, 1));
-    const TriangleMesh uvs = readMeshFile(write("st.off", "STOFF\n3 1 0\n0 0 0 0.25 0.5\n1 0 0 1 0.5\n0 1 0 0.25 1\n3 0 1 2\n"));
+    const TriangleMesh uvs =
+        readMeshFile(write("st.off", "STOFF\n3 1 0\n0 0 0 0.25 0.5\n1 0 0 1 0.5\n0 1 0 0.25 1\n3 0 1 2\n"));
     ASSERT_EQ(uvs.cornerUVs.size(), 3u);
     expectNear(uvs.cornerUVs[1], Vec2(1, 0.5f));  // v flipped: OFF has v = 0 at the bottom
-    const TriangleMesh colours = readMeshFile(write("c.off", "COFF\n4 2 0\n0 0 0 255 0 0\n1 0 0 0 255 0\n1 1 0 0 0 255\n"
-                                                              "0 1 0 9 9 9\n3 0 1 2 255 0 0\n3 0 2 3 0.5 0.5 0.5 1\n"));
+    const TriangleMesh colours = readMeshFile(write("c.off",
+                                                    "COFF\n4 2 0\n0 0 0 255 0 0\n1 0 0 0 255 0\n1 1 0 0 0 255\n"
+                                                    "0 1 0 9 9 9\n3 0 1 2 255 0 0\n3 0 2 3 0.5 0.5 0.5 1\n"));
     ASSERT_EQ(colours.triangleCount(), 2u);
     EXPECT_EQ(colours.triangles[1], glm::uvec3(0, 2, 3));
     expectNear(colours.objectPositions[3], Vec3(0, 1, 0));
@@ -227,45 +230,60 @@ TEST_F(MeshIO, BadInputNamesTheFile) {
     expectError(write("degenerate.off", "OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 1\n"), "no triangles");
     const std::string triangle = "v 0 0 0\nv 1 0 0\nv 0 1 0\n";
     expectError(write("index.obj", triangle + "f 1 2 4\n"), "line 4: a face refers to vertex 4 of 3");
-    expectError(write("negative_index.obj", triangle + "f -1 -2 -4\n"), "face corner '-4': refers to vertex -4 with 3 before it");
+    expectError(write("negative_index.obj", triangle + "f -1 -2 -4\n"),
+                "face corner '-4': refers to vertex -4 with 3 before it");
     expectError(write("zero_index.obj", triangle + "f 0 1 2\n"), "face corner '0': expected v, v/vt, v//vn or v/vt/vn");
     expectError(write("huge_index.obj", triangle + "f 1 2 3000000000\n"), "face corner '3000000000'");
-    expectError(write("nan.obj", "v 0 0 0\nv nan 0 0\nv 0 1 0\nv 1 1 0\nf 1 2 3\n"), "line 2: a vertex needs 3 finite numbers");
+    expectError(write("nan.obj", "v 0 0 0\nv nan 0 0\nv 0 1 0\nv 1 1 0\nf 1 2 3\n"),
+                "line 2: a vertex needs 3 finite numbers");
     expectError(write("inf.obj", triangle + "v 0 inf 0\nf 1 2 3\n"), "line 4: a vertex needs 3 finite numbers");
     // A hex float, which OpenMesh's stream reads as 0 followed by garbage.
     expectError(write("hex.obj", triangle + "v 0x1p0 0 0\nf 1 2 3\n"), "line 4: a vertex needs 3 finite numbers");
     // OpenMesh would skip the vn line and give corner 2 the normal meant for corner 3.
     expectError(write("nan_normal.obj", triangle + "vn 0 0 1\nvn nan 0 1\nvn 0 0 1\nf 1//1 2//2 3//3\n"),
                 "line 5: a normal needs 3 finite numbers");
-    expectError(write("short_uv.obj", triangle + "vt 0.5\nf 1/1 2/1 3/1\n"), "line 4: a texture coordinate needs 2 finite numbers");
+    expectError(write("short_uv.obj", triangle + "vt 0.5\nf 1/1 2/1 3/1\n"),
+                "line 4: a texture coordinate needs 2 finite numbers");
     // OpenMesh would give the face no texture coordinates at all.
-    expectError(write("uv_index.obj", triangle + "vt 0 0\nvt 1 0\nf 1/1 2/2 3/3\n"), "a face refers to texture coordinate 3 of 2");
-    expectError(write("some_uvs.obj", triangle + "vt 0 0\nf 1/1 2/1 3\n"), "face corner '3': texture coordinates or normals on some corners");
+    expectError(write("uv_index.obj", triangle + "vt 0 0\nvt 1 0\nf 1/1 2/2 3/3\n"),
+                "a face refers to texture coordinate 3 of 2");
+    expectError(write("some_uvs.obj", triangle + "vt 0 0\nf 1/1 2/1 3\n"),
+                "face corner '3': texture coordinates or normals on some corners");
     expectError(write("device_mtllib.obj", "mtllib ../../../../../../../../dev/zero\n" + triangle + "f 1 2 3\n"),
                 "line 1: mtllib names");
-    EXPECT_EQ(readMeshFile(write("missing_mtllib.obj", "mtllib none.mtl\n" + triangle + "vt 0 0\nf 1/1 2/1 3/1\n")).triangles.size(), 1u);
-    EXPECT_EQ(readMeshFile(write("normals_only.obj", triangle + "vn 0 0 1\nf 1//1 2//1 -1//-1\n")).triangles.size(), 1u);
+    EXPECT_EQ(readMeshFile(write("missing_mtllib.obj", "mtllib none.mtl\n" + triangle + "vt 0 0\nf 1/1 2/1 3/1\n"))
+                  .triangles.size(),
+              1u);
+    EXPECT_EQ(readMeshFile(write("normals_only.obj", triangle + "vn 0 0 1\nf 1//1 2//1 -1//-1\n")).triangles.size(),
+              1u);
     expectError(write("garbage.off", "garbage"), "could not read");
     // OpenMesh ignores the rest of the header line and reads its counts from the next one.
     const std::string offVertices = "0 0 0\n1 0 0\n0 1 0\n";
-    expectError(write("counts_on_header.off", "OFF 3 1 0\n" + offVertices + "3 0 1 2\n"), "line 1: the counts go on the line after 'OFF'");
+    expectError(write("counts_on_header.off", "OFF 3 1 0\n" + offVertices + "3 0 1 2\n"),
+                "line 1: the counts go on the line after 'OFF'");
     expectError(write("empty.off", "OFF 0 0 0"), "line 1: the counts go on the line after 'OFF'");
     expectError(write("no_faces.off", "OFF\n0 0 0\n"), "line 2: the mesh has no faces");
     expectError(write("no_edge_count.off", "OFF\n3 1\n" + offVertices + "3 0 1 2\n"),
                 "line 2: expected a line of three non-negative integers");
-    expectError(write("signed_count.off", "OFF\n+3 1 0\n" + offVertices + "3 0 1 2\n"), "line 2: expected a line of three");
-    expectError(write("comment.off", "OFF\n# a comment\n3 1 0\n" + offVertices + "3 0 1 2\n"), "line 2: expected a line of three");
-    expectError(write("short_vertex.off", "OFF\n3 1 0\n0 0\n1 0 0\n0 1 0\n3 0 1 2\n"), "line 3: a vertex needs 3 finite numbers");
-    expectError(write("nan_vertex.off", "OFF\n3 1 0\n0 0 0\n1 nan 0\n0 1 0\n3 0 1 2\n"), "line 4: a vertex needs 3 finite numbers");
+    expectError(write("signed_count.off", "OFF\n+3 1 0\n" + offVertices + "3 0 1 2\n"),
+                "line 2: expected a line of three");
+    expectError(write("comment.off", "OFF\n# a comment\n3 1 0\n" + offVertices + "3 0 1 2\n"),
+                "line 2: expected a line of three");
+    expectError(write("short_vertex.off", "OFF\n3 1 0\n0 0\n1 0 0\n0 1 0\n3 0 1 2\n"),
+                "line 3: a vertex needs 3 finite numbers");
+    expectError(write("nan_vertex.off", "OFF\n3 1 0\n0 0 0\n1 nan 0\n0 1 0\n3 0 1 2\n"),
+                "line 4: a vertex needs 3 finite numbers");
     expectError(write("short_uv.off", "STOFF\n3 1 0\n0 0 0 0 0\n1 0 0 1\n0 1 0 0 1\n3 0 1 2\n"),
                 "line 4: a vertex needs 5 finite numbers (position, texture coordinates)");
     expectError(write("uv_colour.off", "STCOFF\n3 1 0\n"), "line 1: texture coordinates with colours");
     // Without C, OpenMesh reads a face's colour as the next face's corner count.
     expectError(write("face_colour.off", "OFF\n3 2 0\n" + offVertices + "3 0 1 2 255 0 0\n3 0 2 1\n"),
                 "line 6: values after a face's 3 indices (a face colour needs a COFF header)");
-    expectError(write("face_index.off", "OFF\n3 1 0\n" + offVertices + "3 0 1 3\n"), "line 6: face index '3' is not a vertex (0 to 2)");
+    expectError(write("face_index.off", "OFF\n3 1 0\n" + offVertices + "3 0 1 3\n"),
+                "line 6: face index '3' is not a vertex (0 to 2)");
     expectError(write("negative_index.off", "OFF\n3 1 0\n" + offVertices + "3 0 1 -1\n"), "face index '-1'");
-    expectError(write("split_face.off", "OFF\n3 1 0\n" + offVertices + "3 0 1\n2\n"), "line 6: a face lists fewer indices");
+    expectError(write("split_face.off", "OFF\n3 1 0\n" + offVertices + "3 0 1\n2\n"),
+                "line 6: a face lists fewer indices");
     expectError(write("no_end.ply", "ply\nformat ascii 1.0\nelement vertex 3\n"), "end_header");
     const std::string plyHeader =
         "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty float z\n"
@@ -276,15 +294,18 @@ TEST_F(MeshIO, BadInputNamesTheFile) {
                 "vertex 1: property 'x': missing, not a number or not finite");
     expectError(write("nan.ply", plyHeader + "0 0 0\n1 nan 0\n0 1 0\n3 0 1 2\n3 0 2 1\n"), "not finite");
     expectError(write("index.ply", plyHeader + plyVertices + "3 0 1 2\n3 0 1 7\n"), "out of range");
-    expectError(write("face.ply", plyHeader + plyVertices + "3 0 1 2\nv 0 1 2\n"), "face 1: property 'vertex_indices': expected a count n and n integers");
-    expectError(write("short_face.ply", plyHeader + plyVertices + "3 0 1 2\n3 0 1\n"), "face 1: property 'vertex_indices': expected a count n");
+    expectError(write("face.ply", plyHeader + plyVertices + "3 0 1 2\nv 0 1 2\n"),
+                "face 1: property 'vertex_indices': expected a count n and n integers");
+    expectError(write("short_face.ply", plyHeader + plyVertices + "3 0 1 2\n3 0 1\n"),
+                "face 1: property 'vertex_indices': expected a count n");
     // Headers whose words OpenMesh reads differently from their lines (it then loops until memory
     // runs out): a count beyond unsigned int, keywords inside obj_info, a misplaced format line.
     const auto withHeaderLine = [&](const std::string& from, const std::string& to) {
         std::string header = plyHeader;
         return header.replace(header.find(from), from.size(), to) + plyVertices + "3 0 1 2\n3 0 2 1\n";
     };
-    expectError(write("huge_count.ply", withHeaderLine("vertex 3", "vertex 4294967296")), "element count beyond 4294967295");
+    expectError(write("huge_count.ply", withHeaderLine("vertex 3", "vertex 4294967296")),
+                "element count beyond 4294967295");
     expectError(write("signed_count.ply", withHeaderLine("vertex 3", "vertex -0")), "expected 'element NAME COUNT'");
     expectError(write("obj_info.ply", withHeaderLine("element vertex", "obj_info element x\nelement vertex")),
                 "keyword 'element' inside an obj_info line");
@@ -293,20 +314,26 @@ TEST_F(MeshIO, BadInputNamesTheFile) {
     expectError(write("end_header_words.ply", withHeaderLine("end_header", "end_header 0 0 0")), "'end_header' alone");
     expectError(write("comment_second.ply", withHeaderLine("format ascii 1.0\n", "comment x\nformat ascii 1.0\n")),
                 "format line must be the second line");
-    expectError(write("vertex_list.ply", withHeaderLine("property float z\n", "property float z\nproperty list uchar float w\n")),
+    expectError(write("vertex_list.ply",
+                      withHeaderLine("property float z\n", "property float z\nproperty list uchar float w\n")),
                 "no list but a face's vertex_indices and texcoord");
     expectError(write("extra_value.ply", plyHeader + "0 0 0 5\n1 0 0\n0 1 0\n3 0 1 2\n3 0 2 1\n"),
                 "vertex 0: more values than the element has properties");
-    expectError(write("uchar_count.ply", plyHeader + plyVertices + "3 0 1 2\n256 0 2 1\n"), "face 1: property 'vertex_indices'");
-    expectError(write("two_vertex_face.ply", plyHeader + plyVertices + "3 0 1 2\n2 0 1\n"), "face 1: a face needs at least 3 vertices");
-    expectError(write("colour_before_indices.ply", withHeaderLine("property list", "property uchar red\nproperty list")),
-                "a face's first property must be its vertex_indices");
-    expectError(write("double_colour.ply", withHeaderLine("property float z\n", "property float z\nproperty double red\n")),
-                "colours must not be double");
+    expectError(write("uchar_count.ply", plyHeader + plyVertices + "3 0 1 2\n256 0 2 1\n"),
+                "face 1: property 'vertex_indices'");
+    expectError(write("two_vertex_face.ply", plyHeader + plyVertices + "3 0 1 2\n2 0 1\n"),
+                "face 1: a face needs at least 3 vertices");
+    expectError(
+        write("colour_before_indices.ply", withHeaderLine("property list", "property uchar red\nproperty list")),
+        "a face's first property must be its vertex_indices");
+    expectError(
+        write("double_colour.ply", withHeaderLine("property float z\n", "property float z\nproperty double red\n")),
+        "colours must not be double");
     expectError(write("empty_element.ply", withHeaderLine("end_header", "element edge 5\nend_header")),
                 "element 'edge': 5 items but no properties");
     // Harmless obj_info lines still load.
-    EXPECT_EQ(readMeshFile(write("obj_info_ok.ply", withHeaderLine("element vertex", "obj_info num_cols 640\nelement vertex")))
+    EXPECT_EQ(readMeshFile(
+                  write("obj_info_ok.ply", withHeaderLine("element vertex", "obj_info num_cols 640\nelement vertex")))
                   .triangles.size(),
               2u);
 
@@ -314,27 +341,36 @@ TEST_F(MeshIO, BadInputNamesTheFile) {
     // where OpenMesh starts reading it (12 bytes after the last word before end_header).
     const auto binaryPly = [&](const std::string& name, const std::string& faceList, const std::string& beforeEnd,
                                int32_t count) {
-        std::string ply = "ply\nformat binary_little_endian 1.0\nelement vertex 3\nproperty float x\nproperty float y\n"
-                          "property float z\nelement face 1\nproperty list " + faceList + " int vertex_indices\n" +
-                          beforeEnd + "end_header\n";
+        std::string ply =
+            "ply\nformat binary_little_endian 1.0\nelement vertex 3\nproperty float x\nproperty float y\n"
+            "property float z\nelement face 1\nproperty list " +
+            faceList + " int vertex_indices\n" + beforeEnd + "end_header\n";
         const float positions[9] = {0, 0, 0, 1, 0, 0, 0, 1, 0};
         ply.append(reinterpret_cast<const char*>(positions), sizeof(positions));
         if (faceList == "uchar") ply.push_back(char(count));
-        else ply.append(reinterpret_cast<const char*>(&count), 4);
+        else
+            ply.append(reinterpret_cast<const char*>(&count), 4);
         const int32_t indices[3] = {0, 1, 2};
         ply.append(reinterpret_cast<const char*>(indices), sizeof(indices));
         return write(name, ply);
     };
     EXPECT_EQ(readMeshFile(binaryPly("binary.ply", "uchar", "", 3)).triangles.size(), 1u);
     EXPECT_EQ(readMeshFile(binaryPly("binary_int_count.ply", "int", "", 3)).triangles.size(), 1u);
-    expectError(binaryPly("binary_huge_list.ply", "int", "", 0x7fffffff), "face 0, property 'vertex_indices': the file ends early");
-    expectError(binaryPly("binary_negative_list.ply", "int", "", -1), "face 0: property 'vertex_indices': negative list count");
-    expectError(write("binary_int_x.ply", "ply\nformat binary_little_endian 1.0\nelement vertex 3\nproperty int x\nend_header\n"),
+    expectError(binaryPly("binary_huge_list.ply", "int", "", 0x7fffffff),
+                "face 0, property 'vertex_indices': the file ends early");
+    expectError(binaryPly("binary_negative_list.ply", "int", "", -1),
+                "face 0: property 'vertex_indices': negative list count");
+    expectError(write("binary_int_x.ply",
+                      "ply\nformat binary_little_endian 1.0\nelement vertex 3\nproperty int x\nend_header\n"),
                 "binary vertex coordinates, normals and texture coordinates must have a float type");
     expectError(binaryPly("binary_two_vertex_face.ply", "uchar", "", 2), "face 0: a face needs at least 3 vertices");
-    expectError(binaryPly("binary_comment_last.ply", "uchar", "comment made by a test\n", 3), "OpenMesh starts a binary body 12 bytes after the last header word");
-    expectError(binaryPly("binary_trailing_space.ply", "uchar", "comment x\nobj_info a  \n", 3), "OpenMesh starts a binary body 12 bytes after the last header word");
-    EXPECT_EQ(readMeshFile(binaryPly("binary_obj_info_last.ply", "uchar", "comment x\nobj_info a\n", 3)).triangles.size(), 1u);
+    expectError(binaryPly("binary_comment_last.ply", "uchar", "comment made by a test\n", 3),
+                "OpenMesh starts a binary body 12 bytes after the last header word");
+    expectError(binaryPly("binary_trailing_space.ply", "uchar", "comment x\nobj_info a  \n", 3),
+                "OpenMesh starts a binary body 12 bytes after the last header word");
+    EXPECT_EQ(
+        readMeshFile(binaryPly("binary_obj_info_last.ply", "uchar", "comment x\nobj_info a\n", 3)).triangles.size(),
+        1u);
 
     // Cut the bunny inside its vertex block: no face survives.
     std::ifstream in(kMeshes / "bunny/bunny.obj", std::ios::binary);
@@ -358,8 +394,10 @@ TEST_F(MeshIO, BadInputNamesTheFile) {
     // for its vertices: here "facet normal 0 0 1", "outer loop" and the first vertex.
     expectError(write("outer_solid.stl", asciiStl("outerwall", "outer loop\nvertex 0 0 0\nvertex 1 0 0\nvertex 0 1 0")),
                 "line 2: expected 'vertex x y z' with finite numbers: the facet begun on line 1");
-    expectError(write("short_loop.stl", asciiStl("t", "outer loop\nvertex 0 0 0\nvertex 1 0 0")), "line 6: expected 'vertex x y z'");
-    EXPECT_EQ(readMeshFile(write("outer_name_ok.stl", asciiStl("wall", "OUTER LOOP\nVERTEX 0 0 0\nVERTEX 1 0 0\nVERTEX 0 1 0")))
+    expectError(write("short_loop.stl", asciiStl("t", "outer loop\nvertex 0 0 0\nvertex 1 0 0")),
+                "line 6: expected 'vertex x y z'");
+    EXPECT_EQ(readMeshFile(
+                  write("outer_name_ok.stl", asciiStl("wall", "OUTER LOOP\nVERTEX 0 0 0\nVERTEX 1 0 0\nVERTEX 0 1 0")))
                   .triangles.size(),
               1u);
 }

@@ -7,8 +7,8 @@
 // Variances are over independent runs; the measured numbers are printed.
 #include <gtest/gtest.h>
 
-#include "tests/support/test_scene.h"
 #include <psdr/integrators/pipeline/frame_sequence.h>
+#include "tests/support/test_scene.h"
 
 namespace psdr::test {
 namespace {
@@ -25,10 +25,13 @@ double meanVariance(const std::vector<PixelStatistics>& stats, int runs) {
 nlohmann::json floorUnderSmallLights(int lights) {
     nlohmann::json shapes = {{{"name", "floor"}, {"type", "rectangle"}, {"size", {4, 4}}, {"material", "floor"}}};
     for (int i = 0; i < lights; ++i)
-        shapes.push_back({{"name", "light" + std::to_string(i)}, {"type", "rectangle"}, {"size", {0.05, 0.05}},
+        shapes.push_back({{"name", "light" + std::to_string(i)},
+                          {"type", "rectangle"},
+                          {"size", {0.05, 0.05}},
                           {"emitter", {{"radiance", {200.0 + 100.0 * i, 150.0, 100.0}}}},
-                          {"transform", {{"translate", {-0.4 + 0.8 * (i % 2), -0.3 + 0.6 * (i / 2), 0.3}},
-                                         {"rotate", {{"axis", {1, 0, 0}}, {"angle_deg", 180}}}}}});
+                          {"transform",
+                           {{"translate", {-0.4 + 0.8 * (i % 2), -0.3 + 0.6 * (i / 2), 0.3}},
+                            {"rotate", {{"axis", {1, 0, 0}}, {"angle_deg", 180}}}}}});
     return {{"camera", {{"eye", {0, 0, 2}}, {"target", {0, 0, 0}}, {"fov_y_deg", 53}, {"width", 8}, {"height", 8}}},
             {"materials", {{"floor", {{"type", "diffuse"}, {"albedo", {0.5, 0.4, 0.3}}}}}},
             {"shapes", shapes}};
@@ -54,9 +57,10 @@ TEST(Antithetic, MirroredRaysReduceTheVarianceOfTheInteriorDerivative) {
         });
         variance[g] = meanVariance(stats, runs);
     }
-    std::printf("[ measured ] interior dI/dz variance at 8 spp: independent %.4g, 2 antithetic %.4g (%.1fx lower), "
-                "4 antithetic %.4g (%.1fx lower)\n",
-                variance[0], variance[1], variance[0] / variance[1], variance[2], variance[0] / variance[2]);
+    std::printf(
+        "[ measured ] interior dI/dz variance at 8 spp: independent %.4g, 2 antithetic %.4g (%.1fx lower), "
+        "4 antithetic %.4g (%.1fx lower)\n",
+        variance[0], variance[1], variance[0] / variance[1], variance[2], variance[0] / variance[2]);
     EXPECT_LT(variance[1], 0.5 * variance[0]);
     EXPECT_LT(variance[2], 0.5 * variance[0]);
 }
@@ -119,9 +123,10 @@ TEST(Antithetic, SharedNeighbourSetKeepsReSTIRPathsCorrelated) {
         });
         return meanVariance(stats, 24);
     };
-    std::printf("[ measured ] mirrored ReSTIR pairs ending with the same light sample: independent neighbours %.1f%%, "
-                "shared Q* %.1f%%; dI/dz variance over runs: independent %.4g, shared %.4g\n",
-                100.0 * independent, 100.0 * shared, variance(false), variance(true));
+    std::printf(
+        "[ measured ] mirrored ReSTIR pairs ending with the same light sample: independent neighbours %.1f%%, "
+        "shared Q* %.1f%%; dI/dz variance over runs: independent %.4g, shared %.4g\n",
+        100.0 * independent, 100.0 * shared, variance(false), variance(true));
     EXPECT_GT(shared, independent + 0.1);
 }
 

@@ -23,14 +23,14 @@ void basis(const D3& n, D3& t, D3& b) {
 }
 
 struct Configuration {
-    D3 edgeOrigin, edge;       // edge line A + ℓ·e (e unit)
-    D3 emitterOrigin, n0;      // emitter plane
-    D3 receiverOrigin, n1;     // receiver plane
+    D3 edgeOrigin, edge;    // edge line A + ℓ·e (e unit)
+    D3 emitterOrigin, n0;   // emitter plane
+    D3 receiverOrigin, n1;  // receiver plane
 };
 
 struct Mapped {
     D3 x0, xB, x1;
-    glm::dvec3 coordinates;    // (u, v, s)
+    glm::dvec3 coordinates;  // (u, v, s)
 };
 
 Mapped sampleMap(const Configuration& c, double l, double a, double b) {
@@ -103,7 +103,9 @@ TEST(BoundaryJacobian, DegenerateConfigurationsGiveZero) {
     // The edge along the ray from x0: no plane through the edge and x0.
     EXPECT_EQ(secondaryBoundaryJacobian(glm::vec3(0, 1, 0), up, glm::vec3(0, 2, 0), -up, glm::vec3(0, 0, 0), up), 0.0f);
     // x_B on x0.
-    EXPECT_EQ(secondaryBoundaryJacobian(glm::vec3(0, 1, 0), glm::vec3(1, 0, 0), glm::vec3(0, 1, 0), -up, glm::vec3(0, 0, 0), up), 0.0f);
+    EXPECT_EQ(secondaryBoundaryJacobian(glm::vec3(0, 1, 0), glm::vec3(1, 0, 0), glm::vec3(0, 1, 0), -up,
+                                        glm::vec3(0, 0, 0), up),
+              0.0f);
 }
 
 }  // namespace

@@ -12,11 +12,11 @@
 
 #include <fstream>
 
-#include "tests/support/analytic.h"
-#include "tests/support/test_scene.h"
 #include <psdr/core/transform.h>
 #include <psdr/integrators/pipeline/central_difference.h>
 #include <psdr/integrators/pipeline/frame_sequence.h>
+#include "tests/support/analytic.h"
+#include "tests/support/test_scene.h"
 
 namespace psdr::test {
 namespace {
@@ -27,17 +27,23 @@ constexpr int kSize = 16;
 const double kOccluder[3] = {3.0, 2.0, 0.5}, kBackground[3] = {1.0, 1.5, 2.0};
 
 json camera() {
-    return {{"eye", {0.1, 0.05, 5}}, {"target", {0.1, 0.05, 0}}, {"fov_y_deg", 30}, {"width", kSize}, {"height", kSize}};
+    return {
+        {"eye", {0.1, 0.05, 5}}, {"target", {0.1, 0.05, 0}}, {"fov_y_deg", 30}, {"width", kSize}, {"height", kSize}};
 }
 
 // A 1×1 emissive square at depth 1 in front of a 6×6 emissive background, seen from z = 5.
 json occluderScene(json transform) {
     return {{"camera", camera()},
             {"shapes",
-             {{{"name", "background"}, {"type", "rectangle"}, {"size", {6, 6}},
+             {{{"name", "background"},
+               {"type", "rectangle"},
+               {"size", {6, 6}},
                {"emitter", {{"radiance", {kBackground[0], kBackground[1], kBackground[2]}}}}},
-              {{"name", "occluder"}, {"type", "rectangle"}, {"size", {1, 1}},
-               {"emitter", {{"radiance", {kOccluder[0], kOccluder[1], kOccluder[2]}}}}, {"transform", transform}}}}};
+              {{"name", "occluder"},
+               {"type", "rectangle"},
+               {"size", {1, 1}},
+               {"emitter", {{"radiance", {kOccluder[0], kOccluder[1], kOccluder[2]}}}},
+               {"transform", transform}}}}};
 }
 
 // Area of the convex polygon `poly` (film space) inside pixel (x, y), by Sutherland–Hodgman.
@@ -72,7 +78,8 @@ std::vector<glm::dvec2> projected(const Camera& cam, const Transform& t, const s
         const glm::dvec3 r(s.x * std::cos(a) - s.y * std::sin(a), s.x * std::sin(a) + s.y * std::cos(a), s.z);
         const glm::dvec3 d = r + glm::dvec3(t.translate) - glm::dvec3(cam.eye());
         const double z = glm::dot(d, glm::dvec3(cam.forward())), tn = std::tan(glm::radians(15.0));
-        const double px = glm::dot(d, glm::dvec3(cam.right())) / (z * tn), py = glm::dot(d, glm::dvec3(cam.up())) / (z * tn);
+        const double px = glm::dot(d, glm::dvec3(cam.right())) / (z * tn),
+                     py = glm::dot(d, glm::dvec3(cam.up())) / (z * tn);
         out.push_back({(px + 1.0) * 0.5 * kSize, (1.0 - py) * 0.5 * kSize});
     }
     return out;
@@ -120,7 +127,8 @@ void expectBoundaryDerivative(const json& scene, const std::string& parameter, c
     ZTest z;
     for (const Entry& e : entries) {
         if (e.standardError == 0.0) EXPECT_LT(std::abs(e.mean - e.reference), 0.01 * largest) << selector;
-        else z.add(e.mean, e.standardError, e.reference);
+        else
+            z.add(e.mean, e.standardError, e.reference);
     }
     EXPECT_GT(largest, 0.1) << selector;
     EXPECT_LT(z.maxAbsZ, 5.0) << selector;
@@ -143,47 +151,57 @@ auto areaDerivativeOf(const json& scene, Perturb perturb, double h) {
     };
 }
 
-const json kPose = {{"translate", {0.13, -0.07, 1.0}}, {"rotate", {{"axis", {0, 0, 1}}, {"angle_deg", 20}}}, {"scale", {1.1, 0.9, 1.0}}};
+const json kPose = {{"translate", {0.13, -0.07, 1.0}},
+                    {"rotate", {{"axis", {0, 0, 1}}, {"angle_deg", 20}}},
+                    {"scale", {1.1, 0.9, 1.0}}};
 const GradientTerms kAll{.interior = true, .primary = true, .pixel = true};
 
 TEST(Boundary, TranslationInThePlaneAllTerms) {
     const json scene = occluderScene(kPose);
     expectBoundaryDerivative(scene, "occluder.translate", "occluder.translate.x", kAll, 1.0, 1.0,
-                             areaDerivativeOf(scene, [](Transform& t, auto&, double h) { t.translate.x += float(h); }, 1e-3));
+                             areaDerivativeOf(
+                                 scene, [](Transform& t, auto&, double h) { t.translate.x += float(h); }, 1e-3));
 }
 
 TEST(Boundary, TranslationSplitsIntoPixelAndPrimaryTerms) {
     // In material form the pixel boundary carries the occluder's radiance across pixel borders
     // (L_occ·dA/dθ) and the primary boundary uncovers or covers the background (−L_bg·dA/dθ).
     const json scene = occluderScene(kPose);
-    const auto dA = areaDerivativeOf(scene, [](Transform& t, auto&, double h) { t.translate.y += float(h); }, 1e-3);
-    expectBoundaryDerivative(scene, "occluder.translate", "occluder.translate.y", GradientTerms{.pixel = true}, 1.0, 0.0, dA);
-    expectBoundaryDerivative(scene, "occluder.translate", "occluder.translate.y", GradientTerms{.primary = true}, 0.0, 1.0, dA);
+    const auto dA = areaDerivativeOf(
+        scene, [](Transform& t, auto&, double h) { t.translate.y += float(h); }, 1e-3);
+    expectBoundaryDerivative(scene, "occluder.translate", "occluder.translate.y", GradientTerms{.pixel = true}, 1.0,
+                             0.0, dA);
+    expectBoundaryDerivative(scene, "occluder.translate", "occluder.translate.y", GradientTerms{.primary = true}, 0.0,
+                             1.0, dA);
 }
 
 TEST(Boundary, DepthTranslationNeedsTheInteriorTermToo) {
     const json scene = occluderScene(kPose);
     expectBoundaryDerivative(scene, "occluder.translate", "occluder.translate.z", kAll, 1.0, 1.0,
-                             areaDerivativeOf(scene, [](Transform& t, auto&, double h) { t.translate.z += float(h); }, 1e-3));
+                             areaDerivativeOf(
+                                 scene, [](Transform& t, auto&, double h) { t.translate.z += float(h); }, 1e-3));
 }
 
 TEST(Boundary, RotationInThePlane) {
     const json scene = occluderScene(kPose);
     expectBoundaryDerivative(scene, "occluder.rotate", "occluder.rotate", kAll, 1.0, 1.0,
-                             areaDerivativeOf(scene, [](Transform& t, auto&, double h) { t.angleDegrees += float(h); }, 1e-2));
+                             areaDerivativeOf(
+                                 scene, [](Transform& t, auto&, double h) { t.angleDegrees += float(h); }, 1e-2));
 }
 
 TEST(Boundary, Scaling) {
     const json scene = occluderScene(kPose);
     expectBoundaryDerivative(scene, "occluder.scale", "occluder.scale.x", kAll, 1.0, 1.0,
-                             areaDerivativeOf(scene, [](Transform& t, auto&, double h) { t.scale.x += float(h); }, 1e-3));
+                             areaDerivativeOf(
+                                 scene, [](Transform& t, auto&, double h) { t.scale.x += float(h); }, 1e-3));
 }
 
 TEST(Boundary, OneVertexOnTheSilhouette) {
     const json scene = occluderScene(kPose);
     // Object vertex 2 is (0.5, 0.5, 0): move it along object x.
     expectBoundaryDerivative(scene, "occluder.vertices", "occluder.vertices[2].x", kAll, 1.0, 1.0,
-                             areaDerivativeOf(scene, [](Transform&, std::vector<glm::dvec3>& c, double h) { c[2].x += h; }, 1e-3));
+                             areaDerivativeOf(
+                                 scene, [](Transform&, std::vector<glm::dvec3>& c, double h) { c[2].x += h; }, 1e-3));
 }
 
 // A textured plane filling the view under a constant environment: with no silhouette in view,
@@ -200,8 +218,12 @@ int expectPlaneMatchesCentralDifferences(const std::string& block, const std::st
     writeImage(Image(8, 4, Color(1.0f)), dir.path() / "sky.exr");
     const json scene = {{"camera", camera()},
                         {"materials", {{"paint", {{"type", "diffuse"}, {"albedo", {{"texture", "paint.exr"}}}}}}},
-                        {"shapes", {{{"name", "plane"}, {"type", "rectangle"}, {"size", {4, 4}}, {"material", "paint"},
-                                     {"transform", {{"translate", {0.0, 0.0, 0.5}}}}}}},
+                        {"shapes",
+                         {{{"name", "plane"},
+                           {"type", "rectangle"},
+                           {"size", {4, 4}},
+                           {"material", "paint"},
+                           {"transform", {{"translate", {0.0, 0.0, 0.5}}}}}}},
                         {"envmap", {{"file", "sky.exr"}}}};
     auto s = differentiableScene(dir, scene, {block});
     const ad::ParamIndex k = s->parameters().scalarIndex(selector);
@@ -251,10 +273,13 @@ TEST(Boundary, PrimaryBoundaryIsUnbiasedWithAndWithoutReuse) {
     scene["materials"] = {{"floor", {{"type", "diffuse"}, {"albedo", {0.6, 0.5, 0.4}}}}};
     scene["shapes"][0] = {{"name", "floor"}, {"type", "rectangle"}, {"size", {6, 6}}, {"material", "floor"}};
     for (int i = 0; i < 3; ++i)
-        scene["shapes"].push_back({{"name", "light" + std::to_string(i)}, {"type", "rectangle"}, {"size", {0.3, 0.3}},
+        scene["shapes"].push_back({{"name", "light" + std::to_string(i)},
+                                   {"type", "rectangle"},
+                                   {"size", {0.3, 0.3}},
                                    {"emitter", {{"radiance", {20.0 + 20.0 * i, 30.0, 15.0}}}},
-                                   {"transform", {{"translate", {-1.0 + 1.0 * i, 0.8 - 0.8 * i, 2.5}},
-                                                  {"rotate", {{"axis", {1, 0, 0}}, {"angle_deg", 180}}}}}});
+                                   {"transform",
+                                    {{"translate", {-1.0 + 1.0 * i, 0.8 - 0.8 * i, 2.5}},
+                                     {"rotate", {{"axis", {1, 0, 0}}, {"angle_deg", 180}}}}}});
     const auto s = differentiableScene(dir, scene, {"occluder.translate"});
     const ad::ParamIndex k = s->parameters().scalarIndex("occluder.translate.x");
     auto primary = [&](Method method, uint64_t seed0) {
@@ -301,21 +326,29 @@ TEST(Boundary, UnweldedCubeGivesTheSameDerivativeAsWelded) {
     for (const auto& v : c) welded << "v " << v[0] << " " << v[1] << " " << v[2] << "\n";
     int next = 1;
     for (const auto& f : faces) {
-        welded << "f " << f[0] + 1 << " " << f[1] + 1 << " " << f[2] + 1 << "\nf " << f[0] + 1 << " " << f[2] + 1 << " " << f[3] + 1 << "\n";
+        welded << "f " << f[0] + 1 << " " << f[1] + 1 << " " << f[2] + 1 << "\nf " << f[0] + 1 << " " << f[2] + 1 << " "
+               << f[3] + 1 << "\n";
         for (int i = 0; i < 4; ++i) split << "v " << c[f[i]][0] << " " << c[f[i]][1] << " " << c[f[i]][2] << "\n";
-        split << "f " << next << " " << next + 1 << " " << next + 2 << "\nf " << next << " " << next + 2 << " " << next + 3 << "\n";
+        split << "f " << next << " " << next + 1 << " " << next + 2 << "\nf " << next << " " << next + 2 << " "
+              << next + 3 << "\n";
         next += 4;
     }
     welded.close();
     split.close();
     auto derivative = [&](const char* file) {
-        const json scene = {{"camera", camera()},
-                            {"shapes",
-                             {{{"name", "background"}, {"type", "rectangle"}, {"size", {6, 6}}, {"emitter", {{"radiance", 1.0}}}},
-                              {{"name", "cube"}, {"type", "mesh"}, {"file", file}, {"emitter", {{"radiance", 3.0}}},
-                               {"transform", {{"translate", {0.1, 0.0, 1.0}}, {"rotate", {{"axis", {1, 1, 0}}, {"angle_deg", 30}}}}}}}}};
-        const auto s = std::make_unique<DifferentiableScene>(loadScene(dir.write(std::string(file) + ".json", scene.dump())),
-                                                             std::vector<std::string>{"cube.translate"});
+        const json scene = {
+            {"camera", camera()},
+            {"shapes",
+             {{{"name", "background"}, {"type", "rectangle"}, {"size", {6, 6}}, {"emitter", {{"radiance", 1.0}}}},
+              {{"name", "cube"},
+               {"type", "mesh"},
+               {"file", file},
+               {"emitter", {{"radiance", 3.0}}},
+               {"transform",
+                {{"translate", {0.1, 0.0, 1.0}}, {"rotate", {{"axis", {1, 1, 0}}, {"angle_deg", 30}}}}}}}}};
+        const auto s =
+            std::make_unique<DifferentiableScene>(loadScene(dir.write(std::string(file) + ".json", scene.dump())),
+                                                  std::vector<std::string>{"cube.translate"});
         GradientOptions o;
         o.method = Method::PT;
         o.spp = 4;

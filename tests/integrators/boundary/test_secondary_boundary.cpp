@@ -13,9 +13,9 @@
 // runs of fewer samples each keep every setup below 3.5 here.
 #include <gtest/gtest.h>
 
+#include <psdr/integrators/pipeline/frame_sequence.h>
 #include "tests/support/analytic.h"
 #include "tests/support/test_scene.h"
-#include <psdr/integrators/pipeline/frame_sequence.h>
 
 namespace psdr::test {
 namespace {
@@ -59,22 +59,35 @@ struct ShadowSetup {
 
     json scene() const {
         json shapes = {{{"name", "floor"}, {"type", "rectangle"}, {"size", {6, 6}}, {"material", "floor"}},
-                       {{"name", "occluder"}, {"type", "rectangle"}, {"size", {2 * occluder.half, 2 * occluder.half}},
-                        {"material", "black"}, {"transform", occluder.transform(false)}}};
+                       {{"name", "occluder"},
+                        {"type", "rectangle"},
+                        {"size", {2 * occluder.half, 2 * occluder.half}},
+                        {"material", "black"},
+                        {"transform", occluder.transform(false)}}};
         for (size_t i = 0; i < blockers.size(); ++i)
-            shapes.push_back({{"name", "blocker" + std::to_string(i)}, {"type", "rectangle"},
-                              {"size", {2 * blockers[i].half, 2 * blockers[i].half}}, {"material", "black"},
+            shapes.push_back({{"name", "blocker" + std::to_string(i)},
+                              {"type", "rectangle"},
+                              {"size", {2 * blockers[i].half, 2 * blockers[i].half}},
+                              {"material", "black"},
                               {"transform", blockers[i].transform(false)}});
         for (size_t i = 0; i < emitters.size(); ++i) {
             const Emitter& e = emitters[i];
-            shapes.push_back({{"name", "light" + std::to_string(i)}, {"type", "rectangle"},
+            shapes.push_back({{"name", "light" + std::to_string(i)},
+                              {"type", "rectangle"},
                               {"size", {2 * e.square.half, 2 * e.square.half}},
                               {"emitter", {{"radiance", {e.radiance, e.radiance, e.radiance}}}},
                               {"transform", e.square.transform(true)}});
         }
-        return {{"camera", {{"eye", {0.0, 0.0, 0.45}}, {"target", {0.0, 0.0, 0.0}}, {"up", {0, 1, 0}}, {"fov_y_deg", 90},
-                            {"width", kSize}, {"height", kSize}}},
-                {"materials", {{"floor", {{"type", "diffuse"}, {"albedo", kAlbedo}}}, {"black", {{"type", "diffuse"}, {"albedo", 0.0}}}}},
+        return {{"camera",
+                 {{"eye", {0.0, 0.0, 0.45}},
+                  {"target", {0.0, 0.0, 0.0}},
+                  {"up", {0, 1, 0}},
+                  {"fov_y_deg", 90},
+                  {"width", kSize},
+                  {"height", kSize}}},
+                {"materials",
+                 {{"floor", {{"type", "diffuse"}, {"albedo", kAlbedo}}},
+                  {"black", {{"type", "diffuse"}, {"albedo", 0.0}}}}},
                 {"shapes", shapes}};
     }
 };
@@ -89,7 +102,9 @@ std::vector<glm::dvec3> clipConvex(std::vector<glm::dvec3> poly, const std::vect
     for (size_t i = 0; i < clipper.size() && poly.size() >= 3; ++i) {
         const glm::dvec3 a = clipper[i], b = clipper[(i + 1) % clipper.size()];
         // Signed distance-like side of p: > 0 inside (left of a→b for a counter-clockwise clipper).
-        auto side = [&](const glm::dvec3& p) { return ((b.x - a.x) * (p.y - a.y) - (b.y - a.y) * (p.x - a.x)) * orientation; };
+        auto side = [&](const glm::dvec3& p) {
+            return ((b.x - a.x) * (p.y - a.y) - (b.y - a.y) * (p.x - a.x)) * orientation;
+        };
         std::vector<glm::dvec3> out;
         for (size_t j = 0; j < poly.size(); ++j) {
             const glm::dvec3 p = poly[j], q = poly[(j + 1) % poly.size()];
@@ -124,14 +139,16 @@ double floorRadiance(const glm::dvec3& p, const ShadowSetup& setup) {
         std::vector<std::vector<glm::dvec3>> hidden;
         for (const Square& o : occluders) {
             std::vector<glm::dvec3> projected;
-            for (const glm::dvec3& q : o.corners()) projected.push_back(p + (q - p) * ((e.square.z - p.z) / (q.z - p.z)));
+            for (const glm::dvec3& q : o.corners())
+                projected.push_back(p + (q - p) * ((e.square.z - p.z) / (q.z - p.z)));
             hidden.push_back(clipConvex(projected, emitter));
         }
         double E = irradiance(p, emitter);
         for (size_t i = 0; i < hidden.size(); ++i) {
             E -= irradiance(p, hidden[i]);
             for (size_t j = i + 1; j < hidden.size(); ++j)
-                if (hidden[i].size() >= 3 && hidden[j].size() >= 3) E += irradiance(p, clipConvex(hidden[i], hidden[j]));
+                if (hidden[i].size() >= 3 && hidden[j].size() >= 3)
+                    E += irradiance(p, clipConvex(hidden[i], hidden[j]));
         }
         radiance += kAlbedo / M_PI * e.radiance * E;
     }
@@ -142,7 +159,8 @@ double exactPixel(const Camera& camera, int x, int y, const ShadowSetup& setup) 
     constexpr int n = 16;
     double sum = 0.0;
     for (int i = 0; i < n; ++i)
-        for (int j = 0; j < n; ++j) sum += floorRadiance(floorPoint(camera, x + (i + 0.5f) / n, y + (j + 0.5f) / n), setup);
+        for (int j = 0; j < n; ++j)
+            sum += floorRadiance(floorPoint(camera, x + (i + 0.5f) / n, y + (j + 0.5f) / n), setup);
     return sum / (n * n);
 }
 
@@ -163,9 +181,13 @@ double expectMatchesExactDerivative(const Camera& camera, const ShadowSetup& set
             const PixelStatistics& p = stats[size_t(y * kSize + x)];
             for (int c = 0; c < 3; ++c) {
                 const double zc = (p.mean[c] - reference) / std::max(p.standardError[c], 1e-12);
-                if (std::abs(zc) > 4.0) std::printf("  pixel %d,%d: %.5f ± %.5f, exact %.5f\n", x, y, p.mean[c], p.standardError[c], reference);
-                if (p.standardError[c] == 0.0) EXPECT_NEAR(p.mean[c], reference, 1e-3) << label << " pixel " << x << "," << y;
-                else z.add(p.mean[c], p.standardError[c], reference);
+                if (std::abs(zc) > 4.0)
+                    std::printf("  pixel %d,%d: %.5f ± %.5f, exact %.5f\n", x, y, p.mean[c], p.standardError[c],
+                                reference);
+                if (p.standardError[c] == 0.0)
+                    EXPECT_NEAR(p.mean[c], reference, 1e-3) << label << " pixel " << x << "," << y;
+                else
+                    z.add(p.mean[c], p.standardError[c], reference);
             }
             referenceSum += reference;
             absoluteSum += std::abs(reference);
@@ -204,10 +226,14 @@ void expectShadowDerivative(const ShadowSetup& setup, const std::string& block, 
     const auto s = differentiableScene(dir, setup.scene(), {block});
     const ad::ParamIndex k = s->parameters().scalarIndex(selector);
     const std::string label = selector + " (" + methodName(method) + ")";
-    const double sum = expectMatchesExactDerivative(s->scene().cameras[0], setup, perturb, h, runsFor(method), [&](uint64_t seed) {
-        if (method != Method::ReSTIR) return GradientRenderer(*s).derivativeImage(k, secondaryOptions(method, seed)).image;
-        return derivativeSequence(*s, k, secondaryOptions(method, seed), SequenceOptions{4, 2, std::nullopt}).mean;
-    }, label.c_str());
+    const double sum = expectMatchesExactDerivative(
+        s->scene().cameras[0], setup, perturb, h, runsFor(method),
+        [&](uint64_t seed) {
+            if (method != Method::ReSTIR)
+                return GradientRenderer(*s).derivativeImage(k, secondaryOptions(method, seed)).image;
+            return derivativeSequence(*s, k, secondaryOptions(method, seed), SequenceOptions{4, 2, std::nullopt}).mean;
+        },
+        label.c_str());
     EXPECT_GT(sum, minimumDerivative) << "the test scene must have a sizeable derivative";
 }
 
@@ -215,7 +241,8 @@ void translateX(Square& s, double h) { s.x += h; }
 void rotate(Square& s, double h) { s.angleDegrees += h; }
 
 TEST(SecondaryBoundary, TranslatingOccluderSeenOnlyThroughItsShadow) {
-    expectShadowDerivative(ShadowSetup{}, "occluder.translate", "occluder.translate.x", translateX, 1e-3, Method::PT, 10.0);
+    expectShadowDerivative(ShadowSetup{}, "occluder.translate", "occluder.translate.x", translateX, 1e-3, Method::PT,
+                           10.0);
 }
 
 TEST(SecondaryBoundary, RotatingOccluderSeenOnlyThroughItsShadow) {
@@ -223,8 +250,10 @@ TEST(SecondaryBoundary, RotatingOccluderSeenOnlyThroughItsShadow) {
 }
 
 TEST(SecondaryBoundary, RisAndRestirStayUnbiased) {
-    expectShadowDerivative(ShadowSetup{}, "occluder.translate", "occluder.translate.x", translateX, 1e-3, Method::RIS, 10.0);
-    expectShadowDerivative(ShadowSetup{}, "occluder.translate", "occluder.translate.x", translateX, 1e-3, Method::ReSTIR, 10.0);
+    expectShadowDerivative(ShadowSetup{}, "occluder.translate", "occluder.translate.x", translateX, 1e-3, Method::RIS,
+                           10.0);
+    expectShadowDerivative(ShadowSetup{}, "occluder.translate", "occluder.translate.x", translateX, 1e-3,
+                           Method::ReSTIR, 10.0);
 }
 
 // Paper Fig. 9/14 situations: the occluder between a small bright emitter and a large dim one
@@ -245,8 +274,12 @@ TEST(SecondaryBoundary, OccluderBetweenTwoEmittersOneOfThemPartlyBlocked) {
 TEST(SecondaryBoundary, EdgeImportanceSamplingLowersVarianceWhenMostEdgesAreHidden) {
     TempDir dir;
     json scene = ShadowSetup{}.scene();
-    scene["shapes"].push_back({{"name", "clutter"}, {"type", "sphere"}, {"radius", 0.8}, {"subdivisions", 4},
-                               {"material", "black"}, {"transform", {{"translate", {0, 0, -1}}}}});
+    scene["shapes"].push_back({{"name", "clutter"},
+                               {"type", "sphere"},
+                               {"radius", 0.8},
+                               {"subdivisions", 4},
+                               {"material", "black"},
+                               {"transform", {{"translate", {0, 0, -1}}}}});
     const auto s = differentiableScene(dir, scene, {"occluder.translate"});
     const ad::ParamIndex k = s->parameters().scalarIndex("occluder.translate.x");
     auto meanVariance = [&](bool guided) {
@@ -262,8 +295,9 @@ TEST(SecondaryBoundary, EdgeImportanceSamplingLowersVarianceWhenMostEdgesAreHidd
         return sum / double(stats.size());
     };
     const double byLength = meanVariance(false), guided = meanVariance(true);
-    std::printf("secondary derivative, mean per-pixel variance over runs: by length %.4g, Eq. 27 guide %.4g (%.1fx lower)\n",
-                byLength, guided, byLength / guided);
+    std::printf(
+        "secondary derivative, mean per-pixel variance over runs: by length %.4g, Eq. 27 guide %.4g (%.1fx lower)\n",
+        byLength, guided, byLength / guided);
     EXPECT_LT(guided * 3.0, byLength);
 }
 
@@ -280,7 +314,8 @@ ZTest movingShadowStatistics(float confidenceCap, ReuseWeights weights = ReuseWe
     TempDir dir;
     const auto s = differentiableScene(dir, start.scene(), {"occluder.translate"});
     const auto stats = statisticsOverRuns(48, 500, [&](uint64_t seed) {
-        s->setParameterValues(std::vector<float>{float(start.occluder.x), float(start.occluder.y), float(start.occluder.z)});
+        s->setParameterValues(
+            std::vector<float>{float(start.occluder.x), float(start.occluder.y), float(start.occluder.z)});
         RenderOptions o = secondaryOptions(Method::ReSTIR, seed);
         o.restir.confidenceCap = confidenceCap;
         o.restir.weights = weights;
@@ -295,12 +330,15 @@ ZTest movingShadowStatistics(float confidenceCap, ReuseWeights weights = ReuseWe
             for (int c = 0; c < 3; ++c) {
                 // In the umbra every run gives exactly 0.
                 if (p.standardError[c] == 0.0) EXPECT_NEAR(p.mean[c], reference, 1e-6);
-                else z.add(p.mean[c], p.standardError[c], reference);
+                else
+                    z.add(p.mean[c], p.standardError[c], reference);
             }
         }
-    std::printf("ReSTIR frames under a moving shadow, %s weights, confidence cap %g: max |z| %.2f, mean z² %.2f over %d values\n",
-                weights == ReuseWeights::Pairwise ? "pairwise" : "Algorithm 3", double(confidenceCap), z.maxAbsZ,
-                z.meanZ2(), z.count);
+    std::printf(
+        "ReSTIR frames under a moving shadow, %s weights, confidence cap %g: max |z| %.2f, mean z² %.2f over %d "
+        "values\n",
+        weights == ReuseWeights::Pairwise ? "pairwise" : "Algorithm 3", double(confidenceCap), z.maxAbsZ, z.meanZ2(),
+        z.count);
     return z;
 }
 

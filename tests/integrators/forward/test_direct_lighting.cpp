@@ -7,10 +7,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <psdr/core/error.h>
 #include "tests/support/analytic.h"
 #include "tests/support/scenes.h"
 #include "tests/support/test_scene.h"
-#include <psdr/core/error.h>
 
 namespace psdr::test {
 namespace {
@@ -18,8 +18,12 @@ namespace {
 using nlohmann::json;
 
 json camera(Vec3 eye, Vec3 target, float fov, int w, int h, Vec3 up = {0, 1, 0}) {
-    return {{"eye", {eye.x, eye.y, eye.z}}, {"target", {target.x, target.y, target.z}}, {"up", {up.x, up.y, up.z}},
-            {"fov_y_deg", fov}, {"width", w}, {"height", h}};
+    return {{"eye", {eye.x, eye.y, eye.z}},
+            {"target", {target.x, target.y, target.z}},
+            {"up", {up.x, up.y, up.z}},
+            {"fov_y_deg", fov},
+            {"width", w},
+            {"height", h}};
 }
 
 // Irradiance at p (normal +z) from a downward-facing square emitter of side s centred at c with
@@ -39,7 +43,8 @@ double quadratureIrradiance(const glm::dvec3& p, const glm::dvec3& c, double s, 
 }
 
 json floorAndLight(float exponent, bool lightFacesFloor) {
-    json rotate = lightFacesFloor ? json{{"axis", {1, 0, 0}}, {"angle_deg", 180}} : json{{"axis", {1, 0, 0}}, {"angle_deg", 0}};
+    json rotate =
+        lightFacesFloor ? json{{"axis", {1, 0, 0}}, {"angle_deg", 180}} : json{{"axis", {1, 0, 0}}, {"angle_deg", 0}};
     return {{"materials", {{"white", {{"type", "diffuse"}, {"albedo", {0.5, 0.5, 0.5}}}}}},
             {"shapes",
              {{{"name", "floor"}, {"type", "rectangle"}, {"size", {4, 4}}, {"material", "white"}},
@@ -65,8 +70,8 @@ TEST_P(LambertTest, PlaneUnderRectangularEmitterMatchesPolygonIrradiance) {
     ZTest z;
     for (int y = 0; y < 8; ++y)
         for (int x = 0; x < 8; ++x) {
-            const double reference =
-                pixelAverage(s->scene.cameras[0], x, y, [&](glm::dvec3 p) { return 0.5 / M_PI * lambertIrradiance(p, light, 5.0); });
+            const double reference = pixelAverage(
+                s->scene.cameras[0], x, y, [&](glm::dvec3 p) { return 0.5 / M_PI * lambertIrradiance(p, light, 5.0); });
             const PixelStatistics stats = pixelStatistics(*s, options, x, y, 3000);
             for (int c = 0; c < 3; ++c) z.add(stats.mean[c], stats.standardError[c], reference);
         }
@@ -128,8 +133,9 @@ TEST_P(LambertTest, SmoothEmitterMatchesQuadrature) {
     ZTest z;
     for (int y = 0; y < 8; y += 2)
         for (int x = 0; x < 8; x += 2) {
-            const double reference =
-                pixelAverage(s->scene.cameras[0], x, y, [&](glm::dvec3 p) { return 0.5 / M_PI * smoothSquareIrradiance(p, 5.0, 0.3, 80); });
+            const double reference = pixelAverage(s->scene.cameras[0], x, y, [&](glm::dvec3 p) {
+                return 0.5 / M_PI * smoothSquareIrradiance(p, 5.0, 0.3, 80);
+            });
             const PixelStatistics stats = pixelStatistics(*s, options, x, y, 3000);
             z.add(stats.mean[0], stats.standardError[0], reference);
         }
@@ -173,7 +179,8 @@ TEST(Emitter, SmoothRadianceSeenByCameraIsFullInsideAndZeroAtTheBorder) {
     json scene = floorAndLight(0.0f, false);
     scene["shapes"][1]["emitter"]["smooth"] = 0.25;
     // 4×4 pixels looking straight down at the whole unit square: pixel centres at u, v = 1/8, 3/8, ...
-    scene["camera"] = camera({0.0f, 0.0f, 3.0f}, {0.0f, 0.0f, 1.0f}, 2.0f * float(std::atan(0.5 / 2.0) * 180.0 / M_PI), 4, 4);
+    scene["camera"] =
+        camera({0.0f, 0.0f, 3.0f}, {0.0f, 0.0f, 1.0f}, 2.0f * float(std::atan(0.5 / 2.0) * 180.0 / M_PI), 4, 4);
     const auto s = loadJsonScene(dir, scene);
     const AreaEmitter& e = s->scene.emitters[0];
     EXPECT_EQ(e.falloff(0.5f, 0.5f), 1.0f);
@@ -215,7 +222,8 @@ TEST(Emitter, SmoothFieldErrorsNameTheFileAndField) {
         expectError(scene, bad.is_string() ? "number" : bad.get<double>() > 0.5 ? "(0, 0.5]" : "must be positive");
     }
     json disk = floorAndLight(0.0f, true);
-    disk["shapes"][1] = {{"name", "light"}, {"type", "disk"}, {"radius", 0.5}, {"emitter", {{"radiance", {5, 5, 5}}, {"smooth", 0.2}}}};
+    disk["shapes"][1] = {
+        {"name", "light"}, {"type", "disk"}, {"radius", 0.5}, {"emitter", {{"radiance", {5, 5, 5}}, {"smooth", 0.2}}}};
     expectError(disk, "only rectangle emitters can be smooth");
 }
 

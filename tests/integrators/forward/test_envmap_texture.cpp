@@ -4,8 +4,8 @@
 // says; and images are bit-identical at 1 and 2 threads.
 #include <gtest/gtest.h>
 
-#include "tests/support/test_scene.h"
 #include <psdr/core/parallel.h>
+#include "tests/support/test_scene.h"
 
 namespace psdr::test {
 namespace {
@@ -13,16 +13,18 @@ namespace {
 using nlohmann::json;
 
 json lookDown(int w, int h, float fov = 40.0f) {
-    return {{"eye", {0, 0, 3}}, {"target", {0, 0, 0}}, {"up", {0, 1, 0}}, {"fov_y_deg", fov}, {"width", w}, {"height", h}};
+    return {{"eye", {0, 0, 3}}, {"target", {0, 0, 0}}, {"up", {0, 1, 0}},
+            {"fov_y_deg", fov}, {"width", w},          {"height", h}};
 }
 
 TEST(Envmap, ConstantMapGivesAlbedoTimesRadiance) {
     TempDir dir;
     writeImage(Image(16, 8, Color(2.0f, 1.0f, 0.5f)), dir.path() / "sky.exr");
-    const json scene = {{"camera", lookDown(4, 4, 10.0f)},
-                        {"materials", {{"grey", {{"type", "diffuse"}, {"albedo", {0.5, 0.25, 0.8}}}}}},
-                        {"shapes", {{{"name", "plane"}, {"type", "rectangle"}, {"size", {2, 2}}, {"material", "grey"}}}},
-                        {"envmap", {{"file", "sky.exr"}, {"scale", 1.5}}}};
+    const json scene = {
+        {"camera", lookDown(4, 4, 10.0f)},
+        {"materials", {{"grey", {{"type", "diffuse"}, {"albedo", {0.5, 0.25, 0.8}}}}}},
+        {"shapes", {{{"name", "plane"}, {"type", "rectangle"}, {"size", {2, 2}}, {"material", "grey"}}}},
+        {"envmap", {{"file", "sky.exr"}, {"scale", 1.5}}}};
     const auto s = loadJsonScene(dir, scene);
     EXPECT_FLOAT_EQ(s->lights->environmentProbability(), 1.0f);
     for (Method method : {Method::PT, Method::RIS}) {
@@ -49,10 +51,20 @@ TEST(Envmap, SingleBrightTexelGivesItsSolidAngleIrradiance) {
     sky(tx, ty) = Color(100.0f);
     writeImage(sky, dir.path() / "sun.exr");
     // Plane normal: +z rotated by −90° about x is +y (up); the camera looks down onto it.
-    const json scene = {{"camera", {{"eye", {0, 3, 0}}, {"target", {0, 0, 0}}, {"up", {0, 0, -1}}, {"fov_y_deg", 10}, {"width", 4}, {"height", 4}}},
+    const json scene = {{"camera",
+                         {{"eye", {0, 3, 0}},
+                          {"target", {0, 0, 0}},
+                          {"up", {0, 0, -1}},
+                          {"fov_y_deg", 10},
+                          {"width", 4},
+                          {"height", 4}}},
                         {"materials", {{"white", {{"type", "diffuse"}, {"albedo", {1.0, 1.0, 1.0}}}}}},
-                        {"shapes", {{{"name", "plane"}, {"type", "rectangle"}, {"size", {2, 2}}, {"material", "white"},
-                                     {"transform", {{"rotate", {{"axis", {1, 0, 0}}, {"angle_deg", -90}}}}}}}},
+                        {"shapes",
+                         {{{"name", "plane"},
+                           {"type", "rectangle"},
+                           {"size", {2, 2}},
+                           {"material", "white"},
+                           {"transform", {{"rotate", {{"axis", {1, 0, 0}}, {"angle_deg", -90}}}}}}}},
                         {"envmap", {{"file", "sun.exr"}, {"rotate", 30}}}};
     const auto s = loadJsonScene(dir, scene);
     // Reference: E = ∫_texel L cosθ dω with cosθ = (ω · up) = cos of the polar angle, by quadrature
@@ -78,10 +90,11 @@ TEST(Texture, MarkedCornerFollowsUVConvention) {
     marked(0, 0) = Color(1.0f, 0.0f, 0.0f);  // top-left texel red
     writeImage(marked, dir.path() / "marked.png");
     writeImage(Image(8, 4, Color(1.0f)), dir.path() / "white.exr");
-    const json scene = {{"camera", lookDown(64, 64, 40.0f)},
-                        {"materials", {{"paint", {{"type", "diffuse"}, {"albedo", {{"texture", "marked.png"}}}}}}},
-                        {"shapes", {{{"name", "canvas"}, {"type", "rectangle"}, {"size", {2, 2}}, {"material", "paint"}}}},
-                        {"envmap", {{"file", "white.exr"}}}};
+    const json scene = {
+        {"camera", lookDown(64, 64, 40.0f)},
+        {"materials", {{"paint", {{"type", "diffuse"}, {"albedo", {{"texture", "marked.png"}}}}}}},
+        {"shapes", {{{"name", "canvas"}, {"type", "rectangle"}, {"size", {2, 2}}, {"material", "paint"}}}},
+        {"envmap", {{"file", "white.exr"}}}};
     const auto s = loadJsonScene(dir, scene);
     // Texel-centre uv (1/8, 1/8) of the red texel is object point (−w/2 + w/8, +h/2 − h/8).
     const Camera& camera = s->scene.cameras[0];

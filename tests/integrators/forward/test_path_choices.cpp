@@ -4,10 +4,10 @@
 // estimator, while tracing fewer rays; choices made for another pass context are not replayed.
 #include <gtest/gtest.h>
 
-#include "tests/support/scenes.h"
-#include "tests/support/test_scene.h"
 #include <psdr/core/loss.h>
 #include <psdr/integrators/pipeline/reservoir_history.h>
+#include "tests/support/scenes.h"
+#include "tests/support/test_scene.h"
 
 namespace psdr::test {
 namespace {
@@ -29,7 +29,8 @@ struct Backward {
 
 // Renders frame 1 (ReSTIR: reusing frame 0's reservoirs) and differentiates an L2 loss, with the
 // sampling pass's choices handed over or not; `choicesFrame` is the frame the choices are made in.
-Backward backwardOf(const DifferentiableScene& scene, GradientOptions options, bool handOver, uint64_t choicesFrame = 1) {
+Backward backwardOf(const DifferentiableScene& scene, GradientOptions options, bool handOver,
+                    uint64_t choicesFrame = 1) {
     const GradientRenderer renderer(scene);
     ReservoirHistory history = ReservoirHistory::forCamera(scene.scene(), 0, options.spp);
     options.frame = 0;
@@ -55,9 +56,11 @@ TEST(PathChoices, ReplayingTheSamplingPassEqualsDrawingItAgain) {
             GradientOptions o = optionsFor(method, 1);
             o.visibility = visibility;
             const Backward drawn = backwardOf(*s, o, false), replayed = backwardOf(*s, o, true);
-            const std::string what = methodName(method) + (visibility == VisibilityMethod::Reparam ? " reparam" : " edge");
+            const std::string what =
+                methodName(method) + (visibility == VisibilityMethod::Reparam ? " reparam" : " edge");
             ASSERT_EQ(drawn.gradient.size(), replayed.gradient.size());
-            for (size_t i = 0; i < drawn.gradient.size(); ++i) EXPECT_EQ(drawn.gradient[i], replayed.gradient[i]) << what << " " << i;
+            for (size_t i = 0; i < drawn.gradient.size(); ++i)
+                EXPECT_EQ(drawn.gradient[i], replayed.gradient[i]) << what << " " << i;
             EXPECT_LT(replayed.rays, drawn.rays) << what << ": the replay traces no camera path";
             EXPECT_NE(drawn.gradient[0], 0.0) << what;
         }
@@ -68,7 +71,8 @@ TEST(PathChoices, ChoicesOfAnotherPassAreNotReplayed) {
     TempDir dir;
     const auto s = differentiableScene(dir, floorUnderLight(), {"light.translate"});
     const GradientOptions o = optionsFor(Method::ReSTIR, 1);
-    const Backward own = backwardOf(*s, o, true, 1), other = backwardOf(*s, o, true, 2), drawn = backwardOf(*s, o, false, 2);
+    const Backward own = backwardOf(*s, o, true, 1), other = backwardOf(*s, o, true, 2),
+                   drawn = backwardOf(*s, o, false, 2);
     EXPECT_EQ(other.rays, drawn.rays);
     EXPECT_EQ(other.gradient, drawn.gradient);
     EXPECT_NE(own.gradient, other.gradient) << "frame 2's image gives another loss gradient";

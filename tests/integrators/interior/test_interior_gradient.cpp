@@ -7,12 +7,12 @@
 // and dL/dθ from backward() equals Σ ∂L/∂I · dI/dθ from derivative images (two code paths).
 #include <gtest/gtest.h>
 
-#include "tests/support/analytic.h"
-#include "tests/support/scenes.h"
-#include "tests/support/test_scene.h"
 #include <psdr/core/loss.h>
 #include <psdr/core/transform.h>
 #include <psdr/integrators/interior/interior_estimator.h>
+#include "tests/support/analytic.h"
+#include "tests/support/scenes.h"
+#include "tests/support/test_scene.h"
 
 namespace psdr::test {
 namespace {
@@ -20,8 +20,9 @@ namespace {
 using nlohmann::json;
 
 // World corners of the scene's light for a given transform and object-space corner override.
-std::vector<glm::dvec3> lightPolygon(const Transform& t, std::vector<Vec3> corners = {{-0.5f, -0.5f, 0}, {0.5f, -0.5f, 0},
-                                                                                     {0.5f, 0.5f, 0}, {-0.5f, 0.5f, 0}}) {
+std::vector<glm::dvec3> lightPolygon(const Transform& t,
+                                     std::vector<Vec3> corners = {
+                                         {-0.5f, -0.5f, 0}, {0.5f, -0.5f, 0}, {0.5f, 0.5f, 0}, {-0.5f, 0.5f, 0}}) {
     std::vector<glm::dvec3> world;
     // The scene's light rotates about +x; in double for the finite differences.
     const double a = glm::radians(double(t.angleDegrees));
@@ -94,8 +95,10 @@ TEST_P(InteriorGradient, EmitterHeight) {
         up.translate.z += float(h);
         down.translate.z -= float(h);
         const double dz = double(up.translate.z) - double(down.translate.z);
-        return kAlbedo[c] / M_PI * (lambertIrradiance(p, lightPolygon(up), kRadiance[c]) -
-                                    lambertIrradiance(p, lightPolygon(down), kRadiance[c])) / dz;
+        return kAlbedo[c] / M_PI *
+               (lambertIrradiance(p, lightPolygon(up), kRadiance[c]) -
+                lambertIrradiance(p, lightPolygon(down), kRadiance[c])) /
+               dz;
     });
 }
 
@@ -108,8 +111,10 @@ TEST_P(InteriorGradient, EmitterTilt) {
         plus.angleDegrees += 0.01f;
         minus.angleDegrees -= 0.01f;
         const double da = double(plus.angleDegrees) - double(minus.angleDegrees);
-        return kAlbedo[c] / M_PI * (lambertIrradiance(p, lightPolygon(plus), kRadiance[c]) -
-                                    lambertIrradiance(p, lightPolygon(minus), kRadiance[c])) / da;
+        return kAlbedo[c] / M_PI *
+               (lambertIrradiance(p, lightPolygon(plus), kRadiance[c]) -
+                lambertIrradiance(p, lightPolygon(minus), kRadiance[c])) /
+               da;
     });
 }
 
@@ -125,7 +130,8 @@ TEST_P(InteriorGradient, EmitterMeshVertex) {
         };
         return kAlbedo[c] / M_PI *
                (lambertIrradiance(p, lightPolygon(t, corners(h)), kRadiance[c]) -
-                lambertIrradiance(p, lightPolygon(t, corners(-h)), kRadiance[c])) / (2.0 * h);
+                lambertIrradiance(p, lightPolygon(t, corners(-h)), kRadiance[c])) /
+               (2.0 * h);
     });
 }
 
@@ -145,7 +151,8 @@ TEST(MaterialContribution, MatchesForwardEstimate) {
     for (int i = 0; i < 200; ++i) {
         Rng rng(3, kPurposeLight, 0, 0, uint64_t(i));
         const Vec2 film(8.0f * float(i % 17) / 17.0f, 8.0f * float(i % 13) / 13.0f);
-        const PathSample path = sampler.sample(camera, film, i % 2 ? Method::PT : Method::RIS, RisOptions{}, rng, count);
+        const PathSample path =
+            sampler.sample(camera, film, i % 2 ? Method::PT : Method::RIS, RisOptions{}, rng, count);
         if (!path.hit) continue;
         lit += path.lit;
         const ad::Vec3<float> f = materialContribution<float>(ctx, path);
@@ -165,7 +172,8 @@ TEST(MaterialContribution, MatchesForwardEstimate) {
 TEST(GradientPipeline, BackwardEqualsAdjointTimesDerivativeImage) {
     TempDir dir;
     writeImage(Image(2, 2, Color(0.6f, 0.5f, 0.4f)), dir.path() / "paint.exr");
-    const auto s = differentiableScene(dir, floorUnderLight({{"texture", "paint.exr"}}), {"light.translate", "floor.translate", "floor.albedo", "light.radiance"});
+    const auto s = differentiableScene(dir, floorUnderLight({{"texture", "paint.exr"}}),
+                                       {"light.translate", "floor.translate", "floor.albedo", "light.radiance"});
     for (const VisibilityMethod visibility : {VisibilityMethod::Edge, VisibilityMethod::Reparam}) {
         GradientOptions options;
         options.spp = 8;
@@ -174,13 +182,15 @@ TEST(GradientPipeline, BackwardEqualsAdjointTimesDerivativeImage) {
         const Image image = renderer.render(options).image;
         const LossResult loss = evaluateLoss(LossType::L2, image, Image(8, 8, Color(0.1f)));
         const GradientResult g = renderer.backward(loss.gradient, options);
-        for (const char* selector : {"light.translate.z", "light.translate.x", "floor.translate.x", "floor.albedo[3].g", "light.radiance.b"}) {
+        for (const char* selector :
+             {"light.translate.z", "light.translate.x", "floor.translate.x", "floor.albedo[3].g", "light.radiance.b"}) {
             const ad::ParamIndex k = s->parameters().scalarIndex(selector);
             const Image d = renderer.derivativeImage(k, options).image;
             double dot = 0.0;
             for (size_t i = 0; i < d.pixelCount(); ++i)
                 for (int c = 0; c < 3; ++c) dot += double(loss.gradient[i][c]) * d[i][c];
-            EXPECT_NEAR(g.gradient[k], dot, 1e-4 * std::abs(dot) + 1e-12) << selector << " reparam " << (visibility == VisibilityMethod::Reparam);
+            EXPECT_NEAR(g.gradient[k], dot, 1e-4 * std::abs(dot) + 1e-12)
+                << selector << " reparam " << (visibility == VisibilityMethod::Reparam);
             EXPECT_NE(dot, 0.0) << selector;
         }
     }

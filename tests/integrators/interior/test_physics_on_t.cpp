@@ -4,10 +4,10 @@
 // float version.
 #include <gtest/gtest.h>
 
-#include "tests/ad/ad_test_util.h"
-#include "tests/support/test_scene.h"
 #include <psdr/integrators/forward/direct_lighting.h>
 #include <psdr/integrators/interior/material_contribution.h>
+#include "tests/ad/ad_test_util.h"
+#include "tests/support/test_scene.h"
 
 namespace psdr::test {
 namespace {
@@ -49,21 +49,24 @@ AreaEmitter spot(bool smooth) {
 TEST(PhysicsOnT, EmitterEvalOfCosineAndUv) {
     for (bool smooth : {false, true}) {
         const AreaEmitter e = spot(smooth);
-        for (const std::vector<float>& x : {std::vector<float>{0.7f, 0.1f, 0.6f}, {0.3f, 0.5f, 0.2f}, {0.9f, 0.92f, 0.15f}})
-            expectSameOnFloatAndTape([&](const std::vector<Real>& in) { return std::vector<Real>{e.eval(in[0], in[1], in[2])}; },
-                                     [&](const std::vector<float>& in) { return std::vector<float>{e.eval(in[0], in[1], in[2])}; }, x);
+        for (const std::vector<float>& x :
+             {std::vector<float>{0.7f, 0.1f, 0.6f}, {0.3f, 0.5f, 0.2f}, {0.9f, 0.92f, 0.15f}})
+            expectSameOnFloatAndTape(
+                [&](const std::vector<Real>& in) { return std::vector<Real>{e.eval(in[0], in[1], in[2])}; },
+                [&](const std::vector<float>& in) { return std::vector<float>{e.eval(in[0], in[1], in[2])}; }, x);
     }
 }
 
 TEST(PhysicsOnT, EmitterEvalAtFixedUvAndBehind) {
     const AreaEmitter e = spot(true);
     // The material-form contribution's case: cos θ on the tape, uv fixed on a material point.
-    expectSameOnFloatAndTape([&](const std::vector<Real>& in) { return std::vector<Real>{e.eval(in[0], 0.1f, 0.6f)}; },
-                             [&](const std::vector<float>& in) { return std::vector<float>{e.eval(in[0], 0.1f, 0.6f)}; }, {0.6f});
+    expectSameOnFloatAndTape(
+        [&](const std::vector<Real>& in) { return std::vector<Real>{e.eval(in[0], 0.1f, 0.6f)}; },
+        [&](const std::vector<float>& in) { return std::vector<float>{e.eval(in[0], 0.1f, 0.6f)}; }, {0.6f});
     // Nothing behind the emitter, on either type, and no derivative there.
     std::vector<float> values;
-    const Matrix J = ad::test::ad_jacobian([&](const std::vector<Real>& in) { return std::vector<Real>{e.eval(in[0], 0.5f, 0.5f)}; },
-                                           {-0.2f}, &values);
+    const Matrix J = ad::test::ad_jacobian(
+        [&](const std::vector<Real>& in) { return std::vector<Real>{e.eval(in[0], 0.5f, 0.5f)}; }, {-0.2f}, &values);
     EXPECT_EQ(values[0], 0.0f);
     EXPECT_EQ(e.eval(-0.2f, 0.5f, 0.5f), 0.0f);
     EXPECT_EQ(J[0][0], 0.0);
@@ -129,12 +132,25 @@ TEST(PhysicsOnT, MaterialPointPositionAndAlbedo) {
     texture(0, 1) = Color(0.5f, 0.6f, 0.2f), texture(1, 1) = Color(0.3f, 0.8f, 0.7f);
     writeImage(texture, dir.path() / "albedo.exr");
     const nlohmann::json scene = {
-        {"camera", {{"eye", {0, 0, 3}}, {"target", {0, 0, 0}}, {"up", {0, 1, 0}}, {"fov_y_deg", 40}, {"width", 4}, {"height", 4}}},
+        {"camera",
+         {{"eye", {0, 0, 3}},
+          {"target", {0, 0, 0}},
+          {"up", {0, 1, 0}},
+          {"fov_y_deg", 40},
+          {"width", 4},
+          {"height", 4}}},
         {"materials", {{"tex", {{"type", "diffuse"}, {"albedo", {{"texture", "albedo.exr"}}}}}}},
-        {"shapes", {{{"name", "quad"}, {"type", "rectangle"}, {"size", {1, 1}}, {"material", "tex"},
-                     {"transform", {{"translate", {0.2, -0.1, 0.3}}}}},
-                    {{"name", "light"}, {"type", "rectangle"}, {"size", {1, 1}}, {"emitter", {{"radiance", {1, 1, 1}}}},
-                     {"transform", {{"translate", {0, 0, 2}}, {"rotate", {{"axis", {1, 0, 0}}, {"angle_deg", 180}}}}}}}}};
+        {"shapes",
+         {{{"name", "quad"},
+           {"type", "rectangle"},
+           {"size", {1, 1}},
+           {"material", "tex"},
+           {"transform", {{"translate", {0.2, -0.1, 0.3}}}}},
+          {{"name", "light"},
+           {"type", "rectangle"},
+           {"size", {1, 1}},
+           {"emitter", {{"radiance", {1, 1, 1}}}},
+           {"transform", {{"translate", {0, 0, 2}}, {"rotate", {{"axis", {1, 0, 0}}, {"angle_deg", 180}}}}}}}}};
     const auto s = differentiableScene(dir, scene, {"quad.translate", "tex.albedo"});
     const Camera& camera = s->scene().cameras[0];
     const ContributionContext ctx{s->scene(), s->geometry(), s->parameters(), camera};

@@ -6,9 +6,9 @@
 
 #include <cmath>
 
+#include <psdr/core/loss.h>
 #include "tests/support/scenes.h"
 #include "tests/support/test_scene.h"
-#include <psdr/core/loss.h>
 
 namespace psdr::test {
 namespace {
@@ -55,7 +55,9 @@ TEST(GradientDefaults, ShapeTranslationAgreesWithCentralDifferencesOfTheLoss) {
     // (0.2) and the target's offset, so the curvature error is far below the noise.
     const float h = 0.01f;
     const Estimate fd = overSeeds(8, [&](uint64_t seed) {
-        const auto lossAt = [&](float dx) { return evaluateLoss(LossType::L2, renderAt(dx, pathTraced(seed, 2048)), target).value; };
+        const auto lossAt = [&](float dx) {
+            return evaluateLoss(LossType::L2, renderAt(dx, pathTraced(seed, 2048)), target).value;
+        };
         return (lossAt(h) - lossAt(-h)) / (2.0 * h);
     });
 

@@ -5,10 +5,10 @@
 
 #include <algorithm>
 
-#include "tests/support/scenes.h"
-#include "tests/support/test_scene.h"
 #include <psdr/core/error.h>
 #include <psdr/integrators/pipeline/reservoir_history.h>
+#include "tests/support/scenes.h"
+#include "tests/support/test_scene.h"
 
 namespace psdr::test {
 namespace {
@@ -115,8 +115,10 @@ TEST(ReservoirHistory, AHistoryThatCannotFitIsRefusedUpFront) {
         ReservoirHistory::forCamera(s->scene(), 0, 1024);
         FAIL() << "expected psdr::Error";
     } catch (const Error& e) {
-        EXPECT_NE(std::string(e.what()).find("camera: a 16384x16384 film at 1024 spp with its ReSTIR reservoirs needs about"),
-                  std::string::npos) << e.what();
+        EXPECT_NE(
+            std::string(e.what()).find("camera: a 16384x16384 film at 1024 spp with its ReSTIR reservoirs needs about"),
+            std::string::npos)
+            << e.what();
     }
     EXPECT_THROW(ReservoirHistory::forCameras(s->scene(), 1024), Error);
     EXPECT_EQ(ReservoirHistory::forCamera(s->scene(), 0, 0).slotCount(), 0u);

@@ -4,9 +4,9 @@
 #pragma once
 #include <gtest/gtest.h>
 
-#include "tests/support/test_scene.h"
 #include <psdr/integrators/pipeline/central_difference.h>
 #include <psdr/integrators/reparam/reparam_estimator.h>
+#include "tests/support/test_scene.h"
 
 namespace psdr::test {
 
@@ -53,7 +53,8 @@ inline std::vector<PixelStatistics> finiteDifferences(DifferentiableScene& s, ad
     });
 }
 
-inline std::vector<PixelStatistics> pipeline(const DifferentiableScene& s, ad::ParamIndex k, GradientOptions o, int runs) {
+inline std::vector<PixelStatistics> pipeline(const DifferentiableScene& s, ad::ParamIndex k, GradientOptions o,
+                                             int runs) {
     return statisticsOverRuns(runs, 100, [&](uint64_t seed) {
         o.seed = seed;
         o.showProgress = false;
@@ -71,22 +72,35 @@ inline GradientOptions reparamOptions(Method method, int spp) {
 }
 
 inline void print(const char* label, const Comparison& c) {
-    std::printf("%s: relative L1 %.3f (noise floor %.3f), image sum %.4f ± %.4f, finite differences %.4f ± %.4f\n", label,
-                c.relativeL1, c.noiseFloor, c.sum, c.sumError, c.reference, c.referenceError);
+    std::printf("%s: relative L1 %.3f (noise floor %.3f), image sum %.4f ± %.4f, finite differences %.4f ± %.4f\n",
+                label, c.relativeL1, c.noiseFloor, c.sum, c.sumError, c.reference, c.referenceError);
 }
 
 // A floor under a square light, a black occluder between them, and a camera under the occluder
 // that sees only the floor and the shadow (tests/integrators/boundary/test_secondary_boundary.cpp).
 inline nlohmann::json shadowScene() {
-    return {{"camera", {{"eye", {0.0, 0.0, 0.45}}, {"target", {0.0, 0.0, 0.0}}, {"up", {0, 1, 0}}, {"fov_y_deg", 90},
-                        {"width", kSize}, {"height", kSize}}},
-            {"materials", {{"floor", {{"type", "diffuse"}, {"albedo", 0.5}}}, {"black", {{"type", "diffuse"}, {"albedo", 0.0}}}}},
-            {"shapes",
-             {{{"name", "floor"}, {"type", "rectangle"}, {"size", {6, 6}}, {"material", "floor"}},
-              {{"name", "occluder"}, {"type", "rectangle"}, {"size", {0.4, 0.4}}, {"material", "black"},
-               {"transform", {{"translate", {0.05, -0.02, 0.6}}, {"rotate", {{"axis", {0, 0, 1}}, {"angle_deg", 20}}}}}},
-              {{"name", "light"}, {"type", "rectangle"}, {"size", {1.0, 1.0}}, {"emitter", {{"radiance", {4.0, 4.0, 4.0}}}},
-               {"transform", {{"translate", {0.0, 0.0, 1.5}}, {"rotate", {{"axis", {1, 0, 0}}, {"angle_deg", 180}}}}}}}}};
+    return {
+        {"camera",
+         {{"eye", {0.0, 0.0, 0.45}},
+          {"target", {0.0, 0.0, 0.0}},
+          {"up", {0, 1, 0}},
+          {"fov_y_deg", 90},
+          {"width", kSize},
+          {"height", kSize}}},
+        {"materials",
+         {{"floor", {{"type", "diffuse"}, {"albedo", 0.5}}}, {"black", {{"type", "diffuse"}, {"albedo", 0.0}}}}},
+        {"shapes",
+         {{{"name", "floor"}, {"type", "rectangle"}, {"size", {6, 6}}, {"material", "floor"}},
+          {{"name", "occluder"},
+           {"type", "rectangle"},
+           {"size", {0.4, 0.4}},
+           {"material", "black"},
+           {"transform", {{"translate", {0.05, -0.02, 0.6}}, {"rotate", {{"axis", {0, 0, 1}}, {"angle_deg", 20}}}}}},
+          {{"name", "light"},
+           {"type", "rectangle"},
+           {"size", {1.0, 1.0}},
+           {"emitter", {{"radiance", {4.0, 4.0, 4.0}}}},
+           {"transform", {{"translate", {0.0, 0.0, 1.5}}, {"rotate", {{"axis", {1, 0, 0}}, {"angle_deg", 180}}}}}}}}};
 }
 
 struct Case {
@@ -121,7 +135,8 @@ inline void expectWithin(const Measured& m, double tolerance, const char* label)
     const Comparison& r = m.reparam;
     EXPECT_LT(r.relativeL1 - r.noiseFloor, tolerance) << label;
     EXPECT_GT(m.control.relativeL1 - m.control.noiseFloor, tolerance) << label << ": the bound must be able to fail";
-    EXPECT_NEAR(r.sum, r.reference, 5.0 * std::hypot(r.sumError, r.referenceError) + tolerance * std::abs(r.reference)) << label;
+    EXPECT_NEAR(r.sum, r.reference, 5.0 * std::hypot(r.sumError, r.referenceError) + tolerance * std::abs(r.reference))
+        << label;
 }
 
 // Mean per-pixel variance of the derivative image over `runs` seeds.

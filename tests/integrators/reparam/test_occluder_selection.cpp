@@ -8,13 +8,16 @@
 namespace psdr {
 namespace {
 
-AuxiliaryHit hit(Vec3 position, Vec3 normal, uint32_t object) { return {0, Vec2(0.0f), position, glm::normalize(normal), object}; }
+AuxiliaryHit hit(Vec3 position, Vec3 normal, uint32_t object) {
+    return {0, Vec2(0.0f), position, glm::normalize(normal), object};
+}
 
 const Vec3 kOrigin(0.0f);
 
 TEST(OccluderSelection, ThePlaneThatHidesTheOtherPointIsTheOccluder) {
     // A floor far below and a small occluder half way down, both facing the origin.
-    const AuxiliaryHit floor = hit({0.3f, 0.0f, -2.0f}, {0, 0, 1}, 0), occluder = hit({-0.1f, 0.0f, -1.0f}, {0, 0, 1}, 1);
+    const AuxiliaryHit floor = hit({0.3f, 0.0f, -2.0f}, {0, 0, 1}, 0),
+                       occluder = hit({-0.1f, 0.0f, -1.0f}, {0, 0, 1}, 1);
     EXPECT_TRUE(tangentPlaneHides(kOrigin, occluder, floor));
     EXPECT_FALSE(tangentPlaneHides(kOrigin, floor, occluder));
     const AuxiliaryHit hits[] = {floor, occluder};
@@ -42,7 +45,8 @@ TEST(OccluderSelection, ThePairClosestInDirectionDecides) {
 }
 
 TEST(OccluderSelection, OneObjectGivesItsNearestPointAndNoHitsGiveNone) {
-    const AuxiliaryHit hits[] = {hit({0, 0, -3}, {0, 0, 1}, 4), hit({0.2f, 0, -1}, {0, 0, 1}, 4), hit({0.4f, 0, -2}, {0, 0, 1}, 4)};
+    const AuxiliaryHit hits[] = {hit({0, 0, -3}, {0, 0, 1}, 4), hit({0.2f, 0, -1}, {0, 0, 1}, 4),
+                                 hit({0.4f, 0, -2}, {0, 0, 1}, 4)};
     EXPECT_EQ(selectOccluder(kOrigin, hits), 1);
     EXPECT_EQ(selectOccluder(kOrigin, std::span<const AuxiliaryHit>()), -1);
 }

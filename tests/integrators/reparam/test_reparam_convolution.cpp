@@ -43,7 +43,8 @@ Cost measureCost(const GradientOptions& o, const char* label) {
 // What it costs: even with both antithetic pairs, the convolved variance is far above the single
 // rotation's (measured 23.4 vs 0.051).
 TEST(ReparamConvolution, ConvolutionTradesBiasForVariance) {
-    const Cost convolved = measureCost(convolvedOptions(), "convolved"), single = measureCost(singleRotationOptions(), "one rotation");
+    const Cost convolved = measureCost(convolvedOptions(), "convolved"),
+               single = measureCost(singleRotationOptions(), "one rotation");
     EXPECT_GT(convolved.variance, 100.0 * single.variance);
 }
 

@@ -17,9 +17,12 @@ namespace {
 // splits the samples between the two lights, and scaling `light` moves that split.
 nlohmann::json twoLightScene() {
     nlohmann::json scene = shadowScene();
-    scene["shapes"].push_back({{"name", "second"}, {"type", "rectangle"}, {"size", {0.5, 0.5}},
-                               {"emitter", {{"radiance", {10.0, 10.0, 10.0}}}},
-                               {"transform", {{"translate", {0.9, 0.3, 1.2}}, {"rotate", {{"axis", {1, 0, 0}}, {"angle_deg", 180}}}}}});
+    scene["shapes"].push_back(
+        {{"name", "second"},
+         {"type", "rectangle"},
+         {"size", {0.5, 0.5}},
+         {"emitter", {{"radiance", {10.0, 10.0, 10.0}}}},
+         {"transform", {{"translate", {0.9, 0.3, 1.2}}, {"rotate", {{"axis", {1, 0, 0}}, {"angle_deg", 180}}}}}});
     return scene;
 }
 

@@ -19,12 +19,22 @@ using nlohmann::json;
 
 // A 1×1 emissive square at depth 1 in front of a 6×6 emissive background (tests/integrators/boundary).
 json primaryScene() {
-    return {{"camera", {{"eye", {0.1, 0.05, 5}}, {"target", {0.1, 0.05, 0}}, {"fov_y_deg", 30}, {"width", kSize}, {"height", kSize}}},
-            {"shapes",
-             {{{"name", "background"}, {"type", "rectangle"}, {"size", {6, 6}}, {"emitter", {{"radiance", {1.0, 1.5, 2.0}}}}},
-              {{"name", "occluder"}, {"type", "rectangle"}, {"size", {1, 1}}, {"emitter", {{"radiance", {3.0, 2.0, 0.5}}}},
-               {"transform", {{"translate", {0.13, -0.07, 1.0}}, {"rotate", {{"axis", {0, 0, 1}}, {"angle_deg", 20}}},
-                              {"scale", {1.1, 0.9, 1.0}}}}}}}};
+    return {
+        {"camera",
+         {{"eye", {0.1, 0.05, 5}}, {"target", {0.1, 0.05, 0}}, {"fov_y_deg", 30}, {"width", kSize}, {"height", kSize}}},
+        {"shapes",
+         {{{"name", "background"},
+           {"type", "rectangle"},
+           {"size", {6, 6}},
+           {"emitter", {{"radiance", {1.0, 1.5, 2.0}}}}},
+          {{"name", "occluder"},
+           {"type", "rectangle"},
+           {"size", {1, 1}},
+           {"emitter", {{"radiance", {3.0, 2.0, 0.5}}}},
+           {"transform",
+            {{"translate", {0.13, -0.07, 1.0}},
+             {"rotate", {{"axis", {0, 0, 1}}, {"angle_deg", 20}}},
+             {"scale", {1.1, 0.9, 1.0}}}}}}}};
 }
 
 const Case kPrimaryTranslation{primaryScene(), "occluder.translate", "occluder.translate.x", 0.02f};
@@ -36,7 +46,8 @@ const Case kShadow{shadowScene(), "occluder.translate", "occluder.translate.x", 
 // (2×2 strata over a 2×2-pixel footprint) hit the square, which lose their derivative. Measured
 // L1 above noise: 0.08 (translation), 0.07 (rotation); bound 0.15.
 TEST(ReparamVisibility, PrimarySilhouetteTranslation) {
-    expectWithin(measure(kPrimaryTranslation, reparamOptions(Method::PT, 8), 16, "primary, translate.x"), 0.15, "translate");
+    expectWithin(measure(kPrimaryTranslation, reparamOptions(Method::PT, 8), 16, "primary, translate.x"), 0.15,
+                 "translate");
 }
 
 TEST(ReparamVisibility, PrimarySilhouetteRotation) {
@@ -90,7 +101,8 @@ void expectLowerVariance(const Case& c, GradientOptions on, bool ReparamOptions:
     GradientOptions off = on;
     off.reparam.*flag = false;
     const double with = meanVariance(c, on, 12), without = meanVariance(c, off, 12);
-    std::printf("%s: mean per-pixel variance %.4g without, %.4g with (%.1fx lower)\n", label, without, with, without / with);
+    std::printf("%s: mean per-pixel variance %.4g without, %.4g with (%.1fx lower)\n", label, without, with,
+                without / with);
     EXPECT_GT(without, 2.0 * with) << label;
 }
 

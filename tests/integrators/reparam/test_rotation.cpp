@@ -9,8 +9,8 @@
 
 #include <glm/glm.hpp>
 
-#include "tests/ad/ad_test_util.h"
 #include <psdr/integrators/reparam/rotation.h>
+#include "tests/ad/ad_test_util.h"
 
 namespace psdr {
 namespace {
@@ -48,14 +48,15 @@ TEST(ReparamRotation, MapsFromOntoToAndIsProper) {
         if (dot(a, b) < -0.99f) continue;  // near the singular case, tested below
         const Rotation<float> R = rotationBetween(a, b);
         const ad::Vec3<float> Ra = R(a);
-        worstMap = std::max({worstMap, std::abs(double(Ra.x - b.x)), std::abs(double(Ra.y - b.y)), std::abs(double(Ra.z - b.z))});
+        worstMap = std::max(
+            {worstMap, std::abs(double(Ra.x - b.x)), std::abs(double(Ra.y - b.y)), std::abs(double(Ra.z - b.z))});
         for (int r = 0; r < 3; ++r)
             for (int c = 0; c < 3; ++c)
                 worstOrtho = std::max(worstOrtho, std::abs(double(dot(R.row[r], R.row[c])) - (r == c)));
         worstDet = std::max(worstDet, std::abs(determinant(R) - 1));
     }
-    std::printf("R·a − b: %.2e, RRᵀ − I: %.2e, det − 1: %.2e (max over 10000 pairs, α ≥ −0.99)\n", worstMap,
-                worstOrtho, worstDet);
+    std::printf("R·a − b: %.2e, RRᵀ − I: %.2e, det − 1: %.2e (max over 10000 pairs, α ≥ −0.99)\n", worstMap, worstOrtho,
+                worstDet);
     // Float rows: the rounding of the quadratic term grows like 1/(1 + α), ~14 ulp at α = −0.99.
     EXPECT_LT(worstMap, 1e-6);
     EXPECT_LT(worstOrtho, 4e-6);
@@ -75,19 +76,24 @@ TEST(ReparamRotation, ExactIdentityAtEqualDirections) {
 // ω_a constant, ω_b = normalize(p) with p's components as parameters 0..2 (how Eq. 19 builds it:
 // ω_P(θ) = normalize(P(θ) − x)); outputs R·v for a fixed v.
 test::Matrix tapeJacobian(ad::Vec3<float> a, ad::Vec3<float> p, ad::Vec3<float> v) {
-    return test::ad_jacobian([&](const std::vector<Real>& in) {
-        const Rotation<Real> R = rotationBetween(ad::Vec3<Real>(a), normalize(ad::Vec3<Real>(in[0], in[1], in[2])));
-        const ad::Vec3<Real> Rv = R(ad::Vec3<Real>(v));
-        return std::vector{Rv.x, Rv.y, Rv.z};
-    }, {p.x, p.y, p.z});
+    return test::ad_jacobian(
+        [&](const std::vector<Real>& in) {
+            const Rotation<Real> R = rotationBetween(ad::Vec3<Real>(a), normalize(ad::Vec3<Real>(in[0], in[1], in[2])));
+            const ad::Vec3<Real> Rv = R(ad::Vec3<Real>(v));
+            return std::vector{Rv.x, Rv.y, Rv.z};
+        },
+        {p.x, p.y, p.z});
 }
 
 test::Matrix finiteDifferences(ad::Vec3<float> a, ad::Vec3<float> p, ad::Vec3<float> v) {
-    return test::fd_jacobian([&](const std::vector<double>& in) {
-        const glm::dvec3 Rv = literalEq29(glm::dvec3(a.x, a.y, a.z), glm::normalize(glm::dvec3(in[0], in[1], in[2]))) *
-                              glm::dvec3(v.x, v.y, v.z);
-        return std::vector{Rv.x, Rv.y, Rv.z};
-    }, {p.x, p.y, p.z}, kH);
+    return test::fd_jacobian(
+        [&](const std::vector<double>& in) {
+            const glm::dvec3 Rv =
+                literalEq29(glm::dvec3(a.x, a.y, a.z), glm::normalize(glm::dvec3(in[0], in[1], in[2]))) *
+                glm::dvec3(v.x, v.y, v.z);
+            return std::vector{Rv.x, Rv.y, Rv.z};
+        },
+        {p.x, p.y, p.z}, kH);
 }
 
 TEST(ReparamRotation, DerivativeMatchesCentralDifferences) {

@@ -99,7 +99,8 @@ double kolmogorovSmirnov(std::vector<double> values) {
     std::sort(values.begin(), values.end());
     double worst = 0;
     for (std::size_t i = 0; i < values.size(); ++i)
-        worst = std::max({worst, std::abs(values[i] - double(i) / values.size()), std::abs(values[i] - double(i + 1) / values.size())});
+        worst = std::max({worst, std::abs(values[i] - double(i) / values.size()),
+                          std::abs(values[i] - double(i + 1) / values.size())});
     return worst;
 }
 
@@ -116,7 +117,8 @@ TEST(VonMisesFisher, SamplesFollowTheKernel) {
             const glm::dvec3 offset = glm::dvec3(w) - glm::dvec3(mean);
             const double d = 0.5 * glm::dot(offset, offset);
             radial.push_back(vmfRadialCdf(kappa, d));
-            azimuth.push_back(std::atan2(glm::dot(offset, glm::dvec3(b)), glm::dot(offset, glm::dvec3(t))) / (2 * M_PI) + 0.5);
+            azimuth.push_back(
+                std::atan2(glm::dot(offset, glm::dvec3(b)), glm::dot(offset, glm::dvec3(t))) / (2 * M_PI) + 0.5);
         }
         const double ksRadial = kolmogorovSmirnov(radial), ksAzimuth = kolmogorovSmirnov(azimuth);
         std::printf("κ = %g: KS radial %.4f, azimuth %.4f (1%% critical %.4f)\n", kappa, ksRadial, ksAzimuth,
@@ -175,7 +177,8 @@ TEST(VonMisesFisher, HemisphereCorrectionMatchesSampling) {
         for (const float c : {-0.2f, 0.01f, 0.05f, 0.5f}) {
             const Vec3 mean(std::sqrt(1 - c * c), 0.f, c);
             int above = 0;
-            for (int i = 0; i < kSamples; ++i) above += sampleVonMisesFisher(mean, kappa, Vec2(uniform(rng), uniform(rng))).z > 0;
+            for (int i = 0; i < kSamples; ++i)
+                above += sampleVonMisesFisher(mean, kappa, Vec2(uniform(rng), uniform(rng))).z > 0;
             const double fraction = double(above) / kSamples, C = vmfHemisphereCorrection(c, kappa);
             const double standardError = std::sqrt(std::max(C * (1 - C), 1e-12) / kSamples);
             std::printf("κ = %g, μ·n = %+.2f: C = %.5f, sampled %.5f\n", kappa, c, C, fraction);
@@ -198,7 +201,8 @@ TEST(VonMisesFisher, HemisphereTableMatchesDirectCorrection) {
             ad::begin_path<ad::Real>();
             const ad::Real C = table(ad::param(c, 0));
             ad::backward(C, 1.f);
-            const double slope = (vmfHemisphereCorrection(float(c + h), kappa) - vmfHemisphereCorrection(float(c - h), kappa)) / (2 * h);
+            const double slope =
+                (vmfHemisphereCorrection(float(c + h), kappa) - vmfHemisphereCorrection(float(c - h), kappa)) / (2 * h);
             if (std::abs(c) + h >= w) continue;  // the clamp's kink at ±w
             worstSlope = std::max(worstSlope, std::abs(ad::derivative<float>(0) - slope));
             maxSlope = std::max(maxSlope, std::abs(slope));

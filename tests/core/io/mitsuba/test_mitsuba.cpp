@@ -7,9 +7,9 @@
 #include <cmath>
 #include <functional>
 
-#include "tests/support/test_scene.h"
 #include <psdr/core/error.h>
 #include <psdr/core/io/mitsuba_spectrum.h>
+#include "tests/support/test_scene.h"
 
 namespace psdr::test {
 namespace {
@@ -20,8 +20,9 @@ std::filesystem::path cbox(const std::string& file) { return assetData("scenes/c
 
 // A wrapper that sets the film size before including a scene (the first <default> wins).
 std::filesystem::path downscaled(const TempDir& dir, const std::filesystem::path& scene, int res) {
-    return dir.write("wrapper.xml", "<scene version=\"3.0.0\">\n  <default name=\"res\" value=\"" + std::to_string(res) +
-                                        "\"/>\n  <include filename=\"" + scene.string() + "\"/>\n</scene>\n");
+    return dir.write("wrapper.xml", "<scene version=\"3.0.0\">\n  <default name=\"res\" value=\"" +
+                                        std::to_string(res) + "\"/>\n  <include filename=\"" + scene.string() +
+                                        "\"/>\n</scene>\n");
 }
 
 Scene loadXml(const TempDir& dir, const std::string& body, const std::string& name = "scene.xml") {
@@ -82,8 +83,8 @@ void expectCboxCamera(const Scene& scene, int res) {
 
 void expectCboxShapes(const Scene& scene) {
     ASSERT_EQ(scene.shapes.size(), 8u);
-    for (const char* name : {"cbox_luminaire", "cbox_floor", "cbox_ceiling", "cbox_back", "cbox_greenwall", "cbox_redwall",
-                             "cbox_smallbox", "cbox_largebox"})
+    for (const char* name : {"cbox_luminaire", "cbox_floor", "cbox_ceiling", "cbox_back", "cbox_greenwall",
+                             "cbox_redwall", "cbox_smallbox", "cbox_largebox"})
         EXPECT_GE(scene.findShape(name), 0) << name;
     const Shape& light = scene.shapes[size_t(scene.findShape("cbox_luminaire"))];
     // The quad at y = 548.8, translated by y −0.5, facing down.
@@ -148,8 +149,12 @@ struct Region {
 
 std::vector<Region> cboxRegions(const LoadedScene& s) {
     std::vector<Region> regions;
-    for (std::vector<std::string> shapes : std::vector<std::vector<std::string>>{
-             {"cbox_redwall"}, {"cbox_greenwall"}, {"cbox_back"}, {"cbox_floor"}, {"cbox_smallbox", "cbox_largebox"}, {"cbox_luminaire"}})
+    for (std::vector<std::string> shapes : std::vector<std::vector<std::string>>{{"cbox_redwall"},
+                                                                                 {"cbox_greenwall"},
+                                                                                 {"cbox_back"},
+                                                                                 {"cbox_floor"},
+                                                                                 {"cbox_smallbox", "cbox_largebox"},
+                                                                                 {"cbox_luminaire"}})
         regions.push_back(Region{std::move(shapes), {}, Color(0.0f), Color(0.0f)});
     const Camera& camera = s.scene.cameras[0];
     for (int y = 0; y < camera.height(); ++y)
@@ -260,8 +265,10 @@ TEST(Spectrum, FitFollowsTheCieTableAndIsNormalisedToY) {
         Vec3 xyz;
     };
     // CIE 1931 2° table values.
-    const Entry table[] = {{450, {0.3362f, 0.0380f, 1.7721f}}, {500, {0.0049f, 0.3230f, 0.2720f}},
-                           {550, {0.4334f, 0.9950f, 0.0087f}}, {600, {1.0622f, 0.6310f, 0.0008f}},
+    const Entry table[] = {{450, {0.3362f, 0.0380f, 1.7721f}},
+                           {500, {0.0049f, 0.3230f, 0.2720f}},
+                           {550, {0.4334f, 0.9950f, 0.0087f}},
+                           {600, {1.0622f, 0.6310f, 0.0008f}},
                            {650, {0.2835f, 0.1070f, 0.0000f}}};
     for (const Entry& e : table) expectNear(mitsuba::cieXyz(e.wavelength), e.xyz, 0.01f);
     // A constant spectrum of 1 (illuminant E): Y = 1, and X, Z within 0.2% of it, so linear sRGB
@@ -331,9 +338,11 @@ TEST(MitsubaXml, TransformsComposeInDocumentOrder) {
 
 float loadedFovY(const TempDir& dir, const std::string& axis, int width, int height) {
     return loadXml(dir, R"(  <sensor type="perspective">
-    <float name="fov" value="60"/><string name="fov_axis" value=")" + axis + R"("/>
-    <film type="hdrfilm"><integer name="width" value=")" + std::to_string(width) + R"("/><integer name="height" value=")" +
-                            std::to_string(height) + R"("/></film>
+    <float name="fov" value="60"/><string name="fov_axis" value=")" +
+                            axis + R"("/>
+    <film type="hdrfilm"><integer name="width" value=")" +
+                            std::to_string(width) + R"("/><integer name="height" value=")" + std::to_string(height) +
+                            R"("/></film>
   </sensor>
   <emitter type="constant"><rgb name="radiance" value="1"/></emitter>
 )")
@@ -355,7 +364,9 @@ TEST(MitsubaXml, FovAxesConvertToVerticalFov) {
 
 TEST(MitsubaXml, ShapesFollowMitsubasConventions) {
     TempDir dir;
-    const Scene scene = loadXml(dir, std::string(kSensorAndLight) + R"(  <shape type="rectangle"><boolean name="flip_normals" value="true"/></shape>
+    const Scene scene =
+        loadXml(dir, std::string(kSensorAndLight) +
+                         R"(  <shape type="rectangle"><boolean name="flip_normals" value="true"/></shape>
   <shape type="disk"/>
   <shape type="cube"/>
   <shape type="sphere"><point name="center" x="1" y="2" z="3"/><float name="radius" value="0.5"/></shape>
@@ -370,7 +381,8 @@ TEST(MitsubaXml, ShapesFollowMitsubasConventions) {
     for (size_t t = 0; t < rectangle.triangleCount(); ++t)
         for (int c = 0; c < 3; ++c) {
             const Vec3 p = rectangle.vertex(t, c);
-            expectNear(Vec3(rectangle.cornerUVs[3 * t + c], 0.0f), Vec3(0.5f * (p.x + 1), 0.5f * (p.y + 1), 0.0f), 1e-6f);
+            expectNear(Vec3(rectangle.cornerUVs[3 * t + c], 0.0f), Vec3(0.5f * (p.x + 1), 0.5f * (p.y + 1), 0.0f),
+                       1e-6f);
         }
     for (const Vec3& p : scene.shapes[1].mesh.positions) EXPECT_LE(glm::length(p), 1.0f + 1e-6f);
     for (const Vec3& p : scene.shapes[2].mesh.positions) expectNear(glm::abs(p), Vec3(1.0f), 1e-6f);
@@ -390,9 +402,11 @@ TEST(MitsubaXml, EnvironmentEmittersUseMitsubasLatLongFrame) {
     // Mitsuba's direction of (θ, φ): (sinθ sinφ, cosθ, −sinθ cosφ).
     const Vec3 local(std::sin(theta) * std::sin(phi), std::cos(theta), -std::sin(theta) * std::cos(phi));
     auto envmapScene = [&](const std::string& transform) {
-        return loadXml(dir, std::string(kSensorAndLight).substr(0, std::string(kSensorAndLight).find("  <emitter")) +
-                                R"(  <emitter type="envmap"><string name="filename" value="sky.exr"/><float name="scale" value="2"/>)" +
-                                transform + "</emitter>\n  <shape type=\"rectangle\"/>\n");
+        return loadXml(
+            dir,
+            std::string(kSensorAndLight).substr(0, std::string(kSensorAndLight).find("  <emitter")) +
+                R"(  <emitter type="envmap"><string name="filename" value="sky.exr"/><float name="scale" value="2"/>)" +
+                transform + "</emitter>\n  <shape type=\"rectangle\"/>\n");
     };
     const Scene plain = envmapScene("");
     EXPECT_EQ(plain.envmap->eval(local), Color(14.0f));
@@ -420,9 +434,14 @@ TEST(MitsubaXml, UnsupportedBsdfsWarnAndApproximate) {
     EXPECT_EQ(albedo(scene, "metal"), Color(0.9f, 0.6f, 0.3f));
     EXPECT_EQ(albedo(scene, "glass"), Color(0.5f));
     EXPECT_EQ(albedo(scene, "plastic"), Color(0.2f));
-    EXPECT_TRUE(contains(warnings, "scene.xml:9: warning: <bsdf type=\"roughconductor\"> approximated as diffuse with its specular_reflectance"));
-    EXPECT_TRUE(contains(warnings, "scene.xml:11: warning: <bsdf type=\"dielectric\"> approximated as grey diffuse (albedo 0.5)"));
-    EXPECT_TRUE(contains(warnings, "scene.xml:12: warning: <bsdf type=\"roughplastic\"> approximated as diffuse with its diffuse_reflectance"));
+    EXPECT_TRUE(contains(
+        warnings,
+        "scene.xml:9: warning: <bsdf type=\"roughconductor\"> approximated as diffuse with its specular_reflectance"));
+    EXPECT_TRUE(contains(
+        warnings, "scene.xml:11: warning: <bsdf type=\"dielectric\"> approximated as grey diffuse (albedo 0.5)"));
+    EXPECT_TRUE(contains(
+        warnings,
+        "scene.xml:12: warning: <bsdf type=\"roughplastic\"> approximated as diffuse with its diffuse_reflectance"));
     EXPECT_EQ(std::count(warnings.begin(), warnings.end(), '\n'), 3);  // twosided is not approximate
 }
 
@@ -433,38 +452,45 @@ TEST(MitsubaXml, ErrorsNameTheFileAndLine) {
     EXPECT_TRUE(contains(error("  <shape type=\"cube\">\n  <shape>\n"), "bad.xml: line 4: malformed XML"));
     EXPECT_TRUE(contains(error(sensor + "  <shape type=\"cube\"><bsdf type=\"fancy\"/></shape>\n"),
                          "bad.xml: line 8: BSDF type 'fancy' is not supported"));
-    EXPECT_TRUE(contains(error(sensor + "  <shape type=\"torus\"/>\n"), "bad.xml: line 8: shape type 'torus' is not supported"));
+    EXPECT_TRUE(contains(error(sensor + "  <shape type=\"torus\"/>\n"),
+                         "bad.xml: line 8: shape type 'torus' is not supported"));
     EXPECT_TRUE(contains(error(sensor + "  <shape type=\"cube\">\n    <flaot name=\"x\" value=\"1\"/>\n  </shape>\n"),
                          "bad.xml: line 9: unknown element <flaot>"));
     EXPECT_TRUE(contains(error(sensor + "  <shape type=\"sphere\"><float name=\"radius\" value=\"1.5cm\"/></shape>\n"),
                          "bad.xml: line 8: '1.5cm' is not a finite number"));
     EXPECT_TRUE(contains(error(sensor + "  <shape type=\"obj\"><string name=\"filename\" value=\"$mesh\"/></shape>\n"),
                          "bad.xml: line 8: undefined parameter '$mesh'"));
-    EXPECT_TRUE(contains(error(sensor + "  <shape type=\"obj\"><string name=\"filename\" value=\"missing.obj\"/></shape>\n"),
-                         "bad.xml: line 8: file not found: missing.obj"));
+    EXPECT_TRUE(
+        contains(error(sensor + "  <shape type=\"obj\"><string name=\"filename\" value=\"missing.obj\"/></shape>\n"),
+                 "bad.xml: line 8: file not found: missing.obj"));
     EXPECT_TRUE(contains(error(sensor + "  <shape type=\"cube\"><ref id=\"nowhere\"/></shape>\n"),
                          "bad.xml: line 8: reference to unknown id 'nowhere'"));
     // References must not make an object contain itself (found by fuzz_mitsuba_xml as a leak).
     EXPECT_TRUE(contains(error(sensor + "  <bsdf type=\"diffuse\" id=\"a\">\n    <ref id=\"a\"/>\n  </bsdf>\n"),
                          "bad.xml: line 9: reference to id 'a' makes a cycle: the <bsdf type=\"diffuse\"> it names ("));
-    EXPECT_TRUE(contains(error(sensor + "  <texture type=\"bitmap\" id=\"t\"><ref name=\"x\" id=\"b\"/></texture>\n"
-                                        "  <bsdf type=\"diffuse\" id=\"b\"><ref name=\"reflectance\" id=\"t\"/></bsdf>\n"),
-                         "bad.xml: line 9: reference to id 't' makes a cycle: the <texture type=\"bitmap\"> it names ("));
-    EXPECT_TRUE(contains(error(sensor + "  <emitter type=\"point\"/>\n"), "bad.xml: line 8: emitter type 'point' is not supported"));
+    EXPECT_TRUE(
+        contains(error(sensor + "  <texture type=\"bitmap\" id=\"t\"><ref name=\"x\" id=\"b\"/></texture>\n"
+                                "  <bsdf type=\"diffuse\" id=\"b\"><ref name=\"reflectance\" id=\"t\"/></bsdf>\n"),
+                 "bad.xml: line 9: reference to id 't' makes a cycle: the <texture type=\"bitmap\"> it names ("));
+    EXPECT_TRUE(contains(error(sensor + "  <emitter type=\"point\"/>\n"),
+                         "bad.xml: line 8: emitter type 'point' is not supported"));
     // Numbers finite as doubles but not as floats would become infinite (JSON scenes refuse them too).
-    EXPECT_TRUE(contains(error(sensor + "  <shape type=\"cube\"><emitter type=\"area\"><rgb name=\"radiance\" value=\"1e39\"/></emitter></shape>\n"),
+    EXPECT_TRUE(contains(error(sensor + "  <shape type=\"cube\"><emitter type=\"area\"><rgb name=\"radiance\" "
+                                        "value=\"1e39\"/></emitter></shape>\n"),
                          "bad.xml: line 8: '1e39' is out of the float range"));
     // A negative texel in a reflectance texture (EXR allows them).
     Image negative(2, 2, Color(0.5f));
     negative[3] = Color(-1.0f, 0.5f, 0.5f);
     writeImage(negative, dir.path() / "negative.exr");
-    EXPECT_TRUE(contains(error(sensor + "  <shape type=\"cube\"><bsdf type=\"diffuse\"><texture type=\"bitmap\" name=\"reflectance\">\n"
-                                        "    <string name=\"filename\" value=\"negative.exr\"/></texture></bsdf></shape>\n"),
-                         "bad.xml: line 9: negative.exr: pixel (1, 1) is negative (-1"));
+    EXPECT_TRUE(contains(
+        error(sensor + "  <shape type=\"cube\"><bsdf type=\"diffuse\"><texture type=\"bitmap\" name=\"reflectance\">\n"
+                       "    <string name=\"filename\" value=\"negative.exr\"/></texture></bsdf></shape>\n"),
+        "bad.xml: line 9: negative.exr: pixel (1, 1) is negative (-1"));
     EXPECT_TRUE(contains(expectError([&] { loadScene(dir.write("nover.xml", "<scene>\n</scene>\n")); }),
                          "nover.xml: line 1: <scene> needs the attribute 'version'"));
     dir.write("loop.xml", "<scene version=\"3.0.0\">\n\n  <include filename=\"loop.xml\"/>\n</scene>\n");
-    EXPECT_TRUE(contains(expectError([&] { loadScene(dir.path() / "loop.xml"); }), "loop.xml: line 3: recursive include"));
+    EXPECT_TRUE(
+        contains(expectError([&] { loadScene(dir.path() / "loop.xml"); }), "loop.xml: line 3: recursive include"));
 }
 
 // Files a scene names must be regular files: /dev/zero or a FIFO as an include or a spectrum
@@ -480,9 +506,11 @@ TEST(MitsubaXml, SpecialFilesAreRefused) {
     EXPECT_TRUE(contains(error(sensor + "  <include filename=\"fifo.xml\"/>\n"),
                          "bad.xml: line 8: included file " + fifo.string() + ": not a regular file (a FIFO)"));
     for (const std::string& file : {std::string("/dev/zero"), fifo.string()})
-        EXPECT_TRUE(contains(error(sensor + "  <shape type=\"cube\"><bsdf type=\"diffuse\">\n    <spectrum name=\"reflectance\" filename=\"" +
-                                   file + "\"/>\n  </bsdf></shape>\n"),
-                             "bad.xml: line 9: spectrum file " + file + ": not a regular file"));
+        EXPECT_TRUE(contains(
+            error(sensor +
+                  "  <shape type=\"cube\"><bsdf type=\"diffuse\">\n    <spectrum name=\"reflectance\" filename=\"" +
+                  file + "\"/>\n  </bsdf></shape>\n"),
+            "bad.xml: line 9: spectrum file " + file + ": not a regular file"));
 }
 
 // 10,000 nested elements overflowed the stack; nesting is bounded with an error naming the line.
@@ -492,7 +520,8 @@ TEST(MitsubaXml, DeepNestingIsAnError) {
     for (int i = 0; i < 10000; ++i) body += "<bsdf type=\"twosided\">";
     for (int i = 0; i < 10000; ++i) body += "</bsdf>";
     body += "\n  </shape>\n";
-    EXPECT_TRUE(contains(expectError([&] { loadXml(dir, body, "deep.xml"); }), "deep.xml: line 9: elements nest more than 100 deep"));
+    EXPECT_TRUE(contains(expectError([&] { loadXml(dir, body, "deep.xml"); }),
+                         "deep.xml: line 9: elements nest more than 100 deep"));
 }
 
 }  // namespace
