@@ -123,10 +123,8 @@ TEST(PhysicsOnT, MeshUvOfTapedBarycentrics) {
         {0.3f, 0.45f});
 }
 
-TEST(PhysicsOnT, MaterialPointPositionAndAlbedo) {
-    // A textured, translated quad: the material point's position follows the translation, and the
-    // albedo read through its parameter at a uv on the tape equals the texture's lookup.
-    TempDir dir;
+// A textured (2×2 texels), translated quad under a light, with quad.translate and tex.albedo.
+std::unique_ptr<DifferentiableScene> texturedQuad(const TempDir& dir) {
     Image texture(2, 2);
     texture(0, 0) = Color(0.1f, 0.2f, 0.3f), texture(1, 0) = Color(0.9f, 0.1f, 0.4f);
     texture(0, 1) = Color(0.5f, 0.6f, 0.2f), texture(1, 1) = Color(0.3f, 0.8f, 0.7f);
@@ -151,7 +149,14 @@ TEST(PhysicsOnT, MaterialPointPositionAndAlbedo) {
            {"size", {1, 1}},
            {"emitter", {{"radiance", {1, 1, 1}}}},
            {"transform", {{"translate", {0, 0, 2}}, {"rotate", {{"axis", {1, 0, 0}}, {"angle_deg", 180}}}}}}}}};
-    const auto s = differentiableScene(dir, scene, {"quad.translate", "tex.albedo"});
+    return differentiableScene(dir, scene, {"quad.translate", "tex.albedo"});
+}
+
+TEST(PhysicsOnT, MaterialPointPositionAndAlbedo) {
+    // A textured, translated quad: the material point's position follows the translation, and the
+    // albedo read through its parameter at a uv on the tape equals the texture's lookup.
+    TempDir dir;
+    const auto s = texturedQuad(dir);
     const Camera& camera = s->scene().cameras[0];
     const ContributionContext ctx{s->scene(), s->geometry(), s->parameters(), camera};
     const Vec2 bary(0.25f, 0.5f);
@@ -174,6 +179,33 @@ TEST(PhysicsOnT, MaterialPointPositionAndAlbedo) {
     const ad::Vec3<Real> a = ctx.albedo<Real>(material, 0, ad::Vec2<Real>(Real(uv.x), Real(uv.y)));
     const Color af = material.albedo.eval(uv);
     EXPECT_EQ(Color(a.x.val, a.y.val, a.z.val), af);
+}
+
+// The albedo at a moving uv (the reparameterised estimator's x1(θ)): read through its parameter
+// at a uv on the tape, its derivative with respect to the uv is the texture's bilinear slope. The
+// taped lookup interpolates in its own order, so its values agree with Texture::eval to rounding
+// (a few ulp), not bit for bit.
+TEST(PhysicsOnT, AlbedoThroughAMovingUv) {
+    TempDir dir;
+    const auto s = texturedQuad(dir);
+    const ContributionContext ctx{s->scene(), s->geometry(), s->parameters(), s->scene().cameras[0]};
+    const DiffuseMaterial& material = s->scene().materials[0];
+    // Between texel centres (0.25 and 0.75 in each axis) the bilinear lookup is smooth.
+    const TapedFunction taped = [&](const std::vector<Real>& in) {
+        return channels(ctx.albedo<Real>(material, 0, ad::Vec2<Real>(in[0], in[1])));
+    };
+    const auto lookup = [&](const std::vector<double>& in) {
+        const Color c = material.albedo.eval(Vec2(float(in[0]), float(in[1])));
+        return std::vector<double>{c.x, c.y, c.z};
+    };
+    for (const Vec2 uv : {Vec2(0.3f, 0.6f), Vec2(0.6f, 0.35f)}) {
+        std::vector<float> values;
+        const Matrix J = ad::test::ad_jacobian(taped, {uv.x, uv.y}, &values);
+        const std::vector<double> expected = lookup({uv.x, uv.y});
+        for (size_t c = 0; c < 3; ++c) EXPECT_NEAR(values[c], expected[c], 1e-6) << "channel " << c;
+        // The slopes are of order 1 (texels differ by up to 0.8 over half a texture).
+        EXPECT_LT(ad::test::max_rel_error(J, ad::test::fd_jacobian(lookup, {uv.x, uv.y}, 1e-3)), 2e-3);
+    }
 }
 
 }  // namespace
