@@ -8,7 +8,6 @@ find_package(nlohmann_json 3 REQUIRED)
 find_package(TinyGLTF REQUIRED)
 find_package(OpenMesh REQUIRED)
 find_package(pugixml REQUIRED)
-find_package(nanoflann REQUIRED)
 find_package(Threads REQUIRED)
 
 # Debian 12's OpenImageIO config lists /usr/include/opencv4 among its include directories

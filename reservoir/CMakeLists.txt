@@ -1,5 +1,5 @@
 add_library(psdr_reservoir STATIC edge_reservoir_store.cpp point_index.cpp reservoir_store.cpp)
 add_library(psdr::reservoir ALIAS psdr_reservoir)
 target_include_directories(psdr_reservoir PUBLIC $<BUILD_INTERFACE:${PSDR_INCLUDE_DIR}> $<INSTALL_INTERFACE:include>)
-target_link_libraries(psdr_reservoir PUBLIC psdr_geometry psdr_core PRIVATE nanoflann::nanoflann)
+target_link_libraries(psdr_reservoir PUBLIC psdr_geometry psdr_core)
 install(TARGETS psdr_reservoir EXPORT psdr_restirTargets ARCHIVE DESTINATION lib)

@@ -1,5 +1,5 @@
-// A k-d tree over points (nanoflann), the nearest-neighbour search of PickNeighbors (§4.2, §5.2)
-// shared by the interior and edge reservoir stores.
+// A k-d tree over points, the nearest-neighbour search of PickNeighbors (§4.2, §5.2) shared by the
+// interior and edge reservoir stores. The search is exact: the k nearest points within the radius.
 #pragma once
 #include <memory>
 #include <span>

@@ -2,7 +2,7 @@
 // surfaces rather than in screen space. Each remembers its shading point r.p and light vertex r.y
 // as (triangle id, barycentrics), so after every parameter update update() re-evaluates them on the
 // current geometry (Fig. 2, updateInteriorReservoirs of Algorithm 4) and rebuilds the k-d tree
-// (nanoflann) used to pick spatiotemporal neighbours.
+// (reservoir/point_index.h) used to pick spatiotemporal neighbours.
 #pragma once
 #include <memory>
 #include <span>

@@ -9,7 +9,7 @@ build=${PSDR_BUILD_DIR:-$here/build}
 
 packages=(build-essential cmake pkg-config
   libembree-dev libopenimageio-dev openimageio-tools libopenexr-dev libglm-dev libtinygltf-dev
-  libstb-dev libopenmesh-dev libtbb-dev libnanoflann-dev libcli11-dev nlohmann-json3-dev
+  libstb-dev libopenmesh-dev libtbb-dev libcli11-dev nlohmann-json3-dev
   libpugixml-dev libeigen3-dev libgtest-dev libgmock-dev libbenchmark-dev
   clang libclang-rt-14-dev   # libFuzzer and the sanitizer runtimes for fuzz/run.sh
   clang-format-14            # the style of .clang-format, checked by tests/format.sh

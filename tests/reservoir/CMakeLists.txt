@@ -1,1 +1,2 @@
 psdr_add_test(test_restir test_restir.cpp LIBS psdr_test_support)
+psdr_add_test(test_point_index test_point_index.cpp LIBS psdr_reservoir)
