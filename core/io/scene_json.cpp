@@ -233,6 +233,12 @@ std::string lowerExtension(const std::filesystem::path& path) {
     return ext;
 }
 
+// -D sets the <default>s of Mitsuba XML; a scene of another format has none to set.
+void refuseDefines(const std::string& source, const SceneLoadOptions& options, const std::string& format) {
+    if (!options.defines.empty())
+        fail(source, "-D", "only Mitsuba XML scenes have <default> parameters to set (this is a " + format + " scene)");
+}
+
 void applyResolution(Scene& scene, const SceneLoadOptions& options) {
     if (options.resolution)
         for (Camera& camera : scene.cameras) camera = camera.withFilmSize(options.resolution->x, options.resolution->y);
@@ -244,8 +250,7 @@ Scene loadSceneJson(const std::filesystem::path& path) { return SceneJsonLoader(
 
 Scene loadSceneJsonText(std::string_view json, const std::filesystem::path& directory,
                         const SceneLoadOptions& options) {
-    if (!options.defines.empty())
-        fail(kInMemoryScene, "-D", "only Mitsuba XML scenes have <default> parameters to set (this is a JSON scene)");
+    refuseDefines(kInMemoryScene, options, "JSON");
     Scene scene = SceneJsonLoader(json, kInMemoryScene, directory).load();
     applyResolution(scene, options);
     return scene;
@@ -260,10 +265,7 @@ Scene loadScene(const std::filesystem::path& path, const SceneLoadOptions& optio
     if (isMitsubaScene(path)) return loadMitsubaScene(path, options);
     if (!json && !gltf)
         fail(path.string(), "", "unknown scene format '" + ext + "' (expected .json, .gltf, .glb or .xml)");
-    if (!options.defines.empty())
-        fail(path.string(), "-D",
-             "only Mitsuba XML scenes have <default> parameters to set (this is a " +
-                 std::string(json ? "JSON" : "glTF") + " scene)");
+    refuseDefines(path.string(), options, json ? "JSON" : "glTF");
     Scene scene = json ? loadSceneJson(path) : loadGltfScene(path);
     applyResolution(scene, options);
     return scene;
