@@ -23,25 +23,18 @@ namespace {
 using namespace psdr;
 using nlohmann::json;
 
+// data/scenes/shadow/shadow.json: a floor, a square light, a square occluder and a camera under
+// the occluder that sees only the floor and the shadow.
+json shadowSceneFile() {
+    return json::parse(std::ifstream(std::filesystem::path(PSDR_SOURCE_DIR) / "data/scenes/shadow/shadow.json"));
+}
+
+// The shadow scene with `occluder` in place of its own.
 json shadowScene(const json& occluder) {
-    return {
-        {"camera",
-         {{"eye", {0.0, 0.0, 0.45}},
-          {"target", {0.0, 0.0, 0.0}},
-          {"up", {0, 1, 0}},
-          {"fov_y_deg", 90},
-          {"width", 32},
-          {"height", 32}}},
-        {"materials",
-         {{"floor", {{"type", "diffuse"}, {"albedo", 0.5}}}, {"black", {{"type", "diffuse"}, {"albedo", 0.0}}}}},
-        {"shapes",
-         {{{"name", "floor"}, {"type", "rectangle"}, {"size", {6, 6}}, {"material", "floor"}},
-          occluder,
-          {{"name", "light"},
-           {"type", "rectangle"},
-           {"size", {1.0, 1.0}},
-           {"emitter", {{"radiance", {4.0, 4.0, 4.0}}}},
-           {"transform", {{"translate", {0.0, 0.0, 1.5}}, {"rotate", {{"axis", {1, 0, 0}}, {"angle_deg", 180}}}}}}}}};
+    json scene = shadowSceneFile();
+    for (json& shape : scene["shapes"])
+        if (shape["name"] == "occluder") shape = occluder;
+    return scene;
 }
 
 struct Estimate {
@@ -85,12 +78,7 @@ int main(int argc, char** argv) {
     const std::filesystem::path out = argv[1];
     const double budget = argc > 2 ? std::atof(argv[2]) : 20.0;
     std::filesystem::create_directories(out);
-    const json square = {
-        {"name", "occluder"},
-        {"type", "rectangle"},
-        {"size", {0.4, 0.4}},
-        {"material", "black"},
-        {"transform", {{"translate", {0.05, -0.02, 0.6}}, {"rotate", {{"axis", {0, 0, 1}}, {"angle_deg", 20}}}}}};
+    const json square = shadowSceneFile()["shapes"][1];
     const json sphere = {
         {"name", "occluder"},  {"type", "sphere"},
         {"radius", 0.15},      {"subdivisions", 7},

@@ -1,7 +1,10 @@
 #include "scenes.h"
 
 #include <cmath>
+#include <fstream>
 #include <string>
+
+#include "test_scene.h"
 
 namespace psdr::test {
 
@@ -57,6 +60,13 @@ json occludedManyLights() {
               {"height", 8}}},
             {"materials", {{"white", {{"type", "diffuse"}, {"albedo", {0.7, 0.6, 0.5}}}}}},
             {"shapes", shapes}};
+}
+
+json shadowScene(int size) {
+    json scene = json::parse(std::ifstream(projectData("scenes/shadow/shadow.json")));
+    scene["camera"]["width"] = size;
+    scene["camera"]["height"] = size;
+    return scene;
 }
 
 }  // namespace psdr::test

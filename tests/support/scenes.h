@@ -18,4 +18,9 @@ nlohmann::json boxOverLitFloor();
 // seen from above at an angle by an 8×8 camera.
 nlohmann::json occludedManyLights();
 
+// data/scenes/shadow/shadow.json with a size × size camera: a floor under a square light, a black
+// square occluder ("occluder") between them, and a camera under the occluder that sees only the
+// floor and the shadow, so every derivative w.r.t. the occluder is a secondary-boundary term.
+nlohmann::json shadowScene(int size);
+
 }  // namespace psdr::test

@@ -11,6 +11,7 @@
 #include <psdr/core/error.h>
 #include <psdr/core/io/scene_loader.h>
 #include "optimize_fixture.h"
+#include "tests/support/scenes.h"
 
 namespace psdr::test {
 namespace {
@@ -100,30 +101,11 @@ TEST(OptimizeLoop, IndependentLossSamplesRemoveTheCorrelationBias) {
     EXPECT_LT(recover("pt", 300, true), 0.7 * recover("pt", 300, false));
 }
 
-// A floor, a square occluder above it and an area emitter, seen by a camera between occluder and
-// floor: only the shadow shows where the occluder is (paper Fig. 10 analogue).
+// The shadow scene (tests/support/scenes.h) at 16², its occluder unrotated at x = occluderX.
 nlohmann::json shadowOnlyScene(double occluderX) {
-    return {{"camera",
-             {{"eye", {0.0, 0.0, 0.45}},
-              {"target", {0.0, 0.0, 0.0}},
-              {"up", {0, 1, 0}},
-              {"fov_y_deg", 90},
-              {"width", 16},
-              {"height", 16}}},
-            {"materials",
-             {{"floor", {{"type", "diffuse"}, {"albedo", 0.5}}}, {"black", {{"type", "diffuse"}, {"albedo", 0.0}}}}},
-            {"shapes",
-             {{{"name", "floor"}, {"type", "rectangle"}, {"size", {6, 6}}, {"material", "floor"}},
-              {{"name", "occluder"},
-               {"type", "rectangle"},
-               {"size", {0.4, 0.4}},
-               {"material", "black"},
-               {"transform", {{"translate", {occluderX, -0.02, 0.6}}}}},
-              {{"name", "light"},
-               {"type", "rectangle"},
-               {"size", {1, 1}},
-               {"emitter", {{"radiance", {4, 4, 4}}}},
-               {"transform", {{"translate", {0, 0, 1.5}}, {"rotate", {{"axis", {1, 0, 0}}, {"angle_deg", 180}}}}}}}}};
+    nlohmann::json scene = shadowScene(16);
+    scene["shapes"][1]["transform"] = {{"translate", {occluderX, -0.02, 0.6}}};
+    return scene;
 }
 
 // The occluder's translation recovered from its shadow alone: the whole gradient is the secondary

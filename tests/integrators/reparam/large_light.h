@@ -9,7 +9,7 @@
 namespace psdr::test {
 
 inline nlohmann::json largeLightScene() {
-    nlohmann::json scene = shadowScene();
+    nlohmann::json scene = shadowScene(kSize);
     scene["shapes"][2]["size"] = {4.0, 4.0};
     scene["shapes"][2]["transform"]["translate"] = {0.0, 0.0, 1.0};
     return scene;

@@ -6,6 +6,7 @@
 
 #include <psdr/integrators/pipeline/central_difference.h>
 #include <psdr/integrators/reparam/reparam_estimator.h>
+#include "tests/support/scenes.h"
 #include "tests/support/test_scene.h"
 
 namespace psdr::test {
@@ -74,33 +75,6 @@ inline GradientOptions reparamOptions(Method method, int spp) {
 inline void print(const char* label, const Comparison& c) {
     std::printf("%s: relative L1 %.3f (noise floor %.3f), image sum %.4f ± %.4f, finite differences %.4f ± %.4f\n",
                 label, c.relativeL1, c.noiseFloor, c.sum, c.sumError, c.reference, c.referenceError);
-}
-
-// A floor under a square light, a black occluder between them, and a camera under the occluder
-// that sees only the floor and the shadow (tests/integrators/boundary/test_secondary_boundary.cpp).
-inline nlohmann::json shadowScene() {
-    return {
-        {"camera",
-         {{"eye", {0.0, 0.0, 0.45}},
-          {"target", {0.0, 0.0, 0.0}},
-          {"up", {0, 1, 0}},
-          {"fov_y_deg", 90},
-          {"width", kSize},
-          {"height", kSize}}},
-        {"materials",
-         {{"floor", {{"type", "diffuse"}, {"albedo", 0.5}}}, {"black", {{"type", "diffuse"}, {"albedo", 0.0}}}}},
-        {"shapes",
-         {{{"name", "floor"}, {"type", "rectangle"}, {"size", {6, 6}}, {"material", "floor"}},
-          {{"name", "occluder"},
-           {"type", "rectangle"},
-           {"size", {0.4, 0.4}},
-           {"material", "black"},
-           {"transform", {{"translate", {0.05, -0.02, 0.6}}, {"rotate", {{"axis", {0, 0, 1}}, {"angle_deg", 20}}}}}},
-          {{"name", "light"},
-           {"type", "rectangle"},
-           {"size", {1.0, 1.0}},
-           {"emitter", {{"radiance", {4.0, 4.0, 4.0}}}},
-           {"transform", {{"translate", {0.0, 0.0, 1.5}}, {"rotate", {{"axis", {1, 0, 0}}, {"angle_deg", 180}}}}}}}}};
 }
 
 struct Case {

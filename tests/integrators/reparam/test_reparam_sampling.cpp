@@ -16,7 +16,7 @@ namespace {
 // The shadow scene with a second, brighter light off to the side: selection by power then
 // splits the samples between the two lights, and scaling `light` moves that split.
 nlohmann::json twoLightScene() {
-    nlohmann::json scene = shadowScene();
+    nlohmann::json scene = shadowScene(kSize);
     scene["shapes"].push_back(
         {{"name", "second"},
          {"type", "rectangle"},

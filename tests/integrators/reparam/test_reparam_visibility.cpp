@@ -39,7 +39,7 @@ json primaryScene() {
 
 const Case kPrimaryTranslation{primaryScene(), "occluder.translate", "occluder.translate.x", 0.02f};
 const Case kPrimaryRotation{primaryScene(), "occluder.rotate", "occluder.rotate", 0.5f};
-const Case kShadow{shadowScene(), "occluder.translate", "occluder.translate.x", 0.01f};
+const Case kShadow{shadowScene(kSize), "occluder.translate", "occluder.translate.x", 0.01f};
 
 // Primary visibility: the pixel footprint is ~0.5° wide, so a rotation moves the silhouette inside
 // it almost exactly like the square's motion; what is left is the pixels where no auxiliary ray
@@ -68,7 +68,7 @@ TEST(ReparamVisibility, ShadowOfATranslatingOccluder) {
 // discontinuity, so the estimator has no outline flux term and only the occluder's silhouette is
 // followed. Moving the light itself checks that nothing was lost by dropping that term.
 json smoothShadowScene() {
-    json scene = shadowScene();
+    json scene = shadowScene(kSize);
     scene["shapes"][2]["emitter"]["smooth"] = 0.3;
     return scene;
 }
