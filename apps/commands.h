@@ -4,6 +4,8 @@
 #include <string>
 #include <vector>
 
+#include <psdr/integrators/forward/path_sample.h>
+
 namespace psdr::cli {
 
 // Options shared by render and grad.
@@ -15,10 +17,11 @@ struct CommonArgs {
     // Successive frames with temporal reuse.
     int frames = 1, burnIn = 0;
     std::string animate, meanOut;
-    // ReSTIR neighbour search and confidence cap.
-    int neighbours = 4;
-    float radius = 0.05f, normalThreshold = 0.9f, confidenceCap = 20.0f;
-    std::string reuseWeights = "auto";
+    // ReSTIR neighbour search and confidence cap: the library's defaults.
+    int neighbours = RestirOptions{}.neighbours.count;
+    float radius = RestirOptions{}.neighbours.radius, normalThreshold = RestirOptions{}.neighbours.normalThreshold,
+          confidenceCap = RestirOptions{}.confidenceCap;
+    std::string reuseWeights = "pairwise";
     // Film size "WxH" (empty: the scene's) and Mitsuba XML defaults "NAME=VALUE" (-D).
     std::string resolution;
     std::vector<std::string> defines;

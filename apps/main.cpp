@@ -79,8 +79,8 @@ void addCommonOptions(CLI::App* command, psdr::cli::CommonArgs& args, const char
         ->capture_default_str();
     command
         ->add_option("--reuse-weights", args.reuseWeights,
-                     "ReSTIR: algorithm3 (the paper's Z normalisation), pairwise (pairwise MIS, bounded under motion) "
-                     "or auto (pairwise when --animate moves geometry)")
+                     "ReSTIR: pairwise (pairwise MIS, bounded under motion), algorithm3 (the paper's Z "
+                     "normalisation) or auto (pairwise when --animate moves geometry, algorithm3 otherwise)")
         ->check(psdr::cli::oneOf({"auto", "algorithm3", "pairwise"}))
         ->capture_default_str();
     addSceneOptions(command, args.resolution, args.defines);

@@ -25,3 +25,7 @@ find_package(CLI11 REQUIRED)
 add_executable(psdr-bench psdr_bench.cpp image_suites.cpp inverse_suite.cpp)
 target_link_libraries(psdr-bench PRIVATE psdr_bench_support CLI11::CLI11)
 target_compile_definitions(psdr-bench PRIVATE PSDR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+add_executable(psdr-bench-reuse reuse_study.cpp)
+target_link_libraries(psdr-bench-reuse PRIVATE psdr_bench_support CLI11::CLI11)
+target_compile_definitions(psdr-bench-reuse PRIVATE PSDR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -321,11 +321,12 @@ VariantResult measureVariant(const SuiteRun& run, const Variant& v, const std::v
     return result;
 }
 
-// ReSTIR at steady state: burn-in of twice the confidence cap in frames (the reservoirs' M, which
-// temporal reuse alone raises by the candidate count a frame, is capped long before), charged per
-// frame after the burn-in, whose time is reported apart. It runs at the anchor ladder's middle spp
-// multiplier, so that its time per frame falls inside the other variants' ladders.
-constexpr int kSteadyBurnIn = int(2.0f * RestirOptions{}.confidenceCap);
+// ReSTIR at steady state: a burn-in of 40 frames, and at least twice the confidence cap in frames
+// (the reservoirs' M, which temporal reuse alone raises by the candidate count a frame, is capped
+// long before), charged per frame after the burn-in, whose time is reported apart. It runs at the
+// anchor ladder's middle spp multiplier, so that its time per frame falls inside the other
+// variants' ladders.
+constexpr int kSteadyBurnIn = std::max(40, int(2.0f * RestirOptions{}.confidenceCap));
 
 int steadyScale(const SuiteSettings& s) { return s.anchorLadder[s.anchorLadder.size() / 2]; }
 

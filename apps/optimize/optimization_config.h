@@ -74,8 +74,9 @@ struct OptimizationConfig {
     // "terms"; default: what the parameters need (docs/derivations.md §4)
     std::optional<GradientTerms> terms;
     // ∂L/∂I from an independent render instead of the paths being differentiated: one more
-    // sampling pass per view, but E[gradient] = ∇L for L2 even when the image is noisy.
-    bool decorrelateLoss = false;
+    // sampling pass per view, but E[gradient] = ∇L for L2 even when the image is noisy (with the
+    // same paths, the covariance of I and dI/dθ biases the gradient; docs/optimize.md, Limits).
+    bool decorrelateLoss = true;
 };
 
 // Throws psdr::Error ("file: field: problem") on malformed JSON, unknown or missing fields and

@@ -33,9 +33,9 @@ std::optional<ReuseWeights> parseReuseWeights(const std::string& name);
 
 struct RestirOptions {
     NeighbourOptions neighbours;
-    float confidenceCap = 20.0f;                // cap on a reused reservoir's M, in multiples of the candidate count
+    float confidenceCap = 1.0f;                 // cap on a reused reservoir's M, in multiples of the candidate count
     bool shareAntitheticNeighbours = true;      // one neighbour set Q* for all antithetic paths (Eq. 28-29)
-    ReuseWeights weights = ReuseWeights::Auto;  // how reused reservoirs are weighted
+    ReuseWeights weights = ReuseWeights::Pairwise;  // how reused reservoirs are weighted (docs/restir.md)
 };
 
 // A neighbour set Q picked once and imposed on several paths (the antithetic Q* of §6).

@@ -344,24 +344,27 @@ ZTest movingShadowStatistics(float confidenceCap, ReuseWeights weights = ReuseWe
 
 // With a confidence cap of 1 (a one-frame history) the frames are unbiased: max |z| 3.1, mean z²
 // 1.13. Evaluating the neighbours' targets on the current geometry instead gave mean z² 9.6 here
-// (the image darkens where the shadow moves), and 44 with the default cap.
+// (the image darkens where the shadow moves), and 44 with a cap of 20.
 TEST(SecondaryBoundary, RestirFramesUnderAMovingShadowAreUnbiased) {
     const ZTest z = movingShadowStatistics(1.0f);
     EXPECT_LT(z.maxAbsZ, 5.0);
     EXPECT_LT(z.meanZ2(), 1.6);
 }
 
-// With the default cap (20 candidate counts) a residual bias remains, growing with the motion
-// per frame and the history length: 3-5% darker where the shadow uncovers the floor (mean z²
-// 2.8; 1.3 without motion). Open in issue 8; this guards against the 44 of the old reuse.
+// A long history: a cap of 20 candidate counts (the default before docs/restir.md's reuse study).
+constexpr float kLongHistory = 20.0f;
+
+// With Algorithm 3 and a long history a residual bias remains, growing with the motion per frame
+// and the history length: 3-5% darker where the shadow uncovers the floor (mean z² 2.8; 1.3
+// without motion). Open in issue 8; this guards against the 44 of the old reuse.
 TEST(SecondaryBoundary, RestirResidualBiasUnderAMovingShadowWithLongHistories) {
-    const ZTest z = movingShadowStatistics(RestirOptions{}.confidenceCap);
+    const ZTest z = movingShadowStatistics(kLongHistory);
     EXPECT_LT(z.meanZ2(), 4.0);
 }
 
-// Pairwise MIS weights (ReuseWeights::Pairwise) with the default cap: no residual bias.
+// Pairwise MIS weights (ReuseWeights::Pairwise) with a long history: no residual bias.
 TEST(SecondaryBoundary, PairwiseReuseUnderAMovingShadowWithLongHistoriesIsUnbiased) {
-    const ZTest z = movingShadowStatistics(RestirOptions{}.confidenceCap, ReuseWeights::Pairwise);
+    const ZTest z = movingShadowStatistics(kLongHistory, ReuseWeights::Pairwise);
     EXPECT_LT(z.maxAbsZ, 5.0);
     EXPECT_LT(z.meanZ2(), 1.6);
 }
