@@ -58,6 +58,26 @@ std::span<const float> Session::parameter(std::string_view name) const {
     return std::span<const float>(values_).subspan(p.base, p.count);
 }
 
+std::vector<size_t> Session::parameterShape(std::string_view name) const {
+    const Parameter& p = find(name);
+    switch (p.kind) {
+        case ParameterKind::Albedo:
+            if (const auto& texture = scene().materials[size_t(p.target)].albedo.image())
+                return {size_t(texture->height()), size_t(texture->width()), 3};
+            return {3};
+        case ParameterKind::Vertices:
+            return {p.count / 3, 3};
+        case ParameterKind::Displacement:
+        case ParameterKind::Rotate:
+            return {p.count};
+        case ParameterKind::Radiance:
+        case ParameterKind::Translate:
+        case ParameterKind::Scale:
+            return {3};
+    }
+    return {p.count};
+}
+
 void Session::update() {
     scene_->setParameterValues(values_);
     if (history_.viewCount() == 0) return;

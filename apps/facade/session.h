@@ -67,6 +67,9 @@ public:
     const std::vector<std::string>& parameterNames() const { return names_; }
     std::span<float> parameter(std::string_view name);
     std::span<const float> parameter(std::string_view name) const;
+    // Its values as an array: {height, width, 3} for a texture's albedo, {vertices, 3} for
+    // vertices, {vertices} for displacement heights, {1} for a rotation angle, {3} otherwise.
+    std::vector<size_t> parameterShape(std::string_view name) const;
     std::span<float> parameters() { return values_; }  // all of them, in ParameterSet order
     std::span<const float> parameters() const { return values_; }
     void update();

@@ -68,6 +68,23 @@ TEST(Session, ParametersByNameAreSpansThatUpdateWrites) {
     EXPECT_THROW(session.update(), Error);
 }
 
+// The shape of each kind's values, as the Python binding gives its arrays; their product is the
+// span's size.
+TEST(Session, ParameterShapesFollowTheirKind) {
+    const std::vector<std::string> names = {"canvas.albedo",      "wall.albedo",      "painting.vertices",
+                                            "wall.displacement",  "spot_left.rotate", "spot_left.radiance",
+                                            "painting.translate", "painting.scale"};
+    const Session session = Session::fromFile(PSDR_SOURCE_DIR "/data/optimize/texture_demo/painting.json", names);
+    const std::vector<std::vector<size_t>> shapes = {{32, 32, 3}, {3}, {4, 3}, {4}, {1}, {3}, {3}, {3}};
+    for (size_t i = 0; i < names.size(); ++i) {
+        EXPECT_EQ(session.parameterShape(names[i]), shapes[i]) << names[i];
+        size_t product = 1;
+        for (size_t n : shapes[i]) product *= n;
+        EXPECT_EQ(session.parameter(names[i]).size(), product) << names[i];
+    }
+    EXPECT_THROW((void)session.parameterShape("canvas.albedoo"), Error);
+}
+
 TEST(Session, AnUnknownNameListsTheSelectedOnes) {
     const Session session = Session::fromJson(boxOverLitFloor().dump(), {"box.translate"});
     try {
