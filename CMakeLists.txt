@@ -47,6 +47,7 @@ add_subdirectory(apps)  # the optimiser and the facade always; the command line 
 add_library(psdr INTERFACE)
 add_library(psdr::psdr ALIAS psdr)
 target_link_libraries(psdr INTERFACE psdr_facade psdr_optimize psdr_integrators psdr_reservoir psdr_geometry psdr_io psdr_core psdr_ad)
+add_subdirectory(python)  # the psdr_restir module, when Python 3 and pybind11 are found
 
 if(PSDR_BUILD_TESTS OR PSDR_FUZZ)
   add_subdirectory(fuzz)

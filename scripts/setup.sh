@@ -13,7 +13,8 @@ packages=(build-essential cmake pkg-config
   libpugixml-dev libeigen3-dev libgtest-dev libgmock-dev libbenchmark-dev
   clang libclang-rt-14-dev   # libFuzzer and the sanitizer runtimes for fuzz/run.sh
   clang-format-14            # the style of .clang-format, checked by tests/format.sh
-  chromium python3)          # headless Chromium and the checks of the optimize report's test (tests/apps/report_in_chromium.sh)
+  chromium python3           # headless Chromium and the checks of the optimize report's test (tests/apps/report_in_chromium.sh)
+  pybind11-dev python3-pybind11 python3-numpy python3-pytest python3-torch)  # the psdr_restir module (docs/python.md)
 
 missing=()
 for p in "${packages[@]}"; do

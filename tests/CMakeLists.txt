@@ -35,6 +35,9 @@ add_subdirectory(apps)
 add_subdirectory(bench)
 add_subdirectory(fuzz)
 add_subdirectory(stress)
+if(PSDR_PYTHON_MODULE)
+  add_subdirectory(python)
+endif()
 
 # The layers of docs/architecture.md: <psdr/...> includes, nothing upward, no folder cycle.
 find_package(Python3 REQUIRED COMPONENTS Interpreter)
