@@ -17,6 +17,7 @@ target_link_libraries(psdr_bench_support PUBLIC psdr::psdr nlohmann_json::nlohma
 add_subdirectory(ad)
 add_subdirectory(scaling)
 add_subdirectory(reparam)
+add_subdirectory(python)
 
 psdr_add_bench(psdr-bench-render render_bench.cpp LIBS psdr::psdr embree)
 psdr_add_bench(psdr-bench-gradient gradient_bench.cpp LIBS psdr::psdr)
