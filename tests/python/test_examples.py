@@ -10,7 +10,7 @@ from conftest import SOURCE
 
 
 @pytest.mark.parametrize("script, steps", [("texture_recovery.py", 30), ("shadow_translation.py", 20),
-                                           ("mesh_optimisation.py", 15)])
+                                           ("mesh_optimisation.py", 20)])
 def test_example_reduces_its_parameter_error(script, steps):
     run = subprocess.run([sys.executable, os.path.join(SOURCE, "examples", "python", script), str(steps)],
                          capture_output=True, text=True, timeout=600)

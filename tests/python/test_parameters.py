@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 
 import psdr_restir
-from conftest import lit_floor
+from conftest import SOURCE, lit_floor
 
 
 def test_parameters_have_their_shapes_and_values(painting):
@@ -87,3 +87,40 @@ def test_faces_index_the_vertices():
     assert faces.shape == (12, 3) and faces.max() == len(scene["box.vertices"]) - 1
     with pytest.raises(ValueError, match="boxx: not a shape"):
         scene.faces("boxx")
+
+
+def test_the_derivative_image_of_an_albedo_is_the_image_over_it():
+    # With path tracing a pixel is linear in the floor's albedo, and the derivative pass draws the
+    # samples of the scene's last render (same options, same frame): dI_r/da_r = I_r / a_r.
+    scene = psdr_restir.load(lit_floor(), parameters=["floor.albedo"])
+    image = psdr_restir.render(scene, spp=4, method="pt", seed=3)
+    derivative = psdr_restir.derivative_image(scene, "floor.albedo.r", spp=4, method="pt", seed=3)
+    assert derivative.shape == (12, 12, 3) and image[..., 0].max() > 0.1
+    np.testing.assert_allclose(derivative[..., 0], image[..., 0] / 0.5, rtol=1e-5, atol=1e-6)
+    np.testing.assert_array_equal(derivative[..., 1:], 0.0)
+    with pytest.raises(ValueError, match="floor.albedo.w"):
+        psdr_restir.derivative_image(scene, "floor.albedo.w")
+
+
+def test_the_scene_carries_restir_reservoirs_from_one_step_to_the_next():
+    # A ReSTIR pass with an empty history is streaming RIS bit for bit; the second pass of the
+    # same scene reuses the first one's reservoirs (after update()), so it differs from RIS.
+    restir, ris = (psdr_restir.load(lit_floor(box=(0.3, 0.2, 0.3)), parameters=["box.translate"]) for _ in range(2))
+    images = {}
+    for step in range(2):
+        for scene, method in ((restir, "restir"), (ris, "ris")):
+            images[method, step] = psdr_restir.render(scene, spp=1, method=method, seed=11)
+            psdr_restir.gradient(scene, images[method, step] - 0.1, spp=1, method=method, seed=11)
+            scene["box.translate"] = scene["box.translate"] + np.float32([0.01, 0, 0])
+            scene.update()
+    np.testing.assert_array_equal(images["restir", 0], images["ris", 0])
+    assert np.mean(images["restir", 1] != images["ris", 1]) > 0.1
+
+
+def test_mitsuba_xml_and_gltf_load_as_the_loaders_allow():
+    scene = psdr_restir.load(f"{SOURCE}/data/assets/scenes/cbox_mitsuba3/cbox.xml", defines={"res": "16"})
+    assert scene.resolution() == (16, 16) and psdr_restir.render(scene, spp=1).shape == (16, 16, 3)
+    with pytest.raises(psdr_restir.Error, match="BoxTextured.glb: the scene has no emitter"):
+        psdr_restir.load(f"{SOURCE}/data/scenes/gltf_box/BoxTextured.glb")  # a model without light
+    with pytest.raises(ValueError, match="apply to scene files"):
+        psdr_restir.load(lit_floor(), resolution=(8, 8))
