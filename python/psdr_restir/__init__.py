@@ -27,12 +27,13 @@ def load(source, parameters=(), directory=None, resolution=None, defines=None):
     with `parameters` (names such as "canvas.albedo", "box.translate") selected for
     differentiation. A dict's relative file names are taken from `directory` (default: the
     working directory); `resolution` (height, width) and Mitsuba `defines` apply to files."""
+    parameters = [parameters] if isinstance(parameters, str) else list(parameters)
     if isinstance(source, dict):
         if resolution is not None or defines:
             raise ValueError("load: resolution and defines apply to scene files, not to a dict")
-        return Scene.load_json(json.dumps(source), list(parameters), directory or os.getcwd())
+        return Scene.load_json(json.dumps(source), parameters, directory or os.getcwd())
     size = None if resolution is None else (resolution[1], resolution[0])
-    return Scene.load_file(os.fspath(source), list(parameters), size, dict(defines or {}))
+    return Scene.load_file(os.fspath(source), parameters, size, dict(defines or {}))
 
 
 def parameters(scene):

@@ -13,6 +13,7 @@ def test_parameters_have_their_shapes_and_values(painting):
     albedo = values["canvas.albedo"]
     assert albedo.shape == (32, 32, 3) and albedo.dtype == np.float32
     assert np.all(albedo > 0.1) and np.all(albedo < 0.9)  # grey_32.png
+    assert psdr_restir.load(lit_floor(), parameters="floor.albedo").parameter_names == ["floor.albedo"]
     floor = psdr_restir.load(lit_floor(box=(0.3, 0.2, 0.3)), parameters=["box.translate", "floor.albedo"])
     np.testing.assert_array_equal(floor["box.translate"], np.float32([0.3, 0.2, 0.3]))
     np.testing.assert_array_equal(floor["floor.albedo"], np.float32([0.5, 0.4, 0.3]))
