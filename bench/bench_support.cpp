@@ -55,6 +55,10 @@ ImageErrors imageErrors(const Image& a, const Reference& reference) {
     return {relativeError(a, reference.image), relativeMse(a, reference.image, reference.mseEpsilon())};
 }
 
+const char* sceneField(Lighting lighting) { return lighting == Lighting::Paper ? "paper_lighting" : "scene"; }
+
+const char* lightingName(Lighting lighting) { return lighting == Lighting::Paper ? "paper" : "easy"; }
+
 std::unique_ptr<DifferentiableScene> loadBenchScene(const std::filesystem::path& file, int resolution,
                                                     const std::vector<std::string>& blocks) {
     Scene scene = loadScene(file.string());

@@ -27,6 +27,16 @@ double relativeMse(const Image& a, const Image& reference, double epsilon);
 // the mean (black, or a zero derivative) do not dominate it.
 double relativeMseEpsilon(const Image& reference);
 
+// The two lighting regimes of a paper scene (issue 23, docs/bench-scenes.md): the scene's own
+// lights, and the paper's, where distractor emitters take most of the light candidates.
+enum class Lighting { Easy, Paper };
+constexpr Lighting kLightings[] = {Lighting::Easy, Lighting::Paper};
+
+// The bench.json field that names the scene file of a regime: "scene" or "paper_lighting".
+const char* sceneField(Lighting lighting);
+// "easy" or "paper", as the reports' records name the regime.
+const char* lightingName(Lighting lighting);
+
 // A scene with its first camera resized to resolution², differentiable in the named parameter
 // blocks ("floor.albedo", "tree.rotate").
 std::unique_ptr<DifferentiableScene> loadBenchScene(const std::filesystem::path& file, int resolution,

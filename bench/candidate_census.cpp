@@ -46,6 +46,28 @@ CandidateCensus countCandidates(const DifferentiableScene& scene, int perPixel, 
     return census;
 }
 
+namespace {
+
+// One table row and one record: the census of one scene file.
+void reportScene(const std::string& name, Lighting lighting, const std::filesystem::path& file, int resolution,
+                 Report& report, std::string& table) {
+    const auto scene = loadBenchScene(file, resolution, {});
+    const CandidateCensus census = countCandidates(*scene, kCensusCandidates, 1);
+    report.record({{"kind", "candidate_census"},
+                   {"scene", name},
+                   {"lighting", lightingName(lighting)},
+                   {"resolution", resolution},
+                   {"candidates", census.drawn},
+                   {"contributing_fraction", census.contributingFraction()},
+                   {"visible_fraction", census.visibleFraction()}});
+    char row[192];
+    std::snprintf(row, sizeof row, "| %s | %s | %llu | %.3f | %.3f |\n", name.c_str(), lightingName(lighting),
+                  (unsigned long long)census.drawn, census.contributingFraction(), census.visibleFraction());
+    table += row;
+}
+
+}  // namespace
+
 void reportCandidateCensus(const std::filesystem::path& paperScenes, int resolution, Report& report) {
     std::vector<std::filesystem::path> folders;
     if (std::filesystem::is_directory(paperScenes))
@@ -56,23 +78,14 @@ void reportCandidateCensus(const std::filesystem::path& paperScenes, int resolut
         "## Light candidates\n\nThe fraction of RIS candidates (drawn from p_c, " + std::to_string(kCensusCandidates) +
         " per pixel centre, " + std::to_string(resolution) +
         "² pixels, first camera) that land on a light with a non-zero unshadowed contribution, and "
-        "on one that is also visible.\n\n| scene | candidates | contributing | visible and contributing |\n"
-        "|---|---|---|---|\n";
+        "on one that is also visible, in each lighting regime a scene has (docs/bench-scenes.md).\n\n"
+        "| scene | lighting | candidates | contributing | visible and contributing |\n|---|---|---|---|---|\n";
     for (const std::filesystem::path& folder : folders) {
         const nlohmann::json bench = readJson(folder / "bench.json");
-        const auto scene = loadBenchScene(folder / bench.at("scene").get<std::string>(), resolution, {});
-        const CandidateCensus census = countCandidates(*scene, kCensusCandidates, 1);
-        const std::string name = folder.filename().string();
-        report.record({{"kind", "candidate_census"},
-                       {"scene", name},
-                       {"resolution", resolution},
-                       {"candidates", census.drawn},
-                       {"contributing_fraction", census.contributingFraction()},
-                       {"visible_fraction", census.visibleFraction()}});
-        char row[160];
-        std::snprintf(row, sizeof row, "| %s | %llu | %.3f | %.3f |\n", name.c_str(), (unsigned long long)census.drawn,
-                      census.contributingFraction(), census.visibleFraction());
-        table += row;
+        for (Lighting lighting : kLightings)
+            if (bench.contains(sceneField(lighting)))
+                reportScene(folder.filename().string(), lighting,
+                            folder / bench.at(sceneField(lighting)).get<std::string>(), resolution, report, table);
     }
     report.markdown += table + "\n";
 }

@@ -22,7 +22,8 @@ struct CandidateCensus {
 CandidateCensus countCandidates(const DifferentiableScene& scene, int perPixel, uint64_t seed);
 
 // The census of every scene folder under `paperScenes` that has a bench.json, at resolution²
-// pixels: one "candidate_census" record per scene and a report.md section.
+// pixels: one "candidate_census" record per scene file its bench.json names (the scene and its
+// paper-lighting variant) and a report.md section.
 void reportCandidateCensus(const std::filesystem::path& paperScenes, int resolution, Report& report);
 
 }  // namespace psdr::bench

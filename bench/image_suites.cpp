@@ -39,7 +39,16 @@ struct Suite {
     std::vector<Variant> variants;
     std::string anchor;  // the variant the others are compared with
     Quantity quantity = Quantity::Derivative;
+    Lighting lighting = Lighting::Easy;  // which of the scene's files bench.json names
 };
+
+// A scene's name in suite names and titles: "knot", or "knot_paper" / "knot (paper lighting)".
+std::string sceneLabel(const std::string& scene, Lighting lighting) {
+    return lighting == Lighting::Paper ? scene + "_paper" : scene;
+}
+std::string sceneTitle(const std::string& scene, Lighting lighting) {
+    return lighting == Lighting::Paper ? scene + " (paper lighting)" : scene;
+}
 
 GradientOptions options(Method method, int spp, GradientTerms terms) {
     RenderOptions o;
@@ -108,27 +117,32 @@ std::vector<Suite> suites() {
 }
 
 // Issue 9's table: each derivative component alone, PT vs RIS vs ReSTIR at equal time, on the
-// Knot, Key and Tree (every term) and on Oxalis (the interior term of a texel).
+// Knot, Key and Tree (every term) and on Oxalis (the interior term of a texel), in both lighting
+// regimes.
 std::vector<Suite> componentSuites() {
     const std::pair<const char*, GradientTerms> terms[] = {{"interior", kInterior},
                                                            {"primary", GradientTerms{.primary = true}},
                                                            {"pixel", GradientTerms{.pixel = true}},
                                                            {"secondary", GradientTerms{.secondary = true}}};
-    auto suite = [](const std::string& scene, const std::string& term, GradientTerms t) {
-        return Suite{"components_" + scene + "_" + term,
-                     "Component " + term + " of the " + scene + " derivative",
+    auto suite = [](const std::string& scene, Lighting lighting, const std::string& term, GradientTerms t) {
+        return Suite{"components_" + sceneLabel(scene, lighting) + "_" + term,
+                     "Component " + term + " of the " + sceneTitle(scene, lighting) + " derivative",
                      scene,
                      t,
                      1024,
                      {{"pt", {options(Method::PT, 1, t)}},
                       {"ris", {options(Method::RIS, 1, t)}},
                       {"restir", {options(Method::ReSTIR, 1, t)}}},
-                     "restir"};
+                     "restir",
+                     Quantity::Derivative,
+                     lighting};
     };
     std::vector<Suite> all;
-    for (const char* scene : {"knot", "key", "tree"})
-        for (const auto& [name, t] : terms) all.push_back(suite(scene, name, t));
-    all.push_back(suite("oxalis", "interior", kInterior));
+    for (Lighting lighting : kLightings) {
+        for (const char* scene : {"knot", "key", "tree"})
+            for (const auto& [name, t] : terms) all.push_back(suite(scene, lighting, name, t));
+        all.push_back(suite("oxalis", lighting, "interior", kInterior));
+    }
     return all;
 }
 
@@ -137,24 +151,27 @@ GradientOptions withReuseWeights(GradientOptions o, ReuseWeights weights) {
     return o;
 }
 
-// Issue 9's forward row: the rendered image of the Knot, Key, Tree and Oxalis, PT vs RIS vs ReSTIR
-// (the light-selection noise that ReSTIR's reuse targets, with no derivative on top), and ReSTIR
-// with pairwise MIS reuse weights instead of Algorithm 3's (docs/restir.md).
+// Issue 9's forward row: the rendered image of the Knot, Key, Tree, Oxalis and Painting, PT vs RIS
+// vs ReSTIR (the light-selection noise that ReSTIR's reuse targets, with no derivative on top), and
+// ReSTIR with pairwise MIS reuse weights instead of Algorithm 3's (docs/restir.md), in both
+// lighting regimes.
 std::vector<Suite> forwardSuites() {
     const GradientOptions restir = options(Method::ReSTIR, 1, kInterior);
     std::vector<Suite> all;
-    for (const char* scene : {"knot", "key", "tree", "oxalis"})
-        all.push_back({std::string("forward_") + scene,
-                       std::string("Forward image of the ") + scene,
-                       scene,
-                       kInterior,
-                       4096,
-                       {{"pt", {options(Method::PT, 1, kInterior)}},
-                        {"ris", {options(Method::RIS, 1, kInterior)}},
-                        {"restir", {restir}},
-                        {"restir_pairwise", {withReuseWeights(restir, ReuseWeights::Pairwise)}}},
-                       "restir",
-                       Quantity::Forward});
+    for (const char* scene : {"knot", "key", "tree", "oxalis", "painting"})
+        for (Lighting lighting : kLightings)
+            all.push_back({"forward_" + sceneLabel(scene, lighting),
+                           "Forward image of the " + sceneTitle(scene, lighting),
+                           scene,
+                           kInterior,
+                           4096,
+                           {{"pt", {options(Method::PT, 1, kInterior)}},
+                            {"ris", {options(Method::RIS, 1, kInterior)}},
+                            {"restir", {restir}},
+                            {"restir_pairwise", {withReuseWeights(restir, ReuseWeights::Pairwise)}}},
+                           "restir",
+                           Quantity::Forward,
+                           lighting});
     return all;
 }
 
@@ -290,6 +307,7 @@ Rung measureRung(const SuiteRun& run, const Variant& v, int scale, Sequence shap
         run.report.record({{"suite", run.suite.name},
                            {"kind", kind},
                            {"scene", run.suite.sceneDir},
+                           {"lighting", lightingName(run.suite.lighting)},
                            {"parameter", run.parameter},
                            {"variant", v.name},
                            {"spp", v.parts.front().spp * scale},
@@ -506,7 +524,7 @@ void runSuite(const Suite& suite, const SuiteSettings& s, const std::filesystem:
     // bench.json names the differentiated scalar and the parameter blocks.
     const nlohmann::json bench = readJson(sceneDir / "bench.json");
     const std::string parameter = bench.at("derivatives").at(0).at("param");
-    auto scene = loadBenchScene(sceneDir / bench.at("scene").get<std::string>(), s.resolution,
+    auto scene = loadBenchScene(sceneDir / bench.at(sceneField(suite.lighting)).get<std::string>(), s.resolution,
                                 bench.at("optimize").get<std::vector<std::string>>());
     const ad::ParamIndex k = scene->parameters().scalarIndex(parameter);
     const Reference reference = suiteReference(*scene, k, suite, s, dir);
@@ -540,14 +558,16 @@ void runSuite(const Suite& suite, const SuiteSettings& s, const std::filesystem:
         steadyStateTable(suite, results, steady, suite.variants[anchor].parts.front().spp * steadyScale(s), report,
                          steadyRatios);
     report.summary += "| " + suite.name + " | " + suite.anchor + " | " + commonRatios + " | " + steadyRatios + " |\n";
-    report.markdown +=
-        "## " + suite.figure + "\n\nScene `" + suite.sceneDir + "`, " + quantity + ", " + std::to_string(s.resolution) +
-        "² pixels; reference PT at " + std::to_string(suite.referenceSpp * s.referenceScale) + " spp (relL2 " +
-        number("%.4f", reference.relativeError) + ", relMSE " + number("%.3g", reference.relativeMse) +
-        "); relMSE ε = " + number("%.3g", reference.mseEpsilon()) + " = (0.1 · mean |I_ref|)²; errors are means over " +
-        std::to_string(s.seeds) + " seeds, " + std::to_string(s.frames) + " frames a run (after " +
-        std::to_string(s.burnIn) + " burn-in frames for ReSTIR); suite time " + number("%.0f", timer.seconds()) +
-        " s.\n\n" + tables + "\n![error against time](" + suite.name + ".svg)\n\n";
+    report.markdown += "## " + suite.figure + "\n\nScene `" + suite.sceneDir + "/" +
+                       bench.at(sceneField(suite.lighting)).get<std::string>() + "`, " + quantity + ", " +
+                       std::to_string(s.resolution) + "² pixels; reference PT at " +
+                       std::to_string(suite.referenceSpp * s.referenceScale) + " spp (relL2 " +
+                       number("%.4f", reference.relativeError) + ", relMSE " + number("%.3g", reference.relativeMse) +
+                       "); relMSE ε = " + number("%.3g", reference.mseEpsilon()) +
+                       " = (0.1 · mean |I_ref|)²; errors are means over " + std::to_string(s.seeds) + " seeds, " +
+                       std::to_string(s.frames) + " frames a run (after " + std::to_string(s.burnIn) +
+                       " burn-in frames for ReSTIR); suite time " + number("%.0f", timer.seconds()) + " s.\n\n" +
+                       tables + "\n![error against time](" + suite.name + ".svg)\n\n";
     std::fprintf(stderr, "psdr-bench: %s done in %.0f s\n", suite.name.c_str(), timer.seconds());
 }
 

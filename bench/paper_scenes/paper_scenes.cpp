@@ -58,6 +58,32 @@ void writeScene(const SceneFolder& folder, const Json& scene, const Json& bench)
     writeTextFile(folder.path / "bench.json", layoutJson(bench));
 }
 
+// The paper's lighting (issue 23, docs/bench-scenes.md): the scene's own lights still carry the
+// picture, and distractor emitters of several times their power, hidden from what the camera sees
+// or facing away from it, take most of the light sampler's candidates.
+struct PaperLighting {
+    std::string comment;
+    std::vector<Json> distractors;
+};
+
+const char* const kPaperLightingFile = "paper_lighting.json";
+
+// scene.json and bench.json as writeScene writes them, and the paper-lighting variant of the
+// scene (the same cameras, materials and shapes plus the distractors), which bench.json names
+// next to the scene.
+void writeScene(const SceneFolder& folder, const Json& scene, const Json& bench, const PaperLighting& lighting) {
+    Json variant = scene;
+    variant["comment"] = lighting.comment + " " + kGenerated;
+    for (const Json& distractor : lighting.distractors) variant["shapes"].push_back(distractor);
+    writeTextFile(folder.path / kPaperLightingFile, layoutJson(variant));
+    Json naming = Json::object();
+    for (const auto& [key, value] : bench.items()) {
+        naming[key] = value;
+        if (key == "scene") naming["paper_lighting"] = kPaperLightingFile;
+    }
+    writeScene(folder, scene, naming);
+}
+
 // The image box-filtered by `factor` in each direction (a smaller file, the same total light).
 Image downsampled(const Image& map, int factor) {
     Image small(map.width() / factor, map.height() / factor);
@@ -156,6 +182,27 @@ Json stageMaterials(const std::string& object, const dvec3& albedo) {
 // A 6 × 3 m wall "wall" behind an object on the floor, to catch its shadow and frame its silhouette.
 Json backdrop(double z) { return rectangle("wall", {6, 3}, "wall", translated({0, 1.5, z})); }
 
+// A Lambertian emitter of `size` at `position` facing `normal`.
+Json panelEmitter(const std::string& name, dvec2 size, const dvec3& position, const dvec3& normal,
+                  const dvec3& radiance) {
+    return withEmitter(rectangle(name, size, "", facing(position, normal)), radiance);
+}
+
+// A spot-like emitter aimed straight up, where no surface of the scene is: light that the light
+// sampler draws by power and that reaches nothing.
+Json upwardSpot(const std::string& name, double side, const dvec3& position, const dvec3& radiance, double exponent) {
+    return aimedEmitter(name, side, position, position + kUp, radiance, exponent);
+}
+
+// The paper-lighting distractors of a scene on floorRectangle before a backdrop: a white panel
+// `behind_wall` behind the backdrop facing its back, and a 10 cm white spot `spot_up` (exponent 20)
+// above the stage aimed straight up.
+std::vector<Json> stageDistractors(dvec2 panelSize, const dvec3& panelPosition, double panelRadiance,
+                                   const dvec3& spotPosition, double spotRadiance) {
+    return {panelEmitter("behind_wall", panelSize, panelPosition, {0, 0, 1}, dvec3(panelRadiance)),
+            upwardSpot("spot_up", 0.1, spotPosition, dvec3(spotRadiance), 20)};
+}
+
 // The selector of the texel at texture coordinates (u, v) of a side × side albedo texture.
 std::string texel(const std::string& material, int side, double u, double v, char channel) {
     const int x = std::clamp(int(u * side), 0, side - 1), y = std::clamp(int(v * side), 0, side - 1);
@@ -176,12 +223,18 @@ void writeKnot(const SceneFolder& folder) {
         withEmitter(rectangle("fill_left", {1, 1}, "", facing({-2.6, 1.2, 0.8}, {1, -0.2, -0.3})), {1.2, 1.2, 1.4}),
         withEmitter(rectangle("fill_front", {1.5, 0.5}, "", facing({0, 2.2, 2.8}, {0, -0.6, -1})), {0.8, 0.8, 0.8}),
     });
+    const PaperLighting lighting{
+        "Knot in the paper's lighting: the scene's spot and fills, plus a bright panel behind the wall facing "
+        "its back and a narrow spot above the stage aimed straight up, together about seven times the scene's "
+        "own power; neither lights anything the camera sees.",
+        stageDistractors({1, 1}, {0, 1.4, -2.2}, 10, {0, 3.2, 0.5}, 14000)};
     writeScene(folder,
                sceneDocument("Paper Fig. 6 (top) / Fig. 7 analogue: a torus knot lit by one bright spot-like emitter "
                              "and two dim fills, casting a shadow on the floor and the wall; it translates along x.",
                              Json::array({camera({0, 1.3, 3.0}, {0, 0.6, 0}, 34)}), materials, shapes),
                benchDocument("Fig. 6 (top), Fig. 7: Knot", {{"knot.translate.x", kAllTerms, "knot.translate.x:0.004"}},
-                             {"knot.translate"}));
+                             {"knot.translate"}),
+               lighting);
 }
 
 // ---- Key (Fig. 6 bottom) --------------------------------------------------------------------
@@ -213,11 +266,17 @@ void writeKey(const SceneFolder& folder) {
         // Hides most of the large emitter from the floor and the lower half of the key.
         rectangle("screen", {1.6, 1.8}, "screen", facing({1.0, 0.9, 0.35}, {-1, 0, -0.2})),
     });
+    const PaperLighting lighting{
+        "Key in the paper's lighting: the scene's small and screened large emitters, plus a bright panel behind "
+        "the wall facing its back and a narrow spot above the key aimed straight up, together about three and a "
+        "half times the scene's own power; neither lights anything the camera sees.",
+        stageDistractors({1.2, 1.2}, {0, 1.5, -1.8}, 60, {0, 3.0, 0}, 80000)};
     writeScene(folder,
                sceneDocument("Paper Fig. 6 (bottom) analogue: a key rotating about the vertical axis, lit by one small "
                              "emitter and one large emitter that a screen partly occludes.",
                              Json::array({camera({0, 0.85, 2.4}, {0, 0.6, 0}, 24)}), materials, shapes),
-               benchDocument("Fig. 6 (bottom): Key", {{"key.rotate", kAllTerms, "key.rotate:0.5"}}, {"key.rotate"}));
+               benchDocument("Fig. 6 (bottom): Key", {{"key.rotate", kAllTerms, "key.rotate:0.5"}}, {"key.rotate"}),
+               lighting);
 }
 
 // ---- Pig (Fig. 8) -----------------------------------------------------------------------------
@@ -279,13 +338,21 @@ void writeTree(const SceneFolder& folder) {
         rectangle("slab", {2.2, 1.6}, "slab", facing({1.0, 3.1, -1.1}, {0, -1, 0})),
     });
     // The camera looks down at the shadow; the tree itself stays outside the view.
+    // The panel lies 5 cm above the slab, facing it: the slab hides it from the whole floor.
+    const PaperLighting lighting{
+        "Tree in the paper's lighting: the scene's small and slab-occluded large emitters, plus a bright panel "
+        "lying on the slab facing it and a narrow spot high above aimed straight up, together about seven times "
+        "the scene's own power; neither lights the floor.",
+        {panelEmitter("on_slab", {1, 1}, {1.0, 3.15, -1.1}, -kUp, {320, 320, 320}),
+         upwardSpot("spot_up", 0.2, {-1.0, 4.5, -1.0}, {87000, 87000, 87000}, 20)}};
     writeScene(folder,
                sceneDocument("Paper Fig. 9/10 analogue: a branching occluder rotating about the vertical axis, lit by "
                              "one small and one mostly occluded large emitter; the camera sees only its shadow on the "
                              "floor, so every derivative is a secondary-boundary term.",
                              Json::array({camera({2.0, 2.6, 1.3}, {1.5, 0, -0.2}, 40)}), materials, shapes),
                benchDocument("Fig. 9, Fig. 10: Tree (secondary boundary)", {{"tree.rotate", {"secondary"}, ""}},
-                             {"tree.rotate"}));
+                             {"tree.rotate"}),
+               lighting);
 }
 
 // ---- Oxalis (Fig. 1) --------------------------------------------------------------------------
@@ -307,11 +374,18 @@ void writeOxalis(const SceneFolder& folder) {
         "emitters (exponent 200) and one dim fill; its albedo texture is optimised.",
         Json::array({camera({0, 0, 2.6}, {0, 0, 0}, 30)}), materials, shapes);
     writeTextureComparison(folder, scene, "canvas", readImage(kStarryNightSource), "Paper Fig. 1 (Oxalis)", 1);
+    const PaperLighting lighting{
+        "Oxalis in the paper's lighting: the scene's two spots and fill, plus a bright panel behind the wall "
+        "facing away from it and a narrow spot above the view aimed straight up, together about eight times the "
+        "scene's own power; neither lights the wall.",
+        {panelEmitter("behind_wall", {1, 1}, {0, 0, -0.6}, {0, 0, -1}, {3, 3, 3}),
+         upwardSpot("spot_up", 0.08, {0, 1.8, 1.2}, {10000, 10000, 10000}, 50)}};
     writeScene(folder, scene,
                benchDocument("Fig. 1: Oxalis",
                              {{texel("canvas", kTextureSide, spotU, spotV, 'g'), {"interior"}, ""},
                               {texel("canvas", kTextureSide, 0.8, 0.85, 'g'), {"interior"}, ""}},
-                             {"canvas.albedo"}));
+                             {"canvas.albedo"}),
+               lighting);
 }
 
 // ---- Painting (Fig. 11) -----------------------------------------------------------------------
@@ -352,11 +426,19 @@ void writePainting(const SceneFolder& folder) {
         "optimised, and the door angle moves the light wedge (secondary boundary).",
         Json::array({camera({1.5, 1.4, 1.9}, {-0.9, 1.1, -2}, 50)}), materials, shapes);
     writeTextureComparison(folder, scene, "canvas", readImage(kStarryNightSource), "Paper Fig. 11 (Painting)", 1);
+    // The spot is behind the next room's emitter, which faces the door and shades none of it.
+    const PaperLighting lighting{
+        "Painting in the paper's lighting: the scene's next-room emitter and fill, plus a bright panel outside "
+        "the front wall facing it and, in the next room, a narrow spot aimed away from the door, together about "
+        "two and a half times the scene's own power; neither reaches the room.",
+        {panelEmitter("outside_front", {1.2, 1.2}, {0, 1.3, 2.5}, {0, 0, -1}, {300, 300, 300}),
+         aimedEmitter("spot_away", 0.2, {3.6, 1.5, 0.2}, {4.6, 1.5, 0.2}, {120000, 120000, 120000}, 20)}};
     writeScene(folder, scene,
                benchDocument("Fig. 11: Painting",
                              {{texel("canvas", kTextureSide, 0.5, 0.5, 'g'), {"interior"}, ""},
                               {"door.rotate", {"interior", "secondary"}, ""}},
-                             {"canvas.albedo"}));
+                             {"canvas.albedo"}),
+               lighting);
 }
 
 // ---- Kitty (Fig. 12) --------------------------------------------------------------------------

@@ -60,6 +60,23 @@ TEST(CandidateCensus, ALightFacingAwayNeverContributesAndAScreenedOneIsNeverVisi
     EXPECT_NEAR(c.visibleFraction(), 1.0 / 3.0, 0.04);       // "seen" only
 }
 
+// The paper's regime (docs/bench-scenes.md#paper-lighting): in each paper-lighting variant, at most
+// one candidate in five lands on a light that is visible and contributes, and far fewer than in the
+// scene's own lighting.
+TEST(CandidateCensus, ThePaperLightingVariantsWasteMostCandidates) {
+    for (const char* name : {"knot", "key", "tree", "oxalis", "painting"}) {
+        const std::filesystem::path folder = test::projectData(std::string("scenes/paper/") + name);
+        const json bench = readJson(folder / "bench.json");
+        auto fraction = [&](Lighting lighting) {
+            const auto scene = loadBenchScene(folder / bench.at(sceneField(lighting)).get<std::string>(), 32, {});
+            return countCandidates(*scene, 8, 1).visibleFraction();
+        };
+        const double easy = fraction(Lighting::Easy), paper = fraction(Lighting::Paper);
+        EXPECT_LT(paper, 0.2) << name;
+        EXPECT_LT(paper, 0.5 * easy) << name;
+    }
+}
+
 TEST(CandidateCensus, AnEmptyCensusHasZeroFractions) {
     const CandidateCensus c;
     EXPECT_EQ(c.contributingFraction(), 0.0);

@@ -1,6 +1,7 @@
-// The committed paper-analogue scenes (data/scenes/paper, docs/bench-scenes.md): each loads and
-// renders to a finite, non-zero image from every camera, its bench.json names parameters that
-// resolve on the scene, and the generator reproduces every committed file byte for byte.
+// The committed paper-analogue scenes (data/scenes/paper, docs/bench-scenes.md): each scene file
+// (scene.json and the paper-lighting variant) loads and renders to a finite, non-zero image from
+// every camera, its bench.json names parameters that resolve on it, and the generator reproduces
+// every committed file byte for byte.
 #include <gtest/gtest.h>
 
 #include <cstdlib>
@@ -20,6 +21,7 @@ namespace {
 namespace fs = std::filesystem;
 
 const char* const kScenes[] = {"knot", "key", "pig", "tree", "oxalis", "painting", "kitty", "octagon", "worldmap"};
+const std::set<std::string> kPaperLightingScenes = {"knot", "key", "tree", "oxalis", "painting"};
 
 fs::path sceneFolder(const std::string& name) { return projectData("scenes/paper/" + name); }
 
@@ -35,10 +37,21 @@ std::string blockOf(const std::string& selector) {
     return std::regex_match(selector, match, form) ? match[1].str() : selector;
 }
 
-class PaperScene : public ::testing::TestWithParam<const char*> {};
+nlohmann::json benchFile(const std::string& name) {
+    return nlohmann::json::parse(fileText(sceneFolder(name) / "bench.json"));
+}
 
-TEST_P(PaperScene, RendersFiniteNonZeroFromEveryCamera) {
-    const auto loaded = loadSceneFile(sceneFolder(GetParam()) / "scene.json");
+// The scene files bench.json names: the scene and, where there is one, its paper-lighting variant.
+std::vector<fs::path> sceneFiles(const std::string& name) {
+    const nlohmann::json bench = benchFile(name);
+    std::vector<fs::path> files = {sceneFolder(name) / bench.at("scene").get<std::string>()};
+    if (bench.contains("paper_lighting"))
+        files.push_back(sceneFolder(name) / bench.at("paper_lighting").get<std::string>());
+    return files;
+}
+
+void expectFiniteNonZeroFromEveryCamera(const fs::path& file) {
+    const auto loaded = loadSceneFile(file);
     const std::vector<Camera> cameras = loaded->scene.cameras;
     for (size_t k = 0; k < cameras.size(); ++k) {
         const Camera& c = cameras[k];
@@ -48,19 +61,29 @@ TEST_P(PaperScene, RendersFiniteNonZeroFromEveryCamera) {
         options.camera = int(k);
         options.showProgress = false;
         const Color mean = loaded->renderer().render(options).image.mean();
-        EXPECT_TRUE(isFinite(mean)) << "camera " << k;
-        EXPECT_GT(average(mean), 1e-3f) << "camera " << k;
+        EXPECT_TRUE(isFinite(mean)) << file << " camera " << k;
+        EXPECT_GT(average(mean), 1e-3f) << file << " camera " << k;
     }
 }
 
+class PaperScene : public ::testing::TestWithParam<const char*> {};
+
+TEST_P(PaperScene, RendersFiniteNonZeroFromEveryCamera) {
+    for (const fs::path& file : sceneFiles(GetParam())) expectFiniteNonZeroFromEveryCamera(file);
+}
+
+TEST_P(PaperScene, HasAPaperLightingVariantWhereIssue23AsksForOne) {
+    EXPECT_EQ(benchFile(GetParam()).contains("paper_lighting"), kPaperLightingScenes.count(GetParam()) == 1);
+}
+
 TEST_P(PaperScene, BenchFileNamesParametersOfTheScene) {
-    const fs::path folder = sceneFolder(GetParam());
-    const nlohmann::json bench = nlohmann::json::parse(fileText(folder / "bench.json"));
+    const nlohmann::json bench = benchFile(GetParam());
     for (const auto& [key, value] : bench.items())
-        EXPECT_TRUE(std::set<std::string>({"version", "scene", "paper", "derivatives", "optimize"}).count(key)) << key;
+        EXPECT_TRUE(std::set<std::string>({"version", "scene", "paper_lighting", "paper", "derivatives", "optimize"})
+                        .count(key))
+            << key;
     EXPECT_EQ(bench.at("version"), 1);
     EXPECT_FALSE(bench.at("paper").get<std::string>().empty());
-    const Scene scene = loadScene(folder / bench.at("scene").get<std::string>());
 
     std::vector<std::string> selectors, blocks = bench.at("optimize").get<std::vector<std::string>>();
     ASSERT_FALSE(bench.at("derivatives").empty());
@@ -75,8 +98,11 @@ TEST_P(PaperScene, BenchFileNamesParametersOfTheScene) {
     }
     for (const std::string& s : selectors)
         if (std::find(blocks.begin(), blocks.end(), blockOf(s)) == blocks.end()) blocks.push_back(blockOf(s));
-    const ParameterSet parameters(scene, blocks, "bench.json");
-    for (const std::string& s : selectors) EXPECT_NO_THROW(parameters.scalarIndex(s)) << s;
+    for (const fs::path& file : sceneFiles(GetParam())) {
+        const Scene scene = loadScene(file);
+        const ParameterSet parameters(scene, blocks, "bench.json");
+        for (const std::string& s : selectors) EXPECT_NO_THROW(parameters.scalarIndex(s)) << file << " " << s;
+    }
 }
 
 INSTANTIATE_TEST_SUITE_P(PaperScenes, PaperScene, ::testing::ValuesIn(kScenes),
