@@ -39,7 +39,7 @@ IterationTime GradientIteration::run() {
     time.reuseThread = image.reuseSeconds;
     timer.reset();
     const LossResult loss = evaluateLoss(LossType::L2, image.image, target_);
-    renderer.backward(loss.gradient, options_, pass);
+    time.rays = image.rays + renderer.backward(loss.gradient, options_, pass).rays;
     time.backward = timer.seconds();
     if (reuses) {
         timer.reset();

@@ -19,6 +19,7 @@ struct IterationTime {
     // Process CPU seconds of the whole iteration: the work, less sensitive than wall time to other
     // processes sharing the cores (they delay this one's threads but do not add to its CPU time).
     double cpu = 0.0;
+    uint64_t rays = 0;  // traced by the sampling and the differentiable pass
     double total() const { return sampling + backward + store; }
 };
 

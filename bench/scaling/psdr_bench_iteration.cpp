@@ -39,8 +39,9 @@ int run(const Config& c) {
     for (int i = 0; i < c.iterations; ++i) {
         const IterationTime t = iteration.run();
         sampling.push_back(t.sampling), backward.push_back(t.backward), store.push_back(t.store), cpu.push_back(t.cpu);
-        std::printf("iteration %d: %.1f ms (sampling %.1f, backward %.1f, store %.1f), CPU %.1f ms\n", i,
-                    1e3 * t.total(), 1e3 * t.sampling, 1e3 * t.backward, 1e3 * t.store, 1e3 * t.cpu);
+        std::printf("iteration %d: %.1f ms (sampling %.1f, backward %.1f, store %.1f), CPU %.1f ms, %llu rays\n", i,
+                    1e3 * t.total(), 1e3 * t.sampling, 1e3 * t.backward, 1e3 * t.store, 1e3 * t.cpu,
+                    static_cast<unsigned long long>(t.rays));
     }
     std::printf("median: sampling %.1f, backward %.1f, store %.1f, CPU %.1f ms\n", 1e3 * median(sampling),
                 1e3 * median(backward), 1e3 * median(store), 1e3 * median(cpu));

@@ -1,5 +1,6 @@
 #include <psdr/integrators/pipeline/boundary_terms.h>
 
+#include <algorithm>
 #include <mutex>
 #include <psdr/core/parallel.h>
 #include <psdr/integrators/pixel_boundary/pixel_boundary_sampler.h>
@@ -10,6 +11,10 @@ namespace psdr {
 namespace {
 
 constexpr size_t kChunk = 256;
+// With reservoirs to reuse, samples are drawn kWindowChunks chunks at a time in the Z order of
+// where they look (film or edge point), so that successive samples read the same parts of the k-d
+// trees and the reservoir stores. Without, index order costs less than computing the order.
+constexpr size_t kWindowChunks = 128;
 
 // The pass's sample counts per selected term (0 for an unselected one), in drawing order.
 struct BoundarySampleCounts {
@@ -57,24 +62,46 @@ PassStatistics sampleBoundaries(const DifferentiableScene& scene, const Gradient
                                              int(counts.secondary));
     const bool storeEdges = reservoirs.nextEdges && options.method != Method::PT;
     if (reservoirs.nextEdges) reservoirs.nextEdges->reset(storeEdges ? counts.secondary : 0);
-    std::mutex mutex;
     const size_t first = counts.primary, second = first + counts.pixel, samples = counts.total();
-    parallelFor(counts.chunks(), [&](size_t begin, size_t end) {
-        PassStatistics count;
-        for (size_t chunk = begin; chunk < end; ++chunk)
-            for (size_t i = chunk * kChunk; i < std::min(samples, (chunk + 1) * kChunk); ++i) {
-                std::optional<BoundarySample> b;
-                if (i < first) b = primary.sample(uint32_t(i), count);
-                else if (i < second)
-                    b = pixel.sample(uint32_t(i - first), count);
-                else
-                    b = secondary.sample(uint32_t(i - second), count,
-                                         storeEdges ? &(*reservoirs.nextEdges)[i - second] : nullptr);
-                if (b) visit(chunk, *b);
-            }
-        const std::lock_guard lock(mutex);
-        total += count;
-    });
+    const bool coherent = reservoirs.previous || reuseEdges;
+    // Sample i's kind in the high bits (each kind's samples stay together), its Z order below.
+    const auto orderKey = [&](size_t i) {
+        if (!coherent) return uint64_t(0);
+        if (i < first) return uint64_t(primary.orderKey(uint32_t(i)));
+        if (i < second) return uint64_t(1) << 32 | pixel.orderKey(uint32_t(i - first));
+        return uint64_t(2) << 32 | secondary.orderKey(uint32_t(i - second));
+    };
+    const auto draw = [&](size_t i, PassStatistics& count) {
+        if (i < first) return primary.sample(uint32_t(i), count);
+        if (i < second) return pixel.sample(uint32_t(i - first), count);
+        return secondary.sample(uint32_t(i - second), count,
+                                storeEdges ? &(*reservoirs.nextEdges)[i - second] : nullptr);
+    };
+    std::mutex mutex;
+    std::vector<std::pair<uint64_t, uint32_t>> order;
+    std::vector<std::optional<BoundarySample>> drawn;
+    for (size_t window = 0; window < counts.chunks(); window += kWindowChunks) {
+        const size_t begin = window * kChunk, end = std::min(samples, (window + kWindowChunks) * kChunk);
+        order.resize(end - begin);
+        drawn.assign(end - begin, std::nullopt);
+        parallelFor(end - begin, [&](size_t b, size_t e) {
+            for (size_t j = b; j < e; ++j) order[j] = {orderKey(begin + j), uint32_t(begin + j)};
+        });
+        if (coherent) std::sort(order.begin(), order.end());
+        parallelFor(end - begin, [&](size_t b, size_t e) {
+            PassStatistics count;
+            for (size_t j = b; j < e; ++j) drawn[order[j].second - begin] = draw(order[j].second, count);
+            const std::lock_guard lock(mutex);
+            total += count;
+        });
+        // Visited chunk by chunk in index order, as the sinks' sums need.
+        const size_t windowChunks = (end - begin + kChunk - 1) / kChunk;
+        parallelFor(windowChunks, [&](size_t b, size_t e) {
+            for (size_t chunk = window + b; chunk < window + e; ++chunk)
+                for (size_t i = chunk * kChunk; i < std::min(end, (chunk + 1) * kChunk); ++i)
+                    if (drawn[i - begin]) visit(chunk, *drawn[i - begin]);
+        });
+    }
     return total;
 }
 

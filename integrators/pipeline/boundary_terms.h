@@ -17,8 +17,8 @@ namespace psdr {
 size_t boundaryChunks(const DifferentiableScene& scene, const GradientOptions& options);
 
 // Draws the selected boundary samples (primary, pixel, secondary, in that order) in fixed chunks
-// with deterministic keys, and hands each to visit(chunk, sample) on the worker that drew it, the
-// samples of one chunk in order. The primary and pixel boundaries reuse reservoirs.previous; the
+// with deterministic keys, and hands each to visit(chunk, sample): all samples of one chunk on one
+// worker, in index order (they are drawn in a coherent order, and kept until their chunk's turn). The primary and pixel boundaries reuse reservoirs.previous; the
 // secondary boundary reuses previousEdges and, with RIS or ReSTIR, writes this pass's edge
 // reservoirs to nextEdges (slot = sample index; their positions and k-d tree are made by
 // EdgeReservoirStore::update, which ReservoirHistory::update runs before they are reused).

@@ -14,8 +14,18 @@ public:
 
     // Sample i of `sampleCount` (keyed by the pass's seed, frame and camera, and i).
     std::optional<BoundarySample> sample(uint32_t i, PassStatistics& count) const;
+    // Z-order code of sample i's film point: where its path is traced and reuses.
+    uint32_t orderKey(uint32_t i) const;
 
 private:
+    // A point on a pixel border: `normal` is the outward normal of pixel `inside` there, `outside`
+    // the pixel across (−1 off the film).
+    struct BorderPoint {
+        Vec2 film, normal;
+        int inside, outside;
+    };
+    BorderPoint borderPoint(uint32_t i) const;
+
     const PathSampler& paths_;
     const PassContext& pass_;
     const Camera& camera_;

@@ -1,6 +1,7 @@
 #include <psdr/integrators/primary_boundary/primary_boundary_sampler.h>
 
 #include <cmath>
+#include <psdr/core/morton.h>
 
 namespace psdr {
 
@@ -13,10 +14,19 @@ PrimaryBoundarySampler::PrimaryBoundarySampler(const PathSampler& paths, const P
       view_(cameraKey(pass.camera)),
       sampleCount_(sampleCount) {}
 
-std::optional<BoundarySample> PrimaryBoundarySampler::sample(uint32_t i, PassStatistics& count) const {
+std::optional<SilhouetteSample> PrimaryBoundarySampler::silhouettePoint(uint32_t i) const {
     Rng rng(pass_.seed, kPurposeBoundary, pass_.frame, view_ | i, 0);
     const float u0 = rng.next(), u1 = rng.next();
-    const std::optional<SilhouetteSample> s = silhouettes_.sample(u0, u1);
+    return silhouettes_.sample(u0, u1);
+}
+
+uint32_t PrimaryBoundarySampler::orderKey(uint32_t i) const {
+    const std::optional<SilhouetteSample> s = silhouettePoint(i);
+    return s ? mortonCode(s->film) : 0;
+}
+
+std::optional<BoundarySample> PrimaryBoundarySampler::sample(uint32_t i, PassStatistics& count) const {
+    const std::optional<SilhouetteSample> s = silhouettePoint(i);
     if (!s) return std::nullopt;
     const int px = int(std::floor(s->film.x)), py = int(std::floor(s->film.y));
     if (px < 0 || py < 0 || px >= camera_.width() || py >= camera_.height()) return std::nullopt;

@@ -19,8 +19,13 @@ public:
     // Sample i of `sampleCount` (keyed by the pass's seed, frame and camera, and i); nullopt when
     // the sampled silhouette point is hidden behind something else or nothing can be differentiated.
     std::optional<BoundarySample> sample(uint32_t i, PassStatistics& count) const;
+    // Z-order code of sample i's film point: where its background path is traced and reuses.
+    uint32_t orderKey(uint32_t i) const;
 
 private:
+    // The silhouette point of sample i.
+    std::optional<SilhouetteSample> silhouettePoint(uint32_t i) const;
+
     const PathSampler& paths_;
     const PassContext& pass_;
     const Camera& camera_;

@@ -3,6 +3,7 @@
 #include <algorithm>
 
 #include <psdr/core/image.h>
+#include <psdr/core/morton.h>
 #include <psdr/core/resources.h>
 #include <psdr/reservoir/spatiotemporal_reuse.h>
 
@@ -34,11 +35,26 @@ SecondaryBoundarySampler::Candidate SecondaryBoundarySampler::evaluate(const Mes
     return c;
 }
 
+Rng SecondaryBoundarySampler::stream(uint32_t i) const {
+    return Rng(pass_.seed, kPurposeBoundary, pass_.frame, view_ | kSecondaryBoundaryKey | i, 0);
+}
+
+std::optional<ShadowEdgePoint> SecondaryBoundarySampler::edgePoint(Rng& rng) const {
+    const float e0 = rng.next(), e1 = rng.next();
+    return edges_.sample(e0, e1);
+}
+
+uint32_t SecondaryBoundarySampler::orderKey(uint32_t i) const {
+    Rng rng = stream(i);
+    const std::optional<ShadowEdgePoint> point = edgePoint(rng);
+    const Bounds& box = paths_.scene.bounds();
+    return point ? mortonCode(point->position, box.lower, box.upper) : 0;
+}
+
 std::optional<BoundarySample> SecondaryBoundarySampler::sample(uint32_t i, PassStatistics& count,
                                                                EdgeReservoir* reservoir) const {
-    Rng rng(pass_.seed, kPurposeBoundary, pass_.frame, view_ | kSecondaryBoundaryKey | i, 0);
-    const float e0 = rng.next(), e1 = rng.next();
-    const std::optional<ShadowEdgePoint> point = edges_.sample(e0, e1);
+    Rng rng = stream(i);
+    const std::optional<ShadowEdgePoint> point = edgePoint(rng);
     if (!point) return std::nullopt;
     const MeshEdge& edge = edges_.edge(point->edge);
     const LightSampler& lights = paths_.lights;

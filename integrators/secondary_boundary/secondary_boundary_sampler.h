@@ -23,8 +23,14 @@ public:
     // Sample i of `sampleCount` (keyed by the pass's seed, frame and camera, and i). `reservoir`,
     // when given, receives the sample's edge reservoir (RIS and ReSTIR).
     std::optional<BoundarySample> sample(uint32_t i, PassStatistics& count, EdgeReservoir* reservoir = nullptr) const;
+    // Z-order code of sample i's edge point p^B in the scene's box: where its edge reuse searches.
+    uint32_t orderKey(uint32_t i) const;
 
 private:
+    // Sample i's random numbers; its first two place p^B.
+    Rng stream(uint32_t i) const;
+    std::optional<ShadowEdgePoint> edgePoint(Rng& rng) const;
+
     struct Candidate {
         SecondaryPath path;
         float target = 0.0f;

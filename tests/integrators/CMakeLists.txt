@@ -5,5 +5,6 @@ psdr_add_test(test_physics_on_t interior/test_physics_on_t.cpp LIBS psdr_test_su
 psdr_add_test(test_interior_gradient interior/test_interior_gradient.cpp LIBS psdr_test_support)
 psdr_add_test(test_gradient_defaults pipeline/test_gradient_defaults.cpp LIBS psdr_test_support)
 psdr_add_test(test_reservoir_history pipeline/test_reservoir_history.cpp LIBS psdr_test_support)
+psdr_add_test(test_boundary_order pipeline/test_boundary_order.cpp LIBS psdr_test_support)
 add_subdirectory(boundary)
 add_subdirectory(reparam)
