@@ -7,24 +7,20 @@
 
 namespace psdr {
 
+// x's bits moved apart in steps: step i shifts a copy by shifts[i] and keeps masks[i].
+inline uint32_t spreadBits(uint32_t x, const uint32_t (&masks)[4], const int (&shifts)[4]) {
+    for (int i = 0; i < 4; ++i) x = (x | (x << shifts[i])) & masks[i];
+    return x;
+}
+
 // The low 10 bits of x moved to every third bit.
 inline uint32_t spreadBits3(uint32_t x) {
-    x &= 0x3ffu;
-    x = (x | (x << 16)) & 0x030000ffu;
-    x = (x | (x << 8)) & 0x0300f00fu;
-    x = (x | (x << 4)) & 0x030c30c3u;
-    x = (x | (x << 2)) & 0x09249249u;
-    return x;
+    return spreadBits(x & 0x3ffu, {0x030000ffu, 0x0300f00fu, 0x030c30c3u, 0x09249249u}, {16, 8, 4, 2});
 }
 
 // The low 16 bits of x moved to every second bit.
 inline uint32_t spreadBits2(uint32_t x) {
-    x &= 0xffffu;
-    x = (x | (x << 8)) & 0x00ff00ffu;
-    x = (x | (x << 4)) & 0x0f0f0f0fu;
-    x = (x | (x << 2)) & 0x33333333u;
-    x = (x | (x << 1)) & 0x55555555u;
-    return x;
+    return spreadBits(x & 0xffffu, {0x00ff00ffu, 0x0f0f0f0fu, 0x33333333u, 0x55555555u}, {8, 4, 2, 1});
 }
 
 // t in [0, 1] on a grid of `cells` (outside and NaN clamp to the ends).

@@ -33,6 +33,56 @@ struct BoundarySampleCounts {
     size_t chunks() const { return (total() + kChunk - 1) / kChunk; }
 };
 
+using BoundaryVisit = std::function<void(size_t chunk, const BoundarySample& sample)>;
+
+// Samples [0, samples) drawn by draw(i, count) chunk by chunk, each chunk on one worker in index
+// order, and visited as they are drawn.
+template <class Draw>
+PassStatistics drawInIndexOrder(size_t samples, const Draw& draw, const BoundaryVisit& visit) {
+    PassStatistics total;
+    std::mutex mutex;
+    parallelFor((samples + kChunk - 1) / kChunk, [&](size_t begin, size_t end) {
+        PassStatistics count;
+        for (size_t chunk = begin; chunk < end; ++chunk)
+            for (size_t i = chunk * kChunk; i < std::min(samples, (chunk + 1) * kChunk); ++i)
+                if (const std::optional<BoundarySample> b = draw(i, count)) visit(chunk, *b);
+        const std::lock_guard lock(mutex);
+        total += count;
+    });
+    return total;
+}
+
+// The same samples drawn window by window in the order of orderKey(i), kept, and visited chunk by
+// chunk in index order, as the sinks' sums need.
+template <class Key, class Draw>
+PassStatistics drawInZOrder(size_t samples, const Key& orderKey, const Draw& draw, const BoundaryVisit& visit) {
+    PassStatistics total;
+    std::mutex mutex;
+    std::vector<std::pair<uint64_t, uint32_t>> order;
+    std::vector<std::optional<BoundarySample>> drawn;
+    for (size_t begin = 0; begin < samples; begin += kWindowChunks * kChunk) {
+        const size_t end = std::min(samples, begin + kWindowChunks * kChunk);
+        order.resize(end - begin);
+        drawn.resize(end - begin);  // every entry is drawn below
+        parallelFor(end - begin, [&](size_t b, size_t e) {
+            for (size_t j = b; j < e; ++j) order[j] = {orderKey(begin + j), uint32_t(begin + j)};
+        });
+        std::sort(order.begin(), order.end());
+        parallelFor(end - begin, [&](size_t b, size_t e) {
+            PassStatistics count;
+            for (size_t j = b; j < e; ++j) drawn[order[j].second - begin] = draw(order[j].second, count);
+            const std::lock_guard lock(mutex);
+            total += count;
+        });
+        parallelFor((end - begin + kChunk - 1) / kChunk, [&](size_t b, size_t e) {
+            for (size_t chunk = begin / kChunk + b; chunk < begin / kChunk + e; ++chunk)
+                for (size_t i = chunk * kChunk; i < std::min(end, (chunk + 1) * kChunk); ++i)
+                    if (drawn[i - begin]) visit(chunk, *drawn[i - begin]);
+        });
+    }
+    return total;
+}
+
 }  // namespace
 
 size_t boundaryChunks(const DifferentiableScene& scene, const GradientOptions& options) {
@@ -42,10 +92,8 @@ size_t boundaryChunks(const DifferentiableScene& scene, const GradientOptions& o
 }
 
 PassStatistics sampleBoundaries(const DifferentiableScene& scene, const GradientOptions& options,
-                                ReservoirPass reservoirs, const Image* adjoint,
-                                const std::function<void(size_t chunk, const BoundarySample& sample)>& visit) {
-    PassStatistics total;
-    if (boundaryChunks(scene, options) == 0) return total;
+                                ReservoirPass reservoirs, const Image* adjoint, const BoundaryVisit& visit) {
+    if (boundaryChunks(scene, options) == 0) return {};
     const GradientTerms terms = options.termsFor(scene.parameters());
     const Camera& camera = scene.scene().cameras.at(size_t(options.camera));
     const PathSampler paths{scene.scene(), scene.tracer(), scene.lights(), reservoirs.previous, options.restir};
@@ -63,10 +111,8 @@ PassStatistics sampleBoundaries(const DifferentiableScene& scene, const Gradient
     const bool storeEdges = reservoirs.nextEdges && options.method != Method::PT;
     if (reservoirs.nextEdges) reservoirs.nextEdges->reset(storeEdges ? counts.secondary : 0);
     const size_t first = counts.primary, second = first + counts.pixel, samples = counts.total();
-    const bool coherent = reservoirs.previous || reuseEdges;
     // Sample i's kind in the high bits (each kind's samples stay together), its Z order below.
     const auto orderKey = [&](size_t i) {
-        if (!coherent) return uint64_t(0);
         if (i < first) return uint64_t(primary.orderKey(uint32_t(i)));
         if (i < second) return uint64_t(1) << 32 | pixel.orderKey(uint32_t(i - first));
         return uint64_t(2) << 32 | secondary.orderKey(uint32_t(i - second));
@@ -77,32 +123,8 @@ PassStatistics sampleBoundaries(const DifferentiableScene& scene, const Gradient
         return secondary.sample(uint32_t(i - second), count,
                                 storeEdges ? &(*reservoirs.nextEdges)[i - second] : nullptr);
     };
-    std::mutex mutex;
-    std::vector<std::pair<uint64_t, uint32_t>> order;
-    std::vector<std::optional<BoundarySample>> drawn;
-    for (size_t window = 0; window < counts.chunks(); window += kWindowChunks) {
-        const size_t begin = window * kChunk, end = std::min(samples, (window + kWindowChunks) * kChunk);
-        order.resize(end - begin);
-        drawn.assign(end - begin, std::nullopt);
-        parallelFor(end - begin, [&](size_t b, size_t e) {
-            for (size_t j = b; j < e; ++j) order[j] = {orderKey(begin + j), uint32_t(begin + j)};
-        });
-        if (coherent) std::sort(order.begin(), order.end());
-        parallelFor(end - begin, [&](size_t b, size_t e) {
-            PassStatistics count;
-            for (size_t j = b; j < e; ++j) drawn[order[j].second - begin] = draw(order[j].second, count);
-            const std::lock_guard lock(mutex);
-            total += count;
-        });
-        // Visited chunk by chunk in index order, as the sinks' sums need.
-        const size_t windowChunks = (end - begin + kChunk - 1) / kChunk;
-        parallelFor(windowChunks, [&](size_t b, size_t e) {
-            for (size_t chunk = window + b; chunk < window + e; ++chunk)
-                for (size_t i = chunk * kChunk; i < std::min(end, (chunk + 1) * kChunk); ++i)
-                    if (drawn[i - begin]) visit(chunk, *drawn[i - begin]);
-        });
-    }
-    return total;
+    if (!reservoirs.previous && !reuseEdges) return drawInIndexOrder(samples, draw, visit);
+    return drawInZOrder(samples, orderKey, draw, visit);
 }
 
 }  // namespace psdr
