@@ -33,8 +33,8 @@ std::optional<ReuseWeights> parseReuseWeights(const std::string& name);
 
 struct RestirOptions {
     NeighbourOptions neighbours;
-    float confidenceCap = 1.0f;                 // cap on a reused reservoir's M, in multiples of the candidate count
-    bool shareAntitheticNeighbours = true;      // one neighbour set Q* for all antithetic paths (Eq. 28-29)
+    float confidenceCap = 2.0f;             // cap on a reused reservoir's M, in multiples of the candidate count
+    bool shareAntitheticNeighbours = true;  // one neighbour set Q* for all antithetic paths (Eq. 28-29)
     ReuseWeights weights = ReuseWeights::Pairwise;  // how reused reservoirs are weighted (docs/restir.md)
 };
 

@@ -31,10 +31,11 @@ double recover(const std::string& method, int iterations, bool decorrelate) {
 }
 
 // From the grey start (RMSE 0.23) Adam at lr 0.05 with 2 spp must reach these errors. Measured
-// (seed 1, 2 threads): restir 0.027 after 100 iterations, ris 0.052 and pt 0.080 after 300 with
-// ∂L/∂I from independent samples; the thresholds leave ~1.5× room. ReSTIR gets there first because
-// its reused reservoirs put the spot's light into far more of the canvas's paths per iteration.
-TEST(OptimizeLoop, RestirRecoversTheTexture) { EXPECT_LT(recover("restir", 100, false), 0.04); }
+// (seed 1, 2 threads) with ∂L/∂I from independent samples: restir 0.030 after 100 iterations (its
+// default confidence cap of 2; 0.024 at cap 4, 0.025 at cap 20, 0.037 at cap 1), ris 0.052 and pt
+// 0.080 after 300; the thresholds leave ~1.5× room. ReSTIR gets there first because its reused
+// reservoirs put the spot's light into far more of the canvas's paths per iteration.
+TEST(OptimizeLoop, RestirRecoversTheTexture) { EXPECT_LT(recover("restir", 100, true), 0.045); }
 TEST(OptimizeLoop, RisRecoversTheTexture) { EXPECT_LT(recover("ris", 300, true), 0.075); }
 TEST(OptimizeLoop, PtRecoversTheTexture) { EXPECT_LT(recover("pt", 300, true), 0.12); }
 
