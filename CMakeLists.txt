@@ -47,7 +47,14 @@ add_subdirectory(apps)  # the optimiser and the facade always; the command line 
 add_library(psdr INTERFACE)
 add_library(psdr::psdr ALIAS psdr)
 target_link_libraries(psdr INTERFACE psdr_facade psdr_optimize psdr_integrators psdr_reservoir psdr_geometry psdr_io psdr_core psdr_ad)
-add_subdirectory(python)  # the psdr_restir module, when Python 3 and pybind11 are found
+# The psdr_restir module, when Python 3 and pybind11 are found; not in a sanitizer build, whose
+# instrumented extension cannot load into Debian's uninstrumented interpreter.
+if(PSDR_SANITIZE)
+  message(STATUS "psdr_restir Python module: not built with PSDR_SANITIZE")
+  set(PSDR_PYTHON_MODULE OFF)
+else()
+  add_subdirectory(python)
+endif()
 
 if(PSDR_BUILD_TESTS OR PSDR_FUZZ)
   add_subdirectory(fuzz)
