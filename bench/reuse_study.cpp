@@ -100,12 +100,9 @@ std::vector<bool> brightMask(const Image& reference) {
     return bright;
 }
 
-// relMSE (ε of the whole reference) and relL2 over the pixels where mask == wanted.
-struct RegionErrors {
-    double relMse = 0.0, relL2 = 0.0;
-};
-RegionErrors regionErrors(const Image& a, const Image& reference, double epsilon, const std::vector<bool>& mask,
-                          bool wanted) {
+// imageErrors over the pixels where mask == wanted (relMSE with the whole reference's ε).
+ImageErrors regionErrors(const Image& a, const Image& reference, double epsilon, const std::vector<bool>& mask,
+                         bool wanted) {
     double mse = 0.0, diff = 0.0, norm = 0.0;
     size_t count = 0;
     for (size_t i = 0; i < a.pixelCount(); ++i) {
@@ -118,16 +115,16 @@ RegionErrors regionErrors(const Image& a, const Image& reference, double epsilon
             norm += r * r;
         }
     }
-    return {count ? mse / (3.0 * double(count)) : 0.0, norm > 0.0 ? std::sqrt(diff / norm) : 0.0};
+    return {norm > 0.0 ? std::sqrt(diff / norm) : 0.0, count ? mse / (3.0 * double(count)) : 0.0};
 }
 
 // Errors of one run: all pixels, the bright region and the rest, for the last frame and the mean.
 struct RunErrors {
-    RegionErrors all[2], bright[2], dark[2];  // [0] last frame, [1] mean over frames
+    ImageErrors all[2], bright[2], dark[2];  // [0] last frame, [1] mean over frames
     double seconds = 0.0;
 };
 
-void accumulate(RegionErrors& sum, const RegionErrors& e, double weight) {
+void accumulate(ImageErrors& sum, const ImageErrors& e, double weight) {
     sum.relMse += weight * e.relMse;
     sum.relL2 += weight * e.relL2;
 }
@@ -135,14 +132,13 @@ void accumulate(RegionErrors& sum, const RegionErrors& e, double weight) {
 RunErrors measure(DifferentiableScene& scene, ad::ParamIndex k, const Setting& s, const StudyOptions& study,
                   const Reference& reference, const std::vector<bool>& bright, bool derivative) {
     RunErrors mean;
-    const std::vector<bool> everything(bright.size(), true);
     for (int seed = 1; seed <= study.seeds; ++seed) {
         const SequenceResult r = runSequence(scene, k, gradientOptions(s, study, study.spp, uint64_t(seed), derivative),
                                              derivative, study.frames, study.burnIn);
         const double w = 1.0 / study.seeds, eps = reference.mseEpsilon();
         const Image* images[2] = {&r.last, &r.mean};
         for (int m = 0; m < 2; ++m) {
-            accumulate(mean.all[m], regionErrors(*images[m], reference.image, eps, everything, true), w);
+            accumulate(mean.all[m], imageErrors(*images[m], reference), w);
             accumulate(mean.bright[m], regionErrors(*images[m], reference.image, eps, bright, true), w);
             accumulate(mean.dark[m], regionErrors(*images[m], reference.image, eps, bright, false), w);
         }
