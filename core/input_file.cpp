@@ -6,6 +6,7 @@
 
 #include <cerrno>
 #include <cstring>
+#include <system_error>
 #include <psdr/core/error.h>
 
 namespace psdr {
@@ -37,6 +38,11 @@ void checkStatus(const struct stat& status, const std::string& name, uint64_t li
 }
 
 }  // namespace
+
+bool fileExists(const std::filesystem::path& path) {
+    std::error_code error;
+    return std::filesystem::exists(path, error);
+}
 
 void checkInputFile(const std::filesystem::path& path, uint64_t limit) {
     struct stat status;

@@ -14,6 +14,11 @@ constexpr uint64_t kMaxInputBytes = uint64_t(2) << 30;  // 2 GiB
 // unless path names a regular file of at most `limit` bytes.
 void checkInputFile(const std::filesystem::path& path, uint64_t limit = kMaxInputBytes);
 
+// Whether `path` names anything. Never throws: a name that cannot be looked up (too long, a
+// component that is not a directory) does not exist, so that callers refuse it with their own
+// one-line error.
+bool fileExists(const std::filesystem::path& path);
+
 // The whole file, checked as above on the opened file (opening does not wait on a FIFO).
 std::string readInputFile(const std::filesystem::path& path, uint64_t limit = kMaxInputBytes);
 

@@ -54,10 +54,7 @@ bool keepEncodedImage(tinygltf::Image* image, const int, std::string*, std::stri
 
 // tinygltf's file callbacks, so that the buffers and images a glTF names are read as every input
 // is (its own FileExists opens the file, which waits forever on a FIFO).
-bool inputFileExists(const std::string& path, void*) {
-    std::error_code ec;
-    return std::filesystem::exists(path, ec);
-}
+bool inputFileExists(const std::string& path, void*) { return fileExists(path); }
 
 bool readGltfResource(std::vector<unsigned char>* out, std::string* error, const std::string& path, void*) {
     try {

@@ -115,14 +115,14 @@ void Object::warnUnused() const {
 std::filesystem::path resolveFile(const Document& document, const Property& filename) {
     const std::filesystem::path file = filename.string;
     if (file.is_absolute()) {
-        if (!std::filesystem::exists(file)) fail(filename.where, "file not found: " + file.string());
+        if (!fileExists(file)) fail(filename.where, "file not found: " + file.string());
         return file;
     }
     std::vector<std::filesystem::path> candidates = {document.directory,
                                                      std::filesystem::path(filename.where.file).parent_path()};
     candidates.insert(candidates.end(), document.searchPaths.begin(), document.searchPaths.end());
     for (const std::filesystem::path& dir : candidates)
-        if (std::filesystem::exists(dir / file)) return dir / file;
+        if (fileExists(dir / file)) return dir / file;
     fail(filename.where, "file not found: " + file.string() + " (looked in " + document.directory.string() + ")");
 }
 
@@ -405,9 +405,9 @@ private:
         std::filesystem::path path = name;
         if (name.is_relative()) {
             path = std::filesystem::path(file.path).parent_path() / name;
-            if (!std::filesystem::exists(path)) path = document_.directory / name;
+            if (!fileExists(path)) path = document_.directory / name;
         }
-        if (!std::filesystem::exists(path)) fail(where, "included file not found: " + name.string());
+        if (!fileExists(path)) fail(where, "included file not found: " + name.string());
         if (std::find(includeStack_.begin(), includeStack_.end(), std::filesystem::weakly_canonical(path)) !=
             includeStack_.end())
             fail(where, "recursive include of " + path.string());

@@ -54,7 +54,7 @@ private:
     std::filesystem::path resolve(const JsonReader& field) const {
         const std::filesystem::path file = field.string();
         const std::filesystem::path full = file.is_absolute() ? file : dir_ / file;
-        if (!std::filesystem::exists(full)) field.fail("file not found: " + full.string());
+        if (!fileExists(full)) field.fail("file not found: " + full.string());
         try {
             checkInputFile(full);
         } catch (const Error& e) {
@@ -259,7 +259,7 @@ Scene loadSceneJsonText(std::string_view json, const std::filesystem::path& dire
 bool isMitsubaScene(const std::filesystem::path& path) { return lowerExtension(path) == ".xml"; }
 
 Scene loadScene(const std::filesystem::path& path, const SceneLoadOptions& options) {
-    if (!std::filesystem::exists(path)) fail(path.string(), "", "file not found");
+    if (!fileExists(path)) fail(path.string(), "", "file not found");
     const std::string ext = lowerExtension(path);
     const bool json = ext == ".json", gltf = ext == ".gltf" || ext == ".glb";
     if (isMitsubaScene(path)) return loadMitsubaScene(path, options);
